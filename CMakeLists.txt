@@ -1,0 +1,121 @@
+cmake_minimum_required(VERSION 3.10)
+project(diff_drive_nav)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  nav_msgs
+  roscpp
+  sensor_msgs
+  std_msgs
+  tf2
+  tf2_geometry_msgs
+  tf2_ros
+  visualization_msgs
+)
+find_package(Eigen3 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+add_message_files(FILES
+  Trajectory.msg
+  WheelCmd.msg
+)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS
+    geometry_msgs
+    message_runtime
+    nav_msgs
+    roscpp
+    sensor_msgs
+    std_msgs
+    tf2
+    tf2_geometry_msgs
+    tf2_ros
+    visualization_msgs
+  DEPENDS EIGEN3
+)
+
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# ---------------------------------------------------------------------------------------------
+# Core: the ROS-free numerical library (Eigen only). Nothing under src/core or
+# include/diff_drive_nav/core includes a ROS header.
+add_library(${PROJECT_NAME}_core
+  src/core/angles.cpp
+  src/core/kinematics.cpp
+  src/core/robot_params.cpp
+)
+
+# IO: file formats (robot.yaml, URDF), still ROS-free.
+add_library(${PROJECT_NAME}_io
+  src/io/robot_description.cpp
+)
+target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES})
+
+# ROS glue: message conversions and parameter loading shared by the nodes.
+add_library(${PROJECT_NAME}_ros
+  src/ros/conversions.cpp
+  src/ros/parameters.cpp
+)
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+# ---------------------------------------------------------------------------------------------
+# Nodes: each executable is named after its node (CONTRACT.md).
+set(NODE_TARGETS)
+
+# ---------------------------------------------------------------------------------------------
+# The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
+# from the source tree; they build the workspace and are not part of an installed package.
+#catkin_lint: ignore uninstalled_script
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${NODE_TARGETS}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+install(DIRECTORY config launch maps rviz urdf
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+
+  # Unit tests of the ROS-free libraries: no roscore.
+  # A ROS-free unit test executable: the test sources plus the shared gtest main.
+  catkin_add_gtest(test_core
+    test/gtest_main.cpp
+    test/test_angles.cpp
+    test/test_kinematics.cpp
+    test/test_robot_params.cpp
+  )
+  target_link_libraries(test_core ${PROJECT_NAME}_core)
+
+  catkin_add_gtest(test_io
+    test/gtest_main.cpp
+    test/test_robot_description.cpp
+  )
+  target_link_libraries(test_io ${PROJECT_NAME}_io)
+  target_compile_definitions(test_io PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # Integration tests through the real topics, each with its own roscore.
+  add_rostest_gtest(test_description_tf test/description.test test/test_description_tf.cpp)
+  target_link_libraries(test_description_tf ${catkin_LIBRARIES})
+endif()

@@ -1,0 +1,38 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>diff_drive_nav</name>
+  <version>0.1.0</version>
+  <description>
+    Navigation for a differential-drive robot: a probabilistic roadmap planner (OMPL) on an
+    occupancy map, a time-parameterised C2 cubic spline over the plan, a nonlinear trajectory
+    tracking controller publishing cmd_vel, a motor driver with per-wheel PI loops (simulated or
+    over a serial line) and a kinematic simulator that closes the loop.
+  </description>
+  <maintainer email="maintainers@diff-drive-nav.org">diff_drive_nav maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <depend>urdfdom</depend>
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>gtest</test_depend>
+</package>

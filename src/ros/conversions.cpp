@@ -1,0 +1,73 @@
+#include "diff_drive_nav/ros/conversions.h"
+
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+#include <cmath>
+
+#include "diff_drive_nav/core/angles.h"
+
+namespace diff_drive_nav
+{
+double yawFromQuaternion(const geometry_msgs::Quaternion& q)
+{
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  tf2::Matrix3x3(tf2::Quaternion(q.x, q.y, q.z, q.w)).getRPY(roll, pitch, yaw);
+  return wrapAngle(yaw);
+}
+
+geometry_msgs::Quaternion quaternionFromYaw(double yaw)
+{
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2.0);
+  q.w = std::cos(yaw / 2.0);
+  return q;
+}
+
+Pose2D toPose2D(const geometry_msgs::Pose& pose)
+{
+  return {pose.position.x, pose.position.y, yawFromQuaternion(pose.orientation)};
+}
+
+Pose2D toPose2D(const geometry_msgs::Transform& transform)
+{
+  return {transform.translation.x, transform.translation.y,
+          yawFromQuaternion(transform.rotation)};
+}
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose)
+{
+  geometry_msgs::Pose msg;
+  msg.position.x = pose.x;
+  msg.position.y = pose.y;
+  msg.orientation = quaternionFromYaw(pose.theta);
+  return msg;
+}
+
+geometry_msgs::Transform toTransformMsg(const Pose2D& pose)
+{
+  geometry_msgs::Transform msg;
+  msg.translation.x = pose.x;
+  msg.translation.y = pose.y;
+  msg.rotation = quaternionFromYaw(pose.theta);
+  return msg;
+}
+
+Twist2D toTwist2D(const geometry_msgs::Twist& twist) { return {twist.linear.x, twist.angular.z}; }
+
+geometry_msgs::Twist toTwistMsg(const Twist2D& twist)
+{
+  geometry_msgs::Twist msg;
+  msg.linear.x = twist.v;
+  msg.angular.z = twist.omega;
+  return msg;
+}
+
+bool isFinite(const geometry_msgs::Twist& twist)
+{
+  return std::isfinite(twist.linear.x) && std::isfinite(twist.linear.y) &&
+         std::isfinite(twist.linear.z) && std::isfinite(twist.angular.x) &&
+         std::isfinite(twist.angular.y) && std::isfinite(twist.angular.z);
+}
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/io/robot_description.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+const std::string kPackageDir = PACKAGE_SOURCE_DIR;
+const std::string kRobotYaml = kPackageDir + "/config/robot.yaml";
+const std::string kUrdf = kPackageDir + "/urdf/diff_drive_robot.urdf";
+
+/// Writes text to a fresh temporary file and returns its path.
+std::string writeTemporaryFile(const std::string& text)
+{
+  char path[] = "/tmp/diff_drive_nav_test_XXXXXX";
+  const int fd = mkstemp(path);
+  EXPECT_GE(fd, 0);
+  std::ofstream(path) << text;
+  close(fd);
+  return path;
+}
+
+/// The message of the std::invalid_argument that body throws ("" when it throws none).
+template <typename Body>
+std::string invalidArgumentMessage(Body body)
+{
+  try
+  {
+    body();
+  }
+  catch (const std::invalid_argument& error)
+  {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(RobotYaml, PackageFileEqualsTheStructDefaults)
+{
+  // Each default lives in one place: the YAML and RobotParams' initialisers must agree.
+  const RobotParams loaded = loadRobotParamsYaml(kRobotYaml);
+  const RobotParams defaults;
+  EXPECT_NEAR(loaded.wheel_radius, defaults.wheel_radius, 1e-12);
+  EXPECT_NEAR(loaded.wheel_separation, defaults.wheel_separation, 1e-12);
+  EXPECT_NEAR(loaded.robot_radius, defaults.robot_radius, 1e-12);
+  EXPECT_NEAR(loaded.max_linear_speed, defaults.max_linear_speed, 1e-12);
+  EXPECT_NEAR(loaded.max_angular_speed, defaults.max_angular_speed, 1e-12);
+  EXPECT_NEAR(loaded.max_wheel_speed, defaults.max_wheel_speed, 1e-12);
+}
+
+TEST(RobotYaml, ContractDefaults)
+{
+  const RobotParams loaded = loadRobotParamsYaml(kRobotYaml);
+  EXPECT_NEAR(loaded.wheel_radius, 0.05, 1e-12);
+  EXPECT_NEAR(loaded.wheel_separation, 0.30, 1e-12);
+  EXPECT_NEAR(loaded.robot_radius, 0.20, 1e-12);
+  EXPECT_NEAR(loaded.max_linear_speed, 0.5, 1e-12);
+}
+
+TEST(RobotYaml, NonPositiveWheelRadiusIsRejectedWithFileAndName)
+{
+  const std::string path = writeTemporaryFile("wheel_radius: -0.05\nwheel_separation: 0.3\n");
+  const std::string message = invalidArgumentMessage([&] { loadRobotParamsYaml(path); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("wheel_radius"), std::string::npos) << message;
+  std::remove(path.c_str());
+}
+
+TEST(RobotYaml, ZeroSeparationIsRejected)
+{
+  const std::string path = writeTemporaryFile("wheel_separation: 0\n");
+  const std::string message = invalidArgumentMessage([&] { loadRobotParamsYaml(path); });
+  EXPECT_NE(message.find("wheel_separation"), std::string::npos) << message;
+  std::remove(path.c_str());
+}
+
+TEST(RobotYaml, NonNumericValueIsRejected)
+{
+  const std::string path = writeTemporaryFile("robot_radius: big\n");
+  const std::string message = invalidArgumentMessage([&] { loadRobotParamsYaml(path); });
+  EXPECT_NE(message.find("robot_radius is not a number"), std::string::npos) << message;
+  std::remove(path.c_str());
+}
+
+TEST(RobotYaml, MissingFileIsRejected)
+{
+  const std::string message =
+      invalidArgumentMessage([] { loadRobotParamsYaml("/nonexistent/robot.yaml"); });
+  EXPECT_NE(message.find("/nonexistent/robot.yaml"), std::string::npos) << message;
+}
+
+TEST(Urdf, WheelsAgreeWithRobotYaml)
+{
+  const std::string urdf = readTextFile(kUrdf);
+  const RobotParams params = loadRobotParamsYaml(kRobotYaml);
+  const UrdfWheelLayout layout = readUrdfWheelLayout(urdf);
+  EXPECT_NEAR(layout.left_wheel_radius, params.wheel_radius, 1e-9);
+  EXPECT_NEAR(layout.right_wheel_radius, params.wheel_radius, 1e-9);
+  EXPECT_NEAR(layout.wheelSeparation(), params.wheel_separation, 1e-9);
+  EXPECT_GT(layout.left_wheel_y, 0.0);  // REP 103: y points left
+  EXPECT_NO_THROW(checkUrdfMatchesParams(urdf, params));
+}
+
+TEST(Urdf, DisagreeingSeparationIsNamed)
+{
+  RobotParams params;
+  params.wheel_separation = 0.35;
+  const std::string urdf = readTextFile(kUrdf);
+  const std::string message = invalidArgumentMessage([&] { checkUrdfMatchesParams(urdf, params); });
+  EXPECT_NE(message.find("wheel_separation"), std::string::npos) << message;
+}
+
+/// The package URDF with one joint renamed, so that the wheel joint is missing.
+std::string urdfWithRenamedJoint(const std::string& from, const std::string& to)
+{
+  std::string urdf = readTextFile(kUrdf);
+  const std::string needle = "name=\"" + from + "\"";
+  urdf.replace(urdf.find(needle), needle.size(), "name=\"" + to + "\"");
+  return urdf;
+}
+
+TEST(Urdf, MissingWheelJointIsNamed)
+{
+  const std::string urdf = urdfWithRenamedJoint("left_wheel_joint", "some_joint");
+  const std::string message = invalidArgumentMessage([&] { readUrdfWheelLayout(urdf); });
+  EXPECT_NE(message.find("left_wheel_joint is missing"), std::string::npos) << message;
+}
+
+TEST(Urdf, FixedWheelJointIsRejected)
+{
+  std::string urdf = readTextFile(kUrdf);
+  const std::string needle = "<joint name=\"right_wheel_joint\" type=\"continuous\">";
+  urdf.replace(urdf.find(needle), needle.size(), "<joint name=\"right_wheel_joint\" type=\"fixed\">");
+  const std::string message = invalidArgumentMessage([&] { readUrdfWheelLayout(urdf); });
+  EXPECT_NE(message.find("right_wheel_joint must be continuous"), std::string::npos) << message;
+}
+
+TEST(Urdf, MalformedDocumentIsRejected)
+{
+  const std::string message = invalidArgumentMessage([] { readUrdfWheelLayout("<robot"); });
+  EXPECT_NE(message.find("URDF"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
