@@ -56,6 +56,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
   src/core/kinematics.cpp
+  src/core/occupancy_grid.cpp
   src/core/robot_params.cpp
 )
 
@@ -75,8 +76,25 @@ target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIE
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------------------------------------
-# Nodes: each executable is named after its node (CONTRACT.md).
+# Nodes: each executable is named after its node (CONTRACT.md): add_node(NAME SOURCES...)
+# builds target ${PROJECT_NAME}_NAME with the output name NAME, linked to the ROS glue.
 set(NODE_TARGETS)
+function(add_node name)
+  set(target ${PROJECT_NAME}_${name})
+  add_executable(${target} ${ARGN})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name} PREFIX "")
+  target_link_libraries(${target} ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp)
+  set(NODE_TARGETS ${NODE_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+
+# simulator and motor_driver (issue: simulator and motor driver)
+
+# map_publisher and prm_planner (issue: maps and the PRM planner)
+
+# trajectory_generator (issue: trajectory generator)
+
+# controller (issue: controller)
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
@@ -104,6 +122,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_angles.cpp
     test/test_kinematics.cpp
+    test/test_occupancy_grid.cpp
     test/test_robot_params.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core)

@@ -4,6 +4,8 @@
 #include <tf2/LinearMath/Quaternion.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "diff_drive_nav/core/angles.h"
 
@@ -60,6 +62,33 @@ geometry_msgs::Twist toTwistMsg(const Twist2D& twist)
   geometry_msgs::Twist msg;
   msg.linear.x = twist.v;
   msg.angular.z = twist.omega;
+  return msg;
+}
+
+OccupancyGrid fromMsg(const nav_msgs::OccupancyGrid& msg)
+{
+  OccupancyGrid grid(static_cast<int>(msg.info.width), static_cast<int>(msg.info.height),
+                     msg.info.resolution, toPose2D(msg.info.origin));
+  if (msg.data.size() != grid.data().size())
+    throw std::invalid_argument("OccupancyGrid message: " + std::to_string(msg.data.size()) +
+                                " cells for a " + std::to_string(msg.info.width) + " x " +
+                                std::to_string(msg.info.height) + " grid");
+  grid.data().assign(msg.data.begin(), msg.data.end());
+  return grid;
+}
+
+nav_msgs::OccupancyGrid toMsg(const OccupancyGrid& grid, const std::string& frame_id,
+                              const ros::Time& stamp)
+{
+  nav_msgs::OccupancyGrid msg;
+  msg.header.frame_id = frame_id;
+  msg.header.stamp = stamp;
+  msg.info.map_load_time = stamp;
+  msg.info.resolution = static_cast<float>(grid.resolution());
+  msg.info.width = static_cast<std::uint32_t>(grid.width());
+  msg.info.height = static_cast<std::uint32_t>(grid.height());
+  msg.info.origin = toPoseMsg(grid.origin());
+  msg.data.assign(grid.data().begin(), grid.data().end());
   return msg;
 }
 

@@ -5,7 +5,11 @@
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
 
+#include <string>
+
+#include "diff_drive_nav/core/occupancy_grid.h"
 #include "diff_drive_nav/core/types.h"
 
 namespace diff_drive_nav
@@ -33,6 +37,13 @@ Twist2D toTwist2D(const geometry_msgs::Twist& twist);
 
 /// Twist message with linear.x = v and angular.z = omega.
 geometry_msgs::Twist toTwistMsg(const Twist2D& twist);
+
+/// Core grid from a message (origin reduced to x, y, yaw).
+OccupancyGrid fromMsg(const nav_msgs::OccupancyGrid& msg);
+
+/// Message from a core grid, in the given frame and with the given stamp.
+nav_msgs::OccupancyGrid toMsg(const OccupancyGrid& grid, const std::string& frame_id,
+                              const ros::Time& stamp);
 
 /// True when every component of the message is finite (a NaN or inf command is dropped).
 bool isFinite(const geometry_msgs::Twist& twist);

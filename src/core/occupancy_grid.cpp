@@ -1,0 +1,53 @@
+#include "diff_drive_nav/core/occupancy_grid.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "diff_drive_nav/core/robot_params.h"
+
+namespace diff_drive_nav
+{
+OccupancyGrid::OccupancyGrid(int width, int height, double resolution, const Pose2D& origin,
+                             std::int8_t fill)
+  : width_(width), height_(height), resolution_(resolution), origin_(origin)
+{
+  if (width < 0 || height < 0)
+    throw std::invalid_argument("OccupancyGrid: width and height must be >= 0");
+  requirePositive("resolution", resolution);
+  data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+}
+
+void OccupancyGrid::worldToGrid(double x, double y, double& grid_x, double& grid_y) const
+{
+  // Undo the origin pose: rotate the offset by -yaw, then scale to cells.
+  const double dx = x - origin_.x;
+  const double dy = y - origin_.y;
+  const double c = std::cos(origin_.theta);
+  const double s = std::sin(origin_.theta);
+  grid_x = (c * dx + s * dy) / resolution_;
+  grid_y = (-s * dx + c * dy) / resolution_;
+}
+
+bool OccupancyGrid::worldToCell(double x, double y, CellIndex& cell) const
+{
+  double grid_x = 0.0, grid_y = 0.0;
+  worldToGrid(x, y, grid_x, grid_y);
+  const CellIndex candidate{static_cast<int>(std::floor(grid_x)),
+                            static_cast<int>(std::floor(grid_y))};
+  if (!std::isfinite(grid_x) || !std::isfinite(grid_y) || !contains(candidate))
+    return false;
+  cell = candidate;
+  return true;
+}
+
+void OccupancyGrid::cellCenter(const CellIndex& cell, double& x, double& y) const
+{
+  const double gx = (cell.col + 0.5) * resolution_;
+  const double gy = (cell.row + 0.5) * resolution_;
+  const double c = std::cos(origin_.theta);
+  const double s = std::sin(origin_.theta);
+  x = origin_.x + c * gx - s * gy;
+  y = origin_.y + s * gx + c * gy;
+}
+
+}  // namespace diff_drive_nav
