@@ -116,6 +116,13 @@ install(DIRECTORY config launch maps rviz urdf
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
 
+  # The third-party maps of the project's shared/benchmark folder, beside the clone. Tests get
+  # it as the compile definition BENCHMARK_DIR (gtest) or the launch argument benchmark_dir
+  # (rostest: add_rostest(test/x.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR})).
+  get_filename_component(PACKAGE_REAL_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
+  set(DIFF_DRIVE_NAV_BENCHMARK_DIR "${PACKAGE_REAL_DIR}/../shared/benchmark" CACHE PATH
+    "Folder of the third-party benchmark maps (mapserver/, movingai/)")
+
   # Unit tests of the ROS-free libraries: no roscore.
   # A ROS-free unit test executable: the test sources plus the shared gtest main.
   catkin_add_gtest(test_core
@@ -137,4 +144,14 @@ if(CATKIN_ENABLE_TESTING)
   # Integration tests through the real topics, each with its own roscore.
   add_rostest_gtest(test_description_tf test/description.test test/test_description_tf.cpp)
   target_link_libraries(test_description_tf ${catkin_LIBRARIES})
+
+  # Tests of the simulator and motor driver
+
+  # Tests of the maps and the PRM planner
+
+  # Tests of the trajectory generator
+
+  # Tests of the controller
+
+  # End-to-end tests
 endif()
