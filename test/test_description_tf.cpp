@@ -60,7 +60,8 @@ TEST(DescriptionLaunch, LeftWheelSitsAtTheUrdfOffset)
   WheelJointStatePublisher joint_states;
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
-  const geometry_msgs::TransformStamped left = waitForTransform(buffer, "base_link", "left_wheel_link");
+  const geometry_msgs::TransformStamped left =
+      waitForTransform(buffer, "base_link", "left_wheel_link");
   EXPECT_NEAR(left.transform.translation.x, 0.0, 1e-9);
   EXPECT_NEAR(left.transform.translation.y, 0.15, 1e-9);
   EXPECT_NEAR(left.transform.translation.z, 0.0, 1e-9);
@@ -75,7 +76,8 @@ TEST(DescriptionLaunch, CasterIsBehindTheAxle)
 {
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
-  const geometry_msgs::TransformStamped caster = waitForTransform(buffer, "base_link", "caster_link");
+  const geometry_msgs::TransformStamped caster =
+      waitForTransform(buffer, "base_link", "caster_link");
   EXPECT_NEAR(caster.transform.translation.x, -0.15, 1e-9);
   EXPECT_NEAR(caster.transform.translation.z, -0.025, 1e-9);
 }

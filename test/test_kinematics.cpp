@@ -141,8 +141,7 @@ TEST(IntegrateUnicycle, TinyTurnRateMatchesTheArcFormula)
 /// The closed-form circle: start at the origin heading +x, centre at (0, R).
 Pose2D circlePose(double radius, double omega, double t)
 {
-  return {radius * std::sin(omega * t), radius * (1.0 - std::cos(omega * t)),
-          wrapAngle(omega * t)};
+  return {radius * std::sin(omega * t), radius * (1.0 - std::cos(omega * t)), wrapAngle(omega * t)};
 }
 
 void expectOnCircle(int steps, double duration)
@@ -160,9 +159,15 @@ void expectOnCircle(int steps, double duration)
   EXPECT_NEAR(angleDifference(pose.theta, expected.theta), 0.0, 1e-9);
 }
 
-TEST(IntegrateUnicycle, ClosedFormCircleOverManySmallSteps) { expectOnCircle(100000, 20.0); }
+TEST(IntegrateUnicycle, ClosedFormCircleOverManySmallSteps)
+{
+  expectOnCircle(100000, 20.0);
+}
 
-TEST(IntegrateUnicycle, ClosedFormCircleOverAFewLargeSteps) { expectOnCircle(3, 20.0); }
+TEST(IntegrateUnicycle, ClosedFormCircleOverAFewLargeSteps)
+{
+  expectOnCircle(3, 20.0);
+}
 
 TEST(IntegrateUnicycle, BackwardArc)
 {

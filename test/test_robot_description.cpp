@@ -138,7 +138,8 @@ TEST(Urdf, FixedWheelJointIsRejected)
 {
   std::string urdf = readTextFile(kUrdf);
   const std::string needle = "<joint name=\"right_wheel_joint\" type=\"continuous\">";
-  urdf.replace(urdf.find(needle), needle.size(), "<joint name=\"right_wheel_joint\" type=\"fixed\">");
+  urdf.replace(urdf.find(needle), needle.size(),
+               "<joint name=\"right_wheel_joint\" type=\"fixed\">");
   const std::string message = invalidArgumentMessage([&] { readUrdfWheelLayout(urdf); });
   EXPECT_NE(message.find("right_wheel_joint must be continuous"), std::string::npos) << message;
 }

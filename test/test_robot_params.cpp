@@ -25,7 +25,10 @@ void expectRejected(const RobotParams& params, const std::string& name)
   }
 }
 
-TEST(RobotParams, DefaultsAreValid) { EXPECT_NO_THROW(RobotParams().validate()); }
+TEST(RobotParams, DefaultsAreValid)
+{
+  EXPECT_NO_THROW(RobotParams().validate());
+}
 
 TEST(RobotParams, GeometryUsesTheHalfAxle)
 {

@@ -39,8 +39,8 @@ WheelSpeeds saturateWheelSpeeds(const WheelSpeeds& wheels, double max_wheel_spee
 
 Twist2D saturateTwist(const Twist2D& twist, double max_linear_speed, double max_angular_speed)
 {
-  const double scale = std::min(limitFactor(twist.v, max_linear_speed),
-                                limitFactor(twist.omega, max_angular_speed));
+  const double scale =
+      std::min(limitFactor(twist.v, max_linear_speed), limitFactor(twist.omega, max_angular_speed));
   return {twist.v * scale, twist.omega * scale};
 }
 

@@ -9,7 +9,7 @@ namespace diff_drive_nav
 {
 OccupancyGrid::OccupancyGrid(int width, int height, double resolution, const Pose2D& origin,
                              std::int8_t fill)
-  : width_(width), height_(height), resolution_(resolution), origin_(origin)
+    : width_(width), height_(height), resolution_(resolution), origin_(origin)
 {
   if (width < 0 || height < 0)
     throw std::invalid_argument("OccupancyGrid: width and height must be >= 0");

@@ -39,8 +39,8 @@ void RobotParams::validate() const
   if (2.0 * robot_radius < wheel_separation)
   {
     std::ostringstream message;
-    message << "robot_radius = " << robot_radius << ": must enclose the wheels, >= wheel_separation / 2 = "
-            << 0.5 * wheel_separation;
+    message << "robot_radius = " << robot_radius
+            << ": must enclose the wheels, >= wheel_separation / 2 = " << 0.5 * wheel_separation;
     throw std::invalid_argument(message.str());
   }
 }

@@ -2,11 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <urdf_parser/urdf_parser.h>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <urdf_parser/urdf_parser.h>
 
 namespace diff_drive_nav
 {
@@ -96,8 +96,7 @@ void requireAgreement(const std::string& what, double from_urdf, double from_par
   if (std::abs(from_urdf - from_params) > tolerance)
   {
     std::ostringstream message;
-    message << what << ": the URDF says " << from_urdf << ", robot parameters say "
-            << from_params;
+    message << what << ": the URDF says " << from_urdf << ", robot parameters say " << from_params;
     throw std::invalid_argument(message.str());
   }
 }

@@ -33,8 +33,7 @@ Pose2D toPose2D(const geometry_msgs::Pose& pose)
 
 Pose2D toPose2D(const geometry_msgs::Transform& transform)
 {
-  return {transform.translation.x, transform.translation.y,
-          yawFromQuaternion(transform.rotation)};
+  return {transform.translation.x, transform.translation.y, yawFromQuaternion(transform.rotation)};
 }
 
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose)
@@ -55,7 +54,10 @@ geometry_msgs::Transform toTransformMsg(const Pose2D& pose)
   return msg;
 }
 
-Twist2D toTwist2D(const geometry_msgs::Twist& twist) { return {twist.linear.x, twist.angular.z}; }
+Twist2D toTwist2D(const geometry_msgs::Twist& twist)
+{
+  return {twist.linear.x, twist.angular.z};
+}
 
 geometry_msgs::Twist toTwistMsg(const Twist2D& twist)
 {

@@ -13,6 +13,9 @@ double wrapAngle(double angle);
 /// \param a  Angle [rad]
 /// \param b  Angle [rad]
 /// \return wrapAngle(a - b) [rad]
-inline double angleDifference(double a, double b) { return wrapAngle(a - b); }
+inline double angleDifference(double a, double b)
+{
+  return wrapAngle(a - b);
+}
 
 }  // namespace diff_drive_nav

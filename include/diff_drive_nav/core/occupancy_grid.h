@@ -41,7 +41,7 @@ public:
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution() const { return resolution_; }  ///< [m/cell]
-  const Pose2D& origin() const { return origin_; }    ///< Lower-left corner of cell (0, 0)
+  const Pose2D& origin() const { return origin_; }   ///< Lower-left corner of cell (0, 0)
 
   /// Row-major cell values, index = row * width + col.
   const std::vector<std::int8_t>& data() const { return data_; }

@@ -17,12 +17,12 @@ struct DiffDriveGeometry
 /// (a unit test checks it), so a node started without the file behaves the same.
 struct RobotParams
 {
-  double wheel_radius = 0.05;       ///< r [m], > 0
-  double wheel_separation = 0.30;   ///< 2 l, distance between the wheel centres [m], > 0
-  double robot_radius = 0.20;       ///< R, radius of the circle enclosing the robot [m], > 0
-  double max_linear_speed = 0.5;    ///< Speed limit of the body [m/s], > 0
-  double max_angular_speed = 2.0;   ///< Yaw-rate limit of the body [rad/s], > 0
-  double max_wheel_speed = 15.0;    ///< Wheel speed limit [rad/s], > 0
+  double wheel_radius = 0.05;      ///< r [m], > 0
+  double wheel_separation = 0.30;  ///< 2 l, distance between the wheel centres [m], > 0
+  double robot_radius = 0.20;      ///< R, radius of the circle enclosing the robot [m], > 0
+  double max_linear_speed = 0.5;   ///< Speed limit of the body [m/s], > 0
+  double max_angular_speed = 2.0;  ///< Yaw-rate limit of the body [rad/s], > 0
+  double max_wheel_speed = 15.0;   ///< Wheel speed limit [rad/s], > 0
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
