@@ -23,6 +23,10 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(ompl REQUIRED)
+find_package(PNG REQUIRED)
+find_package(SDL REQUIRED)
+find_package(SDL_image REQUIRED)
 
 add_message_files(FILES
   Trajectory.msg
@@ -62,10 +66,14 @@ add_library(${PROJECT_NAME}_core
 
 # IO: file formats (robot.yaml, URDF), still ROS-free.
 add_library(${PROJECT_NAME}_io
+  src/io/map_loader.cpp
+  src/io/png_writer.cpp
   src/io/robot_description.cpp
 )
-target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR}
+  ${SDL_INCLUDE_DIR} ${SDL_IMAGE_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES}
+  ${SDL_IMAGE_LIBRARIES} ${SDL_LIBRARY} ${PNG_LIBRARIES})
 
 # ROS glue: message conversions and parameter loading shared by the nodes.
 add_library(${PROJECT_NAME}_ros
@@ -91,6 +99,8 @@ endfunction()
 # simulator and motor_driver (issue: simulator and motor driver)
 
 # map_publisher and prm_planner (issue: maps and the PRM planner)
+add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
+target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 
 # trajectory_generator (issue: trajectory generator)
 

@@ -19,6 +19,10 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>urdfdom</depend>
+  <depend>ompl</depend>
+  <depend>sdl</depend>
+  <depend>sdl-image</depend>
+  <depend>libpng-dev</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
