@@ -59,9 +59,11 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 # include/diff_drive_nav/core includes a ROS header.
 add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
+  src/core/cubic_spline.cpp
   src/core/kinematics.cpp
   src/core/occupancy_grid.cpp
   src/core/robot_params.cpp
+  src/core/spline_trajectory.cpp
 )
 
 # IO: file formats (robot.yaml, URDF), still ROS-free.
@@ -79,6 +81,7 @@ target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIE
 add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
   src/ros/parameters.cpp
+  src/ros/trajectory_conversions.cpp
 )
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
@@ -160,6 +163,17 @@ if(CATKIN_ENABLE_TESTING)
   # Tests of the maps and the PRM planner
 
   # Tests of the trajectory generator
+  catkin_add_gtest(test_trajectory
+    test/gtest_main.cpp
+    test/test_cubic_spline.cpp
+    test/test_spline_trajectory.cpp
+  )
+  target_link_libraries(test_trajectory ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_trajectory_conversions
+    test/gtest_main.cpp
+    test/test_trajectory_conversions.cpp
+  )
+  target_link_libraries(test_trajectory_conversions ${PROJECT_NAME}_ros)
 
   # Tests of the controller
 
