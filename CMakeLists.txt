@@ -59,11 +59,22 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 # include/diff_drive_nav/core includes a ROS header.
 add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
+  src/core/command_mux.cpp
   src/core/cubic_spline.cpp
+  src/core/dc_motor.cpp
+  src/core/diff_drive_simulation.cpp
+  src/core/footprint.cpp
   src/core/kinematics.cpp
+  src/core/motion_limits.cpp
   src/core/occupancy_grid.cpp
+  src/core/pi_controller.cpp
   src/core/robot_params.cpp
+  src/core/serial_protocol.cpp
   src/core/spline_trajectory.cpp
+  src/core/teleop_keys.cpp
+  src/core/wheel_encoder.cpp
+  src/core/wheel_odometry.cpp
+  src/core/wheel_speed_controller.cpp
 )
 
 # IO: file formats (robot.yaml, URDF), still ROS-free.
@@ -100,6 +111,13 @@ function(add_node name)
 endfunction()
 
 # simulator and motor_driver (issue: simulator and motor driver)
+add_node(simulator src/nodes/simulator_main.cpp src/ros/simulator_node.cpp)
+add_node(motor_driver
+  src/nodes/motor_driver_main.cpp
+  src/ros/motor_driver_node.cpp
+  src/ros/serial_motor_backend_factory.cpp
+  src/ros/sim_motor_backend.cpp
+)
 
 # map_publisher and prm_planner (issue: maps and the PRM planner)
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
@@ -176,6 +194,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_trajectory_conversions ${PROJECT_NAME}_ros)
 
   # Tests of the controller
+
+  # Tests of teleoperation
+  catkin_add_gtest(test_teleop
+    test/gtest_main.cpp
+    test/test_command_mux.cpp
+    test/test_teleop_keys.cpp
+  )
+  target_link_libraries(test_teleop ${PROJECT_NAME}_core)
 
   # End-to-end tests
 endif()

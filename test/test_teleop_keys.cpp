@@ -1,0 +1,270 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/core/teleop_keys.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kTolerance = 1e-12;
+
+/// Every key the bytes decode to, in order.
+std::vector<TeleopKey> decodeAll(const std::string& bytes)
+{
+  KeyDecoder decoder;
+  std::vector<TeleopKey> keys;
+  for (char byte : bytes)
+    if (const std::optional<TeleopKey> key = decoder.decode(byte))
+      keys.push_back(*key);
+  return keys;
+}
+
+using Keys = std::vector<TeleopKey>;
+
+TEST(KeyDecoder, LettersInBothCases)
+{
+  EXPECT_EQ(decodeAll("wWsSaAdD"),
+            (Keys{TeleopKey::kForward, TeleopKey::kForward, TeleopKey::kBackward,
+                  TeleopKey::kBackward, TeleopKey::kTurnLeft, TeleopKey::kTurnLeft,
+                  TeleopKey::kTurnRight, TeleopKey::kTurnRight}));
+}
+
+TEST(KeyDecoder, SpeedStopAndQuitKeys)
+{
+  EXPECT_EQ(decodeAll("qQ+=zZ- xX\x03\x04"),
+            (Keys{TeleopKey::kFaster, TeleopKey::kFaster, TeleopKey::kFaster, TeleopKey::kFaster,
+                  TeleopKey::kSlower, TeleopKey::kSlower, TeleopKey::kSlower, TeleopKey::kStop,
+                  TeleopKey::kQuit, TeleopKey::kQuit, TeleopKey::kQuit, TeleopKey::kQuit}));
+}
+
+TEST(KeyDecoder, ArrowKeysInNormalAndApplicationMode)
+{
+  EXPECT_EQ(decodeAll("\x1b[A\x1b[B\x1b[C\x1b[D"),
+            (Keys{TeleopKey::kForward, TeleopKey::kBackward, TeleopKey::kTurnRight,
+                  TeleopKey::kTurnLeft}));
+  EXPECT_EQ(decodeAll("\x1bOA\x1bOD"), (Keys{TeleopKey::kForward, TeleopKey::kTurnLeft}));
+}
+
+TEST(KeyDecoder, ArrowLettersOutsideASequenceAreLetters)
+{
+  // "A" and "D" alone are the WASD keys, not arrows; "B" and "C" mean nothing.
+  EXPECT_EQ(decodeAll("ABCD"), (Keys{TeleopKey::kTurnLeft, TeleopKey::kTurnRight}));
+}
+
+TEST(KeyDecoder, ModifiedArrowsCountAsArrows)
+{
+  EXPECT_EQ(decodeAll("\x1b[1;5A"), Keys{TeleopKey::kForward});  // ctrl + up
+}
+
+TEST(KeyDecoder, OtherSequencesAreSwallowedWhole)
+{
+  // Delete (ESC [ 3 ~) and F5 (ESC [ 1 5 ~) carry no key, and their digits are not keys either;
+  // the w after them is.
+  EXPECT_EQ(decodeAll("\x1b[3~\x1b[15~w"), Keys{TeleopKey::kForward});
+}
+
+TEST(KeyDecoder, ALoneEscapeDoesNotEatTheNextKey)
+{
+  EXPECT_EQ(decodeAll("\x1bw"), Keys{TeleopKey::kForward});
+}
+
+TEST(KeyDecoder, UnmappedBytesGiveNoKey)
+{
+  EXPECT_TRUE(decodeAll("123\r\nkjl").empty());
+}
+
+/// Robot limits of config/robot.yaml: 0.5 m/s, 2.0 rad/s.
+KeyboardTeleop defaultTeleop()
+{
+  return KeyboardTeleop(TeleopKeyboardParams(), RobotParams());
+}
+
+TEST(KeyboardTeleop, StandsStillAtStart)
+{
+  const KeyboardTeleop teleop = defaultTeleop();
+  EXPECT_FALSE(teleop.moving());
+  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_FALSE(teleop.quitRequested());
+}
+
+TEST(KeyboardTeleop, ForwardAndBackwardDriveStraightAtTheSpeedLevel)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  EXPECT_TRUE(teleop.press(TeleopKey::kForward));
+  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_TRUE(teleop.moving());
+  EXPECT_FALSE(teleop.press(TeleopKey::kForward));  // held key: the same command
+  EXPECT_TRUE(teleop.press(TeleopKey::kBackward));
+  EXPECT_NEAR(teleop.command().v, -0.2, kTolerance);
+}
+
+TEST(KeyboardTeleop, TurningWhileStandingTurnsOnTheSpot)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kTurnLeft);
+  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 1.0, kTolerance);  // counter-clockwise positive
+  teleop.press(TeleopKey::kTurnRight);
+  EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
+}
+
+TEST(KeyboardTeleop, TurningWhileDrivingIsAnArcAndForwardStraightensIt)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kTurnRight);
+  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
+  teleop.press(TeleopKey::kForward);
+  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+}
+
+TEST(KeyboardTeleop, StopZeroesTheCommandButKeepsTheSpeedLevels)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kTurnLeft);
+  EXPECT_TRUE(teleop.press(TeleopKey::kStop));
+  EXPECT_FALSE(teleop.moving());
+  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_NEAR(teleop.linearSpeed(), 0.2, kTolerance);
+  EXPECT_FALSE(teleop.press(TeleopKey::kStop));  // already standing
+}
+
+TEST(KeyboardTeleop, SpeedStepsChangeBothLevelsAndTheCommand)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kTurnLeft);
+  EXPECT_TRUE(teleop.press(TeleopKey::kFaster));
+  EXPECT_NEAR(teleop.command().v, 0.25, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 1.25, kTolerance);
+  teleop.press(TeleopKey::kSlower);
+  teleop.press(TeleopKey::kSlower);
+  EXPECT_NEAR(teleop.command().v, 0.15, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, 0.75, kTolerance);
+}
+
+TEST(KeyboardTeleop, ASpeedStepWhileStandingChangesOnlyTheLevel)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  EXPECT_FALSE(teleop.press(TeleopKey::kFaster));
+  EXPECT_NEAR(teleop.linearSpeed(), 0.25, kTolerance);
+  teleop.press(TeleopKey::kBackward);
+  EXPECT_NEAR(teleop.command().v, -0.25, kTolerance);
+}
+
+TEST(KeyboardTeleop, SpeedLevelsStopAtTheRobotLimits)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kTurnLeft);
+  for (int i = 0; i < 100; ++i)
+    teleop.press(TeleopKey::kFaster);
+  EXPECT_NEAR(teleop.command().v, RobotParams().max_linear_speed, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, RobotParams().max_angular_speed, kTolerance);
+  teleop.press(TeleopKey::kBackward);
+  teleop.press(TeleopKey::kTurnRight);
+  EXPECT_NEAR(teleop.command().v, -RobotParams().max_linear_speed, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, -RobotParams().max_angular_speed, kTolerance);
+}
+
+TEST(KeyboardTeleop, SlowerNeverStopsOrReverses)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kTurnLeft);
+  for (int i = 0; i < 100; ++i)
+    teleop.press(TeleopKey::kSlower);
+  EXPECT_NEAR(teleop.command().v, TeleopKeyboardParams().linear_step, kTolerance);
+  EXPECT_NEAR(teleop.command().omega, TeleopKeyboardParams().angular_step, kTolerance);
+}
+
+TEST(KeyboardTeleop, AStartSpeedAboveTheLimitStartsAtTheLimit)
+{
+  TeleopKeyboardParams params;
+  params.linear_speed = 3.0;
+  RobotParams robot;
+  robot.max_linear_speed = 0.3;
+  KeyboardTeleop teleop(params, robot);
+  teleop.press(TeleopKey::kForward);
+  EXPECT_NEAR(teleop.command().v, 0.3, kTolerance);
+}
+
+TEST(KeyboardTeleop, AStepLargerThanTheLimitStaysWithinTheLimit)
+{
+  TeleopKeyboardParams params;
+  params.angular_step = 5.0;
+  KeyboardTeleop teleop(params, RobotParams());
+  teleop.press(TeleopKey::kTurnLeft);
+  teleop.press(TeleopKey::kSlower);
+  EXPECT_NEAR(teleop.command().omega, RobotParams().max_angular_speed, kTolerance);
+}
+
+TEST(KeyboardTeleop, QuitStopsAndIsRemembered)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward);
+  EXPECT_TRUE(teleop.press(TeleopKey::kQuit));
+  EXPECT_TRUE(teleop.quitRequested());
+  EXPECT_FALSE(teleop.moving());
+}
+
+/// Expects the parameters to be rejected with a message that names `name`.
+void expectRejected(const TeleopKeyboardParams& params, const std::string& name)
+{
+  try
+  {
+    params.validate();
+    FAIL() << "expected " << name << " to be rejected";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+  }
+}
+
+TEST(TeleopKeyboardParams, DefaultsAreValid)
+{
+  EXPECT_NO_THROW(TeleopKeyboardParams().validate());
+}
+
+TEST(TeleopKeyboardParams, RejectsNonPositiveOrNonFiniteValues)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  TeleopKeyboardParams params;
+  params.linear_speed = 0.0;
+  expectRejected(params, "linear_speed");
+  params = TeleopKeyboardParams();
+  params.angular_speed = -1.0;
+  expectRejected(params, "angular_speed");
+  params = TeleopKeyboardParams();
+  params.linear_step = nan;
+  expectRejected(params, "linear_step");
+  params = TeleopKeyboardParams();
+  params.angular_step = 0.0;
+  expectRejected(params, "angular_step");
+  params = TeleopKeyboardParams();
+  params.rate = -10.0;
+  expectRejected(params, "rate");
+}
+
+TEST(TeleopKeyboardParams, TheTeleopRefusesInvalidParameters)
+{
+  TeleopKeyboardParams params;
+  params.linear_step = -0.05;
+  EXPECT_THROW(KeyboardTeleop(params, RobotParams()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
