@@ -36,7 +36,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_ros
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
     geometry_msgs
     message_runtime
@@ -60,18 +60,23 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
   src/core/command_mux.cpp
+  src/core/control_laws.cpp
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
   src/core/diff_drive_simulation.cpp
   src/core/footprint.cpp
+  src/core/inflation.cpp
   src/core/kinematics.cpp
+  src/core/motion_controller.cpp
   src/core/motion_limits.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
   src/core/robot_params.cpp
   src/core/serial_protocol.cpp
   src/core/spline_trajectory.cpp
+  src/core/supercover_line.cpp
   src/core/teleop_keys.cpp
+  src/core/twist_limiter.cpp
   src/core/wheel_encoder.cpp
   src/core/wheel_odometry.cpp
   src/core/wheel_speed_controller.cpp
@@ -81,12 +86,22 @@ add_library(${PROJECT_NAME}_core
 add_library(${PROJECT_NAME}_io
   src/io/map_loader.cpp
   src/io/png_writer.cpp
+  src/io/raw_terminal.cpp
   src/io/robot_description.cpp
 )
 target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR}
   ${SDL_INCLUDE_DIR} ${SDL_IMAGE_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES}
   ${SDL_IMAGE_LIBRARIES} ${SDL_LIBRARY} ${PNG_LIBRARIES})
+
+# Planning: the PRM on OMPL (SPEC §2), ROS-free; OMPL stays out of its public headers.
+add_library(${PROJECT_NAME}_planning
+  src/planning/grid_checkers.cpp
+  src/planning/path_shortcut.cpp
+  src/planning/prm_planner.cpp
+)
+target_include_directories(${PROJECT_NAME}_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_planning ${PROJECT_NAME}_core ${OMPL_LIBRARIES})
 
 # ROS glue: message conversions and parameter loading shared by the nodes.
 add_library(${PROJECT_NAME}_ros
@@ -127,11 +142,16 @@ target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 
 # controller (issue: controller)
 
+# teleop_keyboard and cmd_mux (issue: operating modes)
+add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
+target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
+add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
+
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
 # from the source tree; they build the workspace and are not part of an installed package.
 #catkin_lint: ignore uninstalled_script
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${NODE_TARGETS}
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros ${NODE_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -194,6 +214,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_trajectory_conversions ${PROJECT_NAME}_ros)
 
   # Tests of the controller
+  catkin_add_gtest(test_controller_core
+    test/gtest_main.cpp
+    test/test_control_laws.cpp
+    test/test_motion_controller.cpp
+  )
+  target_link_libraries(test_controller_core ${PROJECT_NAME}_core)
 
   # Tests of teleoperation
   catkin_add_gtest(test_teleop

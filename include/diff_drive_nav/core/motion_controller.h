@@ -1,0 +1,173 @@
+/// \file
+/// The controller's sequencing around the control laws of control_laws.h: which law is in
+/// charge, backward driving with hysteresis, the turn in place before tracking, the hand-off
+/// from tracking to point-to-point at the end of a trajectory, and a goal-reached latch that
+/// neither oscillates nor creeps. ROS-free: the node feeds it poses and times and sends what it
+/// returns.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/core/control_laws.h"
+#include "diff_drive_nav/core/twist_limiter.h"
+#include "diff_drive_nav/core/types.h"
+
+namespace diff_drive_nav
+{
+/// The control law chosen by the user (CONTRACT.md: ~mode).
+enum class ControlMode
+{
+  kTracking,      ///< Reference-robot tracking of /trajectory (SPEC §4.3)
+  kPointToPoint,  ///< Linear (rho, alpha, beta) law to a goal pose (SPEC §4.1)
+  kLyapunov       ///< Nonlinear position law (SPEC §4.2), then a turn in place to the goal yaw
+};
+
+/// "tracking", "point_to_point" or "lyapunov".
+std::string toString(ControlMode mode);
+
+/// The inverse of toString(ControlMode).
+/// \throws std::invalid_argument naming the parameter mode and the accepted names
+ControlMode parseControlMode(const std::string& name);
+
+/// What the controller is doing right now.
+enum class ControlPhase
+{
+  kIdle,         ///< No task: zero command
+  kTurnToStart,  ///< Turning in place to the trajectory's start heading; its clock waits
+  kTracking,     ///< Following the reference robot
+  kApproach,     ///< Driving to a point goal (or the trajectory's end, after the hand-off)
+  kAlign,        ///< At the goal position, turning in place to the goal heading
+  kReached       ///< Goal reached: zero command until the next task
+};
+
+/// "idle", "turn_to_start", "tracking", "approach", "align" or "reached".
+std::string toString(ControlPhase phase);
+
+/// A reference trajectory for the tracking law: the reference robot's state as a function of
+/// time since the trajectory's start. The spline of /trajectory implements it in the node; the
+/// tests use analytic curves.
+class ReferenceTrajectory
+{
+public:
+  virtual ~ReferenceTrajectory() = default;
+
+  /// Length of the trajectory in time [s], >= 0.
+  virtual double duration() const = 0;
+
+  /// The reference robot at time t since the start [s], t in [0, duration()]; the heading must
+  /// be defined also where the reference is at rest (its ends).
+  virtual ReferenceState at(double t) const = 0;
+};
+
+/// Everything the controller needs besides the pose. Defaults equal config/controller.yaml.
+struct ControllerParams
+{
+  ControlMode mode = ControlMode::kTracking;  ///< Law for the next task
+  PointToPointGains point_to_point;           ///< SPEC §4.1 gains
+  LyapunovGains lyapunov;                     ///< SPEC §4.2 gains
+  TrackingGains tracking;                     ///< SPEC §4.3 gains
+  TwistLimits limits;                         ///< Output limits
+
+  double xy_tolerance = 0.02;   ///< Goal reached when closer than this [m], > 0
+  double yaw_tolerance = 0.03;  ///< ... and the heading error is below this [rad], > 0
+  /// Half width of the band around |alpha| = pi/2 in which the driving direction is kept
+  /// (no chattering between forward and backward) [rad], in [0, pi/2).
+  double reverse_hysteresis = 0.2;
+  /// A trajectory whose start heading differs from the robot's by more than this is preceded
+  /// by a turn in place [rad], in (0, pi].
+  double start_turn_threshold = 0.5;
+  /// Intermediate waypoints (point modes following a trajectory's knots) count as passed
+  /// within this distance [m], > 0.
+  double waypoint_tolerance = 0.1;
+
+  /// Throws std::invalid_argument naming the first parameter (or gain condition) that is broken.
+  void validate() const;
+};
+
+/// One control cycle's result: the command and what it was computed from (for ~state).
+struct ControllerOutput
+{
+  Twist2D command;  ///< The limited command to send [m/s, rad/s]
+  ControlPhase phase = ControlPhase::kIdle;
+  DriveDirection direction = DriveDirection::kForward;  ///< Of the point-to-point law
+  PolarError polar;           ///< (rho, alpha, beta) to the current point goal
+  TrackingError tracking;     ///< (e1, e2, e3) to the reference robot
+  ReferenceState reference;   ///< Reference robot (tracking phases)
+  bool goal_reached = false;  ///< The last task's goal is reached
+};
+
+/// The controller's state machine. Not thread-safe: call it from one thread.
+class MotionController
+{
+public:
+  /// \throws std::invalid_argument when params.validate() does
+  explicit MotionController(const ControllerParams& params);
+
+  const ControllerParams& params() const { return params_; }
+
+  /// Chooses the law for the next task (the running one keeps its law).
+  void setMode(ControlMode mode) { params_.mode = mode; }
+
+  /// Drives to a goal pose (x [m], y [m], theta [rad]). Tracking mode has no reference here and
+  /// uses the point-to-point law.
+  void setGoal(const Pose2D& goal);
+
+  /// Drives through waypoints to the last one, whose heading is the goal heading; the
+  /// intermediate ones are passed within waypoint_tolerance. Empty = stop().
+  void setWaypoints(const std::vector<Pose2D>& waypoints);
+
+  /// Tracks a trajectory (tracking mode), then settles at its end with the point-to-point law.
+  /// Its clock starts at start_time, or at the first update() after this call when that is
+  /// later; a turn in place before the start delays it by the time the turn takes.
+  /// \param start_time     Absolute time of the trajectory's t = 0 [s]
+  /// \param final_heading  Heading to settle at the end [rad]
+  void setTrajectory(std::shared_ptr<const ReferenceTrajectory> trajectory, double start_time,
+                     double final_heading);
+
+  /// Cancels the task: zero command from now on.
+  void stop();
+
+  /// Forgets the last command, so the acceleration limit ramps up from rest (after the node had
+  /// to send zero, e.g. for a stale pose).
+  void resetCommand() { last_command_ = Twist2D{}; }
+
+  /// One control cycle.
+  /// \param pose  Measured pose in the goal's frame (x [m], y [m], theta [rad])
+  /// \param time  Absolute time [s], non-decreasing between calls
+  ControllerOutput update(const Pose2D& pose, double time);
+
+  ControlPhase phase() const { return phase_; }
+
+private:
+  void startApproach(const Pose2D& pose);
+  Twist2D trackingStep(const Pose2D& pose, double time, ControllerOutput& output);
+  Twist2D approachStep(const Pose2D& pose, ControllerOutput& output);
+  Twist2D alignStep(const Pose2D& pose, ControllerOutput& output);
+  void updateDirection(const Pose2D& pose);
+  /// Heading gain of the law in charge, used for the turns in place [1/s].
+  double alignGain() const;
+
+  ControllerParams params_;
+  ControlPhase phase_ = ControlPhase::kIdle;
+  ControlMode active_law_ = ControlMode::kPointToPoint;  ///< Law of the running task
+  bool goal_reached_ = false;
+
+  std::vector<Pose2D> waypoints_;
+  std::size_t waypoint_index_ = 0;
+  DriveDirection direction_ = DriveDirection::kForward;
+  bool direction_chosen_ = false;
+
+  std::shared_ptr<const ReferenceTrajectory> trajectory_;
+  double trajectory_start_ = 0.0;
+  double final_heading_ = 0.0;
+  double clock_shift_ = 0.0;  ///< [s] added to the start: late reception plus the initial turn
+  bool trajectory_clock_started_ = false;
+
+  Twist2D last_command_;
+  double last_time_ = 0.0;
+  bool has_last_time_ = false;
+};
+
+}  // namespace diff_drive_nav

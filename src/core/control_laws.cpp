@@ -1,0 +1,113 @@
+#include "diff_drive_nav/core/control_laws.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/robot_params.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Below this |x| sinc(x) uses 1 - x^2/6 + x^4/120: its error there is below x^6/5040, far
+/// under double precision, while sin(x)/x would lose digits to cancellation.
+constexpr double kSincSeriesThreshold = 1e-4;
+
+[[noreturn]] void throwUnstable(const std::string& condition, double value)
+{
+  std::ostringstream message;
+  message << condition << " (value " << value
+          << "): the point-to-point closed loop is unstable otherwise (SPEC 4.1)";
+  throw std::invalid_argument(message.str());
+}
+}  // namespace
+
+void PointToPointGains::validate() const
+{
+  requirePositive("k_rho", k_rho);
+  if (!std::isfinite(k_beta) || k_beta >= 0.0)
+    throwUnstable("k_beta must be < 0", k_beta);
+  if (!std::isfinite(k_alpha) || k_alpha - k_rho <= 0.0)
+    throwUnstable("k_alpha - k_rho must be > 0", k_alpha - k_rho);
+}
+
+double forwardBearing(const Pose2D& pose, const Pose2D& goal)
+{
+  return wrapAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - pose.theta);
+}
+
+PolarError polarError(const Pose2D& pose, const Pose2D& goal, DriveDirection direction)
+{
+  const double driving_heading =
+      direction == DriveDirection::kForward ? pose.theta : pose.theta + M_PI;
+  PolarError error;
+  error.rho = std::hypot(goal.x - pose.x, goal.y - pose.y);
+  error.alpha = wrapAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - driving_heading);
+  error.beta = wrapAngle(goal.theta - pose.theta - error.alpha);
+  return error;
+}
+
+Twist2D pointToPointLaw(const PolarError& error, DriveDirection direction,
+                        const PointToPointGains& gains)
+{
+  const double v = gains.k_rho * error.rho;
+  return {direction == DriveDirection::kForward ? v : -v,
+          gains.k_alpha * error.alpha + gains.k_beta * error.beta};
+}
+
+void LyapunovGains::validate() const
+{
+  requirePositive("k_v", k_v);
+  requirePositive("k_omega", k_omega);
+}
+
+Twist2D lyapunovLaw(const PolarError& error, const LyapunovGains& gains)
+{
+  const double cos_alpha = std::cos(error.alpha);
+  return {gains.k_v * error.rho * cos_alpha,
+          gains.k_omega * error.alpha + gains.k_v * cos_alpha * std::sin(error.alpha)};
+}
+
+double lyapunovFunction(const PolarError& error)
+{
+  return 0.5 * error.rho * error.rho + 0.5 * error.alpha * error.alpha;
+}
+
+void TrackingGains::validate() const
+{
+  requirePositive("k1", k1);
+  requirePositive("k3", k3);
+  requirePositive("k4", k4);
+}
+
+TrackingError trackingError(const Pose2D& pose, const Pose2D& reference)
+{
+  const double dx = pose.x - reference.x;
+  const double dy = pose.y - reference.y;
+  const double c = std::cos(pose.theta);
+  const double s = std::sin(pose.theta);
+  return {c * dx + s * dy, -s * dx + c * dy, angleDifference(pose.theta, reference.theta)};
+}
+
+double sinc(double x)
+{
+  if (std::abs(x) < kSincSeriesThreshold)
+  {
+    const double x2 = x * x;
+    return 1.0 - x2 / 6.0 + x2 * x2 / 120.0;
+  }
+  return std::sin(x) / x;
+}
+
+Twist2D trackingLaw(const TrackingError& error, const ReferenceState& reference,
+                    const TrackingGains& gains)
+{
+  const double u1 = -gains.k1 * error.e1;
+  const double u2 = -gains.k4 * reference.v * sinc(error.e3) * error.e2 - gains.k3 * error.e3;
+  return {u1 + reference.v * std::cos(error.e3), u2 + reference.omega};
+}
+
+}  // namespace diff_drive_nav

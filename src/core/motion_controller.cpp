@@ -1,0 +1,304 @@
+#include "diff_drive_nav/core/motion_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/robot_params.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Once at the goal position, the controller only turns; it drives again only when the robot
+/// has been pushed this many xy_tolerances away. The gap between entering (1x) and leaving (2x)
+/// the align phase is what keeps it from creeping back and forth at the tolerance boundary.
+constexpr double kRealignFactor = 2.0;
+
+void requireInRange(const std::string& name, double value, double low, bool low_inclusive,
+                    double high, bool high_inclusive, const std::string& range)
+{
+  const bool above = low_inclusive ? value >= low : value > low;
+  const bool below = high_inclusive ? value <= high : value < high;
+  if (!std::isfinite(value) || !above || !below)
+  {
+    std::ostringstream message;
+    message << name << " = " << value << ": must be in " << range;
+    throw std::invalid_argument(message.str());
+  }
+}
+}  // namespace
+
+std::string toString(ControlMode mode)
+{
+  switch (mode)
+  {
+    case ControlMode::kTracking:
+      return "tracking";
+    case ControlMode::kPointToPoint:
+      return "point_to_point";
+    case ControlMode::kLyapunov:
+      return "lyapunov";
+  }
+  return "unknown";
+}
+
+ControlMode parseControlMode(const std::string& name)
+{
+  for (const ControlMode mode :
+       {ControlMode::kTracking, ControlMode::kPointToPoint, ControlMode::kLyapunov})
+  {
+    if (toString(mode) == name)
+      return mode;
+  }
+  throw std::invalid_argument("mode = '" + name +
+                              "': must be one of tracking, point_to_point, lyapunov");
+}
+
+std::string toString(ControlPhase phase)
+{
+  switch (phase)
+  {
+    case ControlPhase::kIdle:
+      return "idle";
+    case ControlPhase::kTurnToStart:
+      return "turn_to_start";
+    case ControlPhase::kTracking:
+      return "tracking";
+    case ControlPhase::kApproach:
+      return "approach";
+    case ControlPhase::kAlign:
+      return "align";
+    case ControlPhase::kReached:
+      return "reached";
+  }
+  return "unknown";
+}
+
+void ControllerParams::validate() const
+{
+  point_to_point.validate();
+  lyapunov.validate();
+  tracking.validate();
+  limits.validate();
+  requirePositive("xy_tolerance", xy_tolerance);
+  requirePositive("yaw_tolerance", yaw_tolerance);
+  requireInRange("reverse_hysteresis", reverse_hysteresis, 0.0, true, M_PI / 2.0, false,
+                 "[0, pi/2)");
+  requireInRange("start_turn_threshold", start_turn_threshold, 0.0, false, M_PI, true, "(0, pi]");
+  requirePositive("waypoint_tolerance", waypoint_tolerance);
+}
+
+MotionController::MotionController(const ControllerParams& params) : params_(params)
+{
+  params_.validate();
+}
+
+void MotionController::setGoal(const Pose2D& goal)
+{
+  setWaypoints({goal});
+}
+
+void MotionController::setWaypoints(const std::vector<Pose2D>& waypoints)
+{
+  if (waypoints.empty())
+  {
+    stop();
+    return;
+  }
+  waypoints_ = waypoints;
+  waypoint_index_ = 0;
+  trajectory_.reset();
+  active_law_ =
+      params_.mode == ControlMode::kLyapunov ? ControlMode::kLyapunov : ControlMode::kPointToPoint;
+  phase_ = ControlPhase::kApproach;
+  direction_chosen_ = false;
+  goal_reached_ = false;
+}
+
+void MotionController::setTrajectory(std::shared_ptr<const ReferenceTrajectory> trajectory,
+                                     double start_time, double final_heading)
+{
+  if (!trajectory)
+  {
+    stop();
+    return;
+  }
+  trajectory_ = std::move(trajectory);
+  trajectory_start_ = start_time;
+  final_heading_ = final_heading;
+  clock_shift_ = 0.0;
+  trajectory_clock_started_ = false;
+  waypoints_.clear();
+  active_law_ = ControlMode::kTracking;
+  phase_ = ControlPhase::kTracking;
+  goal_reached_ = false;
+}
+
+void MotionController::stop()
+{
+  phase_ = ControlPhase::kIdle;
+  trajectory_.reset();
+  waypoints_.clear();
+  goal_reached_ = false;
+}
+
+double MotionController::alignGain() const
+{
+  return active_law_ == ControlMode::kLyapunov ? params_.lyapunov.k_omega
+                                               : params_.point_to_point.k_alpha;
+}
+
+void MotionController::startApproach(const Pose2D& pose)
+{
+  phase_ = ControlPhase::kApproach;
+  direction_chosen_ = false;
+  updateDirection(pose);
+}
+
+void MotionController::updateDirection(const Pose2D& pose)
+{
+  const double bearing = std::abs(forwardBearing(pose, waypoints_[waypoint_index_]));
+  if (!direction_chosen_)
+  {
+    direction_ = bearing <= M_PI / 2.0 ? DriveDirection::kForward : DriveDirection::kBackward;
+    direction_chosen_ = true;
+  }
+  else if (direction_ == DriveDirection::kForward &&
+           bearing > M_PI / 2.0 + params_.reverse_hysteresis)
+  {
+    direction_ = DriveDirection::kBackward;
+  }
+  else if (direction_ == DriveDirection::kBackward &&
+           bearing < M_PI / 2.0 - params_.reverse_hysteresis)
+  {
+    direction_ = DriveDirection::kForward;
+  }
+}
+
+Twist2D MotionController::trackingStep(const Pose2D& pose, double time, ControllerOutput& output)
+{
+  if (!trajectory_clock_started_)
+  {
+    // A trajectory that arrives after its start time starts now rather than half-way through.
+    clock_shift_ = std::max(0.0, time - trajectory_start_);
+    trajectory_clock_started_ = true;
+    const double start_heading = trajectory_->at(0.0).pose.theta;
+    if (std::abs(angleDifference(pose.theta, start_heading)) > params_.start_turn_threshold)
+      phase_ = ControlPhase::kTurnToStart;
+  }
+  if (phase_ == ControlPhase::kTurnToStart)
+  {
+    // The reference waits at its start: the clock shift grows by the time the turn takes.
+    clock_shift_ = std::max(clock_shift_, time - trajectory_start_);
+    output.reference = trajectory_->at(0.0);
+    output.tracking = trackingError(pose, output.reference.pose);
+    if (std::abs(output.tracking.e3) > params_.yaw_tolerance)
+      return {0.0, -params_.tracking.k3 * output.tracking.e3};
+    phase_ = ControlPhase::kTracking;
+  }
+
+  const double clock = time - trajectory_start_ - clock_shift_;
+  if (clock >= trajectory_->duration())
+  {
+    // The reference has stopped: the tracking law is no longer controllable (SPEC §4.3), so the
+    // point-to-point law settles the final position and heading.
+    Pose2D goal = trajectory_->at(trajectory_->duration()).pose;
+    goal.theta = final_heading_;
+    waypoints_ = {goal};
+    waypoint_index_ = 0;
+    active_law_ = ControlMode::kPointToPoint;
+    startApproach(pose);
+    return approachStep(pose, output);
+  }
+
+  output.reference = trajectory_->at(std::max(0.0, clock));
+  output.tracking = trackingError(pose, output.reference.pose);
+  return trackingLaw(output.tracking, output.reference, params_.tracking);
+}
+
+Twist2D MotionController::approachStep(const Pose2D& pose, ControllerOutput& output)
+{
+  const bool last_waypoint = waypoint_index_ + 1 == waypoints_.size();
+  const Pose2D& goal = waypoints_[waypoint_index_];
+  const double distance = std::hypot(goal.x - pose.x, goal.y - pose.y);
+  if (!last_waypoint && distance < params_.waypoint_tolerance)
+  {
+    ++waypoint_index_;
+    direction_chosen_ = false;
+    return approachStep(pose, output);
+  }
+  if (last_waypoint && distance < params_.xy_tolerance)
+  {
+    phase_ = ControlPhase::kAlign;
+    return alignStep(pose, output);
+  }
+
+  if (active_law_ == ControlMode::kLyapunov)
+  {
+    output.polar = polarError(pose, goal, DriveDirection::kForward);
+    return lyapunovLaw(output.polar, params_.lyapunov);
+  }
+  updateDirection(pose);
+  output.direction = direction_;
+  output.polar = polarError(pose, goal, direction_);
+  return pointToPointLaw(output.polar, direction_, params_.point_to_point);
+}
+
+Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output)
+{
+  const Pose2D& goal = waypoints_.back();
+  output.polar = polarError(pose, goal, direction_);
+  if (output.polar.rho > kRealignFactor * params_.xy_tolerance)
+  {
+    startApproach(pose);
+    return approachStep(pose, output);
+  }
+  const double heading_error = angleDifference(goal.theta, pose.theta);
+  if (std::abs(heading_error) < params_.yaw_tolerance)
+  {
+    phase_ = ControlPhase::kReached;
+    goal_reached_ = true;
+    return {};
+  }
+  return {0.0, alignGain() * heading_error};
+}
+
+ControllerOutput MotionController::update(const Pose2D& pose, double time)
+{
+  const double dt = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
+  last_time_ = time;
+  has_last_time_ = true;
+
+  ControllerOutput output;
+  Twist2D requested;
+  switch (phase_)
+  {
+    case ControlPhase::kTurnToStart:
+    case ControlPhase::kTracking:
+      requested = trackingStep(pose, time, output);
+      break;
+    case ControlPhase::kApproach:
+      requested = approachStep(pose, output);
+      break;
+    case ControlPhase::kAlign:
+      requested = alignStep(pose, output);
+      break;
+    case ControlPhase::kIdle:
+    case ControlPhase::kReached:
+      break;
+  }
+
+  const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached;
+  // Stopping is never ramped: at the goal the command is already small, and a cancel must stop.
+  output.command = stopped ? Twist2D{} : limitTwist(requested, last_command_, dt, params_.limits);
+  last_command_ = output.command;
+  output.phase = phase_;
+  output.goal_reached = goal_reached_;
+  return output;
+}
+
+}  // namespace diff_drive_nav

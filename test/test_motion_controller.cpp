@@ -1,0 +1,461 @@
+// The controller in closed loop with the core's ideal unicycle (integrateUnicycle, the command
+// held for one control period): each law reaches its goal, the sequencing (backward driving,
+// turn before tracking, hand-off at the end, goal latch) behaves as documented.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/core/motion_controller.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kControlPeriod = 0.02;              // 50 Hz, the node's default rate [s]
+constexpr double kMillimetre = 1e-3;                 // [m]
+constexpr double kTenthDegree = 0.1 * M_PI / 180.0;  // [rad]
+
+double distance(const Pose2D& a, const Pose2D& b)
+{
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+/// One simulated run: the poses and controller outputs at every cycle.
+struct ClosedLoopRun
+{
+  std::vector<Pose2D> poses;  ///< Pose at the start of each cycle
+  std::vector<ControllerOutput> outputs;
+  Pose2D final_pose;
+};
+
+/// Runs the controller on the ideal unicycle for `duration` seconds from `start`.
+ClosedLoopRun simulate(MotionController& controller, const Pose2D& start, double duration,
+                       double start_time = 0.0)
+{
+  ClosedLoopRun run;
+  Pose2D pose = start;
+  const int cycles = static_cast<int>(std::lround(duration / kControlPeriod));
+  for (int i = 0; i < cycles; ++i)
+  {
+    const ControllerOutput output = controller.update(pose, start_time + i * kControlPeriod);
+    run.poses.push_back(pose);
+    run.outputs.push_back(output);
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+  run.final_pose = pose;
+  return run;
+}
+
+/// Start poses around a goal at the origin facing +x: ahead, behind, beside, facing away and
+/// in between, 1 m to 3 m away.
+std::vector<Pose2D> startPosesAround()
+{
+  std::vector<Pose2D> poses;
+  for (int bearing = 0; bearing < 8; ++bearing)
+  {
+    const double angle = bearing * M_PI / 4.0;
+    const double radius = 1.0 + 0.25 * bearing;
+    // Alternate between facing the goal, facing away from it and facing sideways.
+    const double heading = angle + M_PI + (bearing % 3 - 1) * M_PI / 2.0;
+    poses.push_back({radius * std::cos(angle), radius * std::sin(angle), wrapAngle(heading)});
+  }
+  poses.push_back({-1.0, 0.0, 0.0});       // goal straight ahead
+  poses.push_back({1.0, 0.0, 0.0});        // goal straight behind, same heading
+  poses.push_back({0.0, 1.0, 0.0});        // beside
+  poses.push_back({0.0, -1.0, M_PI});      // beside, facing away from the goal heading
+  poses.push_back({-2.0, 0.5, M_PI});      // goal behind, heading opposite to the goal's
+  poses.push_back({0.3, -0.2, M_PI / 2});  // close, sideways
+  return poses;
+}
+
+ControllerParams pointParams(ControlMode mode, double xy_tolerance, double yaw_tolerance)
+{
+  ControllerParams params;
+  params.mode = mode;
+  params.xy_tolerance = xy_tolerance;
+  params.yaw_tolerance = yaw_tolerance;
+  return params;
+}
+
+// --- Point-to-point (SPEC §4.1) ----------------------------------------------------------------
+
+TEST(PointToPoint, ReachesTheGoalWithinAMillimetreAndATenthOfADegree)
+{
+  const Pose2D goal{0.0, 0.0, 0.0};
+  for (const Pose2D& start : startPosesAround())
+  {
+    MotionController controller(pointParams(ControlMode::kPointToPoint, kMillimetre, kTenthDegree));
+    controller.setGoal(goal);
+    const ClosedLoopRun run = simulate(controller, start, 40.0);
+    EXPECT_TRUE(run.outputs.back().goal_reached)
+        << "from " << start.x << ", " << start.y << ", " << start.theta;
+    EXPECT_LT(distance(run.final_pose, goal), kMillimetre);
+    EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, goal.theta)), kTenthDegree);
+  }
+}
+
+TEST(PointToPoint, StopsDeadAtTheGoalWithoutCreepingOrOscillating)
+{
+  const Pose2D goal{1.0, -0.5, 0.7};
+  for (const Pose2D& offset : startPosesAround())
+  {
+    const Pose2D start{goal.x + offset.x, goal.y + offset.y, offset.theta};
+    MotionController controller(pointParams(ControlMode::kPointToPoint, 0.02, 0.03));
+    controller.setGoal(goal);
+    const ClosedLoopRun run = simulate(controller, start, 60.0);
+    // Find the first reached cycle; from there on every command is exactly zero.
+    std::size_t reached = run.outputs.size();
+    for (std::size_t i = 0; i < run.outputs.size(); ++i)
+    {
+      if (run.outputs[i].goal_reached)
+      {
+        reached = i;
+        break;
+      }
+    }
+    ASSERT_LT(reached, run.outputs.size()) << "never reached from " << start.x << ", " << start.y;
+    for (std::size_t i = reached; i < run.outputs.size(); ++i)
+    {
+      EXPECT_EQ(run.outputs[i].command.v, 0.0);
+      EXPECT_EQ(run.outputs[i].command.omega, 0.0);
+    }
+    EXPECT_LT(distance(run.final_pose, goal), 0.02);
+    EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, goal.theta)), 0.03);
+    // Driving direction flips at most once (into or out of reverse), never back and forth.
+    int sign_changes = 0;
+    for (std::size_t i = 1; i < reached; ++i)
+    {
+      if (run.outputs[i].command.v * run.outputs[i - 1].command.v < 0.0)
+        ++sign_changes;
+    }
+    EXPECT_LE(sign_changes, 1) << "from " << start.x << ", " << start.y << ", " << start.theta;
+  }
+}
+
+TEST(PointToPoint, DrivesBackwardsToAGoalBehind)
+{
+  MotionController controller(pointParams(ControlMode::kPointToPoint, 0.02, 0.03));
+  const Pose2D goal{-1.5, 0.2, 0.0};
+  controller.setGoal(goal);
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.0, 0.0}, 30.0);
+  for (const ControllerOutput& output : run.outputs)
+    EXPECT_LE(output.command.v, 0.0);
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_EQ(run.outputs[1].direction, DriveDirection::kBackward);
+}
+
+TEST(PointToPoint, HysteresisKeepsTheDirectionWhenTheGoalIsAbeam)
+{
+  // The goal sits at |alpha| just above pi/2 and the robot is pushed to either side of pi/2
+  // every cycle (a noisy pose): the driving direction must not follow the noise.
+  ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  controller.setGoal({0.0, 1.0, 0.0});
+  int switches = 0;
+  DriveDirection previous = DriveDirection::kForward;
+  for (int i = 0; i < 100; ++i)
+  {
+    const double jitter = (i % 2 == 0 ? 1.0 : -1.0) * 0.5 * params.reverse_hysteresis;
+    const ControllerOutput output = controller.update({0.0, 0.0, -jitter}, i * kControlPeriod);
+    if (i > 0 && output.direction != previous)
+      ++switches;
+    previous = output.direction;
+  }
+  EXPECT_EQ(switches, 0);
+}
+
+TEST(PointToPoint, SaturatedFarAwayStaysStableAndWithinTheLimits)
+{
+  // 20 m away k_rho rho asks for 20 m/s; the limiter scales v and omega together, which only
+  // slows the (linear-in-(v, omega)) error dynamics down: it still converges.
+  ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  const Pose2D goal{20.0, -5.0, M_PI / 2.0};
+  controller.setGoal(goal);
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.0, M_PI}, 150.0);
+  for (const ControllerOutput& output : run.outputs)
+  {
+    EXPECT_LE(std::abs(output.command.v), params.limits.max_linear_speed + 1e-12);
+    EXPECT_LE(std::abs(output.command.omega), params.limits.max_angular_speed + 1e-12);
+  }
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(distance(run.final_pose, goal), 0.02);
+}
+
+TEST(PointToPoint, AccelerationLimitHoldsEveryCycle)
+{
+  ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  controller.setGoal({2.0, 1.0, 0.0});
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.0, 0.0}, 30.0);
+  constexpr double kRounding = 1e-12;
+  for (std::size_t i = 1; i < run.outputs.size(); ++i)
+  {
+    if (run.outputs[i].phase == ControlPhase::kReached)
+      break;  // the stop at the goal is deliberately not ramped
+    const Twist2D& now = run.outputs[i].command;
+    const Twist2D& before = run.outputs[i - 1].command;
+    EXPECT_LE(std::abs(now.v - before.v),
+              params.limits.acceleration.max_linear * kControlPeriod + kRounding);
+    EXPECT_LE(std::abs(now.omega - before.omega),
+              params.limits.acceleration.max_angular * kControlPeriod + kRounding);
+  }
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+}
+
+TEST(PointToPoint, PassesIntermediateWaypointsInOrder)
+{
+  ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  const std::vector<Pose2D> waypoints{{1.0, 0.0, 0.0}, {1.0, 1.0, M_PI / 2}, {0.0, 1.0, M_PI}};
+  controller.setWaypoints(waypoints);
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.0, 0.0}, 60.0);
+  // Each intermediate waypoint is passed within waypoint_tolerance before the goal is reached.
+  std::size_t next = 0;
+  for (const Pose2D& pose : run.poses)
+  {
+    if (next + 1 < waypoints.size() && distance(pose, waypoints[next]) < params.waypoint_tolerance)
+      ++next;
+  }
+  EXPECT_EQ(next, waypoints.size() - 1);
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(distance(run.final_pose, waypoints.back()), 0.02);
+  EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, M_PI)), 0.03);
+}
+
+// --- Lyapunov (SPEC §4.2) ----------------------------------------------------------------------
+
+TEST(Lyapunov, VNeverIncreasesAlongTheClosedLoop)
+{
+  // The bare law with the speed limits (a positive common scaling of (v, omega) only scales
+  // dV/dt), integrated exactly over each control period, until the robot is within 1 mm.
+  constexpr double kRounding = 1e-12;
+  const LyapunovGains gains;
+  const TwistLimits limits;
+  const Pose2D goal{0.0, 0.0, 0.0};
+  for (const Pose2D& start : startPosesAround())
+  {
+    Pose2D pose = start;
+    double previous_v = lyapunovFunction(polarError(pose, goal, DriveDirection::kForward));
+    int cycles = 0;
+    for (; cycles < 5000; ++cycles)
+    {
+      const PolarError error = polarError(pose, goal, DriveDirection::kForward);
+      if (error.rho < kMillimetre)
+        break;
+      pose = integrateUnicycle(pose, limitSpeed(lyapunovLaw(error, gains), limits), kControlPeriod);
+      const double v = lyapunovFunction(polarError(pose, goal, DriveDirection::kForward));
+      EXPECT_LE(v, previous_v + kRounding)
+          << "cycle " << cycles << " from " << start.x << ", " << start.y << ", " << start.theta;
+      previous_v = v;
+    }
+    EXPECT_LT(cycles, 5000) << "did not converge from " << start.x << ", " << start.y;
+  }
+}
+
+TEST(Lyapunov, ControllerReachesPositionThenTurnsToTheGoalHeading)
+{
+  const Pose2D goal{0.5, 0.5, -M_PI / 2.0};
+  for (const Pose2D& offset : startPosesAround())
+  {
+    MotionController controller(pointParams(ControlMode::kLyapunov, kMillimetre, kTenthDegree));
+    controller.setGoal(goal);
+    const Pose2D start{goal.x + offset.x, goal.y + offset.y, offset.theta};
+    const ClosedLoopRun run = simulate(controller, start, 40.0);
+    EXPECT_TRUE(run.outputs.back().goal_reached);
+    EXPECT_LT(distance(run.final_pose, goal), kMillimetre);
+    EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, goal.theta)), kTenthDegree);
+  }
+}
+
+// --- Tracking (SPEC §4.3) ----------------------------------------------------------------------
+
+/// A circle of radius R about (0, R) at constant speed, starting at the origin facing +x.
+class CircleReference : public ReferenceTrajectory
+{
+public:
+  CircleReference(double radius, double speed, double duration)
+      : radius_(radius), speed_(speed), duration_(duration)
+  {
+  }
+  double duration() const override { return duration_; }
+  ReferenceState at(double t) const override
+  {
+    const double omega = speed_ / radius_;
+    return {{radius_ * std::sin(omega * t), radius_ * (1.0 - std::cos(omega * t)),
+             wrapAngle(omega * t)},
+            speed_,
+            omega};
+  }
+
+private:
+  double radius_, speed_, duration_;
+};
+
+/// The figure-8 (Lissajous) x = A sin(w t), y = A/2 sin(2 w t); peak speed sqrt(2) A w at t = 0.
+class FigureEightReference : public ReferenceTrajectory
+{
+public:
+  FigureEightReference(double size, double peak_speed, double duration)
+      : size_(size), rate_(peak_speed / (std::sqrt(2.0) * size)), duration_(duration)
+  {
+  }
+  double duration() const override { return duration_; }
+  ReferenceState at(double t) const override
+  {
+    const double a = size_, w = rate_;
+    const double x_dot = a * w * std::cos(w * t), y_dot = a * w * std::cos(2 * w * t);
+    const double x_ddot = -a * w * w * std::sin(w * t);
+    const double y_ddot = -2 * a * w * w * std::sin(2 * w * t);
+    const double speed_squared = x_dot * x_dot + y_dot * y_dot;
+    return {{a * std::sin(w * t), 0.5 * a * std::sin(2 * w * t), std::atan2(y_dot, x_dot)},
+            std::sqrt(speed_squared),
+            (x_dot * y_ddot - y_dot * x_ddot) / speed_squared};
+  }
+
+private:
+  double size_, rate_, duration_;
+};
+
+/// A rest-to-rest straight line along +x: s(t) = L (3 tau^2 - 2 tau^3), tau = t / T.
+class StraightReference : public ReferenceTrajectory
+{
+public:
+  StraightReference(double length, double duration) : length_(length), duration_(duration) {}
+  double duration() const override { return duration_; }
+  ReferenceState at(double t) const override
+  {
+    const double tau = std::min(std::max(t / duration_, 0.0), 1.0);
+    return {{length_ * (3 * tau * tau - 2 * tau * tau * tau), 0.0, 0.0},
+            length_ * 6.0 * tau * (1.0 - tau) / duration_,
+            0.0};
+  }
+
+private:
+  double length_, duration_;
+};
+
+/// Largest position error to the reference over the cycles in [from, to) of a tracking run.
+double maxTrackingError(const ClosedLoopRun& run, double from, double to)
+{
+  double worst = 0.0;
+  for (std::size_t i = 0; i < run.outputs.size(); ++i)
+  {
+    const double t = i * kControlPeriod;
+    if (t < from || t >= to || run.outputs[i].phase != ControlPhase::kTracking)
+      continue;
+    worst = std::max(worst, std::hypot(run.outputs[i].tracking.e1, run.outputs[i].tracking.e2));
+  }
+  return worst;
+}
+
+TEST(Tracking, CircleFromAnOffsetStartConvergesBelowAMillimetre)
+{
+  MotionController controller{ControllerParams()};
+  const double duration = 40.0;
+  auto circle = std::make_shared<CircleReference>(1.0, 0.3, duration);
+  controller.setTrajectory(circle, 0.0, 0.0);
+  const ClosedLoopRun run = simulate(controller, {-0.1, 0.15, 0.3}, duration - 1.0);
+  EXPECT_GT(maxTrackingError(run, 0.0, 1.0), 0.1);  // it did start off the reference
+  EXPECT_LT(maxTrackingError(run, 25.0, duration), kMillimetre);
+}
+
+TEST(Tracking, FigureEightAtHalfAMetrePerSecondConvergesBelowAMillimetre)
+{
+  MotionController controller{ControllerParams()};
+  const double duration = 60.0;
+  auto figure_eight = std::make_shared<FigureEightReference>(1.5, 0.5, duration);
+  controller.setTrajectory(figure_eight, 0.0, 0.0);
+  const ClosedLoopRun run = simulate(controller, {0.1, -0.1, M_PI / 4.0 + 0.3}, duration - 1.0);
+  EXPECT_GT(maxTrackingError(run, 0.0, 1.0), 0.1);
+  EXPECT_LT(maxTrackingError(run, 30.0, duration), kMillimetre);
+}
+
+TEST(Tracking, TurnsInPlaceFirstAndShiftsTheClockByTheTurn)
+{
+  ControllerParams params;
+  MotionController controller(params);
+  auto line = std::make_shared<StraightReference>(2.0, 8.0);
+  controller.setTrajectory(line, 0.0, 0.0);
+  const Pose2D start{0.0, 0.0, 2.5};  // facing almost backwards
+  const ClosedLoopRun run = simulate(controller, start, 20.0);
+  ASSERT_EQ(run.outputs.front().phase, ControlPhase::kTurnToStart);
+  std::size_t first_tracking = 0;
+  while (first_tracking < run.outputs.size() &&
+         run.outputs[first_tracking].phase == ControlPhase::kTurnToStart)
+  {
+    EXPECT_EQ(run.outputs[first_tracking].command.v, 0.0);  // a turn in place
+    EXPECT_LT(distance(run.poses[first_tracking], start), 1e-12);
+    ++first_tracking;
+  }
+  ASSERT_LT(first_tracking, run.outputs.size());
+  EXPECT_GT(first_tracking, 10u);  // the turn took a while ...
+  // ... and the reference waited for it: tracking starts at the trajectory's t = 0.
+  const ControllerOutput& first = run.outputs[first_tracking];
+  EXPECT_NEAR(first.reference.pose.x, 0.0, 1e-12);
+  EXPECT_LT(std::abs(angleDifference(run.poses[first_tracking].theta, 0.0)), params.yaw_tolerance);
+}
+
+TEST(Tracking, HandsOverToPointToPointAtTheEndAndSettlesAtTheFinalHeading)
+{
+  ControllerParams params;
+  MotionController controller(params);
+  const double final_heading = M_PI / 2.0;  // differs from the line's heading: a final turn
+  auto line = std::make_shared<StraightReference>(2.0, 8.0);
+  controller.setTrajectory(line, 0.0, final_heading);
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.05, 0.1}, 20.0);
+  bool handed_over = false;
+  for (std::size_t i = 0; i < run.outputs.size(); ++i)
+  {
+    const double t = i * kControlPeriod;
+    if (t < 8.0 - 1e-9)
+      EXPECT_EQ(run.outputs[i].phase, ControlPhase::kTracking) << "t = " << t;
+    else if (run.outputs[i].phase == ControlPhase::kApproach ||
+             run.outputs[i].phase == ControlPhase::kAlign)
+      handed_over = true;
+  }
+  EXPECT_TRUE(handed_over);
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(distance(run.final_pose, {2.0, 0.0, 0.0}), params.xy_tolerance);
+  EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, final_heading)), params.yaw_tolerance);
+}
+
+TEST(Tracking, LateTrajectoryStartsWhenItArrives)
+{
+  // A trajectory stamped 5 s before the controller sees it starts from its beginning.
+  MotionController controller{ControllerParams()};
+  auto line = std::make_shared<StraightReference>(2.0, 8.0);
+  controller.setTrajectory(line, 100.0, 0.0);
+  const ControllerOutput output = controller.update({0.0, 0.0, 0.0}, 105.0);
+  EXPECT_EQ(output.phase, ControlPhase::kTracking);
+  EXPECT_NEAR(output.reference.pose.x, 0.0, 1e-12);
+}
+
+// --- Cancelling --------------------------------------------------------------------------------
+
+TEST(MotionController, StopGivesZeroAtOnceAndNewTasksPreempt)
+{
+  MotionController controller(pointParams(ControlMode::kPointToPoint, 0.02, 0.03));
+  controller.setGoal({3.0, 0.0, 0.0});
+  ClosedLoopRun run = simulate(controller, {0.0, 0.0, 0.0}, 2.0);
+  ASSERT_GT(run.outputs.back().command.v, 0.1);
+  controller.stop();
+  const ControllerOutput stopped = controller.update(run.final_pose, 2.0);
+  EXPECT_EQ(stopped.command.v, 0.0);
+  EXPECT_EQ(stopped.command.omega, 0.0);
+  EXPECT_EQ(stopped.phase, ControlPhase::kIdle);
+  EXPECT_FALSE(stopped.goal_reached);
+  // A new goal behind preempts: it drives there.
+  controller.setGoal({-1.0, 0.0, 0.0});
+  run = simulate(controller, run.final_pose, 40.0, 2.02);
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(distance(run.final_pose, {-1.0, 0.0, 0.0}), 0.02);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
