@@ -1,0 +1,86 @@
+#include "diff_drive_nav/ros/cmd_mux_node.h"
+
+#include <std_msgs/String.h>
+
+#include <boost/bind/bind.hpp>
+
+#include "diff_drive_nav/ros/conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+CommandMuxParams loadCommandMuxParams(const ros::NodeHandle& private_nh)
+{
+  CommandMuxParams params;
+  private_nh.param("teleop_timeout", params.teleop_timeout, params.teleop_timeout);
+  private_nh.param("autonomy_timeout", params.autonomy_timeout, params.autonomy_timeout);
+  private_nh.param("rate", params.rate, params.rate);
+  params.validate();
+  ROS_INFO("cmd_mux: teleop_timeout=%.3f s, autonomy_timeout=%.3f s, rate=%.1f Hz",
+           params.teleop_timeout, params.autonomy_timeout, params.rate);
+  return params;
+}
+
+/// Seconds of ROS time (simulated time under use_sim_time), the clock of the timeouts.
+double nowSeconds()
+{
+  return ros::Time::now().toSec();
+}
+
+}  // namespace
+
+CmdMuxNode::CmdMuxNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : params_(loadCommandMuxParams(private_nh)), mux_(params_)
+{
+  command_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+  active_source_publisher_ = private_nh.advertise<std_msgs::String>("active_source", 1, true);
+  publishActiveSource();
+
+  using boost::placeholders::_1;
+  teleop_subscriber_ = nh.subscribe<geometry_msgs::Twist>(
+      "teleop/cmd_vel", 1, boost::bind(&CmdMuxNode::onCommand, this, CommandSource::kTeleop, _1));
+  autonomy_subscriber_ = nh.subscribe<geometry_msgs::Twist>(
+      "controller/cmd_vel", 1,
+      boost::bind(&CmdMuxNode::onCommand, this, CommandSource::kAutonomy, _1));
+  tick_timer_ = nh.createTimer(ros::Duration(1.0 / params_.rate), &CmdMuxNode::onTick, this);
+}
+
+void CmdMuxNode::onCommand(CommandSource source, const geometry_msgs::Twist::ConstPtr& command)
+{
+  if (!isFinite(*command))
+  {
+    ROS_WARN_THROTTLE(1.0, "cmd_mux: dropped a non-finite command from %s",
+                      toString(source).c_str());
+    return;
+  }
+  const MuxDecision decision = mux_.offer(source, nowSeconds());
+  apply(decision);
+  if (decision.forward)
+    command_publisher_.publish(*command);
+}
+
+void CmdMuxNode::onTick(const ros::TimerEvent& /*event*/)
+{
+  apply(mux_.tick(nowSeconds()));
+}
+
+void CmdMuxNode::apply(const MuxDecision& decision)
+{
+  if (decision.source_changed)
+  {
+    publishActiveSource();
+    ROS_INFO("cmd_mux: %s in charge", toString(mux_.activeSource()).c_str());
+  }
+  if (decision.send_stop)
+    command_publisher_.publish(geometry_msgs::Twist());
+}
+
+void CmdMuxNode::publishActiveSource()
+{
+  std_msgs::String active;
+  active.data = toString(mux_.activeSource());
+  active_source_publisher_.publish(active);
+}
+
+}  // namespace diff_drive_nav
