@@ -74,6 +74,7 @@ add_library(${PROJECT_NAME}_core
   src/core/robot_params.cpp
   src/core/serial_protocol.cpp
   src/core/spline_trajectory.cpp
+  src/core/time_allocation.cpp
   src/core/supercover_line.cpp
   src/core/teleop_keys.cpp
   src/core/twist_limiter.cpp
@@ -205,6 +206,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_cubic_spline.cpp
     test/test_spline_trajectory.cpp
+    test/test_time_allocation.cpp
   )
   target_link_libraries(test_trajectory ${PROJECT_NAME}_core)
   catkin_add_gtest(test_trajectory_conversions

@@ -73,33 +73,41 @@ Eigen::Vector2d SplineTrajectory::waypoint(std::size_t i) const
 TrajectoryPoint SplineTrajectory::evaluate(double t) const
 {
   const double clamped = std::clamp(t, 0.0, duration());
-  const CubicSample x = x_.evaluate(clamped);
-  const CubicSample y = y_.evaluate(clamped);
-  const Eigen::Vector2d velocity(x.first, y.first);
-  const Eigen::Vector2d acceleration(x.second, y.second);
-  const Eigen::Vector2d jerk(x.third, y.third);
-  const double speed = velocity.norm();
+  const std::size_t index = x_.segmentIndex(clamped);
+  TrajectoryPoint point = evaluateInSegment(index, clamped - knotTimes()[index]);
+  if (t != clamped)  // outside [0, duration] the reference stands still
+  {
+    point.velocity.setZero();
+    point.acceleration.setZero();
+    point.linear_speed = 0.0;
+    point.angular_speed = 0.0;
+  }
+  return point;
+}
+
+TrajectoryPoint SplineTrajectory::evaluateInSegment(std::size_t i, double s) const
+{
+  const CubicSegment& x = x_.segments()[i];
+  const CubicSegment& y = y_.segments()[i];
+  const Eigen::Vector2d velocity(x.firstDerivative(s), y.firstDerivative(s));
+  const Eigen::Vector2d acceleration(x.secondDerivative(s), y.secondDerivative(s));
+  const Eigen::Vector2d jerk(x.thirdDerivative(), y.thirdDerivative());
 
   TrajectoryPoint point;
-  point.position = {x.value, y.value};
-  double yaw_rate = 0.0;
-  if (speed >= kRestSpeed)
+  point.position = {x.value(s), y.value(s)};
+  point.velocity = velocity;
+  point.acceleration = acceleration;
+  point.linear_speed = velocity.norm();
+  if (point.linear_speed >= kRestSpeed)
   {
     point.heading = wrapAngle(std::atan2(velocity.y(), velocity.x()));
-    yaw_rate = cross(velocity, acceleration) / (speed * speed);
+    point.angular_speed = cross(velocity, acceleration) / velocity.squaredNorm();
   }
   else
   {
-    const bool arriving = clamped >= duration();
+    const bool arriving = i + 1 == segmentCount() && s >= knotTimes()[i + 1] - knotTimes()[i];
     point.heading = restHeading(acceleration, jerk, arriving, final_heading_);
-    yaw_rate = restYawRate(acceleration, jerk);
-  }
-  if (t == clamped)  // outside [0, duration] the reference stands still
-  {
-    point.velocity = velocity;
-    point.acceleration = acceleration;
-    point.linear_speed = speed;
-    point.angular_speed = yaw_rate;
+    point.angular_speed = restYawRate(acceleration, jerk);
   }
   return point;
 }

@@ -73,6 +73,11 @@ public:
   /// \pre !empty()
   TrajectoryPoint evaluate(double t) const;
 
+  /// The reference in segment i at local time s in [0, t_{i+1} - t_i] [s], without the
+  /// segment search of evaluate() (for loops over every segment).
+  /// \pre i < segmentCount()
+  TrajectoryPoint evaluateInSegment(std::size_t i, double s) const;
+
 private:
   PiecewiseCubic x_;
   PiecewiseCubic y_;

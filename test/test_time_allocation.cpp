@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/core/time_allocation.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Round-off of the fit and of the final uniform scaling.
+constexpr double kRoundOff = 1e-9;
+/// Sampling step the issue prescribes for the speed check [s].
+constexpr double kCheckStep = 1e-3;
+/// |v| near its peak is quadratic in time, so 1 ms samples fall short of it by ~|v''| dt^2.
+constexpr double kSampledPeakShortfall = 1e-5;
+
+std::vector<Eigen::Vector2d> randomWalk(unsigned seed, int count)
+{
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> step(0.05, 3.0), turn(-M_PI, M_PI);
+  std::vector<Eigen::Vector2d> waypoints = {{0.0, 0.0}};
+  double heading = 0.0;
+  for (int i = 1; i < count; ++i)
+  {
+    heading += 0.8 * turn(random);
+    const double length = step(random);
+    waypoints.push_back(waypoints.back() +
+                        length * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+  }
+  return waypoints;
+}
+
+void expectRejected(const TrajectoryLimits& limits, const std::string& name)
+{
+  try
+  {
+    limits.validate();
+    FAIL() << "expected " << name << " to be rejected";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+  }
+}
+
+TEST(TrajectoryLimits, DefaultsAreValid)
+{
+  EXPECT_NO_THROW(TrajectoryLimits().validate());
+}
+
+TEST(TrajectoryLimits, RejectsNonPositiveOrNonFiniteLimits)
+{
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()})
+  {
+    TrajectoryLimits limits;
+    limits.max_linear_speed = bad;
+    expectRejected(limits, "max_linear_speed");
+    limits = TrajectoryLimits();
+    limits.max_angular_speed = bad;
+    expectRejected(limits, "max_angular_speed");
+    limits = TrajectoryLimits();
+    limits.max_acceleration = bad;
+    expectRejected(limits, "max_acceleration");
+  }
+}
+
+void expectWaypointsRejected(const std::vector<Eigen::Vector2d>& waypoints, const std::string& why)
+{
+  try
+  {
+    fitTimedTrajectory(waypoints, 0.0, TrajectoryLimits());
+    FAIL() << "expected the waypoints to be rejected for " << why;
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find(why), std::string::npos) << error.what();
+  }
+}
+
+TEST(TimeAllocation, RejectsUnusableWaypointsNamingTheProblem)
+{
+  expectWaypointsRejected({}, "at least two");
+  expectWaypointsRejected({{1.0, 1.0}}, "at least two");
+  expectWaypointsRejected({{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}},
+                          "waypoints 1 and 2 coincide");
+  expectWaypointsRejected({{0.0, 0.0}, {std::nan(""), 0.0}}, "waypoint 1 is not finite");
+}
+
+// One segment from rest to rest over distance D in time h is D (3 u^2 - 2 u^3), u = s / h:
+// peak speed 1.5 D / h at the middle, peak acceleration 6 D / h^2 at the ends. The shortest
+// h is the larger of 1.5 D / v_max and sqrt(6 D / a_max).
+TEST(TimeAllocation, OneSegmentTakesTheAnalyticShortestTime)
+{
+  const std::vector<Eigen::Vector2d> line = {{0.0, 0.0}, {2.0, 0.0}};
+  TrajectoryLimits limits;
+  limits.max_linear_speed = 0.5;
+  limits.max_acceleration = 0.5;
+  EXPECT_NEAR(fitTimedTrajectory(line, 0.0, limits).duration(), 1.5 * 2.0 / 0.5, kRoundOff);
+  limits.max_acceleration = 0.1;
+  EXPECT_NEAR(fitTimedTrajectory(line, 0.0, limits).duration(), std::sqrt(6.0 * 2.0 / 0.1),
+              kRoundOff);
+}
+
+TEST(TimeAllocation, PeakSpeedIsTheExactMaximumOfTheSegment)
+{
+  const SplineTrajectory trajectory =
+      fitRestToRestTrajectory({0.0, 1.0, 1.5, 4.0}, {{0, 0}, {1, 0.4}, {1.2, 1.5}, {-1, 2}}, 0.0);
+  for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
+  {
+    const double start = trajectory.knotTimes()[i], end = trajectory.knotTimes()[i + 1];
+    double sampled = 0.0;
+    for (double t = start; t <= end; t += 1e-4)
+      sampled = std::max(sampled, trajectory.evaluate(t).linear_speed);
+    const double peak = segmentPeaks(trajectory, i).linear_speed;
+    EXPECT_GE(peak, sampled - kRoundOff) << "segment " << i;
+    EXPECT_NEAR(peak, sampled, kSampledPeakShortfall) << "segment " << i;
+  }
+}
+
+class RandomPaths : public testing::TestWithParam<unsigned>
+{
+};
+
+TEST_P(RandomPaths, NeverExceedTheLimitsWhenSampledEveryMillisecond)
+{
+  const std::vector<Eigen::Vector2d> waypoints = randomWalk(GetParam(), 25);
+  TrajectoryLimits limits;
+  limits.max_linear_speed = 0.5;
+  limits.max_angular_speed = 2.0;
+  limits.max_acceleration = 0.5;
+  const SplineTrajectory trajectory = fitTimedTrajectory(waypoints, 0.0, limits);
+  for (std::size_t i = 0; i < waypoints.size(); ++i)
+    EXPECT_NEAR((trajectory.waypoint(i) - waypoints[i]).norm(), 0.0, kRoundOff);
+  double peak_speed = 0.0, peak_acceleration = 0.0, peak_yaw_rate = 0.0;
+  for (double t = 0.0; t <= trajectory.duration(); t += kCheckStep)
+  {
+    const TrajectoryPoint point = trajectory.evaluate(t);
+    peak_speed = std::max(peak_speed, point.linear_speed);
+    peak_acceleration = std::max(peak_acceleration, point.acceleration.norm());
+    peak_yaw_rate = std::max(peak_yaw_rate, std::abs(point.angular_speed));
+  }
+  EXPECT_LE(peak_speed, limits.max_linear_speed + kRoundOff);
+  EXPECT_LE(peak_acceleration, limits.max_acceleration + kRoundOff);
+  EXPECT_LE(peak_yaw_rate, limits.max_angular_speed + kRoundOff);
+}
+
+TEST_P(RandomPaths, TotalTimeIsAtLeastTheLengthOverTheSpeedLimit)
+{
+  const std::vector<Eigen::Vector2d> waypoints = randomWalk(GetParam(), 25);
+  const TrajectoryLimits limits;
+  double length = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    length += (waypoints[i] - waypoints[i - 1]).norm();
+  const SplineTrajectory trajectory = fitTimedTrajectory(waypoints, 0.0, limits);
+  EXPECT_GE(trajectory.duration(), length / limits.max_linear_speed);
+  // Some limit is active somewhere: the allocation does not waste time everywhere.
+  const MotionPeaks peaks = trajectoryPeaks(trajectory);
+  const double worst = std::max({peaks.linear_speed / limits.max_linear_speed,
+                                 peaks.angular_speed / limits.max_angular_speed,
+                                 std::sqrt(peaks.acceleration / limits.max_acceleration)});
+  EXPECT_GT(worst, 1.0 / (1.0 + kStretchTolerance));
+}
+
+INSTANTIATE_TEST_SUITE_P(FixedSeeds, RandomPaths, testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u));
+
+}  // namespace
+}  // namespace diff_drive_nav
