@@ -29,6 +29,7 @@ find_package(SDL REQUIRED)
 find_package(SDL_image REQUIRED)
 
 add_message_files(FILES
+  ControllerState.msg
   Trajectory.msg
   WheelCmd.msg
 )
@@ -73,6 +74,7 @@ add_library(${PROJECT_NAME}_core
   src/core/pi_controller.cpp
   src/core/robot_params.cpp
   src/core/serial_protocol.cpp
+  src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
   src/core/time_allocation.cpp
   src/core/supercover_line.cpp
@@ -142,6 +144,7 @@ target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 # trajectory_generator (issue: trajectory generator)
 
 # controller (issue: controller)
+add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
 
 # teleop_keyboard and cmd_mux (issue: operating modes)
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
@@ -198,8 +201,26 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_description_tf ${catkin_LIBRARIES})
 
   # Tests of the simulator and motor driver
+  add_rostest_gtest(test_simulator_driver test/simulator_driver.test test/test_simulator_driver.cpp)
+  target_link_libraries(test_simulator_driver ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_simulator_driver ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
 
   # Tests of the maps and the PRM planner
+  catkin_add_gtest(test_maps
+    test/gtest_main.cpp
+    test/test_map_loader.cpp
+  )
+  target_link_libraries(test_maps ${PROJECT_NAME}_io)
+  target_compile_definitions(test_maps PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BENCHMARK_DIR="${DIFF_DRIVE_NAV_BENCHMARK_DIR}")
+  catkin_add_gtest(test_planning
+    test/gtest_main.cpp
+    test/test_inflation.cpp
+    test/test_path_shortcut.cpp
+    test/test_prm_planner.cpp
+    test/test_supercover_line.cpp
+  )
+  target_link_libraries(test_planning ${PROJECT_NAME}_planning)
 
   # Tests of the trajectory generator
   catkin_add_gtest(test_trajectory
@@ -220,6 +241,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_control_laws.cpp
     test/test_motion_controller.cpp
+    test/test_spline_reference.cpp
   )
   target_link_libraries(test_controller_core ${PROJECT_NAME}_core)
 

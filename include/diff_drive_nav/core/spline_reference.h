@@ -3,6 +3,7 @@
 #pragma once
 
 #include <utility>
+#include <vector>
 
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/spline_trajectory.h"
@@ -29,5 +30,10 @@ public:
 private:
   SplineTrajectory trajectory_;
 };
+
+/// The trajectory's waypoints as goal poses for the point-to-point modes: each heading points
+/// to the next waypoint, the last one's is the trajectory's final heading.
+/// \pre !trajectory.empty()
+std::vector<Pose2D> waypointPoses(const SplineTrajectory& trajectory);
 
 }  // namespace diff_drive_nav

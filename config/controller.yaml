@@ -1,0 +1,27 @@
+# controller: the control laws of SPEC 4 and their sequencing. Speed limits (max_linear_speed,
+# max_angular_speed, max_wheel_speed) come from config/robot.yaml. Units: SI, angles in radians.
+mode: tracking              # tracking | point_to_point | lyapunov; re-read at each new task
+rate: 50.0                  # control rate [Hz]
+# point_to_point (SPEC 4.1): v = k_rho rho, omega = k_alpha alpha + k_beta beta. The node refuses
+# to start unless k_rho > 0, k_beta < 0 and k_alpha - k_rho > 0 (the stability conditions).
+k_rho: 1.0                  # [1/s]
+k_alpha: 3.0                # [1/s]
+k_beta: -1.0                # [1/s]
+# lyapunov (SPEC 4.2): v = k_v rho cos(alpha), omega = k_omega alpha + k_v cos(alpha) sin(alpha).
+k_v: 1.0                    # [1/s], > 0
+k_omega: 3.0                # [1/s], > 0
+# tracking (SPEC 4.3): u1 = -k1 e1, u2 = -k4 v_r sinc(e3) e2 - k3 e3.
+k1: 2.0                     # [1/s], > 0
+k3: 4.0                     # [1/s], > 0
+k4: 10.0                    # [1/m^2], > 0
+# Goal reached (zero cmd_vel, latched "reached" on ~state) within both tolerances.
+xy_tolerance: 0.02          # [m]
+yaw_tolerance: 0.03         # [rad]
+reverse_hysteresis: 0.2     # band around |alpha| = pi/2 in which the driving direction is kept [rad]
+start_turn_threshold: 0.5   # turn in place before tracking when the heading is off by more [rad]
+waypoint_tolerance: 0.1     # point modes on a /trajectory: its waypoints count as passed within [m]
+max_linear_acceleration: 1.0   # [m/s^2], 0 = unlimited
+max_angular_acceleration: 4.0  # [rad/s^2], 0 = unlimited
+pose_timeout: 0.5           # a map -> base_link pose older than this stops the robot [s]
+map_frame: map
+base_frame: base_link

@@ -1,0 +1,24 @@
+# What the controller is doing, published on ~state every control cycle while it has a task;
+# latched, so the last message (e.g. phase "reached") stays available.
+Header header                 # stamp: the control cycle; frame_id: the map frame
+string mode                   # ~mode in charge of the task: tracking | point_to_point | lyapunov
+string phase                  # idle | turn_to_start | tracking | approach | align | reached | no_pose
+bool driving_backwards        # the point-to-point law drives in reverse (goal behind)
+# Point-to-point error to the current goal (SPEC 4.1), of the reversed robot when backwards.
+float64 rho                   # distance [m]
+float64 alpha                 # bearing of the goal relative to the driving heading [rad]
+float64 beta                  # heading still to turn after arrival [rad]
+# Tracking error to the reference robot in the robot frame (SPEC 4.3).
+float64 e1                    # along the heading, + = ahead of the reference [m]
+float64 e2                    # across, + = left of the reference [m]
+float64 e3                    # theta - theta_r [rad]
+# The reference robot (tracking phases).
+float64 reference_x           # [m]
+float64 reference_y           # [m]
+float64 reference_theta       # [rad]
+float64 reference_v           # v_r [m/s]
+float64 reference_omega       # omega_r [rad/s]
+# The command sent on cmd_vel.
+float64 v                     # [m/s]
+float64 omega                 # [rad/s]
+bool goal_reached             # the task's goal is reached within the tolerances

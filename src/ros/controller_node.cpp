@@ -1,0 +1,297 @@
+#include "diff_drive_nav/ros/controller_node.h"
+
+#include <geometry_msgs/Twist.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/spline_reference.h"
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/parameters.h"
+#include "diff_drive_nav/ros/trajectory_conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Seconds between repeats of the same warning while a condition lasts.
+constexpr double kWarningPeriod = 2.0;
+
+/// How long a goal in another frame may wait for its transform into the map frame [s].
+constexpr double kGoalTransformTimeout = 0.2;
+
+std::string describe(const ControllerParams& params, const ControllerNodeParams& node)
+{
+  std::ostringstream text;
+  text << "mode=" << toString(params.mode) << ", k_rho=" << params.point_to_point.k_rho
+       << ", k_alpha=" << params.point_to_point.k_alpha
+       << ", k_beta=" << params.point_to_point.k_beta << ", k_v=" << params.lyapunov.k_v
+       << ", k_omega=" << params.lyapunov.k_omega << ", k1=" << params.tracking.k1
+       << ", k3=" << params.tracking.k3 << ", k4=" << params.tracking.k4 << ", rate=" << node.rate
+       << " Hz, xy_tolerance=" << params.xy_tolerance
+       << " m, yaw_tolerance=" << params.yaw_tolerance
+       << " rad, reverse_hysteresis=" << params.reverse_hysteresis
+       << " rad, start_turn_threshold=" << params.start_turn_threshold
+       << " rad, waypoint_tolerance=" << params.waypoint_tolerance
+       << " m, max_linear_acceleration=" << params.limits.acceleration.max_linear
+       << " m/s^2, max_angular_acceleration=" << params.limits.acceleration.max_angular
+       << " rad/s^2, pose_timeout=" << node.pose_timeout << " s, frames " << node.map_frame
+       << " -> " << node.base_frame;
+  return text.str();
+}
+
+ControllerNodeParams loadNodeParams(const ros::NodeHandle& private_nh)
+{
+  ControllerNodeParams params;
+  private_nh.param("rate", params.rate, params.rate);
+  private_nh.param("pose_timeout", params.pose_timeout, params.pose_timeout);
+  private_nh.param("map_frame", params.map_frame, params.map_frame);
+  private_nh.param("base_frame", params.base_frame, params.base_frame);
+  params.validate();
+  return params;
+}
+
+bool isFinite(const Pose2D& pose)
+{
+  return std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
+}
+}  // namespace
+
+void ControllerNodeParams::validate() const
+{
+  requirePositive("rate", rate);
+  requirePositive("pose_timeout", pose_timeout);
+  if (map_frame.empty())
+    throw std::invalid_argument("map_frame = '': must name a frame");
+  if (base_frame.empty())
+    throw std::invalid_argument("base_frame = '': must name a frame");
+}
+
+ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+{
+  ControllerParams params;
+  params.limits = TwistLimits::fromRobot(loadRobotParams(nh, private_nh));
+  std::string mode = toString(params.mode);
+  private_nh.param("mode", mode, mode);
+  params.mode = parseControlMode(mode);
+  PointToPointGains& p2p = params.point_to_point;
+  private_nh.param("k_rho", p2p.k_rho, p2p.k_rho);
+  private_nh.param("k_alpha", p2p.k_alpha, p2p.k_alpha);
+  private_nh.param("k_beta", p2p.k_beta, p2p.k_beta);
+  private_nh.param("k_v", params.lyapunov.k_v, params.lyapunov.k_v);
+  private_nh.param("k_omega", params.lyapunov.k_omega, params.lyapunov.k_omega);
+  private_nh.param("k1", params.tracking.k1, params.tracking.k1);
+  private_nh.param("k3", params.tracking.k3, params.tracking.k3);
+  private_nh.param("k4", params.tracking.k4, params.tracking.k4);
+  private_nh.param("xy_tolerance", params.xy_tolerance, params.xy_tolerance);
+  private_nh.param("yaw_tolerance", params.yaw_tolerance, params.yaw_tolerance);
+  private_nh.param("reverse_hysteresis", params.reverse_hysteresis, params.reverse_hysteresis);
+  private_nh.param("start_turn_threshold", params.start_turn_threshold,
+                   params.start_turn_threshold);
+  private_nh.param("waypoint_tolerance", params.waypoint_tolerance, params.waypoint_tolerance);
+  AccelerationLimits& acceleration = params.limits.acceleration;
+  private_nh.param("max_linear_acceleration", acceleration.max_linear, acceleration.max_linear);
+  private_nh.param("max_angular_acceleration", acceleration.max_angular, acceleration.max_angular);
+  params.validate();
+  return params;
+}
+
+ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : private_nh_(private_nh),
+      node_params_(loadNodeParams(private_nh)),
+      controller_(loadControllerParams(nh, private_nh)),
+      task_mode_(controller_.params().mode),
+      tf_listener_(tf_buffer_)
+{
+  ROS_INFO("controller: %s", describe(controller_.params(), node_params_).c_str());
+  cmd_vel_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+  state_publisher_ = private_nh.advertise<ControllerState>("state", 1, true);
+  trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
+  goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
+  timer_ = nh.createTimer(ros::Duration(1.0 / node_params_.rate), &ControllerNode::onTimer, this);
+}
+
+void ControllerNode::refreshMode()
+{
+  std::string name = toString(controller_.params().mode);
+  private_nh_.getParam("mode", name);
+  try
+  {
+    controller_.setMode(parseControlMode(name));
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("controller: %s; keeping mode %s", error.what(),
+              toString(controller_.params().mode).c_str());
+  }
+  task_mode_ = controller_.params().mode;
+}
+
+void ControllerNode::onTrajectory(const Trajectory& msg)
+{
+  SplineTrajectory trajectory;
+  try
+  {
+    if (!msg.header.frame_id.empty() && msg.header.frame_id != node_params_.map_frame)
+      throw std::invalid_argument("frame '" + msg.header.frame_id + "' is not the map frame '" +
+                                  node_params_.map_frame + "'");
+    trajectory = fromMsg(msg);
+  }
+  catch (const std::invalid_argument& error)
+  {
+    stopRobot(std::string("rejected /trajectory: ") + error.what());
+    return;
+  }
+  if (trajectory.empty())
+  {
+    stopRobot("empty /trajectory");
+    return;
+  }
+  refreshMode();
+  if (task_mode_ == ControlMode::kTracking)
+  {
+    const double final_heading = trajectory.finalHeading();
+    controller_.setTrajectory(std::make_shared<SplineReference>(std::move(trajectory)),
+                              msg.start_time.toSec(), final_heading);
+  }
+  else
+  {
+    controller_.setWaypoints(waypointPoses(trajectory));
+  }
+  active_ = true;
+  ROS_INFO("controller: new trajectory, %zu segments, %.2f s, mode %s", msg.knot_times.size() - 1,
+           msg.knot_times.back(), toString(task_mode_).c_str());
+}
+
+void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
+{
+  Pose2D goal;
+  try
+  {
+    geometry_msgs::PoseStamped in_map = msg;
+    if (!msg.header.frame_id.empty() && msg.header.frame_id != node_params_.map_frame)
+      in_map =
+          tf_buffer_.transform(msg, node_params_.map_frame, ros::Duration(kGoalTransformTimeout));
+    goal = toPose2D(in_map.pose);
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_ERROR("controller: goal in frame '%s' ignored, no transform to '%s': %s",
+              msg.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
+    return;
+  }
+  if (!isFinite(goal))
+  {
+    ROS_ERROR("controller: goal ignored, it is not finite");
+    return;
+  }
+  refreshMode();
+  controller_.setGoal(goal);
+  active_ = true;
+  ROS_INFO("controller: new goal (%.3f, %.3f, %.3f), mode %s", goal.x, goal.y, goal.theta,
+           toString(task_mode_).c_str());
+}
+
+bool ControllerNode::lookUpPose(Pose2D& pose)
+{
+  geometry_msgs::TransformStamped transform;
+  try
+  {
+    transform =
+        tf_buffer_.lookupTransform(node_params_.map_frame, node_params_.base_frame, ros::Time(0));
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_WARN_THROTTLE(kWarningPeriod, "controller: no pose %s -> %s (%s): robot stopped",
+                      node_params_.map_frame.c_str(), node_params_.base_frame.c_str(),
+                      error.what());
+    return false;
+  }
+  const double age = (ros::Time::now() - transform.header.stamp).toSec();
+  if (age > node_params_.pose_timeout)
+  {
+    ROS_WARN_THROTTLE(kWarningPeriod,
+                      "controller: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
+                      "stopped",
+                      node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), age,
+                      node_params_.pose_timeout);
+    return false;
+  }
+  pose = toPose2D(transform.transform);
+  return true;
+}
+
+void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
+{
+  if (!active_)
+    return;
+  Pose2D pose;
+  if (!lookUpPose(pose))
+  {
+    // Hold the task but do not drive blind; ramp up from rest when the pose returns.
+    controller_.resetCommand();
+    publishCommand(Twist2D{});
+    publishState(ControllerOutput{}, "no_pose");
+    return;
+  }
+  const ControllerOutput output = controller_.update(pose, ros::Time::now().toSec());
+  publishCommand(output.command);
+  publishState(output, toString(output.phase));
+  if (output.phase == ControlPhase::kReached || output.phase == ControlPhase::kIdle)
+  {
+    active_ = false;  // the zero just sent stops the robot; stay silent until the next task
+    if (output.goal_reached)
+      ROS_INFO("controller: goal reached at (%.3f, %.3f, %.3f)", pose.x, pose.y, pose.theta);
+  }
+}
+
+void ControllerNode::stopRobot(const std::string& reason)
+{
+  controller_.stop();
+  ROS_WARN("controller: %s: robot stopped", reason.c_str());
+  publishCommand(Twist2D{});
+  publishState(ControllerOutput{}, toString(ControlPhase::kIdle));
+  active_ = false;
+}
+
+void ControllerNode::publishCommand(const Twist2D& command)
+{
+  geometry_msgs::Twist msg = toTwistMsg(command);
+  if (!diff_drive_nav::isFinite(msg))
+  {
+    ROS_ERROR_THROTTLE(kWarningPeriod, "controller: non-finite command replaced by zero");
+    msg = geometry_msgs::Twist();
+  }
+  cmd_vel_publisher_.publish(msg);
+}
+
+void ControllerNode::publishState(const ControllerOutput& output, const std::string& phase)
+{
+  ControllerState state;
+  state.header.stamp = ros::Time::now();
+  state.header.frame_id = node_params_.map_frame;
+  state.mode = toString(task_mode_);
+  state.phase = phase;
+  state.driving_backwards = output.direction == DriveDirection::kBackward;
+  state.rho = output.polar.rho;
+  state.alpha = output.polar.alpha;
+  state.beta = output.polar.beta;
+  state.e1 = output.tracking.e1;
+  state.e2 = output.tracking.e2;
+  state.e3 = output.tracking.e3;
+  state.reference_x = output.reference.pose.x;
+  state.reference_y = output.reference.pose.y;
+  state.reference_theta = output.reference.pose.theta;
+  state.reference_v = output.reference.v;
+  state.reference_omega = output.reference.omega;
+  state.v = output.command.v;
+  state.omega = output.command.omega;
+  state.goal_reached = output.goal_reached;
+  state_publisher_.publish(state);
+}
+
+}  // namespace diff_drive_nav
