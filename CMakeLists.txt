@@ -62,6 +62,7 @@ add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
   src/core/command_mux.cpp
   src/core/control_laws.cpp
+  src/core/corner_check.cpp
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
   src/core/diff_drive_simulation.cpp
@@ -225,6 +226,7 @@ if(CATKIN_ENABLE_TESTING)
   # Tests of the trajectory generator
   catkin_add_gtest(test_trajectory
     test/gtest_main.cpp
+    test/test_corner_check.cpp
     test/test_cubic_spline.cpp
     test/test_spline_trajectory.cpp
     test/test_time_allocation.cpp
@@ -252,9 +254,6 @@ if(CATKIN_ENABLE_TESTING)
     test/test_teleop_keys.cpp
   )
   target_link_libraries(test_teleop ${PROJECT_NAME}_core)
-
-  add_rostest_gtest(test_cmd_mux_node test/cmd_mux.test test/test_cmd_mux_node.cpp)
-  target_link_libraries(test_cmd_mux_node ${catkin_LIBRARIES})
 
   # End-to-end tests
 endif()

@@ -1,0 +1,119 @@
+#include "diff_drive_nav/core/corner_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/core/robot_params.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Travel between two samples of the check, in cells: half a cell cannot jump over one.
+constexpr double kSampleSpacingInCells = 0.5;
+
+Eigen::Vector2d closestPointOnEdge(const Eigen::Vector2d& point, const Eigen::Vector2d& from,
+                                   const Eigen::Vector2d& to)
+{
+  const Eigen::Vector2d edge = to - from;
+  const double along = std::clamp((point - from).dot(edge) / edge.squaredNorm(), 0.0, 1.0);
+  return from + along * edge;
+}
+
+/// Inserts the middle of each offending edge long enough to split; returns how many.
+std::size_t splitOffendingEdges(const std::vector<Deviation>& deviations, double min_split_length,
+                                std::vector<Eigen::Vector2d>& waypoints)
+{
+  std::vector<std::size_t> segments;
+  for (const Deviation& deviation : deviations)
+    if ((waypoints[deviation.segment + 1] - waypoints[deviation.segment]).norm() >=
+        min_split_length)
+      segments.push_back(deviation.segment);
+  // From the back, so the indices of the edges still to split stay valid.
+  std::sort(segments.rbegin(), segments.rend());
+  segments.erase(std::unique(segments.begin(), segments.end()), segments.end());
+  for (std::size_t segment : segments)
+  {
+    const Eigen::Vector2d middle = 0.5 * (waypoints[segment] + waypoints[segment + 1]);
+    waypoints.insert(waypoints.begin() + static_cast<std::ptrdiff_t>(segment) + 1, middle);
+  }
+  return segments.size();
+}
+}  // namespace
+
+void CornerCheckParams::validate() const
+{
+  if (max_corner_rounds < 1)
+    throw std::invalid_argument("max_corner_rounds = " + std::to_string(max_corner_rounds) +
+                                ": must be >= 1");
+  requirePositive("min_split_length", min_split_length);
+}
+
+bool isFree(const OccupancyGrid& grid, const Eigen::Vector2d& point)
+{
+  CellIndex cell;
+  if (!grid.worldToCell(point.x(), point.y(), cell))
+    return false;
+  const std::int8_t value = grid.at(cell);
+  return value >= kFreeCell && value <= kMaxFreeCellValue;
+}
+
+std::vector<Deviation> findDeviations(const SplineTrajectory& trajectory,
+                                      const std::vector<Eigen::Vector2d>& waypoints,
+                                      const OccupancyGrid& grid, double max_linear_speed)
+{
+  requirePositive("max_linear_speed", max_linear_speed);
+  if (waypoints.size() != trajectory.segmentCount() + 1)
+    throw std::invalid_argument("corner check: " + std::to_string(waypoints.size()) +
+                                " waypoints for " + std::to_string(trajectory.segmentCount()) +
+                                " segments");
+  const double step = kSampleSpacingInCells * grid.resolution() / max_linear_speed;
+  std::vector<Deviation> deviations;
+  for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
+  {
+    const double duration = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
+    const CubicSegment& x = trajectory.x().segments()[i];
+    const CubicSegment& y = trajectory.y().segments()[i];
+    const auto samples = static_cast<std::size_t>(std::ceil(duration / step));
+    for (std::size_t k = 0; k <= samples; ++k)
+    {
+      const double s = std::min(duration, step * static_cast<double>(k));
+      const Eigen::Vector2d point(x.value(s), y.value(s));
+      if (!isFree(grid, point) &&
+          isFree(grid, closestPointOnEdge(point, waypoints[i], waypoints[i + 1])))
+      {
+        deviations.push_back({i, point});
+        break;
+      }
+    }
+  }
+  return deviations;
+}
+
+CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& waypoints,
+                                            double final_heading, const TrajectoryLimits& limits,
+                                            const OccupancyGrid& grid,
+                                            const CornerCheckParams& params)
+{
+  params.validate();
+  CollisionFreeFit fit;
+  fit.waypoints = waypoints;
+  fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits);
+  fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
+  while (!fit.remaining.empty() && fit.rounds < params.max_corner_rounds)
+  {
+    const std::size_t inserted =
+        splitOffendingEdges(fit.remaining, params.min_split_length, fit.waypoints);
+    if (inserted == 0)
+      break;
+    fit.inserted_waypoints += inserted;
+    ++fit.rounds;
+    fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits);
+    fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
+  }
+  return fit;
+}
+
+}  // namespace diff_drive_nav
