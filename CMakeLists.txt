@@ -255,5 +255,8 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_teleop ${PROJECT_NAME}_core)
 
+  add_rostest_gtest(test_cmd_mux_node test/cmd_mux.test test/test_cmd_mux_node.cpp)
+  target_link_libraries(test_cmd_mux_node ${catkin_LIBRARIES})
+
   # End-to-end tests
 endif()
