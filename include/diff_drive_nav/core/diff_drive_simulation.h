@@ -1,0 +1,91 @@
+/// \file
+/// The simulated robot, ROS-free: two DC motors, their encoders, the unicycle, and the robot
+/// disc against an occupancy grid. The simulator node and the benchmarks step it.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "diff_drive_nav/core/dc_motor.h"
+#include "diff_drive_nav/core/occupancy_grid.h"
+#include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/types.h"
+#include "diff_drive_nav/core/wheel_encoder.h"
+
+namespace diff_drive_nav
+{
+/// Everything the simulated robot is made of.
+struct SimulationParams
+{
+  RobotParams robot;                    ///< Geometry and robot radius (config/robot.yaml)
+  DcMotorParams motor;                  ///< Both wheel motors
+  EncoderParams encoder;                ///< Both wheel encoders
+  double velocity_noise = 0.0;          ///< Std. dev. of the reported wheel speeds [rad/s], >= 0
+  unsigned seed = 1;                    ///< Seed of the noise generator (runs are repeatable)
+  std::int8_t occupied_threshold = 65;  ///< Map cells >= this are walls (1..100)
+
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
+/// The true state of the simulated robot and what its encoders report.
+class DiffDriveSimulation
+{
+public:
+  DiffDriveSimulation(const SimulationParams& params, const Pose2D& initial_pose);
+
+  /// Sets the map that collisions are checked against (none until the first call).
+  void setMap(const OccupancyGrid& map);
+  bool hasMap() const { return has_map_; }
+
+  /// One physics step with both motor voltages held for dt: exact motor response, the wheel
+  /// angle increments make the step's arc.
+  /// \param voltages  Motor commands [V] (clamped to the supply)
+  /// \param dt        Step length [s], > 0
+  void stepMotors(const WheelVoltages& voltages, double dt);
+
+  /// One step of ideal actuation: the body follows the twist exactly, the wheels with it.
+  /// \param twist  Body twist (v [m/s], omega [rad/s])
+  /// \param dt     Step length [s], > 0
+  void stepTwist(const Twist2D& twist, double dt);
+
+  /// True pose in the map frame.
+  const Pose2D& pose() const { return pose_; }
+  /// True body twist of the last step (zero translation while pushed against a wall).
+  const Twist2D& twist() const { return twist_; }
+  /// True wheel speeds (right, left) [rad/s].
+  const WheelSpeeds& wheelSpeeds() const { return wheel_speeds_; }
+  /// Encoder angles (right, left) [rad]: quantised, with the encoder error.
+  WheelSpeeds encoderPositions() const;
+  /// Encoder angles in whole ticks (right, left); 0 without quantisation.
+  void encoderTicks(std::int64_t& right, std::int64_t& left) const;
+  /// Reported wheel speeds: the true speeds plus the velocity noise [rad/s].
+  WheelSpeeds measuredWheelSpeeds();
+
+  /// True while the robot disc touches a wall (its translation is blocked).
+  bool inCollision() const { return in_collision_; }
+  /// Number of contacts so far (each start of a collision counts once).
+  int contacts() const { return contacts_; }
+  /// True when the disc at this pose overlaps a wall of the map.
+  bool collides(const Pose2D& pose) const;
+
+private:
+  /// Moves the body by one arc (increment of distance [m] and heading [rad]) unless that puts
+  /// the disc into a wall; then only the heading changes (a disc turning in place never hits).
+  void move(const Twist2D& arc, double dt);
+
+  SimulationParams params_;
+  OccupancyGrid map_;
+  bool has_map_ = false;
+  Pose2D pose_;
+  Twist2D twist_;
+  WheelSpeeds wheel_speeds_;
+  WheelEncoder right_encoder_;
+  WheelEncoder left_encoder_;
+  std::mt19937 random_;
+  std::normal_distribution<double> gaussian_{0.0, 1.0};
+  bool in_collision_ = false;
+  int contacts_ = 0;
+};
+
+}  // namespace diff_drive_nav

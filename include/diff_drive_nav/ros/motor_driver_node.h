@@ -1,0 +1,84 @@
+/// \file
+/// The motor driver node: cmd_vel -> wheel-speed PI loops -> motor commands through a backend
+/// (simulator topics or a serial motor board), and wheel odometry from the encoders.
+#pragma once
+
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/core/command_watchdog.h"
+#include "diff_drive_nav/core/motor_backend.h"
+#include "diff_drive_nav/core/wheel_odometry.h"
+#include "diff_drive_nav/core/wheel_speed_controller.h"
+
+namespace diff_drive_nav
+{
+/// The driver's parameters (config/motor_driver.yaml); the robot's come from robot.yaml.
+struct MotorDriverParams
+{
+  std::string backend = "sim";      ///< "sim" (wheel_cmd / wheel_states) or "serial"
+  double rate = 100.0;              ///< Control loop rate [Hz], > 0
+  double cmd_timeout = 0.5;         ///< No cmd_vel for this long -> stop [s], > 0
+  double encoder_timeout = 0.25;    ///< No encoder data for this long -> motors to zero [s], > 0
+  PiParams pi;                      ///< ~kp, ~ki, ~max_voltage (output limit), ~feed_forward
+  AccelerationLimits acceleration;  ///< ~max_linear_acceleration, ~max_angular_acceleration
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string right_joint = "right_wheel_joint";
+  std::string left_joint = "left_wheel_joint";
+  bool publish_tf = true;  ///< Broadcast odom -> base_link
+  std::array<double, 6> pose_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-2}};   ///< Diagonal
+  std::array<double, 6> twist_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-2}};  ///< Diagonal
+  // Serial backend
+  std::string port = "/dev/ttyUSB0";  ///< Serial device of the motor board
+  int baud = 115200;                  ///< Line speed [bit/s]
+  int ticks_per_revolution = 4096;    ///< Encoder ticks per wheel revolution (board's count), > 0
+  double reconnect_period = 1.0;      ///< Retry period while the port is gone [s], > 0
+
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
+class MotorDriverNode
+{
+public:
+  /// Reads and validates the parameters, opens the backend, starts the control loop.
+  /// \throws std::invalid_argument on a bad parameter
+  MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+  ~MotorDriverNode();
+
+private:
+  void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void onTimer(const ros::TimerEvent& event);
+  void integrateSamples();
+  void publishOdometry(const EncoderSample& sample);
+  void stopMotors();
+
+  MotorDriverParams params_;
+  RobotParams robot_;
+  std::unique_ptr<MotorBackend> backend_;
+  std::unique_ptr<WheelSpeedController> controller_;
+  WheelOdometry odometry_;
+  CommandWatchdog watchdog_;
+  Twist2D command_;
+
+  std::vector<EncoderSample> samples_;
+  EncoderSample last_sample_;
+  bool has_sample_ = false;
+  double last_sample_received_ = 0.0;  ///< Driver clock when the last sample arrived [s]
+  bool encoder_lost_ = false;
+  double last_step_ = 0.0;
+
+  ros::Subscriber cmd_vel_sub_;
+  ros::Publisher odom_pub_, joint_states_pub_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  ros::Timer timer_;
+};
+
+}  // namespace diff_drive_nav

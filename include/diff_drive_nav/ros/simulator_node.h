@@ -1,0 +1,105 @@
+/// \file
+/// The simulator node: steps the simulated robot (DiffDriveSimulation) at a fixed physics rate
+/// and stands in for the hardware and for localisation (CONTRACT.md, REP 105).
+#pragma once
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "diff_drive_nav/WheelCmd.h"
+#include "diff_drive_nav/core/diff_drive_simulation.h"
+
+namespace diff_drive_nav
+{
+/// The simulator's own parameters (config/simulator.yaml); the robot's come from robot.yaml.
+struct SimulatorParams
+{
+  std::string mode = "motors";      ///< "motors" (wheel_cmd -> DC motors) or "ideal" (cmd_vel)
+  Pose2D initial_pose;              ///< ~x [m], ~y [m], ~theta [rad] in the map frame
+  double physics_rate = 400.0;      ///< Physics steps per simulated second [Hz], >= 200
+  double wheel_state_rate = 200.0;  ///< /wheel_states rate [Hz], <= physics_rate
+  double ground_truth_rate = 50.0;  ///< ~ground_truth and ~collision rate [Hz]
+  double trail_rate = 2.0;          ///< ~trail publishing rate [Hz]
+  double trail_spacing = 0.02;      ///< Distance between trail poses [m]
+  int trail_max_poses = 20000;      ///< Oldest trail poses are dropped beyond this
+  double real_time_factor = 1.0;    ///< Simulated seconds per wall second (use_sim_time only)
+  double wheel_cmd_timeout =
+      0.5;                   ///< No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
+  double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  SimulationParams simulation;  ///< Motors, encoders, noise, robot
+
+  bool ideal() const { return mode == "ideal"; }
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
+class SimulatorNode
+{
+public:
+  /// Reads and validates the parameters, then starts the physics loop.
+  /// \throws std::invalid_argument on a bad parameter
+  SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+
+private:
+  void onWallTick(const ros::WallTimerEvent& event);
+  void step();
+  void publishWheelStates();
+  void publishGroundTruth();
+  void publishIdealOdometry();
+  void publishMapToOdom(const ros::Time& stamp, const Pose2D& odom_pose);
+  void updateTrail();
+  void onWheelCmd(const WheelCmd::ConstPtr& msg);
+  void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  /// The true pose at (or nearest to) a stamp, from the recent history.
+  Pose2D truePoseAt(const ros::Time& stamp) const;
+
+  SimulatorParams params_;
+  std::unique_ptr<DiffDriveSimulation> simulation_;
+  bool use_sim_time_ = false;
+  double dt_ = 0.0;
+  ros::Time time_;            ///< Simulated time of the current state
+  ros::WallTime wall_start_;  ///< Wall time of step 0 of the current pacing anchor
+  ros::Time time_start_;      ///< Simulated time at wall_start_
+  long long steps_ = 0;       ///< Physics steps since the pacing anchor
+  long long total_steps_ = 0;
+  int wheel_state_every_ = 1;
+  int ground_truth_every_ = 1;
+  int trail_every_ = 1;
+
+  WheelVoltages voltages_;
+  ros::Time last_wheel_cmd_;
+  bool wheel_cmd_timed_out_ = true;
+  Twist2D cmd_vel_;
+  ros::Time last_cmd_vel_;
+  bool had_cmd_vel_ = false;
+  bool odom_received_ = false;
+  bool collision_reported_ = false;
+
+  struct Stamped
+  {
+    ros::Time stamp;
+    Pose2D pose;
+  };
+  std::deque<Stamped> history_;
+  nav_msgs::Path trail_;
+
+  ros::Publisher clock_pub_, wheel_states_pub_, ground_truth_pub_, collision_pub_, trail_pub_;
+  ros::Publisher odom_pub_, joint_states_pub_;  // ideal mode: stands in for the driver
+  ros::Subscriber wheel_cmd_sub_, cmd_vel_sub_, map_sub_, odom_sub_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,98 @@
+#include "diff_drive_nav/core/diff_drive_simulation.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/core/footprint.h"
+#include "diff_drive_nav/core/kinematics.h"
+
+namespace diff_drive_nav
+{
+void SimulationParams::validate() const
+{
+  robot.validate();
+  motor.validate();
+  encoder.validate();
+  requireNonNegative("velocity_noise", velocity_noise);
+  if (occupied_threshold < 1 || occupied_threshold > 100)
+    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
+                                ": must be in 1..100");
+}
+
+DiffDriveSimulation::DiffDriveSimulation(const SimulationParams& params, const Pose2D& initial_pose)
+    : params_(params),
+      pose_(initial_pose),
+      right_encoder_(params.encoder),
+      left_encoder_(params.encoder),
+      random_(params.seed)
+{
+  params_.validate();
+}
+
+void DiffDriveSimulation::setMap(const OccupancyGrid& map)
+{
+  map_ = map;
+  has_map_ = true;
+}
+
+bool DiffDriveSimulation::collides(const Pose2D& pose) const
+{
+  return has_map_ && discHitsObstacle(map_, pose.x, pose.y, params_.robot.robot_radius,
+                                      params_.occupied_threshold);
+}
+
+void DiffDriveSimulation::stepMotors(const WheelVoltages& voltages, double dt)
+{
+  const MotorStep right = stepMotor(params_.motor, wheel_speeds_.right, voltages.right, dt);
+  const MotorStep left = stepMotor(params_.motor, wheel_speeds_.left, voltages.left, dt);
+  wheel_speeds_ = {right.speed, left.speed};
+  right_encoder_.advance(right.angle, random_);
+  left_encoder_.advance(left.angle, random_);
+  // The forward kinematics are linear: applied to the exact angle increments they give the
+  // step's arc length and turn.
+  move(forwardKinematics(params_.robot.geometry(), {right.angle, left.angle}), dt);
+}
+
+void DiffDriveSimulation::stepTwist(const Twist2D& twist, double dt)
+{
+  wheel_speeds_ = inverseKinematics(params_.robot.geometry(), twist);
+  right_encoder_.advance(wheel_speeds_.right * dt, random_);
+  left_encoder_.advance(wheel_speeds_.left * dt, random_);
+  move({twist.v * dt, twist.omega * dt}, dt);
+}
+
+void DiffDriveSimulation::move(const Twist2D& arc, double dt)
+{
+  Pose2D next = integrateUnicycle(pose_, arc, 1.0);
+  const bool blocked = collides(next) && !collides(pose_);  // one already inside may move out
+  if (blocked)
+  {
+    next = {pose_.x, pose_.y, integrateUnicycle(pose_, {0.0, arc.omega}, 1.0).theta};
+    if (!in_collision_)
+      ++contacts_;
+  }
+  in_collision_ = blocked || collides(next);
+  twist_ = {blocked ? 0.0 : arc.v / dt, arc.omega / dt};
+  pose_ = next;
+}
+
+WheelSpeeds DiffDriveSimulation::encoderPositions() const
+{
+  return {right_encoder_.position(), left_encoder_.position()};
+}
+
+void DiffDriveSimulation::encoderTicks(std::int64_t& right, std::int64_t& left) const
+{
+  right = right_encoder_.ticks();
+  left = left_encoder_.ticks();
+}
+
+WheelSpeeds DiffDriveSimulation::measuredWheelSpeeds()
+{
+  if (params_.velocity_noise <= 0.0)
+    return wheel_speeds_;
+  return {wheel_speeds_.right + params_.velocity_noise * gaussian_(random_),
+          wheel_speeds_.left + params_.velocity_noise * gaussian_(random_)};
+}
+
+}  // namespace diff_drive_nav

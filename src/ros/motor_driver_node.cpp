@@ -1,0 +1,241 @@
+#include "diff_drive_nav/ros/motor_driver_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/JointState.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/parameters.h"
+#include "diff_drive_nav/ros/serial_motor_backend_factory.h"
+#include "diff_drive_nav/ros/sim_motor_backend.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Reads a 6-element covariance diagonal; the fallback when the parameter is absent.
+std::array<double, 6> readDiagonal(const ros::NodeHandle& private_nh, const std::string& name,
+                                   const std::array<double, 6>& fallback)
+{
+  std::vector<double> values;
+  if (!private_nh.getParam(name, values))
+    return fallback;
+  if (values.size() != 6)
+    throw std::invalid_argument(name + ": must list 6 values (x, y, z, roll, pitch, yaw)");
+  std::array<double, 6> diagonal{};
+  std::copy(values.begin(), values.end(), diagonal.begin());
+  return diagonal;
+}
+
+template <typename Covariance>
+void fillDiagonal(Covariance& covariance, const std::array<double, 6>& diagonal)
+{
+  std::fill(covariance.begin(), covariance.end(), 0.0);
+  for (std::size_t i = 0; i < 6; ++i)
+    covariance[i * 7] = diagonal[i];
+}
+}  // namespace
+
+void MotorDriverParams::validate() const
+{
+  if (backend != "sim" && backend != "serial")
+    throw std::invalid_argument("backend = " + backend + ": must be sim or serial");
+  requirePositive("rate", rate);
+  requirePositive("cmd_timeout", cmd_timeout);
+  requirePositive("encoder_timeout", encoder_timeout);
+  pi.validate();
+  acceleration.validate();
+  for (std::size_t i = 0; i < 6; ++i)
+  {
+    requireNonNegative("pose_covariance_diagonal", pose_covariance[i]);
+    requireNonNegative("twist_covariance_diagonal", twist_covariance[i]);
+  }
+  if (baud <= 0)
+    throw std::invalid_argument("baud = " + std::to_string(baud) + ": must be > 0");
+  if (ticks_per_revolution <= 0)
+    throw std::invalid_argument("ticks_per_revolution = " + std::to_string(ticks_per_revolution) +
+                                ": must be > 0");
+  requirePositive("reconnect_period", reconnect_period);
+}
+
+MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : robot_(loadRobotParams(nh, private_nh)),
+      odometry_(robot_.geometry()),
+      watchdog_(MotorDriverParams().cmd_timeout)
+{
+  const MotorDriverParams defaults;
+  MotorDriverParams& p = params_;
+  p.backend = private_nh.param("backend", defaults.backend);
+  p.rate = private_nh.param("rate", defaults.rate);
+  p.cmd_timeout = private_nh.param("cmd_timeout", defaults.cmd_timeout);
+  p.encoder_timeout = private_nh.param("encoder_timeout", defaults.encoder_timeout);
+  p.pi.kp = private_nh.param("kp", defaults.pi.kp);
+  p.pi.ki = private_nh.param("ki", defaults.pi.ki);
+  p.pi.output_limit = private_nh.param("max_voltage", defaults.pi.output_limit);
+  p.pi.feed_forward = private_nh.param("feed_forward", defaults.pi.feed_forward);
+  p.acceleration.max_linear =
+      private_nh.param("max_linear_acceleration", defaults.acceleration.max_linear);
+  p.acceleration.max_angular =
+      private_nh.param("max_angular_acceleration", defaults.acceleration.max_angular);
+  p.odom_frame = private_nh.param("odom_frame", defaults.odom_frame);
+  p.base_frame = private_nh.param("base_frame", defaults.base_frame);
+  p.right_joint = private_nh.param("right_joint", defaults.right_joint);
+  p.left_joint = private_nh.param("left_joint", defaults.left_joint);
+  p.publish_tf = private_nh.param("publish_tf", defaults.publish_tf);
+  p.pose_covariance =
+      readDiagonal(private_nh, "pose_covariance_diagonal", defaults.pose_covariance);
+  p.twist_covariance =
+      readDiagonal(private_nh, "twist_covariance_diagonal", defaults.twist_covariance);
+  p.port = private_nh.param("port", defaults.port);
+  p.baud = private_nh.param("baud", defaults.baud);
+  p.ticks_per_revolution = private_nh.param("ticks_per_revolution", defaults.ticks_per_revolution);
+  p.reconnect_period = private_nh.param("reconnect_period", defaults.reconnect_period);
+  p.validate();
+
+  controller_ = std::make_unique<WheelSpeedController>(robot_, p.pi, p.acceleration);
+  watchdog_ = CommandWatchdog(p.cmd_timeout);
+  if (p.backend == "sim")
+    backend_ = std::make_unique<SimMotorBackend>(nh, p.right_joint, p.left_joint);
+  else
+    backend_ = makeSerialMotorBackend(p);
+
+  std::ostringstream log;
+  log << "backend=" << p.backend << (p.backend == "serial" ? " port=" + p.port : "") << ", rate "
+      << p.rate << " Hz, kp=" << p.pi.kp << " V s/rad, ki=" << p.pi.ki
+      << " V/rad, feed_forward=" << p.pi.feed_forward << " V s/rad, max_voltage "
+      << p.pi.output_limit << " V, cmd_timeout " << p.cmd_timeout << " s, encoder_timeout "
+      << p.encoder_timeout << " s, acceleration limits " << p.acceleration.max_linear << " m/s^2 "
+      << p.acceleration.max_angular << " rad/s^2 (0 = off); " << describe(robot_);
+  ROS_INFO("%s: %s", ros::this_node::getName().c_str(), log.str().c_str());
+
+  odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
+  joint_states_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
+  cmd_vel_sub_ = nh.subscribe("cmd_vel", 10, &MotorDriverNode::onCmdVel, this,
+                              ros::TransportHints().tcpNoDelay());
+  timer_ = nh.createTimer(ros::Duration(1.0 / p.rate), &MotorDriverNode::onTimer, this);
+}
+
+MotorDriverNode::~MotorDriverNode()
+{
+  if (backend_)
+    backend_->command(WheelVoltages());  // leave the motors off
+}
+
+void MotorDriverNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
+{
+  if (!isFinite(*msg))
+  {
+    ROS_WARN_THROTTLE(1.0, "%s: non-finite cmd_vel dropped", ros::this_node::getName().c_str());
+    return;
+  }
+  command_ = toTwist2D(*msg);
+  watchdog_.feed(ros::Time::now().toSec());
+}
+
+void MotorDriverNode::onTimer(const ros::TimerEvent&)
+{
+  const double now = ros::Time::now().toSec();
+  const double period = 1.0 / params_.rate;
+  const double dt = last_step_ > 0.0 ? std::clamp(now - last_step_, 0.0, 5.0 * period) : period;
+  last_step_ = now;
+
+  integrateSamples();
+  if (!has_sample_ || now - last_sample_received_ > params_.encoder_timeout)
+  {
+    if (!has_sample_)
+    {
+      ROS_WARN_THROTTLE(5.0, "%s: waiting for encoder data (%s)", ros::this_node::getName().c_str(),
+                        backend_->status().c_str());
+    }
+    else
+    {
+      if (!encoder_lost_)
+        ROS_ERROR("%s: no encoder data for %g s: motors commanded to zero (%s)",
+                  ros::this_node::getName().c_str(), params_.encoder_timeout,
+                  backend_->status().c_str());
+      encoder_lost_ = true;
+      ROS_ERROR_THROTTLE(5.0, "%s: still no encoder data (%s)", ros::this_node::getName().c_str(),
+                         backend_->status().c_str());
+    }
+    stopMotors();
+    return;
+  }
+  if (encoder_lost_)
+  {
+    ROS_INFO("%s: encoder data is back", ros::this_node::getName().c_str());
+    encoder_lost_ = false;
+  }
+
+  Twist2D command = command_;
+  if (watchdog_.expired(now))
+  {
+    if (watchdog_.justExpired(now))
+    {
+      ROS_WARN_THROTTLE(1.0, "%s: no cmd_vel for %g s: stopping", ros::this_node::getName().c_str(),
+                        params_.cmd_timeout);
+      controller_->reset();  // set-points to zero at once, integrators cleared
+    }
+    command = Twist2D();
+  }
+  backend_->command(controller_->update(command, last_sample_.velocity, dt));
+}
+
+void MotorDriverNode::integrateSamples()
+{
+  samples_.clear();
+  backend_->takeSamples(samples_);
+  if (samples_.empty())
+    return;
+  for (const EncoderSample& sample : samples_)
+  {
+    odometry_.update(sample.position, has_sample_ ? sample.stamp - last_sample_.stamp : 0.0);
+    last_sample_ = sample;
+    has_sample_ = true;
+  }
+  last_sample_received_ = ros::Time::now().toSec();
+  publishOdometry(last_sample_);
+}
+
+void MotorDriverNode::publishOdometry(const EncoderSample& sample)
+{
+  const ros::Time stamp(sample.stamp);
+  nav_msgs::Odometry odom;
+  odom.header.stamp = stamp;
+  odom.header.frame_id = params_.odom_frame;
+  odom.child_frame_id = params_.base_frame;
+  odom.pose.pose = toPoseMsg(odometry_.pose());
+  // Body-frame twist from the measured wheel speeds (smoother than differenced ticks).
+  odom.twist.twist = toTwistMsg(forwardKinematics(robot_.geometry(), sample.velocity));
+  fillDiagonal(odom.pose.covariance, params_.pose_covariance);
+  fillDiagonal(odom.twist.covariance, params_.twist_covariance);
+  odom_pub_.publish(odom);
+
+  if (params_.publish_tf)
+  {
+    geometry_msgs::TransformStamped transform;
+    transform.header = odom.header;
+    transform.child_frame_id = params_.base_frame;
+    transform.transform = toTransformMsg(odometry_.pose());
+    tf_broadcaster_.sendTransform(transform);
+  }
+
+  sensor_msgs::JointState joints;
+  joints.header.stamp = stamp;
+  joints.name = {params_.left_joint, params_.right_joint};
+  joints.position = {sample.position.left, sample.position.right};
+  joints.velocity = {sample.velocity.left, sample.velocity.right};
+  joint_states_pub_.publish(joints);
+}
+
+void MotorDriverNode::stopMotors()
+{
+  controller_->reset();
+  backend_->command(WheelVoltages());
+}
+
+}  // namespace diff_drive_nav
