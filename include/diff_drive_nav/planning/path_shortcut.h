@@ -1,0 +1,32 @@
+/// \file
+/// Deterministic shortcutting of a polyline path: every shortcut is accepted only when the given
+/// segment check passes, so the result is as collision-free as the check.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "diff_drive_nav/planning/prm_planner.h"
+
+namespace diff_drive_nav
+{
+/// True when the straight segment between two points is free.
+using SegmentCheck = std::function<bool(const Point2D& from, const Point2D& to)>;
+
+/// Greedy shortcut: from each kept point, jump to the farthest later point the check can see.
+/// Endpoints are kept; the length never grows (each jump replaces a sub-path by a chord).
+std::vector<Point2D> shortcutPath(const std::vector<Point2D>& path, const SegmentCheck& is_free);
+
+/// shortcutPath, then up to max_rounds times {cut every corner as far as the check allows (by
+/// half of its segments, or a quarter, ...); shortcutPath}, until a round shortens the path by
+/// less than relative_tolerance. Corner cuts let the path leave the roadmap's vertices and pull
+/// it taut around obstacle corners, towards the shortest path in the homotopy class.
+/// \param max_rounds          Rounds, >= 0 (0: one plain shortcutPath)
+/// \param relative_tolerance  Stop when a round gains less than this fraction of the length
+std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
+                                  int max_rounds, double relative_tolerance = 1e-4);
+
+/// Length of a polyline [m].
+double polylineLength(const std::vector<Point2D>& path);
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,55 @@
+/// \file
+/// OMPL's validity checker and motion validator on an occupancy grid (internal to the planning
+/// library). States are points in grid coordinates [cells] (see OccupancyGrid::worldToGrid).
+#pragma once
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/StateValidityChecker.h>
+
+#include <functional>
+
+#include "diff_drive_nav/core/occupancy_grid.h"
+
+namespace diff_drive_nav
+{
+/// Which cell values a point may occupy.
+using CellPredicate = std::function<bool(std::int8_t value)>;
+
+/// True when (grid_x, grid_y) [cells] lies in a cell of the grid that passes is_allowed.
+bool isPointAllowed(const OccupancyGrid& grid, double grid_x, double grid_y,
+                    const CellPredicate& is_allowed);
+
+/// True when every cell the segment touches (supercover) is on the grid and passes is_allowed.
+bool isSegmentAllowed(const OccupancyGrid& grid, double x0, double y0, double x1, double y1,
+                      const CellPredicate& is_allowed);
+
+/// A state is valid when its cell is free in the inflated grid.
+class GridValidityChecker : public ompl::base::StateValidityChecker
+{
+public:
+  GridValidityChecker(const ompl::base::SpaceInformationPtr& si, const OccupancyGrid& grid);
+  bool isValid(const ompl::base::State* state) const override;
+
+private:
+  const OccupancyGrid& grid_;
+};
+
+/// A motion is valid when every cell its straight segment touches is free: no cell is skipped,
+/// whatever the segment's length or the grid's resolution.
+class SupercoverMotionValidator : public ompl::base::MotionValidator
+{
+public:
+  SupercoverMotionValidator(const ompl::base::SpaceInformationPtr& si, const OccupancyGrid& grid);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  /// Also reports the last valid state, found by bisection to kLastValidFractionTolerance.
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+
+private:
+  const OccupancyGrid& grid_;
+};
+
+/// The free cells of an inflated grid.
+bool isFreeValue(std::int8_t value);
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,325 @@
+// The map loader against map_server's rules, on small maps the test writes itself, plus the
+// package's default map and the third-party benchmark maps.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/io/map_loader.h"
+#include "diff_drive_nav/io/png_writer.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kExact = 1e-12;
+
+/// A fresh folder for the files of one test.
+std::string makeTempFolder()
+{
+  std::string pattern = testing::TempDir() + "/test_maps_XXXXXX";
+  const char* folder = mkdtemp(&pattern[0]);
+  return folder ? folder : testing::TempDir();
+}
+
+void writeFile(const std::string& path, const std::string& content)
+{
+  std::ofstream(path, std::ios::binary) << content;
+}
+
+/// A binary 8-bit PGM, rows top to bottom.
+void writePgm(const std::string& path, int width, int height, const std::vector<int>& pixels)
+{
+  std::string content = "P5\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n";
+  for (int p : pixels)
+    content.push_back(static_cast<char>(p));
+  writeFile(path, content);
+}
+
+std::string yamlText(const std::string& image, const std::string& extra = "",
+                     const std::string& thresholds = "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+{
+  return "image: " + image + "\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n" +
+         thresholds + extra;
+}
+
+class MapLoaderTest : public testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    folder_ = makeTempFolder();
+    // Image rows top to bottom: black, map_server free (254), unknown grey (205) / three greys
+    // inside the thresholds / white.
+    writePgm(folder_ + "/small.pgm", 3, 2, {0, 254, 205, 100, 140, 255});
+  }
+
+  /// Loads small.pgm through a YAML with the given extra lines.
+  OccupancyGrid load(const std::string& extra,
+                     const std::string& thresholds = "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+  {
+    const std::string yaml = folder_ + "/small.yaml";
+    writeFile(yaml, yamlText("small.pgm", extra, thresholds));
+    return loadMapYaml(yaml);
+  }
+
+  std::string folder_;
+};
+
+// Image row 0 is the top of the map: grid row height - 1.
+int at(const OccupancyGrid& grid, int image_col, int image_row)
+{
+  return grid.at({image_col, grid.height() - 1 - image_row});
+}
+
+TEST_F(MapLoaderTest, TrinaryModeThresholdsTheOccupancy)
+{
+  const OccupancyGrid grid = load("mode: trinary\n");
+  ASSERT_EQ(grid.width(), 3);
+  ASSERT_EQ(grid.height(), 2);
+  EXPECT_EQ(at(grid, 0, 0), kOccupiedCell);  // occupancy 1.0
+  EXPECT_EQ(at(grid, 1, 0), kFreeCell);      // 1 / 255 < free_thresh
+  EXPECT_EQ(at(grid, 2, 0), kUnknownCell);   // 50 / 255 = 0.19608 > free_thresh = 0.196
+  EXPECT_EQ(at(grid, 0, 1), kUnknownCell);   // 155 / 255 = 0.608 < occupied_thresh
+  EXPECT_EQ(at(grid, 1, 1), kUnknownCell);
+  EXPECT_EQ(at(grid, 2, 1), kFreeCell);
+}
+
+TEST_F(MapLoaderTest, ModeDefaultsToTrinary)
+{
+  const OccupancyGrid grid = load("");
+  EXPECT_EQ(at(grid, 1, 1), kUnknownCell);
+}
+
+TEST_F(MapLoaderTest, NegateSwapsBlackAndWhite)
+{
+  const std::string yaml = folder_ + "/negated.yaml";
+  std::string text = yamlText("small.pgm");
+  text.replace(text.find("negate: 0"), 9, "negate: 1");
+  writeFile(yaml, text);
+  const OccupancyGrid negated = loadMapYaml(yaml);
+  EXPECT_EQ(at(negated, 0, 0), kFreeCell);      // black is free
+  EXPECT_EQ(at(negated, 2, 1), kOccupiedCell);  // white is occupied
+  EXPECT_EQ(at(negated, 1, 0), kOccupiedCell);  // 254 -> occupancy 254 / 255
+}
+
+TEST_F(MapLoaderTest, ScaleModeMapsTheUnknownBandTo1To99)
+{
+  // Pixel 140: occupancy 115 / 255 = 0.45098; (0.45098 - 0.2) / (0.6 - 0.2) = 0.62745;
+  // 1 + 98 * 0.62745 = 62.49 -> 62 (map_server truncates).
+  const OccupancyGrid grid = load("mode: scale\n", "occupied_thresh: 0.6\nfree_thresh: 0.2\n");
+  EXPECT_EQ(at(grid, 1, 1), 62);
+  EXPECT_EQ(at(grid, 0, 0), kOccupiedCell);
+  EXPECT_EQ(at(grid, 2, 1), kFreeCell);
+}
+
+TEST_F(MapLoaderTest, RawModeStoresThePixelAsInt8)
+{
+  const OccupancyGrid grid = load("mode: raw\n");
+  EXPECT_EQ(at(grid, 0, 0), 0);
+  EXPECT_EQ(at(grid, 0, 1), 100);
+  EXPECT_EQ(at(grid, 1, 1), static_cast<std::int8_t>(140));
+  EXPECT_EQ(at(grid, 2, 1), static_cast<std::int8_t>(255));  // -1, as map_server gives
+}
+
+TEST_F(MapLoaderTest, OriginWithYawAndResolution)
+{
+  const std::string yaml = folder_ + "/rotated.yaml";
+  writeFile(yaml,
+            "image: small.pgm\nresolution: 0.25\norigin: [1.5, -2.0, 1.5707963267948966]\n"
+            "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const OccupancyGrid grid = loadMapYaml(yaml);
+  EXPECT_NEAR(grid.resolution(), 0.25, kExact);
+  EXPECT_NEAR(grid.origin().x, 1.5, kExact);
+  EXPECT_NEAR(grid.origin().y, -2.0, kExact);
+  EXPECT_NEAR(grid.origin().theta, M_PI / 2.0, kExact);
+  // The lower-left pixel (image row 1, col 0) is cell (0, 0), at the origin rotated by 90 deg.
+  double x = 0.0, y = 0.0;
+  grid.cellCenter({0, 0}, x, y);
+  EXPECT_NEAR(x, 1.5 - 0.125, kExact);
+  EXPECT_NEAR(y, -2.0 + 0.125, kExact);
+}
+
+TEST_F(MapLoaderTest, AbsoluteImagePath)
+{
+  const std::string yaml = folder_ + "/sub_absolute.yaml";
+  writeFile(yaml, yamlText(folder_ + "/small.pgm"));
+  EXPECT_EQ(loadMapYaml(yaml).width(), 3);
+}
+
+TEST_F(MapLoaderTest, ColourPngAveragesTheChannels)
+{
+  RgbImage image(2, 1);
+  image.set(0, 0, 255, 0, 0);    // mean 85: occupancy 0.667 > 0.65
+  image.set(1, 0, 0, 255, 255);  // mean 170: occupancy 0.333, unknown
+  writePng(folder_ + "/colour.png", image);
+  const std::string yaml = folder_ + "/colour.yaml";
+  writeFile(yaml, yamlText("colour.png"));
+  const OccupancyGrid grid = loadMapYaml(yaml);
+  ASSERT_EQ(grid.width(), 2);
+  EXPECT_EQ(grid.at({0, 0}), kOccupiedCell);
+  EXPECT_EQ(grid.at({1, 0}), kUnknownCell);
+}
+
+/// The message of the std::invalid_argument that loading throws ("" when it does not throw).
+std::string loadError(const std::string& yaml)
+{
+  try
+  {
+    loadMapYaml(yaml);
+  }
+  catch (const std::invalid_argument& error)
+  {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_F(MapLoaderTest, ErrorsNameTheFileAndTheField)
+{
+  const std::string yaml = folder_ + "/bad.yaml";
+  const std::string good = yamlText("small.pgm");
+  struct Case
+  {
+    std::string text;
+    std::string field;
+  };
+  auto without = [&](const std::string& key)
+  {
+    std::string text = good;
+    const std::size_t begin = text.find(key + ":");
+    text.erase(begin, text.find('\n', begin) + 1 - begin);
+    return text;
+  };
+  const std::vector<Case> cases = {
+      {without("image"), "image"},
+      {without("resolution"), "resolution"},
+      {without("origin"), "origin"},
+      {without("negate"), "negate"},
+      {without("occupied_thresh"), "occupied_thresh"},
+      {without("free_thresh"), "free_thresh"},
+      {yamlText("small.pgm", "mode: fancy\n"), "mode"},
+      {yamlText("missing.pgm"), "missing.pgm"},
+      {yamlText("small.pgm", "", "occupied_thresh: 0.3\nfree_thresh: 0.5\n"), "free_thresh"},
+      {yamlText("small.pgm", "", "occupied_thresh: 1.5\nfree_thresh: 0.5\n"), "occupied_thresh"},
+      {"image: small.pgm\nresolution: 0\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+       "free_thresh: 0.196\n",
+       "resolution"},
+      {"image: small.pgm\nresolution: 0.1\norigin: [0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+       "free_thresh: 0.196\n",
+       "origin"},
+      {"image: [unclosed\n", "YAML"},
+  };
+  for (const Case& c : cases)
+  {
+    writeFile(yaml, c.text);
+    const std::string message = loadError(yaml);
+    EXPECT_NE(message.find(yaml), std::string::npos) << c.field << ": " << message;
+    EXPECT_NE(message.find(c.field), std::string::npos) << c.field << ": " << message;
+  }
+  EXPECT_NE(loadError(folder_ + "/nonexistent.yaml").find("nonexistent.yaml"), std::string::npos);
+}
+
+TEST_F(MapLoaderTest, AnImageThatIsNoImageIsAnError)
+{
+  writeFile(folder_ + "/garbage.pgm", "this is not an image");
+  const std::string yaml = folder_ + "/garbage.yaml";
+  writeFile(yaml, yamlText("garbage.pgm"));
+  EXPECT_NE(loadError(yaml).find("garbage.pgm"), std::string::npos);
+}
+
+TEST_F(MapLoaderTest, MovingAiMapRowsAreFlippedAndCrlfIsAccepted)
+{
+  const std::string path = folder_ + "/small.map";
+  writeFile(path, "type octile\r\nheight 2\r\nwidth 3\r\nmap\r\n.@T\r\nGSW\r\n");
+  const OccupancyGrid grid = loadMovingAiMap(path, 0.5);
+  ASSERT_EQ(grid.width(), 3);
+  ASSERT_EQ(grid.height(), 2);
+  EXPECT_NEAR(grid.resolution(), 0.5, kExact);
+  // File row 0 is the top: grid row 1.
+  EXPECT_EQ(grid.at({0, 1}), kFreeCell);
+  EXPECT_EQ(grid.at({1, 1}), kOccupiedCell);
+  EXPECT_EQ(grid.at({2, 1}), kOccupiedCell);
+  EXPECT_EQ(grid.at({0, 0}), kFreeCell);
+  EXPECT_EQ(grid.at({1, 0}), kFreeCell);
+  EXPECT_EQ(grid.at({2, 0}), kOccupiedCell);
+}
+
+TEST_F(MapLoaderTest, MovingAiErrorsNameTheProblem)
+{
+  const std::string path = folder_ + "/bad.map";
+  auto error = [&](const std::string& text)
+  {
+    writeFile(path, text);
+    try
+    {
+      loadMovingAiMap(path);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("type octile\nheight 1\nwidth 2\nmap\n.x\n").find("unknown symbol 'x'"),
+            std::string::npos);
+  EXPECT_NE(error("type octile\nheight 2\nwidth 2\nmap\n..\n").find("map row 1"),
+            std::string::npos);
+  EXPECT_NE(error("type octile\nheight 1\nwidth 3\nmap\n..\n").find("width 3"), std::string::npos);
+  EXPECT_NE(error("type octile\nwidth 2\n").find("height"), std::string::npos);
+}
+
+TEST(MapPublisherParams, RequiresAMapFile)
+{
+  MapPublisherParams params;
+  EXPECT_THROW(params.validate(), std::invalid_argument);
+  params.map_file = "map.yaml";
+  EXPECT_NO_THROW(params.validate());
+  params.frame_id = "";
+  EXPECT_THROW(params.validate(), std::invalid_argument);
+}
+
+TEST(DefaultMap, IsTenByEightMetresAtFiveCentimetres)
+{
+  const OccupancyGrid grid = loadMapYaml(std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml");
+  EXPECT_EQ(grid.width(), 200);
+  EXPECT_EQ(grid.height(), 160);
+  EXPECT_NEAR(grid.resolution(), 0.05, kExact);
+  CellIndex start;
+  ASSERT_TRUE(grid.worldToCell(1.0, 1.0, start));
+  EXPECT_EQ(grid.at(start), kFreeCell);
+}
+
+TEST(BenchmarkMaps, TurtlebotWorldLoadsAsMapServerDoes)
+{
+  const OccupancyGrid grid =
+      loadMapYaml(std::string(BENCHMARK_DIR) + "/mapserver/turtlebot3_world/map.yaml");
+  EXPECT_EQ(grid.width(), 384);
+  EXPECT_EQ(grid.height(), 384);
+  EXPECT_NEAR(grid.origin().x, -10.0, kExact);
+  int free = 0, occupied = 0, unknown = 0;
+  for (std::int8_t value : grid.data())
+  {
+    free += value == kFreeCell;
+    occupied += value == kOccupiedCell;
+    unknown += value == kUnknownCell;
+  }
+  // Trinary output only, and all three kinds present in a SLAM map.
+  EXPECT_EQ(free + occupied + unknown, 384 * 384);
+  EXPECT_GT(free, 0);
+  EXPECT_GT(occupied, 0);
+  EXPECT_GT(unknown, 0);
+}
+
+TEST(BenchmarkMaps, MovingAiArenaLoads)
+{
+  const OccupancyGrid grid = loadAnyMap(std::string(BENCHMARK_DIR) + "/movingai/AR0500SR.map");
+  EXPECT_EQ(grid.width(), 320);
+  EXPECT_EQ(grid.height(), 320);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav

@@ -1,0 +1,271 @@
+// The PRM planner on synthetic maps: collision-free paths with exact endpoints, failures with
+// reasons, roadmap growth and reuse, reproducibility.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "diff_drive_nav/planning/prm_planner.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kExact = 1e-9;
+
+/// 10 m x 6 m at 0.1 m, a wall at x in [4.9, 5.1) with a 1 m door at y in [2.5, 3.5) unless
+/// closed.
+OccupancyGrid twoRooms(bool with_door, const Pose2D& origin = Pose2D{})
+{
+  OccupancyGrid map(100, 60, 0.1, origin);
+  for (int row = 0; row < 60; ++row)
+    for (int col = 49; col <= 50; ++col)
+      if (!with_door || row < 25 || row >= 35)
+        map.set({col, row}, kOccupiedCell);
+  return map;
+}
+
+/// Checks the path by dense point sampling (independent of the planner's supercover check):
+/// every sampled point lies in a free cell of the inflated map.
+void expectCollisionFree(const PrmPlanner& planner, const PlanResult& result)
+{
+  const OccupancyGrid& inflated = planner.inflatedMap();
+  const double step = inflated.resolution() / 20.0;
+  for (std::size_t i = 1; i < result.waypoints.size(); ++i)
+  {
+    const Pose2D& a = result.waypoints[i - 1];
+    const Pose2D& b = result.waypoints[i];
+    const int samples = static_cast<int>(std::hypot(b.x - a.x, b.y - a.y) / step) + 1;
+    for (int k = 0; k <= samples; ++k)
+    {
+      const double t = static_cast<double>(k) / samples;
+      CellIndex cell;
+      ASSERT_TRUE(inflated.worldToCell(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), cell));
+      ASSERT_EQ(inflated.at(cell), kFreeCell) << "segment " << i << " at t = " << t;
+    }
+  }
+}
+
+PrmParams testParams()
+{
+  PrmParams params;
+  params.num_samples = 300;
+  params.max_samples = 2400;
+  params.max_neighbors = 12;
+  params.seed = 3;
+  return params;
+}
+
+const InflationParams kRobot{0.2, false, 65};
+
+TEST(PrmPlanner, PlansThroughTheDoorWithExactEndpoints)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const Pose2D start{1.0, 1.0, 0.3};
+  const Pose2D goal{9.0, 1.0, -2.0};
+  const PlanResult result = planner.plan(start, goal);
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  ASSERT_GE(result.waypoints.size(), 3u);  // the wall is in the way
+  EXPECT_NEAR(result.waypoints.front().x, start.x, kExact);
+  EXPECT_NEAR(result.waypoints.front().y, start.y, kExact);
+  EXPECT_NEAR(result.waypoints.front().theta, start.theta, kExact);
+  EXPECT_NEAR(result.waypoints.back().x, goal.x, kExact);
+  EXPECT_NEAR(result.waypoints.back().y, goal.y, kExact);
+  EXPECT_NEAR(result.waypoints.back().theta, goal.theta, kExact);
+  expectCollisionFree(planner, result);
+  // No shorter than the straight line, which the wall blocks.
+  EXPECT_GT(result.length, 8.0);
+  EXPECT_NEAR(result.length, pathLength(result.waypoints), kExact);
+  // Inner poses face along their outgoing segment.
+  const Pose2D& p = result.waypoints[1];
+  const Pose2D& q = result.waypoints[2];
+  EXPECT_NEAR(p.theta, std::atan2(q.y - p.y, q.x - p.x), kExact);
+}
+
+TEST(PrmPlanner, AVisibleGoalIsTheStraightSegment)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {4.0, 5.0, 1.0});
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  EXPECT_EQ(result.waypoints.size(), 2u);
+  EXPECT_NEAR(result.length, 5.0, kExact);
+}
+
+TEST(PrmPlanner, UnconnectedRoomsFailAfterGrowingToMaxSamples)
+{
+  PrmParams params = testParams();
+  params.max_samples = 1200;
+  PrmPlanner planner(twoRooms(false), kRobot, params);
+  const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+  EXPECT_FALSE(result.success);
+  EXPECT_TRUE(result.waypoints.empty());
+  EXPECT_NE(result.failure_reason.find("no path"), std::string::npos) << result.failure_reason;
+  EXPECT_EQ(result.roadmap_nodes, 1200u);
+  EXPECT_EQ(result.roadmap_builds, 2);  // 300 -> 600 -> 1200
+}
+
+TEST(PrmPlanner, GrowsTheRoadmapWhenTheFirstIsTooSparse)
+{
+  PrmParams params = testParams();
+  params.num_samples = 2;
+  params.max_samples = 4096;
+  PrmPlanner planner(twoRooms(true), kRobot, params);
+  const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  EXPECT_GE(result.roadmap_builds, 1);
+  EXPECT_GT(result.roadmap_nodes, 2u);
+  EXPECT_EQ(result.roadmap_nodes, 2u << result.roadmap_builds);  // N doubles each time
+  expectCollisionFree(planner, result);
+}
+
+TEST(PrmPlanner, TheRoadmapIsReusedAcrossQueries)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  planner.buildRoadmap();
+  const std::vector<Point2D> before = planner.roadmapNodes();
+  ASSERT_EQ(before.size(), 300u);
+  ASSERT_TRUE(planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0}).success);
+  ASSERT_TRUE(planner.plan({8.0, 1.0, 0.0}, {2.0, 1.5, 0.0}).success);
+  const std::vector<Point2D> after = planner.roadmapNodes();
+  ASSERT_EQ(after.size(), before.size());  // start and goal are not kept
+  for (std::size_t i = 0; i < before.size(); ++i)
+  {
+    EXPECT_NEAR(after[i].x, before[i].x, kExact);
+    EXPECT_NEAR(after[i].y, before[i].y, kExact);
+  }
+}
+
+TEST(PrmPlanner, TheSeedMakesPlansReproducible)
+{
+  const Pose2D start{1.0, 1.0, 0.0}, goal{9.0, 1.0, 0.0};
+  PrmParams params = testParams();
+  params.simplify_path = false;
+  PrmPlanner first(twoRooms(true), kRobot, params);
+  PrmPlanner second(twoRooms(true), kRobot, params);
+  const PlanResult a = first.plan(start, goal);
+  const PlanResult b = second.plan(start, goal);
+  ASSERT_TRUE(a.success && b.success);
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i)
+  {
+    EXPECT_NEAR(a.waypoints[i].x, b.waypoints[i].x, kExact);
+    EXPECT_NEAR(a.waypoints[i].y, b.waypoints[i].y, kExact);
+  }
+}
+
+TEST(PrmPlanner, SimplifyingShortensTheRoadmapPath)
+{
+  PrmParams params = testParams();
+  params.simplify_path = false;
+  PrmPlanner raw(twoRooms(true), kRobot, params);
+  params.simplify_path = true;
+  PrmPlanner simplified(twoRooms(true), kRobot, params);
+  const PlanResult a = raw.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+  const PlanResult b = simplified.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+  ASSERT_TRUE(a.success && b.success);
+  EXPECT_LT(b.length, a.length);
+  EXPECT_LE(b.waypoints.size(), a.waypoints.size());
+  expectCollisionFree(simplified, b);
+}
+
+TEST(PrmPlanner, BadEndpointsFailWithTheReason)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const auto reason = [&](const Pose2D& start, const Pose2D& goal)
+  {
+    const PlanResult result = planner.plan(start, goal);
+    EXPECT_FALSE(result.success);
+    EXPECT_TRUE(result.waypoints.empty());
+    return result.failure_reason;
+  };
+  EXPECT_NE(reason({1, 1, 0}, {12, 1, 0}).find("goal (12.000, 1.000) is off the map"),
+            std::string::npos);
+  EXPECT_NE(reason({1, 1, 0}, {5.0, 1.0, 0}).find("goal (5.000, 1.000) is in an obstacle"),
+            std::string::npos);
+  EXPECT_NE(reason({5.0, 1.0, 0}, {1, 1, 0}).find("start (5.000, 1.000) is in an obstacle"),
+            std::string::npos);
+  EXPECT_NE(reason({-1, 1, 0}, {1, 1, 0}).find("start (-1.000, 1.000) is off the map"),
+            std::string::npos);
+  EXPECT_NE(reason({1, 1, 0}, {4.8, 1.0, 0}).find("closer than robot_radius"), std::string::npos);
+  EXPECT_NE(reason({1, 1, 0}, {NAN, 1.0, 0}).find("off the map"), std::string::npos);
+}
+
+TEST(PrmPlanner, AStartNearAWallLeavesTheZoneTheShortestWay)
+{
+  // The wall's cells end at x = 5.1 (centre of the last 5.05); cells with centres up to 0.2 m
+  // from it (5.15, 5.25) are the zone, the first free cell starts at x = 5.3.
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const Pose2D start{5.22, 1.03, 0.0};
+  const PlanResult result = planner.plan(start, {8.0, 4.0, 0.0});
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  EXPECT_TRUE(result.left_inflated_zone);
+  ASSERT_GE(result.waypoints.size(), 3u);
+  const Pose2D& exit = result.waypoints[1];
+  constexpr double kExitInset = 1e-3 * 0.1;  // the planner's inset into the free cell [m]
+  EXPECT_NEAR(exit.x, 5.3 + kExitInset, 1e-9);
+  EXPECT_NEAR(exit.y, start.y, 1e-9);
+  CellIndex cell;
+  ASSERT_TRUE(planner.inflatedMap().worldToCell(exit.x, exit.y, cell));
+  EXPECT_EQ(planner.inflatedMap().at(cell), kFreeCell);
+}
+
+TEST(PrmPlanner, WorksOnAMapWithARotatedOrigin)
+{
+  // The same two rooms turned by 90 degrees: grid x points along map +y.
+  const Pose2D origin{3.0, -1.0, M_PI / 2.0};
+  PrmPlanner planner(twoRooms(true, origin), kRobot, testParams());
+  // Grid point (gx, gy) [m] is at map (3 - gy, -1 + gx).
+  const Pose2D start{3.0 - 1.0, -1.0 + 1.0, 0.0};
+  const Pose2D goal{3.0 - 1.0, -1.0 + 9.0, 0.0};
+  const PlanResult result = planner.plan(start, goal);
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  EXPECT_GE(result.waypoints.size(), 3u);
+  expectCollisionFree(planner, result);
+}
+
+TEST(PrmPlanner, IsSegmentFreeMatchesTheInflatedMap)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  EXPECT_TRUE(planner.isSegmentFree({1.0, 1.0}, {4.0, 5.0}));
+  EXPECT_FALSE(planner.isSegmentFree({1.0, 1.0}, {9.0, 1.0}));  // through the wall
+  EXPECT_TRUE(planner.isSegmentFree({3.0, 3.0}, {7.0, 3.0}));   // through the door
+  EXPECT_FALSE(planner.isSegmentFree({3.0, 3.5}, {7.0, 3.5}));  // the door's inflated edge
+}
+
+TEST(PrmParams, RejectsBadValues)
+{
+  EXPECT_NO_THROW(PrmParams().validate());
+  const auto message = [](const PrmParams& params)
+  {
+    try
+    {
+      params.validate();
+    }
+    catch (const std::invalid_argument& error)
+    {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  PrmParams params;
+  params.num_samples = 0;
+  EXPECT_NE(message(params).find("num_samples"), std::string::npos);
+  params = PrmParams();
+  params.max_samples = params.num_samples - 1;
+  EXPECT_NE(message(params).find("max_samples"), std::string::npos);
+  params = PrmParams();
+  params.max_neighbors = -1;
+  EXPECT_NE(message(params).find("max_neighbors"), std::string::npos);
+  params = PrmParams();
+  params.connection_radius = -1.0;
+  EXPECT_NE(message(params).find("connection_radius"), std::string::npos);
+  params = PrmParams();
+  params.max_neighbors = 0;
+  params.connection_radius = 0.0;
+  EXPECT_NE(message(params).find("at least one"), std::string::npos);
+  params = PrmParams();
+  params.max_simplify_rounds = -1;
+  EXPECT_NE(message(params).find("max_simplify_rounds"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
