@@ -257,6 +257,10 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest_gtest(test_cmd_mux_node test/cmd_mux.test test/test_cmd_mux_node.cpp)
   target_link_libraries(test_cmd_mux_node ${catkin_LIBRARIES})
+  add_dependencies(test_cmd_mux_node ${PROJECT_NAME}_cmd_mux)
+
+  # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
+  add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
 
   # End-to-end tests
 endif()
