@@ -251,9 +251,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_teleop
     test/gtest_main.cpp
     test/test_command_mux.cpp
+    test/test_teleop_config.cpp
     test/test_teleop_keys.cpp
   )
-  target_link_libraries(test_teleop ${PROJECT_NAME}_core)
+  target_include_directories(test_teleop SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_teleop ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_teleop PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_cmd_mux_node test/cmd_mux.test test/test_cmd_mux_node.cpp)
   target_link_libraries(test_cmd_mux_node ${catkin_LIBRARIES})
