@@ -1,0 +1,231 @@
+// rostest: the controller drives the simulated robot (simulator + motor_driver with the motor
+// models and PI loops, started by sim.launch autonomy:=false) to its goals in each mode, within
+// the default tolerances, and stays there; an empty trajectory stops it; unstable gains keep the
+// node from starting. Every wait is bounded and waits for a condition.
+#include <geometry_msgs/PoseStamped.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/spline_trajectory.h"
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/trajectory_conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+// The controller's default tolerances (config/controller.yaml), the acceptance criterion.
+constexpr double kXyTolerance = 0.02;   // [m]
+constexpr double kYawTolerance = 0.03;  // [rad]
+// Tracking with the motor model and PI loops (the target for the maximum error).
+constexpr double kMaxTrackingError = 0.03;  // [m]
+// At rest after the goal: how far the true pose may still move, over kStillMessages messages.
+constexpr double kStillDistance = 0.002;  // [m]
+constexpr double kStillYaw = 0.005;       // [rad]
+constexpr int kStillMessages = 50;        // of ~ground_truth at 50 Hz: one second
+constexpr double kGoalTimeout = 60.0;     // [s] wall time per goal
+constexpr double kStartupTimeout = 30.0;  // [s]
+
+class ControllerGoals : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    truth_subscriber_ =
+        nh_.subscribe("simulator/ground_truth", 10, &ControllerGoals::onTruth, this);
+    state_subscriber_ = nh_.subscribe("controller/state", 100, &ControllerGoals::onState, this);
+    goal_publisher_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/goal", 1);
+    trajectory_publisher_ = nh_.advertise<Trajectory>("trajectory", 1);
+    ASSERT_TRUE(waitFor([this] { return truth_count_ > 0; }, kStartupTimeout))
+        << "no /simulator/ground_truth";
+    ASSERT_TRUE(waitFor(
+        [this]
+        {
+          return goal_publisher_.getNumSubscribers() > 0 &&
+                 trajectory_publisher_.getNumSubscribers() > 0;
+        },
+        kStartupTimeout))
+        << "the controller does not subscribe ~goal and /trajectory";
+  }
+
+  /// Spins until condition() holds or timeout wall seconds passed.
+  bool waitFor(const std::function<bool()>& condition, double timeout)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::ok() && ros::WallTime::now() < deadline)
+    {
+      ros::spinOnce();
+      if (condition())
+        return true;
+      ros::WallDuration(0.005).sleep();  // polling period, not a wait for an outcome
+    }
+    return false;
+  }
+
+  void onTruth(const nav_msgs::Odometry& msg)
+  {
+    truth_ = toPose2D(msg.pose.pose);
+    ++truth_count_;
+  }
+
+  void onState(const ControllerState& msg)
+  {
+    state_ = msg;
+    ++state_count_;
+    if (state_.phase == "tracking")
+    {
+      max_tracking_error_ = std::max(max_tracking_error_, std::hypot(msg.e1, msg.e2));
+    }
+  }
+
+  /// Sets the controller's mode for the next task (it re-reads ~mode at each task).
+  void setMode(const std::string& mode) { ros::param::set("controller/mode", mode); }
+
+  /// Waits for a "reached" state of a task started at `since`, then for the robot to be still.
+  void expectReached(const Pose2D& goal, const ros::Time& since, const std::string& mode)
+  {
+    const bool reached =
+        waitFor([&] { return state_.goal_reached && state_.header.stamp >= since; }, kGoalTimeout);
+    ASSERT_TRUE(reached) << mode << ": goal (" << goal.x << ", " << goal.y << ", " << goal.theta
+                         << ") not reached; last phase " << state_.phase << ", at (" << truth_.x
+                         << ", " << truth_.y << ", " << truth_.theta << ")";
+    EXPECT_EQ(state_.mode, mode);
+    EXPECT_EQ(state_.phase, "reached");
+    EXPECT_EQ(state_.v, 0.0);
+    EXPECT_EQ(state_.omega, 0.0);
+
+    // No creeping: over the next second the true pose stays put, within the tolerances.
+    const int first = truth_count_;
+    const Pose2D at_reached = truth_;
+    ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+    EXPECT_LT(std::hypot(truth_.x - at_reached.x, truth_.y - at_reached.y), kStillDistance);
+    EXPECT_LT(std::abs(angleDifference(truth_.theta, at_reached.theta)), kStillYaw);
+    EXPECT_LT(std::hypot(truth_.x - goal.x, truth_.y - goal.y), kXyTolerance) << mode;
+    EXPECT_LT(std::abs(angleDifference(truth_.theta, goal.theta)), kYawTolerance) << mode;
+  }
+
+  void driveToGoal(const Pose2D& goal, const std::string& mode)
+  {
+    setMode(mode);
+    geometry_msgs::PoseStamped msg;
+    msg.header.frame_id = "map";
+    msg.header.stamp = ros::Time::now();
+    msg.pose = toPoseMsg(goal);
+    const ros::Time sent = ros::Time::now();
+    goal_publisher_.publish(msg);
+    expectReached(goal, sent, mode);
+  }
+
+  /// A rest-to-rest spline from the robot's position through `waypoints`, timed at `speed`.
+  Trajectory trajectoryThrough(const std::vector<Eigen::Vector2d>& waypoints, double speed,
+                               double final_heading)
+  {
+    std::vector<Eigen::Vector2d> points{{truth_.x, truth_.y}};
+    points.insert(points.end(), waypoints.begin(), waypoints.end());
+    std::vector<double> times{0.0};
+    for (std::size_t i = 1; i < points.size(); ++i)
+      times.push_back(times.back() + (points[i] - points[i - 1]).norm() / speed);
+    return toMsg(fitRestToRestTrajectory(times, points, final_heading), "map", ros::Time::now());
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber truth_subscriber_;
+  ros::Subscriber state_subscriber_;
+  ros::Publisher goal_publisher_;
+  ros::Publisher trajectory_publisher_;
+  Pose2D truth_;
+  int truth_count_ = 0;
+  ControllerState state_;
+  int state_count_ = 0;
+  double max_tracking_error_ = 0.0;
+};
+
+// Goals in the default map's south-west room (free within x 0.2..3.8, y 0.2..2.6 for the robot).
+
+TEST_F(ControllerGoals, PointToPointReachesGoalsAheadAndBehind)
+{
+  driveToGoal({2.5, 1.2, M_PI / 2.0}, "point_to_point");
+  driveToGoal({1.5, 1.0, 0.0}, "point_to_point");  // behind: it reverses
+}
+
+TEST_F(ControllerGoals, LyapunovReachesGoalsThenTurnsToTheirHeading)
+{
+  driveToGoal({2.8, 2.0, M_PI}, "lyapunov");
+  driveToGoal({1.2, 1.5, -M_PI / 2.0}, "lyapunov");
+}
+
+TEST_F(ControllerGoals, TrackingFollowsATrajectoryAndSettlesAtItsEnd)
+{
+  setMode("tracking");
+  const double final_heading = M_PI;
+  // Starts away from the robot's heading: the controller turns in place first.
+  const Trajectory trajectory =
+      trajectoryThrough({{2.0, 2.2}, {3.0, 1.5}, {2.0, 0.8}}, 0.3, final_heading);
+  max_tracking_error_ = 0.0;
+  const ros::Time sent = ros::Time::now();
+  trajectory_publisher_.publish(trajectory);
+  const Pose2D goal{2.0, 0.8, final_heading};
+  expectReached(goal, sent, "tracking");
+  EXPECT_LT(max_tracking_error_, kMaxTrackingError);
+}
+
+TEST_F(ControllerGoals, EmptyTrajectoryStopsTheRobot)
+{
+  setMode("tracking");
+  trajectory_publisher_.publish(trajectoryThrough({{3.0, 1.0}, {3.0, 2.2}}, 0.3, 0.0));
+  ASSERT_TRUE(waitFor([this] { return state_.phase == "tracking" && std::abs(state_.v) > 0.1; },
+                      kGoalTimeout))
+      << "the robot did not start tracking";
+  Trajectory empty;
+  empty.header.frame_id = "map";
+  empty.header.stamp = ros::Time::now();
+  trajectory_publisher_.publish(empty);
+  ASSERT_TRUE(waitFor([this] { return state_.phase == "idle"; }, 5.0));
+  EXPECT_FALSE(state_.goal_reached);
+  // The robot comes to rest: over one second of ground truth, after the motors spun down.
+  int first = truth_count_;
+  ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+  first = truth_count_;
+  const Pose2D stopped = truth_;
+  ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+  EXPECT_LT(std::hypot(truth_.x - stopped.x, truth_.y - stopped.y), kStillDistance);
+}
+
+TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
+{
+  // A second controller with k_beta > 0 must exit with status 1 and say why.
+  FILE* process = popen(
+      "timeout 60 rosrun diff_drive_nav controller __name:=unstable_controller _k_beta:=0.5 "
+      "cmd_vel:=unstable_cmd_vel 2>&1",
+      "r");
+  ASSERT_NE(process, nullptr);
+  std::string output;
+  std::array<char, 256> buffer{};
+  while (fgets(buffer.data(), buffer.size(), process) != nullptr)
+    output += buffer.data();
+  const int status = pclose(process);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_NE(output.find("k_beta must be < 0"), std::string::npos) << output;
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_controller_goals");
+  ros::NodeHandle nh;  // keeps the node alive across the tests
+  return RUN_ALL_TESTS();
+}
