@@ -141,6 +141,13 @@ add_node(motor_driver
 # map_publisher and prm_planner (issue: maps and the PRM planner)
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
 target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
+add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
+target_link_libraries(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_planning)
+# plan_map: the planner on a map file, no roscore (rosrun diff_drive_nav plan_map).
+add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
+set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
+target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
+list(APPEND NODE_TARGETS ${PROJECT_NAME}_plan_map)
 
 # trajectory_generator (issue: trajectory generator)
 

@@ -1,0 +1,69 @@
+/// \file
+/// The prm_planner node: inflates each /map, builds the roadmap once per map, and answers
+/// /move_base_simple/goal (start: the robot's pose from tf) with a latched /plan and ~make_plan
+/// (nav_msgs/GetPlan, start from the request) with the plan in the response.
+#pragma once
+
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/GetPlan.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <memory>
+#include <string>
+
+#include "diff_drive_nav/planning/prm_planner.h"
+
+namespace diff_drive_nav
+{
+/// The node's own parameters (config/prm_planner.yaml), besides PrmParams and InflationParams.
+struct PrmPlannerNodeParams
+{
+  std::string global_frame = "map";       ///< ~global_frame: frame of the map and the plan
+  std::string robot_frame = "base_link";  ///< ~robot_frame: the robot, for the start pose
+  double transform_timeout = 0.5;         ///< ~transform_timeout: wait for tf [s], > 0
+
+  /// Throws std::invalid_argument naming the parameter that breaks its rule.
+  void validate() const;
+};
+
+class PrmPlannerNode
+{
+public:
+  /// Reads and validates the parameters (robot_radius from config/robot.yaml) and wires topics.
+  /// \throws std::invalid_argument naming the parameter that breaks its rule
+  PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+
+private:
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
+  void onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal);
+  bool onMakePlan(nav_msgs::GetPlan::Request& request, nav_msgs::GetPlan::Response& response);
+
+  /// Plans between two poses given in any frame tf knows; logs the outcome and updates
+  /// ~roadmap. An empty path on failure.
+  nav_msgs::Path planPath(const geometry_msgs::PoseStamped& start,
+                          const geometry_msgs::PoseStamped& goal);
+  /// The pose in global_frame; false (with the reason logged) when tf cannot give it.
+  bool toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result) const;
+  nav_msgs::Path toPathMsg(const PlanResult& result) const;
+  void publishRoadmap(const PlanResult* result);
+
+  PrmPlannerNodeParams params_;
+  PrmParams prm_params_;
+  InflationParams inflation_params_;
+  std::unique_ptr<PrmPlanner> planner_;  ///< Null until the first /map
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Publisher plan_publisher_;
+  ros::Publisher roadmap_publisher_;
+  ros::Publisher inflated_map_publisher_;
+  ros::Subscriber map_subscriber_;
+  ros::Subscriber goal_subscriber_;
+  ros::ServiceServer make_plan_service_;
+};
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,256 @@
+#include "diff_drive_nav/ros/prm_planner_node.h"
+
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/parameters.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Marker sizes in rviz [m].
+constexpr double kNodeMarkerSize = 0.04;
+constexpr double kEdgeMarkerWidth = 0.008;
+constexpr double kPathMarkerWidth = 0.04;
+
+PrmParams loadPrmParams(const ros::NodeHandle& private_nh)
+{
+  PrmParams params;
+  private_nh.param("num_samples", params.num_samples, params.num_samples);
+  private_nh.param("max_samples", params.max_samples, params.max_samples);
+  private_nh.param("max_neighbors", params.max_neighbors, params.max_neighbors);
+  private_nh.param("connection_radius", params.connection_radius, params.connection_radius);
+  private_nh.param("seed", params.seed, params.seed);
+  private_nh.param("simplify_path", params.simplify_path, params.simplify_path);
+  private_nh.param("max_simplify_rounds", params.max_simplify_rounds, params.max_simplify_rounds);
+  params.validate();
+  return params;
+}
+
+std_msgs::ColorRGBA color(float r, float g, float b, float a)
+{
+  std_msgs::ColorRGBA c;
+  c.r = r;
+  c.g = g;
+  c.b = b;
+  c.a = a;
+  return c;
+}
+
+geometry_msgs::Point point(double x, double y)
+{
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  return p;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point begin)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+}  // namespace
+
+void PrmPlannerNodeParams::validate() const
+{
+  if (global_frame.empty())
+    throw std::invalid_argument("global_frame: must not be empty");
+  if (robot_frame.empty())
+    throw std::invalid_argument("robot_frame: must not be empty");
+  requirePositive("transform_timeout", transform_timeout);
+}
+
+PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : tf_listener_(tf_buffer_)
+{
+  private_nh.param("global_frame", params_.global_frame, params_.global_frame);
+  private_nh.param("robot_frame", params_.robot_frame, params_.robot_frame);
+  private_nh.param("transform_timeout", params_.transform_timeout, params_.transform_timeout);
+  params_.validate();
+  prm_params_ = loadPrmParams(private_nh);
+  inflation_params_.robot_radius = loadRobotParams(nh, private_nh).robot_radius;
+  private_nh.param("allow_unknown", inflation_params_.allow_unknown,
+                   inflation_params_.allow_unknown);
+  private_nh.param("occupied_threshold", inflation_params_.occupied_threshold,
+                   inflation_params_.occupied_threshold);
+  inflation_params_.validate();
+  ROS_INFO(
+      "prm_planner: robot_radius=%.3f m, allow_unknown=%d, occupied_threshold=%d, "
+      "num_samples=%d, max_samples=%d, max_neighbors=%d, connection_radius=%.3f m, seed=%d, "
+      "simplify_path=%d, max_simplify_rounds=%d, frames %s -> %s",
+      inflation_params_.robot_radius, inflation_params_.allow_unknown,
+      inflation_params_.occupied_threshold, prm_params_.num_samples, prm_params_.max_samples,
+      prm_params_.max_neighbors, prm_params_.connection_radius, prm_params_.seed,
+      prm_params_.simplify_path, prm_params_.max_simplify_rounds, params_.global_frame.c_str(),
+      params_.robot_frame.c_str());
+
+  plan_publisher_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
+  roadmap_publisher_ = private_nh.advertise<visualization_msgs::MarkerArray>("roadmap", 1, true);
+  inflated_map_publisher_ = private_nh.advertise<nav_msgs::OccupancyGrid>("inflated_map", 1, true);
+  map_subscriber_ = nh.subscribe("map", 1, &PrmPlannerNode::onMap, this);
+  goal_subscriber_ = nh.subscribe("move_base_simple/goal", 1, &PrmPlannerNode::onGoal, this);
+  make_plan_service_ = private_nh.advertiseService("make_plan", &PrmPlannerNode::onMakePlan, this);
+}
+
+void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
+{
+  try
+  {
+    const auto begin = std::chrono::steady_clock::now();
+    planner_ = std::make_unique<PrmPlanner>(fromMsg(*map), inflation_params_, prm_params_);
+    planner_->buildRoadmap();
+    ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
+             map->info.width, map->info.height, map->info.resolution,
+             planner_->roadmapNodes().size(), secondsSince(begin));
+  }
+  catch (const std::invalid_argument& error)
+  {
+    planner_.reset();
+    ROS_ERROR("prm_planner: map rejected: %s", error.what());
+    return;
+  }
+  inflated_map_publisher_.publish(
+      toMsg(planner_->inflatedMap(), params_.global_frame, map->header.stamp));
+  publishRoadmap(nullptr);
+}
+
+void PrmPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal)
+{
+  geometry_msgs::PoseStamped robot;
+  robot.header.frame_id = params_.robot_frame;
+  robot.pose.orientation.w = 1.0;  // the origin of base_link: the robot's pose
+  plan_publisher_.publish(planPath(robot, *goal));
+}
+
+bool PrmPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& request,
+                                nav_msgs::GetPlan::Response& response)
+{
+  // As global_planner's make_plan: the plan is returned (empty on failure), not executed.
+  response.plan = planPath(request.start, request.goal);
+  return true;
+}
+
+bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result) const
+{
+  if (pose.header.frame_id.empty() || pose.header.frame_id == params_.global_frame)
+  {
+    result = toPose2D(pose.pose);
+    return true;
+  }
+  try
+  {
+    geometry_msgs::PoseStamped latest = pose;
+    latest.header.stamp = ros::Time(0);  // the latest transform: poses are given "now"
+    result = toPose2D(
+        tf_buffer_.transform(latest, params_.global_frame, ros::Duration(params_.transform_timeout))
+            .pose);
+    return true;
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_WARN("prm_planner: no plan: no transform %s -> %s: %s", pose.header.frame_id.c_str(),
+             params_.global_frame.c_str(), error.what());
+    return false;
+  }
+}
+
+nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
+                                        const geometry_msgs::PoseStamped& goal)
+{
+  nav_msgs::Path empty;
+  empty.header.frame_id = params_.global_frame;
+  empty.header.stamp = ros::Time::now();
+  if (!planner_)
+  {
+    ROS_WARN("prm_planner: no plan: no map received yet on %s", map_subscriber_.getTopic().c_str());
+    return empty;
+  }
+  Pose2D start_pose, goal_pose;
+  if (!toGlobalFrame(start, start_pose) || !toGlobalFrame(goal, goal_pose))
+    return empty;
+  if (!std::isfinite(start_pose.theta) || !std::isfinite(goal_pose.theta))
+  {
+    ROS_WARN("prm_planner: no plan: the start or goal orientation is no valid quaternion");
+    return empty;
+  }
+  const auto begin = std::chrono::steady_clock::now();
+  const PlanResult result = planner_->plan(start_pose, goal_pose);
+  const double seconds = secondsSince(begin);
+  publishRoadmap(&result);
+  if (!result.success)
+  {
+    ROS_WARN("prm_planner: no plan: %s (%.3f s)", result.failure_reason.c_str(), seconds);
+    return empty;
+  }
+  ROS_INFO("prm_planner: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",
+           result.waypoints.size(), result.length, seconds, result.roadmap_nodes,
+           result.roadmap_edges, result.left_inflated_zone ? ", start near an obstacle" : "");
+  return toPathMsg(result);
+}
+
+nav_msgs::Path PrmPlannerNode::toPathMsg(const PlanResult& result) const
+{
+  nav_msgs::Path path;
+  path.header.frame_id = params_.global_frame;
+  path.header.stamp = ros::Time::now();
+  for (const Pose2D& waypoint : result.waypoints)
+  {
+    geometry_msgs::PoseStamped pose;
+    pose.header = path.header;
+    pose.pose = toPoseMsg(waypoint);
+    path.poses.push_back(pose);
+  }
+  return path;
+}
+
+void PrmPlannerNode::publishRoadmap(const PlanResult* result)
+{
+  visualization_msgs::Marker nodes;
+  nodes.header.frame_id = params_.global_frame;
+  nodes.header.stamp = ros::Time::now();
+  nodes.ns = "nodes";
+  nodes.type = visualization_msgs::Marker::POINTS;
+  nodes.pose.orientation.w = 1.0;
+  nodes.scale.x = nodes.scale.y = kNodeMarkerSize;
+  nodes.color = color(0.1f, 0.3f, 0.9f, 0.8f);
+  const std::vector<Point2D> positions = planner_->roadmapNodes();
+  for (const Point2D& p : positions)
+    nodes.points.push_back(point(p.x, p.y));
+
+  visualization_msgs::Marker edges = nodes;
+  edges.ns = "edges";
+  edges.type = visualization_msgs::Marker::LINE_LIST;
+  edges.scale.x = kEdgeMarkerWidth;
+  edges.color = color(0.5f, 0.5f, 0.8f, 0.4f);
+  edges.points.clear();
+  for (const auto& edge : planner_->roadmapEdges())
+  {
+    edges.points.push_back(point(positions[edge.first].x, positions[edge.first].y));
+    edges.points.push_back(point(positions[edge.second].x, positions[edge.second].y));
+  }
+
+  visualization_msgs::Marker path = nodes;
+  path.ns = "path";
+  path.type = visualization_msgs::Marker::LINE_STRIP;
+  path.scale.x = kPathMarkerWidth;
+  path.color = color(0.9f, 0.2f, 0.1f, 1.0f);
+  path.points.clear();
+  if (result && result->success)
+    for (const Pose2D& waypoint : result->waypoints)
+      path.points.push_back(point(waypoint.x, waypoint.y));
+  // An empty LINE_STRIP is invalid in rviz: delete the old path instead.
+  path.action = path.points.size() >= 2 ? visualization_msgs::Marker::ADD
+                                        : visualization_msgs::Marker::DELETE;
+
+  visualization_msgs::MarkerArray markers;
+  markers.markers = {nodes, edges, path};
+  roadmap_publisher_.publish(markers);
+}
+
+}  // namespace diff_drive_nav
