@@ -112,6 +112,7 @@ add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
   src/ros/parameters.cpp
   src/ros/trajectory_conversions.cpp
+  src/ros/trajectory_generator_node.cpp
 )
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
@@ -150,6 +151,7 @@ target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJEC
 list(APPEND NODE_TARGETS ${PROJECT_NAME}_plan_map)
 
 # trajectory_generator (issue: trajectory generator)
+add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
 
 # controller (issue: controller)
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
@@ -242,8 +244,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_trajectory_conversions
     test/gtest_main.cpp
     test/test_trajectory_conversions.cpp
+    test/test_trajectory_generator_params.cpp
   )
   target_link_libraries(test_trajectory_conversions ${PROJECT_NAME}_ros)
+  add_rostest_gtest(test_trajectory_generator_node test/trajectory_generator.test
+    test/test_trajectory_generator_node.cpp
+  )
+  target_link_libraries(test_trajectory_generator_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_trajectory_generator_node ${PROJECT_NAME}_trajectory_generator)
 
   # Tests of the controller
   catkin_add_gtest(test_controller_core

@@ -27,8 +27,8 @@ constexpr std::int8_t kMaxFreeCellValue = 50;
 /// How hard the corner check tries.
 struct CornerCheckParams
 {
-  std::size_t max_corner_rounds = 10;  ///< Refit rounds at most, >= 1
-  double min_split_length = 0.02;      ///< A segment shorter than this is not split again [m], > 0
+  int max_corner_rounds = 10;      ///< Refit rounds at most, >= 1
+  double min_split_length = 0.02;  ///< A segment shorter than this is not split again [m], > 0
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
@@ -62,7 +62,7 @@ struct CollisionFreeFit
   SplineTrajectory trajectory;
   std::vector<Eigen::Vector2d> waypoints;  ///< The plan's waypoints plus the inserted ones [m]
   std::size_t inserted_waypoints = 0;      ///< How many the check added
-  std::size_t rounds = 0;                  ///< Refits after the first fit
+  int rounds = 0;                          ///< Refits after the first fit
   /// Deviations left when the check gave up; empty when the trajectory is collision-free.
   std::vector<Deviation> remaining;
 };

@@ -1,0 +1,10 @@
+# trajectory_generator: turns /plan into the timed C2 cubic spline /trajectory (SPEC §3).
+# The speed limits max_linear_speed [m/s] and max_angular_speed [rad/s] come from
+# config/robot.yaml (a private ~max_linear_speed overrides the shared one).
+max_acceleration: 0.5        # peak |acceleration| of the reference [m/s^2]
+max_corner_rounds: 10        # corner check: refit rounds at most
+min_split_length: 0.02       # corner check: an edge shorter than this is not split again [m]
+path_sample_period: 0.05     # time between the poses of ~path [s]
+transform_timeout: 0.2       # wait for the transform of a plan not in map_frame [s]
+map_frame: map               # frame of /trajectory and of the corner check
+inflated_map_topic: /prm_planner/inflated_map   # the planner's inflated map (robot as a point)

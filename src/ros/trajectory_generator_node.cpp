@@ -1,0 +1,254 @@
+#include "diff_drive_nav/ros/trajectory_generator_node.h"
+
+#include <geometry_msgs/PoseStamped.h>
+#include <tf2/exceptions.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/parameters.h"
+#include "diff_drive_nav/ros/trajectory_conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// A goal orientation whose quaternion is shorter than this has no yaw (e.g. all zeros): the
+/// trajectory's own arriving heading is used instead.
+constexpr double kMinQuaternionNorm = 1e-6;
+
+std::string describe(const TrajectoryGeneratorParams& params)
+{
+  std::ostringstream text;
+  text << "max_linear_speed=" << params.limits.max_linear_speed
+       << " m/s, max_angular_speed=" << params.limits.max_angular_speed
+       << " rad/s, max_acceleration=" << params.limits.max_acceleration
+       << " m/s^2, max_corner_rounds=" << params.corner_check.max_corner_rounds
+       << ", min_split_length=" << params.corner_check.min_split_length
+       << " m, path_sample_period=" << params.path_sample_period
+       << " s, transform_timeout=" << params.transform_timeout
+       << " s, map_frame=" << params.map_frame
+       << ", inflated_map_topic=" << params.inflated_map_topic;
+  return text.str();
+}
+
+bool isFinite(const geometry_msgs::Pose& pose)
+{
+  const auto& p = pose.position;
+  const auto& q = pose.orientation;
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(q.x) &&
+         std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
+}
+
+double quaternionNorm(const geometry_msgs::Quaternion& q)
+{
+  return std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+}
+
+/// ~path: the trajectory sampled every period, each pose stamped with the time it is reached.
+nav_msgs::Path sampledPath(const SplineTrajectory& trajectory, const std::string& frame_id,
+                           const ros::Time& start_time, double period)
+{
+  nav_msgs::Path path;
+  path.header.frame_id = frame_id;
+  path.header.stamp = start_time;
+  if (trajectory.empty())
+    return path;
+  const auto intervals = static_cast<std::size_t>(std::ceil(trajectory.duration() / period));
+  for (std::size_t k = 0; k <= intervals; ++k)
+  {
+    const double t = std::min(trajectory.duration(), period * static_cast<double>(k));
+    geometry_msgs::PoseStamped pose;
+    pose.header.frame_id = frame_id;
+    pose.header.stamp = start_time + ros::Duration(t);
+    pose.pose = toPoseMsg(trajectory.evaluate(t).pose());
+    path.poses.push_back(pose);
+  }
+  return path;
+}
+}  // namespace
+
+void TrajectoryGeneratorParams::validate() const
+{
+  limits.validate();
+  corner_check.validate();
+  requirePositive("path_sample_period", path_sample_period);
+  requireNonNegative("transform_timeout", transform_timeout);
+  if (map_frame.empty())
+    throw std::invalid_argument("map_frame = '': must name a frame");
+  if (inflated_map_topic.empty())
+    throw std::invalid_argument("inflated_map_topic = '': must name a topic");
+}
+
+TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& nh,
+                                                        const ros::NodeHandle& private_nh)
+{
+  const RobotParams robot = loadRobotParams(nh, private_nh);
+  TrajectoryGeneratorParams params;
+  params.limits.max_linear_speed = robot.max_linear_speed;
+  params.limits.max_angular_speed = robot.max_angular_speed;
+  private_nh.param("max_acceleration", params.limits.max_acceleration,
+                   params.limits.max_acceleration);
+  private_nh.param("max_corner_rounds", params.corner_check.max_corner_rounds,
+                   params.corner_check.max_corner_rounds);
+  private_nh.param("min_split_length", params.corner_check.min_split_length,
+                   params.corner_check.min_split_length);
+  private_nh.param("path_sample_period", params.path_sample_period, params.path_sample_period);
+  private_nh.param("transform_timeout", params.transform_timeout, params.transform_timeout);
+  private_nh.param("map_frame", params.map_frame, params.map_frame);
+  private_nh.param("inflated_map_topic", params.inflated_map_topic, params.inflated_map_topic);
+  params.validate();
+  return params;
+}
+
+TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : params_(loadTrajectoryGeneratorParams(nh, private_nh)), tf_listener_(tf_buffer_)
+{
+  ROS_INFO("trajectory_generator: %s", describe(params_).c_str());
+  // Latched: a controller started later still gets the trajectory in force.
+  trajectory_publisher_ = nh.advertise<Trajectory>("trajectory", 1, true);
+  path_publisher_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
+  map_subscriber_ =
+      nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);
+  plan_subscriber_ = nh.subscribe("plan", 1, &TrajectoryGeneratorNode::onPlan, this);
+}
+
+void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
+{
+  if (!map.header.frame_id.empty() && map.header.frame_id != params_.map_frame)
+  {
+    ROS_ERROR("trajectory_generator: inflated map in frame '%s', not '%s': ignored",
+              map.header.frame_id.c_str(), params_.map_frame.c_str());
+    return;
+  }
+  try
+  {
+    inflated_map_ = fromMsg(map);
+    ROS_INFO("trajectory_generator: inflated map %d x %d cells at %.3f m/cell for the corner check",
+             inflated_map_->width(), inflated_map_->height(), inflated_map_->resolution());
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("trajectory_generator: inflated map ignored: %s", error.what());
+  }
+}
+
+void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
+{
+  const ros::Time start_time = std::max(ros::Time::now(), plan.header.stamp);
+  if (plan.poses.empty())
+  {
+    ROS_INFO("trajectory_generator: empty plan: trajectory cancelled");
+    publish(SplineTrajectory(), start_time);
+    return;
+  }
+  try
+  {
+    double final_heading = 0.0;
+    const std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
+    const SplineTrajectory trajectory = generate(waypoints, final_heading);
+    const MotionPeaks peaks = trajectoryPeaks(trajectory);
+    ROS_INFO(
+        "trajectory_generator: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
+        "%.3f rad/s, %.3f m/s^2",
+        waypoints.size(), trajectory.segmentCount(), trajectory.duration(), peaks.linear_speed,
+        peaks.angular_speed, peaks.acceleration);
+    publish(trajectory, start_time);
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("trajectory_generator: plan rejected, previous trajectory cancelled: %s",
+              error.what());
+    publish(SplineTrajectory(), start_time);
+  }
+}
+
+std::vector<Eigen::Vector2d> TrajectoryGeneratorNode::waypointsInMapFrame(
+    const nav_msgs::Path& plan, double& final_heading)
+{
+  const std::string& frame =
+      plan.header.frame_id.empty() ? params_.map_frame : plan.header.frame_id;
+  geometry_msgs::TransformStamped to_map;
+  to_map.transform.rotation.w = 1.0;
+  if (frame != params_.map_frame)
+  {
+    try
+    {
+      to_map = tf_buffer_.lookupTransform(params_.map_frame, frame, plan.header.stamp,
+                                          ros::Duration(params_.transform_timeout));
+    }
+    catch (const tf2::TransformException& error)
+    {
+      throw std::invalid_argument("plan in frame '" + frame + "' without a transform to '" +
+                                  params_.map_frame + "': " + error.what());
+    }
+  }
+  std::vector<Eigen::Vector2d> waypoints;
+  waypoints.reserve(plan.poses.size());
+  geometry_msgs::Pose in_map;
+  for (std::size_t i = 0; i < plan.poses.size(); ++i)
+  {
+    if (!isFinite(plan.poses[i].pose))
+      throw std::invalid_argument("plan pose " + std::to_string(i) + " is not finite");
+    tf2::doTransform(plan.poses[i].pose, in_map, to_map);
+    waypoints.emplace_back(in_map.position.x, in_map.position.y);
+  }
+  // The last pose is the goal. NaN marks "no goal yaw": generate() then settles at the
+  // trajectory's arriving heading.
+  final_heading = quaternionNorm(in_map.orientation) >= kMinQuaternionNorm
+                      ? yawFromQuaternion(in_map.orientation)
+                      : std::nan("");
+  return waypoints;
+}
+
+SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vector2d>& waypoints,
+                                                   double final_heading)
+{
+  const bool has_goal_yaw = std::isfinite(final_heading);
+  const double heading = has_goal_yaw ? final_heading : 0.0;
+  SplineTrajectory trajectory;
+  if (!inflated_map_)
+  {
+    if (!warned_without_map_)
+      ROS_WARN(
+          "trajectory_generator: no inflated map on %s yet: publishing without the corner "
+          "check",
+          params_.inflated_map_topic.c_str());
+    warned_without_map_ = true;
+    trajectory = fitTimedTrajectory(waypoints, heading, params_.limits);
+  }
+  else
+  {
+    const CollisionFreeFit fit = fitCollisionFreeTrajectory(waypoints, heading, params_.limits,
+                                                            *inflated_map_, params_.corner_check);
+    if (fit.inserted_waypoints > 0)
+      ROS_INFO("trajectory_generator: corner check inserted %zu waypoints in %d rounds",
+               fit.inserted_waypoints, fit.rounds);
+    if (!fit.remaining.empty())
+      ROS_WARN(
+          "trajectory_generator: trajectory still leaves free space in %zu segments (first "
+          "at (%.2f, %.2f)) after the corner check; published anyway, it stays within one "
+          "split of the plan's free edges",
+          fit.remaining.size(), fit.remaining.front().point.x(), fit.remaining.front().point.y());
+    trajectory = fit.trajectory;
+  }
+  if (has_goal_yaw)
+    return trajectory;
+  const double arriving = trajectory.evaluate(trajectory.duration()).heading;
+  return SplineTrajectory(trajectory.x(), trajectory.y(), arriving);
+}
+
+void TrajectoryGeneratorNode::publish(const SplineTrajectory& trajectory,
+                                      const ros::Time& start_time)
+{
+  trajectory_publisher_.publish(toMsg(trajectory, params_.map_frame, start_time));
+  path_publisher_.publish(
+      sampledPath(trajectory, params_.map_frame, start_time, params_.path_sample_period));
+}
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,221 @@
+// rostest of trajectory_generator: /plan in, /trajectory and ~path out.
+#include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/trajectory_conversions.h"
+#include "diff_drive_nav/ros/trajectory_generator_node.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Bounded wait for each reply of the node [s].
+constexpr double kReplyTimeout = 10.0;
+/// Positions travel as float64 and the spline interpolates them exactly.
+constexpr double kPositionTolerance = 1e-9;
+/// ~path stamps are ros::Time (nanoseconds).
+constexpr double kStampTolerance = 1e-8;
+/// Attempts at a plan that needs the inflated map to have arrived first.
+constexpr int kMapAttempts = 5;
+
+struct Generator : testing::Test
+{
+  ros::NodeHandle nh;
+  ros::Publisher plan_publisher = nh.advertise<nav_msgs::Path>("plan", 1, true);
+  ros::Publisher map_publisher =
+      nh.advertise<nav_msgs::OccupancyGrid>("prm_planner/inflated_map", 1, true);
+  ros::Subscriber trajectory_subscriber =
+      nh.subscribe("trajectory", 10, &Generator::onTrajectory, this);
+  ros::Subscriber path_subscriber =
+      nh.subscribe("trajectory_generator/path", 10, &Generator::onPath, this);
+  std::vector<Trajectory> trajectories;
+  std::vector<nav_msgs::Path> paths;
+
+  void onTrajectory(const Trajectory& msg) { trajectories.push_back(msg); }
+  void onPath(const nav_msgs::Path& msg) { paths.push_back(msg); }
+
+  static bool waitFor(const std::function<bool()>& condition, double timeout = kReplyTimeout)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::ok() && ros::WallTime::now() < deadline)
+    {
+      ros::spinOnce();
+      if (condition())
+        return true;
+      ros::WallDuration(0.01).sleep();
+    }
+    return condition();
+  }
+
+  /// Publishes a plan and waits for the trajectory and path it produces.
+  bool send(const nav_msgs::Path& plan)
+  {
+    if (!waitFor([&] { return plan_publisher.getNumSubscribers() > 0; }))
+      return false;
+    const std::size_t trajectories_before = trajectories.size(), paths_before = paths.size();
+    plan_publisher.publish(plan);
+    return waitFor(
+        [&] { return trajectories.size() > trajectories_before && paths.size() > paths_before; });
+  }
+
+  static nav_msgs::Path makePlan(const std::vector<Eigen::Vector2d>& points, double goal_yaw,
+                                 const std::string& frame = "map")
+  {
+    nav_msgs::Path plan;
+    plan.header.frame_id = frame;
+    plan.header.stamp = ros::Time::now();
+    for (const Eigen::Vector2d& point : points)
+    {
+      geometry_msgs::PoseStamped pose;
+      pose.header = plan.header;
+      pose.pose = toPoseMsg(Pose2D{point.x(), point.y(), 0.0});
+      plan.poses.push_back(pose);
+    }
+    plan.poses.back().pose.orientation = quaternionFromYaw(goal_yaw);
+    return plan;
+  }
+
+  /// The knots of the trajectory that hit the plan's points, in order.
+  static void expectPassesInOrder(const SplineTrajectory& trajectory,
+                                  const std::vector<Eigen::Vector2d>& points)
+  {
+    std::size_t next = 0;
+    for (std::size_t knot = 0; knot <= trajectory.segmentCount() && next < points.size(); ++knot)
+      if ((trajectory.waypoint(knot) - points[next]).norm() < kPositionTolerance)
+        ++next;
+    EXPECT_EQ(next, points.size()) << "plan point " << next << " is not a knot in order";
+  }
+};
+
+const std::vector<Eigen::Vector2d> kLPlan = {{1.0, 1.0}, {4.0, 1.0}, {4.0, 4.0}};
+
+TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
+{
+  const TrajectoryGeneratorParams defaults;
+  double value = 0.0;
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_acceleration", value));
+  EXPECT_NEAR(value, defaults.limits.max_acceleration, 0.0);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/min_split_length", value));
+  EXPECT_NEAR(value, defaults.corner_check.min_split_length, 0.0);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/path_sample_period", value));
+  EXPECT_NEAR(value, defaults.path_sample_period, 0.0);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));
+  EXPECT_NEAR(value, defaults.transform_timeout, 0.0);
+  int rounds = 0;
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_corner_rounds", rounds));
+  EXPECT_EQ(rounds, defaults.corner_check.max_corner_rounds);
+  std::string text;
+  ASSERT_TRUE(ros::param::get("trajectory_generator/map_frame", text));
+  EXPECT_EQ(text, defaults.map_frame);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/inflated_map_topic", text));
+  EXPECT_EQ(text, defaults.inflated_map_topic);
+}
+
+TEST_F(Generator, PlanInTrajectoryAndPathOut)
+{
+  const std::vector<Eigen::Vector2d> points = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.5}, {3.0, 2.0}};
+  const nav_msgs::Path plan = makePlan(points, M_PI / 2.0);
+  ASSERT_TRUE(send(plan));
+  const Trajectory& msg = trajectories.back();
+  EXPECT_EQ(msg.header.frame_id, "map");
+  EXPECT_GE(msg.start_time.toSec(), plan.header.stamp.toSec());
+  EXPECT_NEAR(msg.final_heading, M_PI / 2.0, kPositionTolerance);
+  const SplineTrajectory trajectory = fromMsg(msg);
+  ASSERT_FALSE(trajectory.empty());
+  expectPassesInOrder(trajectory, points);
+  EXPECT_NEAR(trajectory.evaluate(0.0).linear_speed, 0.0, kPositionTolerance);
+  EXPECT_NEAR(trajectory.evaluate(trajectory.duration()).linear_speed, 0.0, kPositionTolerance);
+
+  const nav_msgs::Path& path = paths.back();
+  EXPECT_EQ(path.header.frame_id, "map");
+  ASSERT_EQ(path.poses.size(),
+            static_cast<std::size_t>(std::ceil(trajectory.duration() / 0.05)) + 1);
+  const Pose2D first = toPose2D(path.poses.front().pose), last = toPose2D(path.poses.back().pose);
+  EXPECT_NEAR(first.x, points.front().x(), kPositionTolerance);
+  EXPECT_NEAR(first.y, points.front().y(), kPositionTolerance);
+  EXPECT_NEAR(last.x, points.back().x(), kPositionTolerance);
+  EXPECT_NEAR(last.y, points.back().y(), kPositionTolerance);
+  for (std::size_t k = 0; k + 1 < path.poses.size(); ++k)
+    EXPECT_NEAR((path.poses[k].header.stamp - msg.start_time).toSec(),
+                0.05 * static_cast<double>(k), kStampTolerance);
+  EXPECT_NEAR((path.poses.back().header.stamp - msg.start_time).toSec(), trajectory.duration(),
+              kStampTolerance);
+}
+
+TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<nav_msgs::Path> bad = {
+      makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}, {2.0, 1.0}}, 0.0),  // repeated waypoint
+      makePlan({{0.0, 0.0}, {nan, 0.0}, {2.0, 1.0}}, 0.0),              // NaN
+      makePlan({{0.0, 0.0}}, 0.0),                                      // one waypoint
+      makePlan({{0.0, 0.0}, {1.0, 0.0}}, 0.0, "odom"),                  // no transform
+      nav_msgs::Path(),                                                 // empty: stop
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i)
+  {
+    ASSERT_TRUE(send(makePlan(kLPlan, 0.0))) << "case " << i;
+    ASSERT_FALSE(trajectories.back().knot_times.empty()) << "case " << i;
+    ASSERT_TRUE(send(bad[i])) << "case " << i;
+    EXPECT_TRUE(trajectories.back().knot_times.empty()) << "case " << i;
+    EXPECT_TRUE(trajectories.back().x_coefficients.empty()) << "case " << i;
+    EXPECT_TRUE(paths.back().poses.empty()) << "case " << i;
+  }
+}
+
+/// The corridor map of the corner check's unit test: free only within 0.06 m of the L plan.
+nav_msgs::OccupancyGrid lCorridorMap()
+{
+  OccupancyGrid grid(250, 250, 0.02, Pose2D{0.0, 0.0, 0.0}, kOccupiedCell);
+  for (int row = 0; row < grid.height(); ++row)
+    for (int col = 0; col < grid.width(); ++col)
+    {
+      double x = 0.0, y = 0.0;
+      grid.cellCenter({col, row}, x, y);
+      const bool first = std::abs(y - 1.0) <= 0.06 && x >= 0.94 && x <= 4.06;
+      const bool second = std::abs(x - 4.0) <= 0.06 && y >= 0.94 && y <= 4.06;
+      if (first || second)
+        grid.set({col, row}, kFreeCell);
+    }
+  return toMsg(grid, "map", ros::Time::now());
+}
+
+TEST_F(Generator, CornerCheckKeepsTheTrajectoryInTheInflatedMap)
+{
+  const nav_msgs::OccupancyGrid map = lCorridorMap();
+  ASSERT_TRUE(waitFor([&] { return map_publisher.getNumSubscribers() > 0; }));
+  map_publisher.publish(map);
+  const OccupancyGrid grid = fromMsg(map);
+  // The map and the plan travel on different connections: retry until the node has the map.
+  bool checked = false;
+  for (int attempt = 0; attempt < kMapAttempts && !checked; ++attempt)
+  {
+    ASSERT_TRUE(send(makePlan(kLPlan, M_PI / 2.0)));
+    checked = trajectories.back().knot_times.size() > kLPlan.size();
+  }
+  ASSERT_TRUE(checked) << "no waypoint inserted at the corner";
+  const SplineTrajectory trajectory = fromMsg(trajectories.back());
+  expectPassesInOrder(trajectory, kLPlan);
+  for (double t = 0.0; t <= trajectory.duration(); t += 0.001)
+    ASSERT_TRUE(isFree(grid, trajectory.evaluate(t).position)) << "t = " << t;
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_trajectory_generator_node");
+  ros::NodeHandle nh;  // keeps the node alive across the tests
+  return RUN_ALL_TESTS();
+}

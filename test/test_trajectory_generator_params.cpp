@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/ros/trajectory_generator_node.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+void expectRejected(const TrajectoryGeneratorParams& params, const std::string& name)
+{
+  try
+  {
+    params.validate();
+    FAIL() << "expected " << name << " to be rejected";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+  }
+}
+
+TEST(TrajectoryGeneratorParams, DefaultsAreValid)
+{
+  EXPECT_NO_THROW(TrajectoryGeneratorParams().validate());
+}
+
+TEST(TrajectoryGeneratorParams, RejectsEachBadParameterByName)
+{
+  TrajectoryGeneratorParams params;
+  params.limits.max_acceleration = 0.0;
+  expectRejected(params, "max_acceleration");
+  params = TrajectoryGeneratorParams();
+  params.limits.max_linear_speed = std::nan("");
+  expectRejected(params, "max_linear_speed");
+  params = TrajectoryGeneratorParams();
+  params.corner_check.max_corner_rounds = -2;
+  expectRejected(params, "max_corner_rounds");
+  params = TrajectoryGeneratorParams();
+  params.corner_check.min_split_length = 0.0;
+  expectRejected(params, "min_split_length");
+  params = TrajectoryGeneratorParams();
+  params.path_sample_period = -0.05;
+  expectRejected(params, "path_sample_period");
+  params = TrajectoryGeneratorParams();
+  params.transform_timeout = -1.0;
+  expectRejected(params, "transform_timeout");
+  params = TrajectoryGeneratorParams();
+  params.map_frame.clear();
+  expectRejected(params, "map_frame");
+  params = TrajectoryGeneratorParams();
+  params.inflated_map_topic.clear();
+  expectRejected(params, "inflated_map_topic");
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
