@@ -155,6 +155,11 @@ add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
 
 # controller (issue: controller)
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
+# bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
+add_executable(${PROJECT_NAME}_bench_controller bench/bench_controller.cpp)
+set_target_properties(${PROJECT_NAME}_bench_controller PROPERTIES OUTPUT_NAME bench_controller
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_controller ${PROJECT_NAME}_core)
 
 # teleop_keyboard and cmd_mux (issue: operating modes)
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)

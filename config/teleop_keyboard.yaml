@@ -6,3 +6,4 @@ angular_speed: 1.0   # turn rate at start [rad/s]
 linear_step: 0.05    # change of the forward speed per speed step [m/s]; also the lowest level
 angular_step: 0.25   # change of the turn rate per speed step [rad/s]; also the lowest level
 rate: 10.0           # repeat rate of a non-zero command [Hz]
+key_timeout: 0.0     # stop after this key silence [s]; 0 = never. ~0.6 = hold a key to drive

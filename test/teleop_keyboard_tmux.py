@@ -73,14 +73,15 @@ class Listener:
 class TerminalSession:
     """teleop_keyboard in a tmux pane; `stty -g` before and after, and the exit status, to files."""
 
-    def __init__(self, node_name):
+    def __init__(self, node_name, arguments=()):
         self.node_name = node_name
         self.folder = tempfile.mkdtemp(prefix='teleop_tmux_')
         self.socket = os.path.join(self.folder, 'tmux.socket')
         executable = roslib.packages.find_node(PKG, 'teleop_keyboard')[0]
         node = ' '.join(shlex.quote(part) for part in [
             executable, '__name:=' + node_name,
-            '_max_linear_speed:=%g' % MAX_LINEAR, '_max_angular_speed:=%g' % MAX_ANGULAR])
+            '_max_linear_speed:=%g' % MAX_LINEAR, '_max_angular_speed:=%g' % MAX_ANGULAR] +
+            list(arguments))
         files = {name: shlex.quote(os.path.join(self.folder, name))
                  for name in ('before', 'after', 'status')}
         script = ('stty -g > {before}; {node}; echo $? > {status}.part; stty -g > {after}; '
@@ -126,9 +127,19 @@ class TeleopKeyboardTerminalTest(unittest.TestCase):
     sessions = 0
 
     def setUp(self):
-        TeleopKeyboardTerminalTest.sessions += 1
         self.listener = Listener()
-        self.session = TerminalSession('teleop_keyboard_%d' % TeleopKeyboardTerminalTest.sessions)
+        self.session = None
+        self.start_session()
+
+    def start_session(self, arguments=()):
+        if self.session:
+            # The old node must be gone, so that its final zero cannot be taken for the new one's.
+            pid = self.session.pid()
+            self.session.close()
+            wait_for(lambda: not os.path.exists('/proc/%d' % pid), 'the previous node to exit')
+        TeleopKeyboardTerminalTest.sessions += 1
+        self.session = TerminalSession('teleop_keyboard_%d' % TeleopKeyboardTerminalTest.sessions,
+                                       arguments)
         wait_for(lambda: self.listener.subscriber.get_num_connections() > 0,
                  'teleop_keyboard to publish teleop/cmd_vel (screen:\n%s)' % self.session.screen())
         wait_for(lambda: 'speed levels' in self.session.screen(), 'the key help and status line')
@@ -184,6 +195,14 @@ class TeleopKeyboardTerminalTest(unittest.TestCase):
         self.session.close()  # the pane's terminal goes away: SIGHUP, like a dropped ssh link
         self.listener.wait_for_command(since, 0.0, 0.0)
         wait_for(lambda: not os.path.exists('/proc/%d' % pid), 'the node to exit')
+
+    def test_a_key_timeout_stops_the_robot_when_no_key_comes(self):
+        self.start_session(['_key_timeout:=0.5'])
+        self.press_and_expect(['w'], 0.2, 0.0)
+        since = self.listener.count()
+        self.listener.wait_for_command(since, 0.0, 0.0)  # no key pressed after w
+        wait_for(lambda: 'command v = +0.00 m/s, omega = +0.00 rad/s' in self.session.screen(),
+                 'the status line to show the stop')
 
     def test_refuses_to_run_without_a_terminal(self):
         executable = roslib.packages.find_node(PKG, 'teleop_keyboard')[0]

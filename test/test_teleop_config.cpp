@@ -34,7 +34,8 @@ TEST(TeleopConfig, TeleopKeyboardYamlHoldsTheStructDefaults)
                                           {"angular_speed", defaults.angular_speed},
                                           {"linear_step", defaults.linear_step},
                                           {"angular_step", defaults.angular_step},
-                                          {"rate", defaults.rate}});
+                                          {"rate", defaults.rate},
+                                          {"key_timeout", defaults.key_timeout}});
 }
 
 TEST(TeleopConfig, CmdMuxYamlHoldsTheStructDefaults)

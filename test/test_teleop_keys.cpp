@@ -97,33 +97,33 @@ TEST(KeyboardTeleop, StandsStillAtStart)
 TEST(KeyboardTeleop, ForwardAndBackwardDriveStraightAtTheSpeedLevel)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  EXPECT_TRUE(teleop.press(TeleopKey::kForward));
+  EXPECT_TRUE(teleop.press(TeleopKey::kForward, 0.0));
   EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
   EXPECT_TRUE(teleop.moving());
-  EXPECT_FALSE(teleop.press(TeleopKey::kForward));  // held key: the same command
-  EXPECT_TRUE(teleop.press(TeleopKey::kBackward));
+  EXPECT_FALSE(teleop.press(TeleopKey::kForward, 0.0));  // held key: the same command
+  EXPECT_TRUE(teleop.press(TeleopKey::kBackward, 0.0));
   EXPECT_NEAR(teleop.command().v, -0.2, kTolerance);
 }
 
 TEST(KeyboardTeleop, TurningWhileStandingTurnsOnTheSpot)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kTurnLeft);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
   EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 1.0, kTolerance);  // counter-clockwise positive
-  teleop.press(TeleopKey::kTurnRight);
+  teleop.press(TeleopKey::kTurnRight, 0.0);
   EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
 }
 
 TEST(KeyboardTeleop, TurningWhileDrivingIsAnArcAndForwardStraightensIt)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  teleop.press(TeleopKey::kTurnRight);
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnRight, 0.0);
   EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
   EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
-  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kForward, 0.0);
   EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
 }
@@ -131,26 +131,26 @@ TEST(KeyboardTeleop, TurningWhileDrivingIsAnArcAndForwardStraightensIt)
 TEST(KeyboardTeleop, StopZeroesTheCommandButKeepsTheSpeedLevels)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  teleop.press(TeleopKey::kTurnLeft);
-  EXPECT_TRUE(teleop.press(TeleopKey::kStop));
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  EXPECT_TRUE(teleop.press(TeleopKey::kStop, 0.0));
   EXPECT_FALSE(teleop.moving());
   EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
   EXPECT_NEAR(teleop.linearSpeed(), 0.2, kTolerance);
-  EXPECT_FALSE(teleop.press(TeleopKey::kStop));  // already standing
+  EXPECT_FALSE(teleop.press(TeleopKey::kStop, 0.0));  // already standing
 }
 
 TEST(KeyboardTeleop, SpeedStepsChangeBothLevelsAndTheCommand)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  teleop.press(TeleopKey::kTurnLeft);
-  EXPECT_TRUE(teleop.press(TeleopKey::kFaster));
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  EXPECT_TRUE(teleop.press(TeleopKey::kFaster, 0.0));
   EXPECT_NEAR(teleop.command().v, 0.25, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 1.25, kTolerance);
-  teleop.press(TeleopKey::kSlower);
-  teleop.press(TeleopKey::kSlower);
+  teleop.press(TeleopKey::kSlower, 0.0);
+  teleop.press(TeleopKey::kSlower, 0.0);
   EXPECT_NEAR(teleop.command().v, 0.15, kTolerance);
   EXPECT_NEAR(teleop.command().omega, 0.75, kTolerance);
 }
@@ -158,23 +158,23 @@ TEST(KeyboardTeleop, SpeedStepsChangeBothLevelsAndTheCommand)
 TEST(KeyboardTeleop, ASpeedStepWhileStandingChangesOnlyTheLevel)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  EXPECT_FALSE(teleop.press(TeleopKey::kFaster));
+  EXPECT_FALSE(teleop.press(TeleopKey::kFaster, 0.0));
   EXPECT_NEAR(teleop.linearSpeed(), 0.25, kTolerance);
-  teleop.press(TeleopKey::kBackward);
+  teleop.press(TeleopKey::kBackward, 0.0);
   EXPECT_NEAR(teleop.command().v, -0.25, kTolerance);
 }
 
 TEST(KeyboardTeleop, SpeedLevelsStopAtTheRobotLimits)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  teleop.press(TeleopKey::kTurnLeft);
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
   for (int i = 0; i < 100; ++i)
-    teleop.press(TeleopKey::kFaster);
+    teleop.press(TeleopKey::kFaster, 0.0);
   EXPECT_NEAR(teleop.command().v, RobotParams().max_linear_speed, kTolerance);
   EXPECT_NEAR(teleop.command().omega, RobotParams().max_angular_speed, kTolerance);
-  teleop.press(TeleopKey::kBackward);
-  teleop.press(TeleopKey::kTurnRight);
+  teleop.press(TeleopKey::kBackward, 0.0);
+  teleop.press(TeleopKey::kTurnRight, 0.0);
   EXPECT_NEAR(teleop.command().v, -RobotParams().max_linear_speed, kTolerance);
   EXPECT_NEAR(teleop.command().omega, -RobotParams().max_angular_speed, kTolerance);
 }
@@ -182,10 +182,10 @@ TEST(KeyboardTeleop, SpeedLevelsStopAtTheRobotLimits)
 TEST(KeyboardTeleop, SlowerNeverStopsOrReverses)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  teleop.press(TeleopKey::kTurnLeft);
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
   for (int i = 0; i < 100; ++i)
-    teleop.press(TeleopKey::kSlower);
+    teleop.press(TeleopKey::kSlower, 0.0);
   EXPECT_NEAR(teleop.command().v, TeleopKeyboardParams().linear_step, kTolerance);
   EXPECT_NEAR(teleop.command().omega, TeleopKeyboardParams().angular_step, kTolerance);
 }
@@ -197,7 +197,7 @@ TEST(KeyboardTeleop, AStartSpeedAboveTheLimitStartsAtTheLimit)
   RobotParams robot;
   robot.max_linear_speed = 0.3;
   KeyboardTeleop teleop(params, robot);
-  teleop.press(TeleopKey::kForward);
+  teleop.press(TeleopKey::kForward, 0.0);
   EXPECT_NEAR(teleop.command().v, 0.3, kTolerance);
 }
 
@@ -206,18 +206,41 @@ TEST(KeyboardTeleop, AStepLargerThanTheLimitStaysWithinTheLimit)
   TeleopKeyboardParams params;
   params.angular_step = 5.0;
   KeyboardTeleop teleop(params, RobotParams());
-  teleop.press(TeleopKey::kTurnLeft);
-  teleop.press(TeleopKey::kSlower);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  teleop.press(TeleopKey::kSlower, 0.0);
   EXPECT_NEAR(teleop.command().omega, RobotParams().max_angular_speed, kTolerance);
 }
 
 TEST(KeyboardTeleop, QuitStopsAndIsRemembered)
 {
   KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward);
-  EXPECT_TRUE(teleop.press(TeleopKey::kQuit));
+  teleop.press(TeleopKey::kForward, 0.0);
+  EXPECT_TRUE(teleop.press(TeleopKey::kQuit, 0.0));
   EXPECT_TRUE(teleop.quitRequested());
   EXPECT_FALSE(teleop.moving());
+}
+
+TEST(KeyboardTeleop, WithoutAKeyTimeoutTheCommandHoldsForever)
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward, 0.0);
+  EXPECT_FALSE(teleop.stopIfIdle(1e6));
+  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
+}
+
+TEST(KeyboardTeleop, AKeyTimeoutStopsTheRobotAfterKeySilence)
+{
+  TeleopKeyboardParams params;
+  params.key_timeout = 0.6;
+  KeyboardTeleop teleop(params, RobotParams());
+  teleop.press(TeleopKey::kForward, 10.0);
+  teleop.press(TeleopKey::kForward, 10.5);  // auto-repeat of a held key
+  EXPECT_FALSE(teleop.stopIfIdle(11.1));    // 0.6 s after the last key: still driving
+  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
+  EXPECT_TRUE(teleop.stopIfIdle(11.2));
+  EXPECT_FALSE(teleop.moving());
+  EXPECT_FALSE(teleop.stopIfIdle(12.0));               // already standing: nothing to stop
+  EXPECT_NEAR(teleop.linearSpeed(), 0.2, kTolerance);  // the speed level stays
 }
 
 /// Expects the parameters to be rejected with a message that names `name`.
@@ -257,6 +280,16 @@ TEST(TeleopKeyboardParams, RejectsNonPositiveOrNonFiniteValues)
   params = TeleopKeyboardParams();
   params.rate = -10.0;
   expectRejected(params, "rate");
+  params = TeleopKeyboardParams();
+  params.key_timeout = -0.1;
+  expectRejected(params, "key_timeout");
+}
+
+TEST(TeleopKeyboardParams, AZeroKeyTimeoutIsValid)
+{
+  TeleopKeyboardParams params;
+  params.key_timeout = 0.0;
+  EXPECT_NO_THROW(params.validate());
 }
 
 TEST(TeleopKeyboardParams, TheTeleopRefusesInvalidParameters)

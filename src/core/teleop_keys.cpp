@@ -109,6 +109,7 @@ void TeleopKeyboardParams::validate() const
   requirePositive("linear_step", linear_step);
   requirePositive("angular_step", angular_step);
   requirePositive("rate", rate);
+  requireNonNegative("key_timeout", key_timeout);
 }
 
 KeyboardTeleop::KeyboardTeleop(const TeleopKeyboardParams& params, const RobotParams& robot)
@@ -122,8 +123,9 @@ KeyboardTeleop::KeyboardTeleop(const TeleopKeyboardParams& params, const RobotPa
   stepSpeeds(0);  // a start speed above the robot's limit starts at the limit
 }
 
-bool KeyboardTeleop::press(TeleopKey key)
+bool KeyboardTeleop::press(TeleopKey key, double now)
 {
+  last_key_time_ = now;
   const Twist2D before = command();
   switch (key)
   {
@@ -157,6 +159,15 @@ bool KeyboardTeleop::press(TeleopKey key)
   }
   const Twist2D after = command();
   return after.v != before.v || after.omega != before.omega;
+}
+
+bool KeyboardTeleop::stopIfIdle(double now)
+{
+  if (params_.key_timeout <= 0.0 || !moving() || now - last_key_time_ <= params_.key_timeout)
+    return false;
+  travel_ = 0;
+  turn_ = 0;
+  return true;
 }
 
 Twist2D KeyboardTeleop::command() const

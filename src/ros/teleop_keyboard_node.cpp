@@ -40,6 +40,7 @@ TeleopKeyboardParams loadTeleopKeyboardParams(const ros::NodeHandle& private_nh)
   private_nh.param("linear_step", params.linear_step, params.linear_step);
   private_nh.param("angular_step", params.angular_step, params.angular_step);
   private_nh.param("rate", params.rate, params.rate);
+  private_nh.param("key_timeout", params.key_timeout, params.key_timeout);
   params.validate();
   return params;
 }
@@ -66,9 +67,9 @@ TeleopKeyboardNode::TeleopKeyboardNode(ros::NodeHandle& nh, ros::NodeHandle& pri
   teleop_ = std::make_unique<KeyboardTeleop>(params, robot);
   ROS_INFO(
       "teleop_keyboard: linear_speed=%.3f m/s, angular_speed=%.3f rad/s, linear_step=%.3f m/s, "
-      "angular_step=%.3f rad/s, rate=%.1f Hz, limits %.3f m/s and %.3f rad/s",
+      "angular_step=%.3f rad/s, rate=%.1f Hz, key_timeout=%.2f s, limits %.3f m/s and %.3f rad/s",
       params.linear_speed, params.angular_speed, params.linear_step, params.angular_step,
-      params.rate, robot.max_linear_speed, robot.max_angular_speed);
+      params.rate, params.key_timeout, robot.max_linear_speed, robot.max_angular_speed);
 
   command_publisher_ = nh.advertise<geometry_msgs::Twist>("teleop/cmd_vel", 1);
   std::fputs(kHelp, stdout);
@@ -96,18 +97,25 @@ void TeleopKeyboardNode::pollKeys(const ros::WallTimerEvent& /*event*/)
     quit(signal == SIGHUP ? "the terminal hung up" : "signal received");
     return;
   }
+  // Key times are wall time: they measure a person, whatever the simulation's clock does.
+  const double now = ros::WallTime::now().toSec();
   for (const char byte : terminal_->readAvailable())
   {
     const std::optional<TeleopKey> key = decoder_.decode(byte);
     if (!key)
       continue;
-    if (teleop_->press(*key))
+    if (teleop_->press(*key, now))
       publishCommand();
     if (teleop_->quitRequested())
     {
       quit("quit key");
       return;
     }
+    printStatus();
+  }
+  if (teleop_->stopIfIdle(now))
+  {
+    publishCommand();
     printStatus();
   }
 }

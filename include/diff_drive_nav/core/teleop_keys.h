@@ -52,6 +52,10 @@ struct TeleopKeyboardParams
   double linear_step = 0.05;   ///< Change of the forward speed per speed step [m/s], > 0
   double angular_step = 0.25;  ///< Change of the turn rate per speed step [rad/s], > 0
   double rate = 10.0;          ///< Repeat rate of a non-zero command [Hz], > 0
+  /// Key silence after which the robot stops [s], >= 0; 0 = never (a key holds until the next).
+  /// Set above the terminal's auto-repeat delay (~0.5 s) for hold-to-drive: the robot then
+  /// also stops when an ssh link freezes without hanging up.
+  double key_timeout = 0.0;
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
@@ -71,8 +75,14 @@ public:
   /// Applies one key. Forward / backward set the travel direction and drop the turn (drive
   /// straight); left / right set the turn and keep the travel direction (an arc while moving, a
   /// turn on the spot when standing); stop and quit zero both.
+  /// \param now  Time of the key [s], for key_timeout
   /// \return True when the command changed (the caller publishes it at once)
-  bool press(TeleopKey key);
+  bool press(TeleopKey key, double now);
+
+  /// With key_timeout > 0: stops the robot when the last key is more than key_timeout old.
+  /// \param now  Current time [s], same clock as press()
+  /// \return True when this call stopped the robot
+  bool stopIfIdle(double now);
 
   /// The body twist asked for: the directions times the speed levels [m/s, rad/s].
   Twist2D command() const;
@@ -98,8 +108,9 @@ private:
   double max_angular_speed_;
   double linear_speed_;
   double angular_speed_;
-  int travel_ = 0;  ///< +1 forward, -1 backward, 0 standing
-  int turn_ = 0;    ///< +1 left (counter-clockwise), -1 right, 0 straight
+  int travel_ = 0;              ///< +1 forward, -1 backward, 0 standing
+  int turn_ = 0;                ///< +1 left (counter-clockwise), -1 right, 0 straight
+  double last_key_time_ = 0.0;  ///< [s]
   bool quit_ = false;
 };
 
