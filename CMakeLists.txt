@@ -236,6 +236,11 @@ if(CATKIN_ENABLE_TESTING)
     test/test_supercover_line.cpp
   )
   target_link_libraries(test_planning ${PROJECT_NAME}_planning)
+  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp)
+  target_link_libraries(test_planner_node ${catkin_LIBRARIES})
+  add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
+  add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+    DEPENDENCIES test_planner_node)
 
   # Tests of the trajectory generator
   catkin_add_gtest(test_trajectory
