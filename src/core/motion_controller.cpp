@@ -13,10 +13,12 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Once at the goal position, the controller only turns; it drives again only when the robot
-/// has been pushed this many xy_tolerances away. The gap between entering (1x) and leaving (2x)
-/// the align phase is what keeps it from creeping back and forth at the tolerance boundary.
-constexpr double kRealignFactor = 2.0;
+/// The controller aims at this fraction of the goal tolerances: it turns in place once within
+/// kAimFraction * xy_tolerance and stops once within kAimFraction * yaw_tolerance, so the lag of
+/// real actuators and the coasting after the stop leave the robot inside the tolerances rather
+/// than on their edge. It drives again only when pushed outside the full xy_tolerance: the gap
+/// between entering and leaving the turn keeps it from creeping back and forth at the goal.
+constexpr double kAimFraction = 0.5;
 
 void requireInRange(const std::string& name, double value, double low, bool low_inclusive,
                     double high, bool high_inclusive, const std::string& range)
@@ -231,7 +233,7 @@ Twist2D MotionController::approachStep(const Pose2D& pose, ControllerOutput& out
     direction_chosen_ = false;
     return approachStep(pose, output);
   }
-  if (last_waypoint && distance < params_.xy_tolerance)
+  if (last_waypoint && distance < kAimFraction * params_.xy_tolerance)
   {
     phase_ = ControlPhase::kAlign;
     return alignStep(pose, output);
@@ -252,13 +254,13 @@ Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output
 {
   const Pose2D& goal = waypoints_.back();
   output.polar = polarError(pose, goal, direction_);
-  if (output.polar.rho > kRealignFactor * params_.xy_tolerance)
+  if (output.polar.rho > params_.xy_tolerance)
   {
     startApproach(pose);
     return approachStep(pose, output);
   }
   const double heading_error = angleDifference(goal.theta, pose.theta);
-  if (std::abs(heading_error) < params_.yaw_tolerance)
+  if (std::abs(heading_error) < kAimFraction * params_.yaw_tolerance)
   {
     phase_ = ControlPhase::kReached;
     goal_reached_ = true;

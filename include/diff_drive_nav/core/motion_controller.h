@@ -70,8 +70,12 @@ struct ControllerParams
   TrackingGains tracking;                     ///< SPEC §4.3 gains
   TwistLimits limits;                         ///< Output limits
 
-  double xy_tolerance = 0.02;   ///< Goal reached when closer than this [m], > 0
-  double yaw_tolerance = 0.03;  ///< ... and the heading error is below this [rad], > 0
+  /// Goal position tolerance [m], > 0. The controller aims at half of it (then turns in place)
+  /// and drives again only when pushed outside it.
+  double xy_tolerance = 0.02;
+  /// Goal heading tolerance [rad], > 0. The final turn stops at half of it, so the robot comes
+  /// to rest inside it.
+  double yaw_tolerance = 0.03;
   /// Half width of the band around |alpha| = pi/2 in which the driving direction is kept
   /// (no chattering between forward and backward) [rad], in [0, pi/2).
   double reverse_hysteresis = 0.2;

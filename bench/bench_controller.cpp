@@ -1,0 +1,298 @@
+// Benchmark of the controller (issue 6 figures), two plants measured in the same run:
+//   ideal  : the body follows cmd_vel exactly (DiffDriveSimulation::stepTwist);
+//   motors : the motor driver's chain (WheelSpeedController: PI loops at 100 Hz) driving the
+//            DC motor models (DiffDriveSimulation::stepMotors) with the default constants.
+// Physics at 400 Hz, controller at 50 Hz, the controller sees the true pose. Prints
+//   1. point_to_point and lyapunov from 100 random start poses: final position / heading error
+//      (max, median), time to goal (median, max), runs within the default tolerances;
+//   2. tracking of a figure-8 at 0.5 m/s peak: RMS and max position error;
+//   3. compute time per control cycle.
+// Errors are also printed as the ratio motors / ideal, compute time against a bare evaluation
+// of the tracking law. Measures only; asserts nothing.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "../test/reference_curves.h"
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/control_laws.h"
+#include "diff_drive_nav/core/diff_drive_simulation.h"
+#include "diff_drive_nav/core/motion_controller.h"
+#include "diff_drive_nav/core/spline_reference.h"
+#include "diff_drive_nav/core/wheel_speed_controller.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kPhysicsPeriod = 1.0 / 400.0;  // [s]
+constexpr int kDriverDivider = 4;               // driver at 100 Hz
+constexpr int kControllerDivider = 8;           // controller at 50 Hz
+constexpr double kControlPeriod = kControllerDivider * kPhysicsPeriod;
+constexpr double kSettleTime = 1.0;  // simulated after "reached", then the error is taken [s]
+
+enum class Plant
+{
+  kIdeal,
+  kMotors
+};
+
+const char* name(Plant plant)
+{
+  return plant == Plant::kIdeal ? "ideal " : "motors";
+}
+
+/// The simulated robot below cmd_vel: either plant, stepped at the physics rate.
+class Robot
+{
+public:
+  Robot(Plant plant, const Pose2D& start)
+      : plant_(plant),
+        simulation_(SimulationParams(), start),
+        driver_(RobotParams(), PiParams(), AccelerationLimits())
+  {
+  }
+
+  /// Advances one controller period with the command held.
+  void run(const Twist2D& command)
+  {
+    for (int tick = 0; tick < kControllerDivider; ++tick)
+    {
+      if (plant_ == Plant::kIdeal)
+      {
+        simulation_.stepTwist(command, kPhysicsPeriod);
+        continue;
+      }
+      if (tick % kDriverDivider == 0)
+        voltages_ = driver_.update(command, simulation_.measuredWheelSpeeds(),
+                                   kDriverDivider * kPhysicsPeriod);
+      simulation_.stepMotors(voltages_, kPhysicsPeriod);
+    }
+  }
+
+  const Pose2D& pose() const { return simulation_.pose(); }
+
+private:
+  Plant plant_;
+  DiffDriveSimulation simulation_;
+  WheelSpeedController driver_;
+  WheelVoltages voltages_;
+};
+
+double median(std::vector<double> values)
+{
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double maximum(const std::vector<double>& values)
+{
+  return *std::max_element(values.begin(), values.end());
+}
+
+struct GoalFigures
+{
+  double max_position = 0.0, median_position = 0.0;  // [m]
+  double max_heading = 0.0, median_heading = 0.0;    // [rad]
+  double median_time = 0.0, max_time = 0.0;          // [s]
+  int within_tolerance = 0;
+  int runs = 0;
+};
+
+GoalFigures goalRuns(Plant plant, ControlMode mode)
+{
+  constexpr int kRuns = 100;
+  constexpr double kTimeout = 60.0;  // [s] simulated
+  std::mt19937 generator(42);        // the same 100 start poses for every plant and mode
+  std::uniform_real_distribution<double> distance(0.5, 3.0);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  const Pose2D goal{0.0, 0.0, 0.0};
+  ControllerParams params;
+  params.mode = mode;
+  std::vector<double> positions, headings, times;
+  GoalFigures figures;
+  for (int run = 0; run < kRuns; ++run)
+  {
+    const double bearing = angle(generator), radius = distance(generator);
+    const Pose2D start{radius * std::cos(bearing), radius * std::sin(bearing), angle(generator)};
+    Robot robot(plant, start);
+    MotionController controller(params);
+    controller.setGoal(goal);
+    double t = 0.0, reached_at = -1.0;
+    for (; t < kTimeout; t += kControlPeriod)
+    {
+      const ControllerOutput output = controller.update(robot.pose(), t);
+      if (output.goal_reached && reached_at < 0.0)
+        reached_at = t;
+      if (reached_at >= 0.0 && t > reached_at + kSettleTime)
+        break;
+      robot.run(output.command);
+    }
+    const double position_error = std::hypot(robot.pose().x - goal.x, robot.pose().y - goal.y);
+    const double heading_error = std::abs(angleDifference(robot.pose().theta, goal.theta));
+    positions.push_back(position_error);
+    headings.push_back(heading_error);
+    times.push_back(reached_at >= 0.0 ? reached_at : kTimeout);
+    if (reached_at >= 0.0 && position_error < params.xy_tolerance &&
+        heading_error < params.yaw_tolerance)
+      ++figures.within_tolerance;
+  }
+  figures.runs = kRuns;
+  figures.max_position = maximum(positions);
+  figures.median_position = median(positions);
+  figures.max_heading = maximum(headings);
+  figures.median_heading = median(headings);
+  figures.median_time = median(times);
+  figures.max_time = maximum(times);
+  return figures;
+}
+
+struct TrackingFigures
+{
+  double rms = 0.0, max = 0.0;  // steady state, from the second lap on [m]
+  double start_max = 0.0;       // first lap, including the start from rest [m]
+};
+
+TrackingFigures figureEight(Plant plant)
+{
+  constexpr int kLaps = 3;
+  const FigureEightReference probe(1.5, 0.5, 1.0);
+  const double period = probe.period();
+  auto reference = std::make_shared<FigureEightReference>(1.5, 0.5, kLaps * period);
+  Robot robot(plant, reference->at(0.0).pose);  // on the reference, at rest
+  MotionController controller{ControllerParams()};
+  controller.setTrajectory(reference, 0.0, 0.0);
+  TrackingFigures figures;
+  double sum_squared = 0.0;
+  int samples = 0;
+  for (double t = 0.0; t < kLaps * period; t += kControlPeriod)
+  {
+    const ControllerOutput output = controller.update(robot.pose(), t);
+    const double error = std::hypot(output.tracking.e1, output.tracking.e2);
+    if (t < period)
+    {
+      figures.start_max = std::max(figures.start_max, error);
+    }
+    else
+    {
+      figures.max = std::max(figures.max, error);
+      sum_squared += error * error;
+      ++samples;
+    }
+    robot.run(output.command);
+  }
+  figures.rms = std::sqrt(sum_squared / samples);
+  return figures;
+}
+
+/// Mean wall time of fn() over many calls [ns].
+template <typename Function>
+double nanosecondsPerCall(Function fn)
+{
+  constexpr int kCalls = 200000;
+  const auto begin = std::chrono::steady_clock::now();
+  for (int i = 0; i < kCalls; ++i)
+    fn(i);
+  const auto end = std::chrono::steady_clock::now();
+  return std::chrono::duration<double, std::nano>(end - begin).count() / kCalls;
+}
+
+void computeTime()
+{
+  // A spline through 20 waypoints, as a planner's path would give.
+  std::vector<double> times;
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 20; ++i)
+  {
+    times.push_back(2.0 * i);
+    points.emplace_back(0.5 * i, 0.3 * std::sin(0.7 * i));
+  }
+  auto spline = std::make_shared<SplineReference>(fitRestToRestTrajectory(times, points, 0.0));
+  const double duration = spline->duration();
+  MotionController tracker{ControllerParams()};
+  tracker.setTrajectory(spline, 0.0, 0.0);
+  volatile double sink = 0.0;
+  const double law_ns = nanosecondsPerCall(
+      [&](int i)
+      {
+        const double t = std::fmod(i * 1e-4, duration);
+        const ReferenceState reference{{0.5 * t, 0.1, 0.0}, 0.3, 0.1};
+        const TrackingError error = trackingError({0.5 * t + 0.01, 0.11, 0.02}, reference.pose);
+        sink = sink + trackingLaw(error, reference, TrackingGains()).v;
+      });
+  const double cycle_ns = nanosecondsPerCall(
+      [&](int i)
+      {
+        const double t = std::fmod(i * 1e-4, duration - 1.0);
+        const ReferenceState reference = spline->at(t);
+        Pose2D pose = reference.pose;
+        pose.x += 0.01;
+        sink = sink + tracker.update(pose, t).command.v;
+      });
+  MotionController pointer{ControllerParams()};
+  pointer.setGoal({1e6, 0.0, 0.0});  // never reached: every call runs the law
+  const double point_ns = nanosecondsPerCall(
+      [&](int i) {
+        sink = sink + pointer.update({1e-3 * i, 0.0, 0.0}, 1e-4 * i).command.v;
+      });
+  std::printf("\n3. Compute time per control cycle (baseline: bare trackingError + trackingLaw)\n");
+  std::printf("   baseline                 %8.1f ns   1.0x\n", law_ns);
+  std::printf("   tracking cycle (spline)  %8.1f ns  %5.1fx   %.5f %% of the 20 ms period\n",
+              cycle_ns, cycle_ns / law_ns, 100.0 * cycle_ns * 1e-9 / kControlPeriod);
+  std::printf("   point_to_point cycle     %8.1f ns  %5.1fx   %.5f %% of the 20 ms period\n",
+              point_ns, point_ns / law_ns, 100.0 * point_ns * 1e-9 / kControlPeriod);
+}
+
+void goalFigures()
+{
+  std::printf("1. Goals from 100 random start poses (0.5..3 m away, any heading; seed 42)\n");
+  std::printf(
+      "   law            plant   pos max   pos med   yaw max   yaw med   t med   t max"
+      "   in tol   pos max ratio motors/ideal\n");
+  for (const ControlMode mode : {ControlMode::kPointToPoint, ControlMode::kLyapunov})
+  {
+    const GoalFigures ideal = goalRuns(Plant::kIdeal, mode);
+    for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
+    {
+      const GoalFigures f = plant == Plant::kIdeal ? ideal : goalRuns(plant, mode);
+      std::printf(
+          "   %-14s %s %7.2f mm %6.2f mm %6.3f deg %6.3f deg %5.1f s %5.1f s %4d/%d  %6.2f\n",
+          toString(mode).c_str(), name(plant), 1e3 * f.max_position, 1e3 * f.median_position,
+          f.max_heading * 180.0 / M_PI, f.median_heading * 180.0 / M_PI, f.median_time, f.max_time,
+          f.within_tolerance, f.runs, f.max_position / ideal.max_position);
+    }
+  }
+}
+
+void trackingFigures()
+{
+  std::printf(
+      "\n2. Tracking a figure-8 (1.5 m x 1.5 m lobes, 0.5 m/s peak), 3 laps from rest on "
+      "the reference\n");
+  const TrackingFigures ideal = figureEight(Plant::kIdeal);
+  const TrackingFigures motors = figureEight(Plant::kMotors);
+  for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
+  {
+    const TrackingFigures& f = plant == Plant::kIdeal ? ideal : motors;
+    std::printf(
+        "   %s  laps 2-3: RMS %7.3f mm, max %7.3f mm;  lap 1 (start from rest) max %7.3f "
+        "mm;  RMS ratio motors/ideal %.1f\n",
+        name(plant), 1e3 * f.rms, 1e3 * f.max, 1e3 * f.start_max, f.rms / ideal.rms);
+  }
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
+
+int main()
+{
+  diff_drive_nav::goalFigures();
+  diff_drive_nav::trackingFigures();
+  diff_drive_nav::computeTime();
+  return 0;
+}
