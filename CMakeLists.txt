@@ -156,6 +156,8 @@ add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
 # controller (issue: controller)
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
 # bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
+# Benchmarks are developer tools run from the build tree; none of them is installed.
+#catkin_lint: ignore uninstalled_target
 add_executable(${PROJECT_NAME}_bench_controller bench/bench_controller.cpp)
 set_target_properties(${PROJECT_NAME}_bench_controller PROPERTIES OUTPUT_NAME bench_controller
   PREFIX "")
