@@ -269,10 +269,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_controller_core
     test/gtest_main.cpp
     test/test_control_laws.cpp
+    test/test_controller_config.cpp
     test/test_motion_controller.cpp
     test/test_spline_reference.cpp
   )
-  target_link_libraries(test_controller_core ${PROJECT_NAME}_core)
+  target_include_directories(test_controller_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_controller_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_controller_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   # Tests of teleoperation
   catkin_add_gtest(test_teleop

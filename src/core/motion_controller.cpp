@@ -94,6 +94,16 @@ void ControllerParams::validate() const
   requirePositive("waypoint_tolerance", waypoint_tolerance);
 }
 
+void ControllerNodeParams::validate() const
+{
+  requirePositive("rate", rate);
+  requirePositive("pose_timeout", pose_timeout);
+  if (map_frame.empty())
+    throw std::invalid_argument("map_frame = '': must name a frame");
+  if (base_frame.empty())
+    throw std::invalid_argument("base_frame = '': must name a frame");
+}
+
 MotionController::MotionController(const ControllerParams& params) : params_(params)
 {
   params_.validate();

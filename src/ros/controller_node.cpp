@@ -61,16 +61,6 @@ bool isFinite(const Pose2D& pose)
 }
 }  // namespace
 
-void ControllerNodeParams::validate() const
-{
-  requirePositive("rate", rate);
-  requirePositive("pose_timeout", pose_timeout);
-  if (map_frame.empty())
-    throw std::invalid_argument("map_frame = '': must name a frame");
-  if (base_frame.empty())
-    throw std::invalid_argument("base_frame = '': must name a frame");
-}
-
 ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
 {
   ControllerParams params;

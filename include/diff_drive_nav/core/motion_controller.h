@@ -90,6 +90,18 @@ struct ControllerParams
   void validate() const;
 };
 
+/// The controller node's own settings besides ControllerParams (config/controller.yaml).
+struct ControllerNodeParams
+{
+  double rate = 50.0;                    ///< Control rate [Hz], > 0
+  double pose_timeout = 0.5;             ///< A pose older than this stops the robot [s], > 0
+  std::string map_frame = "map";         ///< Frame of goals, trajectories and the pose
+  std::string base_frame = "base_link";  ///< The robot's frame
+
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
 /// One control cycle's result: the command and what it was computed from (for ~state).
 struct ControllerOutput
 {

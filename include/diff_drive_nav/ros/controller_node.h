@@ -16,18 +16,6 @@
 
 namespace diff_drive_nav
 {
-/// The node's own settings besides the controller's (config/controller.yaml).
-struct ControllerNodeParams
-{
-  double rate = 50.0;         ///< Control rate [Hz], > 0
-  double pose_timeout = 0.5;  ///< A pose older than this stops the robot [s], > 0
-  std::string map_frame = "map";
-  std::string base_frame = "base_link";
-
-  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
-  void validate() const;
-};
-
 /// Reads the controller's parameters (private names, defaults = the structs' initialisers) and
 /// the robot's speed limits (loadRobotParams), and validates them.
 /// \throws std::invalid_argument naming the parameter or gain condition that is broken

@@ -1,0 +1,86 @@
+// config/controller.yaml holds the initialisers of ControllerParams and ControllerNodeParams
+// (a controller started without its file behaves the same), key for key; and the node settings
+// are validated.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/core/motion_controller.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kTolerance = 1e-12;
+
+TEST(ControllerConfig, YamlHoldsTheStructDefaults)
+{
+  const YAML::Node yaml =
+      YAML::LoadFile(std::string(PACKAGE_SOURCE_DIR) + "/config/controller.yaml");
+  const ControllerParams params;
+  const ControllerNodeParams node;
+  const std::map<std::string, double> numbers{
+      {"rate", node.rate},
+      {"pose_timeout", node.pose_timeout},
+      {"k_rho", params.point_to_point.k_rho},
+      {"k_alpha", params.point_to_point.k_alpha},
+      {"k_beta", params.point_to_point.k_beta},
+      {"k_v", params.lyapunov.k_v},
+      {"k_omega", params.lyapunov.k_omega},
+      {"k1", params.tracking.k1},
+      {"k3", params.tracking.k3},
+      {"k4", params.tracking.k4},
+      {"xy_tolerance", params.xy_tolerance},
+      {"yaw_tolerance", params.yaw_tolerance},
+      {"reverse_hysteresis", params.reverse_hysteresis},
+      {"start_turn_threshold", params.start_turn_threshold},
+      {"waypoint_tolerance", params.waypoint_tolerance},
+      {"max_linear_acceleration", params.limits.acceleration.max_linear},
+      {"max_angular_acceleration", params.limits.acceleration.max_angular}};
+  const std::map<std::string, std::string> strings{{"mode", toString(params.mode)},
+                                                   {"map_frame", node.map_frame},
+                                                   {"base_frame", node.base_frame}};
+  EXPECT_EQ(yaml.size(), numbers.size() + strings.size()) << "keys differ from the structs'";
+  for (const auto& [name, value] : numbers)
+  {
+    ASSERT_TRUE(yaml[name]) << "controller.yaml lacks " << name;
+    EXPECT_NEAR(yaml[name].as<double>(), value, kTolerance) << name;
+  }
+  for (const auto& [name, value] : strings)
+  {
+    ASSERT_TRUE(yaml[name]) << "controller.yaml lacks " << name;
+    EXPECT_EQ(yaml[name].as<std::string>(), value) << name;
+  }
+}
+
+TEST(ControllerNodeParams, RejectsBadRateTimeoutAndFrames)
+{
+  EXPECT_NO_THROW(ControllerNodeParams().validate());
+  const auto expect_rejected = [](const ControllerNodeParams& params, const std::string& name)
+  {
+    try
+    {
+      params.validate();
+      FAIL() << name << " accepted";
+    }
+    catch (const std::invalid_argument& error)
+    {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+  };
+  ControllerNodeParams params;
+  params.rate = 0.0;
+  expect_rejected(params, "rate");
+  params = ControllerNodeParams();
+  params.pose_timeout = -1.0;
+  expect_rejected(params, "pose_timeout");
+  params = ControllerNodeParams();
+  params.base_frame.clear();
+  expect_rejected(params, "base_frame");
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
