@@ -57,14 +57,15 @@ public:
         {
           while (running_ && ros::ok())
           {
-            publisher_.publish(command_);
+            // Stamped before publish(): the mux cannot receive the message earlier than this.
             last_publish_ = ros::WallTime::now();
+            publisher_.publish(command_);
             period_.sleep();
           }
         });
   }
 
-  /// Stops the stream; returns the time of its last message.
+  /// Stops the stream; returns the time just before its last message was published.
   ros::WallTime stop()
   {
     running_ = false;
