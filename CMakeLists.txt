@@ -78,7 +78,6 @@ add_library(${PROJECT_NAME}_core
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
   src/core/time_allocation.cpp
-  src/core/supercover_line.cpp
   src/core/teleop_keys.cpp
   src/core/twist_limiter.cpp
   src/core/wheel_encoder.cpp
@@ -149,6 +148,12 @@ add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
 set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
 target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 list(APPEND NODE_TARGETS ${PROJECT_NAME}_plan_map)
+# bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR (bench/; measures, asserts
+# nothing; not installed). Run: bench_planner <DIFF_DRIVE_NAV_BENCHMARK_DIR>.
+#catkin_lint: ignore_once missing_install_target
+add_executable(${PROJECT_NAME}_bench_planner bench/bench_planner.cpp)
+set_target_properties(${PROJECT_NAME}_bench_planner PROPERTIES OUTPUT_NAME bench_planner PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 
 # trajectory_generator (issue: trajectory generator)
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)

@@ -5,8 +5,6 @@
 
 #include <cmath>
 
-#include "diff_drive_nav/core/supercover_line.h"
-
 namespace diff_drive_nav
 {
 namespace
@@ -20,11 +18,6 @@ const double* coordinates(const ompl::base::State* state)
 }
 }  // namespace
 
-bool isFreeValue(std::int8_t value)
-{
-  return value == kFreeCell;
-}
-
 bool isPointAllowed(const OccupancyGrid& grid, double grid_x, double grid_y,
                     const CellPredicate& is_allowed)
 {
@@ -32,14 +25,6 @@ bool isPointAllowed(const OccupancyGrid& grid, double grid_x, double grid_y,
     return false;
   const CellIndex cell{static_cast<int>(std::floor(grid_x)), static_cast<int>(std::floor(grid_y))};
   return grid.contains(cell) && is_allowed(grid.at(cell));
-}
-
-bool isSegmentAllowed(const OccupancyGrid& grid, double x0, double y0, double x1, double y1,
-                      const CellPredicate& is_allowed)
-{
-  return visitSupercoverCells(x0, y0, x1, y1,
-                              [&](const CellIndex& cell)
-                              { return grid.contains(cell) && is_allowed(grid.at(cell)); });
 }
 
 GridValidityChecker::GridValidityChecker(const ompl::base::SpaceInformationPtr& si,

@@ -9,9 +9,16 @@
 #include <functional>
 
 #include "diff_drive_nav/core/occupancy_grid.h"
+#include "diff_drive_nav/core/supercover_line.h"
 
 namespace diff_drive_nav
 {
+/// The free cells of an inflated grid.
+inline bool isFreeValue(std::int8_t value)
+{
+  return value == kFreeCell;
+}
+
 /// Which cell values a point may occupy.
 using CellPredicate = std::function<bool(std::int8_t value)>;
 
@@ -19,9 +26,16 @@ using CellPredicate = std::function<bool(std::int8_t value)>;
 bool isPointAllowed(const OccupancyGrid& grid, double grid_x, double grid_y,
                     const CellPredicate& is_allowed);
 
-/// True when every cell the segment touches (supercover) is on the grid and passes is_allowed.
+/// True when every cell the segment touches (supercover) is on the grid and passes is_allowed,
+/// a callable bool(std::int8_t) (a template: it runs for every cell of every check).
+template <typename Predicate>
 bool isSegmentAllowed(const OccupancyGrid& grid, double x0, double y0, double x1, double y1,
-                      const CellPredicate& is_allowed);
+                      Predicate&& is_allowed)
+{
+  return visitSupercoverCells(x0, y0, x1, y1,
+                              [&](const CellIndex& cell)
+                              { return grid.contains(cell) && is_allowed(grid.at(cell)); });
+}
 
 /// A state is valid when its cell is free in the inflated grid.
 class GridValidityChecker : public ompl::base::StateValidityChecker
@@ -48,8 +62,5 @@ public:
 private:
   const OccupancyGrid& grid_;
 };
-
-/// The free cells of an inflated grid.
-bool isFreeValue(std::int8_t value);
 
 }  // namespace diff_drive_nav

@@ -33,6 +33,13 @@ constexpr double kExitInset = 1e-3;
 /// Cells beyond robot_radius searched for the way out of the inflated zone [cells].
 constexpr int kExitSearchMargin = 2;
 
+/// Landmarks of the ALT heuristic (A*, landmarks, triangle inequality): graph distances from a
+/// few roadmap nodes, computed once per roadmap, bound the remaining path far more tightly than
+/// the straight line on maps with walls, so a query expands a fraction of the roadmap.
+constexpr int kLandmarkCount = 8;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 /// A roadmap node as the nearest-neighbour structure stores it (grid coordinates [cells]).
 struct NodeRef
 {
@@ -213,10 +220,79 @@ struct PrmPlanner::Impl
 
   void growTo(int node_count)
   {
-    if (free_cells.empty())
+    if (free_cells.empty() || static_cast<int>(nodes.size()) >= node_count)
       return;
     while (static_cast<int>(nodes.size()) < node_count)
       addNode(sampleFreePoint());
+    placeLandmarks();
+  }
+
+  /// Roadmap distances from one node to every node (infinity when unreachable) [cells].
+  std::vector<double> distancesFrom(int source) const
+  {
+    std::vector<double> distance(nodes.size(), kInfinity);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    distance[source] = 0.0;
+    open.push({0.0, source});
+    while (!open.empty())
+    {
+      const auto [d, id] = open.top();
+      open.pop();
+      if (d > distance[id])
+        continue;
+      for (const Edge& edge : adjacency[id])
+      {
+        if (d + edge.length < distance[edge.to])
+        {
+          distance[edge.to] = d + edge.length;
+          open.push({distance[edge.to], edge.to});
+        }
+      }
+    }
+    return distance;
+  }
+
+  /// Farthest-point landmarks: each next landmark is the reachable node farthest (in roadmap
+  /// distance) from those chosen so far.
+  void placeLandmarks()
+  {
+    const int n = static_cast<int>(nodes.size());
+    landmark_count = std::min(kLandmarkCount, n);
+    landmark_distance.assign(static_cast<std::size_t>(n) * landmark_count, kInfinity);
+    std::vector<double> to_nearest_landmark(n, kInfinity);
+    int next = 0;
+    for (int l = 0; l < landmark_count; ++l)
+    {
+      const std::vector<double> distance = distancesFrom(next);
+      for (int v = 0; v < n; ++v)
+      {
+        landmark_distance[v * landmark_count + l] = distance[v];
+        to_nearest_landmark[v] = std::min(to_nearest_landmark[v], distance[v]);
+      }
+      double farthest = -1.0;
+      for (int v = 0; v < n; ++v)
+      {
+        if (std::isfinite(to_nearest_landmark[v]) && to_nearest_landmark[v] > farthest)
+        {
+          farthest = to_nearest_landmark[v];
+          next = v;
+        }
+      }
+    }
+  }
+
+  /// Lower bound on the roadmap distance from node v to the goal: the straight line, or the
+  /// triangle inequality |d(L, v) - d(L, goal)| at any landmark L that reaches both [cells].
+  double remainingLowerBound(int v, const Point2D& goal,
+                             const std::vector<double>& goal_landmark_distance) const
+  {
+    double bound = std::hypot(nodes[v].x - goal.x, nodes[v].y - goal.y);
+    const double* from_landmarks = &landmark_distance[static_cast<std::size_t>(v) * landmark_count];
+    for (int l = 0; l < landmark_count; ++l)
+      if (std::isfinite(from_landmarks[l]) && std::isfinite(goal_landmark_distance[l]))
+        bound = std::max(bound, std::abs(from_landmarks[l] - goal_landmark_distance[l]));
+    return bound;
   }
 
   // --- one query ----------------------------------------------------------------------------
@@ -232,34 +308,49 @@ struct PrmPlanner::Impl
     if (start_edges.empty() || goal_links.empty())
       return false;
 
+    // The goal's landmark distances through its links: the heuristic stays consistent.
+    std::vector<double> goal_landmark_distance(landmark_count, kInfinity);
+    for (const auto& [node, length] : goal_links)
+      for (int l = 0; l < landmark_count; ++l)
+        goal_landmark_distance[l] = std::min(goal_landmark_distance[l],
+                                             landmark_distance[node * landmark_count + l] + length);
+
     auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes[id]); };
     auto heuristic = [&](int id)
     {
-      const Point2D p = point(id);
-      return std::hypot(p.x - to.x, p.y - to.y);
+      if (id >= n)  // the start (straight line) or the goal itself
+        return id == goal_id ? 0.0 : std::hypot(from.x - to.x, from.y - to.y);
+      return remainingLowerBound(id, to, goal_landmark_distance);
     };
-    std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
+    std::vector<double> cost(n + 2, kInfinity);
     std::vector<int> parent(n + 2, -1);
-    using Entry = std::pair<double, int>;  // (cost + heuristic, id)
+    struct Entry
+    {
+      double priority;  // cost + heuristic
+      double cost;
+      int id;
+      bool operator>(const Entry& other) const { return priority > other.priority; }
+    };
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
     cost[start_id] = 0.0;
-    open.push({heuristic(start_id), start_id});
+    open.push({heuristic(start_id), 0.0, start_id});
     auto relax = [&](int from_id, int to_id, double length)
     {
       if (cost[from_id] + length < cost[to_id])
       {
         cost[to_id] = cost[from_id] + length;
         parent[to_id] = from_id;
-        open.push({cost[to_id] + heuristic(to_id), to_id});
+        open.push({cost[to_id] + heuristic(to_id), cost[to_id], to_id});
       }
     };
     while (!open.empty())
     {
-      const auto [priority, id] = open.top();
+      const Entry entry = open.top();
       open.pop();
+      const int id = entry.id;
       if (id == goal_id)
         break;
-      if (priority > cost[id] + heuristic(id))
+      if (entry.cost > cost[id])
         continue;  // a stale entry
       if (id == start_id)
       {
@@ -346,6 +437,8 @@ struct PrmPlanner::Impl
   std::vector<Point2D> nodes;   ///< Roadmap nodes [cells]
   std::vector<std::vector<Edge>> adjacency;
   std::size_t edge_count = 0;
+  int landmark_count = 0;
+  std::vector<double> landmark_distance;  ///< [node * landmark_count + l]: d(L_l, node) [cells]
 };
 
 PrmPlanner::PrmPlanner(const OccupancyGrid& map, const InflationParams& inflation,

@@ -1,0 +1,240 @@
+// bench_planner: the PRM on the Moving AI map AR0500SR with a point robot (radius 0), against
+// the optimal any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run
+// on the same queries, an 8-connected grid A* as the time and length baseline. Measures and
+// prints; asserts nothing.
+//   bench_planner BENCHMARK_DIR [num_samples] [max_neighbors]
+// BENCHMARK_DIR is the third-party folder with movingai/ (see CMake's
+// DIFF_DRIVE_NAV_BENCHMARK_DIR).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/io/map_loader.h"
+#include "diff_drive_nav/planning/prm_planner.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// How far inside its cell a query point is put: Anya's points are cell corners, which belong
+/// to four cells; the start or goal cell is the one the scenario names [cells].
+constexpr double kCornerInset = 1e-4;
+
+struct Query
+{
+  int start_x, start_y, goal_x, goal_y;  ///< Moving AI cells: x right, y down from the top
+  double octile_length;                  ///< The scenario's 8-connected optimum [cells]
+  double anya_length;                    ///< Optimal any-angle length, corner to corner [cells]
+};
+
+std::vector<Query> readQueries(const std::string& scen_path, const std::string& anya_path)
+{
+  std::ifstream scen(scen_path), anya(anya_path);
+  if (!scen || !anya)
+    throw std::invalid_argument("cannot open " + (scen ? anya_path : scen_path));
+  std::string line;
+  std::getline(scen, line);  // version 1
+  std::getline(anya, line);  // the CSV header
+  std::vector<Query> queries;
+  while (std::getline(scen, line))
+  {
+    std::istringstream fields(line);
+    std::string bucket, map_name, width, height;
+    Query q{};
+    fields >> bucket >> map_name >> width >> height >> q.start_x >> q.start_y >> q.goal_x >>
+        q.goal_y >> q.octile_length;
+    if (!fields || !std::getline(anya, line))
+      break;
+    // exp;alg;time;runt_micro;expanded;generated;heapops;start;target;gridcost;length;map;
+    std::vector<std::string> columns;
+    std::istringstream csv(line);
+    for (std::string column; std::getline(csv, column, ';');)
+      columns.push_back(column);
+    q.anya_length = columns.size() > 10 ? std::stod(columns[10]) : 0.0;
+    queries.push_back(q);
+  }
+  return queries;
+}
+
+/// The 8-connected grid A* of the Moving AI octile convention (no corner cutting), from cell
+/// centre to cell centre; returns the path length [cells] or infinity.
+double gridAStar(const OccupancyGrid& grid, CellIndex start, CellIndex goal)
+{
+  const int width = grid.width();
+  const auto free = [&](int col, int row) {
+    return grid.contains({col, row}) && grid.at({col, row}) == kFreeCell;
+  };
+  const auto octile = [&](int col, int row)
+  {
+    const double dx = std::abs(col - goal.col), dy = std::abs(row - goal.row);
+    return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
+  };
+  std::vector<double> cost(grid.data().size(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  cost[grid.index(start)] = 0.0;
+  open.push({octile(start.col, start.row), grid.index(start)});
+  while (!open.empty())
+  {
+    const auto [priority, index] = open.top();
+    open.pop();
+    const int col = index % width, row = index / width;
+    if (col == goal.col && row == goal.row)
+      return cost[index];
+    if (priority > cost[index] + octile(col, row))
+      continue;
+    for (int dy = -1; dy <= 1; ++dy)
+    {
+      for (int dx = -1; dx <= 1; ++dx)
+      {
+        if ((dx == 0 && dy == 0) || !free(col + dx, row + dy))
+          continue;
+        if (dx != 0 && dy != 0 && (!free(col + dx, row) || !free(col, row + dy)))
+          continue;  // no corner cutting
+        const int next = (row + dy) * width + col + dx;
+        const double next_cost = cost[index] + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
+        if (next_cost < cost[next])
+        {
+          cost[next] = next_cost;
+          open.push({next_cost + octile(col + dx, row + dy), next});
+        }
+      }
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+double median(std::vector<double> values)
+{
+  if (values.empty())
+    return NAN;
+  std::sort(values.begin(), values.end());
+  const std::size_t middle = values.size() / 2;
+  return values.size() % 2 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
+}
+
+double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+
+int run(int argc, char** argv)
+{
+  if (argc < 2)
+  {
+    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors]\n";
+    return 1;
+  }
+  const std::string folder = std::string(argv[1]) + "/movingai/";
+  PrmParams params;
+  params.num_samples = argc > 2 ? std::stoi(argv[2]) : 4000;
+  params.max_neighbors = argc > 3 ? std::stoi(argv[3]) : 15;
+  params.max_samples = std::max(params.max_samples, 16 * params.num_samples);
+  const InflationParams point_robot{0.0, false, 65};
+
+  const OccupancyGrid grid = loadMovingAiMap(folder + "AR0500SR.map");
+  const std::vector<Query> queries =
+      readQueries(folder + "AR0500SR.map.scen", folder + "results/anya_AR0500SR_result.csv");
+  const int height = grid.height();
+
+  const auto build_begin = std::chrono::steady_clock::now();
+  PrmPlanner planner(grid, point_robot, params);
+  planner.buildRoadmap();
+  const double build_time = seconds(build_begin, std::chrono::steady_clock::now());
+  // The same roadmap (same seed) without the shortcut: the query's graph-search share.
+  PrmParams raw_params = params;
+  raw_params.simplify_path = false;
+  PrmPlanner raw_planner(grid, point_robot, raw_params);
+  raw_planner.buildRoadmap();
+
+  std::vector<double> raw_ratios, raw_times;
+  std::vector<double> prm_ratios, prm_times, astar_ratios, astar_times, astar_octile_errors;
+  int solvable = 0, solved = 0, grown = 0;
+  for (const Query& q : queries)
+  {
+    if (q.anya_length <= 0.0)
+      continue;  // start == goal or no path
+    ++solvable;
+    // Anya's point (x, y) is the top-left corner of cell (x, y); in the grid (y up) that is
+    // (x, height - y), nudged into the cell.
+    const Pose2D start{q.start_x + kCornerInset, height - q.start_y - kCornerInset, 0.0};
+    const Pose2D goal{q.goal_x + kCornerInset, height - q.goal_y - kCornerInset, 0.0};
+    const auto prm_begin = std::chrono::steady_clock::now();
+    const PlanResult result = planner.plan(start, goal);
+    prm_times.push_back(seconds(prm_begin, std::chrono::steady_clock::now()));
+    grown += result.roadmap_builds;
+    if (result.success)
+    {
+      ++solved;
+      prm_ratios.push_back(result.length / q.anya_length);
+    }
+    else
+    {
+      std::cout << "unsolved: (" << q.start_x << ", " << q.start_y << ") -> (" << q.goal_x << ", "
+                << q.goal_y << "): " << result.failure_reason << "\n";
+    }
+
+    const auto raw_begin = std::chrono::steady_clock::now();
+    const PlanResult raw = raw_planner.plan(start, goal);
+    raw_times.push_back(seconds(raw_begin, std::chrono::steady_clock::now()));
+    if (raw.success)
+      raw_ratios.push_back(raw.length / q.anya_length);
+
+    const auto astar_begin = std::chrono::steady_clock::now();
+    const double astar_length =
+        gridAStar(grid, {q.start_x, height - 1 - q.start_y}, {q.goal_x, height - 1 - q.goal_y});
+    astar_times.push_back(seconds(astar_begin, std::chrono::steady_clock::now()));
+    astar_ratios.push_back(astar_length / q.anya_length);
+    astar_octile_errors.push_back(std::abs(astar_length - q.octile_length));
+  }
+
+  const double prm_query = median(prm_times);
+  const double astar_query = median(astar_times);
+  std::cout << std::fixed << std::setprecision(4) << "AR0500SR (320 x 320), point robot, "
+            << solvable << " solvable queries\n"
+            << "PRM: num_samples " << params.num_samples << ", max_neighbors "
+            << params.max_neighbors << ", seed " << params.seed << ", simplify_path on\n"
+            << "  roadmap build          " << build_time << " s (" << planner.roadmapNodes().size()
+            << " nodes after the run, " << grown << " growths)\n"
+            << "  solved                 " << solved << " / " << solvable << " ("
+            << 100.0 * solved / std::max(1, solvable) << " %)\n"
+            << "  length / Anya optimum  median " << median(prm_ratios) << ", worst "
+            << (prm_ratios.empty() ? NAN : *std::max_element(prm_ratios.begin(), prm_ratios.end()))
+            << "\n"
+            << "  median query           " << prm_query * 1e3 << " ms\n"
+            << "PRM without simplify_path (same roadmap):\n"
+            << "  length / Anya optimum  median " << median(raw_ratios) << "\n"
+            << "  median query           " << median(raw_times) * 1e3 << " ms\n"
+            << "grid A* (8-connected, no corner cutting), same queries:\n"
+            << "  length / Anya optimum  median " << median(astar_ratios) << ", worst "
+            << *std::max_element(astar_ratios.begin(), astar_ratios.end())
+            << "  (|A* - scen octile| max "
+            << *std::max_element(astar_octile_errors.begin(), astar_octile_errors.end()) << ")\n"
+            << "  median query           " << astar_query * 1e3 << " ms\n"
+            << "ratio: median A* query / median PRM query = " << astar_query / prm_query << "\n";
+  return 0;
+}
+}  // namespace
+}  // namespace diff_drive_nav
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    return diff_drive_nav::run(argc, argv);
+  }
+  catch (const std::exception& error)
+  {
+    std::cerr << "bench_planner: " << error.what() << "\n";
+    return 1;
+  }
+}
