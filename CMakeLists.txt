@@ -281,6 +281,13 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_controller_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
   target_link_libraries(test_controller_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_controller_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest_gtest(test_controller_goals test/controller.test test/test_controller_goals.cpp)
+  target_link_libraries(test_controller_goals ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_controller_goals ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
+    ${PROJECT_NAME}_motor_driver)
+  add_rostest_gtest(test_controller_pose test/controller_pose.test test/test_controller_pose.cpp)
+  target_link_libraries(test_controller_pose ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_controller_pose ${PROJECT_NAME}_controller)
 
   # Tests of teleoperation
   catkin_add_gtest(test_teleop

@@ -1,0 +1,163 @@
+// rostest: the controller node alone, the test playing localisation (tf map -> base_link) and
+// watching /cmd_vel and ~state: no pose or a stale pose -> zero command; a fresh pose -> it
+// drives; a malformed /trajectory stops the robot and the node keeps working. Bounded waits.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <functional>
+#include <string>
+
+#include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/ros/conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kWaitSeconds = 10.0;
+constexpr double kPosePeriod = 0.02;  // the test's localisation rate [s]
+
+class ControllerPose : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    cmd_subscriber_ = nh_.subscribe("cmd_vel", 10, &ControllerPose::onCommand, this);
+    state_subscriber_ = nh_.subscribe("controller/state", 10, &ControllerPose::onState, this);
+    goal_publisher_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/goal", 1);
+    trajectory_publisher_ = nh_.advertise<Trajectory>("trajectory", 1);
+    pose_timer_ = nh_.createTimer(ros::Duration(kPosePeriod),
+                                  [this](const ros::TimerEvent&)
+                                  {
+                                    if (publish_pose_)
+                                      broadcastPose();
+                                  });
+    ASSERT_TRUE(waitFor(
+        [this]
+        {
+          return goal_publisher_.getNumSubscribers() > 0 &&
+                 trajectory_publisher_.getNumSubscribers() > 0 &&
+                 cmd_subscriber_.getNumPublishers() > 0;
+        },
+        kWaitSeconds))
+        << "the controller is not up";
+  }
+
+  bool waitFor(const std::function<bool()>& condition, double timeout)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::ok() && ros::WallTime::now() < deadline)
+    {
+      ros::spinOnce();
+      if (condition())
+        return true;
+      ros::WallDuration(0.005).sleep();  // polling period, not a wait for an outcome
+    }
+    return false;
+  }
+
+  void broadcastPose()
+  {
+    geometry_msgs::TransformStamped transform;
+    transform.header.stamp = ros::Time::now();
+    transform.header.frame_id = "map";
+    transform.child_frame_id = "base_link";
+    transform.transform = toTransformMsg({0.0, 0.0, 0.0});
+    broadcaster_.sendTransform(transform);
+  }
+
+  void onCommand(const geometry_msgs::Twist& msg)
+  {
+    command_ = msg;
+    ++command_count_;
+  }
+  void onState(const ControllerState& msg) { state_ = msg; }
+
+  void sendGoal(double x)
+  {
+    geometry_msgs::PoseStamped goal;
+    goal.header.frame_id = "map";
+    goal.header.stamp = ros::Time::now();
+    goal.pose = toPoseMsg({x, 0.0, 0.0});
+    goal_publisher_.publish(goal);
+  }
+
+  /// Waits for commands after the current one, all of them zero, with ~state "no_pose".
+  void expectStoppedForLackOfPose()
+  {
+    ASSERT_TRUE(waitFor([this] { return state_.phase == "no_pose"; }, kWaitSeconds))
+        << "phase " << state_.phase;
+    const int first = command_count_;
+    ASSERT_TRUE(waitFor([&] { return command_count_ >= first + 5; }, kWaitSeconds));
+    EXPECT_EQ(command_.linear.x, 0.0);
+    EXPECT_EQ(command_.angular.z, 0.0);
+  }
+
+  ros::NodeHandle nh_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  ros::Subscriber cmd_subscriber_;
+  ros::Subscriber state_subscriber_;
+  ros::Publisher goal_publisher_;
+  ros::Publisher trajectory_publisher_;
+  ros::Timer pose_timer_;
+  bool publish_pose_ = false;
+  geometry_msgs::Twist command_;
+  int command_count_ = 0;
+  ControllerState state_;
+};
+
+TEST_F(ControllerPose, MissingStaleAndFreshPose)
+{
+  // No tf at all: a goal gives zero commands, not a guess.
+  sendGoal(1.0);
+  expectStoppedForLackOfPose();
+
+  // Localisation comes up: it drives towards the goal ahead.
+  publish_pose_ = true;
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds))
+      << "no forward command with a fresh pose";
+  EXPECT_EQ(state_.phase, "approach");
+
+  // Localisation freezes: after pose_timeout (0.5 s) the commands are zero again.
+  publish_pose_ = false;
+  expectStoppedForLackOfPose();
+
+  // And it resumes the same goal when the pose returns.
+  publish_pose_ = true;
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.0; }, kWaitSeconds));
+}
+
+TEST_F(ControllerPose, MalformedTrajectoryStopsTheRobotAndTheNodeCarriesOn)
+{
+  publish_pose_ = true;
+  sendGoal(2.0);
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds));
+  Trajectory bad;
+  bad.header.frame_id = "map";
+  bad.start_time = ros::Time::now();
+  bad.knot_times = {0.0, 1.0, 2.0};
+  bad.x_coefficients = {0.0, 0.0, 1.0, 0.0};  // 4 entries, two segments need 8
+  bad.y_coefficients = {0.0, 0.0, 0.0, 0.0};
+  trajectory_publisher_.publish(bad);
+  ASSERT_TRUE(waitFor([this] { return state_.phase == "idle"; }, kWaitSeconds));
+  EXPECT_EQ(command_.linear.x, 0.0);
+  EXPECT_EQ(command_.angular.z, 0.0);
+  // Still alive: a new goal drives again.
+  sendGoal(2.0);
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds));
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_controller_pose");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
