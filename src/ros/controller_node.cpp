@@ -133,12 +133,14 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    stopRobot(std::string("rejected /trajectory: ") + error.what());
+    ROS_ERROR("controller: /trajectory rejected, robot stopped: %s", error.what());
+    stopRobot();
     return;
   }
   if (trajectory.empty())
   {
-    stopRobot("empty /trajectory");
+    ROS_INFO("controller: empty /trajectory: robot stopped");
+    stopRobot();
     return;
   }
   refreshMode();
@@ -182,8 +184,10 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
   refreshMode();
   controller_.setGoal(goal);
   active_ = true;
-  ROS_INFO("controller: new goal (%.3f, %.3f, %.3f), mode %s", goal.x, goal.y, goal.theta,
-           toString(task_mode_).c_str());
+  ROS_INFO(
+      "controller: new goal (%.3f, %.3f, %.3f), mode %s%s", goal.x, goal.y, goal.theta,
+      toString(task_mode_).c_str(),
+      task_mode_ == ControlMode::kTracking ? " (a goal has no reference: point_to_point law)" : "");
 }
 
 bool ControllerNode::lookUpPose(Pose2D& pose)
@@ -239,10 +243,9 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   }
 }
 
-void ControllerNode::stopRobot(const std::string& reason)
+void ControllerNode::stopRobot()
 {
   controller_.stop();
-  ROS_WARN("controller: %s: robot stopped", reason.c_str());
   publishCommand(Twist2D{});
   publishState(ControllerOutput{}, toString(ControlPhase::kIdle));
   active_ = false;

@@ -37,7 +37,8 @@ private:
   void refreshMode();
   /// The map -> base_link pose, if tf has one no older than pose_timeout.
   bool lookUpPose(Pose2D& pose);
-  void stopRobot(const std::string& reason);
+  /// Cancels the task and sends one zero command.
+  void stopRobot();
   void publishCommand(const Twist2D& command);
   void publishState(const ControllerOutput& output, const std::string& phase);
 
