@@ -91,6 +91,8 @@ add_library(${PROJECT_NAME}_io
   src/io/png_writer.cpp
   src/io/raw_terminal.cpp
   src/io/robot_description.cpp
+  src/io/serial_motor_backend.cpp
+  src/io/serial_port.cpp
 )
 target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR}
   ${SDL_INCLUDE_DIR} ${SDL_IMAGE_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
@@ -137,6 +139,10 @@ add_node(motor_driver
   src/ros/serial_motor_backend_factory.cpp
   src/ros/sim_motor_backend.cpp
 )
+# The serial backend (src/io/serial_*.cpp) reads the port in a thread of its own.
+find_package(Threads REQUIRED)
+target_link_libraries(${PROJECT_NAME}_io Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_io)
 
 # map_publisher and prm_planner (issue: maps and the PRM planner)
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
@@ -223,9 +229,24 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_description_tf ${catkin_LIBRARIES})
 
   # Tests of the simulator and motor driver
+  catkin_add_gtest(test_driver
+    test/gtest_main.cpp
+    test/test_dc_motor.cpp
+    test/test_diff_drive_simulation.cpp
+    test/test_motion_limits.cpp
+    test/test_pi_controller.cpp
+    test/test_serial_protocol.cpp
+    test/test_wheel_odometry.cpp
+    test/test_wheel_speed_controller.cpp
+  )
+  target_link_libraries(test_driver ${PROJECT_NAME}_core)
+
   add_rostest_gtest(test_simulator_driver test/simulator_driver.test test/test_simulator_driver.cpp)
   target_link_libraries(test_simulator_driver ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_simulator_driver ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
+
+  # The serial backend against a fake board over a socat pty pair (socat, python3-serial).
+  add_rostest(test/serial_backend.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
 
   # Tests of the maps and the PRM planner
   catkin_add_gtest(test_maps

@@ -26,14 +26,15 @@ double PiController::update(double setpoint, double measured, double dt)
   if (!std::isfinite(error) || !std::isfinite(dt))
     return 0.0;  // a broken input must not drive, nor poison the integrator
   const double limit = params_.output_limit;
-  const double fixed_part = params_.feed_forward * setpoint + params_.kp * error;
-  const double candidate = integral_ + error * std::max(dt, 0.0);
-  const double unsaturated = fixed_part + params_.ki * candidate;
-  // Conditional integration: while saturated, accept only errors that lead out of saturation.
-  const bool winding_up = std::abs(unsaturated) > limit && error * unsaturated > 0.0;
-  if (!winding_up)
-    integral_ = candidate;
-  return std::clamp(fixed_part + params_.ki * integral_, -limit, limit);
+  integral_ += error * std::max(dt, 0.0);
+  // Anti-windup by clamping: the integral part alone stays within the output range. A long
+  // saturation then leaves at most one supply's worth of stored-up integral, which a large
+  // error of the other sign unwinds within the loop's time constant.
+  if (params_.ki > 0.0)
+    integral_ = std::clamp(integral_, -limit / params_.ki, limit / params_.ki);
+  const double output =
+      params_.feed_forward * setpoint + params_.kp * error + params_.ki * integral_;
+  return std::clamp(output, -limit, limit);
 }
 
 }  // namespace diff_drive_nav

@@ -193,6 +193,8 @@ void MotorDriverNode::integrateSamples()
     return;
   for (const EncoderSample& sample : samples_)
   {
+    if (sample.restarted)
+      odometry_.reset(odometry_.pose());  // keep the pose, take the new counts as reference
     odometry_.update(sample.position, has_sample_ ? sample.stamp - last_sample_.stamp : 0.0);
     last_sample_ = sample;
     has_sample_ = true;

@@ -1,12 +1,42 @@
 #include "diff_drive_nav/ros/serial_motor_backend_factory.h"
 
+#include <ros/ros.h>
+
 #include <stdexcept>
+#include <string>
+
+#include "diff_drive_nav/io/serial_motor_backend.h"
 
 namespace diff_drive_nav
 {
-std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams&)
+std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params)
 {
-  throw std::invalid_argument("backend = serial: not built yet");
+  if (!isStandardBaudRate(params.baud))
+    throw std::invalid_argument("baud = " + std::to_string(params.baud) +
+                                ": not a standard line speed (9600 ... 4000000)");
+  SerialBackendParams serial;
+  serial.port = params.port;
+  serial.baud = params.baud;
+  serial.ticks_per_revolution = params.ticks_per_revolution;
+  serial.reconnect_period = params.reconnect_period;
+  const std::string node = ros::this_node::getName();
+  return std::make_unique<SerialMotorBackend>(
+      serial, [] { return ros::Time::now().toSec(); },
+      [node](LogLevel level, const std::string& text)
+      {
+        switch (level)
+        {
+          case LogLevel::kInfo:
+            ROS_INFO("%s: %s", node.c_str(), text.c_str());
+            break;
+          case LogLevel::kWarn:
+            ROS_WARN("%s: %s", node.c_str(), text.c_str());
+            break;
+          case LogLevel::kError:
+            ROS_ERROR("%s: %s", node.c_str(), text.c_str());
+            break;
+        }
+      });
 }
 
 }  // namespace diff_drive_nav

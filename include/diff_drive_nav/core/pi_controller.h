@@ -19,9 +19,10 @@ struct PiParams
 };
 
 /// A discrete PI controller u = ff * r + kp e + ki integral(e), saturated to +-output_limit.
-/// Anti-windup by conditional integration: while the output is saturated, the integrator only
-/// accepts errors that pull the output back into range, so a long saturation leaves no
-/// stored-up integral to overshoot with.
+/// Anti-windup by integrator clamping: |ki * integral| <= output_limit, so however long the
+/// output saturates, the integral never holds more than the supply voltage and unwinds quickly.
+/// (Freezing the integrator while saturated, the other common choice, leaves it empty after a
+/// saturated rise and adds a slow tail on the motor's time constant to every large step.)
 class PiController
 {
 public:
@@ -37,7 +38,8 @@ public:
   /// Clears the integrator (the robot was commanded to stop, or the command timed out).
   void reset() { integral_ = 0.0; }
 
-  /// The integrated error [rad]; ki * integral() is the integral part of the output [V].
+  /// The integrated error [rad]; ki * integral() is the integral part of the output [V],
+  /// within +-output_limit.
   double integral() const { return integral_; }
 
   const PiParams& params() const { return params_; }

@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""rostest: motor_driver's serial backend (robot.launch) against test/fake_motor_board.py over a
+socat pty pair. cmd_vel must drive the fake wheels through the real serial code and show on
+/odom; garbage on the line, a silent board and a pulled link must be survived as
+docs/serial_protocol.md specifies. Every wait is bounded.
+"""
+import math
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, String
+
+from diff_drive_nav.msg import WheelCmd
+
+WHEEL_RADIUS = 0.05     # config/robot.yaml
+ENCODER_TIMEOUT = 0.25  # config/motor_driver.yaml
+RECONNECT_PERIOD = 1.0  # config/motor_driver.yaml
+SPEED = 0.2             # commanded v [m/s]
+WAIT = 20.0             # bound of every wait [s]
+
+
+class SerialBackend(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_serial_backend")
+        cls.lock = threading.Lock()
+        cls.odom = None
+        cls.odom_times = []
+        cls.wheels = None
+        cls.command = None
+        cls.link_up = False
+        cls.twist = Twist()
+        cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
+        cls.fault_pub = rospy.Publisher("fake_motor_board/fault", String, queue_size=10)
+        rospy.Subscriber("odom", Odometry, cls.on_odom)
+        rospy.Subscriber("fake_motor_board/wheels", JointState, cls.on_wheels)
+        rospy.Subscriber("fake_motor_board/command", WheelCmd, cls.on_command)
+        rospy.Subscriber("fake_motor_board/link_up", Bool, cls.on_link)
+        # cmd_vel at 20 Hz from a thread, so the tests only set what is commanded.
+        cls.streaming = True
+        cls.thread = threading.Thread(target=cls.stream, daemon=True)
+        cls.thread.start()
+        assert cls.wait_for(lambda: cls.odom is not None and cls.wheels is not None), \
+            "no /odom or fake board within %g s" % WAIT
+        # The publisher may still be connecting: wait until the fault topic has a subscriber.
+        assert cls.wait_for(lambda: cls.fault_pub.get_num_connections() > 0)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.streaming = False
+
+    @classmethod
+    def stream(cls):
+        rate = rospy.Rate(20)
+        while cls.streaming and not rospy.is_shutdown():
+            with cls.lock:
+                twist = cls.twist
+            if twist is not None:
+                cls.cmd_pub.publish(twist)
+            rate.sleep()
+
+    @classmethod
+    def on_odom(cls, msg):
+        with cls.lock:
+            cls.odom = msg
+            cls.odom_times.append(time.monotonic())
+
+    @classmethod
+    def on_wheels(cls, msg):
+        with cls.lock:
+            cls.wheels = msg
+
+    @classmethod
+    def on_command(cls, msg):
+        with cls.lock:
+            cls.command = msg
+
+    @classmethod
+    def on_link(cls, msg):
+        with cls.lock:
+            cls.link_up = msg.data
+
+    @classmethod
+    def wait_for(cls, condition, timeout=WAIT):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            with cls.lock:
+                if condition():
+                    return True
+            time.sleep(0.01)
+        with cls.lock:
+            return condition()
+
+    def command_speed(self, v, omega=0.0):
+        twist = Twist()
+        twist.linear.x, twist.angular.z = v, omega
+        with self.lock:
+            SerialBackend.twist = twist
+
+    def wheel_speeds(self):
+        return self.wheels.velocity  # left, right
+
+    def odom_speed(self):
+        return self.odom.twist.twist.linear.x
+
+    def at_speed(self, v, tolerance=0.05):
+        wheel = v / WHEEL_RADIUS
+        return (self.wheels is not None and self.odom is not None
+                and all(abs(w - wheel) < tolerance * abs(wheel) for w in self.wheel_speeds())
+                and abs(self.odom_speed() - v) < tolerance * abs(v))
+
+    def stopped(self):
+        return self.wheels is not None and all(abs(w) < 0.05 for w in self.wheel_speeds())
+
+    def test_1_cmd_vel_drives_the_wheels_and_odom_shows_it(self):
+        with self.lock:
+            start_odom = self.odom.pose.pose.position.x
+            start_wheels = sum(self.wheels.position) / 2.0
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)),
+                        "wheels %s, odom v %s" % (self.wheel_speeds(), self.odom_speed()))
+        time.sleep(1.0)  # a metre of the board's own wheels to compare with
+        self.command_speed(0.0)
+        self.assertTrue(self.wait_for(self.stopped))
+        time.sleep(0.2)
+        with self.lock:
+            travel_odom = self.odom.pose.pose.position.x - start_odom
+            travel_wheels = WHEEL_RADIUS * (sum(self.wheels.position) / 2.0 - start_wheels)
+        self.assertGreater(travel_wheels, 0.2)
+        # Quantisation: one tick (2 pi / 4096 rad) on a 5 cm wheel is 77 um.
+        self.assertAlmostEqual(travel_odom, travel_wheels, delta=0.005)
+
+    def test_2_garbage_on_the_line_is_survived(self):
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        with self.lock:
+            SerialBackend.odom_times = []
+        for _ in range(10):
+            self.fault_pub.publish(String("garbage"))
+            time.sleep(0.1)
+        time.sleep(0.5)
+        with self.lock:
+            times = list(self.odom_times)
+            running = self.at_speed(SPEED)
+        self.assertGreater(len(times), 50, "odometry stopped")
+        gaps = [b - a for a, b in zip(times, times[1:])]
+        self.assertLess(max(gaps), ENCODER_TIMEOUT, "an encoder timeout during the garbage")
+        self.assertTrue(running, "the wheels lost their speed")
+
+    def test_3_silent_board_stops_the_motors_and_recovers(self):
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        self.fault_pub.publish(String("silence 1.5"))
+        # No encoder data for encoder_timeout: the driver commands 0 V ...
+        self.assertTrue(self.wait_for(
+            lambda: self.command.right == 0.0 and self.command.left == 0.0, timeout=1.0),
+            "still commanding %s" % self.command)
+        self.assertTrue(self.wait_for(self.stopped, timeout=3.0))
+        # ... and resumes when the data returns, with cmd_vel still streaming.
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=5.0))
+
+    def test_4_pulled_link_is_reconnected(self):
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        self.fault_pub.publish(String("unplug"))
+        self.assertTrue(self.wait_for(lambda: not self.link_up, timeout=5.0))
+        # The board's own watchdog stops the wheels: no commands reach it.
+        self.assertTrue(self.wait_for(self.stopped, timeout=3.0))
+        time.sleep(0.5)
+        self.fault_pub.publish(String("replug"))
+        self.assertTrue(self.wait_for(lambda: self.link_up, timeout=5.0))
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED),
+                                      timeout=RECONNECT_PERIOD + 5.0),
+                        "no reconnection: wheels %s" % (self.wheel_speeds(),))
+
+    def test_5_stream_stopping_stops_the_wheels(self):
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        with self.lock:
+            SerialBackend.twist = None  # silence, no zero command
+        self.assertTrue(self.wait_for(self.stopped, timeout=0.5 + 1.0))
+        with self.lock:
+            SerialBackend.twist = Twist()
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "serial_backend", SerialBackend)
