@@ -2,7 +2,7 @@
 // the optimal any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run
 // on the same queries, an 8-connected grid A* as the time and length baseline. Measures and
 // prints; asserts nothing.
-//   bench_planner BENCHMARK_DIR [num_samples] [max_neighbors]
+//   bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] [max_simplify_rounds]
 // BENCHMARK_DIR is the third-party folder with movingai/ (see CMake's
 // DIFF_DRIVE_NAV_BENCHMARK_DIR).
 #include <algorithm>
@@ -28,6 +28,9 @@ namespace
 /// How far inside its cell a query point is put: Anya's points are cell corners, which belong
 /// to four cells; the start or goal cell is the one the scenario names [cells].
 constexpr double kCornerInset = 1e-4;
+
+/// Queries whose length exceeds the optimum by more than this factor are listed.
+constexpr double kReportedDetour = 1.1;
 
 struct Query
 {
@@ -131,13 +134,15 @@ int run(int argc, char** argv)
 {
   if (argc < 2)
   {
-    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors]\n";
+    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
+                 "[max_simplify_rounds]\n";
     return 1;
   }
   const std::string folder = std::string(argv[1]) + "/movingai/";
   PrmParams params;
   params.num_samples = argc > 2 ? std::stoi(argv[2]) : 4000;
   params.max_neighbors = argc > 3 ? std::stoi(argv[3]) : 15;
+  params.max_simplify_rounds = argc > 4 ? std::stoi(argv[4]) : params.max_simplify_rounds;
   params.max_samples = std::max(params.max_samples, 16 * params.num_samples);
   const InflationParams point_robot{0.0, false, 65};
 
@@ -172,10 +177,17 @@ int run(int argc, char** argv)
     const PlanResult result = planner.plan(start, goal);
     prm_times.push_back(seconds(prm_begin, std::chrono::steady_clock::now()));
     grown += result.roadmap_builds;
+    if (result.roadmap_builds > 0)
+      std::cout << "grown " << result.roadmap_builds << " times to " << result.roadmap_nodes
+                << " nodes for (" << q.start_x << ", " << q.start_y << ") -> (" << q.goal_x << ", "
+                << q.goal_y << ")\n";
     if (result.success)
     {
       ++solved;
       prm_ratios.push_back(result.length / q.anya_length);
+      if (result.length / q.anya_length > kReportedDetour)
+        std::cout << "detour " << result.length / q.anya_length << " for (" << q.start_x << ", "
+                  << q.start_y << ") -> (" << q.goal_x << ", " << q.goal_y << ")\n";
     }
     else
     {
@@ -202,7 +214,8 @@ int run(int argc, char** argv)
   std::cout << std::fixed << std::setprecision(4) << "AR0500SR (320 x 320), point robot, "
             << solvable << " solvable queries\n"
             << "PRM: num_samples " << params.num_samples << ", max_neighbors "
-            << params.max_neighbors << ", seed " << params.seed << ", simplify_path on\n"
+            << params.max_neighbors << ", seed " << params.seed << ", simplify_path on, "
+            << params.max_simplify_rounds << " rounds\n"
             << "  roadmap build          " << build_time << " s (" << planner.roadmapNodes().size()
             << " nodes after the run, " << grown << " growths)\n"
             << "  solved                 " << solved << " / " << solvable << " ("

@@ -30,6 +30,24 @@ std::vector<Point2D> shortcutPath(const std::vector<Point2D>& path, const Segmen
   return result;
 }
 
+std::vector<Point2D> extendWhileVisible(const std::vector<Point2D>& path,
+                                        const SegmentCheck& is_free)
+{
+  if (path.size() <= 2)
+    return path;
+  std::vector<Point2D> result{path.front()};
+  std::size_t from = 0;
+  while (from + 1 < path.size())
+  {
+    std::size_t to = from + 1;
+    while (to + 1 < path.size() && is_free(path[from], path[to + 1]))
+      ++to;
+    result.push_back(path[to]);
+    from = to;
+  }
+  return result;
+}
+
 namespace
 {
 /// Fractions of its two segments by which a corner is cut, largest first.
@@ -74,11 +92,11 @@ std::vector<Point2D> cutCorners(const std::vector<Point2D>& path, const SegmentC
 std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
                                   int max_rounds, double relative_tolerance)
 {
-  std::vector<Point2D> current = shortcutPath(path, is_free);
+  std::vector<Point2D> current = shortcutPath(extendWhileVisible(path, is_free), is_free);
   double length = polylineLength(current);
   for (int round = 0; round < max_rounds && current.size() > 2; ++round)
   {
-    std::vector<Point2D> candidate = shortcutPath(cutCorners(current, is_free), is_free);
+    std::vector<Point2D> candidate = extendWhileVisible(cutCorners(current, is_free), is_free);
     const double candidate_length = polylineLength(candidate);
     const bool gained_enough = length - candidate_length > relative_tolerance * length;
     current = std::move(candidate);

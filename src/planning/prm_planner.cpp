@@ -36,7 +36,7 @@ constexpr int kExitSearchMargin = 2;
 /// Landmarks of the ALT heuristic (A*, landmarks, triangle inequality): graph distances from a
 /// few roadmap nodes, computed once per roadmap, bound the remaining path far more tightly than
 /// the straight line on maps with walls, so a query expands a fraction of the roadmap.
-constexpr int kLandmarkCount = 8;
+constexpr int kLandmarkCount = 16;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
@@ -55,6 +55,14 @@ struct Edge
   int to;
   double length;  ///< [cells]
 };
+
+/// Straight-line distance; std::hypot's overflow care is not needed on map coordinates and
+/// costs several times more in the roadmap's hot loops.
+double distance(double ax, double ay, double bx, double by)
+{
+  const double dx = ax - bx, dy = ay - by;
+  return std::sqrt(dx * dx + dy * dy);
+}
 
 std::string formatPoint(const Pose2D& pose)
 {
@@ -110,7 +118,7 @@ struct PrmPlanner::Impl
     scratch_from = si->allocState();
     scratch_to = si->allocState();
     nearest.setDistanceFunction([](const NodeRef& a, const NodeRef& b)
-                                { return std::hypot(a.x - b.x, a.y - b.y); });
+                                { return distance(a.x, a.y, b.x, b.y); });
     for (int i = 0; i < static_cast<int>(inflated.data().size()); ++i)
       if (isFreeValue(inflated.data()[i]))
         free_cells.push_back(i);
@@ -174,7 +182,7 @@ struct PrmPlanner::Impl
         candidates.erase(
             std::remove_if(candidates.begin(), candidates.end(),
                            [&](const NodeRef& n)
-                           { return std::hypot(n.x - p.x, n.y - p.y) > connection_radius_cells; }),
+                           { return distance(n.x, n.y, p.x, p.y) > connection_radius_cells; }),
             candidates.end());
     }
     else
@@ -192,7 +200,7 @@ struct PrmPlanner::Impl
     {
       const Point2D q{candidate.x, candidate.y};
       if (isMotionFree(p, q))
-        edges.push_back({candidate.id, std::hypot(q.x - p.x, q.y - p.y)});
+        edges.push_back({candidate.id, distance(q.x, q.y, p.x, p.y)});
     }
     return edges;
   }
@@ -287,7 +295,7 @@ struct PrmPlanner::Impl
   double remainingLowerBound(int v, const Point2D& goal,
                              const std::vector<double>& goal_landmark_distance) const
   {
-    double bound = std::hypot(nodes[v].x - goal.x, nodes[v].y - goal.y);
+    double bound = distance(nodes[v].x, nodes[v].y, goal.x, goal.y);
     const double* from_landmarks = &landmark_distance[static_cast<std::size_t>(v) * landmark_count];
     for (int l = 0; l < landmark_count; ++l)
       if (std::isfinite(from_landmarks[l]) && std::isfinite(goal_landmark_distance[l]))
@@ -319,7 +327,7 @@ struct PrmPlanner::Impl
     auto heuristic = [&](int id)
     {
       if (id >= n)  // the start (straight line) or the goal itself
-        return id == goal_id ? 0.0 : std::hypot(from.x - to.x, from.y - to.y);
+        return id == goal_id ? 0.0 : distance(from.x, from.y, to.x, to.y);
       return remainingLowerBound(id, to, goal_landmark_distance);
     };
     std::vector<double> cost(n + 2, kInfinity);

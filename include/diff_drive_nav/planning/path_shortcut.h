@@ -17,10 +17,16 @@ using SegmentCheck = std::function<bool(const Point2D& from, const Point2D& to)>
 /// Endpoints are kept; the length never grows (each jump replaces a sub-path by a chord).
 std::vector<Point2D> shortcutPath(const std::vector<Point2D>& path, const SegmentCheck& is_free);
 
-/// shortcutPath, then up to max_rounds times {cut every corner as far as the check allows (by
-/// half of its segments, or a quarter, ...); shortcutPath}, until a round shortens the path by
-/// less than relative_tolerance. Corner cuts let the path leave the roadmap's vertices and pull
-/// it taut around obstacle corners, towards the shortest path in the homotopy class.
+/// Cheap first pass: from each kept point, walk on while the next point is still visible
+/// (checks grow linearly with the path, where shortcutPath's grow quadratically). The length
+/// never grows.
+std::vector<Point2D> extendWhileVisible(const std::vector<Point2D>& path,
+                                        const SegmentCheck& is_free);
+
+/// extendWhileVisible and shortcutPath, then up to max_rounds times {cut every corner as far as the
+/// check allows (by half of its segments, or a quarter, ...); shortcutPath}, until a round shortens
+/// the path by less than relative_tolerance. Corner cuts let the path leave the roadmap's vertices
+/// and pull it taut around obstacle corners, towards the shortest path in the homotopy class.
 /// \param max_rounds          Rounds, >= 0 (0: one plain shortcutPath)
 /// \param relative_tolerance  Stop when a round gains less than this fraction of the length
 std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
