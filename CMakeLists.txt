@@ -154,13 +154,6 @@ add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
 set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
 target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 install(TARGETS ${PROJECT_NAME}_plan_map RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
-target_link_libraries(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_planning)
-# plan_map: the planner on a map file, no roscore (rosrun diff_drive_nav plan_map).
-add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
-set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
-target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
-list(APPEND NODE_TARGETS ${PROJECT_NAME}_plan_map)
 # bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR (bench/; measures, asserts
 # nothing; not installed). Run: bench_planner <DIFF_DRIVE_NAV_BENCHMARK_DIR>.
 #catkin_lint: ignore_once missing_install_target
