@@ -177,6 +177,19 @@ TEST_F(ControllerGoals, TrackingFollowsATrajectoryAndSettlesAtItsEnd)
   const Pose2D goal{2.0, 0.8, final_heading};
   expectReached(goal, sent, "tracking");
   EXPECT_LT(max_tracking_error_, kMaxTrackingError);
+  RecordProperty("max_tracking_error_mm", std::to_string(1e3 * max_tracking_error_));
+}
+
+TEST_F(ControllerGoals, PointToPointFollowsTheWaypointsOfATrajectory)
+{
+  // In a point mode a /trajectory is driven waypoint by waypoint (SPEC 5: "point-to-point ...
+  // through given points"), ending at the last one with the final heading.
+  setMode("point_to_point");
+  const double final_heading = M_PI / 2.0;
+  const Trajectory trajectory = trajectoryThrough({{2.2, 1.0}, {2.6, 1.8}}, 0.3, final_heading);
+  const ros::Time sent = ros::Time::now();
+  trajectory_publisher_.publish(trajectory);
+  expectReached({2.6, 1.8, final_heading}, sent, "point_to_point");
 }
 
 TEST_F(ControllerGoals, EmptyTrajectoryStopsTheRobot)
