@@ -163,6 +163,15 @@ target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${P
 
 # trajectory_generator (issue: trajectory generator)
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
+# bench_trajectory: solve times and total time vs path_length / v_max (bench/; measures, asserts
+# nothing; not installed).
+add_executable(${PROJECT_NAME}_bench_trajectory bench/bench_trajectory.cpp)
+set_target_properties(${PROJECT_NAME}_bench_trajectory PROPERTIES OUTPUT_NAME bench_trajectory
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_trajectory ${PROJECT_NAME}_planning ${PROJECT_NAME}_io
+  ${PROJECT_NAME}_core)
+target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
+  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # controller (issue: controller)
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)

@@ -25,28 +25,6 @@ void requireIncreasingKnots(const std::vector<double>& knot_times)
   }
 }
 
-/// Solves the tridiagonal system lower_i x_{i-1} + diagonal_i x_i + upper_i x_{i+1} = rhs_i
-/// (lower_0 and upper_{m-1} unused) by the Thomas algorithm, which needs no pivoting because
-/// the spline's system is strictly diagonally dominant.
-Eigen::VectorXd solveTridiagonal(const Eigen::VectorXd& lower, Eigen::VectorXd diagonal,
-                                 const Eigen::VectorXd& upper, Eigen::VectorXd rhs)
-{
-  const Eigen::Index size = diagonal.size();
-  for (Eigen::Index i = 1; i < size; ++i)
-  {
-    const double factor = lower[i] / diagonal[i - 1];
-    diagonal[i] -= factor * upper[i - 1];
-    rhs[i] -= factor * rhs[i - 1];
-  }
-  Eigen::VectorXd solution(size);
-  for (Eigen::Index i = size - 1; i >= 0; --i)
-  {
-    const double next = i + 1 < size ? upper[i] * solution[i + 1] : 0.0;
-    solution[i] = (rhs[i] - next) / diagonal[i];
-  }
-  return solution;
-}
-
 /// The cubic of one segment from its end values and end slopes (cubic Hermite form).
 CubicSegment hermiteSegment(double duration, double start_value, double end_value,
                             double start_slope, double end_slope)
@@ -60,35 +38,50 @@ CubicSegment hermiteSegment(double duration, double start_value, double end_valu
   return segment;
 }
 
-/// Slopes at the inner knots that make the second derivative continuous there. Row i - 1 is
-/// the C2 condition at knot i:
+/// Slopes m_0..m_n at every knot: m_0, m_n given, the inner ones making the second derivative
+/// continuous. Row i (1 <= i < n) is the C2 condition at knot i:
 ///   m_{i-1} / h_{i-1} + 2 (1 / h_{i-1} + 1 / h_i) m_i + m_{i+1} / h_i
 ///     = 3 (delta_{i-1} / h_{i-1} + delta_i / h_i),   delta_i = (y_{i+1} - y_i) / h_i,
-/// with the known end slopes m_0, m_n moved to the right-hand side.
-Eigen::VectorXd innerKnotSlopes(const std::vector<double>& knot_times,
-                                const std::vector<double>& values, double start_slope,
-                                double end_slope)
+/// with the known m_0, m_n moved to the right-hand side. The system is tridiagonal and strictly
+/// diagonally dominant, so the Thomas algorithm solves it without pivoting; its rows are built
+/// on the fly, so a fit touches two work arrays only (on large fits fresh memory, with its page
+/// faults, cost more than the arithmetic).
+Eigen::VectorXd knotSlopes(const std::vector<double>& knot_times, const std::vector<double>& values,
+                           double start_slope, double end_slope)
 {
-  const Eigen::Index inner = static_cast<Eigen::Index>(knot_times.size()) - 2;
-  Eigen::VectorXd lower(inner), diagonal(inner), upper(inner), rhs(inner);
-  for (Eigen::Index row = 0; row < inner; ++row)
+  const std::size_t last = knot_times.size() - 1;  // n
+  Eigen::VectorXd slopes(static_cast<Eigen::Index>(last + 1));
+  Eigen::VectorXd eliminated_upper(static_cast<Eigen::Index>(last + 1));
+  slopes[0] = start_slope;
+  slopes[static_cast<Eigen::Index>(last)] = end_slope;
+  eliminated_upper[0] = 0.0;
+  // Forward sweep: slopes[i] holds the eliminated right-hand side of row i.
+  for (std::size_t i = 1; i < last; ++i)
   {
-    const std::size_t i = static_cast<std::size_t>(row) + 1;
     const double inverse_before = 1.0 / (knot_times[i] - knot_times[i - 1]);
     const double inverse_after = 1.0 / (knot_times[i + 1] - knot_times[i]);
-    const double slope_before = (values[i] - values[i - 1]) * inverse_before;
-    const double slope_after = (values[i + 1] - values[i]) * inverse_after;
-    lower[row] = inverse_before;
-    diagonal[row] = 2.0 * (inverse_before + inverse_after);
-    upper[row] = inverse_after;
-    rhs[row] = 3.0 * (slope_before * inverse_before + slope_after * inverse_after);
+    double rhs = 3.0 * ((values[i] - values[i - 1]) * inverse_before * inverse_before +
+                        (values[i + 1] - values[i]) * inverse_after * inverse_after);
+    double lower = inverse_before, upper = inverse_after;
+    if (i == 1)  // m_0 is known
+    {
+      rhs -= lower * start_slope;
+      lower = 0.0;
+    }
+    if (i + 1 == last)  // m_n is known
+    {
+      rhs -= upper * end_slope;
+      upper = 0.0;
+    }
+    const auto row = static_cast<Eigen::Index>(i);
+    const double pivot = 2.0 * (inverse_before + inverse_after) - lower * eliminated_upper[row - 1];
+    eliminated_upper[row] = upper / pivot;
+    slopes[row] = (rhs - lower * slopes[row - 1]) / pivot;  // lower = 0 in row 1
   }
-  if (inner > 0)
-  {
-    rhs[0] -= lower[0] * start_slope;
-    rhs[inner - 1] -= upper[inner - 1] * end_slope;
-  }
-  return solveTridiagonal(lower, diagonal, upper, rhs);
+  // Back substitution; row n - 1 has no upper term left.
+  for (auto row = static_cast<Eigen::Index>(last) - 2; row >= 1; --row)
+    slopes[row] -= eliminated_upper[row] * slopes[row + 1];
+  return slopes;
 }
 }  // namespace
 
@@ -156,20 +149,14 @@ PiecewiseCubic fitClampedCubicSpline(const std::vector<double>& knot_times,
   if (!std::isfinite(start_slope) || !std::isfinite(end_slope))
     throw std::invalid_argument("spline end slopes must be finite");
 
-  const Eigen::VectorXd inner = innerKnotSlopes(knot_times, values, start_slope, end_slope);
-  const std::size_t segment_count = knot_times.size() - 1;
-  auto slope = [&](std::size_t knot)
+  const Eigen::VectorXd slopes = knotSlopes(knot_times, values, start_slope, end_slope);
+  std::vector<CubicSegment> segments(knot_times.size() - 1);
+  for (std::size_t i = 0; i < segments.size(); ++i)
   {
-    if (knot == 0)
-      return start_slope;
-    if (knot == segment_count)
-      return end_slope;
-    return inner[static_cast<Eigen::Index>(knot) - 1];
-  };
-  std::vector<CubicSegment> segments(segment_count);
-  for (std::size_t i = 0; i < segment_count; ++i)
+    const auto knot = static_cast<Eigen::Index>(i);
     segments[i] = hermiteSegment(knot_times[i + 1] - knot_times[i], values[i], values[i + 1],
-                                 slope(i), slope(i + 1));
+                                 slopes[knot], slopes[knot + 1]);
+  }
   return PiecewiseCubic(knot_times, std::move(segments));
 }
 

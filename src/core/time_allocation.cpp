@@ -14,6 +14,11 @@ namespace
 {
 /// Bisection steps for a root of v . a: halves the bracket below 1e-18 of the segment.
 constexpr int kBisectionSteps = 60;
+/// A change of one segment's duration reaches the knot slopes k knots away attenuated by about
+/// (2 - sqrt(3))^k ~ 0.27^k (the decay of the tridiagonal system's inverse), below 1e-6 at
+/// k = 12: farther segments keep their measured peaks while stretching. The final check over
+/// every segment does not rely on this.
+constexpr std::size_t kInfluenceRadius = 12;
 /// Golden-section steps refining a yaw-rate peak: shrink the bracket by 0.618^30 ~ 5e-7.
 constexpr int kGoldenSectionSteps = 30;
 
@@ -143,6 +148,15 @@ double stretchNeeded(const MotionPeaks& peaks, const TrajectoryLimits& limits)
                    std::sqrt(peaks.acceleration / limits.max_acceleration)});
 }
 
+/// Marks the segments whose peaks a change of segment i's duration can move noticeably.
+void markNeighbourhood(std::size_t i, std::vector<bool>& changed)
+{
+  const std::size_t first = i > kInfluenceRadius ? i - kInfluenceRadius : 0;
+  const std::size_t last = std::min(changed.size() - 1, i + kInfluenceRadius);
+  std::fill(changed.begin() + static_cast<std::ptrdiff_t>(first),
+            changed.begin() + static_cast<std::ptrdiff_t>(last) + 1, true);
+}
+
 SplineTrajectory fitWithDurations(const std::vector<Eigen::Vector2d>& waypoints,
                                   const std::vector<double>& durations, double final_heading)
 {
@@ -212,20 +226,27 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
     durations[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
 
   SplineTrajectory trajectory = fitWithDurations(waypoints, durations, final_heading);
+  std::vector<MotionPeaks> peaks(durations.size());
+  std::vector<bool> changed(durations.size(), true);  // peaks to (re)measure
   for (std::size_t round = 0; round < kMaxStretchRounds; ++round)
   {
-    bool stretched = false;
+    std::vector<std::size_t> stretched;
     for (std::size_t i = 0; i < durations.size(); ++i)
     {
-      const double stretch = stretchNeeded(segmentPeaks(trajectory, i), limits);
+      if (changed[i])
+        peaks[i] = segmentPeaks(trajectory, i);
+      const double stretch = stretchNeeded(peaks[i], limits);
       if (stretch > 1.0 + kStretchTolerance)
       {
         durations[i] *= std::sqrt(stretch);  // damped step, see the header
-        stretched = true;
+        stretched.push_back(i);
       }
     }
-    if (!stretched)
+    if (stretched.empty())
       break;
+    std::fill(changed.begin(), changed.end(), false);
+    for (std::size_t i : stretched)
+      markNeighbourhood(i, changed);
     trajectory = fitWithDurations(waypoints, durations, final_heading);
   }
 

@@ -14,7 +14,9 @@
 ///  3. Stretch every segment that breaks a limit by the square root of its worst ratio (speed
 ///     and yaw rate scale as 1 / h, acceleration as 1 / h^2, hence the square root of its
 ///     ratio before the comparison) and go to 2, until every ratio is within kStretchTolerance
-///     or after kMaxStretchRounds rounds. The square root damps the step: through the C2
+///     or after kMaxStretchRounds rounds. Only segments near a stretched one are re-measured
+///     (the spline's coupling decays by ~0.27 per knot), which keeps a round O(n) with a small
+///     constant. The square root damps the step: through the C2
 ///     coupling a segment often breaks a limit because of its neighbours, and stretching it by
 ///     the full ratio overshoots (on random 25-point walks the total time came out ~20 % longer).
 ///  4. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest

@@ -1,0 +1,180 @@
+// The trajectory generator's figures (measures, asserts nothing):
+//  1. solve time of the clamped spline (fixed knot times) and of the whole time allocation for
+//     10, 100, 10^4 and 10^5 waypoints, per waypoint and as a ratio to the 10-waypoint run
+//     (a ratio near 1 means linear in n);
+//  2. on PRM plans of the default map: the trajectory's total time against the lower bound
+//     path_length / max_linear_speed, with the corner check on the planner's inflated map.
+// Usage: bench_trajectory [map.yaml]   (default: the package's maps/default.yaml)
+#include <malloc.h>
+#include <algorithm>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "diff_drive_nav/core/corner_check.h"
+#include "diff_drive_nav/core/time_allocation.h"
+#include "diff_drive_nav/io/map_loader.h"
+#include "diff_drive_nav/planning/prm_planner.h"
+
+using namespace diff_drive_nav;
+
+namespace
+{
+/// Timing: batches of at least kMinBatchTime [s], at least kMinBatches of them and
+/// kMinMeasureTime [s] in total.
+constexpr double kMinBatchTime = 0.02;
+constexpr int kMinBatches = 5;
+constexpr double kMinMeasureTime = 0.3;
+
+/// A PRM-like path: straight edges of 0.3..2 m, turns of up to 120 degrees, fixed seed.
+std::vector<Eigen::Vector2d> prmLikePath(std::size_t count, unsigned seed)
+{
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> length(0.3, 2.0),
+      turn(-2.0 * M_PI / 3.0, 2.0 * M_PI / 3.0);
+  std::vector<Eigen::Vector2d> path = {{0.0, 0.0}};
+  double heading = 0.0;
+  while (path.size() < count)
+  {
+    heading += turn(random);
+    path.push_back(path.back() +
+                   length(random) * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+  }
+  return path;
+}
+
+double polylineLength(const std::vector<Eigen::Vector2d>& path)
+{
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    length += (path[i] - path[i - 1]).norm();
+  return length;
+}
+
+/// Wall time of one call [s]: the best batch mean over at least kMinBatches batches and
+/// kMinMeasureTime in total. The best batch is the least disturbed by other processes on a
+/// shared machine.
+template <typename Function>
+double secondsPerCall(Function&& function)
+{
+  using Clock = std::chrono::steady_clock;
+  double best = std::numeric_limits<double>::infinity(), total = 0.0;
+  for (int batch = 0; batch < kMinBatches || total < kMinMeasureTime; ++batch)
+  {
+    std::size_t calls = 0;
+    const Clock::time_point start = Clock::now();
+    double elapsed = 0.0;
+    do
+    {
+      function();
+      ++calls;
+      elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    } while (elapsed < kMinBatchTime);
+    best = std::min(best, elapsed / static_cast<double>(calls));
+    total += elapsed;
+  }
+  return best;
+}
+
+void benchSolveTimes()
+{
+  const TrajectoryLimits limits;
+  std::printf("1. Solve time (clamped spline, fixed knot times; and full time allocation)\n");
+  std::printf("%10s %14s %12s %10s %16s %12s %10s\n", "waypoints", "spline [us]", "ns/waypoint",
+              "ratio", "allocation [ms]", "ns/waypoint", "ratio");
+  double spline_baseline = 0.0, allocation_baseline = 0.0;
+  for (std::size_t count : {10u, 100u, 10000u, 100000u})
+  {
+    const std::vector<Eigen::Vector2d> path = prmLikePath(count, 3);
+    std::vector<double> knots = {0.0};
+    for (std::size_t i = 1; i < path.size(); ++i)
+      knots.push_back(knots.back() + (path[i] - path[i - 1]).norm() / limits.max_linear_speed);
+    const double spline = secondsPerCall([&] { fitRestToRestTrajectory(knots, path, 0.0); });
+    const double allocation = secondsPerCall([&] { fitTimedTrajectory(path, 0.0, limits); });
+    const double spline_per = spline / static_cast<double>(count);
+    const double allocation_per = allocation / static_cast<double>(count);
+    if (spline_baseline == 0.0)
+    {
+      spline_baseline = spline_per;
+      allocation_baseline = allocation_per;
+    }
+    std::printf("%10zu %14.1f %12.1f %10.2f %16.2f %12.0f %10.2f\n", count, spline * 1e6,
+                spline_per * 1e9, spline_per / spline_baseline, allocation * 1e3,
+                allocation_per * 1e9, allocation_per / allocation_baseline);
+  }
+}
+
+void benchPlannerPaths(const std::string& map_file)
+{
+  const OccupancyGrid map = loadAnyMap(map_file);
+  InflationParams inflation;
+  PrmParams prm;
+  PrmPlanner planner(map, inflation, prm);
+  const OccupancyGrid& inflated = planner.inflatedMap();
+  const TrajectoryLimits limits;
+  const CornerCheckParams corner_check;
+
+  // Goals: free cells of the inflated map drawn with a fixed seed, from the default start.
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> col(0, inflated.width() - 1), row(0, inflated.height() - 1);
+  const Pose2D start{1.0, 1.0, 0.0};
+  std::printf("\n2. PRM plans on %s (robot_radius %.2f m, v_max %.2f m/s, a_max %.2f m/s^2)\n",
+              map_file.c_str(), inflation.robot_radius, limits.max_linear_speed,
+              limits.max_acceleration);
+  std::printf("%5s %9s %10s %11s %9s %9s %10s %10s\n", "goal", "points", "length[m]", "L/v_max[s]",
+              "T [s]", "T/bound", "inserted", "deviating");
+  double ratio_sum = 0.0;
+  int plans = 0;
+  for (int attempt = 0; attempt < 200 && plans < 10; ++attempt)
+  {
+    const CellIndex cell{col(random), row(random)};
+    if (!inflated.contains(cell) || inflated.at(cell) != kFreeCell)
+      continue;
+    Pose2D goal;
+    inflated.cellCenter(cell, goal.x, goal.y);
+    const PlanResult plan = planner.plan(start, goal);
+    if (!plan.success || plan.waypoints.size() < 2)
+      continue;
+    std::vector<Eigen::Vector2d> waypoints;
+    for (const Pose2D& pose : plan.waypoints)
+      waypoints.emplace_back(pose.x, pose.y);
+    const CollisionFreeFit fit =
+        fitCollisionFreeTrajectory(waypoints, goal.theta, limits, inflated, corner_check);
+    const double bound = polylineLength(waypoints) / limits.max_linear_speed;
+    const double ratio = fit.trajectory.duration() / bound;
+    ratio_sum += ratio;
+    ++plans;
+    std::printf("%5d %9zu %10.2f %11.2f %9.2f %9.2f %10zu %10zu\n", plans, waypoints.size(),
+                polylineLength(waypoints), bound, fit.trajectory.duration(), ratio,
+                fit.inserted_waypoints, fit.remaining.size());
+  }
+  if (plans > 0)
+    std::printf("mean T / (L / v_max) over %d plans: %.2f\n", plans, ratio_sum / plans);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  // Keep freed memory in the process: otherwise glibc hands the large arrays of every fit back to
+  // the kernel and the next fit pays a page fault per 4 KiB, which on this kind of machine costs
+  // more than the solve itself and would hide how the algorithm scales.
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  benchSolveTimes();
+  const std::string map_file =
+      argc > 1 ? argv[1] : std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml";
+  try
+  {
+    benchPlannerPaths(map_file);
+  }
+  catch (const std::exception& error)
+  {
+    std::fprintf(stderr, "bench_trajectory: planner paths skipped: %s\n", error.what());
+  }
+  return 0;
+}
