@@ -77,8 +77,8 @@ add_library(${PROJECT_NAME}_core
   src/core/serial_protocol.cpp
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
-  src/core/time_allocation.cpp
   src/core/teleop_keys.cpp
+  src/core/time_allocation.cpp
   src/core/twist_limiter.cpp
   src/core/wheel_encoder.cpp
   src/core/wheel_odometry.cpp
