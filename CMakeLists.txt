@@ -269,10 +269,12 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_inflation.cpp
     test/test_path_shortcut.cpp
+    test/test_planner_config.cpp
     test/test_prm_planner.cpp
     test/test_supercover_line.cpp
   )
-  target_link_libraries(test_planning ${PROJECT_NAME}_planning)
+  target_link_libraries(test_planning ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_planning PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp)
   target_link_libraries(test_planner_node ${catkin_LIBRARIES})
   add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)

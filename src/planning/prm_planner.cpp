@@ -87,6 +87,15 @@ void PrmParams::validate() const
   requireNonNegative("max_simplify_rounds", max_simplify_rounds);
 }
 
+void PrmPlannerNodeParams::validate() const
+{
+  if (global_frame.empty())
+    throw std::invalid_argument("global_frame: must not be empty");
+  if (robot_frame.empty())
+    throw std::invalid_argument("robot_frame: must not be empty");
+  requirePositive("transform_timeout", transform_timeout);
+}
+
 double pathLength(const std::vector<Pose2D>& waypoints)
 {
   double length = 0.0;

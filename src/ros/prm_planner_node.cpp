@@ -57,15 +57,6 @@ double secondsSince(std::chrono::steady_clock::time_point begin)
 }
 }  // namespace
 
-void PrmPlannerNodeParams::validate() const
-{
-  if (global_frame.empty())
-    throw std::invalid_argument("global_frame: must not be empty");
-  if (robot_frame.empty())
-    throw std::invalid_argument("robot_frame: must not be empty");
-  requirePositive("transform_timeout", transform_timeout);
-}
-
 PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : tf_listener_(tf_buffer_)
 {

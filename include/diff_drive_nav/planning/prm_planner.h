@@ -42,6 +42,18 @@ struct PrmParams
   void validate() const;
 };
 
+/// The prm_planner node's frames and tf wait (config/prm_planner.yaml), besides PrmParams and
+/// InflationParams; plain data here so that they are checked and tested without ROS.
+struct PrmPlannerNodeParams
+{
+  std::string global_frame = "map";       ///< ~global_frame: frame of the map and the plan
+  std::string robot_frame = "base_link";  ///< ~robot_frame: the robot, for the start pose
+  double transform_timeout = 0.5;         ///< ~transform_timeout: wait for tf [s], > 0
+
+  /// Throws std::invalid_argument naming the parameter that breaks its rule.
+  void validate() const;
+};
+
 /// Outcome of one query.
 struct PlanResult
 {

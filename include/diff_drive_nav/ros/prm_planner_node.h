@@ -19,17 +19,6 @@
 
 namespace diff_drive_nav
 {
-/// The node's own parameters (config/prm_planner.yaml), besides PrmParams and InflationParams.
-struct PrmPlannerNodeParams
-{
-  std::string global_frame = "map";       ///< ~global_frame: frame of the map and the plan
-  std::string robot_frame = "base_link";  ///< ~robot_frame: the robot, for the start pose
-  double transform_timeout = 0.5;         ///< ~transform_timeout: wait for tf [s], > 0
-
-  /// Throws std::invalid_argument naming the parameter that breaks its rule.
-  void validate() const;
-};
-
 class PrmPlannerNode
 {
 public:
