@@ -290,12 +290,12 @@ if(CATKIN_ENABLE_TESTING)
     test/test_time_allocation.cpp
   )
   target_link_libraries(test_trajectory ${PROJECT_NAME}_core)
-  catkin_add_gtest(test_trajectory_conversions
+  catkin_add_gtest(test_trajectory_ros
     test/gtest_main.cpp
     test/test_trajectory_conversions.cpp
     test/test_trajectory_generator_params.cpp
   )
-  target_link_libraries(test_trajectory_conversions ${PROJECT_NAME}_ros)
+  target_link_libraries(test_trajectory_ros ${PROJECT_NAME}_ros)
   add_rostest_gtest(test_trajectory_generator_node test/trajectory_generator.test
     test/test_trajectory_generator_node.cpp
   )

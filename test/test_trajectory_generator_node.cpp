@@ -24,6 +24,8 @@ constexpr double kReplyTimeout = 10.0;
 constexpr double kPositionTolerance = 1e-9;
 /// ~path stamps are ros::Time (nanoseconds).
 constexpr double kStampTolerance = 1e-8;
+/// The config file and the struct hold the same decimal literals.
+constexpr double kSameLiteral = 0.0;
 /// Attempts at a plan that needs the inflated map to have arrived first.
 constexpr int kMapAttempts = 5;
 
@@ -103,13 +105,13 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   const TrajectoryGeneratorParams defaults;
   double value = 0.0;
   ASSERT_TRUE(ros::param::get("trajectory_generator/max_acceleration", value));
-  EXPECT_NEAR(value, defaults.limits.max_acceleration, 0.0);
+  EXPECT_NEAR(value, defaults.limits.max_acceleration, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/min_split_length", value));
-  EXPECT_NEAR(value, defaults.corner_check.min_split_length, 0.0);
+  EXPECT_NEAR(value, defaults.corner_check.min_split_length, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/path_sample_period", value));
-  EXPECT_NEAR(value, defaults.path_sample_period, 0.0);
+  EXPECT_NEAR(value, defaults.path_sample_period, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));
-  EXPECT_NEAR(value, defaults.transform_timeout, 0.0);
+  EXPECT_NEAR(value, defaults.transform_timeout, kSameLiteral);
   int rounds = 0;
   ASSERT_TRUE(ros::param::get("trajectory_generator/max_corner_rounds", rounds));
   EXPECT_EQ(rounds, defaults.corner_check.max_corner_rounds);
@@ -149,6 +151,14 @@ TEST_F(Generator, PlanInTrajectoryAndPathOut)
                 0.05 * static_cast<double>(k), kStampTolerance);
   EXPECT_NEAR((path.poses.back().header.stamp - msg.start_time).toSec(), trajectory.duration(),
               kStampTolerance);
+}
+
+TEST_F(Generator, GoalWithoutOrientationSettlesAlongTheArrival)
+{
+  nav_msgs::Path plan = makePlan({{0.0, 0.0}, {0.0, 1.0}, {0.0, 2.5}}, 0.0);
+  plan.poses.back().pose.orientation = geometry_msgs::Quaternion();  // all zeros (w too): no yaw
+  ASSERT_TRUE(send(plan));
+  EXPECT_NEAR(trajectories.back().final_heading, M_PI / 2.0, kPositionTolerance);
 }
 
 TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
