@@ -140,7 +140,7 @@ int run(int argc, char** argv)
   }
   const std::string folder = std::string(argv[1]) + "/movingai/";
   PrmParams params;
-  params.num_samples = argc > 2 ? std::stoi(argv[2]) : 4000;
+  params.num_samples = argc > 2 ? std::stoi(argv[2]) : 2000;
   params.max_neighbors = argc > 3 ? std::stoi(argv[3]) : 15;
   params.max_simplify_rounds = argc > 4 ? std::stoi(argv[4]) : params.max_simplify_rounds;
   params.max_samples = std::max(params.max_samples, 16 * params.num_samples);

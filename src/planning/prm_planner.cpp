@@ -38,6 +38,11 @@ constexpr int kExitSearchMargin = 2;
 /// the straight line on maps with walls, so a query expands a fraction of the roadmap.
 constexpr int kLandmarkCount = 16;
 
+/// Start and goal look at this many times max_neighbors nearest nodes (keeping the first
+/// max_neighbors visible ones): a query point in a narrow spot then still reaches the roadmap
+/// without growing it, as a roadmap node there would only over time.
+constexpr int kQueryCandidateFactor = 4;
+
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// A roadmap node as the nearest-neighbour structure stores it (grid coordinates [cells]).
@@ -178,7 +183,8 @@ struct PrmPlanner::Impl
 
   // --- the roadmap --------------------------------------------------------------------------
   /// Roadmap nodes a new point tries to connect to, nearest first.
-  std::vector<NodeRef> connectionCandidates(const Point2D& p) const
+  /// \param candidate_factor  Query points look at this many times max_neighbors candidates
+  std::vector<NodeRef> connectionCandidates(const Point2D& p, int candidate_factor = 1) const
   {
     std::vector<NodeRef> candidates;
     const NodeRef query{-1, p.x, p.y};
@@ -186,7 +192,8 @@ struct PrmPlanner::Impl
       return candidates;
     if (params.max_neighbors > 0)
     {
-      nearest.nearestK(query, static_cast<std::size_t>(params.max_neighbors), candidates);
+      nearest.nearestK(query, static_cast<std::size_t>(candidate_factor) * params.max_neighbors,
+                       candidates);
       if (connection_radius_cells > 0.0)
         candidates.erase(
             std::remove_if(candidates.begin(), candidates.end(),
@@ -201,15 +208,18 @@ struct PrmPlanner::Impl
     return candidates;
   }
 
-  /// The collision-free edges from p to its connection candidates.
-  std::vector<Edge> visibleEdges(const Point2D& p) const
+  /// The collision-free edges from p to its connection candidates, at most max_neighbors of
+  /// them (when it is set), nearest first.
+  std::vector<Edge> visibleEdges(const Point2D& p, int candidate_factor = 1) const
   {
     std::vector<Edge> edges;
-    for (const NodeRef& candidate : connectionCandidates(p))
+    for (const NodeRef& candidate : connectionCandidates(p, candidate_factor))
     {
       const Point2D q{candidate.x, candidate.y};
       if (isMotionFree(p, q))
         edges.push_back({candidate.id, distance(q.x, q.y, p.x, p.y)});
+      if (params.max_neighbors > 0 && static_cast<int>(edges.size()) >= params.max_neighbors)
+        break;
     }
     return edges;
   }
@@ -318,9 +328,9 @@ struct PrmPlanner::Impl
   {
     const int n = static_cast<int>(nodes.size());
     const int start_id = n, goal_id = n + 1;
-    const std::vector<Edge> start_edges = visibleEdges(from);
+    const std::vector<Edge> start_edges = visibleEdges(from, kQueryCandidateFactor);
     std::unordered_map<int, double> goal_links;
-    for (const Edge& edge : visibleEdges(to))
+    for (const Edge& edge : visibleEdges(to, kQueryCandidateFactor))
       goal_links[edge.to] = edge.length;
     if (start_edges.empty() || goal_links.empty())
       return false;
