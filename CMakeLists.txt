@@ -143,6 +143,11 @@ add_node(motor_driver
 find_package(Threads REQUIRED)
 target_link_libraries(${PROJECT_NAME}_io Threads::Threads)
 target_link_libraries(${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_io)
+# bench_driver: wheel step response and odometry drift (bench/; measures, asserts nothing; not
+# installed). Run: bench_driver
+add_executable(${PROJECT_NAME}_bench_driver bench/bench_driver.cpp)
+set_target_properties(${PROJECT_NAME}_bench_driver PROPERTIES OUTPUT_NAME bench_driver PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)
 
 # map_publisher and prm_planner (issue: maps and the PRM planner)
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
@@ -253,6 +258,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_simulator_driver test/simulator_driver.test test/test_simulator_driver.cpp)
   target_link_libraries(test_simulator_driver ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_simulator_driver ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
+  add_rostest_gtest(test_simulator_ideal test/simulator_ideal.test test/test_simulator_ideal.cpp)
+  target_link_libraries(test_simulator_ideal ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_simulator_ideal ${PROJECT_NAME}_simulator)
 
   # The serial backend against a fake board over a socat pty pair (socat, python3-serial).
   add_rostest(test/serial_backend.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)

@@ -6,10 +6,12 @@ cmd_timeout: 0.5       # no cmd_vel for this long -> set-points to zero, integra
 encoder_timeout: 0.25  # no encoder data for this long -> motors to zero, error logged [s]
 # Wheel-speed PI, tuned by pole placement on the default motor (K = 1.5 rad/s/V, tau = 0.1 s):
 # the PI zero cancels the motor pole (ki / kp = 1 / tau), which leaves a first-order closed loop
-# with time constant tau_c = tau / (K kp). kp = 1.667 gives tau_c = 40 ms: no overshoot in theory,
-# 2 % settling at 4 tau_c = 0.16 s (bench/bench_driver measures it with the discrete loop).
-kp: 1.6667             # [V per rad/s]
-ki: 16.667             # [V per rad] = kp / tau
+# with time constant tau_c = tau / (K kp): no overshoot, 2 % settling at 3.9 tau_c. tau_c = 45 ms
+# (kp = 1.4815) is the fastest choice that keeps a saturating 0 -> 10 rad/s step (the 0.5 m/s top
+# speed) under 5 % overshoot and 0.2 s settling with 5 ms of loop latency; bench/bench_driver.cpp
+# measures the discrete loop: 0 -> 5 rad/s settles in 0.16 s without overshoot.
+kp: 1.4815             # [V per rad/s]
+ki: 14.815             # [V per rad] = kp / tau
 max_voltage: 12.0      # output limit, the motor supply [V]
 feed_forward: 0.0      # [V per rad/s] added as feed_forward * set-point; 1 / K = 0.667 to use it
 max_linear_acceleration: 0.0   # [m/s^2], 0 = off

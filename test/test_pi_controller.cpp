@@ -13,8 +13,8 @@ namespace diff_drive_nav
 {
 namespace
 {
-const DcMotorParams kMotor;              // K = 1.5 rad/s/V, tau = 0.1 s, 12 V
-constexpr double kClosedLoopTau = 0.04;  // tau_c of the pole-placement design [s]
+const DcMotorParams kMotor;               // K = 1.5 rad/s/V, tau = 0.1 s, 12 V
+constexpr double kClosedLoopTau = 0.045;  // tau_c of the pole-placement design [s]
 
 /// Pole placement on the first-order plant: the PI zero cancels the motor pole, leaving the
 /// closed loop 1 / (tau_c s + 1).
@@ -39,7 +39,7 @@ TEST(PiController, DefaultGainsAreThePolePlacementDesign)
 TEST(PiController, StepResponseMatchesTheFirstOrderClosedLoop)
 {
   PiController pi(cancellingGains());
-  const double setpoint = 5.0;  // kp * 5 = 8.3 V: the loop stays linear
+  const double setpoint = 5.0;  // kp * 5 = 7.4 V: the loop stays linear
   const double dt = 1e-4;
   double speed = 0.0;
   double worst = 0.0;
@@ -52,7 +52,7 @@ TEST(PiController, StepResponseMatchesTheFirstOrderClosedLoop)
     EXPECT_LE(std::abs(u), kMotor.max_voltage);
     speed = stepMotor(kMotor, speed, u, dt).speed;
   }
-  // The sampled loop lags the continuous one by about one step: 5 rad/s * dt / tau_c = 0.0125.
+  // The sampled loop lags the continuous one by about one step: 5 rad/s * dt / tau_c = 0.011.
   EXPECT_LT(worst, 0.02);
   EXPECT_NEAR(speed, setpoint, 1e-3);
 }

@@ -9,8 +9,8 @@ namespace diff_drive_nav
 /// motor model (config/motor_driver.yaml explains the pole placement).
 struct PiParams
 {
-  double kp = 1.6667;          ///< Proportional gain [V per rad/s], >= 0
-  double ki = 16.667;          ///< Integral gain [V per rad], >= 0
+  double kp = 1.4815;          ///< Proportional gain [V per rad/s], >= 0
+  double ki = 14.815;          ///< Integral gain [V per rad], >= 0
   double output_limit = 12.0;  ///< |output| <= output_limit (the supply voltage) [V], > 0
   double feed_forward = 0.0;   ///< Output per unit set-point [V per rad/s] (1 / K), >= 0; 0 = off
 
