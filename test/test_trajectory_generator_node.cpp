@@ -3,6 +3,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 
 #include <cmath>
 #include <functional>
@@ -26,7 +27,7 @@ constexpr double kPositionTolerance = 1e-9;
 constexpr double kStampTolerance = 1e-8;
 /// The config file and the struct hold the same decimal literals.
 constexpr double kSameLiteral = 0.0;
-/// Attempts at a plan that needs the inflated map to have arrived first.
+/// Attempts at a plan that needs the inflated map or a transform to have arrived first.
 constexpr int kMapAttempts = 5;
 
 struct Generator : testing::Test
@@ -151,6 +152,31 @@ TEST_F(Generator, PlanInTrajectoryAndPathOut)
                 0.05 * static_cast<double>(k), kStampTolerance);
   EXPECT_NEAR((path.poses.back().header.stamp - msg.start_time).toSec(), trajectory.duration(),
               kStampTolerance);
+}
+
+// Frame "shifted" at (1, 2) in map, turned by +90 degrees: a point (x, y) there is
+// (1 - y, 2 + x) in map, and a yaw grows by pi / 2.
+TEST_F(Generator, PlanInAnotherFrameIsTransformedToMap)
+{
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped shifted;
+  shifted.header.stamp = ros::Time::now();
+  shifted.header.frame_id = "map";
+  shifted.child_frame_id = "shifted";
+  shifted.transform = toTransformMsg(Pose2D{1.0, 2.0, M_PI / 2.0});
+  broadcaster.sendTransform(shifted);
+  const nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
+  bool transformed = false;
+  // The static transform may reach the node after the first plan: retry a bounded number of times.
+  for (int attempt = 0; attempt < kMapAttempts && !transformed; ++attempt)
+  {
+    ASSERT_TRUE(send(plan));
+    transformed = !trajectories.back().knot_times.empty();
+  }
+  ASSERT_TRUE(transformed) << "no trajectory for a plan in frame 'shifted'";
+  EXPECT_EQ(trajectories.back().header.frame_id, "map");
+  expectPassesInOrder(fromMsg(trajectories.back()), {{1.0, 2.0}, {1.0, 3.0}, {0.0, 3.0}});
+  EXPECT_NEAR(trajectories.back().final_heading, M_PI / 2.0, kPositionTolerance);
 }
 
 TEST_F(Generator, GoalWithoutOrientationSettlesAlongTheArrival)

@@ -132,7 +132,7 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
     ROS_INFO("trajectory_generator: inflated map %d x %d cells at %.3f m/cell for the corner check",
              inflated_map_->width(), inflated_map_->height(), inflated_map_->resolution());
   }
-  catch (const std::invalid_argument& error)
+  catch (const std::exception& error)
   {
     ROS_ERROR("trajectory_generator: inflated map ignored: %s", error.what());
   }
@@ -160,7 +160,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
         peaks.angular_speed, peaks.acceleration);
     publish(trajectory, start_time);
   }
-  catch (const std::invalid_argument& error)
+  catch (const std::exception& error)  // whatever the plan holds, the node keeps running
   {
     ROS_ERROR("trajectory_generator: plan rejected, previous trajectory cancelled: %s",
               error.what());
