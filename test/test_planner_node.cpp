@@ -210,6 +210,30 @@ TEST_F(PlannerNodeTest, AGoalOnMoveBaseSimplePublishesThePlanFromTheRobotPose)
   EXPECT_TRUE(plan.message_->poses.empty());
 }
 
+TEST_F(PlannerNodeTest, ANewMapRebuildsTheRoadmap)
+{
+  // An empty 6 m x 4 m room: the inflated map follows it and a plan across it is straight.
+  nav_msgs::OccupancyGrid room;
+  room.header.frame_id = "map";
+  room.info.width = 60;
+  room.info.height = 40;
+  room.info.resolution = 0.1f;
+  room.info.origin.orientation.w = 1.0;
+  room.data.assign(60 * 40, 0);
+  ros::NodeHandle nh;
+  ros::Publisher map_publisher = nh.advertise<nav_msgs::OccupancyGrid>("/map", 1, true);
+  const int seen = inflated_.count_;
+  map_publisher.publish(room);
+  ASSERT_TRUE(inflated_.waitForMoreThan(seen));
+  EXPECT_EQ(inflated_.message_->info.width, 60u);
+  EXPECT_EQ(inflated_.message_->info.height, 40u);
+  const geometry_msgs::PoseStamped start = poseStamped(1.0, 1.0, 0.0);
+  const geometry_msgs::PoseStamped goal = poseStamped(5.0, 3.0, 0.5);
+  const nav_msgs::Path path = makePlan(start, goal);
+  expectEndpoints(path, start, goal);
+  EXPECT_EQ(path.poses.size(), 2u);
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
