@@ -283,8 +283,9 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_planning ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_planning PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp)
-  target_link_libraries(test_planner_node ${catkin_LIBRARIES})
+  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp
+    src/ros/map_publisher_node.cpp)
+  target_link_libraries(test_planner_node ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
   add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
     DEPENDENCIES test_planner_node)

@@ -12,7 +12,11 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "diff_drive_nav/ros/map_publisher_node.h"
 
 namespace
 {
@@ -126,6 +130,30 @@ TEST(MapPublisher, ServesTheMapItPublishes)
   EXPECT_NEAR(served.info.resolution, param("map_resolution"), 1e-6);
   EXPECT_EQ(served.info.width, map.message_->info.width);
   EXPECT_EQ(served.data, map.message_->data);
+}
+
+TEST(MapPublisher, ABadMapFileThrowsBeforeAnythingIsAdvertised)
+{
+  // The node class in this process, in a namespace of its own: it must fail in its constructor,
+  // naming the file, with no topic or service left behind.
+  ros::NodeHandle nh("broken");
+  ros::NodeHandle private_nh("broken/map_publisher");
+  const std::string missing = "no_such_folder/no_such_map.yaml";
+  private_nh.setParam("map_file", missing);
+  try
+  {
+    diff_drive_nav::MapPublisherNode node(nh, private_nh);
+    ADD_FAILURE() << "a missing map file was accepted";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find(missing), std::string::npos) << error.what();
+  }
+  ros::master::V_TopicInfo topics;
+  ASSERT_TRUE(ros::master::getTopics(topics));
+  for (const auto& topic : topics)
+    EXPECT_NE(topic.name.rfind("/broken/", 0), 0u) << topic.name << " was advertised";
+  EXPECT_FALSE(ros::service::exists("/broken/static_map", false));
 }
 
 class PlannerNodeTest : public testing::Test
