@@ -145,6 +145,7 @@ target_link_libraries(${PROJECT_NAME}_io Threads::Threads)
 target_link_libraries(${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_io)
 # bench_driver: wheel step response and odometry drift (bench/; measures, asserts nothing; not
 # installed). Run: bench_driver
+#catkin_lint: ignore_once missing_install_target
 add_executable(${PROJECT_NAME}_bench_driver bench/bench_driver.cpp)
 set_target_properties(${PROJECT_NAME}_bench_driver PROPERTIES OUTPUT_NAME bench_driver PREFIX "")
 target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)

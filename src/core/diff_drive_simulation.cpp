@@ -64,14 +64,15 @@ void DiffDriveSimulation::stepTwist(const Twist2D& twist, double dt)
 void DiffDriveSimulation::move(const Twist2D& arc, double dt)
 {
   Pose2D next = integrateUnicycle(pose_, arc, 1.0);
-  const bool blocked = collides(next) && !collides(pose_);  // one already inside may move out
+  const bool next_hits = collides(next);
+  const bool blocked = next_hits && !collides(pose_);  // one already inside may move out
   if (blocked)
   {
     next = {pose_.x, pose_.y, integrateUnicycle(pose_, {0.0, arc.omega}, 1.0).theta};
     if (!in_collision_)
       ++contacts_;
   }
-  in_collision_ = blocked || collides(next);
+  in_collision_ = next_hits;  // pushing against a wall (or still inside one)
   twist_ = {blocked ? 0.0 : arc.v / dt, arc.omega / dt};
   pose_ = next;
 }
