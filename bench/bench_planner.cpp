@@ -176,9 +176,9 @@ int run(int argc, char** argv)
     const auto prm_begin = std::chrono::steady_clock::now();
     const PlanResult result = planner.plan(start, goal);
     prm_times.push_back(seconds(prm_begin, std::chrono::steady_clock::now()));
-    grown += result.roadmap_builds;
-    if (result.roadmap_builds > 0)
-      std::cout << "grown " << result.roadmap_builds << " times to " << result.roadmap_nodes
+    grown += result.roadmap_growths;
+    if (result.roadmap_growths > 0)
+      std::cout << "grown " << result.roadmap_growths << " times to " << result.roadmap_nodes
                 << " nodes for (" << q.start_x << ", " << q.start_y << ") -> (" << q.goal_x << ", "
                 << q.goal_y << ")\n";
     if (result.success)

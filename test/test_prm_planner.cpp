@@ -100,7 +100,7 @@ TEST(PrmPlanner, UnconnectedRoomsFailAfterGrowingToMaxSamples)
   EXPECT_TRUE(result.waypoints.empty());
   EXPECT_NE(result.failure_reason.find("no path"), std::string::npos) << result.failure_reason;
   EXPECT_EQ(result.roadmap_nodes, 1200u);
-  EXPECT_EQ(result.roadmap_builds, 2);  // 300 -> 600 -> 1200
+  EXPECT_EQ(result.roadmap_growths, 2);  // 300 -> 600 -> 1200
 }
 
 TEST(PrmPlanner, GrowsTheRoadmapWhenTheFirstIsTooSparse)
@@ -111,9 +111,9 @@ TEST(PrmPlanner, GrowsTheRoadmapWhenTheFirstIsTooSparse)
   PrmPlanner planner(twoRooms(true), kRobot, params);
   const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
   ASSERT_TRUE(result.success) << result.failure_reason;
-  EXPECT_GE(result.roadmap_builds, 1);
+  EXPECT_GE(result.roadmap_growths, 1);
   EXPECT_GT(result.roadmap_nodes, 2u);
-  EXPECT_EQ(result.roadmap_nodes, 2u << result.roadmap_builds);  // N doubles each time
+  EXPECT_EQ(result.roadmap_nodes, 2u << result.roadmap_growths);  // N doubles each time
   expectCollisionFree(planner, result);
 }
 

@@ -523,7 +523,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
     if (found || size >= impl.params.max_samples || impl.free_cells.empty())
       break;
     impl.growTo(std::min(2 * size, impl.params.max_samples));
-    ++result.roadmap_builds;
+    ++result.roadmap_growths;
   }
   result.roadmap_nodes = impl.nodes.size();
   result.roadmap_edges = impl.edge_count;

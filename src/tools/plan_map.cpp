@@ -191,7 +191,7 @@ int run(int argc, char** argv)
             << options.inflation.robot_radius << " m\n"
             << "roadmap: " << result.roadmap_nodes << " nodes, " << result.roadmap_edges
             << " edges, built in " << seconds(build_begin, query_begin) << " s, grown "
-            << result.roadmap_builds << " times during the query\n"
+            << result.roadmap_growths << " times during the query\n"
             << "query: " << seconds(query_begin, query_end) << " s\n";
   if (result.success)
     std::cout << "path: " << result.waypoints.size() << " waypoints, length " << result.length

@@ -64,7 +64,7 @@ struct PlanResult
   double length = 0.0;            ///< Sum of the segment lengths [m]
   std::size_t roadmap_nodes = 0;  ///< Roadmap size after the query (without start and goal)
   std::size_t roadmap_edges = 0;
-  int roadmap_builds = 0;           ///< Times the roadmap was grown during this query
+  int roadmap_growths = 0;          ///< Times the roadmap was grown during this query
   bool left_inflated_zone = false;  ///< The start was within robot_radius of an obstacle
 };
 
