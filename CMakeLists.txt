@@ -327,6 +327,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_controller_goals ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_controller_goals ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
     ${PROJECT_NAME}_motor_driver)
+  target_compile_definitions(test_controller_goals PRIVATE
+    CONTROLLER_EXECUTABLE="$<TARGET_FILE:${PROJECT_NAME}_controller>")
   add_rostest_gtest(test_controller_pose test/controller_pose.test test/test_controller_pose.cpp)
   target_link_libraries(test_controller_pose ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_controller_pose ${PROJECT_NAME}_controller)

@@ -216,11 +216,13 @@ TEST_F(ControllerGoals, EmptyTrajectoryStopsTheRobot)
 
 TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
 {
-  // A second controller with k_beta > 0 must exit with status 1 and say why.
-  FILE* process = popen(
-      "timeout 60 rosrun diff_drive_nav controller __name:=unstable_controller _k_beta:=0.5 "
-      "cmd_vel:=unstable_cmd_vel 2>&1",
-      "r");
+  // A second controller with k_beta > 0 must exit with status 1 and say why. The executable's
+  // path comes from CMake (CONTROLLER_EXECUTABLE): rosrun's search of the package folder is
+  // ambiguous when build trees sit inside it.
+  const std::string command = std::string("timeout 60 ") + CONTROLLER_EXECUTABLE +
+                              " __name:=unstable_controller _k_beta:=0.5 cmd_vel:=unstable_cmd_vel"
+                              " 2>&1";
+  FILE* process = popen(command.c_str(), "r");
   ASSERT_NE(process, nullptr);
   std::string output;
   std::array<char, 256> buffer{};
