@@ -222,6 +222,26 @@ TEST(PrmPlanner, WorksOnAMapWithARotatedOrigin)
   expectCollisionFree(planner, result);
 }
 
+TEST(PrmPlanner, ConnectionRadiusBoundsEveryEdge)
+{
+  constexpr double kRadius = 1.0;          // [m]
+  for (const int max_neighbors : {0, 12})  // radius alone, and radius with k nearest
+  {
+    PrmParams params = testParams();
+    params.max_neighbors = max_neighbors;
+    params.connection_radius = kRadius;
+    PrmPlanner planner(twoRooms(true), kRobot, params);
+    const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+    ASSERT_TRUE(result.success) << result.failure_reason;
+    const std::vector<Point2D> nodes = planner.roadmapNodes();
+    const auto edges = planner.roadmapEdges();
+    ASSERT_FALSE(edges.empty());
+    for (const auto& [a, b] : edges)
+      EXPECT_LE(std::hypot(nodes[a].x - nodes[b].x, nodes[a].y - nodes[b].y), kRadius + kExact);
+    expectCollisionFree(planner, result);
+  }
+}
+
 TEST(PrmPlanner, IsSegmentFreeMatchesTheInflatedMap)
 {
   PrmPlanner planner(twoRooms(true), kRobot, testParams());
