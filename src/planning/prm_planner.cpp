@@ -451,6 +451,60 @@ struct PrmPlanner::Impl
     return "";
   }
 
+  /// Empty when the query can be planned (then `from` is where the roadmap part starts: the
+  /// start, or its way out of the inflated zone); otherwise why not.
+  std::string queryProblem(const Pose2D& start, const Point2D& start_grid, const Pose2D& goal,
+                           const Point2D& goal_grid, Point2D& from, bool& left_inflated_zone) const
+  {
+    std::string problem = endpointProblem("start", start, start_grid, true);
+    if (problem.empty())
+      problem = endpointProblem("goal", goal, goal_grid, false);
+    if (problem.empty() && !isFree(start_grid))
+    {
+      left_inflated_zone = findZoneExit(start_grid, from);
+      if (!left_inflated_zone)
+        problem = "start " + formatPoint(start) +
+                  " is closer than robot_radius to obstacles with no straight way out";
+    }
+    return problem;
+  }
+
+  /// The straight segment when it is free, else the roadmap path; the roadmap doubles (up to
+  /// max_samples) while there is none.
+  bool searchGrowingRoadmap(const Point2D& from, const Point2D& to, std::vector<Point2D>& path,
+                            int& growths)
+  {
+    if (isMotionFree(from, to))
+    {
+      path = {from, to};
+      return true;
+    }
+    while (!searchRoadmap(from, to, path))
+    {
+      const int size = static_cast<int>(nodes.size());
+      if (size >= params.max_samples || free_cells.empty())
+        return false;
+      growTo(std::min(2 * size, params.max_samples));
+      ++growths;
+    }
+    return true;
+  }
+
+  /// Map-frame poses of a grid path: the start and goal poses exactly, inner points facing
+  /// along their outgoing segment.
+  std::vector<Pose2D> toWaypoints(const std::vector<Point2D>& path, const Pose2D& start,
+                                  const Pose2D& goal) const
+  {
+    std::vector<Pose2D> waypoints{start};
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
+    {
+      const double grid_heading = std::atan2(path[i + 1].y - path[i].y, path[i + 1].x - path[i].x);
+      waypoints.push_back(toWorld(path[i], wrapAngle(grid_heading + inflated.origin().theta)));
+    }
+    waypoints.push_back(goal);
+    return waypoints;
+  }
+
   OccupancyGrid inflated;
   PrmParams params;
   double robot_radius_cells;
@@ -496,35 +550,15 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
   PlanResult result;
   const Point2D start_grid = impl.toGrid(start.x, start.y);
   const Point2D goal_grid = impl.toGrid(goal.x, goal.y);
-  result.failure_reason = impl.endpointProblem("start", start, start_grid, true);
-  if (result.failure_reason.empty())
-    result.failure_reason = impl.endpointProblem("goal", goal, goal_grid, false);
-
-  Point2D from = start_grid;
-  if (result.failure_reason.empty() && !impl.isFree(start_grid))
-  {
-    result.left_inflated_zone = impl.findZoneExit(start_grid, from);
-    if (!result.left_inflated_zone)
-      result.failure_reason = "start " + formatPoint(start) +
-                              " is closer than robot_radius to obstacles with no straight way out";
-  }
+  Point2D from = start_grid;  // where the roadmap part begins
+  result.failure_reason =
+      impl.queryProblem(start, start_grid, goal, goal_grid, from, result.left_inflated_zone);
   if (!result.failure_reason.empty())
     return result;
 
   buildRoadmap();
   std::vector<Point2D> path;
-  bool found = impl.isMotionFree(from, goal_grid);
-  if (found)
-    path = {from, goal_grid};
-  while (!found)
-  {
-    found = impl.searchRoadmap(from, goal_grid, path);
-    const int size = static_cast<int>(impl.nodes.size());
-    if (found || size >= impl.params.max_samples || impl.free_cells.empty())
-      break;
-    impl.growTo(std::min(2 * size, impl.params.max_samples));
-    ++result.roadmap_growths;
-  }
+  const bool found = impl.searchGrowingRoadmap(from, goal_grid, path, result.roadmap_growths);
   result.roadmap_nodes = impl.nodes.size();
   result.roadmap_edges = impl.edge_count;
   if (!found)
@@ -534,20 +568,13 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
         " on a roadmap of max_samples = " + std::to_string(impl.params.max_samples) + " nodes";
     return result;
   }
-
   if (impl.params.simplify_path)
     path = simplifyPath(
         path, [&](const Point2D& a, const Point2D& b) { return impl.isMotionFree(a, b); },
         impl.params.max_simplify_rounds);
   if (result.left_inflated_zone)
     path.insert(path.begin(), start_grid);
-
-  result.waypoints.push_back(start);
-  for (std::size_t i = 1; i + 1 < path.size(); ++i)
-    result.waypoints.push_back(impl.toWorld(
-        path[i], wrapAngle(std::atan2(path[i + 1].y - path[i].y, path[i + 1].x - path[i].x) +
-                           impl.inflated.origin().theta)));
-  result.waypoints.push_back(goal);
+  result.waypoints = impl.toWaypoints(path, start, goal);
   result.length = pathLength(result.waypoints);
   result.success = true;
   return result;
