@@ -28,6 +28,10 @@ find_package(PNG REQUIRED)
 find_package(SDL REQUIRED)
 find_package(SDL_image REQUIRED)
 
+# The Python module diff_drive_nav.mission (setup.py), used by demo_mission and the end-to-end
+# tests.
+catkin_python_setup()
+
 add_message_files(FILES
   ControllerState.msg
   Trajectory.msg
@@ -203,6 +207,13 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+# Nodes written as scripts: the demo's mission runner and the screen recorder of record:=true.
+catkin_install_python(PROGRAMS nodes/demo_mission
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(PROGRAMS nodes/record_display
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
@@ -351,5 +362,11 @@ if(CATKIN_ENABLE_TESTING)
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
   add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
 
-  # End-to-end tests
+  # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
+  # (test/end_to_end.py on the Python module diff_drive_nav.mission).
+  add_rostest(test/end_to_end_default.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/end_to_end_turtlebot3.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+    DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+    DEPENDENCIES ${NODE_TARGETS})
 endif()

@@ -17,6 +17,14 @@
        doc="simulated seconds per wall second (with use_sim_time)"/>
   <arg name="sim_mode" default="motors"
        doc="motors: driver + DC motor models; ideal: the simulator integrates /cmd_vel (no driver)"/>
+  <arg name="video" default="$(env HOME)/.ros/diff_drive_nav.mp4"
+       doc="video file written when record:=true"/>
+  <arg name="teleop" default="false"
+       doc="start cmd_mux: teleop/cmd_vel overrides the controller, whose output moves to controller/cmd_vel"/>
+  <arg name="teleop_keyboard" default="false"
+       doc="with teleop: also run teleop_keyboard in roslaunch's terminal (else: rosrun diff_drive_nav teleop_keyboard in another terminal)"/>
+  <arg name="params_overlay" default=""
+       doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="map_publisher" default="true"
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
 
@@ -45,10 +53,41 @@
 
   <include file="$(find diff_drive_nav)/launch/description.launch"/>
 
-  <!-- autonomy: prm_planner, trajectory_generator and controller (mode $(arg controller_mode))
-       go here, each inside <group if="$(arg autonomy)">. -->
+  <!-- autonomy: a goal on /move_base_simple/goal (rviz "2D Nav Goal") -> prm_planner (/plan
+       from the robot's pose) -> trajectory_generator (/trajectory) -> controller (/cmd_vel). -->
   <group if="$(arg autonomy)">
+    <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+    </node>
+    <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
+          output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/trajectory_generator.yaml"/>
+    </node>
+    <node pkg="diff_drive_nav" type="controller" name="controller" output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>
+      <param name="mode" value="$(arg controller_mode)"/>
+      <remap if="$(arg teleop)" from="cmd_vel" to="controller/cmd_vel"/>
+    </node>
+  </group>
+
+  <!-- teleop: a person drives through teleop/cmd_vel; cmd_mux gives it priority over the
+       controller and hands back after ~teleop_timeout of silence. -->
+  <group if="$(arg teleop)">
+    <node pkg="diff_drive_nav" type="cmd_mux" name="cmd_mux" output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/cmd_mux.yaml"/>
+    </node>
+    <node if="$(arg teleop_keyboard)" pkg="diff_drive_nav" type="teleop_keyboard"
+          name="teleop_keyboard" output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/teleop_keyboard.yaml"/>
+    </node>
   </group>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+  <!-- record:=true records the display rviz is on ($DISPLAY) with ffmpeg until shutdown. -->
+  <node if="$(arg record)" pkg="diff_drive_nav" type="record_display" name="record_display"
+        args="$(arg video)" output="screen"/>
+
+  <!-- Last, so that it wins: an overlay YAML of parameters in their node namespaces, e.g.
+       "controller: {k1: 3.0}" or "max_linear_speed: 0.3". -->
+  <rosparam if="$(eval params_overlay != '')" command="load" file="$(arg params_overlay)"/>
 </launch>

@@ -1,0 +1,1 @@
+"""Python helpers of diff_drive_nav (the message modules live beside them, in .msg)."""

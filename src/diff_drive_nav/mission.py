@@ -1,0 +1,209 @@
+"""Sends navigation goals to a running diff_drive_nav system and measures how each went.
+
+Used by scripts/demo (through the demo_mission node) and by the end-to-end rostests, so that
+the demo's summary and the tests' verdicts come from the same measurements. Every wait is
+bounded: a goal gets 2 x plan length / max_linear_speed plus a margin.
+"""
+import math
+import threading
+
+import rospy
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
+from std_msgs.msg import Bool
+
+from diff_drive_nav.msg import ControllerState
+
+# Extra time granted to every goal on top of 2 x length / speed: turning in place at the start,
+# the final settling, and a loaded 2-core machine [s].
+GOAL_TIME_MARGIN = 30.0
+# How long to wait for the planner to answer a goal [s].
+PLAN_TIMEOUT = 15.0
+# Speeds below these count as "at rest" [m/s, rad/s].
+REST_LINEAR_SPEED = 0.005
+REST_ANGULAR_SPEED = 0.01
+
+
+def yaw_of(quaternion):
+    """Yaw [rad] of a geometry_msgs/Quaternion."""
+    q = quaternion
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def wrap(angle):
+    """Angle wrapped to (-pi, pi]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return wrapped + 2.0 * math.pi if wrapped <= -math.pi else wrapped
+
+
+def path_length(path):
+    """Length [m] of a nav_msgs/Path's polyline."""
+    points = [(p.pose.position.x, p.pose.position.y) for p in path.poses]
+    return sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(points, points[1:]))
+
+
+class GoalResult:
+    """What happened to one goal."""
+
+    def __init__(self, goal):
+        self.goal = goal  # (x, y, yaw)
+        self.planned = False
+        self.plan_length = 0.0
+        self.reached = False
+        self.time_to_goal = float("nan")
+        self.position_error = float("nan")
+        self.heading_error = float("nan")
+        self.at_rest = False
+        self.reason = ""
+
+    def summary(self):
+        x, y, yaw = self.goal
+        head = f"goal ({x:.2f}, {y:.2f}, {yaw:.2f})"
+        if not self.planned:
+            return f"{head}: no plan ({self.reason})"
+        return (f"{head}: plan {self.plan_length:.2f} m, "
+                f"{'reached' if self.reached else 'NOT reached'} in {self.time_to_goal:.1f} s, "
+                f"final error {1000.0 * self.position_error:.1f} mm / "
+                f"{math.degrees(self.heading_error):.2f} deg"
+                + ("" if self.reached else f" ({self.reason})"))
+
+
+class Mission:
+    """Talks to the system through its public topics (CONTRACT.md)."""
+
+    def __init__(self, max_linear_speed=0.5, xy_tolerance=0.02, yaw_tolerance=0.03):
+        self.max_linear_speed = max_linear_speed
+        self.xy_tolerance = xy_tolerance
+        self.yaw_tolerance = yaw_tolerance
+        self._lock = threading.Condition()
+        self._truth = None
+        self._plan = None
+        self._plan_received = None
+        self._state = None
+        self._planner_has_map = False
+        self.collisions = 0
+        self.collided = False
+        self._goal_publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1,
+                                               latch=True)
+        rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
+        rospy.Subscriber("/plan", Path, self._on_plan)
+        rospy.Subscriber("/controller/state", ControllerState, self._on_state)
+        rospy.Subscriber("/simulator/collision", Bool, self._on_collision)
+        rospy.Subscriber("/prm_planner/inflated_map", OccupancyGrid, self._on_inflated_map)
+
+    # --- callbacks -------------------------------------------------------------------------
+    def _on_truth(self, msg):
+        with self._lock:
+            self._truth = msg
+            self._lock.notify_all()
+
+    def _on_plan(self, msg):
+        with self._lock:
+            self._plan = msg
+            self._plan_received = rospy.get_rostime()
+            self._lock.notify_all()
+
+    def _on_state(self, msg):
+        with self._lock:
+            self._state = msg
+            self._lock.notify_all()
+
+    def _on_inflated_map(self, _msg):
+        with self._lock:
+            self._planner_has_map = True
+            self._lock.notify_all()
+
+    def _on_collision(self, msg):
+        with self._lock:
+            if msg.data and not self.collided:
+                self.collisions += 1
+            self.collided = msg.data
+
+    # --- waiting ---------------------------------------------------------------------------
+    def _wait_for(self, condition, timeout):
+        """Waits until condition() holds (checked under the lock) or timeout [s] of ROS time."""
+        deadline = rospy.get_rostime() + rospy.Duration(timeout)
+        with self._lock:
+            while not condition():
+                if rospy.is_shutdown() or rospy.get_rostime() >= deadline:
+                    return False
+                self._lock.wait(0.1)
+            return True
+
+    def wait_until_ready(self, timeout=60.0):
+        """Waits for the simulator's ground truth and for the planner to have its map."""
+        return self._wait_for(lambda: self._truth is not None and self._planner_has_map, timeout)
+
+    def pose(self):
+        """True pose (x, y, yaw) from the simulator."""
+        with self._lock:
+            p = self._truth.pose.pose
+            return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def _truth_at_rest(self):
+        twist = self._truth.twist.twist
+        return abs(twist.linear.x) < REST_LINEAR_SPEED and abs(twist.angular.z) < REST_ANGULAR_SPEED
+
+    def _errors(self, goal):
+        p = self._truth.pose.pose
+        position_error = math.hypot(p.position.x - goal[0], p.position.y - goal[1])
+        heading_error = abs(wrap(yaw_of(p.orientation) - goal[2]))
+        return position_error, heading_error
+
+    # --- goals -----------------------------------------------------------------------------
+    def send_goal(self, x, y, yaw):
+        """Publishes a goal as rviz's "2D Nav Goal" does; returns the time it was sent."""
+        goal = PoseStamped()
+        goal.header.frame_id = "map"
+        goal.header.stamp = rospy.get_rostime()
+        goal.pose.position.x = x
+        goal.pose.position.y = y
+        goal.pose.orientation.z = math.sin(yaw / 2.0)
+        goal.pose.orientation.w = math.cos(yaw / 2.0)
+        sent = rospy.get_rostime()
+        self._goal_publisher.publish(goal)
+        return sent
+
+    def go_to(self, x, y, yaw):
+        """Sends one goal and waits (bounded) for the plan and the arrival; returns GoalResult."""
+        result = GoalResult((x, y, yaw))
+        sent = self.send_goal(x, y, yaw)
+        if not self._wait_for(lambda: self._plan_received is not None and self._plan_received >= sent,
+                              PLAN_TIMEOUT):
+            result.reason = f"no /plan within {PLAN_TIMEOUT:.0f} s"
+            return result
+        with self._lock:
+            plan = self._plan
+        if not plan.poses:
+            result.reason = "the planner published an empty plan"
+            return result
+        result.planned = True
+        result.plan_length = path_length(plan)
+        budget = 2.0 * result.plan_length / self.max_linear_speed + GOAL_TIME_MARGIN
+
+        def arrived():
+            if self._state is None or not self._state.goal_reached or self._state.header.stamp < sent:
+                return False
+            position_error, heading_error = self._errors(result.goal)
+            return (position_error <= self.xy_tolerance and heading_error <= self.yaw_tolerance
+                    and self._truth_at_rest())
+
+        result.reached = self._wait_for(arrived, budget)
+        result.time_to_goal = (rospy.get_rostime() - sent).to_sec()
+        with self._lock:
+            result.position_error, result.heading_error = self._errors(result.goal)
+            result.at_rest = self._truth_at_rest()
+        if not result.reached:
+            result.reason = f"not within tolerance and at rest after {budget:.0f} s"
+        return result
+
+    def stays_still(self, duration, tolerance=0.01):
+        """True when the robot moves less than tolerance [m] over duration [s] of ROS time."""
+        start = self.pose()
+        end_time = rospy.get_rostime() + rospy.Duration(duration)
+        moved = 0.0
+        while rospy.get_rostime() < end_time and not rospy.is_shutdown():
+            x, y, _ = self.pose()
+            moved = max(moved, math.hypot(x - start[0], y - start[1]))
+            rospy.sleep(0.05)
+        return moved < tolerance

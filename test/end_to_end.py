@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""End-to-end rostest: goals on /move_base_simple/goal through the whole running system.
+
+Parameters (from the .test file):
+  ~goals             list of [x, y, yaw]: each must be reached within the controller's
+                     tolerances, at rest, in order
+  ~unreachable_goal  [x, y, yaw] that cannot be reached: the robot must stay where it is
+Throughout, the simulator must report no collision. Every wait is bounded (Mission.go_to).
+"""
+import unittest
+
+import rospy
+import rostest
+
+from diff_drive_nav.mission import Mission
+
+# How long the robot must stay put after an unreachable goal [s of ROS time].
+STILLNESS_WINDOW = 3.0
+
+
+class EndToEnd(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("end_to_end_test")
+        cls.mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+                              xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
+                              yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+        assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
+
+    def test_1_goal_sequence(self):
+        for goal in rospy.get_param("~goals"):
+            result = self.mission.go_to(*goal)
+            rospy.loginfo(result.summary())
+            self.assertTrue(result.planned, result.summary())
+            self.assertTrue(result.reached, result.summary())
+            self.assertTrue(result.at_rest, result.summary())
+            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+
+    def test_2_unreachable_goal_leaves_the_robot_still(self):
+        goal = rospy.get_param("~unreachable_goal")
+        result = self.mission.go_to(*goal)
+        self.assertFalse(result.planned, result.summary())
+        self.assertTrue(self.mission.stays_still(STILLNESS_WINDOW), "the robot moved")
+        self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "end_to_end", EndToEnd)
