@@ -3,7 +3,9 @@
 //     10, 100, 10^4 and 10^5 waypoints, per waypoint and as a ratio to the 10-waypoint run
 //     (a ratio near 1 means linear in n);
 //  2. on PRM plans of the default map: the trajectory's total time against the lower bound
-//     path_length / max_linear_speed, with the corner check on the planner's inflated map.
+//     path_length / max_linear_speed, with the corner check on the planner's inflated map, and
+//     against the baseline allocation (times proportional to the segment lengths, all scaled by
+//     one factor until every limit holds).
 // Usage: bench_trajectory [map.yaml]   (default: the package's maps/default.yaml)
 #include <malloc.h>
 #include <algorithm>
@@ -81,6 +83,18 @@ double secondsPerCall(Function&& function)
   return best;
 }
 
+/// Baseline allocation: knot times proportional to the segment lengths, scaled uniformly just
+/// enough to meet every limit (exact for a rest-to-rest spline, see time_allocation.h).
+double uniformlyScaledDuration(const std::vector<Eigen::Vector2d>& path,
+                               const TrajectoryLimits& limits)
+{
+  std::vector<double> knots = {0.0};
+  for (std::size_t i = 1; i < path.size(); ++i)
+    knots.push_back(knots.back() + (path[i] - path[i - 1]).norm() / limits.max_linear_speed);
+  const SplineTrajectory unscaled = fitRestToRestTrajectory(knots, path, 0.0);
+  return unscaled.duration() * std::max(1.0, requiredStretch(trajectoryPeaks(unscaled), limits));
+}
+
 void benchSolveTimes()
 {
   const TrajectoryLimits limits;
@@ -109,6 +123,29 @@ void benchSolveTimes()
   }
 }
 
+void benchSyntheticPaths()
+{
+  const TrajectoryLimits limits;
+  std::printf("\n3. Synthetic PRM-like paths of 25 points (turns up to 120 degrees)\n");
+  std::printf("%5s %10s %8s %8s %12s %10s\n", "seed", "length[m]", "T [s]", "T/bound",
+              "uniform [s]", "T/uniform");
+  double ratio_sum = 0.0, uniform_ratio_sum = 0.0;
+  const unsigned seeds = 8;
+  for (unsigned seed = 1; seed <= seeds; ++seed)
+  {
+    const std::vector<Eigen::Vector2d> path = prmLikePath(25, seed);
+    const double duration = fitTimedTrajectory(path, 0.0, limits).duration();
+    const double bound = polylineLength(path) / limits.max_linear_speed;
+    const double uniform = uniformlyScaledDuration(path, limits);
+    ratio_sum += duration / bound;
+    uniform_ratio_sum += duration / uniform;
+    std::printf("%5u %10.2f %8.2f %8.2f %12.2f %10.2f\n", seed, polylineLength(path), duration,
+                duration / bound, uniform, duration / uniform);
+  }
+  std::printf("mean over %u paths: T / (L / v_max) = %.2f, T / uniform = %.2f\n", seeds,
+              ratio_sum / seeds, uniform_ratio_sum / seeds);
+}
+
 void benchPlannerPaths(const std::string& map_file)
 {
   const OccupancyGrid map = loadAnyMap(map_file);
@@ -126,9 +163,10 @@ void benchPlannerPaths(const std::string& map_file)
   std::printf("\n2. PRM plans on %s (robot_radius %.2f m, v_max %.2f m/s, a_max %.2f m/s^2)\n",
               map_file.c_str(), inflation.robot_radius, limits.max_linear_speed,
               limits.max_acceleration);
-  std::printf("%5s %9s %10s %11s %9s %9s %10s %10s\n", "goal", "points", "length[m]", "L/v_max[s]",
-              "T [s]", "T/bound", "inserted", "deviating");
-  double ratio_sum = 0.0;
+  std::printf("%5s %7s %10s %11s %8s %8s %12s %10s %9s %10s\n", "goal", "points", "length[m]",
+              "L/v_max[s]", "T [s]", "T/bound", "uniform [s]", "T/uniform", "inserted",
+              "deviating");
+  double ratio_sum = 0.0, uniform_ratio_sum = 0.0;
   int plans = 0;
   for (int attempt = 0; attempt < 200 && plans < 10; ++attempt)
   {
@@ -147,14 +185,18 @@ void benchPlannerPaths(const std::string& map_file)
         fitCollisionFreeTrajectory(waypoints, goal.theta, limits, inflated, corner_check);
     const double bound = polylineLength(waypoints) / limits.max_linear_speed;
     const double ratio = fit.trajectory.duration() / bound;
+    const double uniform = uniformlyScaledDuration(waypoints, limits);
     ratio_sum += ratio;
+    uniform_ratio_sum += fit.trajectory.duration() / uniform;
     ++plans;
-    std::printf("%5d %9zu %10.2f %11.2f %9.2f %9.2f %10zu %10zu\n", plans, waypoints.size(),
-                polylineLength(waypoints), bound, fit.trajectory.duration(), ratio,
-                fit.inserted_waypoints, fit.remaining.size());
+    std::printf("%5d %7zu %10.2f %11.2f %8.2f %8.2f %12.2f %10.2f %9zu %10zu\n", plans,
+                waypoints.size(), polylineLength(waypoints), bound, fit.trajectory.duration(),
+                ratio, uniform, fit.trajectory.duration() / uniform, fit.inserted_waypoints,
+                fit.remaining.size());
   }
   if (plans > 0)
-    std::printf("mean T / (L / v_max) over %d plans: %.2f\n", plans, ratio_sum / plans);
+    std::printf("mean over %d plans: T / (L / v_max) = %.2f, T / uniform = %.2f\n", plans,
+                ratio_sum / plans, uniform_ratio_sum / plans);
 }
 }  // namespace
 
@@ -176,5 +218,6 @@ int main(int argc, char** argv)
   {
     std::fprintf(stderr, "bench_trajectory: planner paths skipped: %s\n", error.what());
   }
+  benchSyntheticPaths();
   return 0;
 }

@@ -168,6 +168,22 @@ TEST_P(RandomPaths, TotalTimeIsAtLeastTheLengthOverTheSpeedLimit)
   EXPECT_GT(worst, 1.0 / (1.0 + kStretchTolerance));
 }
 
+// The baseline: times proportional to the segment lengths, slowed down uniformly until every
+// limit holds. The allocation may not be slower.
+TEST_P(RandomPaths, IsNeverSlowerThanUniformScaling)
+{
+  const std::vector<Eigen::Vector2d> waypoints = randomWalk(GetParam(), 25);
+  const TrajectoryLimits limits;
+  std::vector<double> knots = {0.0};
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    knots.push_back(knots.back() +
+                    (waypoints[i] - waypoints[i - 1]).norm() / limits.max_linear_speed);
+  const SplineTrajectory unscaled = fitRestToRestTrajectory(knots, waypoints, 0.0);
+  const double uniform =
+      unscaled.duration() * std::max(1.0, requiredStretch(trajectoryPeaks(unscaled), limits));
+  EXPECT_LE(fitTimedTrajectory(waypoints, 0.0, limits).duration(), uniform * (1.0 + kRoundOff));
+}
+
 INSTANTIATE_TEST_SUITE_P(FixedSeeds, RandomPaths, testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u));
 
 }  // namespace

@@ -139,15 +139,6 @@ double peakYawRate(const SplineTrajectory& trajectory, std::size_t i, double dur
   return peak;
 }
 
-/// How far the worst limit is exceeded, as the factor by which the segment's duration must grow
-/// to meet it (speed and yaw rate scale as 1 / h, acceleration as 1 / h^2).
-double stretchNeeded(const MotionPeaks& peaks, const TrajectoryLimits& limits)
-{
-  return std::max({peaks.linear_speed / limits.max_linear_speed,
-                   peaks.angular_speed / limits.max_angular_speed,
-                   std::sqrt(peaks.acceleration / limits.max_acceleration)});
-}
-
 /// Marks the segments whose peaks a change of segment i's duration can move noticeably.
 void markNeighbourhood(std::size_t i, std::vector<bool>& changed)
 {
@@ -165,6 +156,53 @@ SplineTrajectory fitWithDurations(const std::vector<Eigen::Vector2d>& waypoints,
     knot_times[i + 1] = knot_times[i] + durations[i];
   return fitRestToRestTrajectory(knot_times, waypoints, final_heading);
 }
+
+/// Step 3 of the method: stretches the segments that break a limit, from the lower bounds.
+SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
+                                  std::vector<double> durations, double final_heading,
+                                  const TrajectoryLimits& limits)
+{
+  SplineTrajectory trajectory = fitWithDurations(waypoints, durations, final_heading);
+  std::vector<MotionPeaks> peaks(durations.size());
+  std::vector<bool> changed(durations.size(), true);  // peaks to (re)measure
+  for (std::size_t round = 0; round < kMaxStretchRounds; ++round)
+  {
+    std::vector<std::size_t> stretched;
+    for (std::size_t i = 0; i < durations.size(); ++i)
+    {
+      if (changed[i])
+        peaks[i] = segmentPeaks(trajectory, i);
+      const double stretch = requiredStretch(peaks[i], limits);
+      if (stretch > 1.0 + kStretchTolerance)
+      {
+        durations[i] *= std::sqrt(stretch);  // damped step, see the header
+        stretched.push_back(i);
+      }
+    }
+    if (stretched.empty())
+      break;
+    std::fill(changed.begin(), changed.end(), false);
+    for (std::size_t i : stretched)
+      markNeighbourhood(i, changed);
+    trajectory = fitWithDurations(waypoints, durations, final_heading);
+  }
+  return trajectory;
+}
+
+/// Step 4 of the method: the same rest-to-rest spline slowed down uniformly until every limit
+/// holds (unchanged when they already do).
+SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory,
+                                const std::vector<Eigen::Vector2d>& waypoints,
+                                const TrajectoryLimits& limits)
+{
+  const double stretch = requiredStretch(trajectoryPeaks(trajectory), limits);
+  if (stretch <= 1.0)
+    return trajectory;
+  std::vector<double> knot_times = trajectory.knotTimes();
+  for (double& time : knot_times)
+    time *= stretch;
+  return fitRestToRestTrajectory(knot_times, waypoints, trajectory.finalHeading());
+}
 }  // namespace
 
 void TrajectoryLimits::validate() const
@@ -172,6 +210,13 @@ void TrajectoryLimits::validate() const
   requirePositive("max_linear_speed", max_linear_speed);
   requirePositive("max_angular_speed", max_angular_speed);
   requirePositive("max_acceleration", max_acceleration);
+}
+
+double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits)
+{
+  return std::max({peaks.linear_speed / limits.max_linear_speed,
+                   peaks.angular_speed / limits.max_angular_speed,
+                   std::sqrt(peaks.acceleration / limits.max_acceleration)});
 }
 
 MotionPeaks segmentPeaks(const SplineTrajectory& trajectory, std::size_t i)
@@ -221,41 +266,15 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
 {
   requireUsableWaypoints(waypoints);
   limits.validate();
-  std::vector<double> durations(waypoints.size() - 1);
-  for (std::size_t i = 0; i < durations.size(); ++i)
-    durations[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
+  std::vector<double> lower_bounds(waypoints.size() - 1);
+  for (std::size_t i = 0; i < lower_bounds.size(); ++i)
+    lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
 
-  SplineTrajectory trajectory = fitWithDurations(waypoints, durations, final_heading);
-  std::vector<MotionPeaks> peaks(durations.size());
-  std::vector<bool> changed(durations.size(), true);  // peaks to (re)measure
-  for (std::size_t round = 0; round < kMaxStretchRounds; ++round)
-  {
-    std::vector<std::size_t> stretched;
-    for (std::size_t i = 0; i < durations.size(); ++i)
-    {
-      if (changed[i])
-        peaks[i] = segmentPeaks(trajectory, i);
-      const double stretch = stretchNeeded(peaks[i], limits);
-      if (stretch > 1.0 + kStretchTolerance)
-      {
-        durations[i] *= std::sqrt(stretch);  // damped step, see the header
-        stretched.push_back(i);
-      }
-    }
-    if (stretched.empty())
-      break;
-    std::fill(changed.begin(), changed.end(), false);
-    for (std::size_t i : stretched)
-      markNeighbourhood(i, changed);
-    trajectory = fitWithDurations(waypoints, durations, final_heading);
-  }
-
-  const double remaining = stretchNeeded(trajectoryPeaks(trajectory), limits);
-  if (remaining <= 1.0)
-    return trajectory;
-  for (double& duration : durations)
-    duration *= remaining;
-  return fitWithDurations(waypoints, durations, final_heading);
+  const SplineTrajectory stretched = scaledToLimits(
+      stretchedLocally(waypoints, lower_bounds, final_heading, limits), waypoints, limits);
+  const SplineTrajectory uniform =
+      scaledToLimits(fitWithDurations(waypoints, lower_bounds, final_heading), waypoints, limits);
+  return stretched.duration() <= uniform.duration() ? stretched : uniform;
 }
 
 }  // namespace diff_drive_nav

@@ -11,20 +11,22 @@
 ///     bisection between the roots of that cubic's derivative), the acceleration exactly (a is
 ///     affine in local time, so |a| peaks at an end), the yaw rate on kYawRateSamples samples with
 ///     each local maximum among them refined by golden-section search.
-///  3. Stretch every segment that breaks a limit by the square root of its worst ratio (speed
-///     and yaw rate scale as 1 / h, acceleration as 1 / h^2, hence the square root of its
-///     ratio before the comparison) and go to 2, until every ratio is within kStretchTolerance
-///     or after kMaxStretchRounds rounds. Only segments near a stretched one are re-measured
-///     (the spline's coupling decays by ~0.27 per knot), which keeps a round O(n) with a small
-///     constant. The square root damps the step: through the C2
-///     coupling a segment often breaks a limit because of its neighbours, and stretching it by
-///     the full ratio overshoots (on random 25-point walks the total time came out ~20 % longer).
+///  3. Stretch every segment that breaks a limit and go to 2, until every segment is within
+///     1 + kStretchTolerance of its limits or after kMaxStretchRounds rounds. The stretch a
+///     segment needs is its worst ratio, requiredStretch() (speed and yaw rate scale as 1 / h,
+///     acceleration as 1 / h^2); it gets the square root of that, because through the C2
+///     coupling a segment often breaks a limit because of its neighbours and the full ratio
+///     overshoots (on random 25-point walks the total time came out ~20 % longer). Only the
+///     segments near a stretched one are re-measured: the coupling decays by ~0.27 per knot.
 ///  4. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest
 ///     spline through uniformly scaled times is the same curve slowed down uniformly (the
 ///     clamped spline is unique), so this last step enforces the speed and acceleration limits
 ///     exactly and the yaw rate limit at its refined peaks, whatever the stretching left behind.
-/// Only segments that break a limit are slowed, so the total time stays near the shortest the
-/// limits allow.
+///  5. Step 4 alone applied to the lower bounds (times proportional to the segment lengths,
+///     slowed down uniformly) is the simplest allocation that meets the limits; it is computed
+///     too and the shorter of the two returned. Local stretching usually wins by 10-50 % (only
+///     segments that break a limit are slowed), but not on every path.
+/// Both candidates meet the limits, so the result does.
 #pragma once
 
 #include <Eigen/Core>
@@ -70,6 +72,11 @@ MotionPeaks segmentPeaks(const SplineTrajectory& trajectory, std::size_t i);
 
 /// The peaks over every segment of a trajectory; all zero for an empty one.
 MotionPeaks trajectoryPeaks(const SplineTrajectory& trajectory);
+
+/// The factor by which a segment's (or a trajectory's) duration must grow to meet the worst
+/// limit: speed and yaw rate scale as 1 / h, acceleration as 1 / h^2, hence
+/// max(v / v_max, omega / omega_max, sqrt(a / a_max)); <= 1 when every limit is met.
+double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits);
 
 /// Throws std::invalid_argument naming the waypoint when there are fewer than two, one is not
 /// finite, or two consecutive ones are closer than kMinWaypointSpacing.
