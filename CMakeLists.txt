@@ -108,6 +108,7 @@ add_library(${PROJECT_NAME}_planning
   src/planning/grid_checkers.cpp
   src/planning/path_shortcut.cpp
   src/planning/prm_planner.cpp
+  src/planning/roadmap.cpp
 )
 target_include_directories(${PROJECT_NAME}_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_planning ${PROJECT_NAME}_core ${OMPL_LIBRARIES})

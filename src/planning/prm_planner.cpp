@@ -2,7 +2,6 @@
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -13,12 +12,12 @@
 #include <queue>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
 #include "diff_drive_nav/planning/path_shortcut.h"
 #include "grid_checkers.h"
+#include "roadmap.h"
 
 namespace ob = ompl::base;
 
@@ -33,41 +32,10 @@ constexpr double kExitInset = 1e-3;
 /// Cells beyond robot_radius searched for the way out of the inflated zone [cells].
 constexpr int kExitSearchMargin = 2;
 
-/// Landmarks of the ALT heuristic (A*, landmarks, triangle inequality): graph distances from a
-/// few roadmap nodes, computed once per roadmap, bound the remaining path far more tightly than
-/// the straight line on maps with walls, so a query expands a fraction of the roadmap.
-constexpr int kLandmarkCount = 16;
-
 /// Start and goal look at this many times max_neighbors nearest nodes (keeping the first
 /// max_neighbors visible ones): a query point in a narrow spot then still reaches the roadmap
 /// without growing it, as a roadmap node there would only over time.
 constexpr int kQueryCandidateFactor = 4;
-
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-/// A roadmap node as the nearest-neighbour structure stores it (grid coordinates [cells]).
-struct NodeRef
-{
-  int id;
-  double x;
-  double y;
-  bool operator==(const NodeRef& other) const { return id == other.id; }
-  bool operator!=(const NodeRef& other) const { return id != other.id; }
-};
-
-struct Edge
-{
-  int to;
-  double length;  ///< [cells]
-};
-
-/// Straight-line distance; std::hypot's overflow care is not needed on map coordinates and
-/// costs several times more in the roadmap's hot loops.
-double distance(double ax, double ay, double bx, double by)
-{
-  const double dx = ax - bx, dy = ay - by;
-  return std::sqrt(dx * dx + dy * dy);
-}
 
 std::string formatPoint(const Pose2D& pose)
 {
@@ -131,8 +99,6 @@ struct PrmPlanner::Impl
     si->setup();
     scratch_from = si->allocState();
     scratch_to = si->allocState();
-    nearest.setDistanceFunction([](const NodeRef& a, const NodeRef& b)
-                                { return distance(a.x, a.y, b.x, b.y); });
     for (int i = 0; i < static_cast<int>(inflated.data().size()); ++i)
       if (isFreeValue(inflated.data()[i]))
         free_cells.push_back(i);
@@ -182,58 +148,14 @@ struct PrmPlanner::Impl
   }
 
   // --- the roadmap --------------------------------------------------------------------------
-  /// Roadmap nodes a new point tries to connect to, nearest first.
-  /// \param candidate_factor  Query points look at this many times max_neighbors candidates
-  std::vector<NodeRef> connectionCandidates(const Point2D& p, int candidate_factor = 1) const
+  ConnectionRule connectionRule(int candidate_factor) const
   {
-    std::vector<NodeRef> candidates;
-    const NodeRef query{-1, p.x, p.y};
-    if (nearest.size() == 0)
-      return candidates;
-    if (params.max_neighbors > 0)
-    {
-      nearest.nearestK(query, static_cast<std::size_t>(candidate_factor) * params.max_neighbors,
-                       candidates);
-      if (connection_radius_cells > 0.0)
-        candidates.erase(
-            std::remove_if(candidates.begin(), candidates.end(),
-                           [&](const NodeRef& n)
-                           { return distance(n.x, n.y, p.x, p.y) > connection_radius_cells; }),
-            candidates.end());
-    }
-    else
-    {
-      nearest.nearestR(query, connection_radius_cells, candidates);
-    }
-    return candidates;
+    return {params.max_neighbors, connection_radius_cells, candidate_factor};
   }
 
-  /// The collision-free edges from p to its connection candidates, at most max_neighbors of
-  /// them (when it is set), nearest first.
-  std::vector<Edge> visibleEdges(const Point2D& p, int candidate_factor = 1) const
+  SegmentCheck motionCheck() const
   {
-    std::vector<Edge> edges;
-    for (const NodeRef& candidate : connectionCandidates(p, candidate_factor))
-    {
-      const Point2D q{candidate.x, candidate.y};
-      if (isMotionFree(p, q))
-        edges.push_back({candidate.id, distance(q.x, q.y, p.x, p.y)});
-      if (params.max_neighbors > 0 && static_cast<int>(edges.size()) >= params.max_neighbors)
-        break;
-    }
-    return edges;
-  }
-
-  void addNode(const Point2D& p)
-  {
-    const int id = static_cast<int>(nodes.size());
-    const std::vector<Edge> edges = visibleEdges(p);
-    nodes.push_back(p);
-    adjacency.emplace_back(edges);
-    for (const Edge& edge : edges)
-      adjacency[edge.to].push_back({id, edge.length});
-    edge_count += edges.size();
-    nearest.add(NodeRef{id, p.x, p.y});
+    return [this](const Point2D& a, const Point2D& b) { return isMotionFree(a, b); };
   }
 
   /// A uniform sample of the free space: a uniformly chosen free cell, a uniform point in it.
@@ -247,157 +169,25 @@ struct PrmPlanner::Impl
 
   void growTo(int node_count)
   {
-    if (free_cells.empty() || static_cast<int>(nodes.size()) >= node_count)
+    if (free_cells.empty() || static_cast<int>(roadmap.size()) >= node_count)
       return;
-    while (static_cast<int>(nodes.size()) < node_count)
-      addNode(sampleFreePoint());
-    placeLandmarks();
-  }
-
-  /// Roadmap distances from one node to every node (infinity when unreachable) [cells].
-  std::vector<double> distancesFrom(int source) const
-  {
-    std::vector<double> distance(nodes.size(), kInfinity);
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    distance[source] = 0.0;
-    open.push({0.0, source});
-    while (!open.empty())
+    const ConnectionRule rule = connectionRule(1);
+    const SegmentCheck is_free = motionCheck();
+    while (static_cast<int>(roadmap.size()) < node_count)
     {
-      const auto [d, id] = open.top();
-      open.pop();
-      if (d > distance[id])
-        continue;
-      for (const Edge& edge : adjacency[id])
-      {
-        if (d + edge.length < distance[edge.to])
-        {
-          distance[edge.to] = d + edge.length;
-          open.push({distance[edge.to], edge.to});
-        }
-      }
+      const Point2D p = sampleFreePoint();
+      roadmap.addNode(p, roadmap.visibleEdges(p, rule, is_free));
     }
-    return distance;
+    roadmap.placeLandmarks();
   }
 
-  /// Farthest-point landmarks: each next landmark is the reachable node farthest (in roadmap
-  /// distance) from those chosen so far.
-  void placeLandmarks()
-  {
-    const int n = static_cast<int>(nodes.size());
-    landmark_count = std::min(kLandmarkCount, n);
-    landmark_distance.assign(static_cast<std::size_t>(n) * landmark_count, kInfinity);
-    std::vector<double> to_nearest_landmark(n, kInfinity);
-    int next = 0;
-    for (int l = 0; l < landmark_count; ++l)
-    {
-      const std::vector<double> distance = distancesFrom(next);
-      for (int v = 0; v < n; ++v)
-      {
-        landmark_distance[v * landmark_count + l] = distance[v];
-        to_nearest_landmark[v] = std::min(to_nearest_landmark[v], distance[v]);
-      }
-      double farthest = -1.0;
-      for (int v = 0; v < n; ++v)
-      {
-        if (std::isfinite(to_nearest_landmark[v]) && to_nearest_landmark[v] > farthest)
-        {
-          farthest = to_nearest_landmark[v];
-          next = v;
-        }
-      }
-    }
-  }
-
-  /// Lower bound on the roadmap distance from node v to the goal: the straight line, or the
-  /// triangle inequality |d(L, v) - d(L, goal)| at any landmark L that reaches both [cells].
-  double remainingLowerBound(int v, const Point2D& goal,
-                             const std::vector<double>& goal_landmark_distance) const
-  {
-    double bound = distance(nodes[v].x, nodes[v].y, goal.x, goal.y);
-    const double* from_landmarks = &landmark_distance[static_cast<std::size_t>(v) * landmark_count];
-    for (int l = 0; l < landmark_count; ++l)
-      if (std::isfinite(from_landmarks[l]) && std::isfinite(goal_landmark_distance[l]))
-        bound = std::max(bound, std::abs(from_landmarks[l] - goal_landmark_distance[l]));
-    return bound;
-  }
-
-  // --- one query ----------------------------------------------------------------------------
-  /// A* from `from` to `to` over the roadmap plus the two query points (ids n and n + 1).
+  /// The roadmap path from `from` to `to`, both joined to the roadmap for this query only.
   bool searchRoadmap(const Point2D& from, const Point2D& to, std::vector<Point2D>& path) const
   {
-    const int n = static_cast<int>(nodes.size());
-    const int start_id = n, goal_id = n + 1;
-    const std::vector<Edge> start_edges = visibleEdges(from, kQueryCandidateFactor);
-    std::unordered_map<int, double> goal_links;
-    for (const Edge& edge : visibleEdges(to, kQueryCandidateFactor))
-      goal_links[edge.to] = edge.length;
-    if (start_edges.empty() || goal_links.empty())
-      return false;
-
-    // The goal's landmark distances through its links: the heuristic stays consistent.
-    std::vector<double> goal_landmark_distance(landmark_count, kInfinity);
-    for (const auto& [node, length] : goal_links)
-      for (int l = 0; l < landmark_count; ++l)
-        goal_landmark_distance[l] = std::min(goal_landmark_distance[l],
-                                             landmark_distance[node * landmark_count + l] + length);
-
-    auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes[id]); };
-    auto heuristic = [&](int id)
-    {
-      if (id >= n)  // the start (straight line) or the goal itself
-        return id == goal_id ? 0.0 : distance(from.x, from.y, to.x, to.y);
-      return remainingLowerBound(id, to, goal_landmark_distance);
-    };
-    std::vector<double> cost(n + 2, kInfinity);
-    std::vector<int> parent(n + 2, -1);
-    struct Entry
-    {
-      double priority;  // cost + heuristic
-      double cost;
-      int id;
-      bool operator>(const Entry& other) const { return priority > other.priority; }
-    };
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    cost[start_id] = 0.0;
-    open.push({heuristic(start_id), 0.0, start_id});
-    auto relax = [&](int from_id, int to_id, double length)
-    {
-      if (cost[from_id] + length < cost[to_id])
-      {
-        cost[to_id] = cost[from_id] + length;
-        parent[to_id] = from_id;
-        open.push({cost[to_id] + heuristic(to_id), cost[to_id], to_id});
-      }
-    };
-    while (!open.empty())
-    {
-      const Entry entry = open.top();
-      open.pop();
-      const int id = entry.id;
-      if (id == goal_id)
-        break;
-      if (entry.cost > cost[id])
-        continue;  // a stale entry
-      if (id == start_id)
-      {
-        for (const Edge& edge : start_edges)
-          relax(id, edge.to, edge.length);
-        continue;
-      }
-      for (const Edge& edge : adjacency[id])
-        relax(id, edge.to, edge.length);
-      const auto link = goal_links.find(id);
-      if (link != goal_links.end())
-        relax(id, goal_id, link->second);
-    }
-    if (parent[goal_id] < 0)
-      return false;
-    path.clear();
-    for (int id = goal_id; id >= 0; id = parent[id])
-      path.push_back(point(id));
-    std::reverse(path.begin(), path.end());
-    return true;
+    const ConnectionRule rule = connectionRule(kQueryCandidateFactor);
+    const SegmentCheck is_free = motionCheck();
+    return roadmap.shortestPath(from, roadmap.visibleEdges(from, rule, is_free), to,
+                                roadmap.visibleEdges(to, rule, is_free), path);
   }
 
   /// The nearest point of free space a start inside the inflated zone reaches by a straight
@@ -481,7 +271,7 @@ struct PrmPlanner::Impl
     }
     while (!searchRoadmap(from, to, path))
     {
-      const int size = static_cast<int>(nodes.size());
+      const int size = static_cast<int>(roadmap.size());
       if (size >= params.max_samples || free_cells.empty())
         return false;
       growTo(std::min(2 * size, params.max_samples));
@@ -513,13 +303,8 @@ struct PrmPlanner::Impl
   ob::SpaceInformationPtr si;
   ob::State* scratch_from = nullptr;
   ob::State* scratch_to = nullptr;
-  ompl::NearestNeighborsGNATNoThreadSafety<NodeRef> nearest;
   std::vector<int> free_cells;  ///< Indices of the free cells of inflated, for sampling
-  std::vector<Point2D> nodes;   ///< Roadmap nodes [cells]
-  std::vector<std::vector<Edge>> adjacency;
-  std::size_t edge_count = 0;
-  int landmark_count = 0;
-  std::vector<double> landmark_distance;  ///< [node * landmark_count + l]: d(L_l, node) [cells]
+  Roadmap roadmap;
 };
 
 PrmPlanner::PrmPlanner(const OccupancyGrid& map, const InflationParams& inflation,
@@ -559,8 +344,8 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
   buildRoadmap();
   std::vector<Point2D> path;
   const bool found = impl.searchGrowingRoadmap(from, goal_grid, path, result.roadmap_growths);
-  result.roadmap_nodes = impl.nodes.size();
-  result.roadmap_edges = impl.edge_count;
+  result.roadmap_nodes = impl.roadmap.size();
+  result.roadmap_edges = impl.roadmap.edgeCount();
   if (!found)
   {
     result.failure_reason =
@@ -583,8 +368,8 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
 std::vector<Point2D> PrmPlanner::roadmapNodes() const
 {
   std::vector<Point2D> nodes;
-  nodes.reserve(impl_->nodes.size());
-  for (const Point2D& p : impl_->nodes)
+  nodes.reserve(impl_->roadmap.size());
+  for (const Point2D& p : impl_->roadmap.nodes())
   {
     const Pose2D world = impl_->toWorld(p, 0.0);
     nodes.push_back({world.x, world.y});
@@ -595,9 +380,10 @@ std::vector<Point2D> PrmPlanner::roadmapNodes() const
 std::vector<std::pair<int, int>> PrmPlanner::roadmapEdges() const
 {
   std::vector<std::pair<int, int>> edges;
-  edges.reserve(impl_->edge_count);
-  for (int from = 0; from < static_cast<int>(impl_->adjacency.size()); ++from)
-    for (const Edge& edge : impl_->adjacency[from])
+  const auto& adjacency = impl_->roadmap.adjacency();
+  edges.reserve(impl_->roadmap.edgeCount());
+  for (int from = 0; from < static_cast<int>(adjacency.size()); ++from)
+    for (const Roadmap::Edge& edge : adjacency[from])
       if (from < edge.to)
         edges.emplace_back(from, edge.to);
   return edges;

@@ -1,0 +1,213 @@
+#include "roadmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Landmarks of the ALT heuristic (A*, landmarks, triangle inequality): graph distances from a
+/// few roadmap nodes, computed once per roadmap, bound the remaining path far more tightly than
+/// the straight line on maps with walls, so a query expands a fraction of the roadmap.
+constexpr int kLandmarkCount = 16;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
+Roadmap::Roadmap()
+{
+  nearest_.setDistanceFunction(
+      [](const NodeRef& a, const NodeRef& b) {
+        return distance({a.x, a.y}, {b.x, b.y});
+      });
+}
+
+std::vector<Roadmap::NodeRef> Roadmap::connectionCandidates(const Point2D& p,
+                                                            const ConnectionRule& rule) const
+{
+  std::vector<NodeRef> candidates;
+  const NodeRef query{-1, p.x, p.y};
+  if (nearest_.size() == 0)
+    return candidates;
+  if (rule.max_neighbors <= 0)
+  {
+    nearest_.nearestR(query, rule.radius, candidates);
+    return candidates;
+  }
+  nearest_.nearestK(query, static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors,
+                    candidates);
+  if (rule.radius > 0.0)
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                    [&](const NodeRef& n) {
+                                      return distance({n.x, n.y}, p) > rule.radius;
+                                    }),
+                     candidates.end());
+  return candidates;
+}
+
+std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const ConnectionRule& rule,
+                                                 const SegmentCheck& is_free) const
+{
+  std::vector<Edge> edges;
+  for (const NodeRef& candidate : connectionCandidates(p, rule))
+  {
+    const Point2D q{candidate.x, candidate.y};
+    if (is_free(p, q))
+      edges.push_back({candidate.id, distance(p, q)});
+    if (rule.max_neighbors > 0 && static_cast<int>(edges.size()) >= rule.max_neighbors)
+      break;
+  }
+  return edges;
+}
+
+void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges)
+{
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back(p);
+  adjacency_.emplace_back(edges);
+  for (const Edge& edge : edges)
+    adjacency_[edge.to].push_back({id, edge.length});
+  edge_count_ += edges.size();
+  nearest_.add(NodeRef{id, p.x, p.y});
+}
+
+std::vector<double> Roadmap::distancesFrom(int source) const
+{
+  std::vector<double> distance_to(nodes_.size(), kInfinity);
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  distance_to[source] = 0.0;
+  open.push({0.0, source});
+  while (!open.empty())
+  {
+    const auto [d, id] = open.top();
+    open.pop();
+    if (d > distance_to[id])
+      continue;
+    for (const Edge& edge : adjacency_[id])
+    {
+      if (d + edge.length < distance_to[edge.to])
+      {
+        distance_to[edge.to] = d + edge.length;
+        open.push({distance_to[edge.to], edge.to});
+      }
+    }
+  }
+  return distance_to;
+}
+
+void Roadmap::placeLandmarks()
+{
+  // Farthest-point landmarks: each next one is the reachable node farthest (in roadmap
+  // distance) from those chosen so far.
+  const int n = static_cast<int>(nodes_.size());
+  landmark_count_ = std::min(kLandmarkCount, n);
+  landmark_distance_.assign(static_cast<std::size_t>(n) * landmark_count_, kInfinity);
+  std::vector<double> to_nearest_landmark(n, kInfinity);
+  int next = 0;
+  for (int l = 0; l < landmark_count_; ++l)
+  {
+    const std::vector<double> distance_to = distancesFrom(next);
+    double farthest = -1.0;
+    for (int v = 0; v < n; ++v)
+    {
+      landmark_distance_[v * landmark_count_ + l] = distance_to[v];
+      to_nearest_landmark[v] = std::min(to_nearest_landmark[v], distance_to[v]);
+      if (std::isfinite(to_nearest_landmark[v]) && to_nearest_landmark[v] > farthest)
+      {
+        farthest = to_nearest_landmark[v];
+        next = v;
+      }
+    }
+  }
+}
+
+double Roadmap::remainingLowerBound(int node, const Point2D& goal,
+                                    const std::vector<double>& goal_landmark_distance) const
+{
+  // The straight line, or the triangle inequality |d(L, v) - d(L, goal)| at any landmark L
+  // that reaches both.
+  double bound = distance(nodes_[node], goal);
+  const double* from_landmarks =
+      &landmark_distance_[static_cast<std::size_t>(node) * landmark_count_];
+  for (int l = 0; l < landmark_count_; ++l)
+    if (std::isfinite(from_landmarks[l]) && std::isfinite(goal_landmark_distance[l]))
+      bound = std::max(bound, std::abs(from_landmarks[l] - goal_landmark_distance[l]));
+  return bound;
+}
+
+bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_edges,
+                           const Point2D& to, const std::vector<Edge>& to_edges,
+                           std::vector<Point2D>& path) const
+{
+  if (from_edges.empty() || to_edges.empty())
+    return false;
+  const int n = static_cast<int>(nodes_.size());
+  const int start_id = n, goal_id = n + 1;
+  std::vector<double> goal_link(n, kInfinity);  // edge length node -> goal, if any
+  for (const Edge& edge : to_edges)
+    goal_link[edge.to] = edge.length;
+  // The goal's landmark distances through its edges: the heuristic stays consistent.
+  std::vector<double> goal_landmark_distance(landmark_count_, kInfinity);
+  for (const Edge& edge : to_edges)
+    for (int l = 0; l < landmark_count_; ++l)
+      goal_landmark_distance[l] =
+          std::min(goal_landmark_distance[l],
+                   landmark_distance_[edge.to * landmark_count_ + l] + edge.length);
+
+  auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes_[id]); };
+  auto heuristic = [&](int id)
+  {
+    if (id >= n)  // the start (straight line) or the goal itself
+      return id == goal_id ? 0.0 : distance(from, to);
+    return remainingLowerBound(id, to, goal_landmark_distance);
+  };
+  std::vector<double> cost(n + 2, kInfinity);
+  std::vector<int> parent(n + 2, -1);
+  struct Entry
+  {
+    double priority;  // cost + heuristic
+    double cost;
+    int id;
+    bool operator>(const Entry& other) const { return priority > other.priority; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  auto relax = [&](int from_id, int to_id, double length)
+  {
+    if (cost[from_id] + length < cost[to_id])
+    {
+      cost[to_id] = cost[from_id] + length;
+      parent[to_id] = from_id;
+      open.push({cost[to_id] + heuristic(to_id), cost[to_id], to_id});
+    }
+  };
+  cost[start_id] = 0.0;
+  for (const Edge& edge : from_edges)
+    relax(start_id, edge.to, edge.length);
+  while (!open.empty())
+  {
+    const Entry entry = open.top();
+    open.pop();
+    if (entry.id == goal_id)
+      break;
+    if (entry.cost > cost[entry.id])
+      continue;  // a stale entry
+    for (const Edge& edge : adjacency_[entry.id])
+      relax(entry.id, edge.to, edge.length);
+    if (std::isfinite(goal_link[entry.id]))
+      relax(entry.id, goal_id, goal_link[entry.id]);
+  }
+  if (parent[goal_id] < 0)
+    return false;
+  path.clear();
+  for (int id = goal_id; id >= 0; id = parent[id])
+    path.push_back(point(id));
+  std::reverse(path.begin(), path.end());
+  return true;
+}
+
+}  // namespace diff_drive_nav

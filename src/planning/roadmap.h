@@ -1,0 +1,92 @@
+/// \file
+/// The roadmap graph of the PRM (internal to the planning library): nodes, undirected edges
+/// weighted by length, OMPL's GNAT for the nearest nodes, and A* with landmark (ALT) lower
+/// bounds. It knows nothing of the map: collision checks come in as a SegmentCheck.
+/// Coordinates are grid coordinates [cells].
+#pragma once
+
+// OMPL 1.5's GNAT header uses std::cout without including <iostream>.
+#include <iostream>
+
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+
+#include <cmath>
+#include <vector>
+
+#include "diff_drive_nav/planning/path_shortcut.h"
+
+namespace diff_drive_nav
+{
+/// Which nodes a point tries to connect to.
+struct ConnectionRule
+{
+  int max_neighbors = 0;     ///< k nearest (0: no limit)
+  double radius = 0.0;       ///< Longest edge [cells] (0: no limit)
+  int candidate_factor = 1;  ///< Look at candidate_factor * k nearest, keep k visible ones
+};
+
+class Roadmap
+{
+public:
+  struct Edge
+  {
+    int to;
+    double length;  ///< [cells]
+  };
+
+  Roadmap();
+
+  std::size_t size() const { return nodes_.size(); }
+  std::size_t edgeCount() const { return edge_count_; }
+  const std::vector<Point2D>& nodes() const { return nodes_; }
+  const std::vector<std::vector<Edge>>& adjacency() const { return adjacency_; }
+
+  /// The collision-free edges from p to its nearest nodes under the rule, nearest first.
+  std::vector<Edge> visibleEdges(const Point2D& p, const ConnectionRule& rule,
+                                 const SegmentCheck& is_free) const;
+
+  /// Adds a node with the edges visibleEdges() found for it.
+  void addNode(const Point2D& p, const std::vector<Edge>& edges);
+
+  /// Chooses the landmarks and stores the roadmap distances from them; call after adding nodes
+  /// (the A* heuristic uses them).
+  void placeLandmarks();
+
+  /// The shortest path from `from` to `to` through the roadmap, each query point joined by its
+  /// own edges for this search only. False when the roadmap does not connect them.
+  bool shortestPath(const Point2D& from, const std::vector<Edge>& from_edges, const Point2D& to,
+                    const std::vector<Edge>& to_edges, std::vector<Point2D>& path) const;
+
+private:
+  /// A node as the nearest-neighbour structure stores it.
+  struct NodeRef
+  {
+    int id;
+    double x;
+    double y;
+    bool operator==(const NodeRef& other) const { return id == other.id; }
+    bool operator!=(const NodeRef& other) const { return id != other.id; }
+  };
+
+  std::vector<NodeRef> connectionCandidates(const Point2D& p, const ConnectionRule& rule) const;
+  std::vector<double> distancesFrom(int source) const;
+  double remainingLowerBound(int node, const Point2D& goal,
+                             const std::vector<double>& goal_landmark_distance) const;
+
+  std::vector<Point2D> nodes_;
+  std::vector<std::vector<Edge>> adjacency_;
+  std::size_t edge_count_ = 0;
+  ompl::NearestNeighborsGNATNoThreadSafety<NodeRef> nearest_;
+  int landmark_count_ = 0;
+  std::vector<double> landmark_distance_;  ///< [node * landmark_count_ + l]: d(L_l, node)
+};
+
+/// Straight-line distance; std::hypot's overflow care is not needed on map coordinates and
+/// costs several times more in the roadmap's hot loops.
+inline double distance(const Point2D& a, const Point2D& b)
+{
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+}  // namespace diff_drive_nav
