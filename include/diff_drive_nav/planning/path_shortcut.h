@@ -30,7 +30,7 @@ std::vector<Point2D> extendWhileVisible(const std::vector<Point2D>& path,
 /// \param max_rounds          Rounds, >= 0 (0: one plain shortcutPath)
 /// \param relative_tolerance  Stop when a round gains less than this fraction of the length
 std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
-                                  int max_rounds, double relative_tolerance = 1e-4);
+                                  int max_rounds, double relative_tolerance = 1e-3);
 
 /// Length of a polyline [m].
 double polylineLength(const std::vector<Point2D>& path);
