@@ -217,6 +217,11 @@ class FakeBoard:
                 state.velocity = [self.left.speed, self.right.speed]
                 self.wheels_pub.publish(state)
         self.unplug()
+        for folder in {os.path.dirname(self.driver_port), os.path.dirname(self.board_port)}:
+            try:
+                os.rmdir(folder)  # socat has removed its links; leave nothing behind
+            except OSError:
+                pass
 
 
 if __name__ == "__main__":
