@@ -96,7 +96,11 @@ public:
   void feed(const char* data, std::size_t size, std::vector<Frame>& frames);
 
   /// Drops a partly received line (after the link was reopened).
-  void clear() { line_.clear(), overflow_ = false; }
+  void clear()
+  {
+    line_.clear();
+    overflow_ = false;
+  }
 
   std::uint64_t goodFrames() const { return good_; }
   std::uint64_t badFrames() const { return bad_; }
