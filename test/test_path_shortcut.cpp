@@ -74,5 +74,26 @@ TEST(PathShortcut, LengthNeverGrows)
   }
 }
 
+TEST(PathShortcut, CloseVerticesMergeIntoTheCornerOfTheirOuterSegments)
+{
+  // Around the wall tip (1, 2): the segments into the cluster point at (1, 2.5) from both
+  // sides; the merged corner is where the lines (0, 0) -> (0.98, 2.45) and (2, 0) -> (1.02,
+  // 2.45) meet: (1, 2.5), outside the wall.
+  constexpr double kMinSpacing = 0.1;
+  const std::vector<Point2D> cluster = {{0, 0}, {0.98, 2.45}, {1.02, 2.45}, {2, 0}};
+  const std::vector<Point2D> merged = mergeCloseVertices(cluster, kMinSpacing, avoidsWall);
+  ASSERT_EQ(merged.size(), 3u);
+  EXPECT_NEAR(merged[1].x, 1.0, 1e-9);
+  EXPECT_NEAR(merged[1].y, 2.5, 1e-9);
+  for (std::size_t i = 1; i < merged.size(); ++i)
+    EXPECT_TRUE(avoidsWall(merged[i - 1], merged[i]));
+
+  // Vertices far enough apart stay, and so does a pair whose corner would hit the wall.
+  const std::vector<Point2D> spread = {{0, 0}, {0.5, 2.5}, {1.5, 2.5}, {2, 0}};
+  EXPECT_EQ(mergeCloseVertices(spread, kMinSpacing, avoidsWall).size(), 4u);
+  const auto never_free = [](const Point2D&, const Point2D&) { return false; };
+  EXPECT_EQ(mergeCloseVertices(cluster, kMinSpacing, never_free).size(), 4u);
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

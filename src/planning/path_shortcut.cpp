@@ -107,4 +107,68 @@ std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const Segmen
   return current;
 }
 
+namespace
+{
+/// Where the line through a -> b, continued beyond b, meets the line through d -> c continued
+/// beyond c; false when they are parallel or meet behind b or c.
+bool tangentCorner(const Point2D& a, const Point2D& b, const Point2D& c, const Point2D& d,
+                   Point2D& corner)
+{
+  const double ux = b.x - a.x, uy = b.y - a.y;  // direction into b
+  const double vx = c.x - d.x, vy = c.y - d.y;  // direction into c
+  const double cross = ux * vy - uy * vx;
+  if (std::abs(cross) < 1e-12 * (ux * ux + uy * uy + vx * vx + vy * vy))
+    return false;
+  // b + s u = c + t v
+  const double s = ((c.x - b.x) * vy - (c.y - b.y) * vx) / cross;
+  const double t = ((c.x - b.x) * uy - (c.y - b.y) * ux) / cross;
+  if (s < 0.0 || t < 0.0)
+    return false;
+  corner = {b.x + s * ux, b.y + s * uy};
+  return true;
+}
+
+double gap(const Point2D& a, const Point2D& b)
+{
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+}  // namespace
+
+std::vector<Point2D> mergeCloseVertices(const std::vector<Point2D>& path, double min_spacing,
+                                        const SegmentCheck& is_free)
+{
+  std::vector<Point2D> current = path;
+  bool merged = true;
+  while (merged && current.size() > 3)
+  {
+    merged = false;
+    std::vector<Point2D> next{current.front()};
+    std::size_t i = 1;
+    for (; i + 2 < current.size(); ++i)
+    {
+      // Inner neighbours b, c closer than min_spacing become the corner where the lines of
+      // their outer segments meet, when both new segments are free.
+      const Point2D& a = next.back();
+      const Point2D& b = current[i];
+      const Point2D& c = current[i + 1];
+      const Point2D& d = current[i + 2];
+      Point2D corner;
+      if (gap(b, c) < min_spacing && tangentCorner(a, b, c, d, corner) &&
+          gap(corner, b) < min_spacing && gap(corner, c) < min_spacing && is_free(a, corner) &&
+          is_free(corner, d))
+      {
+        next.push_back(corner);
+        ++i;  // c is replaced too
+        merged = true;
+        continue;
+      }
+      next.push_back(b);
+    }
+    for (; i < current.size(); ++i)
+      next.push_back(current[i]);
+    current = std::move(next);
+  }
+  return current;
+}
+
 }  // namespace diff_drive_nav

@@ -32,6 +32,10 @@ constexpr double kExitInset = 1e-3;
 /// Cells beyond robot_radius searched for the way out of the inflated zone [cells].
 constexpr int kExitSearchMargin = 2;
 
+/// Simplified paths merge inner waypoints closer than this where the merged corner's segments
+/// are free [cells].
+constexpr double kMinWaypointSpacing = 2.0;
+
 /// Start and goal look at this many times max_neighbors nearest nodes (keeping the first
 /// max_neighbors visible ones): a query point in a narrow spot then still reaches the roadmap
 /// without growing it, as a roadmap node there would only over time.
@@ -354,9 +358,11 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
     return result;
   }
   if (impl.params.simplify_path)
-    path = simplifyPath(
-        path, [&](const Point2D& a, const Point2D& b) { return impl.isMotionFree(a, b); },
-        impl.params.max_simplify_rounds);
+  {
+    const SegmentCheck is_free = impl.motionCheck();
+    path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds),
+                              kMinWaypointSpacing, is_free);
+  }
   if (result.left_inflated_zone)
     path.insert(path.begin(), start_grid);
   result.waypoints = impl.toWaypoints(path, start, goal);

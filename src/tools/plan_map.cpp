@@ -194,8 +194,12 @@ int run(int argc, char** argv)
             << result.roadmap_growths << " times during the query\n"
             << "query: " << seconds(query_begin, query_end) << " s\n";
   if (result.success)
+  {
     std::cout << "path: " << result.waypoints.size() << " waypoints, length " << result.length
               << " m\n";
+    for (const Pose2D& waypoint : result.waypoints)
+      std::cout << "  (" << waypoint.x << ", " << waypoint.y << ", " << waypoint.theta << ")\n";
+  }
   else
     std::cout << "no path: " << result.failure_reason << "\n";
 

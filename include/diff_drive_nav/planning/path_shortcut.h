@@ -32,6 +32,16 @@ std::vector<Point2D> extendWhileVisible(const std::vector<Point2D>& path,
 std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
                                   int max_rounds, double relative_tolerance = 1e-3);
 
+/// Replaces each pair of inner vertices closer than min_spacing by the corner where the lines
+/// of their outer segments meet (within min_spacing of both), when the two new segments pass
+/// the check; repeated until no pair merges. Corner cutting leaves clusters of vertices a few
+/// millimetres apart around rounded obstacle corners, which a spline through the waypoints
+/// would turn into wiggles; the merged corner lies on the outer side, away from the obstacle.
+/// Endpoints are kept.
+/// \param min_spacing  Pairs closer than this merge [same unit as the path]
+std::vector<Point2D> mergeCloseVertices(const std::vector<Point2D>& path, double min_spacing,
+                                        const SegmentCheck& is_free);
+
 /// Length of a polyline [m].
 double polylineLength(const std::vector<Point2D>& path);
 
