@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   message_generation
   nav_msgs
   roscpp
+  rosgraph_msgs
   sensor_msgs
   std_msgs
   tf2
@@ -47,6 +48,7 @@ catkin_package(
     message_runtime
     nav_msgs
     roscpp
+    rosgraph_msgs
     sensor_msgs
     std_msgs
     tf2
@@ -166,7 +168,7 @@ set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map P
 target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 install(TARGETS ${PROJECT_NAME}_plan_map RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR (bench/; measures, asserts
-# nothing; not installed). Run: bench_planner <DIFF_DRIVE_NAV_BENCHMARK_DIR>.
+# nothing; not installed). Run: bench_planner <the shared/benchmark folder>.
 #catkin_lint: ignore_once missing_install_target
 add_executable(${PROJECT_NAME}_bench_planner bench/bench_planner.cpp)
 set_target_properties(${PROJECT_NAME}_bench_planner PROPERTIES OUTPUT_NAME bench_planner PREFIX "")
@@ -226,12 +228,14 @@ install(DIRECTORY config launch maps rviz urdf
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
 
-  # The third-party maps of the project's shared/benchmark folder, beside the clone. Tests get
-  # it as the compile definition BENCHMARK_DIR (gtest) or the launch argument benchmark_dir
-  # (rostest: add_rostest(test/x.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR})).
-  get_filename_component(PACKAGE_REAL_DIR "${PROJECT_SOURCE_DIR}" REALPATH)
-  set(DIFF_DRIVE_NAV_BENCHMARK_DIR "${PACKAGE_REAL_DIR}/../shared/benchmark" CACHE PATH
-    "Folder of the third-party benchmark maps (mapserver/, movingai/)")
+  # The third-party maps of the project's shared/benchmark folder, beside the clone (or where
+  # -Dbenchmark_dir=... points). Tests get it as the compile definition BENCHMARK_DIR (gtest)
+  # or the launch argument benchmark_dir
+  # (rostest: add_rostest(test/x.test ARGS benchmark_dir:=${benchmark_dir})).
+  if(NOT benchmark_dir)
+    get_filename_component(package_real_dir "${PROJECT_SOURCE_DIR}" REALPATH)
+    set(benchmark_dir "${package_real_dir}/../shared/benchmark")
+  endif()
 
   # Unit tests of the ROS-free libraries: no roscore.
   # A ROS-free unit test executable: the test sources plus the shared gtest main.
@@ -285,7 +289,7 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_maps ${PROJECT_NAME}_io)
   target_compile_definitions(test_maps PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BENCHMARK_DIR="${DIFF_DRIVE_NAV_BENCHMARK_DIR}")
+    BENCHMARK_DIR="${benchmark_dir}")
   catkin_add_gtest(test_planning
     test/gtest_main.cpp
     test/test_inflation.cpp
@@ -300,7 +304,7 @@ if(CATKIN_ENABLE_TESTING)
     src/ros/map_publisher_node.cpp)
   target_link_libraries(test_planner_node ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
-  add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+  add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES test_planner_node)
 
   # Tests of the trajectory generator
@@ -366,8 +370,8 @@ if(CATKIN_ENABLE_TESTING)
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).
   add_rostest(test/end_to_end_default.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/end_to_end_turtlebot3.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+  add_rostest(test/end_to_end_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${DIFF_DRIVE_NAV_BENCHMARK_DIR}
+  add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
 endif()

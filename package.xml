@@ -23,6 +23,7 @@
   <depend>sdl</depend>
   <depend>sdl-image</depend>
   <depend>libpng-dev</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

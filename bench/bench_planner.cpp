@@ -4,7 +4,7 @@
 // prints; asserts nothing.
 //   bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] [max_simplify_rounds]
 // BENCHMARK_DIR is the third-party folder with movingai/ (see CMake's
-// DIFF_DRIVE_NAV_BENCHMARK_DIR).
+// benchmark_dir).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
