@@ -73,6 +73,39 @@ TEST(Inflation, OneObstacleGrowsIntoADisc)
   EXPECT_EQ(inflated.at({23, 22}), kInflatedCell);  // sqrt(13) < 4
 }
 
+TEST(Inflation, ZoneMatchesBruteForceOnARandomMap)
+{
+  // Each cell: 100 on an obstacle, 99 when some obstacle centre (or the virtual border ring) is
+  // within the radius of its centre, 0 otherwise.
+  std::mt19937 rng(11);
+  std::bernoulli_distribution is_obstacle(0.04);
+  const int width = 31, height = 27;
+  const double resolution = 0.05, radius = 0.17;  // 3.4 cells: not a whole number of cells
+  OccupancyGrid map(width, height, resolution, {0.0, 0.0, 0.0});
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col)
+      if (is_obstacle(rng))
+        map.set({col, row}, kOccupiedCell);
+  const OccupancyGrid inflated = inflate(map, {radius, false, 65});
+  for (int row = 0; row < height; ++row)
+  {
+    for (int col = 0; col < width; ++col)
+    {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int r = -1; r <= height; ++r)
+        for (int c = -1; c <= width; ++c)
+        {
+          const bool outside = r < 0 || c < 0 || r >= height || c >= width;
+          if (outside || map.at({c, r}) == kOccupiedCell)
+            nearest = std::min(nearest, resolution * std::hypot(c - col, r - row));
+        }
+      const std::int8_t expected =
+          nearest == 0.0 ? kOccupiedCell : (nearest <= radius ? kInflatedCell : kFreeCell);
+      EXPECT_EQ(inflated.at({col, row}), expected) << "cell (" << col << ", " << row << ")";
+    }
+  }
+}
+
 TEST(Inflation, TheMapBorderIsAWall)
 {
   // Radius 2 cells: the virtual wall just outside the map reaches two cells in.
