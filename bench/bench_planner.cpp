@@ -144,7 +144,7 @@ int run(int argc, char** argv)
   params.max_neighbors = argc > 3 ? std::stoi(argv[3]) : 15;
   params.max_simplify_rounds = argc > 4 ? std::stoi(argv[4]) : params.max_simplify_rounds;
   params.max_samples = std::max(params.max_samples, 16 * params.num_samples);
-  const InflationParams point_robot{0.0, false, 65};
+  const InflationParams point_robot{0.0, false, 65, 0.0, false};  // zero clearance, as Anya
 
   const OccupancyGrid grid = loadMovingAiMap(folder + "AR0500SR.map");
   const std::vector<Query> queries =

@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 
+#include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/inflation.h"
 
 namespace diff_drive_nav
@@ -60,7 +61,7 @@ TEST(Inflation, OneObstacleGrowsIntoADisc)
   // Radius 4 cells: the lattice points with i^2 + j^2 <= 16 are 49 (a square would be 81).
   OccupancyGrid map(41, 41, 0.05, {0.0, 0.0, 0.0});
   map.set({20, 20}, kOccupiedCell);
-  const OccupancyGrid inflated = inflate(map, {0.20, false, 65});
+  const OccupancyGrid inflated = inflate(map, {0.20, false, 65, 0.0, false});
   EXPECT_EQ(countValue(inflated, kOccupiedCell), 1);
   int zone_near_obstacle = 0;  // the map border's own zone is further out
   for (int row = 14; row <= 26; ++row)
@@ -86,7 +87,7 @@ TEST(Inflation, ZoneMatchesBruteForceOnARandomMap)
     for (int col = 0; col < width; ++col)
       if (is_obstacle(rng))
         map.set({col, row}, kOccupiedCell);
-  const OccupancyGrid inflated = inflate(map, {radius, false, 65});
+  const OccupancyGrid inflated = inflate(map, {radius, false, 65, 0.0, false});
   for (int row = 0; row < height; ++row)
   {
     for (int col = 0; col < width; ++col)
@@ -110,7 +111,7 @@ TEST(Inflation, TheMapBorderIsAWall)
 {
   // Radius 2 cells: the virtual wall just outside the map reaches two cells in.
   const OccupancyGrid map(20, 20, 1.0, {0.0, 0.0, 0.0});
-  const OccupancyGrid inflated = inflate(map, {2.0, false, 65});
+  const OccupancyGrid inflated = inflate(map, {2.0, false, 65, 0.0, false});
   EXPECT_EQ(inflated.at({0, 10}), kInflatedCell);
   EXPECT_EQ(inflated.at({1, 10}), kInflatedCell);
   EXPECT_EQ(inflated.at({2, 10}), kFreeCell);
@@ -125,7 +126,7 @@ TEST(Inflation, ZeroRadiusKeepsOnlyTheObstacles)
   map.set({0, 0}, kOccupiedCell);
   map.set({2, 2}, 70);  // above the default threshold 65
   map.set({3, 3}, 50);  // below it: free
-  const OccupancyGrid inflated = inflate(map, {0.0, false, 65});
+  const OccupancyGrid inflated = inflate(map, {0.0, false, 65, 0.0, false});
   EXPECT_EQ(inflated.at({0, 0}), kOccupiedCell);
   EXPECT_EQ(inflated.at({2, 2}), kOccupiedCell);
   EXPECT_EQ(inflated.at({3, 3}), kFreeCell);
@@ -136,10 +137,10 @@ TEST(Inflation, UnknownCellsAreObstaclesUnlessAllowed)
 {
   OccupancyGrid map(9, 9, 0.1, {0.0, 0.0, 0.0});
   map.set({4, 4}, kUnknownCell);
-  const OccupancyGrid strict = inflate(map, {0.1, false, 65});
+  const OccupancyGrid strict = inflate(map, {0.1, false, 65, 0.0, false});
   EXPECT_EQ(strict.at({4, 4}), kOccupiedCell);
   EXPECT_EQ(strict.at({5, 4}), kInflatedCell);
-  const OccupancyGrid lenient = inflate(map, {0.1, true, 65});
+  const OccupancyGrid lenient = inflate(map, {0.1, true, 65, 0.0, false});
   EXPECT_EQ(lenient.at({4, 4}), kFreeCell);
   EXPECT_EQ(lenient.at({5, 4}), kFreeCell);
 }
@@ -147,11 +148,77 @@ TEST(Inflation, UnknownCellsAreObstaclesUnlessAllowed)
 TEST(Inflation, KeepsTheGeometryOfTheMap)
 {
   const OccupancyGrid map(7, 3, 0.25, {1.0, -2.0, 0.5});
-  const OccupancyGrid inflated = inflate(map, {0.0, false, 65});
+  const OccupancyGrid inflated = inflate(map, {0.0, false, 65, 0.0, false});
   EXPECT_EQ(inflated.width(), 7);
   EXPECT_EQ(inflated.height(), 3);
   EXPECT_NEAR(inflated.resolution(), 0.25, kExact);
   EXPECT_NEAR(inflated.origin().theta, 0.5, kExact);
+}
+
+/// A map with random obstacle cells (fixed seed), for the clearance tests.
+OccupancyGrid randomObstacleMap(unsigned seed)
+{
+  OccupancyGrid map(40, 30, 0.05, {0.3, -0.2, 0.0});
+  std::mt19937 generator(seed);
+  std::bernoulli_distribution is_obstacle(0.02);
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+      if (is_obstacle(generator))
+        map.set({col, row}, kOccupiedCell);
+  return map;
+}
+
+/// How many of the sampled points in free inflated cells have an obstacle cell's area closer
+/// than robot_radius + safety_margin (what the simulator counts as a collision).
+int pointsInFreeCellsTooCloseToObstacles(const OccupancyGrid& map, const InflationParams& params)
+{
+  const OccupancyGrid inflated = inflate(map, params);
+  std::mt19937 generator(3);
+  std::uniform_real_distribution<double> offset(-0.5, 0.5);
+  int too_close = 0;
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+    {
+      if (inflated.at({col, row}) != kFreeCell)
+        continue;
+      double cx = 0.0, cy = 0.0;
+      map.cellCenter({col, row}, cx, cy);
+      for (int sample = 0; sample < 20; ++sample)
+      {
+        const double x = cx + offset(generator) * map.resolution();
+        const double y = cy + offset(generator) * map.resolution();
+        // A hair less than the clearance: points exactly on it do not count.
+        if (discHitsObstacle(map, x, y, params.robot_radius + params.safety_margin - 1e-9, 65))
+          ++too_close;
+      }
+    }
+  return too_close;
+}
+
+TEST(Inflation, CoveringCellsGuaranteesTheClearanceAnywhereInAFreeCell)
+{
+  InflationParams params;  // robot_radius 0.2, safety_margin 0.03, cover_cells
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    EXPECT_EQ(pointsInFreeCellsTooCloseToObstacles(randomObstacleMap(seed), params), 0)
+        << "seed " << seed;
+}
+
+TEST(Inflation, PlainCentreToCentreInflationDoesNotGuaranteeIt)
+{
+  // The reason for cover_cells: without it, points of free cells come closer than the radius.
+  InflationParams params;
+  params.cover_cells = false;
+  EXPECT_GT(pointsInFreeCellsTooCloseToObstacles(randomObstacleMap(1), params), 0);
+}
+
+TEST(InflationParams, InflationRadiusAddsMarginAndCellDiagonal)
+{
+  InflationParams params;
+  params.robot_radius = 0.2;
+  params.safety_margin = 0.03;
+  EXPECT_NEAR(params.inflationRadius(0.05), 0.23 + 0.05 * std::sqrt(2.0), 1e-12);
+  params.cover_cells = false;
+  EXPECT_NEAR(params.inflationRadius(0.05), 0.23, 1e-12);
 }
 
 TEST(InflationParams, RejectsBadValues)
@@ -168,6 +235,9 @@ TEST(InflationParams, RejectsBadValues)
   {
     EXPECT_NE(std::string(error.what()).find("robot_radius"), std::string::npos);
   }
+  params = InflationParams();
+  params.safety_margin = -0.01;
+  EXPECT_THROW(params.validate(), std::invalid_argument);
   params = InflationParams();
   params.occupied_threshold = 0;
   EXPECT_THROW(params.validate(), std::invalid_argument);

@@ -33,13 +33,15 @@ TEST(PlannerConfig, PrmPlannerYamlHoldsTheStructDefaults)
   const InflationParams inflation;
   EXPECT_EQ(yaml["allow_unknown"].as<bool>(), inflation.allow_unknown);
   EXPECT_EQ(yaml["occupied_threshold"].as<int>(), inflation.occupied_threshold);
+  EXPECT_NEAR(yaml["safety_margin"].as<double>(), inflation.safety_margin, kExact);
+  EXPECT_EQ(yaml["cover_cells"].as<bool>(), inflation.cover_cells);
   EXPECT_FALSE(yaml["robot_radius"]) << "robot_radius belongs to config/robot.yaml";
   const PrmPlannerNodeParams node;
   EXPECT_EQ(yaml["global_frame"].as<std::string>(), node.global_frame);
   EXPECT_EQ(yaml["robot_frame"].as<std::string>(), node.robot_frame);
   EXPECT_NEAR(yaml["transform_timeout"].as<double>(), node.transform_timeout, kExact);
   // Every key is one of the above: no setting the node ignores.
-  EXPECT_EQ(yaml.size(), 12u);
+  EXPECT_EQ(yaml.size(), 14u);
 }
 
 TEST(PlannerConfig, InflationUsesTheSharedRobotRadius)

@@ -55,7 +55,7 @@ PrmParams testParams()
   return params;
 }
 
-const InflationParams kRobot{0.2, false, 65};
+const InflationParams kRobot{0.2, false, 65, 0.0, false};  // the seed's plain inflation
 
 TEST(PrmPlanner, PlansThroughTheDoorWithExactEndpoints)
 {

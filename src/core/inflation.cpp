@@ -90,9 +90,15 @@ std::vector<double> squaredDistanceTransform(const std::vector<bool>& is_seed, i
   return distance;
 }
 
+double InflationParams::inflationRadius(double resolution) const
+{
+  return robot_radius + safety_margin + (cover_cells ? std::sqrt(2.0) * resolution : 0.0);
+}
+
 void InflationParams::validate() const
 {
   requireNonNegative("robot_radius", robot_radius);
+  requireNonNegative("safety_margin", safety_margin);
   if (occupied_threshold < 1 || occupied_threshold > 100)
     throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
                                 ": must be in [1, 100]");
@@ -118,7 +124,7 @@ OccupancyGrid inflate(const OccupancyGrid& map, const InflationParams& params)
   const std::vector<double> squared_distance =
       squaredDistanceTransform(is_obstacle, padded_width, padded_height);
 
-  const double radius_cells = params.robot_radius / map.resolution();
+  const double radius_cells = params.inflationRadius(map.resolution()) / map.resolution();
   const double squared_radius = radius_cells * radius_cells + kRadiusRoundingTolerance;
   OccupancyGrid inflated(map.width(), map.height(), map.resolution(), map.origin(), kFreeCell);
   for (int row = 0; row < map.height(); ++row)

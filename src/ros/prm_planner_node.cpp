@@ -70,12 +70,17 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
                    inflation_params_.allow_unknown);
   private_nh.param("occupied_threshold", inflation_params_.occupied_threshold,
                    inflation_params_.occupied_threshold);
+  private_nh.param("safety_margin", inflation_params_.safety_margin,
+                   inflation_params_.safety_margin);
+  private_nh.param("cover_cells", inflation_params_.cover_cells, inflation_params_.cover_cells);
   inflation_params_.validate();
   ROS_INFO(
-      "prm_planner: robot_radius=%.3f m, allow_unknown=%d, occupied_threshold=%d, "
+      "prm_planner: robot_radius=%.3f m, safety_margin=%.3f m, cover_cells=%d, allow_unknown=%d, "
+      "occupied_threshold=%d, "
       "num_samples=%d, max_samples=%d, max_neighbors=%d, connection_radius=%.3f m, seed=%d, "
       "simplify_path=%d, max_simplify_rounds=%d, frames %s -> %s",
-      inflation_params_.robot_radius, inflation_params_.allow_unknown,
+      inflation_params_.robot_radius, inflation_params_.safety_margin,
+      inflation_params_.cover_cells, inflation_params_.allow_unknown,
       inflation_params_.occupied_threshold, prm_params_.num_samples, prm_params_.max_samples,
       prm_params_.max_neighbors, prm_params_.connection_radius, prm_params_.seed,
       prm_params_.simplify_path, prm_params_.max_simplify_rounds, params_.global_frame.c_str(),

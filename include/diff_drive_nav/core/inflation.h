@@ -29,6 +29,18 @@ struct InflationParams
   bool allow_unknown = false;  ///< Unknown cells (-1) are free when true, obstacles when false
   /// Cells with a value >= this (0..100) are obstacles, as nav_msgs/OccupancyGrid users expect
   int occupied_threshold = 65;
+  /// Clearance kept on top of robot_radius, for the controller's tracking error [m], >= 0
+  double safety_margin = 0.03;
+  /// Grow by one cell diagonal more: the distance transform measures centre to centre, but the
+  /// robot's centre may be anywhere in a free cell and an obstacle fills its whole cell. With
+  /// this on, a free cell guarantees robot_radius + safety_margin between the robot's centre
+  /// and every obstacle cell's area (what the simulator's collision check measures). Off: the
+  /// seed's plain centre-to-centre inflation.
+  bool cover_cells = true;
+
+  /// Distance from an obstacle cell's centre within which a cell is inflated [m].
+  /// \param resolution  Cell edge length of the map [m/cell]
+  double inflationRadius(double resolution) const;
 
   /// Throws std::invalid_argument naming the parameter that breaks its rule.
   void validate() const;
@@ -39,7 +51,7 @@ bool isObstacleCell(std::int8_t value, const InflationParams& params);
 
 /// The inflated grid: kOccupiedCell (100) on obstacles, kInflatedCell (99) where the distance
 /// from the cell's centre to an obstacle cell's centre, or to the centre of a virtual obstacle
-/// cell just outside the map border, is <= robot_radius, kFreeCell (0) elsewhere. The robot's
+/// cell just outside the map border, is <= inflationRadius(), kFreeCell (0) elsewhere. The robot's
 /// centre may be exactly where value == 0. Same size, resolution and origin as the map.
 OccupancyGrid inflate(const OccupancyGrid& map, const InflationParams& params);
 
