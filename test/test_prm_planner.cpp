@@ -185,7 +185,7 @@ TEST(PrmPlanner, BadEndpointsFailWithTheReason)
             std::string::npos);
   EXPECT_NE(reason({-1, 1, 0}, {1, 1, 0}).find("start (-1.000, 1.000) is off the map"),
             std::string::npos);
-  EXPECT_NE(reason({1, 1, 0}, {4.8, 1.0, 0}).find("closer than robot_radius"), std::string::npos);
+  EXPECT_NE(reason({1, 1, 0}, {4.8, 1.0, 0}).find("within the inflation"), std::string::npos);
   EXPECT_NE(reason({1, 1, 0}, {NAN, 1.0, 0}).find("off the map"), std::string::npos);
 }
 

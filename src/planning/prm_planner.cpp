@@ -241,7 +241,8 @@ struct PrmPlanner::Impl
     if (value == kOccupiedCell)
       return what + " " + formatPoint(pose) + " is in an obstacle";
     if (value == kInflatedCell && !may_be_in_zone)
-      return what + " " + formatPoint(pose) + " is closer than robot_radius to an obstacle";
+      return what + " " + formatPoint(pose) +
+             " is within the inflation (robot_radius + safety margin) of an obstacle";
     return "";
   }
 
@@ -258,7 +259,8 @@ struct PrmPlanner::Impl
       left_inflated_zone = findZoneExit(start_grid, from);
       if (!left_inflated_zone)
         problem = "start " + formatPoint(start) +
-                  " is closer than robot_radius to obstacles with no straight way out";
+                  " is within the inflation (robot_radius + safety margin) of obstacles with no "
+                  "straight way out";
     }
     return problem;
   }
