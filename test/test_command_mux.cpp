@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -139,20 +141,6 @@ TEST(CommandSourceNames, AreThePublishedStrings)
   EXPECT_EQ(toString(kNone), "none");
   EXPECT_EQ(toString(kTeleop), "teleop");
   EXPECT_EQ(toString(kAutonomy), "autonomy");
-}
-
-/// Expects the parameters to be rejected with a message that names `name`.
-void expectRejected(const CommandMuxParams& params, const std::string& name)
-{
-  try
-  {
-    params.validate();
-    FAIL() << "expected " << name << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-  }
 }
 
 TEST(CommandMuxParams, DefaultsAreValid)

@@ -2,6 +2,8 @@
 // the laws' Lyapunov derivatives against their closed forms, gain validation and the limiter.
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -18,21 +20,6 @@ namespace diff_drive_nav
 namespace
 {
 constexpr double kExact = 1e-12;  // closed-form results, a few roundings off
-
-/// Expects validate() to throw std::invalid_argument whose message contains `needle`.
-template <typename Params>
-void expectRejected(const Params& params, const std::string& needle)
-{
-  try
-  {
-    params.validate();
-    FAIL() << "expected a violation of '" << needle << "' to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(needle), std::string::npos) << error.what();
-  }
-}
 
 // --- Gain validation ---------------------------------------------------------------------------
 

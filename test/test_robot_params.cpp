@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,20 +13,6 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Expects validate() to throw with a message that names the parameter.
-void expectRejected(const RobotParams& params, const std::string& name)
-{
-  try
-  {
-    params.validate();
-    FAIL() << "expected " << name << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-  }
-}
-
 TEST(RobotParams, DefaultsAreValid)
 {
   EXPECT_NO_THROW(RobotParams().validate());

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -241,20 +243,6 @@ TEST(KeyboardTeleop, AKeyTimeoutStopsTheRobotAfterKeySilence)
   EXPECT_FALSE(teleop.moving());
   EXPECT_FALSE(teleop.stopIfIdle(12.0));               // already standing: nothing to stop
   EXPECT_NEAR(teleop.linearSpeed(), 0.2, kTolerance);  // the speed level stays
-}
-
-/// Expects the parameters to be rejected with a message that names `name`.
-void expectRejected(const TeleopKeyboardParams& params, const std::string& name)
-{
-  try
-  {
-    params.validate();
-    FAIL() << "expected " << name << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-  }
 }
 
 TEST(TeleopKeyboardParams, DefaultsAreValid)

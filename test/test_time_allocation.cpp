@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -34,19 +36,6 @@ std::vector<Eigen::Vector2d> randomWalk(unsigned seed, int count)
                         length * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
   }
   return waypoints;
-}
-
-void expectRejected(const TrajectoryLimits& limits, const std::string& name)
-{
-  try
-  {
-    limits.validate();
-    FAIL() << "expected " << name << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-  }
 }
 
 TEST(TrajectoryLimits, DefaultsAreValid)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -62,15 +64,7 @@ TEST(TrajectoryConversions, EmptyTrajectoryIsAnEmptyMessage)
 
 void expectRejected(const Trajectory& msg, const std::string& named)
 {
-  try
-  {
-    fromMsg(msg);
-    FAIL() << "expected a message with bad " << named << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(named), std::string::npos) << error.what();
-  }
+  expectInvalidArgumentNaming([&msg] { fromMsg(msg); }, named);
 }
 
 TEST(TrajectoryConversions, RejectsMalformedMessagesNamingTheField)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,19 +12,6 @@ namespace diff_drive_nav
 {
 namespace
 {
-void expectRejected(const TrajectoryGeneratorParams& params, const std::string& name)
-{
-  try
-  {
-    params.validate();
-    FAIL() << "expected " << name << " to be rejected";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-  }
-}
-
 TEST(TrajectoryGeneratorParams, DefaultsAreValid)
 {
   EXPECT_NO_THROW(TrajectoryGeneratorParams().validate());
