@@ -75,8 +75,10 @@ add_library(${PROJECT_NAME}_core
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
+  src/core/laser_scanner.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
   src/core/robot_params.cpp
@@ -118,6 +120,7 @@ target_link_libraries(${PROJECT_NAME}_planning ${PROJECT_NAME}_core ${OMPL_LIBRA
 # ROS glue: message conversions and parameter loading shared by the nodes.
 add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
+  src/ros/obstacle_markers.cpp
   src/ros/parameters.cpp
   src/ros/trajectory_conversions.cpp
   src/ros/trajectory_generator_node.cpp
@@ -275,6 +278,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_simulator_driver test/simulator_driver.test test/test_simulator_driver.cpp)
   target_link_libraries(test_simulator_driver ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_simulator_driver ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
+  # Tests of obstacle sensing and the stop for unplanned obstacles
+  catkin_add_gtest(test_obstacles
+    test/gtest_main.cpp
+    test/test_laser_scanner.cpp
+  )
+  target_link_libraries(test_obstacles ${PROJECT_NAME}_core)
+
   add_rostest_gtest(test_simulator_ideal test/simulator_ideal.test test/test_simulator_ideal.cpp)
   target_link_libraries(test_simulator_ideal ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_simulator_ideal ${PROJECT_NAME}_simulator)

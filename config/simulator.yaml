@@ -25,6 +25,23 @@ encoder_noise: 0.005        # random-walk error of the counted angle [rad per sq
 velocity_noise: 0.0         # Gaussian noise on the reported wheel speeds [rad/s]
 seed: 1                     # noise seed (runs repeat exactly)
 occupied_threshold: 65      # /map cells >= this are walls (robot_radius disc against them)
+# Laser scanner (/scan, sensor_msgs/LaserScan): rays cast against the /map walls and the
+# unplanned obstacles. Beams spread evenly over the field of view, centred on laser_link's x.
+laser_fov: 6.283185307179586 # field of view [rad], (0, 2 pi]
+laser_num_beams: 360        # beams per scan
+laser_range_min: 0.05       # nearer returns read range_min [m]
+laser_range_max: 6.0        # no return beyond: +inf (REP 117) [m]
+laser_range_noise: 0.005    # Gaussian range noise, std. dev. [m]
+laser_rate: 10.0            # scans per second [Hz]
+laser_x: 0.1                # laser_link in base_link: must equal the URDF's laser_joint [m]
+laser_y: 0.0                # [m]
+laser_yaw: 0.0              # [rad]
+laser_frame: laser_link
+# Unplanned obstacles (not in /map) present from the start; more are added, moved and removed at
+# run time by visualization_msgs/MarkerArray on ~obstacle_updates (CYLINDER = circle, CUBE = box,
+# named by the marker's ns). Entries: {name: a, shape: circle, x: 1.0, y: 0.5, radius: 0.15} or
+# {name: b, shape: box, x: 2.0, y: 1.0, yaw: 0.3, length: 0.4, width: 0.2} [m, rad].
+obstacles: []
 map_frame: map
 odom_frame: odom
 base_frame: base_link

@@ -97,4 +97,19 @@
     <child link="caster_link"/>
     <origin xyz="-0.15 0 -0.025" rpy="0 0 0"/>
   </joint>
+
+  <!-- Planar laser scanner (the simulator's /scan). Its x, y, yaw must equal the simulator's
+       laser_x, laser_y, laser_yaw (config/simulator.yaml). -->
+  <link name="laser_link">
+    <visual>
+      <geometry><cylinder radius="0.03" length="0.04"/></geometry>
+      <material name="wheel_black"/>
+    </visual>
+  </link>
+
+  <joint name="laser_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="laser_link"/>
+    <origin xyz="0.1 0 0.08" rpy="0 0 0"/>
+  </joint>
 </robot>

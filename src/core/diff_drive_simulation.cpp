@@ -37,8 +37,9 @@ void DiffDriveSimulation::setMap(const OccupancyGrid& map)
 
 bool DiffDriveSimulation::collides(const Pose2D& pose) const
 {
-  return has_map_ && discHitsObstacle(map_, pose.x, pose.y, params_.robot.robot_radius,
-                                      params_.occupied_threshold);
+  const double radius = params_.robot.robot_radius;
+  return (has_map_ && discHitsObstacle(map_, pose.x, pose.y, radius, params_.occupied_threshold)) ||
+         obstacles_.discOverlaps(pose.x, pose.y, radius);
 }
 
 void DiffDriveSimulation::stepMotors(const WheelVoltages& voltages, double dt)

@@ -71,4 +71,11 @@ Pose2D integrateUnicycle(const Pose2D& pose, const Twist2D& twist, double dt)
           wrapAngle(pose.theta + turn)};
 }
 
+Pose2D composePoses(const Pose2D& frame, const Pose2D& local)
+{
+  const double c = std::cos(frame.theta), s = std::sin(frame.theta);
+  return {frame.x + c * local.x - s * local.y, frame.y + s * local.x + c * local.y,
+          wrapAngle(frame.theta + local.theta)};
+}
+
 }  // namespace diff_drive_nav

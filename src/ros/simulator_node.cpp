@@ -3,6 +3,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
 #include <tf2/LinearMath/Transform.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -13,8 +14,10 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/io/robot_description.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/obstacle_markers.h"
 #include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
@@ -45,6 +48,26 @@ int decimation(double physics_rate, double rate)
 {
   return std::max(1, static_cast<int>(std::lround(physics_rate / rate)));
 }
+
+/// The ~laser_* parameters and the ~obstacles list.
+void loadLaserParams(const ros::NodeHandle& private_nh, SimulatorParams& p)
+{
+  const SimulatorParams defaults;
+  LaserScanParams& laser = p.laser;
+  laser.fov = private_nh.param("laser_fov", defaults.laser.fov);
+  laser.num_beams = private_nh.param("laser_num_beams", defaults.laser.num_beams);
+  laser.range_min = private_nh.param("laser_range_min", defaults.laser.range_min);
+  laser.range_max = private_nh.param("laser_range_max", defaults.laser.range_max);
+  laser.range_noise = private_nh.param("laser_range_noise", defaults.laser.range_noise);
+  laser.rate = private_nh.param("laser_rate", defaults.laser.rate);
+  p.laser_mount.x = private_nh.param("laser_x", defaults.laser_mount.x);
+  p.laser_mount.y = private_nh.param("laser_y", defaults.laser_mount.y);
+  p.laser_mount.theta = private_nh.param("laser_yaw", defaults.laser_mount.theta);
+  p.laser_frame = private_nh.param("laser_frame", defaults.laser_frame);
+  XmlRpc::XmlRpcValue list;
+  if (private_nh.getParam("obstacles", list))
+    p.obstacles = obstaclesFromParam(list);
+}
 }  // namespace
 
 void SimulatorParams::validate() const
@@ -70,6 +93,16 @@ void SimulatorParams::validate() const
   requirePositive("wheel_cmd_timeout", wheel_cmd_timeout);
   requirePositive("cmd_timeout", cmd_timeout);
   simulation.validate();
+  laser.validate();
+  if (laser.rate > physics_rate)
+    throw std::invalid_argument("laser_rate: must be <= physics_rate");
+  if (!std::isfinite(laser_mount.x) || !std::isfinite(laser_mount.y) ||
+      !std::isfinite(laser_mount.theta))
+    throw std::invalid_argument("laser_x, laser_y, laser_yaw: must be finite");
+  if (laser_frame.empty())
+    throw std::invalid_argument("laser_frame = '': must name a frame");
+  for (const Obstacle& obstacle : obstacles)
+    obstacle.validate();
 }
 
 SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
@@ -105,6 +138,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   s.seed = static_cast<unsigned>(private_nh.param("seed", static_cast<int>(sd.seed)));
   s.occupied_threshold = static_cast<std::int8_t>(std::clamp(
       private_nh.param("occupied_threshold", static_cast<int>(sd.occupied_threshold)), -1, 127));
+  loadLaserParams(private_nh, p);
   p.validate();
 
   use_sim_time_ = ros::Time::isSimTime() || nh.param("/use_sim_time", false);
@@ -119,6 +153,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   wheel_state_every_ = decimation(p.physics_rate, p.wheel_state_rate);
   ground_truth_every_ = decimation(p.physics_rate, p.ground_truth_rate);
   trail_every_ = decimation(p.physics_rate, p.trail_rate);
+  scan_every_ = decimation(p.physics_rate, p.laser.rate);
+  laser_ = std::make_unique<LaserScanner>(p.laser, s.seed);
+  for (const Obstacle& obstacle : p.obstacles)
+    simulation_->obstacles().add(obstacle);
 
   std::ostringstream log;
   log << "mode=" << p.mode << ", start (" << p.initial_pose.x << ", " << p.initial_pose.y << ", "
@@ -128,7 +166,11 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       << " V, encoder " << s.encoder.ticks_per_revolution << " ticks/rev noise " << s.encoder.noise
       << " rad/sqrt(rad), velocity_noise " << s.velocity_noise << " rad/s, seed " << s.seed << ", "
       << (use_sim_time_ ? "publishing /clock at real_time_factor " : "wall time, factor ")
-      << p.real_time_factor << "; " << describe(s.robot);
+      << p.real_time_factor << "; /scan in " << p.laser_frame << " at (" << p.laser_mount.x << ", "
+      << p.laser_mount.y << ", " << p.laser_mount.theta << "): " << p.laser.num_beams
+      << " beams over " << p.laser.fov << " rad, " << p.laser.range_min << "-" << p.laser.range_max
+      << " m, noise " << p.laser.range_noise << " m, " << p.physics_rate / scan_every_ << " Hz; "
+      << p.obstacles.size() << " unplanned obstacles; " << describe(s.robot);
   ROS_INFO("%s: %s", ros::this_node::getName().c_str(), log.str().c_str());
 
   if (use_sim_time_)
@@ -138,6 +180,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   collision_pub_ = private_nh.advertise<std_msgs::Bool>("collision", 1, true);
   trail_pub_ = private_nh.advertise<nav_msgs::Path>("trail", 1, true);
   map_sub_ = nh.subscribe("map", 1, &SimulatorNode::onMap, this);
+  scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 1);
+  obstacles_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>("obstacles", 1, true);
+  obstacle_updates_sub_ =
+      private_nh.subscribe("obstacle_updates", 10, &SimulatorNode::onObstacleUpdates, this);
   if (p.ideal())
   {
     // No driver in this mode: the simulator publishes what it would (odom, joint states).
@@ -160,6 +206,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     ROS_WARN("%s: the initial pose touches a wall", ros::this_node::getName().c_str());
   std_msgs::Bool collision;
   collision_pub_.publish(collision);
+  publishObstacles();
   timer_ = nh.createWallTimer(ros::WallDuration(dt_ / p.real_time_factor),
                               &SimulatorNode::onWallTick, this);
 }
@@ -234,6 +281,8 @@ void SimulatorNode::step()
   updateTrail();
   if (total_steps_ % trail_every_ == 0)
     trail_pub_.publish(trail_);
+  if (total_steps_ % scan_every_ == 0)
+    publishScan();
   if (!params_.ideal() && !odom_received_ && total_steps_ % ground_truth_every_ == 0)
     publishMapToOdom(time_, Pose2D());  // until the driver's odometry arrives, odom = start
 }
@@ -373,6 +422,48 @@ void SimulatorNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   {
     ROS_ERROR("%s: map ignored: %s", ros::this_node::getName().c_str(), error.what());
   }
+}
+
+void SimulatorNode::publishScan()
+{
+  const LaserScanParams& laser = params_.laser;
+  sensor_msgs::LaserScan scan;
+  scan.header.stamp = time_;
+  scan.header.frame_id = params_.laser_frame;
+  scan.angle_min = static_cast<float>(laser.angleMin());
+  scan.angle_increment = static_cast<float>(laser.angleIncrement());
+  scan.angle_max =
+      static_cast<float>(laser.angleMin() + (laser.num_beams - 1) * laser.angleIncrement());
+  scan.scan_time = static_cast<float>(scan_every_ * dt_);
+  scan.range_min = static_cast<float>(laser.range_min);
+  scan.range_max = static_cast<float>(laser.range_max);
+  // All beams of a scan at once: the robot moves < 1 cm within one scan at its top speed.
+  const Pose2D pose = composePoses(simulation_->pose(), params_.laser_mount);
+  scan.ranges = laser_->scan(pose, simulation_->hasMap() ? &simulation_->map() : nullptr,
+                             params_.simulation.occupied_threshold, simulation_->obstacles());
+  scan_pub_.publish(scan);
+}
+
+void SimulatorNode::publishObstacles()
+{
+  obstacles_pub_.publish(toObstacleMarkers(simulation_->obstacles(), params_.map_frame, time_));
+}
+
+void SimulatorNode::onObstacleUpdates(const visualization_msgs::MarkerArray::ConstPtr& msg)
+{
+  try
+  {
+    applyObstacleMarkers(*msg, params_.map_frame, simulation_->obstacles());
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("%s: obstacle update: %s", ros::this_node::getName().c_str(), error.what());
+  }
+  ROS_INFO("%s: %zu unplanned obstacles", ros::this_node::getName().c_str(),
+           simulation_->obstacles().all().size());
+  if (simulation_->collides(simulation_->pose()))
+    ROS_WARN("%s: an obstacle was put onto the robot", ros::this_node::getName().c_str());
+  publishObstacles();
 }
 
 void SimulatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg)

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "diff_drive_nav/core/dc_motor.h"
+#include "diff_drive_nav/core/obstacles.h"
 #include "diff_drive_nav/core/occupancy_grid.h"
 #include "diff_drive_nav/core/robot_params.h"
 #include "diff_drive_nav/core/types.h"
@@ -37,6 +38,12 @@ public:
   /// Sets the map that collisions are checked against (none until the first call).
   void setMap(const OccupancyGrid& map);
   bool hasMap() const { return has_map_; }
+  /// The map set by setMap (an empty grid before).
+  const OccupancyGrid& map() const { return map_; }
+
+  /// The unplanned obstacles: collisions are checked against them as against the walls.
+  ObstacleSet& obstacles() { return obstacles_; }
+  const ObstacleSet& obstacles() const { return obstacles_; }
 
   /// One physics step with both motor voltages held for dt: exact motor response, the wheel
   /// angle increments make the step's arc.
@@ -66,7 +73,7 @@ public:
   bool inCollision() const { return in_collision_; }
   /// Number of contacts so far (each start of a collision counts once).
   int contacts() const { return contacts_; }
-  /// True when the disc at this pose overlaps a wall of the map.
+  /// True when the disc at this pose overlaps a wall of the map or an unplanned obstacle.
   bool collides(const Pose2D& pose) const;
 
 private:
@@ -77,6 +84,7 @@ private:
   SimulationParams params_;
   OccupancyGrid map_;
   bool has_map_ = false;
+  ObstacleSet obstacles_;
   Pose2D pose_;
   Twist2D twist_;
   WheelSpeeds wheel_speeds_;

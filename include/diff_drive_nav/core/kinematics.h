@@ -49,4 +49,11 @@ constexpr double kStraightLineTurnThreshold = 1e-9;
 /// \return Pose at the end of the step
 Pose2D integrateUnicycle(const Pose2D& pose, const Twist2D& twist, double dt);
 
+/// A pose given in a frame, expressed in that frame's parent: frame * local (e.g. the laser's
+/// pose in the map from the robot's pose and the laser's mount on the robot).
+/// \param frame  Pose of the frame in the parent (x [m], y [m], theta [rad])
+/// \param local  Pose in the frame (x [m], y [m], theta [rad])
+/// \return The pose in the parent, heading wrapped to (-pi, pi]
+Pose2D composePoses(const Pose2D& frame, const Pose2D& local);
+
 }  // namespace diff_drive_nav

@@ -8,13 +8,16 @@
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <deque>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "diff_drive_nav/WheelCmd.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
+#include "diff_drive_nav/core/laser_scanner.h"
 
 namespace diff_drive_nav
 {
@@ -37,6 +40,12 @@ struct SimulatorParams
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
   SimulationParams simulation;  ///< Motors, encoders, noise, robot
+  LaserScanParams laser;        ///< The simulated /scan (~laser_* parameters)
+  /// Pose of laser_frame in base_frame (~laser_x [m], ~laser_y [m], ~laser_yaw [rad]); must
+  /// equal the URDF's laser_joint, which places the frame for everyone else.
+  Pose2D laser_mount{0.1, 0.0, 0.0};
+  std::string laser_frame = "laser_link";
+  std::vector<Obstacle> obstacles;  ///< ~obstacles: unplanned obstacles present from the start
 
   bool ideal() const { return mode == "ideal"; }
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
@@ -62,6 +71,9 @@ private:
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onObstacleUpdates(const visualization_msgs::MarkerArray::ConstPtr& msg);
+  void publishScan();
+  void publishObstacles();
   /// The true pose at (or nearest to) a stamp, from the recent history.
   Pose2D truePoseAt(const ros::Time& stamp) const;
 
@@ -77,6 +89,8 @@ private:
   int wheel_state_every_ = 1;
   int ground_truth_every_ = 1;
   int trail_every_ = 1;
+  int scan_every_ = 1;
+  std::unique_ptr<LaserScanner> laser_;
 
   WheelVoltages voltages_;
   ros::Time last_wheel_cmd_;
@@ -97,7 +111,8 @@ private:
 
   ros::Publisher clock_pub_, wheel_states_pub_, ground_truth_pub_, collision_pub_, trail_pub_;
   ros::Publisher odom_pub_, joint_states_pub_;  // ideal mode: stands in for the driver
-  ros::Subscriber wheel_cmd_sub_, cmd_vel_sub_, map_sub_, odom_sub_;
+  ros::Publisher scan_pub_, obstacles_pub_;
+  ros::Subscriber wheel_cmd_sub_, cmd_vel_sub_, map_sub_, odom_sub_, obstacle_updates_sub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::WallTimer timer_;
 };
