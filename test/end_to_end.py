@@ -5,7 +5,9 @@ Parameters (from the .test file):
   ~goals             list of [x, y, yaw]: each must be reached within the controller's
                      tolerances, at rest, in order
   ~unreachable_goal  [x, y, yaw] that cannot be reached: the robot must stay where it is
-Throughout, the simulator must report no collision. Every wait is bounded (Mission.go_to).
+Throughout, the simulator must report no collision, and the true pose must stay within the
+planner's safety margin (the clearance it keeps for tracking errors) of the trajectory's path.
+Every wait is bounded (Mission.go_to).
 """
 import unittest
 
@@ -22,6 +24,7 @@ class EndToEnd(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("end_to_end_test")
+        cls.safety_margin = rospy.get_param("/prm_planner/safety_margin")
         cls.mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
                               xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
                               yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
@@ -34,6 +37,7 @@ class EndToEnd(unittest.TestCase):
             self.assertTrue(result.planned, result.summary())
             self.assertTrue(result.reached, result.summary())
             self.assertTrue(result.at_rest, result.summary())
+            self.assertLess(result.max_trail_deviation, self.safety_margin, result.summary())
             self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
 
     def test_2_unreachable_goal_leaves_the_robot_still(self):

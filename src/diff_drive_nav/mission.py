@@ -36,6 +36,20 @@ def wrap(angle):
     return wrapped + 2.0 * math.pi if wrapped <= -math.pi else wrapped
 
 
+def distance_to_polyline(x, y, points):
+    """Distance [m] from (x, y) to the nearest point of a polyline [(x, y), ...]."""
+    if len(points) == 1:
+        return math.hypot(x - points[0][0], y - points[0][1])
+    best = float("inf")
+    for (ax, ay), (bx, by) in zip(points, points[1:]):
+        dx, dy = bx - ax, by - ay
+        length_squared = dx * dx + dy * dy
+        t = 0.0 if length_squared == 0.0 else ((x - ax) * dx + (y - ay) * dy) / length_squared
+        t = min(1.0, max(0.0, t))
+        best = min(best, math.hypot(x - (ax + t * dx), y - (ay + t * dy)))
+    return best
+
+
 def path_length(path):
     """Length [m] of a nav_msgs/Path's polyline."""
     points = [(p.pose.position.x, p.pose.position.y) for p in path.poses]
@@ -54,6 +68,7 @@ class GoalResult:
         self.position_error = float("nan")
         self.heading_error = float("nan")
         self.at_rest = False
+        self.max_trail_deviation = 0.0  # largest distance of the true pose from ~path [m]
         self.reason = ""
 
     def summary(self):
@@ -64,7 +79,8 @@ class GoalResult:
         return (f"{head}: plan {self.plan_length:.2f} m, "
                 f"{'reached' if self.reached else 'NOT reached'} in {self.time_to_goal:.1f} s, "
                 f"final error {1000.0 * self.position_error:.1f} mm / "
-                f"{math.degrees(self.heading_error):.2f} deg"
+                f"{math.degrees(self.heading_error):.2f} deg, "
+                f"trail within {1000.0 * self.max_trail_deviation:.1f} mm of the trajectory"
                 + ("" if self.reached else f" ({self.reason})"))
 
 
@@ -81,6 +97,8 @@ class Mission:
         self._plan_received = None
         self._state = None
         self._planner_has_map = False
+        self._trajectory_points = []
+        self._max_deviation = 0.0
         self.collisions = 0
         self.collided = False
         self._goal_publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1,
@@ -90,12 +108,21 @@ class Mission:
         rospy.Subscriber("/controller/state", ControllerState, self._on_state)
         rospy.Subscriber("/simulator/collision", Bool, self._on_collision)
         rospy.Subscriber("/prm_planner/inflated_map", OccupancyGrid, self._on_inflated_map)
+        rospy.Subscriber("/trajectory_generator/path", Path, self._on_trajectory_path)
 
     # --- callbacks -------------------------------------------------------------------------
     def _on_truth(self, msg):
         with self._lock:
             self._truth = msg
+            if self._trajectory_points:
+                p = msg.pose.pose.position
+                deviation = distance_to_polyline(p.x, p.y, self._trajectory_points)
+                self._max_deviation = max(self._max_deviation, deviation)
             self._lock.notify_all()
+
+    def _on_trajectory_path(self, msg):
+        with self._lock:
+            self._trajectory_points = [(q.pose.position.x, q.pose.position.y) for q in msg.poses]
 
     def _on_plan(self, msg):
         with self._lock:
@@ -167,6 +194,9 @@ class Mission:
     def go_to(self, x, y, yaw):
         """Sends one goal and waits (bounded) for the plan and the arrival; returns GoalResult."""
         result = GoalResult((x, y, yaw))
+        with self._lock:
+            self._trajectory_points = []
+            self._max_deviation = 0.0
         sent = self.send_goal(x, y, yaw)
         if not self._wait_for(lambda: self._plan_received is not None and self._plan_received >= sent,
                               PLAN_TIMEOUT):
@@ -193,6 +223,7 @@ class Mission:
         with self._lock:
             result.position_error, result.heading_error = self._errors(result.goal)
             result.at_rest = self._truth_at_rest()
+            result.max_trail_deviation = self._max_deviation
         if not result.reached:
             result.reason = f"not within tolerance and at rest after {budget:.0f} s"
         return result
