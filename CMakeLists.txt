@@ -78,6 +78,7 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scanner.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/obstacle_guard.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -170,12 +171,15 @@ add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
 set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
 target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 install(TARGETS ${PROJECT_NAME}_plan_map RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR (bench/; measures, asserts
-# nothing; not installed). Run: bench_planner <the shared/benchmark folder>.
+# bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR; with --suite every map against
+# grid A* and OMPL's stock PRM (bench/; measures, asserts nothing; not installed).
+# Run: bench_planner <the shared/benchmark folder> [--suite]; scripts/bench runs it.
 #catkin_lint: ignore_once missing_install_target
-add_executable(${PROJECT_NAME}_bench_planner bench/bench_planner.cpp)
+add_executable(${PROJECT_NAME}_bench_planner bench/bench_planner.cpp bench/planner_suite.cpp)
 set_target_properties(${PROJECT_NAME}_bench_planner PROPERTIES OUTPUT_NAME bench_planner PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
+target_include_directories(${PROJECT_NAME}_bench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${PROJECT_NAME}_io
+  ${OMPL_LIBRARIES})
 
 # trajectory_generator (issue: trajectory generator)
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
@@ -282,6 +286,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_obstacles
     test/gtest_main.cpp
     test/test_laser_scanner.cpp
+    test/test_obstacle_guard.cpp
   )
   target_link_libraries(test_obstacles ${PROJECT_NAME}_core)
 

@@ -9,6 +9,8 @@
 //   3. compute time per control cycle.
 // Errors are also printed as the ratio motors / ideal, compute time against a bare evaluation
 // of the tracking law. Measures only; asserts nothing.
+// Usage: bench_controller [--csv DIR]   (also controller_goals.csv, one row per run, and
+// controller_figure8.csv, the tracked path and its error against time; see bench_csv.h)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "../test/reference_curves.h"
+#include "bench_csv.h"
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/control_laws.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
@@ -104,7 +107,7 @@ struct GoalFigures
   int runs = 0;
 };
 
-GoalFigures goalRuns(Plant plant, ControlMode mode)
+GoalFigures goalRuns(Plant plant, ControlMode mode, std::ostream& csv)
 {
   constexpr int kRuns = 100;
   constexpr double kTimeout = 60.0;  // [s] simulated
@@ -138,6 +141,8 @@ GoalFigures goalRuns(Plant plant, ControlMode mode)
     positions.push_back(position_error);
     headings.push_back(heading_error);
     times.push_back(reached_at >= 0.0 ? reached_at : kTimeout);
+    csv << toString(mode) << ',' << name(plant) << ',' << run << ',' << position_error << ','
+        << heading_error << ',' << times.back() << '\n';
     if (reached_at >= 0.0 && position_error < params.xy_tolerance &&
         heading_error < params.yaw_tolerance)
       ++figures.within_tolerance;
@@ -158,7 +163,7 @@ struct TrackingFigures
   double start_max = 0.0;       // first lap, including the start from rest [m]
 };
 
-TrackingFigures figureEight(Plant plant)
+TrackingFigures figureEight(Plant plant, std::ostream& csv)
 {
   constexpr int kLaps = 3;
   const FigureEightReference probe(1.5, 0.5, 1.0);
@@ -174,6 +179,9 @@ TrackingFigures figureEight(Plant plant)
   {
     const ControllerOutput output = controller.update(robot.pose(), t);
     const double error = std::hypot(output.tracking.e1, output.tracking.e2);
+    const Pose2D goal = reference->at(t).pose;
+    csv << name(plant) << ',' << t << ',' << goal.x << ',' << goal.y << ',' << robot.pose().x << ','
+        << robot.pose().y << ',' << error << '\n';
     if (t < period)
     {
       figures.start_max = std::max(figures.start_max, error);
@@ -248,7 +256,7 @@ void computeTime()
               point_ns, point_ns / law_ns, 100.0 * point_ns * 1e-9 / kControlPeriod);
 }
 
-void goalFigures()
+void goalFigures(std::ostream& csv)
 {
   std::printf("1. Goals from 100 random start poses (0.5..3 m away, any heading; seed 42)\n");
   std::printf(
@@ -256,10 +264,10 @@ void goalFigures()
       "   in tol   pos max ratio motors/ideal\n");
   for (const ControlMode mode : {ControlMode::kPointToPoint, ControlMode::kLyapunov})
   {
-    const GoalFigures ideal = goalRuns(Plant::kIdeal, mode);
+    const GoalFigures ideal = goalRuns(Plant::kIdeal, mode, csv);
     for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
     {
-      const GoalFigures f = plant == Plant::kIdeal ? ideal : goalRuns(plant, mode);
+      const GoalFigures f = plant == Plant::kIdeal ? ideal : goalRuns(plant, mode, csv);
       std::printf(
           "   %-14s %s %7.2f mm %6.2f mm %6.3f deg %6.3f deg %5.1f s %5.1f s %4d/%d  %6.2f\n",
           toString(mode).c_str(), name(plant), 1e3 * f.max_position, 1e3 * f.median_position,
@@ -269,13 +277,13 @@ void goalFigures()
   }
 }
 
-void trackingFigures()
+void trackingFigures(std::ostream& csv)
 {
   std::printf(
       "\n2. Tracking a figure-8 (1.5 m x 1.5 m lobes, 0.5 m/s peak), 3 laps from rest on "
       "the reference\n");
-  const TrackingFigures ideal = figureEight(Plant::kIdeal);
-  const TrackingFigures motors = figureEight(Plant::kMotors);
+  const TrackingFigures ideal = figureEight(Plant::kIdeal, csv);
+  const TrackingFigures motors = figureEight(Plant::kMotors, csv);
   for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
   {
     const TrackingFigures& f = plant == Plant::kIdeal ? ideal : motors;
@@ -289,10 +297,14 @@ void trackingFigures()
 }  // namespace
 }  // namespace diff_drive_nav
 
-int main()
+int main(int argc, char** argv)
 {
-  diff_drive_nav::goalFigures();
-  diff_drive_nav::trackingFigures();
+  const diff_drive_nav::CsvOutput csv(argc, argv);
+  std::ofstream goals_csv =
+      csv.open("controller_goals", "mode,plant,run,position_error,heading_error,time");
+  std::ofstream figure8_csv = csv.open("controller_figure8", "plant,t,ref_x,ref_y,x,y,error");
+  diff_drive_nav::goalFigures(goals_csv);
+  diff_drive_nav::trackingFigures(figure8_csv);
   diff_drive_nav::computeTime();
   return 0;
 }

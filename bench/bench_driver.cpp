@@ -6,13 +6,15 @@
 //      Rise time (10-90 %), 2 % settling time, overshoot; also with 5 ms of extra latency.
 //   2. Odometry drift against the truth over a 20 m drive with the default encoder model
 //      (4096 ticks/rev, random-walk error 0.005 rad/sqrt(rad)), over many seeds.
-// Run: bench_driver
+// Run: bench_driver [--csv DIR]   (also driver_step.csv, the step responses against time, and
+// driver_drift.csv, the odometry error every metre of every run; see bench_csv.h)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <deque>
 #include <vector>
 
+#include "bench_csv.h"
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/dc_motor.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
@@ -36,7 +38,9 @@ struct StepFigures
 };
 
 /// A wheel step with the latency as a delay of whole physics steps on the command.
-StepFigures wheelStepDelayed(double setpoint, int delay_steps, double duration = 1.0)
+/// Writes the speed at every physics step to trace (setpoint, latency [s], t [s], speed).
+StepFigures wheelStepDelayed(double setpoint, int delay_steps, std::ostream& trace,
+                             double duration = 1.0)
 {
   const DcMotorParams motor;
   PiController pi{PiParams()};
@@ -56,6 +60,7 @@ StepFigures wheelStepDelayed(double setpoint, int delay_steps, double duration =
     line.pop_front();
     speed = stepMotor(motor, speed, voltage, kPhysicsDt).speed;
     const double t = (k + 1) * kPhysicsDt;
+    trace << setpoint << ',' << delay_steps * kPhysicsDt << ',' << t << ',' << speed << '\n';
     if (std::isnan(t10) && speed >= 0.1 * setpoint)
       t10 = t;
     if (std::isnan(t90) && speed >= 0.9 * setpoint)
@@ -77,8 +82,10 @@ struct Drift
 };
 
 /// Drives the closed loop (PI driver + simulated robot) with the twist until the true travel
-/// reaches distance, then stops; compares the wheel odometry with the truth.
-Drift drive(const Twist2D& twist, double distance, unsigned seed, const EncoderParams& encoder)
+/// reaches distance, then stops; compares the wheel odometry with the truth. Writes the position
+/// error every metre of travel to trace (case, seed, travel [m], error [m]).
+Drift drive(const Twist2D& twist, double distance, unsigned seed, const EncoderParams& encoder,
+            std::ostream& trace, const char* name)
 {
   SimulationParams params;
   params.encoder = encoder;
@@ -103,7 +110,12 @@ Drift drive(const Twist2D& twist, double distance, unsigned seed, const EncoderP
       voltages =
           controller.update(stopping ? Twist2D() : twist, sampled, kControlEvery * kPhysicsDt);
     robot.stepMotors(voltages, kPhysicsDt);
+    const double before = travel;
     travel += std::hypot(robot.pose().x - last.x, robot.pose().y - last.y);
+    if (std::floor(travel) > std::floor(before))
+      trace << '"' << name << "\"," << seed << ',' << travel << ','
+            << std::hypot(odometry.pose().x - robot.pose().x, odometry.pose().y - robot.pose().y)
+            << '\n';
     last = robot.pose();
     if (stopping && std::abs(robot.wheelSpeeds().right) < 1e-4 &&
         std::abs(robot.wheelSpeeds().left) < 1e-4 && k % kEncoderEvery == 1)
@@ -118,13 +130,14 @@ Drift drive(const Twist2D& twist, double distance, unsigned seed, const EncoderP
   return drift;
 }
 
-void printDrift(const char* name, const Twist2D& twist, const EncoderParams& encoder, int seeds)
+void printDrift(const char* name, const Twist2D& twist, const EncoderParams& encoder, int seeds,
+                std::ostream& trace)
 {
   std::vector<double> positions, headings;
   double travel = 0.0;
   for (int seed = 1; seed <= seeds; ++seed)
   {
-    const Drift drift = drive(twist, 20.0, static_cast<unsigned>(seed), encoder);
+    const Drift drift = drive(twist, 20.0, static_cast<unsigned>(seed), encoder, trace, name);
     positions.push_back(drift.position);
     headings.push_back(drift.heading);
     travel = drift.travel;
@@ -145,8 +158,11 @@ void printDrift(const char* name, const Twist2D& twist, const EncoderParams& enc
 }
 }  // namespace
 
-int main()
+int main(int argc, char** argv)
 {
+  const CsvOutput csv(argc, argv);
+  std::ofstream step_csv = csv.open("driver_step", "setpoint,latency,t,speed");
+  std::ofstream drift_csv = csv.open("driver_drift", "case,seed,travel,position_error");
   const PiParams pi;
   const DcMotorParams motor;
   std::printf(
@@ -162,7 +178,7 @@ int main()
   {
     for (const double setpoint : {2.0, 5.0, 7.0, 10.0, 15.0})
     {
-      const StepFigures f = wheelStepDelayed(setpoint, delay);
+      const StepFigures f = wheelStepDelayed(setpoint, delay, step_csv);
       const bool saturates = pi.kp * setpoint > motor.max_voltage;
       std::printf(
           "  step 0 -> %4.1f rad/s (v %.2f m/s)%s, latency %.1f ms: rise %.3f s, "
@@ -176,9 +192,9 @@ int main()
   const EncoderParams defaults;
   EncoderParams quantised_only = defaults;
   quantised_only.noise = 0.0;
-  printDrift("straight, 0.4 m/s, default noise", {0.4, 0.0}, defaults, 50);
-  printDrift("circle R 1 m, 0.4 m/s, default noise", {0.4, 0.4}, defaults, 50);
-  printDrift("straight, 0.4 m/s, quantisation only", {0.4, 0.0}, quantised_only, 1);
-  printDrift("circle R 1 m, quantisation only", {0.4, 0.4}, quantised_only, 1);
+  printDrift("straight, 0.4 m/s, default noise", {0.4, 0.0}, defaults, 50, drift_csv);
+  printDrift("circle R 1 m, 0.4 m/s, default noise", {0.4, 0.4}, defaults, 50, drift_csv);
+  printDrift("straight, 0.4 m/s, quantisation only", {0.4, 0.0}, quantised_only, 1, drift_csv);
+  printDrift("circle R 1 m, quantisation only", {0.4, 0.4}, quantised_only, 1, drift_csv);
   return 0;
 }

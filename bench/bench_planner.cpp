@@ -1,9 +1,17 @@
-// bench_planner: the PRM on the Moving AI map AR0500SR with a point robot (radius 0), against
-// the optimal any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run
-// on the same queries, an 8-connected grid A* as the time and length baseline. Measures and
-// prints; asserts nothing.
+// bench_planner: measures and prints; asserts nothing. Two modes:
+//
 //   bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] [max_simplify_rounds]
-// BENCHMARK_DIR is the third-party folder with movingai/ (see CMake's
+// the PRM on the Moving AI map AR0500SR with a point robot (radius 0), against the optimal
+// any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run on the same
+// queries, an 8-connected grid A* as the time and length baseline.
+//
+//   bench_planner BENCHMARK_DIR --suite [--quick] [--csv DIR]
+// every Moving AI map with a fixed subset of its .scen queries (point robot) and the three
+// map_server maps with sampled queries (default robot): the PRM, grid A* and OMPL's stock
+// og::PRM (default settings, a time budget per query) on the same queries; per-query rows in
+// DIR/planner_queries.csv, roadmap build times in DIR/planner_roadmaps.csv (see suite below).
+//
+// BENCHMARK_DIR is the third-party folder with movingai/ and mapserver/ (see CMake's
 // benchmark_dir).
 #include <algorithm>
 #include <chrono>
@@ -18,8 +26,11 @@
 #include <string>
 #include <vector>
 
+#include "bench_csv.h"
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/planning/prm_planner.h"
+#include "grid_astar.h"
+#include "planner_suite.h"
 
 namespace diff_drive_nav
 {
@@ -68,54 +79,6 @@ std::vector<Query> readQueries(const std::string& scen_path, const std::string& 
   return queries;
 }
 
-/// The 8-connected grid A* of the Moving AI octile convention (no corner cutting), from cell
-/// centre to cell centre; returns the path length [cells] or infinity.
-double gridAStar(const OccupancyGrid& grid, CellIndex start, CellIndex goal)
-{
-  const int width = grid.width();
-  const auto free = [&](int col, int row) {
-    return grid.contains({col, row}) && grid.at({col, row}) == kFreeCell;
-  };
-  const auto octile = [&](int col, int row)
-  {
-    const double dx = std::abs(col - goal.col), dy = std::abs(row - goal.row);
-    return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
-  };
-  std::vector<double> cost(grid.data().size(), std::numeric_limits<double>::infinity());
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  cost[grid.index(start)] = 0.0;
-  open.push({octile(start.col, start.row), grid.index(start)});
-  while (!open.empty())
-  {
-    const auto [priority, index] = open.top();
-    open.pop();
-    const int col = index % width, row = index / width;
-    if (col == goal.col && row == goal.row)
-      return cost[index];
-    if (priority > cost[index] + octile(col, row))
-      continue;
-    for (int dy = -1; dy <= 1; ++dy)
-    {
-      for (int dx = -1; dx <= 1; ++dx)
-      {
-        if ((dx == 0 && dy == 0) || !free(col + dx, row + dy))
-          continue;
-        if (dx != 0 && dy != 0 && (!free(col + dx, row) || !free(col, row + dy)))
-          continue;  // no corner cutting
-        const int next = (row + dy) * width + col + dx;
-        const double next_cost = cost[index] + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
-        if (next_cost < cost[next])
-        {
-          cost[next] = next_cost;
-          open.push({next_cost + octile(col + dx, row + dy), next});
-        }
-      }
-    }
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 double median(std::vector<double> values)
 {
   if (values.empty())
@@ -130,14 +93,8 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
   return std::chrono::duration<double>(b - a).count();
 }
 
-int run(int argc, char** argv)
+int runAnya(int argc, char** argv)
 {
-  if (argc < 2)
-  {
-    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
-                 "[max_simplify_rounds]\n";
-    return 1;
-  }
   const std::string folder = std::string(argv[1]) + "/movingai/";
   PrmParams params;
   params.num_samples = argc > 2 ? std::stoi(argv[2]) : 2000;
@@ -234,6 +191,24 @@ int run(int argc, char** argv)
             << *std::max_element(astar_octile_errors.begin(), astar_octile_errors.end()) << ")\n"
             << "  median query           " << astar_query * 1e3 << " ms\n"
             << "ratio: median A* query / median PRM query = " << astar_query / prm_query << "\n";
+  return 0;
+}
+
+int run(int argc, char** argv)
+{
+  const CsvOutput csv(argc, argv);
+  const bool suite = takeFlag(argc, argv, "--suite");
+  const bool quick = takeFlag(argc, argv, "--quick");
+  if (argc < 2)
+  {
+    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
+                 "[max_simplify_rounds]\n"
+                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--csv DIR]\n";
+    return 1;
+  }
+  if (!suite)
+    return runAnya(argc, argv);
+  runSuite(argv[1], quick ? SuiteSize::quick() : SuiteSize::full(), csv);
   return 0;
 }
 }  // namespace

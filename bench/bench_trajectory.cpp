@@ -1,12 +1,14 @@
 // The trajectory generator's figures (measures, asserts nothing):
 //  1. solve time of the clamped spline (fixed knot times) and of the whole time allocation for
-//     10, 100, 10^4 and 10^5 waypoints, per waypoint and as a ratio to the 10-waypoint run
+//     10, 100, 1000, 10^4 and 10^5 waypoints, per waypoint and as a ratio to the 10-waypoint run
 //     (a ratio near 1 means linear in n);
 //  2. on PRM plans of the default map: the trajectory's total time against the lower bound
 //     path_length / max_linear_speed, with the corner check on the planner's inflated map, and
 //     against the baseline allocation (times proportional to the segment lengths, all scaled by
 //     one factor until every limit holds).
-// Usage: bench_trajectory [map.yaml]   (default: the package's maps/default.yaml)
+// Usage: bench_trajectory [map.yaml] [--csv DIR] [--quick]   (default: the package's
+// maps/default.yaml; --csv: also trajectory_solve.csv and trajectory_totals.csv in DIR, see
+// bench_csv.h; --quick: solve times up to 10^4 waypoints)
 #include <malloc.h>
 #include <algorithm>
 
@@ -18,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_csv.h"
 #include "diff_drive_nav/core/corner_check.h"
 #include "diff_drive_nav/core/time_allocation.h"
 #include "diff_drive_nav/io/map_loader.h"
@@ -95,15 +98,18 @@ double uniformlyScaledDuration(const std::vector<Eigen::Vector2d>& path,
   return unscaled.duration() * std::max(1.0, requiredStretch(trajectoryPeaks(unscaled), limits));
 }
 
-void benchSolveTimes()
+/// quick: up to 10^4 waypoints (the 10^5 allocation alone takes about a minute here).
+void benchSolveTimes(std::ostream& csv, bool quick)
 {
   const TrajectoryLimits limits;
   std::printf("1. Solve time (clamped spline, fixed knot times; and full time allocation)\n");
   std::printf("%10s %14s %12s %10s %16s %12s %10s\n", "waypoints", "spline [us]", "ns/waypoint",
               "ratio", "allocation [ms]", "ns/waypoint", "ratio");
   double spline_baseline = 0.0, allocation_baseline = 0.0;
-  for (std::size_t count : {10u, 100u, 10000u, 100000u})
+  for (std::size_t count : {10u, 100u, 1000u, 10000u, 100000u})
   {
+    if (quick && count > 10000u)
+      break;
     const std::vector<Eigen::Vector2d> path = prmLikePath(count, 3);
     std::vector<double> knots = {0.0};
     for (std::size_t i = 1; i < path.size(); ++i)
@@ -120,10 +126,18 @@ void benchSolveTimes()
     std::printf("%10zu %14.1f %12.1f %10.2f %16.2f %12.0f %10.2f\n", count, spline * 1e6,
                 spline_per * 1e9, spline_per / spline_baseline, allocation * 1e3,
                 allocation_per * 1e9, allocation_per / allocation_baseline);
+    csv << count << ',' << spline << ',' << allocation << '\n';
   }
 }
 
-void benchSyntheticPaths()
+/// One row of trajectory_totals.csv: the duration against its bound and the baseline.
+void writeTotal(std::ostream& csv, const char* source, double length, double bound, double duration,
+                double uniform)
+{
+  csv << source << ',' << length << ',' << bound << ',' << duration << ',' << uniform << '\n';
+}
+
+void benchSyntheticPaths(std::ostream& csv)
 {
   const TrajectoryLimits limits;
   std::printf("\n3. Synthetic PRM-like paths of 25 points (turns up to 120 degrees)\n");
@@ -139,6 +153,7 @@ void benchSyntheticPaths()
     const double uniform = uniformlyScaledDuration(path, limits);
     ratio_sum += duration / bound;
     uniform_ratio_sum += duration / uniform;
+    writeTotal(csv, "synthetic", polylineLength(path), bound, duration, uniform);
     std::printf("%5u %10.2f %8.2f %8.2f %12.2f %10.2f\n", seed, polylineLength(path), duration,
                 duration / bound, uniform, duration / uniform);
   }
@@ -146,7 +161,7 @@ void benchSyntheticPaths()
               ratio_sum / seeds, uniform_ratio_sum / seeds);
 }
 
-void benchPlannerPaths(const std::string& map_file)
+void benchPlannerPaths(const std::string& map_file, std::ostream& csv)
 {
   const OccupancyGrid map = loadAnyMap(map_file);
   InflationParams inflation;
@@ -189,6 +204,7 @@ void benchPlannerPaths(const std::string& map_file)
     ratio_sum += ratio;
     uniform_ratio_sum += fit.trajectory.duration() / uniform;
     ++plans;
+    writeTotal(csv, "prm", polylineLength(waypoints), bound, fit.trajectory.duration(), uniform);
     std::printf("%5d %7zu %10.2f %11.2f %8.2f %8.2f %12.2f %10.2f %9zu %10zu\n", plans,
                 waypoints.size(), polylineLength(waypoints), bound, fit.trajectory.duration(),
                 ratio, uniform, fit.trajectory.duration() / uniform, fit.inserted_waypoints,
@@ -207,17 +223,20 @@ int main(int argc, char** argv)
   // more than the solve itself and would hide how the algorithm scales.
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  benchSolveTimes();
+  const CsvOutput csv(argc, argv);
+  std::ofstream solve_csv = csv.open("trajectory_solve", "waypoints,spline_time,allocation_time");
+  std::ofstream totals_csv = csv.open("trajectory_totals", "source,length,bound,duration,uniform");
+  benchSolveTimes(solve_csv, takeFlag(argc, argv, "--quick"));
   const std::string map_file =
       argc > 1 ? argv[1] : std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml";
   try
   {
-    benchPlannerPaths(map_file);
+    benchPlannerPaths(map_file, totals_csv);
   }
   catch (const std::exception& error)
   {
     std::fprintf(stderr, "bench_trajectory: planner paths skipped: %s\n", error.what());
   }
-  benchSyntheticPaths();
+  benchSyntheticPaths(totals_csv);
   return 0;
 }

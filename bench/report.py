@@ -1,0 +1,588 @@
+#!/usr/bin/env python3
+"""Writes BENCHMARKS.md and the plots under docs/bench/ from what scripts/bench measured.
+
+    bench/report.py --raw DIR --markdown BENCHMARKS.md --plots docs/bench [--quick]
+
+DIR holds each benchmark's printed output (NAME.txt), its wall time (NAME.time) and the CSV
+tables the benchmarks write with --csv (see bench/bench_csv.h). Every figure here is a ratio or
+a distribution against a baseline measured in the same run; raw times come with the machine.
+"""
+import argparse
+import collections
+import csv
+import datetime
+import math
+import os
+import platform
+import statistics
+import subprocess
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+
+REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PLANNERS = collections.OrderedDict([
+    ("prm", "PRM (this package)"),
+    ("ompl", "OMPL og::PRM, stock"),
+    ("astar", "grid A* (octile)"),
+])
+SOURCES = "Maps: Moving AI Lab grid benchmarks (Sturtevant 2012, ODC-By), ROBOTIS turtlebot3 " \
+          "(Apache-2.0), Willow Garage via turtlebot_apps (BSD), navigation2 depot " \
+          "(Apache-2.0); any-angle optima from Anya. Origins: ../shared/benchmark/SOURCES.tsv."
+
+
+# ---------------------------------------------------------------------------------- inputs
+
+def read_csv(raw, name):
+    path = os.path.join(raw, name + ".csv")
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as stream:
+        return [{k: v.strip() for k, v in row.items()} for row in csv.DictReader(stream)]
+
+
+def read_text(raw, name):
+    path = os.path.join(raw, name + ".txt")
+    if not os.path.exists(path):
+        return "(not run)"
+    with open(path) as stream:
+        text = stream.read().rstrip()
+    # No path of this machine in the report.
+    return text.replace(os.path.join(raw, "..", "ws_release", "src", "diff_drive_nav"), ".") \
+        .replace(os.path.realpath(os.path.join(raw, "..", "ws_release", "src", "diff_drive_nav")),
+                 ".").replace(REPO_ROOT, ".")
+
+
+def wall_time(raw, name):
+    path = os.path.join(raw, name + ".time")
+    return int(open(path).read()) if os.path.exists(path) else None
+
+
+def machine():
+    model = "unknown CPU"
+    with open("/proc/cpuinfo") as stream:
+        for line in stream:
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    memory = ""
+    with open("/proc/meminfo") as stream:
+        kib = int(stream.readline().split()[1])
+        memory = f", {kib / 2**20:.0f} GiB RAM"
+    return f"{os.cpu_count()} cores (`nproc`), {model}{memory}, {platform.system()} " \
+           f"{platform.release()}, shared with other work"
+
+
+def commit():
+    return subprocess.run(["git", "-C", REPO_ROOT, "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True).stdout.strip() or "unknown"
+
+
+# --------------------------------------------------------------------------------- helpers
+
+def median(values):
+    return statistics.median(values) if values else float("nan")
+
+
+def percentile(values, fraction):
+    if not values:
+        return float("nan")
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(fraction * len(ordered)))]
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def fmt(value, digits=3):
+    return "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) \
+        else f"{value:.{digits}f}"
+
+
+def save(figure, plots, name):
+    figure.tight_layout()
+    figure.savefig(os.path.join(plots, name), dpi=100)
+    plt.close(figure)
+    return f"![{name}](docs/bench/{name})"
+
+
+def code_block(text):
+    return "```\n" + text + "\n```"
+
+
+# --------------------------------------------------------------------------------- planner
+
+class PlannerFigures:
+    """The suite's per-query rows, grouped: rows[map][planner] -> list of rows."""
+
+    def __init__(self, raw):
+        self.rows = collections.OrderedDict()
+        for row in read_csv(raw, "planner_queries"):
+            self.rows.setdefault(row["map"], collections.defaultdict(list))[row["planner"]] \
+                .append(row)
+        self.roadmaps = {(r["map"], r["planner"]): r for r in read_csv(raw, "planner_roadmaps")}
+
+    def queries(self, planner, maps=None):
+        return [row for name, by_planner in self.rows.items() if maps is None or name in maps
+                for row in by_planner[planner]]
+
+    @staticmethod
+    def ratios(rows, reference):
+        return [float(r["length"]) / float(r[reference]) for r in rows
+                if r["success"] == "1" and float(r[reference]) > 0.0]
+
+    @staticmethod
+    def success(rows):
+        return sum(r["success"] == "1" for r in rows), len(rows)
+
+    @staticmethod
+    def times(rows):
+        return [float(r["time"]) for r in rows]
+
+
+def planner_section(raw, plots):
+    figures = PlannerFigures(raw)
+    if not figures.rows:
+        return "## Planner\n\n(not run)\n", []
+    rows = []
+    for name, by_planner in figures.rows.items():
+        source = by_planner["astar"][0]["source"]
+        build = figures.roadmaps.get((name, "prm"), {})
+        cells = [name, source, len(by_planner["astar"])]
+        for planner in ("prm", "ompl"):
+            solved, sent = figures.success(by_planner[planner])
+            cells += [f"{100.0 * solved / sent:.0f} %",
+                      fmt(median(figures.ratios(by_planner[planner], "astar_length")))]
+        cells += [fmt(1e3 * float(build.get("build_time", "nan")), 1)]
+        cells += [fmt(1e3 * median(figures.times(by_planner[p])), 2) for p in PLANNERS]
+        rows.append(cells)
+    per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "OMPL solved",
+                     "OMPL len / A*", "PRM build [ms]", "PRM query [ms]", "OMPL query [ms]",
+                     "A* query [ms]"], rows)
+    anya_rows = []
+    for planner, label in PLANNERS.items():
+        ratios = figures.ratios(figures.queries(planner), "anya")
+        if ratios:
+            anya_rows.append([label, len(ratios), fmt(median(ratios)),
+                              fmt(percentile(ratios, 0.9)), fmt(max(ratios))])
+    anya = table(["planner", "queries", "median", "90th percentile", "worst"], anya_rows)
+    images = [plot_planner_ratios(figures, plots), plot_planner_times(figures, plots)]
+    text = f"""## Planner
+
+Command: `bench_planner ../shared/benchmark --suite` (scripts/bench adds `--csv`, and `--quick`
+in a quick run). The same queries go to the three planners, in one process, one after the
+other:
+
+- **PRM**: this package's `PrmPlanner`, one roadmap per map built once (the build time below)
+  and reused; shortcut on. Moving AI maps: point robot on the raw grid, 2000 samples, 15
+  neighbours; map_server maps: the defaults of `config/` (robot_radius 0.20 m + 0.03 m margin,
+  500 samples).
+- **OMPL og::PRM, stock**: default settings, one roadmap per map kept across the queries
+  (`clearQuery`), stopped at its first solution or at its time budget per query; it uses the
+  package's state and segment checks, so all planners see the same obstacles. No path
+  simplification (stock).
+- **grid A\\***: 8-connected, octile costs, no corner cutting, on the same configuration space;
+  its length is the octile optimum (on Moving AI maps it equals the `.scen` optimum, checked
+  per query in the CSV).
+
+Queries: on each Moving AI map a fixed subset of its solvable `.scen` lines, evenly spaced over
+the file (all buckets); on each map_server map start/goal pairs drawn from the free cells of
+the inflated map with a fixed seed, kept when A* connects them. Lengths are over the octile
+optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
+machine above.
+
+{per_map}
+
+On AR0500SR the points are Anya's cell corners and the length is also compared with the
+optimal any-angle length (`results/anya_AR0500SR_result.csv`, point robot, zero clearance):
+
+{anya}
+
+{images[0]}
+
+{images[1]}
+
+The original AR0500SR figures (`bench_planner ../shared/benchmark`, 2000 samples, all 200
+queries, with and without the shortcut):
+
+{code_block(read_text(raw, "planner_anya"))}
+
+Suite log:
+
+{code_block(read_text(raw, "planner_suite"))}
+"""
+    return text, headline_planner(figures)
+
+
+def plot_planner_ratios(figures, plots):
+    figure, axis = plt.subplots(figsize=(9, 4.5))
+    data = [figures.ratios(figures.queries(p), "astar_length") for p in PLANNERS]
+    axis.boxplot(data, labels=list(PLANNERS.values()), whis=(5, 95), showfliers=True)
+    axis.axhline(1.0, color="grey", linestyle=":")
+    axis.set_ylabel("path length / octile optimum (grid A*)")
+    axis.set_title("Length ratio per planner, all maps, solved queries (whiskers 5-95 %)")
+    return save(figure, plots, "planner_length_ratio.png")
+
+
+def plot_planner_times(figures, plots):
+    figure, axis = plt.subplots(figsize=(9, 4.5))
+    data = [[1e3 * t for t in figures.times(figures.queries(p))] for p in PLANNERS]
+    axis.boxplot(data, labels=list(PLANNERS.values()), whis=(5, 95))
+    axis.set_yscale("log")
+    axis.set_ylabel("time per query [ms]")
+    axis.set_title("Time per query per planner, all maps (PRM: on the built roadmap)")
+    return save(figure, plots, "planner_query_time.png")
+
+
+def headline_planner(figures):
+    prm, ompl, astar = (figures.queries(p) for p in ("prm", "ompl", "astar"))
+    prm_solved, sent = figures.success(prm)
+    ompl_solved, _ = figures.success(ompl)
+    anya = figures.ratios(prm, "anya")
+    speedup = median(figures.times(astar)) / median(figures.times(prm))
+    return [
+        ["Planner: queries solved, all 10 maps", f"{prm_solved} / {sent}",
+         f"OMPL stock PRM: {ompl_solved} / {sent}"],
+        ["Planner: median length / octile optimum",
+         fmt(median(figures.ratios(prm, "astar_length"))),
+         f"OMPL stock PRM: {fmt(median(figures.ratios(ompl, 'astar_length')))}"],
+        ["Planner: median length / any-angle optimum (AR0500SR)", fmt(median(anya)),
+         f"grid A*: {fmt(median(figures.ratios(astar, 'anya')))}"],
+        ["Planner: median query time, ratio grid A* / PRM", f"{speedup:.1f}x",
+         f"PRM {fmt(1e3 * median(figures.times(prm)), 2)} ms, A* "
+         f"{fmt(1e3 * median(figures.times(astar)), 2)} ms"],
+    ]
+
+
+# ------------------------------------------------------------------------------ trajectory
+
+def trajectory_section(raw, plots):
+    solve = read_csv(raw, "trajectory_solve")
+    totals = read_csv(raw, "trajectory_totals")
+    images, headline = [], []
+    if solve:
+        images.append(plot_trajectory_solve(solve, plots))
+    if totals:
+        images.append(plot_trajectory_totals(totals, plots))
+        ratios = [float(r["duration"]) / float(r["bound"]) for r in totals]
+        uniform = [float(r["duration"]) / float(r["uniform"]) for r in totals]
+        headline.append(["Trajectory: total time / (path_length / v_max), median",
+                         fmt(median(ratios), 2),
+                         f"its time / uniform time scaling: {fmt(median(uniform), 2)}"])
+    if solve:
+        last = solve[-1]
+        headline.append([f"Trajectory: time allocation for {last['waypoints']} waypoints",
+                         f"{float(last['allocation_time']):.2f} s",
+                         f"clamped spline alone: {1e3 * float(last['spline_time']):.1f} ms"])
+    text = f"""## Trajectory generator
+
+Command: `bench_trajectory` (the package's default map). Solve time: best batch mean on the
+machine above, against the number of waypoints; the ratio column compares the time per waypoint
+with the 10-waypoint run (1: linear). Total time: against the lower bound path_length / v_max
+and against the baseline allocation (knot times proportional to segment length, scaled
+uniformly until every limit holds), on PRM plans of the default map and on synthetic paths.
+
+{chr(10).join(images)}
+
+{code_block(read_text(raw, "trajectory"))}
+"""
+    return text, headline
+
+
+def plot_trajectory_solve(solve, plots):
+    figure, axis = plt.subplots(figsize=(7, 4.5))
+    counts = [int(r["waypoints"]) for r in solve]
+    for key, label in (("spline_time", "clamped spline (fixed knot times)"),
+                       ("allocation_time", "full time allocation")):
+        axis.loglog(counts, [float(r[key]) for r in solve], "o-", label=label)
+    linear = [float(solve[0]["allocation_time"]) * c / counts[0] for c in counts]
+    axis.loglog(counts, linear, ":", color="grey", label="linear in n (from n = 10)")
+    axis.set_xlabel("waypoints")
+    axis.set_ylabel("solve time [s]")
+    axis.legend()
+    axis.set_title("Trajectory solve time against the number of waypoints")
+    return save(figure, plots, "trajectory_solve_time.png")
+
+
+def plot_trajectory_totals(totals, plots):
+    figure, axis = plt.subplots(figsize=(7, 4.5))
+    for source, marker in (("prm", "o"), ("synthetic", "s")):
+        rows = [r for r in totals if r["source"] == source]
+        axis.scatter([float(r["bound"]) for r in rows], [float(r["duration"]) for r in rows],
+                     marker=marker, label=f"{source}: this allocation")
+        axis.scatter([float(r["bound"]) for r in rows], [float(r["uniform"]) for r in rows],
+                     marker=marker, facecolors="none", edgecolors="grey",
+                     label=f"{source}: uniform time scaling")
+    top = max(float(r["bound"]) for r in totals)
+    axis.plot([0, top], [0, top], ":", color="black", label="T = L / v_max")
+    axis.set_xlabel("path_length / v_max [s]")
+    axis.set_ylabel("trajectory total time [s]")
+    axis.legend(fontsize=8)
+    axis.set_title("Total time against the bound L / v_max")
+    return save(figure, plots, "trajectory_total_time.png")
+
+
+# ------------------------------------------------------------------------------ controller
+
+def controller_section(raw, plots):
+    goals = read_csv(raw, "controller_goals")
+    track = read_csv(raw, "controller_figure8")
+    images, headline = [], []
+    if track:
+        images += plot_figure_eight(track, plots)
+        steady = {p: [float(r["error"]) for r in track if r["plant"] == p
+                      and float(r["t"]) >= max(float(x["t"]) for x in track) / 3.0]
+                  for p in ("ideal", "motors")}
+        rms = {p: math.sqrt(sum(e * e for e in v) / len(v)) for p, v in steady.items()}
+        headline.append(["Controller: figure-8 tracking RMS error, motors + PI (laps 2-3)",
+                         f"{1e3 * rms['motors']:.2f} mm",
+                         f"ideal actuation: {1e3 * rms['ideal']:.2f} mm "
+                         f"({rms['motors'] / rms['ideal']:.1f}x)"])
+    if goals:
+        images.append(plot_goal_errors(goals, plots))
+        motors = [1e3 * float(r["position_error"]) for r in goals
+                  if r["mode"] == "point_to_point" and r["plant"] == "motors"]
+        ideal = [1e3 * float(r["position_error"]) for r in goals
+                 if r["mode"] == "point_to_point" and r["plant"] == "ideal"]
+        headline.append(["Controller: point_to_point final error, 100 starts, motors, "
+                         "median / max", f"{median(motors):.1f} / {max(motors):.1f} mm",
+                         f"ideal actuation: {median(ideal):.1f} / {max(ideal):.1f} mm"])
+    text = f"""## Controller
+
+Command: `bench_controller`. Two plants in the same run: ideal actuation (the body follows
+cmd_vel) and the motor driver's PI loops on the DC motor models; physics 400 Hz, controller
+50 Hz. Figure-8 tracking (3 laps from rest on the reference), point-to-point and Lyapunov goals
+from 100 random start poses (seed 42), compute time per control cycle against a bare
+evaluation of the tracking law.
+
+{chr(10).join(images)}
+
+{code_block(read_text(raw, "controller"))}
+"""
+    return text, headline
+
+
+def plot_figure_eight(track, plots):
+    path, axis = plt.subplots(figsize=(6, 5))
+    ideal = [r for r in track if r["plant"] == "ideal"]
+    axis.plot([float(r["ref_x"]) for r in ideal], [float(r["ref_y"]) for r in ideal], "k:",
+              label="reference", linewidth=2)
+    for plant in ("ideal", "motors"):
+        rows = [r for r in track if r["plant"] == plant]
+        axis.plot([float(r["x"]) for r in rows], [float(r["y"]) for r in rows],
+                  label=f"tracked, {plant}", linewidth=0.8)
+    axis.set_aspect("equal")
+    axis.set_xlabel("x [m]")
+    axis.set_ylabel("y [m]")
+    axis.legend(fontsize=8)
+    axis.set_title("Figure-8: tracked path over the reference")
+    first = save(path, plots, "controller_figure8_path.png")
+    errors, axis = plt.subplots(figsize=(8, 4))
+    for plant in ("ideal", "motors"):
+        rows = [r for r in track if r["plant"] == plant]
+        axis.semilogy([float(r["t"]) for r in rows],
+                      [max(1e-3 * 1e-3, 1e3 * float(r["error"])) for r in rows], label=plant)
+    axis.set_xlabel("t [s]")
+    axis.set_ylabel("position error [mm]")
+    axis.legend()
+    axis.set_title("Figure-8: tracking error against time (start from rest)")
+    return [first, save(errors, plots, "controller_figure8_error.png")]
+
+
+def plot_goal_errors(goals, plots):
+    figure, axis = plt.subplots(figsize=(8, 4))
+    labels, data = [], []
+    for mode in ("point_to_point", "lyapunov"):
+        for plant in ("ideal", "motors"):
+            labels.append(f"{mode}\n{plant}")
+            data.append([1e3 * float(r["position_error"]) for r in goals
+                         if r["mode"] == mode and r["plant"] == plant])
+    axis.boxplot(data, labels=labels)
+    axis.set_ylabel("final position error [mm]")
+    axis.set_title("Final error over 100 random start poses")
+    return save(figure, plots, "controller_goal_error.png")
+
+
+# ---------------------------------------------------------------------------------- driver
+
+def driver_section(raw, plots):
+    step = read_csv(raw, "driver_step")
+    drift = read_csv(raw, "driver_drift")
+    images, headline = [], []
+    if step:
+        images.append(plot_step(step, plots))
+    if drift:
+        images.append(plot_drift(drift, plots))
+        noisy = final_drift(drift, "straight, 0.4 m/s, default noise")
+        quantised = final_drift(drift, "straight, 0.4 m/s, quantisation only")
+        if noisy and quantised:
+            headline.append(["Driver: odometry position error after 20 m straight, default "
+                             "noise, median of 50 seeds", f"{100 * median(noisy) / 20.0:.2f} % "
+                             "of distance", f"quantisation only: {100 * median(quantised) / 20.0:.3f} %"])
+    text = f"""## Motor driver and odometry
+
+Command: `bench_driver`. Wheel-speed step responses of the PI loop on the default motor model
+with the running system's loop timing (and with 5 ms more latency), against the first-order
+design response; odometry drift against the simulator's truth over 20 m with the default
+encoder noise (50 seeds), against quantisation only.
+
+{chr(10).join(images)}
+
+{code_block(read_text(raw, "driver"))}
+"""
+    return text, headline
+
+
+def final_drift(drift, case):
+    """Position error [m] at the end of each run of one case."""
+    last = {}
+    for r in drift:
+        if r["case"] == case:
+            last[r["seed"]] = float(r["position_error"])
+    return list(last.values())
+
+
+def plot_step(step, plots):
+    figure, axis = plt.subplots(figsize=(8, 4.5))
+    for setpoint in sorted({r["setpoint"] for r in step}, key=float):
+        for latency in sorted({r["latency"] for r in step}, key=float):
+            rows = [r for r in step if r["setpoint"] == setpoint and r["latency"] == latency]
+            axis.plot([float(r["t"]) for r in rows],
+                      [float(r["speed"]) / float(setpoint) for r in rows],
+                      linestyle="-" if float(latency) == 0.0 else "--",
+                      label=f"{float(setpoint):g} rad/s, +{1e3 * float(latency):g} ms",
+                      linewidth=0.9)
+    axis.axhline(1.0, color="grey", linestyle=":")
+    axis.set_xlim(0, 0.5)
+    axis.set_xlabel("t [s]")
+    axis.set_ylabel("wheel speed / set-point")
+    axis.legend(fontsize=7, ncol=2)
+    axis.set_title("Wheel-speed step response (PI 100 Hz, default motor model)")
+    return save(figure, plots, "driver_step_response.png")
+
+
+def plot_drift(drift, plots):
+    figure, axis = plt.subplots(figsize=(8, 4.5))
+    for case in dict.fromkeys(r["case"] for r in drift):
+        by_metre = collections.defaultdict(list)
+        for r in (r for r in drift if r["case"] == case):
+            by_metre[math.floor(float(r["travel"]))].append(float(r["position_error"]))
+        metres = sorted(by_metre)
+        axis.plot(metres, [median(by_metre[m]) for m in metres], label=f"{case} (median)")
+        if len(by_metre[metres[0]]) > 1:
+            axis.fill_between(metres, [percentile(by_metre[m], 0.1) for m in metres],
+                              [percentile(by_metre[m], 0.9) for m in metres], alpha=0.2)
+    axis.set_xlabel("distance driven [m]")
+    axis.set_ylabel("odometry position error [m]")
+    axis.legend(fontsize=8)
+    axis.set_title("Odometry drift against distance (band: 10-90 % of 50 seeds)")
+    return save(figure, plots, "driver_odometry_drift.png")
+
+
+# ------------------------------------------------------------------------------ end to end
+
+def end_to_end_section(raw, plots):
+    rows = read_csv(raw, "end_to_end")
+    if not rows:
+        return "## End to end\n\n(not run)\n", []
+    per_map, headline = [], []
+    maps = list(dict.fromkeys(r["map"] for r in rows))
+    for name in maps:
+        goals = [r for r in rows if r["map"] == name]
+        reached = [r for r in goals if r["reached"] == "True"]
+        ratios = [float(r["time_to_goal"]) / float(r["bound"]) for r in reached]
+        per_map.append([name, f"{len(reached)} / {len(goals)}", fmt(median(ratios), 2),
+                        fmt(max(ratios) if ratios else float("nan"), 2),
+                        fmt(median([1e3 * float(r["position_error"]) for r in reached]), 1),
+                        sum(int(r["collisions"]) for r in goals[-1:])])
+    reached = [r for r in rows if r["reached"] == "True"]
+    ratios = [float(r["time_to_goal"]) / float(r["bound"]) for r in reached]
+    headline.append(["End to end: goals reached / sent (3 map_server maps)",
+                     f"{len(reached)} / {len(rows)}",
+                     f"time to goal / (path_length / v_max): median {fmt(median(ratios), 2)}"])
+    image = plot_end_to_end(rows, plots)
+    text = f"""## End to end
+
+Command: `bench/bench_end_to_end.py` (launch/sim.launch with use_sim_time and
+real_time_factor 2, the whole system: planner, trajectory generator, controller, motor driver,
+simulator with the motor model; goals on /move_base_simple/goal through
+`diff_drive_nav.mission`). Time to goal is in simulated time, from the goal to the controller
+reporting it reached, over the lower bound plan length / max_linear_speed.
+
+{table(["map", "reached / sent", "time / (L / v_max), median", "worst", "final error median [mm]",
+        "collisions"], per_map)}
+
+{image}
+
+{code_block(read_text(raw, "end_to_end"))}
+"""
+    return text, headline
+
+
+def plot_end_to_end(rows, plots):
+    figure, axis = plt.subplots(figsize=(7, 4.5))
+    for name in dict.fromkeys(r["map"] for r in rows):
+        reached = [r for r in rows if r["map"] == name and r["reached"] == "True"]
+        axis.scatter([float(r["bound"]) for r in reached],
+                     [float(r["time_to_goal"]) for r in reached], label=name)
+    top = max(float(r["bound"]) for r in rows)
+    axis.plot([0, top], [0, top], ":", color="black", label="T = L / v_max")
+    axis.set_xlabel("plan length / max_linear_speed [s]")
+    axis.set_ylabel("time to goal [s, simulated]")
+    axis.legend(fontsize=8)
+    axis.set_title("End to end: time to goal against the bound")
+    return save(figure, plots, "end_to_end_time.png")
+
+
+# -------------------------------------------------------------------------------- document
+
+def header(raw, quick):
+    times = {name: wall_time(raw, name) for name in
+             ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
+              "end_to_end")}
+    timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
+    notice = ("> **Quick run** (`scripts/bench --quick`): a fixed subset (10 queries per map, "
+              "0.5 s OMPL budget, one end-to-end goal per map). Rerun `scripts/bench` for the "
+              "full figures.\n\n" if quick else "")
+    return f"""# Benchmarks
+
+{notice}- Date: {datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
+- Commit: `{commit()}`
+- Machine: {machine()}
+- Command: `scripts/bench{" --quick" if quick else ""}` (builds `.build/ws_release` in Release,
+  runs every benchmark, writes this file and `docs/bench/*.png`; raw outputs in `.build/bench/`)
+- Wall time per benchmark: {timing}
+
+Every figure is a ratio or a distribution against a baseline measured in the same run; raw
+times are wall-clock on the machine above. The benchmarks assert nothing.
+"""
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--raw", required=True)
+    parser.add_argument("--markdown", required=True)
+    parser.add_argument("--plots", required=True)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    os.makedirs(args.plots, exist_ok=True)
+    sections, headline = [], []
+    for section in (planner_section, trajectory_section, controller_section, driver_section,
+                    end_to_end_section):
+        text, rows = section(args.raw, args.plots)
+        sections.append(text)
+        headline += rows
+    summary = table(["figure", "value", "baseline, same run"], headline)
+    document = "\n".join([header(args.raw, args.quick), "## Headline\n", summary, ""] + sections
+                         + ["---\n", SOURCES, ""])
+    with open(args.markdown, "w") as stream:
+        stream.write(document)
+
+
+if __name__ == "__main__":
+    main()
