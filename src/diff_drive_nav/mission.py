@@ -69,6 +69,7 @@ class GoalResult:
         self.heading_error = float("nan")
         self.at_rest = False
         self.max_trail_deviation = 0.0  # largest distance of the true pose from ~path [m]
+        self.max_acceleration = 0.0  # largest |dv/dt| of the true forward speed [m/s^2]
         self.reason = ""
 
     def summary(self):
@@ -99,6 +100,7 @@ class Mission:
         self._planner_has_map = False
         self._trajectory_points = []
         self._max_deviation = 0.0
+        self._max_acceleration = 0.0
         self.collisions = 0
         self.collided = False
         self._goal_publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1,
@@ -113,6 +115,11 @@ class Mission:
     # --- callbacks -------------------------------------------------------------------------
     def _on_truth(self, msg):
         with self._lock:
+            if self._truth is not None:
+                dt = (msg.header.stamp - self._truth.header.stamp).to_sec()
+                if dt > 0.0:
+                    dv = msg.twist.twist.linear.x - self._truth.twist.twist.linear.x
+                    self._max_acceleration = max(self._max_acceleration, abs(dv) / dt)
             self._truth = msg
             if self._trajectory_points:
                 p = msg.pose.pose.position
@@ -197,6 +204,7 @@ class Mission:
         with self._lock:
             self._trajectory_points = []
             self._max_deviation = 0.0
+            self._max_acceleration = 0.0
         sent = self.send_goal(x, y, yaw)
         if not self._wait_for(lambda: self._plan_received is not None and self._plan_received >= sent,
                               PLAN_TIMEOUT):
@@ -224,9 +232,14 @@ class Mission:
             result.position_error, result.heading_error = self._errors(result.goal)
             result.at_rest = self._truth_at_rest()
             result.max_trail_deviation = self._max_deviation
+            result.max_acceleration = self._max_acceleration
         if not result.reached:
             result.reason = f"not within tolerance and at rest after {budget:.0f} s"
         return result
+
+    def wait_until_moving(self, speed, timeout):
+        """Waits until the true forward speed exceeds speed [m/s]; False after timeout [s]."""
+        return self._wait_for(lambda: abs(self._truth.twist.twist.linear.x) > speed, timeout)
 
     def stays_still(self, duration, tolerance=0.01):
         """True when the robot moves less than tolerance [m] over duration [s] of ROS time."""
