@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes BENCHMARKS.md and the plots under docs/bench/ from what scripts/bench measured.
 
-    bench/report.py --raw DIR --markdown BENCHMARKS.md --plots docs/bench [--quick]
+    bench/report.py --raw DIR --markdown BENCHMARKS.md --plots docs/bench --commit ID
+                    [--source-dir DIR] [--strip PATH]... [--quick]
 
 DIR holds each benchmark's printed output (NAME.txt), its wall time (NAME.time) and the CSV
 tables the benchmarks write with --csv (see bench/bench_csv.h). Every figure here is a ratio or
@@ -15,14 +16,15 @@ import math
 import os
 import platform
 import statistics
-import subprocess
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
-REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# Paths of this machine that the benchmarks print; the report shows them as "." (main() adds
+# --source-dir and every --strip).
+STRIPPED_PATHS = []
 PLANNERS = collections.OrderedDict([
     ("prm", "PRM (this package)"),
     ("ompl", "OMPL og::PRM, stock"),
@@ -49,10 +51,9 @@ def read_text(raw, name):
         return "(not run)"
     with open(path) as stream:
         text = stream.read().rstrip()
-    # No path of this machine in the report.
-    return text.replace(os.path.join(raw, "..", "ws_release", "src", "diff_drive_nav"), ".") \
-        .replace(os.path.realpath(os.path.join(raw, "..", "ws_release", "src", "diff_drive_nav")),
-                 ".").replace(REPO_ROOT, ".")
+    for stripped in sorted(STRIPPED_PATHS, key=len, reverse=True):
+        text = text.replace(stripped, ".")
+    return text
 
 
 def wall_time(raw, name):
@@ -73,11 +74,6 @@ def machine():
         memory = f", {kib / 2**20:.0f} GiB RAM"
     return f"{os.cpu_count()} cores (`nproc`), {model}{memory}, {platform.system()} " \
            f"{platform.release()}, shared with other work"
-
-
-def commit():
-    return subprocess.run(["git", "-C", REPO_ROOT, "rev-parse", "--short", "HEAD"],
-                          capture_output=True, text=True).stdout.strip() or "unknown"
 
 
 # --------------------------------------------------------------------------------- helpers
@@ -541,7 +537,7 @@ def plot_end_to_end(rows, plots):
 
 # -------------------------------------------------------------------------------- document
 
-def header(raw, quick):
+def header(raw, quick, commit):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
               "end_to_end")}
@@ -552,7 +548,7 @@ def header(raw, quick):
     return f"""# Benchmarks
 
 {notice}- Date: {datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
-- Commit: `{commit()}`
+- Commit: `{commit}`
 - Machine: {machine()}
 - Command: `scripts/bench{" --quick" if quick else ""}` (builds `.build/ws_release` in Release,
   runs every benchmark, writes this file and `docs/bench/*.png`; raw outputs in `.build/bench/`)
@@ -568,8 +564,14 @@ def main():
     parser.add_argument("--raw", required=True)
     parser.add_argument("--markdown", required=True)
     parser.add_argument("--plots", required=True)
+    parser.add_argument("--commit", required=True, help="what was built, for the header")
+    parser.add_argument("--source-dir", help="where the benchmarked sources were")
+    parser.add_argument("--strip", action="append", default=[], help="a path to show as .")
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
+    for path in [args.source_dir] + args.strip:
+        if path:
+            STRIPPED_PATHS.extend({path, os.path.realpath(path)})
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
@@ -578,7 +580,7 @@ def main():
         sections.append(text)
         headline += rows
     summary = table(["figure", "value", "baseline, same run"], headline)
-    document = "\n".join([header(args.raw, args.quick), "## Headline\n", summary, ""] + sections
+    document = "\n".join([header(args.raw, args.quick, args.commit), "## Headline\n", summary, ""] + sections
                          + ["---\n", SOURCES, ""])
     with open(args.markdown, "w") as stream:
         stream.write(document)

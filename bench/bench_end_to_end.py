@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""End-to-end benchmark: the whole simulated system on the three map_server maps.
+
+    bench/bench_end_to_end.py --benchmark-dir DIR [--csv OUT_DIR] [--quick]
+
+For each map it starts launch/sim.launch (use_sim_time, real_time_factor 2) with a ROS master
+of its own on a free port, so it never meets another roscore on the machine, then sends a
+fixed list of goals on /move_base_simple/goal through diff_drive_nav.mission (the module the
+demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
+goal (simulated), final errors and collisions. Rows go to OUT_DIR/end_to_end.csv. Measures;
+asserts nothing. --quick sends only each map's first goal. Needs the workspace's setup.bash
+sourced (scripts/bench does it).
+"""
+import argparse
+import csv
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+# Start pose and goals [x, y, yaw] per map: the end-to-end tests' goals, then back to the start.
+# The depot's points keep 0.8 m from every wall (chosen from the map's distance transform).
+SCENARIOS = [
+    ("turtlebot3_world", "turtlebot3_world/map.yaml", [-2.0, -0.5, 0.0],
+     [[-2.3, 0.3, 1.5708], [0.55, 0.55, 0.0], [0.55, -1.65, -1.5708], [-2.0, -0.5, 0.0]]),
+    ("willow", "willow/willow-2010-02-18-0.10.yaml", [28.0, 10.0, 0.0],
+     [[26.5, 9.0, 3.1416], [31.3, 26.1, 1.5708], [28.0, 10.0, 0.0]]),
+    ("nav2_depot", "nav2_depot/depot.yaml", [20.0, 8.5, 0.0],
+     [[12.0, 1.1, 3.1416], [6.8, 14.4, 1.5708], [20.0, 8.5, 0.0]]),
+]
+COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", "bound",
+           "time_to_goal", "position_error", "heading_error", "collisions", "reason"]
+# Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
+MISSION_TIMEOUT = 900.0
+SHUTDOWN_TIMEOUT = 20.0
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def run_map(name, map_file, start, goals, out_dir):
+    """Starts the simulation for one map, runs its mission in a child process, stops both."""
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
+    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                               "launch", "sim.launch")
+    arguments = [f"map:={map_file}", "use_sim_time:=true", "real_time_factor:=2.0",
+                 f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
+    log = open(os.path.join(out_dir, f"end_to_end_{name}.log"), "w")
+    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
+                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        mission = [sys.executable, os.path.abspath(__file__), "--mission",
+                   json.dumps({"map": name, "goals": goals}), "--csv", out_dir]
+        subprocess.run(mission, env=env, timeout=MISSION_TIMEOUT, check=False)
+    except subprocess.TimeoutExpired:
+        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
+    finally:
+        stop(launch)
+        log.close()
+
+
+def stop(process):
+    """SIGINT to roslaunch (it stops its nodes and master), SIGKILL to its group if it hangs."""
+    if process.poll() is not None:
+        return
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(SHUTDOWN_TIMEOUT)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+
+
+def mission(spec, out_dir):
+    """In the child process: one map's goals through diff_drive_nav.mission."""
+    import rospy
+    from diff_drive_nav.mission import Mission
+
+    rospy.init_node("bench_end_to_end")
+    speed = rospy.get_param("max_linear_speed", 0.5)
+    runner = Mission(max_linear_speed=speed,
+                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
+                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+    path = os.path.join(out_dir, "end_to_end.csv")
+    new_file = not os.path.exists(path)
+    with open(path, "a", newline="") as stream:
+        writer = csv.writer(stream)
+        if new_file:
+            writer.writerow(COLUMNS)
+        if not runner.wait_until_ready():
+            print(f"{spec['map']}: the system did not come up", flush=True)
+            return
+        for index, goal in enumerate(spec["goals"]):
+            result = runner.go_to(*goal)
+            print(f"{spec['map']}: {result.summary()}", flush=True)
+            writer.writerow([spec["map"], index] + list(goal) + [
+                result.planned, result.reached, result.plan_length,
+                result.plan_length / speed, result.time_to_goal, result.position_error,
+                result.heading_error, runner.collisions, result.reason])
+            stream.flush()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--benchmark-dir")
+    parser.add_argument("--csv", default=".")
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--mission", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.mission:
+        mission(json.loads(args.mission), args.csv)
+        return
+    if not args.benchmark_dir:
+        parser.error("--benchmark-dir is required")
+    for name, map_path, start, goals in SCENARIOS:
+        begin = time.monotonic()
+        run_map(name, os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path), start,
+                goals[:1] if args.quick else goals, args.csv)
+        print(f"{name}: {time.monotonic() - begin:.0f} s wall", flush=True)
+
+
+if __name__ == "__main__":
+    main()
