@@ -78,7 +78,6 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scanner.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
-  src/core/obstacle_guard.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -286,7 +285,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_obstacles
     test/gtest_main.cpp
     test/test_laser_scanner.cpp
-    test/test_obstacle_guard.cpp
   )
   target_link_libraries(test_obstacles ${PROJECT_NAME}_core)
 
