@@ -20,6 +20,7 @@ import socket
 import subprocess
 import sys
 import time
+import xmlrpc.client
 
 # Start pose and goals [x, y, yaw] per map: the end-to-end tests' goals, then back to the start.
 # The depot's points keep 0.8 m from every wall (chosen from the map's distance transform).
@@ -29,13 +30,16 @@ SCENARIOS = [
     ("willow", "willow/willow-2010-02-18-0.10.yaml", [28.0, 10.0, 0.0],
      [[26.5, 9.0, 3.1416], [31.3, 26.1, 1.5708], [28.0, 10.0, 0.0]]),
     ("nav2_depot", "nav2_depot/depot.yaml", [20.0, 8.5, 0.0],
-     [[12.0, 1.1, 3.1416], [6.8, 14.4, 1.5708], [20.0, 8.5, 0.0]]),
+     [[12.0, 1.1, 3.1416], [6.8, 14.4, 1.5708], [1.1, 1.1, 3.1416], [29.3, 1.1, 0.0],
+      [29.3, 14.4, 1.5708], [20.0, 8.5, 0.0]]),
 ]
 COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", "bound",
            "time_to_goal", "position_error", "heading_error", "collisions", "reason"]
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
 MISSION_TIMEOUT = 900.0
 SHUTDOWN_TIMEOUT = 20.0
+# How long the launch may take to bring up its master and parameters [s].
+LAUNCH_TIMEOUT = 60.0
 
 
 def free_port():
@@ -56,6 +60,11 @@ def run_map(name, map_file, start, goals, out_dir):
     launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
                               stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
+        # rospy reads /use_sim_time once, in init_node: the mission must not start before the
+        # launch has set it, or it would measure in wall-clock time.
+        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
+            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
+            return
         mission = [sys.executable, os.path.abspath(__file__), "--mission",
                    json.dumps({"map": name, "goals": goals}), "--csv", out_dir]
         subprocess.run(mission, env=env, timeout=MISSION_TIMEOUT, check=False)
@@ -64,6 +73,21 @@ def run_map(name, map_file, start, goals, out_dir):
     finally:
         stop(launch)
         log.close()
+
+
+def wait_for_parameter(master_uri, name, timeout):
+    """True once the master at master_uri holds the parameter; False after timeout [s]."""
+    master = xmlrpc.client.ServerProxy(master_uri)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            code, _, _ = master.getParam("/bench_end_to_end", name)
+            if code == 1:
+                return True
+        except (ConnectionError, OSError):
+            pass  # the master is not up yet
+        time.sleep(0.5)
+    return False
 
 
 def stop(process):

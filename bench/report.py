@@ -181,7 +181,8 @@ other:
 - **OMPL og::PRM, stock**: default settings, one roadmap per map kept across the queries
   (`clearQuery`), stopped at its first solution or at its time budget per query; it uses the
   package's state and segment checks, so all planners see the same obstacles. No path
-  simplification (stock).
+  simplification (stock). It grows its roadmap in a thread of its own, so its figures vary a
+  little from run to run despite the fixed seed (`ompl::RNG::setSeed(1)`).
 - **grid A\\***: 8-connected, octile costs, no corner cutting, on the same configuration space;
   its length is the octile optimum (on Moving AI maps it equals the `.scen` optimum, checked
   per query in the CSV).
@@ -190,7 +191,8 @@ Queries: on each Moving AI map a fixed subset of its solvable `.scen` lines, eve
 the file (all buckets); on each map_server map start/goal pairs drawn from the free cells of
 the inflated map with a fixed seed, kept when A* connects them. Lengths are over the octile
 optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
-machine above.
+machine above; a PRM query that finds no path on the roadmap grows it (doubling, up to 16 N
+nodes) and that growth counts in its time.
 
 {per_map}
 
