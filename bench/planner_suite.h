@@ -16,7 +16,7 @@ struct SuiteSize
   int sampled_queries;  ///< Per map_server map: random connected pairs, fixed seed
   double ompl_budget;   ///< og::PRM's time budget per query [s]
 
-  static SuiteSize full() { return {100, 50, 2.0}; }
+  static SuiteSize full() { return {200, 100, 2.0}; }
   static SuiteSize quick() { return {10, 10, 0.5}; }
 };
 

@@ -15,6 +15,7 @@ import datetime
 import math
 import os
 import platform
+import re
 import statistics
 
 import matplotlib
@@ -179,7 +180,8 @@ other:
   neighbours; map_server maps: the defaults of `config/` (robot_radius 0.20 m + 0.03 m margin,
   500 samples).
 - **OMPL og::PRM, stock**: default settings, one roadmap per map kept across the queries
-  (`clearQuery`), stopped at its first solution or at its time budget per query; it uses the
+  (`clearQuery`), grown while it answers them (its first queries include building it), stopped
+  at its first solution or at its time budget per query; it uses the
   package's state and segment checks, so all planners see the same obstacles. No path
   simplification (stock). It grows its roadmap in a thread of its own, so its figures vary a
   little from run to run despite the fixed seed (`ompl::RNG::setSeed(1)`).
@@ -350,6 +352,11 @@ def controller_section(raw, plots):
         headline.append(["Controller: point_to_point final error, 100 starts, motors, "
                          "median / max", f"{median(motors):.1f} / {max(motors):.1f} mm",
                          f"ideal actuation: {median(ideal):.1f} / {max(ideal):.1f} mm"])
+    cycle = re.search(r"tracking cycle \(spline\)\s+([\d.]+) ns\s+([\d.]+)x",
+                      read_text(raw, "controller"))
+    if cycle:
+        headline.append(["Controller: compute time per tracking cycle", f"{cycle.group(1)} ns",
+                         f"{cycle.group(2)}x a bare evaluation of the tracking law"])
     text = f"""## Controller
 
 Command: `bench_controller`. Two plants in the same run: ideal actuation (the body follows
@@ -383,8 +390,9 @@ def plot_figure_eight(track, plots):
     errors, axis = plt.subplots(figsize=(8, 4))
     for plant in ("ideal", "motors"):
         rows = [r for r in track if r["plant"] == plant]
-        axis.semilogy([float(r["t"]) for r in rows],
-                      [max(1e-3 * 1e-3, 1e3 * float(r["error"])) for r in rows], label=plant)
+        axis.semilogy([float(r["t"]) for r in rows], [1e3 * float(r["error"]) for r in rows],
+                      label=plant)
+    axis.set_ylim(bottom=1e-2)  # the first samples start on the reference, error ~0
     axis.set_xlabel("t [s]")
     axis.set_ylabel("position error [mm]")
     axis.legend()
@@ -539,11 +547,13 @@ def plot_end_to_end(rows, plots):
 
 # -------------------------------------------------------------------------------- document
 
-def header(raw, quick, commit):
+def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
               "end_to_end")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
+    if total is not None:
+        timing = f"{total} s in all, build included ({timing})"
     notice = ("> **Quick run** (`scripts/bench --quick`): a fixed subset (10 queries per map, "
               "0.5 s OMPL budget, one end-to-end goal per map). Rerun `scripts/bench` for the "
               "full figures.\n\n" if quick else "")
@@ -552,9 +562,10 @@ def header(raw, quick, commit):
 {notice}- Date: {datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")}
 - Commit: `{commit}`
 - Machine: {machine()}
-- Command: `scripts/bench{" --quick" if quick else ""}` (builds `.build/ws_release` in Release,
-  runs every benchmark, writes this file and `docs/bench/*.png`; raw outputs in `.build/bench/`)
-- Wall time per benchmark: {timing}
+- Command: `scripts/bench{" --quick" if quick else ""}` (builds a snapshot of the commit in
+  Release, runs every benchmark, writes this file and `docs/bench/*.png`; raw outputs in
+  `.build/bench/`)
+- Wall time: {timing}
 
 Every figure is a ratio or a distribution against a baseline measured in the same run; raw
 times are wall-clock on the machine above. The benchmarks assert nothing.
@@ -569,6 +580,7 @@ def main():
     parser.add_argument("--commit", required=True, help="what was built, for the header")
     parser.add_argument("--source-dir", help="where the benchmarked sources were")
     parser.add_argument("--strip", action="append", default=[], help="a path to show as .")
+    parser.add_argument("--total-seconds", type=int, help="wall time of the whole run")
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
     for path in [args.source_dir] + args.strip:
@@ -582,7 +594,7 @@ def main():
         sections.append(text)
         headline += rows
     summary = table(["figure", "value", "baseline, same run"], headline)
-    document = "\n".join([header(args.raw, args.quick, args.commit), "## Headline\n", summary, ""] + sections
+    document = "\n".join([header(args.raw, args.quick, args.commit, args.total_seconds), "## Headline\n", summary, ""] + sections
                          + ["---\n", SOURCES, ""])
     with open(args.markdown, "w") as stream:
         stream.write(document)
