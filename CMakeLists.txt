@@ -78,6 +78,7 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scanner.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/obstacle_guard.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -201,6 +202,11 @@ add_executable(${PROJECT_NAME}_bench_controller bench/bench_controller.cpp)
 set_target_properties(${PROJECT_NAME}_bench_controller PROPERTIES OUTPUT_NAME bench_controller
   PREFIX "")
 target_link_libraries(${PROJECT_NAME}_bench_controller ${PROJECT_NAME}_core)
+# bench_obstacles: the obstacle stop's figures (stopping distance, time lost; not installed).
+add_executable(${PROJECT_NAME}_bench_obstacles bench/bench_obstacles.cpp)
+set_target_properties(${PROJECT_NAME}_bench_obstacles PROPERTIES OUTPUT_NAME bench_obstacles
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_obstacles ${PROJECT_NAME}_core)
 
 # teleop_keyboard and cmd_mux (issue: operating modes)
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
@@ -285,8 +291,16 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_obstacles
     test/gtest_main.cpp
     test/test_laser_scanner.cpp
+    test/test_obstacle_guard.cpp
   )
-  target_link_libraries(test_obstacles ${PROJECT_NAME}_core)
+  target_include_directories(test_obstacles SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_obstacles ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_obstacles PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest_gtest(test_obstacle_stop test/obstacle_stop.test test/test_obstacle_stop.cpp)
+  target_link_libraries(test_obstacle_stop ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+  add_dependencies(test_obstacle_stop ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
+    ${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_map_publisher)
+  add_rostest(test/obstacle_detour.test DEPENDENCIES test_obstacle_stop ${NODE_TARGETS})
 
   add_rostest_gtest(test_simulator_ideal test/simulator_ideal.test test/test_simulator_ideal.cpp)
   target_link_libraries(test_simulator_ideal ${PROJECT_NAME}_ros ${catkin_LIBRARIES})

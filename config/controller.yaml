@@ -25,3 +25,20 @@ max_angular_acceleration: 4.0  # [rad/s^2], 0 = unlimited
 pose_timeout: 0.5           # a map -> base_link pose older than this stops the robot [s]
 map_frame: map
 base_frame: base_link
+# Unplanned obstacles (tracking mode, /scan): the robot's disc is swept along the next stretch of
+# the trajectory. A scan point blocks it when the static /map does not explain it (no wall within
+# obstacle_map_tolerance) and it lies within robot_radius + obstacle_corridor_margin, or, wall or
+# not, within robot_radius (contact). The reference then brakes on the stopping curve, stops
+# obstacle_stop_distance before contact, waits, and resumes the same trajectory (re-timed) when
+# the way is free again. No /scan ever received: no check.
+obstacle_check: true           # false: ignore /scan
+obstacle_deceleration: 0.5     # braking for obstacles [m/s^2], <= max_linear_acceleration
+obstacle_latency: 0.2          # scan period + control period + actuator lag [s]
+obstacle_stop_distance: 0.05   # the reference stops this far before contact [m]
+obstacle_corridor_margin: 0.02 # added to robot_radius for points the map does not explain [m]
+obstacle_map_tolerance: 0.1    # a point this near a /map wall is that wall [m]
+obstacle_resume_distance: 0.1  # after a stop, drive on once this much more path is free [m]
+obstacle_sample_time: 0.02     # time step of the swept-disc check along the trajectory [s]
+occupied_threshold: 65         # /map cells >= this are walls
+replan_timeout: 5.0            # stopped this long: ~obstacle_state "blocked" [s]
+scan_timeout: 0.5              # a scan older than this (after the first) holds the robot [s]

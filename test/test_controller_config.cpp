@@ -9,6 +9,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/motion_controller.h"
+#include "diff_drive_nav/core/obstacle_guard.h"
 
 namespace diff_drive_nav
 {
@@ -22,7 +23,18 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
       YAML::LoadFile(std::string(PACKAGE_SOURCE_DIR) + "/config/controller.yaml");
   const ControllerParams params;
   const ControllerNodeParams node;
+  const ObstacleGuardParams guard;
   const std::map<std::string, double> numbers{
+      {"obstacle_deceleration", guard.deceleration},
+      {"obstacle_latency", guard.latency},
+      {"obstacle_stop_distance", guard.stop_distance},
+      {"obstacle_corridor_margin", guard.corridor_margin},
+      {"obstacle_map_tolerance", guard.map_tolerance},
+      {"obstacle_resume_distance", guard.resume_distance},
+      {"obstacle_sample_time", guard.sample_time},
+      {"occupied_threshold", guard.occupied_threshold},
+      {"replan_timeout", guard.replan_timeout},
+      {"scan_timeout", guard.scan_timeout},
       {"rate", node.rate},
       {"pose_timeout", node.pose_timeout},
       {"k_rho", params.point_to_point.k_rho},
@@ -43,7 +55,9 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
   const std::map<std::string, std::string> strings{{"mode", toString(params.mode)},
                                                    {"map_frame", node.map_frame},
                                                    {"base_frame", node.base_frame}};
-  EXPECT_EQ(yaml.size(), numbers.size() + strings.size()) << "keys differ from the structs'";
+  ASSERT_TRUE(yaml["obstacle_check"]) << "controller.yaml lacks obstacle_check";
+  EXPECT_EQ(yaml["obstacle_check"].as<bool>(), guard.enabled);
+  EXPECT_EQ(yaml.size(), numbers.size() + strings.size() + 1) << "keys differ from the structs'";
   for (const auto& [name, value] : numbers)
   {
     ASSERT_TRUE(yaml[name]) << "controller.yaml lacks " << name;

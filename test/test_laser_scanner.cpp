@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
+#include <string>
 
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
@@ -199,6 +202,26 @@ TEST(LaserScanParams, ValidateNamesTheParameter)
   params = LaserScanParams();
   params.rate = 0.0;
   EXPECT_NE(message(params).find("laser_rate"), std::string::npos);
+}
+
+TEST(LaserScanParams, SimulatorYamlHoldsTheStructDefaults)
+{
+  const YAML::Node yaml =
+      YAML::LoadFile(std::string(PACKAGE_SOURCE_DIR) + "/config/simulator.yaml");
+  const LaserScanParams laser;
+  const std::map<std::string, double> numbers{{"laser_fov", laser.fov},
+                                              {"laser_num_beams", laser.num_beams},
+                                              {"laser_range_min", laser.range_min},
+                                              {"laser_range_max", laser.range_max},
+                                              {"laser_range_noise", laser.range_noise},
+                                              {"laser_rate", laser.rate}};
+  for (const auto& [name, value] : numbers)
+  {
+    ASSERT_TRUE(yaml[name]) << "simulator.yaml lacks " << name;
+    EXPECT_NEAR(yaml[name].as<double>(), value, 1e-12) << name;
+  }
+  ASSERT_TRUE(yaml["obstacles"]);
+  EXPECT_EQ(yaml["obstacles"].size(), 0u) << "no unplanned obstacles by default";
 }
 
 TEST(Simulation, ObstaclesBlockTheRobotLikeWalls)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -19,6 +20,10 @@ namespace
 /// than on their edge. It drives again only when pushed outside the full xy_tolerance: the gap
 /// between entering and leaving the turn keeps it from creeping back and forth at the goal.
 constexpr double kAimFraction = 0.5;
+
+/// Below this reference speed the ramp of the clock rate is computed as at this speed [m/s]:
+/// near the trajectory's ends the reference is slow and the rate may rise quickly.
+constexpr double kMinRampSpeed = 0.05;
 
 void requireInRange(const std::string& name, double value, double low, bool low_inclusive,
                     double high, bool high_inclusive, const std::string& range)
@@ -144,6 +149,9 @@ void MotionController::setTrajectory(std::shared_ptr<const ReferenceTrajectory> 
   final_heading_ = final_heading;
   clock_shift_ = 0.0;
   trajectory_clock_started_ = false;
+  trajectory_clock_ = 0.0;
+  clock_rate_ = 1.0;
+  speed_cap_ = std::numeric_limits<double>::infinity();
   waypoints_.clear();
   active_law_ = ControlMode::kTracking;
   phase_ = ControlPhase::kTracking;
@@ -156,6 +164,33 @@ void MotionController::stop()
   trajectory_.reset();
   waypoints_.clear();
   goal_reached_ = false;
+}
+
+void MotionController::setReferenceSpeedCap(double max_speed, double acceleration)
+{
+  speed_cap_ = std::max(0.0, max_speed);
+  speed_cap_acceleration_ = acceleration;
+}
+
+const ReferenceTrajectory* MotionController::trackedTrajectory() const
+{
+  const bool tracking = phase_ == ControlPhase::kTracking || phase_ == ControlPhase::kTurnToStart;
+  return tracking ? trajectory_.get() : nullptr;
+}
+
+double MotionController::clockRate(double clock)
+{
+  const double speed = std::abs(trajectory_->at(std::max(0.0, clock)).v);
+  const double wanted = speed <= speed_cap_ ? 1.0 : speed_cap_ / speed;
+  // The reference speed is rate * speed: it rises by at most the cap's acceleration per second
+  // and falls by at most max_linear_acceleration (the caller's braking curve asks for less; a
+  // cap that jumps with the range noise of one scan must not ask for more than the robot can).
+  const double per_speed = cycle_dt_ / std::max(speed, kMinRampSpeed);
+  const double max_braking = params_.limits.acceleration.max_linear;
+  const double fall = max_braking > 0.0 ? max_braking * per_speed : 1.0;
+  clock_rate_ = std::clamp(wanted, clock_rate_ - fall,
+                           std::min(1.0, clock_rate_ + speed_cap_acceleration_ * per_speed));
+  return clock_rate_;
 }
 
 double MotionController::alignGain() const
@@ -213,7 +248,12 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     phase_ = ControlPhase::kTracking;
   }
 
-  const double clock = time - trajectory_start_ - clock_shift_;
+  double clock = time - trajectory_start_ - clock_shift_;
+  // Time scaling: a slowed clock lags behind the time by what the slow-down has cost.
+  const double rate = clock < trajectory_->duration() ? clockRate(clock) : 1.0;
+  clock_shift_ += (1.0 - rate) * cycle_dt_;
+  clock -= (1.0 - rate) * cycle_dt_;
+  trajectory_clock_ = clock;
   if (clock >= trajectory_->duration())
   {
     // The reference has stopped: the tracking law is no longer controllable (SPEC §4.3), so the
@@ -228,6 +268,8 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
   }
 
   output.reference = trajectory_->at(std::max(0.0, clock));
+  output.reference.v *= rate;
+  output.reference.omega *= rate;
   output.tracking = trackingError(pose, output.reference.pose);
   return trackingLaw(output.tracking, output.reference, params_.tracking);
 }
@@ -284,6 +326,7 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time)
   const double dt = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
   last_time_ = time;
   has_last_time_ = true;
+  cycle_dt_ = dt;
 
   ControllerOutput output;
   Twist2D requested;

@@ -1,8 +1,10 @@
 #include "diff_drive_nav/ros/controller_node.h"
 
 #include <geometry_msgs/Twist.h>
+#include <std_msgs/String.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -90,14 +92,57 @@ ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::Node
   return params;
 }
 
+ObstacleGuardParams loadObstacleGuardParams(const ros::NodeHandle& private_nh,
+                                            const ControllerParams& controller)
+{
+  ObstacleGuardParams p;
+  private_nh.param("obstacle_check", p.enabled, p.enabled);
+  private_nh.param("obstacle_deceleration", p.deceleration, p.deceleration);
+  private_nh.param("obstacle_latency", p.latency, p.latency);
+  private_nh.param("obstacle_stop_distance", p.stop_distance, p.stop_distance);
+  private_nh.param("obstacle_corridor_margin", p.corridor_margin, p.corridor_margin);
+  private_nh.param("obstacle_map_tolerance", p.map_tolerance, p.map_tolerance);
+  private_nh.param("obstacle_resume_distance", p.resume_distance, p.resume_distance);
+  private_nh.param("obstacle_sample_time", p.sample_time, p.sample_time);
+  private_nh.param("replan_timeout", p.replan_timeout, p.replan_timeout);
+  private_nh.param("scan_timeout", p.scan_timeout, p.scan_timeout);
+  int threshold = p.occupied_threshold;
+  private_nh.param("occupied_threshold", threshold, threshold);
+  // Clamped into the type's range only; validate() then names a value outside 1..100.
+  p.occupied_threshold = static_cast<std::int8_t>(std::clamp(threshold, -1, 127));
+  p.validate(controller.limits.acceleration.max_linear);
+  return p;
+}
+
 ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : private_nh_(private_nh),
       node_params_(loadNodeParams(private_nh)),
       controller_(loadControllerParams(nh, private_nh)),
       task_mode_(controller_.params().mode),
-      tf_listener_(tf_buffer_)
+      tf_listener_(tf_buffer_),
+      guard_(loadObstacleGuardParams(private_nh, controller_.params()),
+             controller_.params().limits.acceleration.max_linear),
+      robot_radius_(loadRobotParams(nh, private_nh).robot_radius)
 {
   ROS_INFO("controller: %s", describe(controller_.params(), node_params_).c_str());
+  const ObstacleGuardParams& g = guard_.params();
+  ROS_INFO(
+      "controller: obstacle check %s: deceleration %g m/s^2, latency %g s, stop %g m before "
+      "contact, corridor robot_radius %g + %g m, map tolerance %g m, resume after %g m free, "
+      "replan_timeout %g s, scan_timeout %g s, look-ahead %g m",
+      g.enabled ? "on" : "off", g.deceleration, g.latency, g.stop_distance, robot_radius_,
+      g.corridor_margin, g.map_tolerance, g.resume_distance, g.replan_timeout, g.scan_timeout,
+      g.horizon(controller_.params().limits.max_linear_speed));
+  if (g.enabled)
+  {
+    scan_subscriber_ = nh.subscribe("scan", 1, &ControllerNode::onScan, this);
+    map_subscriber_ = nh.subscribe("map", 1, &ControllerNode::onMap, this);
+  }
+  obstacle_state_publisher_ = private_nh.advertise<std_msgs::String>("obstacle_state", 1, true);
+  obstacle_map_publisher_ = nh.advertise<nav_msgs::OccupancyGrid>("obstacle_map", 1, true);
+  std_msgs::String state;
+  state.data = toString(guard_.state());
+  obstacle_state_publisher_.publish(state);
   cmd_vel_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   state_publisher_ = private_nh.advertise<ControllerState>("state", 1, true);
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
@@ -144,6 +189,7 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     return;
   }
   refreshMode();
+  guard_.reset();
   if (task_mode_ == ControlMode::kTracking)
   {
     const double final_heading = trajectory.finalHeading();
@@ -232,6 +278,7 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
     publishState(ControllerOutput{}, "no_pose");
     return;
   }
+  checkObstacles();
   const ControllerOutput output = controller_.update(pose, ros::Time::now().toSec());
   publishCommand(output.command);
   publishState(output, toString(output.phase));
@@ -241,6 +288,122 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
     if (output.goal_reached)
       ROS_INFO("controller: goal reached at (%.3f, %.3f, %.3f)", pose.x, pose.y, pose.theta);
   }
+}
+
+void ControllerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
+{
+  // Placed in the timer once tf has the pose of the scan's stamp: waiting for it here would
+  // block the control cycles of this single-threaded node.
+  pending_scan_ = msg;
+}
+
+void ControllerNode::placePendingScan()
+{
+  if (!pending_scan_)
+    return;
+  const sensor_msgs::LaserScan& scan = *pending_scan_;
+  geometry_msgs::TransformStamped laser;
+  try
+  {
+    // The pose the scan was taken from: a scan placed with a later pose would move with the
+    // robot until the next one.
+    if (!tf_buffer_.canTransform(node_params_.map_frame, scan.header.frame_id, scan.header.stamp))
+    {
+      if ((ros::Time::now() - scan.header.stamp).toSec() > guard_.params().scan_timeout)
+        throw tf2::TransformException("none at the scan's stamp within scan_timeout");
+      return;  // try again next cycle
+    }
+    laser =
+        tf_buffer_.lookupTransform(node_params_.map_frame, scan.header.frame_id, scan.header.stamp);
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_WARN_THROTTLE(kWarningPeriod, "controller: scan in '%s' dropped, no transform to '%s': %s",
+                      scan.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
+    pending_scan_.reset();
+    return;
+  }
+  scan_points_ = scanPoints(toPose2D(laser.transform), scan.angle_min, scan.angle_increment,
+                            scan.ranges, scan.range_min, scan.range_max);
+  unexplained_points_ = unexplainedPoints(
+      scan_points_, map_.get(), guard_.params().occupied_threshold, guard_.params().map_tolerance);
+  scan_stamp_ = scan.header.stamp;
+  pending_scan_.reset();
+}
+
+void ControllerNode::onMap(const nav_msgs::OccupancyGrid& msg)
+{
+  try
+  {
+    map_ = std::make_unique<OccupancyGrid>(fromMsg(msg));
+    map_header_ = msg.header;
+    obstacle_layer_.reset();
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("controller: /map ignored: %s", error.what());
+  }
+}
+
+double ControllerNode::freeLength(const ReferenceTrajectory& trajectory) const
+{
+  // Two rules (docs/obstacles.md): a point the static map does not explain blocks within the
+  // corridor robot_radius + corridor_margin; any point at all, a wall included, blocks within
+  // the bare robot_radius, since the robot would touch it there.
+  const ObstacleGuardParams& p = guard_.params();
+  const double horizon = p.horizon(controller_.params().limits.max_linear_speed);
+  const double clock = controller_.trajectoryClock();
+  return std::min(
+      freePathLength(trajectory, clock, horizon, robot_radius_ + p.corridor_margin,
+                     unexplained_points_, p.sample_time),
+      freePathLength(trajectory, clock, horizon, robot_radius_, scan_points_, p.sample_time));
+}
+
+void ControllerNode::checkObstacles()
+{
+  placePendingScan();
+  const ReferenceTrajectory* trajectory = controller_.trackedTrajectory();
+  if (!guard_.params().enabled || !trajectory || scan_stamp_.isZero())
+    return;          // no scan yet: no laser on this robot, drive as without the check
+  double cap = 0.0;  // a stale scan holds the robot
+  const double age = (ros::Time::now() - scan_stamp_).toSec();
+  if (age > guard_.params().scan_timeout)
+    ROS_WARN_THROTTLE(kWarningPeriod,
+                      "controller: latest scan %.2f s old (> scan_timeout): waiting", age);
+  else
+    cap = guard_.update(freeLength(*trajectory), ros::Time::now().toSec());
+  controller_.setReferenceSpeedCap(cap, guard_.params().deceleration);
+  reportGuardState();
+}
+
+void ControllerNode::reportGuardState()
+{
+  if (guard_.state() == reported_guard_state_)
+    return;
+  reported_guard_state_ = guard_.state();
+  ROS_INFO("controller: obstacle check: %s", toString(reported_guard_state_).c_str());
+  std_msgs::String state;
+  state.data = toString(reported_guard_state_);
+  obstacle_state_publisher_.publish(state);
+  if (reported_guard_state_ == GuardState::kBlocked)
+    requestDetour();
+}
+
+void ControllerNode::requestDetour()
+{
+  if (!map_)
+  {
+    ROS_WARN("controller: blocked, but no /map to mark the obstacle in: waiting");
+    return;
+  }
+  // The layer keeps what earlier detours marked (one seen again from another side is still
+  // there); a new /map starts it afresh.
+  if (!obstacle_layer_)
+    obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
+  markPoints(unexplained_points_, *obstacle_layer_);
+  obstacle_map_publisher_.publish(toMsg(*obstacle_layer_, map_header_.frame_id, ros::Time::now()));
+  ROS_INFO("controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
+           ros::Time::now().toSec() - guard_.stoppedSince(), unexplained_points_.size());
 }
 
 void ControllerNode::stopRobot()

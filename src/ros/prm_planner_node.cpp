@@ -91,6 +91,7 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   inflated_map_publisher_ = private_nh.advertise<nav_msgs::OccupancyGrid>("inflated_map", 1, true);
   map_subscriber_ = nh.subscribe("map", 1, &PrmPlannerNode::onMap, this);
   goal_subscriber_ = nh.subscribe("move_base_simple/goal", 1, &PrmPlannerNode::onGoal, this);
+  obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &PrmPlannerNode::onObstacleMap, this);
   make_plan_service_ = private_nh.advertiseService("make_plan", &PrmPlannerNode::onMakePlan, this);
 }
 
@@ -116,8 +117,18 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   publishRoadmap(nullptr);
 }
 
+void PrmPlannerNode::onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
+{
+  onMap(map);
+  if (!last_goal_)
+    return;
+  ROS_INFO("prm_planner: an obstacle blocks the path: replanning the last goal around it");
+  onGoal(last_goal_);
+}
+
 void PrmPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal)
 {
+  last_goal_ = goal;
   geometry_msgs::PoseStamped robot;
   robot.header.frame_id = params_.robot_frame;
   robot.pose.orientation.w = 1.0;  // the origin of base_link: the robot's pose

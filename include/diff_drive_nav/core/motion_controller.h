@@ -6,6 +6,7 @@
 /// returns.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -145,6 +146,19 @@ public:
   /// Cancels the task: zero command from now on.
   void stop();
 
+  /// Caps the reference robot's speed along the trajectory (tracking phase): its clock is slowed
+  /// (time scaling), so it keeps to the same path, re-timed, and may stop and go on. A lower cap
+  /// is followed at up to max_linear_acceleration (the caller's cap is a gentler braking curve);
+  /// a higher one is approached with the given acceleration. A new trajectory starts uncapped.
+  /// \param max_speed     [m/s], >= 0; +inf = no cap
+  /// \param acceleration  Ramp back up to the trajectory's own speed [m/s^2], > 0
+  void setReferenceSpeedCap(double max_speed, double acceleration);
+
+  /// The trajectory being tracked (phases turn_to_start and tracking), or nullptr.
+  const ReferenceTrajectory* trackedTrajectory() const;
+  /// The trajectory clock of the last update [s] (time along the trajectory, not wall time).
+  double trajectoryClock() const { return trajectory_clock_; }
+
   /// Forgets the last command, so the acceleration limit ramps up from rest (after the node had
   /// to send zero, e.g. for a stale pose).
   void resetCommand() { last_command_ = Twist2D{}; }
@@ -162,6 +176,8 @@ private:
   Twist2D approachStep(const Pose2D& pose, ControllerOutput& output);
   Twist2D alignStep(const Pose2D& pose, ControllerOutput& output);
   void updateDirection(const Pose2D& pose);
+  /// The clock rate that keeps the reference under the speed cap at this trajectory time.
+  double clockRate(double clock);
   /// Heading gain of the law in charge, used for the turns in place [1/s].
   double alignGain() const;
 
@@ -180,6 +196,11 @@ private:
   double final_heading_ = 0.0;
   double clock_shift_ = 0.0;  ///< [s] added to the start: late reception plus the initial turn
   bool trajectory_clock_started_ = false;
+  double trajectory_clock_ = 0.0;  ///< [s] of the last update
+  double clock_rate_ = 1.0;        ///< Trajectory seconds per second, in [0, 1]
+  double speed_cap_ = std::numeric_limits<double>::infinity();  ///< setReferenceSpeedCap [m/s]
+  double speed_cap_acceleration_ = 1.0;                         ///< [m/s^2]
+  double cycle_dt_ = 0.0;  ///< Time since the previous update [s]
 
   Twist2D last_command_;
   double last_time_ = 0.0;

@@ -5,14 +5,20 @@
 #pragma once
 
 #include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/motion_controller.h"
+#include "diff_drive_nav/core/obstacle_guard.h"
 
 namespace diff_drive_nav
 {
@@ -20,6 +26,12 @@ namespace diff_drive_nav
 /// the robot's speed limits (loadRobotParams), and validates them.
 /// \throws std::invalid_argument naming the parameter or gain condition that is broken
 ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+
+/// Reads the obstacle stop's parameters (~obstacle_*, ~replan_timeout, ~scan_timeout) and
+/// validates them against the controller's acceleration limit.
+/// \throws std::invalid_argument naming the parameter that is broken
+ObstacleGuardParams loadObstacleGuardParams(const ros::NodeHandle& private_nh,
+                                            const ControllerParams& controller);
 
 class ControllerNode
 {
@@ -32,6 +44,21 @@ private:
   void onTrajectory(const Trajectory& msg);
   void onGoal(const geometry_msgs::PoseStamped& msg);
   void onTimer(const ros::TimerEvent& event);
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
+  /// Turns the pending scan into map-frame points once tf has the pose of its stamp.
+  void placePendingScan();
+  void onMap(const nav_msgs::OccupancyGrid& msg);
+
+  /// Runs the obstacle guard on the latest scan and caps the reference speed (tracking only).
+  void checkObstacles();
+  /// Publishes a change of the guard's state on ~obstacle_state (and asks for a detour when it
+  /// turns blocked).
+  void reportGuardState();
+  /// Blocked for longer than replan_timeout: publishes /map with the unexplained scan points
+  /// marked (/obstacle_map), on which the planner replans its last goal from here.
+  void requestDetour();
+  /// Path length free of scan points ahead of the reference [m] (+inf: none).
+  double freeLength(const ReferenceTrajectory& trajectory) const;
 
   /// Re-reads ~mode so it can be switched at run time between tasks; a bad name keeps the old.
   void refreshMode();
@@ -53,8 +80,21 @@ private:
   ros::Publisher state_publisher_;
   ros::Subscriber trajectory_subscriber_;
   ros::Subscriber goal_subscriber_;
+  ros::Subscriber scan_subscriber_, map_subscriber_;
+  ros::Publisher obstacle_state_publisher_, obstacle_map_publisher_;
   ros::Timer timer_;
   bool active_ = false;  ///< Publishing commands (a task runs); a zero is sent when it ends
+
+  ObstacleGuard guard_;
+  double robot_radius_ = 0.0;                ///< [m]
+  std::unique_ptr<OccupancyGrid> map_;       ///< The static map, once /map has arrived
+  std::vector<Point2D> scan_points_;         ///< Latest scan in the map frame [m]
+  std::vector<Point2D> unexplained_points_;  ///< Those the static map does not explain
+  ros::Time scan_stamp_;                     ///< Stamp of the latest placed scan (zero: none yet)
+  sensor_msgs::LaserScan::ConstPtr pending_scan_;  ///< Received, not yet placed
+  GuardState reported_guard_state_ = GuardState::kClear;
+  std_msgs::Header map_header_;                    ///< Of /map: frame and stamp for /obstacle_map
+  std::unique_ptr<OccupancyGrid> obstacle_layer_;  ///< /map plus the obstacles marked so far
 };
 
 }  // namespace diff_drive_nav

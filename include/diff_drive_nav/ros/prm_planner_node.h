@@ -29,6 +29,9 @@ public:
 private:
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal);
+  /// /obstacle_map (the controller's local layer: /map plus an obstacle that blocks the path):
+  /// rebuilds on it as on a new /map, then replans the last goal from the robot's pose.
+  void onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
   bool onMakePlan(nav_msgs::GetPlan::Request& request, nav_msgs::GetPlan::Response& response);
 
   /// Plans between two poses given in any frame tf knows; logs the outcome and updates
@@ -52,6 +55,8 @@ private:
   ros::Publisher inflated_map_publisher_;
   ros::Subscriber map_subscriber_;
   ros::Subscriber goal_subscriber_;
+  ros::Subscriber obstacle_map_subscriber_;
+  geometry_msgs::PoseStamped::ConstPtr last_goal_;  ///< Of /move_base_simple/goal, for detours
   ros::ServiceServer make_plan_service_;
 };
 
