@@ -296,6 +296,11 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_obstacles SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
   target_link_libraries(test_obstacles ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_obstacles PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catkin_add_gtest(test_obstacles_ros
+    test/gtest_main.cpp
+    test/test_obstacle_markers.cpp
+  )
+  target_link_libraries(test_obstacles_ros ${PROJECT_NAME}_ros)
   add_rostest_gtest(test_obstacle_stop test/obstacle_stop.test test/test_obstacle_stop.cpp)
   target_link_libraries(test_obstacle_stop ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_obstacle_stop ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
