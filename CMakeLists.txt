@@ -301,6 +301,13 @@ if(CATKIN_ENABLE_TESTING)
     test/test_obstacle_markers.cpp
   )
   target_link_libraries(test_obstacles_ros ${PROJECT_NAME}_ros)
+  catkin_add_gtest(test_laser_mount
+    test/gtest_main.cpp
+    test/test_laser_mount.cpp
+  )
+  target_include_directories(test_laser_mount SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_laser_mount ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_laser_mount PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest_gtest(test_obstacle_stop test/obstacle_stop.test test/test_obstacle_stop.cpp)
   target_link_libraries(test_obstacle_stop ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_obstacle_stop ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator

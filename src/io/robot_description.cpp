@@ -113,6 +113,20 @@ UrdfWheelLayout readUrdfWheelLayout(const std::string& urdf_xml)
   return layout;
 }
 
+Pose2D readUrdfJointPose(const std::string& urdf_xml, const std::string& joint_name)
+{
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
+  if (!model)
+    throw std::invalid_argument("URDF: the document does not parse as a URDF robot");
+  const urdf::JointConstSharedPtr joint = model->getJoint(joint_name);
+  if (!joint)
+    throw std::invalid_argument("URDF: joint " + joint_name + " is missing");
+  const urdf::Pose& origin = joint->parent_to_joint_origin_transform;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  origin.rotation.getRPY(roll, pitch, yaw);
+  return {origin.position.x, origin.position.y, yaw};
+}
+
 void checkUrdfMatchesParams(const std::string& urdf_xml, const RobotParams& params,
                             double tolerance)
 {

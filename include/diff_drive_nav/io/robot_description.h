@@ -6,6 +6,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/types.h"
 
 namespace diff_drive_nav
 {
@@ -44,6 +45,11 @@ UrdfWheelLayout readUrdfWheelLayout(const std::string& urdf_xml);
 /// \throws std::invalid_argument naming the parameter that disagrees, and both values
 void checkUrdfMatchesParams(const std::string& urdf_xml, const RobotParams& params,
                             double tolerance = 1e-6);
+
+/// The planar pose of a joint's origin in its parent link: x, y [m] and yaw [rad] (e.g. the
+/// laser's mount, which the simulator's laser_x, laser_y, laser_yaw must repeat).
+/// \throws std::invalid_argument when the XML is no URDF or has no such joint
+Pose2D readUrdfJointPose(const std::string& urdf_xml, const std::string& joint_name);
 
 /// Reads a whole text file. \throws std::invalid_argument naming the file when unreadable.
 std::string readTextFile(const std::string& path);
