@@ -545,12 +545,37 @@ def plot_end_to_end(rows, plots):
     return save(figure, plots, "end_to_end_time.png")
 
 
+# ------------------------------------------------------------------ printed-only benchmarks
+
+def obstacles_section(raw, _plots):
+    return f"""## Stop for unplanned obstacles
+
+Command: `bench_obstacles` (ROS-free loop: ideal actuation, 10 Hz laser with the default
+noise, controller 50 Hz): stopping distance against speed next to the analytic
+v L + v^2 / (2 a), and the time lost to a temporary obstacle against the same trajectory
+without it.
+
+{code_block(read_text(raw, "obstacles"))}
+""", []
+
+
+def node_cpu_section(raw, _plots):
+    return f"""## CPU per node
+
+Command: `bench/bench_node_cpu.py` (launch/sim.launch in real time on the package's map, the
+demo's tour of goals): each node's share of one core over the tour, against the whole
+system's share. Not part of a quick run.
+
+{code_block(read_text(raw, "node_cpu"))}
+""", []
+
+
 # -------------------------------------------------------------------------------- document
 
 def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
-              "end_to_end")}
+              "obstacles", "end_to_end", "node_cpu")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
     if total is not None:
         timing = f"{total} s in all, build included ({timing})"
@@ -589,7 +614,7 @@ def main():
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
-                    end_to_end_section):
+                    obstacles_section, end_to_end_section, node_cpu_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows
