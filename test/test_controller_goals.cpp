@@ -4,8 +4,10 @@
 // node from starting. Every wait is bounded and waits for a condition.
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
+
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include "wait_for.h"
 
 #include <array>
 #include <cmath>
@@ -61,15 +63,7 @@ protected:
   /// Spins until condition() holds or timeout wall seconds passed.
   bool waitFor(const std::function<bool()>& condition, double timeout)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      if (condition())
-        return true;
-      ros::WallDuration(0.005).sleep();  // polling period, not a wait for an outcome
-    }
-    return false;
+    return spinUntil(condition, timeout);
   }
 
   void onTruth(const nav_msgs::Odometry& msg)

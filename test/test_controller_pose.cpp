@@ -4,8 +4,10 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
+
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include "wait_for.h"
 
 #include <functional>
 #include <string>
@@ -49,15 +51,7 @@ protected:
 
   bool waitFor(const std::function<bool()>& condition, double timeout)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      if (condition())
-        return true;
-      ros::WallDuration(0.005).sleep();  // polling period, not a wait for an outcome
-    }
-    return false;
+    return spinUntil(condition, timeout);
   }
 
   void broadcastPose()

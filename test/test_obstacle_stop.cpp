@@ -7,12 +7,14 @@
 // Every wait is bounded and waits for a condition.
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
+
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
 #include <visualization_msgs/MarkerArray.h>
+#include "wait_for.h"
 
 #include <cmath>
 #include <functional>
@@ -70,15 +72,7 @@ protected:
 
   bool waitFor(const std::function<bool()>& condition, double timeout)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      if (condition())
-        return true;
-      ros::WallDuration(0.005).sleep();  // polling period, not a wait for an outcome
-    }
-    return false;
+    return spinUntil(condition, timeout);
   }
 
   void onTruth(const nav_msgs::Odometry& msg)

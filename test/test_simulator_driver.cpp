@@ -3,11 +3,13 @@
 // odometry (/odom), tf map -> base_link, the command watchdog, non-finite commands and a wall.
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
+
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <tf2_ros/transform_listener.h>
+#include "wait_for.h"
 
 #include <algorithm>
 #include <cmath>
@@ -57,18 +59,7 @@ protected:
   /// Waits (bounded in wall time) until condition() holds.
   bool waitFor(const std::function<bool()>& condition, double wall_seconds = kWaitWall)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (condition())
-          return true;
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    return condition();
+    return pollUntil(mutex_, condition, wall_seconds);
   }
 
   /// Publishes the twist at 20 Hz of simulated time for duration [s of simulated time].

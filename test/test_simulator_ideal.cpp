@@ -3,9 +3,11 @@
 // agree with the truth, and a command stream that stops without a zero stops the robot.
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
+
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_listener.h>
+#include "wait_for.h"
 
 #include <cmath>
 #include <functional>
@@ -45,17 +47,7 @@ protected:
 
   bool waitFor(const std::function<bool()>& condition, double wall_seconds = kWaitWall)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_seconds);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (condition())
-          return true;
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return false;
+    return pollUntil(mutex_, condition, wall_seconds);
   }
 
   void drive(double v, double omega, double duration)
