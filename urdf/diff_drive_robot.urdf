@@ -24,11 +24,8 @@
       <origin xyz="-0.03 0 0.03" rpy="0 0 0"/>
       <geometry><cylinder radius="0.17" length="0.06"/></geometry>
     </collision>
-    <inertial>
-      <origin xyz="-0.03 0 0.03" rpy="0 0 0"/>
-      <mass value="4.0"/>
-      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.058"/>
-    </inertial>
+    <!-- No <inertial> on the root link: KDL (robot_state_publisher) cannot use one there, and
+         nothing here simulates dynamics from the URDF. -->
   </link>
 
   <link name="left_wheel_link">
