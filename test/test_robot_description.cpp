@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -20,8 +21,9 @@ const std::string kUrdf = kPackageDir + "/urdf/diff_drive_robot.urdf";
 /// Writes text to a fresh temporary file and returns its path.
 std::string writeTemporaryFile(const std::string& text)
 {
-  char path[] = "/tmp/diff_drive_nav_test_XXXXXX";
-  const int fd = mkstemp(path);
+  std::string path =
+      (std::filesystem::temp_directory_path() / "diff_drive_nav_test_XXXXXX").string();
+  const int fd = mkstemp(path.data());
   EXPECT_GE(fd, 0);
   std::ofstream(path) << text;
   close(fd);
