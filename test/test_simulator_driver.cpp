@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <tf2_ros/transform_listener.h>
+#include "drive_for.h"
 #include "wait_for.h"
 
 #include <algorithm>
@@ -63,19 +64,7 @@ protected:
   }
 
   /// Publishes the twist at 20 Hz of simulated time for duration [s of simulated time].
-  void drive(double v, double omega, double duration)
-  {
-    geometry_msgs::Twist twist;
-    twist.linear.x = v;
-    twist.angular.z = omega;
-    const ros::Time end = ros::Time::now() + ros::Duration(duration);
-    ros::Rate rate(20.0);
-    while (ros::ok() && ros::Time::now() < end)
-    {
-      cmd_pub_.publish(twist);
-      rate.sleep();
-    }
-  }
+  void drive(double v, double omega, double duration) { driveFor(cmd_pub_, v, omega, duration); }
 
   /// Commands zero and waits until the true twist has been ~zero for a while.
   bool waitForStop()

@@ -7,6 +7,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_listener.h>
+#include "drive_for.h"
 #include "wait_for.h"
 
 #include <cmath>
@@ -50,19 +51,7 @@ protected:
     return pollUntil(mutex_, condition, wall_seconds);
   }
 
-  void drive(double v, double omega, double duration)
-  {
-    geometry_msgs::Twist twist;
-    twist.linear.x = v;
-    twist.angular.z = omega;
-    const ros::Time end = ros::Time::now() + ros::Duration(duration);
-    ros::Rate rate(20.0);
-    while (ros::ok() && ros::Time::now() < end)
-    {
-      cmd_pub_.publish(twist);
-      rate.sleep();
-    }
-  }
+  void drive(double v, double omega, double duration) { driveFor(cmd_pub_, v, omega, duration); }
 
   bool still() const
   {
