@@ -86,6 +86,7 @@ add_library(${PROJECT_NAME}_core
   src/core/serial_protocol.cpp
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
+  src/core/step_pacer.cpp
   src/core/teleop_keys.cpp
   src/core/time_allocation.cpp
   src/core/twist_limiter.cpp
@@ -279,6 +280,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_motion_limits.cpp
     test/test_pi_controller.cpp
     test/test_serial_protocol.cpp
+    test/test_step_pacer.cpp
     test/test_wheel_odometry.cpp
     test/test_wheel_speed_controller.cpp
   )
@@ -359,6 +361,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_trajectory_conversions.cpp
     test/test_trajectory_generator_params.cpp
+    test/test_conversions.cpp
   )
   target_link_libraries(test_trajectory_ros ${PROJECT_NAME}_ros)
   add_rostest_gtest(test_trajectory_generator_node test/trajectory_generator.test
@@ -413,4 +416,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
+
+  # Hardening (issue 19): hostile /map messages against every node that reads /map.
+  add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
 endif()

@@ -1,6 +1,8 @@
 #include "diff_drive_nav/core/occupancy_grid.h"
 
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "diff_drive_nav/core/robot_params.h"
@@ -15,6 +17,33 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, const Pos
     throw std::invalid_argument("OccupancyGrid: width and height must be >= 0");
   requirePositive("resolution", resolution);
   data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+}
+
+std::string gridGeometryError(std::uint64_t width, std::uint64_t height, double resolution,
+                              const Pose2D& origin, std::uint64_t data_size)
+{
+  std::ostringstream why;
+  if (width == 0 || height == 0)
+    why << width << " x " << height << " cells: the grid is empty";
+  else if (width > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) ||
+           height > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) ||
+           width > kMaxGridCells / height)  // width * height > limit, without overflow
+    why << width << " x " << height << " cells: more than the limit of " << kMaxGridCells
+        << " cells";
+  else if (data_size != width * height)
+    why << data_size << " cell values for a " << width << " x " << height << " grid";
+  else if (!std::isfinite(resolution) || resolution < kMinGridResolution ||
+           resolution > kMaxGridResolution)
+    why << "resolution " << resolution << " m/cell: must be within [" << kMinGridResolution << ", "
+        << kMaxGridResolution << "]";
+  else if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.theta))
+    why << "origin (" << origin.x << ", " << origin.y << ", yaw " << origin.theta
+        << "): must be finite (orientation a valid quaternion)";
+  else if (std::abs(origin.x) > kMaxGridOriginDistance ||
+           std::abs(origin.y) > kMaxGridOriginDistance)
+    why << "origin (" << origin.x << ", " << origin.y << "): farther than "
+        << kMaxGridOriginDistance << " m";
+  return why.str();
 }
 
 void OccupancyGrid::worldToGrid(double x, double y, double& grid_x, double& grid_y) const

@@ -341,7 +341,8 @@ void ControllerNode::onMap(const nav_msgs::OccupancyGrid& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("controller: /map ignored: %s", error.what());
+    ROS_ERROR("controller: /map refused, %s: %s",
+              map_ ? "keeping the previous map" : "still no map", error.what());
   }
 }
 

@@ -3,6 +3,7 @@
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,8 +14,20 @@ namespace diff_drive_nav
 {
 double yawFromQuaternion(const geometry_msgs::Quaternion& q)
 {
+  // Normalised first, by the largest component and then the norm, so that neither huge
+  // components (1e200: the squared norm overflows and tf2 reads the identity) nor tiny ones
+  // underflow. A quaternion with a non-finite or no non-zero component has no yaw: NaN.
+  const double scale = std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
+  if (!std::isfinite(scale) || scale == 0.0)
+    return std::nan("");
+  double x = q.x / scale, y = q.y / scale, z = q.z / scale, w = q.w / scale;
+  const double norm = std::sqrt(x * x + y * y + z * z + w * w);
+  x /= norm;
+  y /= norm;
+  z /= norm;
+  w /= norm;
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
-  tf2::Matrix3x3(tf2::Quaternion(q.x, q.y, q.z, q.w)).getRPY(roll, pitch, yaw);
+  tf2::Matrix3x3(tf2::Quaternion(x, y, z, w)).getRPY(roll, pitch, yaw);
   return wrapAngle(yaw);
 }
 
@@ -69,12 +82,15 @@ geometry_msgs::Twist toTwistMsg(const Twist2D& twist)
 
 OccupancyGrid fromMsg(const nav_msgs::OccupancyGrid& msg)
 {
+  // Every size, the resolution and the origin are checked before the grid is allocated: a
+  // message claiming 2^31 x 2^31 cells must cost nothing but this refusal.
+  const Pose2D origin = toPose2D(msg.info.origin);
+  const std::string error = gridGeometryError(msg.info.width, msg.info.height, msg.info.resolution,
+                                              origin, msg.data.size());
+  if (!error.empty())
+    throw std::invalid_argument("OccupancyGrid message: " + error);
   OccupancyGrid grid(static_cast<int>(msg.info.width), static_cast<int>(msg.info.height),
-                     msg.info.resolution, toPose2D(msg.info.origin));
-  if (msg.data.size() != grid.data().size())
-    throw std::invalid_argument("OccupancyGrid message: " + std::to_string(msg.data.size()) +
-                                " cells for a " + std::to_string(msg.info.width) + " x " +
-                                std::to_string(msg.info.height) + " grid");
+                     msg.info.resolution, origin);
   grid.data().assign(msg.data.begin(), msg.data.end());
   return grid;
 }

@@ -99,17 +99,19 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
 {
   try
   {
+    // Built aside and swapped in only when it succeeded: a refused map keeps the last good one.
     const auto begin = std::chrono::steady_clock::now();
-    planner_ = std::make_unique<PrmPlanner>(fromMsg(*map), inflation_params_, prm_params_);
-    planner_->buildRoadmap();
+    auto planner = std::make_unique<PrmPlanner>(fromMsg(*map), inflation_params_, prm_params_);
+    planner->buildRoadmap();
+    planner_ = std::move(planner);
     ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
              map->info.width, map->info.height, map->info.resolution,
              planner_->roadmapNodes().size(), secondsSince(begin));
   }
   catch (const std::invalid_argument& error)
   {
-    planner_.reset();
-    ROS_ERROR("prm_planner: map rejected: %s", error.what());
+    ROS_ERROR("prm_planner: map on %s refused, %s: %s", map_subscriber_.getTopic().c_str(),
+              planner_ ? "keeping the previous map" : "still no map", error.what());
     return;
   }
   inflated_map_publisher_.publish(

@@ -26,8 +26,10 @@ namespace
 {
 /// How long the true-pose history reaches back (the driver's odometry is never older) [s].
 constexpr double kHistorySeconds = 2.0;
-/// Catch-up limit: physics steps done in one wall tick before the pacing gives up and re-anchors.
-constexpr long long kMaxStepsPerTick = 20;
+/// Catch-up limit: physics steps done in one wall tick.
+constexpr int kMaxStepsPerTick = 20;
+/// Simulated time caught up after a stall; beyond it the backlog is dropped (StepPacer) [s].
+constexpr double kMaxBacklog = 0.1;
 
 tf2::Transform toTf(const Pose2D& pose)
 {
@@ -200,7 +202,13 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 
   time_start_ = use_sim_time_ ? ros::Time(0) : ros::Time::now();
   time_ = time_start_;
-  wall_start_ = ros::WallTime::now();
+  StepPacerParams pacing;
+  pacing.dt = dt_;
+  pacing.real_time_factor = p.real_time_factor;
+  pacing.max_steps_per_tick = kMaxStepsPerTick;
+  pacing.max_backlog = kMaxBacklog;
+  pacing.follow_wall_clock = !use_sim_time_;  // then every stamp is compared with wall time
+  pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
   history_.push_back({time_, simulation_->pose()});
   if (simulation_->collides(p.initial_pose))
     ROS_WARN("%s: the initial pose touches a wall", ros::this_node::getName().c_str());
@@ -213,32 +221,26 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 
 void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
 {
-  // Steps are paced from the wall time since the anchor, so the simulated clock does not drift
-  // from real_time_factor times wall time even when ticks come late.
-  const double elapsed = (ros::WallTime::now() - wall_start_).toSec() * params_.real_time_factor;
-  const long long due = static_cast<long long>(std::floor(elapsed / dt_)) - steps_;
-  for (long long i = 0; i < std::min(due, kMaxStepsPerTick); ++i)
+  // StepPacer: late ticks are caught up; after a stall the clock skips (wall time) or slows
+  // (own /clock) instead of lagging the wall clock for good (issue 19 D2).
+  const PacerTick tick = pacer_->tick(ros::WallTime::now().toSec());
+  if (tick.skipped > 0.0)
+    ROS_WARN_THROTTLE(5.0,
+                      "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
+                      ros::this_node::getName().c_str(), tick.skipped);
+  for (int i = 0; i < tick.steps; ++i)
     step();
-  if (due > kMaxStepsPerTick)
-  {
-    // Too slow for the asked factor: run as fast as possible instead of bursting to catch up.
-    wall_start_ = ros::WallTime::now();
-    time_start_ = time_;
-    steps_ = 0;
-  }
 }
 
 void SimulatorNode::step()
 {
-  ++steps_;
   ++total_steps_;
-  const ros::Time previous = time_;
-  time_ = time_start_ + ros::Duration(steps_ * dt_);
+  time_ = time_start_ + ros::Duration(pacer_->advance());
   if (params_.ideal())
   {
     if (had_cmd_vel_ && (time_ - last_cmd_vel_).toSec() > params_.cmd_timeout)
       cmd_vel_ = Twist2D();
-    simulation_->stepTwist(cmd_vel_, (time_ - previous).toSec());
+    simulation_->stepTwist(cmd_vel_, dt_);
   }
   else
   {
@@ -249,7 +251,7 @@ void SimulatorNode::step()
       ROS_WARN("%s: no wheel_cmd for %g s, motors off", ros::this_node::getName().c_str(),
                params_.wheel_cmd_timeout);
     }
-    simulation_->stepMotors(voltages_, (time_ - previous).toSec());
+    simulation_->stepMotors(voltages_, dt_);
   }
 
   if (use_sim_time_)
@@ -420,7 +422,10 @@ void SimulatorNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("%s: map ignored: %s", ros::this_node::getName().c_str(), error.what());
+    ROS_ERROR("%s: map on %s refused, %s: %s", ros::this_node::getName().c_str(),
+              map_sub_.getTopic().c_str(),
+              simulation_->hasMap() ? "keeping the previous world" : "still no walls",
+              error.what());
   }
 }
 

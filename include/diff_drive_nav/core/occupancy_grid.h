@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "diff_drive_nav/core/types.h"
@@ -21,6 +22,28 @@ struct CellIndex
 constexpr std::int8_t kUnknownCell = -1;
 constexpr std::int8_t kFreeCell = 0;
 constexpr std::int8_t kOccupiedCell = 100;
+
+/// Limits of a grid taken from outside (a /map message): bigger or finer grids are refused
+/// before anything is allocated (docs/robustness.md).
+/// At most 10^8 cells (100 MB as int8, e.g. 10000 x 10000).
+constexpr std::uint64_t kMaxGridCells = 100000000;
+/// Finest resolution [m/cell]: the simulator's collision check visits (robot_radius /
+/// resolution)^2 cells per physics step, and a beam range_max / resolution cells; at 1 mm that
+/// is ~10^5 cells per step for a 0.2 m robot, already beyond real time.
+constexpr double kMinGridResolution = 0.005;
+/// Coarsest resolution [m/cell]: one cell bigger than any room is no map.
+constexpr double kMaxGridResolution = 100.0;
+/// Largest |coordinate| of the origin [m]: beyond it float cell coordinates lose the cell.
+constexpr double kMaxGridOriginDistance = 1e6;
+
+/// Why a grid of this geometry and data length is refused, or "" when it is acceptable.
+/// Sizes are checked in 64 bits against data_size and kMaxGridCells before any allocation.
+/// \param width, height  Cells (message fields, unsigned 32 bit)
+/// \param resolution     [m/cell], in [kMinGridResolution, kMaxGridResolution]
+/// \param origin         Lower-left corner; finite, within kMaxGridOriginDistance
+/// \param data_size      Number of cell values given
+std::string gridGeometryError(std::uint64_t width, std::uint64_t height, double resolution,
+                              const Pose2D& origin, std::uint64_t data_size);
 
 /// A 2D occupancy grid. Row 0 is the bottom row (lowest y), as in nav_msgs/OccupancyGrid
 /// (a map image's top row therefore becomes the last row).

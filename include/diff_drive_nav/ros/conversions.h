@@ -14,7 +14,8 @@
 
 namespace diff_drive_nav
 {
-/// Yaw of a quaternion message [rad], in (-pi, pi].
+/// Yaw of a quaternion message [rad], in (-pi, pi], after normalising it (any scale of a
+/// valid rotation gives its yaw); NaN when a component is not finite or all are zero.
 double yawFromQuaternion(const geometry_msgs::Quaternion& q);
 
 /// A quaternion that rotates by yaw about z.
@@ -39,6 +40,8 @@ Twist2D toTwist2D(const geometry_msgs::Twist& twist);
 geometry_msgs::Twist toTwistMsg(const Twist2D& twist);
 
 /// Core grid from a message (origin reduced to x, y, yaw).
+/// \throws std::invalid_argument naming the fault (gridGeometryError: empty, more than
+///         kMaxGridCells, data length, resolution, origin) before anything is allocated
 OccupancyGrid fromMsg(const nav_msgs::OccupancyGrid& msg);
 
 /// Message from a core grid, in the given frame and with the given stamp.

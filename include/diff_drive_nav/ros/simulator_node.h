@@ -18,6 +18,7 @@
 #include "diff_drive_nav/WheelCmd.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/step_pacer.h"
 
 namespace diff_drive_nav
 {
@@ -81,10 +82,9 @@ private:
   std::unique_ptr<DiffDriveSimulation> simulation_;
   bool use_sim_time_ = false;
   double dt_ = 0.0;
-  ros::Time time_;            ///< Simulated time of the current state
-  ros::WallTime wall_start_;  ///< Wall time of step 0 of the current pacing anchor
-  ros::Time time_start_;      ///< Simulated time at wall_start_
-  long long steps_ = 0;       ///< Physics steps since the pacing anchor
+  ros::Time time_;                    ///< Simulated time of the current state
+  ros::Time time_start_;              ///< Simulated time of step 0
+  std::unique_ptr<StepPacer> pacer_;  ///< Steps due against the wall clock
   long long total_steps_ = 0;
   int wheel_state_every_ = 1;
   int ground_truth_every_ = 1;
