@@ -263,6 +263,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_io
     test/gtest_main.cpp
     test/test_robot_description.cpp
+    test/test_serial_backend_receive.cpp
   )
   target_link_libraries(test_io ${PROJECT_NAME}_io)
   target_compile_definitions(test_io PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

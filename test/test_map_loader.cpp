@@ -2,14 +2,18 @@
 // package's default map and the third-party benchmark maps.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/io/png_writer.h"
+#include "expect_rejected.h"
 
 namespace diff_drive_nav
 {
@@ -319,6 +323,171 @@ TEST(BenchmarkMaps, MovingAiArenaLoads)
   const OccupancyGrid grid = loadAnyMap(std::string(BENCHMARK_DIR) + "/movingai/AR0500SR.map");
   EXPECT_EQ(grid.width(), 320);
   EXPECT_EQ(grid.height(), 320);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Map files at the limits (issue 19): files that are no regular file, sizes beyond the stated
+// limits (refused from the header, before any cell is decoded), inputs the fuzzer found, and
+// maps that load but hold no free cell.
+
+/// Fails the test (the process dies of SIGALRM) when the body blocks: a loader waiting on a FIFO
+/// would otherwise hang the whole test run.
+template <typename Body>
+void withinSeconds(unsigned seconds, Body body)
+{
+  alarm(seconds);
+  body();
+  alarm(0);
+}
+
+TEST_F(MapLoaderTest, AFifoIsRefusedInsteadOfBlockingTheLoader)
+{
+  const std::string fifo = folder_ + "/fifo.pgm";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string yaml = folder_ + "/fifo.yaml";
+  writeFile(yaml, yamlText("fifo.pgm"));
+  withinSeconds(10,
+                [&]
+                {
+                  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); },
+                                              fifo + ": is a FIFO, not a regular file");
+                  expectInvalidArgumentNaming([&] { loadMapYaml(fifo); }, "is a FIFO");
+                  expectInvalidArgumentNaming([&] { loadMovingAiMap(fifo); }, "is a FIFO");
+                });
+}
+
+TEST_F(MapLoaderTest, AFolderOrADeviceIsNoImage)
+{
+  const std::string yaml = folder_ + "/folder.yaml";
+  writeFile(yaml, yamlText(folder_));
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "is a folder, not a regular file");
+  writeFile(yaml, yamlText("/dev/zero"));
+  withinSeconds(10,
+                [&] {
+                  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); },
+                                              "/dev/zero: is a character device");
+                });
+}
+
+/// The limits as the messages state them.
+const std::string kLimitText = "at most 100000000 cells";
+
+TEST_F(MapLoaderTest, A20000By20000PgmIsRefusedFromItsHeader)
+{
+  // Only the header: a loader that decoded the image would fail on the missing pixels instead
+  // (SDL_image said "Out of memory" for the whole 400 MB file).
+  writeFile(folder_ + "/huge.pgm", "P5\n# a comment\n20000 20000\n255\n");
+  const std::string yaml = folder_ + "/huge.yaml";
+  writeFile(yaml, yamlText("huge.pgm"));
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "20000 x 20000 pixels: too large");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, kLimitText);
+}
+
+TEST_F(MapLoaderTest, TheCellAndWidthLimitsHoldForPngAndBmpHeadersToo)
+{
+  const std::string yaml = folder_ + "/huge.yaml";
+  // A PNG whose IHDR says 10001 x 10000 (one row of cells over the limit), no image data.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+  for (std::uint32_t value : {10001u, 10000u})
+    for (int shift = 24; shift >= 0; shift -= 8)
+      png.push_back(static_cast<char>((value >> shift) & 0xff));
+  png += std::string("\x08\x00\x00\x00\x00", 5);
+  writeFile(folder_ + "/huge.png", png);
+  writeFile(yaml, yamlText("huge.png"));
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "10001 x 10000 pixels: too large");
+
+  // A BMP 16384 pixels wide: one pixel wider than SDL_image 1.2 decodes.
+  std::string bmp = "BM" + std::string(12, '\0');
+  for (std::uint32_t value : {40u, 16384u, 2u})
+    for (int shift = 0; shift < 32; shift += 8)
+      bmp.push_back(static_cast<char>((value >> shift) & 0xff));
+  bmp += std::string(28, '\0');
+  writeFile(folder_ + "/wide.bmp", bmp);
+  writeFile(yaml, yamlText("wide.bmp"));
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "16384 x 2 pixels: too large");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "16383 x 65535 pixels");
+}
+
+TEST_F(MapLoaderTest, AnImageAsWideAsTheLimitLoads)
+{
+  writePgm(folder_ + "/wide.pgm", kMaxMapImageWidth, 1, std::vector<int>(kMaxMapImageWidth, 254));
+  const std::string yaml = folder_ + "/wide.yaml";
+  writeFile(yaml, yamlText("wide.pgm"));
+  const OccupancyGrid grid = loadMapYaml(yaml);
+  EXPECT_EQ(grid.width(), kMaxMapImageWidth);
+  EXPECT_EQ(grid.height(), 1);
+  EXPECT_EQ(grid.at({kMaxMapImageWidth - 1, 0}), kFreeCell);
+}
+
+TEST_F(MapLoaderTest, AMovingAiHeaderOverTheCellLimitIsRefusedBeforeAllocating)
+{
+  // 10^10 cells: the grid used to be allocated (10 GB) before a single row was read.
+  const std::string path = folder_ + "/huge.map";
+  writeFile(path, "type octile\nheight 100000\nwidth 100000\nmap\n");
+  expectInvalidArgumentNaming([&] { loadMovingAiMap(path); },
+                              "height 100000 x width 100000 = 10000000000 cells: too large");
+  expectInvalidArgumentNaming([&] { loadMovingAiMap(path); }, kLimitText);
+}
+
+/// The fuzz seed test/fuzz/map_yaml/<name> (YAML, NUL, image bytes) written as the harness does;
+/// returns the YAML's path.
+std::string writeFuzzInput(const std::string& folder, const std::string& name)
+{
+  std::ifstream file(std::string(PACKAGE_SOURCE_DIR) + "/test/fuzz/map_yaml/" + name,
+                     std::ios::binary);
+  std::ostringstream content;
+  content << file.rdbuf();
+  const std::string input = content.str();
+  const std::size_t nul = input.find('\0');
+  EXPECT_NE(nul, std::string::npos) << name;
+  writeFile(folder + "/map.yaml", input.substr(0, nul));
+  writeFile(folder + "/image", input.substr(nul + 1));
+  return folder + "/map.yaml";
+}
+
+TEST_F(MapLoaderTest, FuzzFoundBmpOfZeroBitsPerPixelIsRefused)
+{
+  // fuzz_map_yaml: SDL_image decodes this BMP (bit count 0) into a 2 x 2 surface of 0 bytes per
+  // pixel; the pixel loop read the byte before the pixel buffer (heap-buffer-overflow).
+  const std::string yaml = writeFuzzInput(folder_, "crash_bmp_zero_bits_per_pixel");
+  expectInvalidArgumentNaming(
+      [&] { loadMapYaml(yaml); },
+      "the decoded image has an unsupported layout (2 x 2 pixels of 0 bits)");
+}
+
+TEST_F(MapLoaderTest, AOneByOneMapLoads)
+{
+  writePgm(folder_ + "/one.pgm", 1, 1, {0});
+  const std::string yaml = folder_ + "/one.yaml";
+  writeFile(yaml, yamlText("one.pgm"));
+  const OccupancyGrid grid = loadMapYaml(yaml);
+  EXPECT_EQ(grid.width(), 1);
+  EXPECT_EQ(grid.height(), 1);
+  EXPECT_EQ(grid.at({0, 0}), kOccupiedCell);
+  EXPECT_NE(mapContentProblem(grid).find("the 1 x 1 map has no free cell (1 occupied, 0 unknown)"),
+            std::string::npos);
+  writePgm(folder_ + "/one.pgm", 1, 1, {254});
+  EXPECT_EQ(mapContentProblem(loadMapYaml(yaml)), "");
+}
+
+TEST_F(MapLoaderTest, MapsWithoutFreeCellsLoadAndSayWhy)
+{
+  writePgm(folder_ + "/unknown.pgm", 3, 2, std::vector<int>(6, 205));
+  const std::string yaml = folder_ + "/unknown.yaml";
+  writeFile(yaml, yamlText("unknown.pgm"));
+  const OccupancyGrid unknown = loadMapYaml(yaml);
+  EXPECT_EQ(mapContentProblem(unknown),
+            "every cell of the 3 x 2 map is unknown: no start or goal can be planned on it");
+
+  writePgm(folder_ + "/unknown.pgm", 3, 2, {0, 0, 205, 0, 205, 0});
+  EXPECT_EQ(mapContentProblem(loadMapYaml(yaml)),
+            "the 3 x 2 map has no free cell (4 occupied, 2 unknown): no start or goal can be "
+            "planned on it");
+
+  // Scale mode: cells below occupied_threshold count as free, those at or above it do not.
+  OccupancyGrid scaled(2, 1, 0.1, Pose2D{}, 70);
+  EXPECT_NE(mapContentProblem(scaled), "");
+  EXPECT_EQ(mapContentProblem(scaled, 80), "");
 }
 
 }  // namespace

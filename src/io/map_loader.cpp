@@ -1,8 +1,10 @@
 #include "diff_drive_nav/io/map_loader.h"
 
 #include <SDL_image.h>
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -54,6 +56,112 @@ std::string folderOf(const std::string& path)
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
+/// Refuses a path that is there but no regular file: reading a FIFO blocks until a writer
+/// comes (for good, and SIGINT does not end it), a device may never end, a folder is no map.
+/// A path that is not there is left to the reader, whose "cannot open" names it.
+void requireRegularFile(const std::string& path)
+{
+  struct stat status
+  {
+  };
+  if (stat(path.c_str(), &status) != 0 || S_ISREG(status.st_mode))
+    return;
+  const char* kind = S_ISFIFO(status.st_mode)   ? "a FIFO"
+                     : S_ISDIR(status.st_mode)  ? "a folder"
+                     : S_ISCHR(status.st_mode)  ? "a character device"
+                     : S_ISBLK(status.st_mode)  ? "a block device"
+                     : S_ISSOCK(status.st_mode) ? "a socket"
+                                                : "not a file";
+  throwMapError(path, std::string("is ") + kind + ", not a regular file: refusing to read it");
+}
+
+std::string sizeLimitText()
+{
+  return "a map may have at most " + std::to_string(kMaxMapCells) + " cells (kMaxMapCells), " +
+         std::to_string(kMaxMapImageWidth) + " x " + std::to_string(kMaxMapImageHeight) +
+         " pixels as an image";
+}
+
+/// Refuses an image of width x height pixels larger than the limits.
+void requireImageSizeWithinLimits(const std::string& path, long long width, long long height)
+{
+  if (width > kMaxMapImageWidth || height > kMaxMapImageHeight ||
+      width * height > static_cast<long long>(kMaxMapCells))
+    throwMapError(path, "the image is " + std::to_string(width) + " x " + std::to_string(height) +
+                            " pixels: too large, " + sizeLimitText());
+}
+
+std::uint32_t bigEndian32(const unsigned char* p)
+{
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         p[3];
+}
+
+std::uint32_t littleEndian32(const unsigned char* p)
+{
+  return (std::uint32_t{p[3]} << 24) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[1]} << 8) |
+         p[0];
+}
+
+/// The next decimal number of a PNM header from at, skipping white space and # comments.
+bool pnmNumber(const std::string& header, std::size_t& at, long long& value)
+{
+  while (at < header.size())
+  {
+    if (header[at] == '#')
+      while (at < header.size() && header[at] != '\n' && header[at] != '\r')
+        ++at;
+    else if (std::isspace(static_cast<unsigned char>(header[at])))
+      ++at;
+    else
+      break;
+  }
+  const std::size_t begin = at;
+  value = 0;
+  while (at < header.size() && std::isdigit(static_cast<unsigned char>(header[at])) &&
+         at - begin < 12)
+    value = 10 * value + (header[at++] - '0');
+  return at > begin;
+}
+
+/// The size a PNM (P1..P6), PNG or BMP file's header states, read before SDL_image allocates
+/// for it; false for other formats and headers too short to tell (SDL_image then decides).
+bool imageSizeFromHeader(const std::string& path, long long& width, long long& height)
+{
+  std::ifstream file(path, std::ios::binary);
+  std::string header(1024, '\0');
+  file.read(&header[0], static_cast<std::streamsize>(header.size()));
+  header.resize(static_cast<std::size_t>(file.gcount()));
+  const auto* bytes = reinterpret_cast<const unsigned char*>(header.data());
+  if (header.size() >= 3 && header[0] == 'P' && header[1] >= '1' && header[1] <= '6')
+  {
+    std::size_t at = 2;
+    return pnmNumber(header, at, width) && pnmNumber(header, at, height);
+  }
+  if (header.size() >= 24 && header.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 &&
+      header.compare(12, 4, "IHDR") == 0)
+  {
+    width = bigEndian32(bytes + 16);
+    height = bigEndian32(bytes + 20);
+    return true;
+  }
+  if (header.size() >= 26 && header.compare(0, 2, "BM") == 0)
+  {
+    if (littleEndian32(bytes + 14) == 12)  // OS/2 header: 16-bit sizes
+    {
+      width = bytes[18] | (bytes[19] << 8);
+      height = bytes[20] | (bytes[21] << 8);
+      return true;
+    }
+    // Windows headers: signed 32-bit sizes, a negative height for top-down rows.
+    width = std::abs(static_cast<long long>(static_cast<std::int32_t>(littleEndian32(bytes + 18))));
+    height =
+        std::abs(static_cast<long long>(static_cast<std::int32_t>(littleEndian32(bytes + 22))));
+    return true;
+  }
+  return false;
+}
+
 struct SurfaceDeleter
 {
   void operator()(SDL_Surface* surface) const { SDL_FreeSurface(surface); }
@@ -98,6 +206,7 @@ void MapMetadataFile::validate() const
 
 MapMetadataFile loadMapMetadataFile(const std::string& yaml_path)
 {
+  requireRegularFile(yaml_path);
   YAML::Node root;
   try
   {
@@ -150,6 +259,10 @@ MapMetadataFile loadMapMetadataFile(const std::string& yaml_path)
 OccupancyGrid loadMapImage(const MapMetadataFile& metadata)
 {
   metadata.validate();
+  requireRegularFile(metadata.image);
+  long long header_width = 0, header_height = 0;
+  if (imageSizeFromHeader(metadata.image, header_width, header_height))
+    requireImageSizeWithinLimits(metadata.image, header_width, header_height);
   const std::unique_ptr<SDL_Surface, SurfaceDeleter> image(IMG_Load(metadata.image.c_str()));
   if (!image)
     throwMapError(metadata.image, std::string("cannot read the image: ") + IMG_GetError());
@@ -158,6 +271,16 @@ OccupancyGrid loadMapImage(const MapMetadataFile& metadata)
   const int height = image->h;
   const int row_stride = image->pitch;
   const int channels = image->format->BytesPerPixel;
+  // Formats the header check does not know are checked once decoded.
+  requireImageSizeWithinLimits(metadata.image, width, height);
+  // The pixel loop reads BytesPerPixel bytes per pixel, rows pitch apart: a decoder's surface
+  // of 0 bytes per pixel (a BMP of bit count 0) or rows shorter than that would be read past.
+  if (width <= 0 || height <= 0 || channels < 1 || channels > 4 || row_stride < width * channels ||
+      !image->pixels)
+    throwMapError(metadata.image, "the decoded image has an unsupported layout (" +
+                                      std::to_string(width) + " x " + std::to_string(height) +
+                                      " pixels of " + std::to_string(image->format->BitsPerPixel) +
+                                      " bits)");
   // As map_server: trinary mode (and images without alpha) average every channel.
   const int averaged_channels =
       (metadata.mode == MapMode::kTrinary || !image->format->Amask) ? channels : channels - 1;
@@ -168,7 +291,8 @@ OccupancyGrid loadMapImage(const MapMetadataFile& metadata)
   {
     for (int col = 0; col < width; ++col)
     {
-      const unsigned char* pixel = pixels + image_row * row_stride + col * channels;
+      const unsigned char* pixel = pixels + static_cast<std::size_t>(image_row) * row_stride +
+                                   static_cast<std::size_t>(col) * channels;
       int color_sum = 0;
       for (int k = 0; k < averaged_channels; ++k)
         color_sum += pixel[k];
@@ -230,6 +354,7 @@ std::int8_t movingAiCell(char symbol, bool& known)
 OccupancyGrid loadMovingAiMap(const std::string& path, double resolution, const Pose2D& origin)
 {
   requirePositive("resolution", resolution);
+  requireRegularFile(path);
   std::ifstream in(path);
   if (!in)
     throwMapError(path, "cannot open the map file");
@@ -241,6 +366,11 @@ OccupancyGrid loadMovingAiMap(const std::string& path, double resolution, const 
   if (!(in >> word) || word != "map")
     throwMapError(path, "expected the header line 'map'");
   std::getline(in, word);  // the rest of the "map" line
+  const long long cells = static_cast<long long>(width) * height;
+  if (cells > static_cast<long long>(kMaxMapCells))
+    throwMapError(path, "height " + std::to_string(height) + " x width " + std::to_string(width) +
+                            " = " + std::to_string(cells) + " cells: too large, " +
+                            sizeLimitText());
 
   OccupancyGrid grid(width, height, resolution, origin, kUnknownCell);
   std::string line;
@@ -265,6 +395,26 @@ OccupancyGrid loadMovingAiMap(const std::string& path, double resolution, const 
     }
   }
   return grid;
+}
+
+std::string mapContentProblem(const OccupancyGrid& grid, int occupied_threshold)
+{
+  std::size_t unknown = 0, occupied = 0;
+  for (const std::int8_t cell : grid.data())
+  {
+    if (cell < 0)
+      ++unknown;
+    else if (cell >= occupied_threshold)
+      ++occupied;
+    else
+      return "";  // a free cell
+  }
+  const std::string size = std::to_string(grid.width()) + " x " + std::to_string(grid.height());
+  const std::string consequence = ": no start or goal can be planned on it";
+  if (occupied == 0)
+    return "every cell of the " + size + " map is unknown" + consequence;
+  return "the " + size + " map has no free cell (" + std::to_string(occupied) + " occupied, " +
+         std::to_string(unknown) + " unknown)" + consequence;
 }
 
 bool isMovingAiMapPath(const std::string& path)

@@ -22,6 +22,19 @@ std::string seconds(double value)
 }  // namespace
 
 SerialMotorBackend::SerialMotorBackend(const SerialBackendParams& params, Clock clock, Logger log)
+    : SerialMotorBackend(params, std::move(clock), std::move(log), true)
+{
+}
+
+std::unique_ptr<SerialMotorBackend> SerialMotorBackend::withoutPort(
+    const SerialBackendParams& params, Clock clock, Logger log)
+{
+  return std::unique_ptr<SerialMotorBackend>(
+      new SerialMotorBackend(params, std::move(clock), std::move(log), false));
+}
+
+SerialMotorBackend::SerialMotorBackend(const SerialBackendParams& params, Clock clock, Logger log,
+                                       bool start_reader)
     : params_(params),
       clock_(std::move(clock)),
       log_(std::move(log)),
@@ -29,7 +42,8 @@ SerialMotorBackend::SerialMotorBackend(const SerialBackendParams& params, Clock 
 {
   if (params.ticks_per_revolution <= 0)
     throw std::invalid_argument("ticks_per_revolution: must be > 0");
-  thread_ = std::thread(&SerialMotorBackend::run, this);
+  if (start_reader)
+    thread_ = std::thread(&SerialMotorBackend::run, this);
 }
 
 SerialMotorBackend::~SerialMotorBackend()
@@ -68,7 +82,6 @@ std::string SerialMotorBackend::status() const
 void SerialMotorBackend::run()
 {
   char buffer[512];
-  std::vector<serial_protocol::Frame> frames;
   while (!stop_)
   {
     if (!connected_ && !open())
@@ -90,15 +103,20 @@ void SerialMotorBackend::run()
     }
     if (result != SerialPort::ReadResult::kData)
       continue;
-    frames.clear();
-    reader_.feed(buffer, received, frames);
-    for (const serial_protocol::Frame& frame : frames)
-      handle(frame);
-    good_frames_ = reader_.goodFrames();
-    bad_frames_ = reader_.badFrames();
-    reportBadFrames();
+    receive(buffer, received);
   }
   closePort("");
+}
+
+void SerialMotorBackend::receive(const char* data, std::size_t size)
+{
+  frames_.clear();
+  reader_.feed(data, size, frames_);
+  for (const serial_protocol::Frame& frame : frames_)
+    handle(frame);
+  good_frames_ = reader_.goodFrames();
+  bad_frames_ = reader_.badFrames();
+  reportBadFrames();
 }
 
 bool SerialMotorBackend::open()

@@ -44,6 +44,10 @@ public:
 
   /// Starts the reader thread, which opens the port (and keeps retrying).
   SerialMotorBackend(const SerialBackendParams& params, Clock clock, Logger log);
+  /// A backend with no port and no reader thread: bytes reach it only through receive(), and
+  /// commands go nowhere. For the tests and the fuzz harness of the receive path.
+  static std::unique_ptr<SerialMotorBackend> withoutPort(const SerialBackendParams& params,
+                                                         Clock clock, Logger log);
   /// Commands 0 V, stops the thread, closes the port.
   ~SerialMotorBackend() override;
 
@@ -51,11 +55,17 @@ public:
   void takeSamples(std::vector<EncoderSample>& samples) override;
   std::string status() const override;
 
+  /// What the reader thread does with the bytes it read: splits them into frames, turns encoder
+  /// frames into samples, reports bad frames. One caller at a time: the reader thread, or the
+  /// owner of a backend made by withoutPort().
+  void receive(const char* data, std::size_t size);
+
   bool connected() const { return connected_; }
   std::uint64_t badFrames() const { return bad_frames_; }
   std::uint64_t goodFrames() const { return good_frames_; }
 
 private:
+  SerialMotorBackend(const SerialBackendParams& params, Clock clock, Logger log, bool start_reader);
   void run();
   bool open();
   void closePort(const std::string& why);
@@ -70,6 +80,7 @@ private:
   std::unique_ptr<SerialPort> port_;  ///< Replaced only by the reader thread, under port_mutex_
   mutable std::mutex port_mutex_;
   serial_protocol::FrameReader reader_;
+  std::vector<serial_protocol::Frame> frames_;  ///< Frames of the last receive()
   std::uint32_t sequence_ = 0;
 
   // Reader-thread state
