@@ -251,6 +251,31 @@ TEST(PrmPlanner, IsSegmentFreeMatchesTheInflatedMap)
   EXPECT_FALSE(planner.isSegmentFree({3.0, 3.5}, {7.0, 3.5}));  // the door's inflated edge
 }
 
+TEST(PrmPlanner, AMapWithoutFreeSpaceSaysSo)
+{
+  const std::string reason = "the map has no free cell once inflated";
+  const auto failure = [](const OccupancyGrid& map, const InflationParams& inflation)
+  {
+    PrmPlanner planner(map, inflation, testParams());
+    const PlanResult result = planner.plan({0.5, 0.5, 0}, {1.5, 1.5, 0});
+    EXPECT_FALSE(result.success);
+    return result.failure_reason;
+  };
+  // 1 x 1 free cell: inflated away by the map's border.
+  EXPECT_NE(failure(OccupancyGrid(1, 1, 0.1, Pose2D{}, kFreeCell), kRobot).find("(1 x 1 cells;"),
+            std::string::npos);
+  const OccupancyGrid unknown(40, 40, 0.1, Pose2D{}, kUnknownCell);
+  EXPECT_NE(failure(unknown, kRobot).find(reason), std::string::npos);
+  EXPECT_NE(failure(OccupancyGrid(40, 40, 0.1, Pose2D{}, kOccupiedCell), kRobot).find(reason),
+            std::string::npos);
+  // The same unknown map with allow_unknown has free space: a plan, not that reason.
+  InflationParams allow_unknown = kRobot;
+  allow_unknown.allow_unknown = true;
+  PrmPlanner planner(unknown, allow_unknown, testParams());
+  const PlanResult result = planner.plan({1.0, 1.0, 0}, {3.0, 3.0, 0});
+  EXPECT_TRUE(result.success) << result.failure_reason;
+}
+
 TEST(PrmParams, RejectsBadValues)
 {
   EXPECT_NO_THROW(PrmParams().validate());

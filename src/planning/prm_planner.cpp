@@ -342,6 +342,16 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
   const Point2D start_grid = impl.toGrid(start.x, start.y);
   const Point2D goal_grid = impl.toGrid(goal.x, goal.y);
   Point2D from = start_grid;  // where the roadmap part begins
+  if (impl.free_cells.empty())
+  {
+    // A 1 x 1 map, an all-unknown or an all-occupied one: no goal can ever be free.
+    result.failure_reason =
+        "the map has no free cell once inflated by robot_radius + safety_margin (" +
+        std::to_string(impl.inflated.width()) + " x " + std::to_string(impl.inflated.height()) +
+        " cells; unknown cells count as obstacles unless allow_unknown): nothing can be planned "
+        "on it";
+    return result;
+  }
   result.failure_reason =
       impl.queryProblem(start, start_grid, goal, goal_grid, from, result.left_inflated_zone);
   if (!result.failure_reason.empty())
