@@ -9,8 +9,8 @@ seed: 1                   # sampler seed: same map, seed and queries -> same pla
 simplify_path: true       # shortcut the roadmap path (every shortcut collision-checked)
 max_simplify_rounds: 8    # corner-cutting rounds of the shortcut
 safety_margin: 0.03       # clearance kept on top of robot_radius (tracking error) [m]
-cover_cells: true         # grow by a cell diagonal more: a free cell then guarantees the
-                          # clearance wherever the robot's centre is in it (false: plain inflation)
+cover_cells: false        # grow by a cell diagonal more (the old whole-cell rule); the clearance
+                          # is exact without it: robot_radius + safety_margin to the cell squares
 allow_unknown: false      # unknown cells (-1) are free space when true, obstacles when false
 occupied_threshold: 65    # map cells >= this (0..100) are obstacles
 global_frame: map         # frame of the map and the plan

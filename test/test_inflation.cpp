@@ -1,10 +1,12 @@
-// The exact Euclidean distance transform against brute force, and the inflated grid's shape.
+// The exact Euclidean distance transform against brute force, the inflated grid's shape, and
+// the exact clearance field against brute force, the simulator's and the corner check's models.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "diff_drive_nav/core/corner_check.h"
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/inflation.h"
 
@@ -197,7 +199,8 @@ int pointsInFreeCellsTooCloseToObstacles(const OccupancyGrid& map, const Inflati
 
 TEST(Inflation, CoveringCellsGuaranteesTheClearanceAnywhereInAFreeCell)
 {
-  InflationParams params;  // robot_radius 0.2, safety_margin 0.03, cover_cells
+  InflationParams params;  // robot_radius 0.2, safety_margin 0.03
+  params.cover_cells = true;
   for (unsigned seed = 1; seed <= 3; ++seed)
     EXPECT_EQ(pointsInFreeCellsTooCloseToObstacles(randomObstacleMap(seed), params), 0)
         << "seed " << seed;
@@ -216,6 +219,7 @@ TEST(InflationParams, InflationRadiusAddsMarginAndCellDiagonal)
   InflationParams params;
   params.robot_radius = 0.2;
   params.safety_margin = 0.03;
+  params.cover_cells = true;
   EXPECT_NEAR(params.inflationRadius(0.05), 0.23 + 0.05 * std::sqrt(2.0), 1e-12);
   params.cover_cells = false;
   EXPECT_NEAR(params.inflationRadius(0.05), 0.23, 1e-12);
@@ -243,6 +247,159 @@ TEST(InflationParams, RejectsBadValues)
   EXPECT_THROW(params.validate(), std::invalid_argument);
   params.occupied_threshold = 101;
   EXPECT_THROW(params.validate(), std::invalid_argument);
+}
+
+/// Brute force: distance from a grid point [cells] to the nearest obstacle square of the map or
+/// to the outside of the map [cells].
+double bruteForceClearance(const OccupancyGrid& map, const InflationParams& params, double x,
+                           double y)
+{
+  double best = std::min({x, y, map.width() - x, map.height() - y});
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+      if (isObstacleCell(map.at({col, row}), params))
+      {
+        const double dx = std::max({col - x, 0.0, x - (col + 1)});
+        const double dy = std::max({row - y, 0.0, y - (row + 1)});
+        best = std::min(best, std::hypot(dx, dy));
+      }
+  return std::max(best, 0.0);
+}
+
+TEST(ClearanceField, CentreClearanceIsTheExactDistanceToTheCellSquares)
+{
+  const InflationParams params{0.1, false, 65, 0.03, false};
+  for (unsigned seed = 1; seed <= 3; ++seed)
+  {
+    const OccupancyGrid map = randomObstacleMap(seed);
+    const ClearanceField field(map, params);
+    for (int row = 0; row < map.height(); ++row)
+      for (int col = 0; col < map.width(); ++col)
+        ASSERT_NEAR(field.centreClearance(col, row),
+                    bruteForceClearance(map, params, col + 0.5, row + 0.5), 1e-9)
+            << "cell " << col << ", " << row << " seed " << seed;
+  }
+}
+
+TEST(ClearanceField, PointClearanceIsExactNearTheRequiredClearance)
+{
+  const InflationParams params{0.1, false, 65, 0.03, false};  // 2.6 cells at 5 cm
+  const OccupancyGrid map = randomObstacleMap(2);
+  const ClearanceField field(map, params);
+  EXPECT_NEAR(field.requiredClearance(), 2.6, 1e-12);
+  std::mt19937 generator(5);
+  std::uniform_real_distribution<double> x(0.0, map.width()), y(0.0, map.height());
+  for (int sample = 0; sample < 4000; ++sample)
+  {
+    const double px = x(generator), py = y(generator);
+    const double exact = bruteForceClearance(map, params, px, py);
+    const double c = field.clearance(px, py);
+    if (exact < field.requiredClearance() + ClearanceField::kExactBand)
+      ASSERT_NEAR(c, exact, 1e-9) << px << ", " << py;
+    else
+      ASSERT_GE(c, field.requiredClearance() + ClearanceField::kExactBand - 1e-9);
+    ASSERT_LE(c, exact + 1e-9);
+  }
+}
+
+/// Property: every point the field admits is accepted by the simulator's collision check
+/// (discHitsObstacle with robot_radius + safety_margin) and by the corner check (isFree on the
+/// configuration grid); and every refused point is refused for a reason the simulator sees with
+/// a hair more radius (no clearance lost).
+TEST(ClearanceField, AdmitsExactlyWhatTheSimulatorAndTheCornerCheckAccept)
+{
+  InflationParams params;  // robot_radius 0.2, safety_margin 0.03
+  params.robot_radius = 0.08;
+  for (unsigned seed = 1; seed <= 3; ++seed)
+  {
+    const OccupancyGrid map = randomObstacleMap(seed);
+    const ClearanceField field(map, params);
+    const double radius = params.robot_radius + params.safety_margin;
+    std::mt19937 generator(seed + 10);
+    std::uniform_real_distribution<double> x(0.0, map.width()), y(0.0, map.height());
+    int admitted = 0;
+    for (int sample = 0; sample < 5000; ++sample)
+    {
+      const double gx = x(generator), gy = y(generator);
+      double wx = 0.0, wy = 0.0;  // the map frame: origin (0.3, -0.2), no rotation
+      wx = 0.3 + gx * map.resolution();
+      wy = -0.2 + gy * map.resolution();
+      const bool inside = gx > radius / map.resolution() && gy > radius / map.resolution() &&
+                          gx < map.width() - radius / map.resolution() &&
+                          gy < map.height() - radius / map.resolution();
+      if (field.isAdmissible(gx, gy))
+      {
+        ++admitted;
+        ASSERT_FALSE(discHitsObstacle(map, wx, wy, radius, 65)) << gx << ", " << gy;
+        ASSERT_TRUE(isFree(field.cellMap(), Eigen::Vector2d(wx, wy))) << gx << ", " << gy;
+      }
+      else if (inside)
+      {
+        ASSERT_TRUE(discHitsObstacle(map, wx, wy, radius + 1e-6 * map.resolution() + 1e-9, 65))
+            << gx << ", " << gy;
+      }
+    }
+    EXPECT_GT(admitted, 1000);
+  }
+}
+
+/// Property: a segment the field admits has every densely sampled point clear of the obstacles
+/// by the radius; and the sphere tracing refuses a segment through the zone.
+TEST(ClearanceField, AdmittedSegmentsKeepTheClearanceEverywhere)
+{
+  InflationParams params;
+  params.robot_radius = 0.06;
+  const OccupancyGrid map = randomObstacleMap(1);
+  const ClearanceField field(map, params);
+  const double radius = params.robot_radius + params.safety_margin;
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> x(0.0, map.width()), y(0.0, map.height());
+  int admitted = 0, refused_with_admissible_ends = 0;
+  for (int trial = 0; trial < 3000; ++trial)
+  {
+    const double x0 = x(generator), y0 = y(generator);
+    const double x1 = x0 + (x(generator) - x0) * 0.3, y1 = y0 + (y(generator) - y0) * 0.3;
+    bool dense_free = true;
+    const int samples = static_cast<int>(std::hypot(x1 - x0, y1 - y0) * 200) + 2;
+    for (int k = 0; k <= samples; ++k)
+    {
+      const double t = static_cast<double>(k) / samples;
+      const double gx = x0 + t * (x1 - x0), gy = y0 + t * (y1 - y0);
+      if (field.clearance(gx, gy) <= field.requiredClearance() ||
+          discHitsObstacle(map, 0.3 + gx * map.resolution(), -0.2 + gy * map.resolution(), radius,
+                           65))
+        dense_free = false;
+    }
+    if (field.isSegmentAdmissible(x0, y0, x1, y1))
+    {
+      ++admitted;
+      ASSERT_TRUE(dense_free) << x0 << ", " << y0 << " -> " << x1 << ", " << y1;
+    }
+    else if (field.isAdmissible(x0, y0) && field.isAdmissible(x1, y1))
+    {
+      ++refused_with_admissible_ends;
+    }
+  }
+  EXPECT_GT(admitted, 300);
+  EXPECT_GT(refused_with_admissible_ends, 10);
+}
+
+TEST(ClearanceField, ConfigurationGridMarksCentresAndPartlyFreeCells)
+{
+  // One obstacle cell in the middle of a 11 x 11 grid at 1 m, required clearance 1.3 m.
+  OccupancyGrid map(11, 11, 1.0, {});
+  map.set({5, 5}, kOccupiedCell);
+  const ClearanceField field(map, {1.3, true, 65, 0.0, false});
+  const OccupancyGrid& cells = field.cellMap();
+  EXPECT_EQ(cells.at({5, 5}), kOccupiedCell);
+  EXPECT_EQ(cells.at({6, 5}), kInflatedCell);    // centre 0.5 away: no point beyond 1.21
+  EXPECT_EQ(cells.at({6, 6}), kPartlyFreeCell);  // centre 0.71 away, far corner 1.41
+  EXPECT_EQ(cells.at({7, 5}), kFreeCell);        // centre 1.5 away
+  EXPECT_EQ(cells.at({0, 5}), kInflatedCell);    // the border is a wall
+  EXPECT_EQ(cells.at({2, 2}), kFreeCell);
+  EXPECT_TRUE(field.isAdmissible(7.0, 3.9));   // 1.49 from the square
+  EXPECT_TRUE(field.isAdmissible(7.0, 7.0));   // the far corner of (6, 6): 1.41 away
+  EXPECT_FALSE(field.isAdmissible(6.9, 6.0));  // 0.9 from the square
 }
 
 }  // namespace

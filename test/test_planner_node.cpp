@@ -80,7 +80,9 @@ private:
   ros::Subscriber subscriber_;
 };
 
-/// Every point along the path, sampled finely, lies in a free cell of the inflated map.
+/// Every point along the path, sampled finely, lies in a cell of the inflated map the corner
+/// check counts as free: 0 (admissible centre) or kPartlyFreeCell (50: the clearance is exact,
+/// so a path may pass through the admissible part of a cell whose centre is not).
 void expectInFreeSpace(const nav_msgs::OccupancyGrid& inflated, const nav_msgs::Path& path)
 {
   const double resolution = inflated.info.resolution;
@@ -98,8 +100,8 @@ void expectInFreeSpace(const nav_msgs::OccupancyGrid& inflated, const nav_msgs::
       const int row = static_cast<int>(std::floor((a.y + t * (b.y - a.y) - origin_y) / resolution));
       ASSERT_TRUE(col >= 0 && row >= 0 && col < static_cast<int>(inflated.info.width) &&
                   row < static_cast<int>(inflated.info.height));
-      ASSERT_EQ(inflated.data[row * inflated.info.width + col], 0)
-          << "segment " << i << " at t = " << t;
+      const int value = inflated.data[row * inflated.info.width + col];
+      ASSERT_TRUE(value == 0 || value == 50) << value << ", segment " << i << " at t = " << t;
     }
   }
 }

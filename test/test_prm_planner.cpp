@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 
 namespace diff_drive_nav
@@ -24,12 +25,12 @@ OccupancyGrid twoRooms(bool with_door, const Pose2D& origin = Pose2D{})
   return map;
 }
 
-/// Checks the path by dense point sampling (independent of the planner's supercover check):
-/// every sampled point lies in a free cell of the inflated map.
-void expectCollisionFree(const PrmPlanner& planner, const PlanResult& result)
+/// Checks the path by dense point sampling (independent of the planner's sphere tracing): the
+/// disc of the required clearance around every sampled point misses every obstacle cell of the
+/// map (the simulator's collision model, discHitsObstacle).
+void expectCollisionFree(const OccupancyGrid& map, double radius, const PlanResult& result)
 {
-  const OccupancyGrid& inflated = planner.inflatedMap();
-  const double step = inflated.resolution() / 20.0;
+  const double step = map.resolution() / 20.0;
   for (std::size_t i = 1; i < result.waypoints.size(); ++i)
   {
     const Pose2D& a = result.waypoints[i - 1];
@@ -38,9 +39,8 @@ void expectCollisionFree(const PrmPlanner& planner, const PlanResult& result)
     for (int k = 0; k <= samples; ++k)
     {
       const double t = static_cast<double>(k) / samples;
-      CellIndex cell;
-      ASSERT_TRUE(inflated.worldToCell(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), cell));
-      ASSERT_EQ(inflated.at(cell), kFreeCell) << "segment " << i << " at t = " << t;
+      ASSERT_FALSE(discHitsObstacle(map, a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), radius, 65))
+          << "segment " << i << " at t = " << t;
     }
   }
 }
@@ -55,11 +55,12 @@ PrmParams testParams()
   return params;
 }
 
-const InflationParams kRobot{0.2, false, 65, 0.0, false};  // the seed's plain inflation
+const InflationParams kRobot{0.2, false, 65, 0.0, false};  // required clearance 0.2 m
 
 TEST(PrmPlanner, PlansThroughTheDoorWithExactEndpoints)
 {
-  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const OccupancyGrid map = twoRooms(true);
+  PrmPlanner planner(map, kRobot, testParams());
   const Pose2D start{1.0, 1.0, 0.3};
   const Pose2D goal{9.0, 1.0, -2.0};
   const PlanResult result = planner.plan(start, goal);
@@ -71,7 +72,7 @@ TEST(PrmPlanner, PlansThroughTheDoorWithExactEndpoints)
   EXPECT_NEAR(result.waypoints.back().x, goal.x, kExact);
   EXPECT_NEAR(result.waypoints.back().y, goal.y, kExact);
   EXPECT_NEAR(result.waypoints.back().theta, goal.theta, kExact);
-  expectCollisionFree(planner, result);
+  expectCollisionFree(map, 0.2, result);
   // No shorter than the straight line, which the wall blocks.
   EXPECT_GT(result.length, 8.0);
   EXPECT_NEAR(result.length, pathLength(result.waypoints), kExact);
@@ -90,31 +91,67 @@ TEST(PrmPlanner, AVisibleGoalIsTheStraightSegment)
   EXPECT_NEAR(result.length, 5.0, kExact);
 }
 
-TEST(PrmPlanner, UnconnectedRoomsFailAfterGrowingToMaxSamples)
+TEST(PrmPlanner, UnconnectedRoomsFailAtOnceFromTheGridComponents)
 {
+  // Before the grid's components, this query grew the roadmap to max_samples first.
   PrmParams params = testParams();
   params.max_samples = 1200;
   PrmPlanner planner(twoRooms(false), kRobot, params);
+  EXPECT_FALSE(planner.areConnected({1.0, 1.0}, {9.0, 1.0}));
+  EXPECT_TRUE(planner.areConnected({1.0, 1.0}, {4.0, 5.0}));
   const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
   EXPECT_FALSE(result.success);
   EXPECT_TRUE(result.waypoints.empty());
-  EXPECT_NE(result.failure_reason.find("no path"), std::string::npos) << result.failure_reason;
-  EXPECT_EQ(result.roadmap_nodes, 1200u);
-  EXPECT_EQ(result.roadmap_growths, 2);  // 300 -> 600 -> 1200
+  EXPECT_NE(result.failure_reason.find("no path: start and goal are not connected"),
+            std::string::npos)
+      << result.failure_reason;
+  EXPECT_EQ(result.roadmap_growths, 0);
+  EXPECT_EQ(result.roadmap_nodes, 0u);  // not even built
 }
 
-TEST(PrmPlanner, GrowsTheRoadmapWhenTheFirstIsTooSparse)
+TEST(PrmPlanner, AConnectedPairGetsAPathFromATooSparseRoadmap)
 {
+  // A corridor of zig-zag walls: one sample and one neighbour per node cannot connect it; the
+  // grid's path repairs the roadmap (no growth), and the repair's nodes stay for later queries.
+  OccupancyGrid map(120, 40, 0.1, {});
+  for (int wall = 1; wall <= 5; ++wall)
+    for (int row = 0; row < 40; ++row)
+      if (wall % 2 ? row > 8 : row < 31)
+        map.set({20 * wall, row}, kOccupiedCell);
   PrmParams params = testParams();
-  params.num_samples = 2;
-  params.max_samples = 4096;
-  PrmPlanner planner(twoRooms(true), kRobot, params);
-  const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
+  params.num_samples = 1;
+  params.max_neighbors = 1;
+  PrmPlanner planner(map, kRobot, params);
+  const Pose2D start{0.5, 3.5, 0.0}, goal{11.5, 0.5, 0.0};
+  ASSERT_TRUE(planner.areConnected({start.x, start.y}, {goal.x, goal.y}));
+  const PlanResult result = planner.plan(start, goal);
   ASSERT_TRUE(result.success) << result.failure_reason;
-  EXPECT_GE(result.roadmap_growths, 1);
-  EXPECT_GT(result.roadmap_nodes, 2u);
-  EXPECT_EQ(result.roadmap_nodes, 2u << result.roadmap_growths);  // N doubles each time
-  expectCollisionFree(planner, result);
+  EXPECT_EQ(result.roadmap_growths, 0);
+  EXPECT_GT(result.roadmap_nodes, 1u + planner.cornerNodeCount());  // the repair's nodes
+  expectCollisionFree(map, 0.2, result);
+  const PlanResult again = planner.plan(start, goal);
+  ASSERT_TRUE(again.success);
+  EXPECT_EQ(again.roadmap_nodes, result.roadmap_nodes);  // the kept repair serves it
+  EXPECT_NEAR(again.length, result.length, 1e-6);
+}
+
+TEST(PrmPlanner, NarrowCorridorsOfOneCellArePlannedForAPointRobot)
+{
+  // A serpentine of corridors one cell wide at 1 m cells, a point robot.
+  OccupancyGrid map(41, 41, 1.0, {}, kOccupiedCell);
+  for (int row = 1; row < 40; row += 2)
+    for (int col = 1; col < 40; ++col)
+      map.set({col, row}, kFreeCell);
+  for (int row = 2; row < 40; row += 2)
+    map.set({(row / 2) % 2 ? 39 : 1, row}, kFreeCell);
+  PrmPlanner planner(map, {0.0, false, 65, 0.0, false}, testParams());
+  const PlanResult result = planner.plan({1.5, 1.5, 0.0}, {1.5, 39.5, 0.0});
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  expectCollisionFree(map, 0.0, result);
+  // The shortest way runs the whole serpentine: 20 corridors of 38 m, 19 steps of 2 m, less
+  // the cut corners.
+  EXPECT_GT(result.length, 19 * 38.0);
+  EXPECT_LT(result.length, 20 * 38.0 + 19 * 2.0);
 }
 
 TEST(PrmPlanner, TheRoadmapIsReusedAcrossQueries)
@@ -122,7 +159,8 @@ TEST(PrmPlanner, TheRoadmapIsReusedAcrossQueries)
   PrmPlanner planner(twoRooms(true), kRobot, testParams());
   planner.buildRoadmap();
   const std::vector<Point2D> before = planner.roadmapNodes();
-  ASSERT_EQ(before.size(), 300u);
+  ASSERT_EQ(before.size(), 300u + planner.cornerNodeCount());
+  EXPECT_EQ(planner.cornerNodeCount(), 4u);  // the door's four convex corners
   ASSERT_TRUE(planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0}).success);
   ASSERT_TRUE(planner.plan({8.0, 1.0, 0.0}, {2.0, 1.5, 0.0}).success);
   const std::vector<Point2D> after = planner.roadmapNodes();
@@ -164,7 +202,7 @@ TEST(PrmPlanner, SimplifyingShortensTheRoadmapPath)
   ASSERT_TRUE(a.success && b.success);
   EXPECT_LT(b.length, a.length);
   EXPECT_LE(b.waypoints.size(), a.waypoints.size());
-  expectCollisionFree(simplified, b);
+  expectCollisionFree(twoRooms(true), 0.2, b);
 }
 
 TEST(PrmPlanner, BadEndpointsFailWithTheReason)
@@ -191,8 +229,7 @@ TEST(PrmPlanner, BadEndpointsFailWithTheReason)
 
 TEST(PrmPlanner, AStartNearAWallLeavesTheZoneTheShortestWay)
 {
-  // The wall's cells end at x = 5.1 (centre of the last 5.05); cells with centres up to 0.2 m
-  // from it (5.15, 5.25) are the zone, the first free cell starts at x = 5.3.
+  // The wall's cells end at x = 5.1; points more than 0.2 m from it (x > 5.3) are admissible.
   PrmPlanner planner(twoRooms(true), kRobot, testParams());
   const Pose2D start{5.22, 1.03, 0.0};
   const PlanResult result = planner.plan(start, {8.0, 4.0, 0.0});
@@ -200,26 +237,65 @@ TEST(PrmPlanner, AStartNearAWallLeavesTheZoneTheShortestWay)
   EXPECT_TRUE(result.left_inflated_zone);
   ASSERT_GE(result.waypoints.size(), 3u);
   const Pose2D& exit = result.waypoints[1];
-  constexpr double kExitInset = 1e-3 * 0.1;  // the planner's inset into the free cell [m]
-  EXPECT_NEAR(exit.x, 5.3 + kExitInset, 1e-9);
+  EXPECT_GT(exit.x, 5.3);
+  EXPECT_LT(exit.x, 5.3 + 0.003);  // the search's radial step: 0.02 cells
   EXPECT_NEAR(exit.y, start.y, 1e-9);
-  CellIndex cell;
-  ASSERT_TRUE(planner.inflatedMap().worldToCell(exit.x, exit.y, cell));
-  EXPECT_EQ(planner.inflatedMap().at(cell), kFreeCell);
+  EXPECT_TRUE(planner.isAdmissible({exit.x, exit.y}));
+}
+
+TEST(PrmPlanner, GoalToleranceReplacesAGoalInTheInflationAsMoveBase)
+{
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  const Pose2D goal{4.8, 1.0, 0.5};  // 0.1 m from the wall
+  const PlanResult refused = planner.plan({1.0, 1.0, 0.0}, goal, 0.0);
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.failure_reason.find("within the inflation"), std::string::npos);
+  const PlanResult too_far = planner.plan({1.0, 1.0, 0.0}, goal, 0.05);
+  EXPECT_FALSE(too_far.success);
+  EXPECT_NE(too_far.failure_reason.find("within the tolerance"), std::string::npos)
+      << too_far.failure_reason;
+  const PlanResult replaced = planner.plan({1.0, 1.0, 0.0}, goal, 0.3);
+  ASSERT_TRUE(replaced.success) << replaced.failure_reason;
+  EXPECT_TRUE(replaced.goal_replaced);
+  const Pose2D& end = replaced.waypoints.back();
+  EXPECT_NEAR(end.x, 4.7, 0.003);  // the nearest admissible point: 0.2 m from the wall
+  EXPECT_NEAR(end.y, 1.0, 1e-9);
+  EXPECT_NEAR(end.theta, goal.theta, 1e-12);
+  EXPECT_TRUE(planner.isAdmissible({end.x, end.y}));
+  // An admissible goal is kept as it is.
+  const PlanResult kept = planner.plan({1.0, 1.0, 0.0}, {4.68, 1.0, 0.0}, 0.3);
+  ASSERT_TRUE(kept.success);
+  EXPECT_FALSE(kept.goal_replaced);
+  EXPECT_NEAR(kept.waypoints.back().x, 4.68, 1e-12);
+}
+
+TEST(PrmPlanner, ClearanceIsExactNotWholeCells)
+{
+  // With whole-cell inflation (cover_cells) a goal 0.22 m from the wall is refused; with the
+  // exact clearance it is admissible, and 0.19 m is not.
+  PrmPlanner planner(twoRooms(true), kRobot, testParams());
+  EXPECT_TRUE(planner.plan({1.0, 1.0, 0.0}, {4.68, 1.0, 0.0}).success);
+  EXPECT_FALSE(planner.plan({1.0, 1.0, 0.0}, {4.71, 1.0, 0.0}).success);
+  EXPECT_NEAR(planner.clearance({4.68, 1.0}), 0.22, 1e-9);
+  InflationParams covered = kRobot;
+  covered.cover_cells = true;
+  PrmPlanner conservative(twoRooms(true), covered, testParams());
+  EXPECT_FALSE(conservative.plan({1.0, 1.0, 0.0}, {4.68, 1.0, 0.0}).success);
 }
 
 TEST(PrmPlanner, WorksOnAMapWithARotatedOrigin)
 {
   // The same two rooms turned by 90 degrees: grid x points along map +y.
   const Pose2D origin{3.0, -1.0, M_PI / 2.0};
-  PrmPlanner planner(twoRooms(true, origin), kRobot, testParams());
+  const OccupancyGrid map = twoRooms(true, origin);
+  PrmPlanner planner(map, kRobot, testParams());
   // Grid point (gx, gy) [m] is at map (3 - gy, -1 + gx).
   const Pose2D start{3.0 - 1.0, -1.0 + 1.0, 0.0};
   const Pose2D goal{3.0 - 1.0, -1.0 + 9.0, 0.0};
   const PlanResult result = planner.plan(start, goal);
   ASSERT_TRUE(result.success) << result.failure_reason;
   EXPECT_GE(result.waypoints.size(), 3u);
-  expectCollisionFree(planner, result);
+  expectCollisionFree(map, 0.2, result);
 }
 
 TEST(PrmPlanner, ConnectionRadiusBoundsEveryEdge)
@@ -230,7 +306,8 @@ TEST(PrmPlanner, ConnectionRadiusBoundsEveryEdge)
     PrmParams params = testParams();
     params.max_neighbors = max_neighbors;
     params.connection_radius = kRadius;
-    PrmPlanner planner(twoRooms(true), kRobot, params);
+    const OccupancyGrid map = twoRooms(true);
+    PrmPlanner planner(map, kRobot, params);
     const PlanResult result = planner.plan({1.0, 1.0, 0.0}, {9.0, 1.0, 0.0});
     ASSERT_TRUE(result.success) << result.failure_reason;
     const std::vector<Point2D> nodes = planner.roadmapNodes();
@@ -238,7 +315,7 @@ TEST(PrmPlanner, ConnectionRadiusBoundsEveryEdge)
     ASSERT_FALSE(edges.empty());
     for (const auto& [a, b] : edges)
       EXPECT_LE(std::hypot(nodes[a].x - nodes[b].x, nodes[a].y - nodes[b].y), kRadius + kExact);
-    expectCollisionFree(planner, result);
+    expectCollisionFree(map, 0.2, result);
   }
 }
 
@@ -249,6 +326,11 @@ TEST(PrmPlanner, IsSegmentFreeMatchesTheInflatedMap)
   EXPECT_FALSE(planner.isSegmentFree({1.0, 1.0}, {9.0, 1.0}));  // through the wall
   EXPECT_TRUE(planner.isSegmentFree({3.0, 3.0}, {7.0, 3.0}));   // through the door
   EXPECT_FALSE(planner.isSegmentFree({3.0, 3.5}, {7.0, 3.5}));  // the door's inflated edge
+  // Exact: the door's edges are at y = 2.5 and 3.5, so the free band is y in (2.7, 3.3).
+  EXPECT_TRUE(planner.isSegmentFree({3.0, 3.29}, {7.0, 3.29}));
+  EXPECT_FALSE(planner.isSegmentFree({3.0, 3.31}, {7.0, 3.31}));
+  EXPECT_TRUE(planner.isSegmentFree({3.0, 2.71}, {7.0, 2.71}));
+  EXPECT_FALSE(planner.isSegmentFree({3.0, 2.69}, {7.0, 2.69}));
 }
 
 TEST(PrmParams, RejectsBadValues)

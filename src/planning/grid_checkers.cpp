@@ -27,30 +27,36 @@ bool isPointAllowed(const OccupancyGrid& grid, double grid_x, double grid_y,
   return grid.contains(cell) && is_allowed(grid.at(cell));
 }
 
-GridValidityChecker::GridValidityChecker(const ompl::base::SpaceInformationPtr& si,
-                                         const OccupancyGrid& grid)
-    : ompl::base::StateValidityChecker(si), grid_(grid)
+ClearanceValidityChecker::ClearanceValidityChecker(const ompl::base::SpaceInformationPtr& si,
+                                                   const ClearanceField& field)
+    : ompl::base::StateValidityChecker(si), field_(field)
 {
 }
 
-bool GridValidityChecker::isValid(const ompl::base::State* state) const
+bool ClearanceValidityChecker::isValid(const ompl::base::State* state) const
 {
   const double* p = coordinates(state);
-  return isPointAllowed(grid_, p[0], p[1], isFreeValue);
+  return field_.isAdmissible(p[0], p[1]);
 }
 
-SupercoverMotionValidator::SupercoverMotionValidator(const ompl::base::SpaceInformationPtr& si,
-                                                     const OccupancyGrid& grid)
-    : ompl::base::MotionValidator(si), grid_(grid)
+double ClearanceValidityChecker::clearance(const ompl::base::State* state) const
+{
+  const double* p = coordinates(state);
+  return field_.clearance(p[0], p[1]) - field_.requiredClearance();
+}
+
+ClearanceMotionValidator::ClearanceMotionValidator(const ompl::base::SpaceInformationPtr& si,
+                                                   const ClearanceField& field)
+    : ompl::base::MotionValidator(si), field_(field)
 {
 }
 
-bool SupercoverMotionValidator::checkMotion(const ompl::base::State* s1,
-                                            const ompl::base::State* s2) const
+bool ClearanceMotionValidator::checkMotion(const ompl::base::State* s1,
+                                           const ompl::base::State* s2) const
 {
   const double* a = coordinates(s1);
   const double* b = coordinates(s2);
-  const bool valid = isSegmentAllowed(grid_, a[0], a[1], b[0], b[1], isFreeValue);
+  const bool valid = field_.isSegmentAdmissible(a[0], a[1], b[0], b[1]);
   if (valid)
     ++valid_;
   else
@@ -58,9 +64,8 @@ bool SupercoverMotionValidator::checkMotion(const ompl::base::State* s1,
   return valid;
 }
 
-bool SupercoverMotionValidator::checkMotion(const ompl::base::State* s1,
-                                            const ompl::base::State* s2,
-                                            std::pair<ompl::base::State*, double>& last_valid) const
+bool ClearanceMotionValidator::checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                                           std::pair<ompl::base::State*, double>& last_valid) const
 {
   if (checkMotion(s1, s2))
     return true;
@@ -71,8 +76,8 @@ bool SupercoverMotionValidator::checkMotion(const ompl::base::State* s1,
   while (blocked_fraction - free_fraction > kLastValidFractionTolerance)
   {
     const double t = 0.5 * (free_fraction + blocked_fraction);
-    const bool prefix_free = isSegmentAllowed(grid_, a[0], a[1], a[0] + t * (b[0] - a[0]),
-                                              a[1] + t * (b[1] - a[1]), isFreeValue);
+    const bool prefix_free =
+        field_.isSegmentAdmissible(a[0], a[1], a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
     (prefix_free ? free_fraction : blocked_fraction) = t;
   }
   if (last_valid.first != nullptr)

@@ -1,6 +1,7 @@
 /// \file
-/// OMPL's validity checker and motion validator on an occupancy grid (internal to the planning
-/// library). States are points in grid coordinates [cells] (see OccupancyGrid::worldToGrid).
+/// OMPL's validity checker and motion validator on the exact clearance field, and cell walks on
+/// an occupancy grid (internal to the planning library). States are points in grid coordinates
+/// [cells] (see OccupancyGrid::worldToGrid).
 #pragma once
 
 #include <ompl/base/MotionValidator.h>
@@ -8,6 +9,7 @@
 
 #include <functional>
 
+#include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/core/occupancy_grid.h"
 #include "diff_drive_nav/core/supercover_line.h"
 
@@ -37,30 +39,31 @@ bool isSegmentAllowed(const OccupancyGrid& grid, double x0, double y0, double x1
                               { return grid.contains(cell) && is_allowed(grid.at(cell)); });
 }
 
-/// A state is valid when its cell is free in the inflated grid.
-class GridValidityChecker : public ompl::base::StateValidityChecker
+/// A state is valid when it is admissible on the clearance field (ClearanceField::isAdmissible).
+class ClearanceValidityChecker : public ompl::base::StateValidityChecker
 {
 public:
-  GridValidityChecker(const ompl::base::SpaceInformationPtr& si, const OccupancyGrid& grid);
+  ClearanceValidityChecker(const ompl::base::SpaceInformationPtr& si, const ClearanceField& field);
   bool isValid(const ompl::base::State* state) const override;
+  double clearance(const ompl::base::State* state) const override;
 
 private:
-  const OccupancyGrid& grid_;
+  const ClearanceField& field_;
 };
 
-/// A motion is valid when every cell its straight segment touches is free: no cell is skipped,
-/// whatever the segment's length or the grid's resolution.
-class SupercoverMotionValidator : public ompl::base::MotionValidator
+/// A motion is valid when every point of its straight segment is admissible
+/// (ClearanceField::isSegmentAdmissible: sphere tracing, exact near obstacles).
+class ClearanceMotionValidator : public ompl::base::MotionValidator
 {
 public:
-  SupercoverMotionValidator(const ompl::base::SpaceInformationPtr& si, const OccupancyGrid& grid);
+  ClearanceMotionValidator(const ompl::base::SpaceInformationPtr& si, const ClearanceField& field);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   /// Also reports the last valid state, found by bisection to kLastValidFractionTolerance.
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& last_valid) const override;
 
 private:
-  const OccupancyGrid& grid_;
+  const ClearanceField& field_;
 };
 
 }  // namespace diff_drive_nav

@@ -25,11 +25,7 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// How far inside a free cell the exit point of the inflated zone is put, so that it lies in
-/// that cell and not on its border [cells].
-constexpr double kExitInset = 1e-3;
-
-/// Cells beyond robot_radius searched for the way out of the inflated zone [cells].
+/// Cells beyond the required clearance searched for the way out of the inflated zone [cells].
 constexpr int kExitSearchMargin = 2;
 
 /// Simplified paths merge inner waypoints closer than this where the merged corner's segments
@@ -81,12 +77,42 @@ double pathLength(const std::vector<Pose2D>& waypoints)
   return length;
 }
 
+/// The eight grid moves; bit k of a cell's move mask: the segment from its centre to the centre
+/// of the neighbour (col + kMoveCol[k], row + kMoveRow[k]) is admissible.
+constexpr int kMoveCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kMoveRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+/// Corner nodes sit on the bisector of a convex obstacle corner, this far beyond the required
+/// clearance, so that edges tangent to the grown corner pass its check [cells].
+constexpr double kCornerNodeOffset = 0.05;
+
+/// Corner nodes at most: one per this many grid cells, or kMinCornerBudget.
+constexpr std::size_t kFreeCellsPerCorner = 8;
+constexpr std::size_t kMinCornerBudget = 1000;
+
+/// Shares of the sampled nodes drawn from the medial axis (ridge cells of the distance
+/// transform) and from its narrow part (ridge cells with at most kNarrowClearance more than the
+/// required clearance: doors, corridors); the rest is uniform.
+constexpr double kMedialShare = 0.3;
+constexpr double kNarrowShare = 0.3;
+constexpr double kNarrowClearance = 2.5;
+
+/// Start and goal look for a grid cell whose centre they see within this many cells (Chebyshev)
+/// to learn their component.
+constexpr int kAnchorReach = 2;
+
+/// Exit of the inflated zone and goal tolerance: directions tried around the point, radial step
+/// [cells].
+constexpr int kSearchDirections = 128;
+constexpr double kSearchStep = 0.02;
+
 struct PrmPlanner::Impl
 {
   Impl(const OccupancyGrid& map, const InflationParams& inflation, const PrmParams& prm)
-      : inflated(inflate(map, inflation)),
+      : field(map, inflation),
+        inflated(field.cellMap()),
         params(prm),
-        robot_radius_cells(inflation.robot_radius / map.resolution()),
+        robot_radius_cells(field.requiredClearance()),
         connection_radius_cells(prm.connection_radius / map.resolution()),
         rng(static_cast<std::uint_fast32_t>(prm.seed))
   {
@@ -98,14 +124,12 @@ struct PrmPlanner::Impl
     bounds.setHigh(1, std::max(1, inflated.height()));
     space->setBounds(bounds);
     si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker(std::make_shared<GridValidityChecker>(si, inflated));
-    si->setMotionValidator(std::make_shared<SupercoverMotionValidator>(si, inflated));
+    si->setStateValidityChecker(std::make_shared<ClearanceValidityChecker>(si, field));
+    si->setMotionValidator(std::make_shared<ClearanceMotionValidator>(si, field));
     si->setup();
     scratch_from = si->allocState();
     scratch_to = si->allocState();
-    for (int i = 0; i < static_cast<int>(inflated.data().size()); ++i)
-      if (isFreeValue(inflated.data()[i]))
-        free_cells.push_back(i);
+    labelComponents();
   }
 
   ~Impl()
@@ -151,6 +175,161 @@ struct PrmPlanner::Impl
     values[1] = p.y;
   }
 
+  // --- the free configuration grid: cells whose centre is admissible -----------------------
+  int cellIndex(int col, int row) const { return row * inflated.width() + col; }
+  bool isGridCell(int col, int row) const
+  {
+    return inflated.contains({col, row}) && inflated.at({col, row}) == kFreeCell;
+  }
+  static Point2D centre(int col, int row) { return {col + 0.5, row + 0.5}; }
+
+  /// Move masks (centre-to-centre segments checked on the clearance field) and the connected
+  /// components of the grid under them, once per map.
+  void labelComponents()
+  {
+    const int width = inflated.width(), height = inflated.height();
+    moves.assign(inflated.data().size(), 0);
+    component.assign(inflated.data().size(), -1);
+    const double trivially_free = robot_radius_cells + ClearanceField::kSlack + std::sqrt(2.0);
+    for (int row = 0; row < height; ++row)
+    {
+      for (int col = 0; col < width; ++col)
+      {
+        if (!isGridCell(col, row))
+          continue;
+        free_cells.push_back(cellIndex(col, row));
+        for (int k = 0; k < 4; ++k)  // the other four are the neighbours' reverse moves
+        {
+          const int c = col + kMoveCol[k], r = row + kMoveRow[k];
+          if (!isGridCell(c, r))
+            continue;
+          const bool free = (field.centreClearance(col, row) > trivially_free &&
+                             field.centreClearance(c, r) > trivially_free) ||
+                            field.isSegmentAdmissible(col + 0.5, row + 0.5, c + 0.5, r + 0.5);
+          if (free)
+          {
+            moves[cellIndex(col, row)] |= static_cast<std::uint8_t>(1u << k);
+            moves[cellIndex(c, r)] |= static_cast<std::uint8_t>(1u << (k + 4));
+          }
+        }
+      }
+    }
+    int label = 0;
+    std::vector<int> stack;
+    for (int start : free_cells)
+    {
+      if (component[start] >= 0)
+        continue;
+      component[start] = label;
+      stack.push_back(start);
+      while (!stack.empty())
+      {
+        const int index = stack.back();
+        stack.pop_back();
+        for (int k = 0; k < 8; ++k)
+        {
+          if (!(moves[index] & (1u << k)))
+            continue;
+          const int next = index + kMoveRow[k] * width + kMoveCol[k];
+          if (component[next] < 0)
+          {
+            component[next] = label;
+            stack.push_back(next);
+          }
+        }
+      }
+      ++label;
+    }
+    // Ridge cells of the distance transform (a local maximum across one of the four axes):
+    // the medial axis, where narrow passages have their only admissible points.
+    for (int index : free_cells)
+    {
+      const int col = index % width, row = index / width;
+      const double here = field.centreClearance(col, row);
+      for (int k = 0; k < 4; ++k)
+      {
+        const int c0 = col + kMoveCol[k], r0 = row + kMoveRow[k];
+        const int c1 = col - kMoveCol[k], r1 = row - kMoveRow[k];
+        const auto value = [&](int c, int r) {
+          return inflated.contains({c, r}) ? field.centreClearance(c, r) : 0.0;
+        };
+        if (here >= value(c0, r0) && here >= value(c1, r1))
+        {
+          ridge_cells.push_back(index);
+          if (here <= robot_radius_cells + kNarrowClearance)
+            narrow_cells.push_back(index);
+          break;
+        }
+      }
+    }
+  }
+
+  /// The grid cell a point sees (its own first, then the nearest within kAnchorReach), or -1.
+  int anchorCell(const Point2D& p) const
+  {
+    const int col = static_cast<int>(std::floor(p.x)), row = static_cast<int>(std::floor(p.y));
+    std::vector<std::pair<double, int>> candidates;
+    for (int r = row - kAnchorReach; r <= row + kAnchorReach; ++r)
+      for (int c = col - kAnchorReach; c <= col + kAnchorReach; ++c)
+        if (isGridCell(c, r))
+          candidates.push_back({distance(p, centre(c, r)), cellIndex(c, r)});
+    std::sort(candidates.begin(), candidates.end());
+    for (const auto& candidate : candidates)
+    {
+      const int c = candidate.second % inflated.width(), r = candidate.second / inflated.width();
+      if (isMotionFree(p, centre(c, r)))
+        return candidate.second;
+    }
+    return -1;
+  }
+
+  /// 8-connected A* on the grid's admissible moves between two cells; the cell centres.
+  bool gridPath(int from, int to, std::vector<Point2D>& path) const
+  {
+    const int width = inflated.width();
+    const auto octile = [&](int index)
+    {
+      const double dx = std::abs(index % width - to % width);
+      const double dy = std::abs(index / width - to / width);
+      return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
+    };
+    std::vector<double> cost(inflated.data().size(), std::numeric_limits<double>::infinity());
+    std::vector<int> parent(inflated.data().size(), -1);
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    cost[from] = 0.0;
+    open.push({octile(from), from});
+    while (!open.empty())
+    {
+      const auto [priority, index] = open.top();
+      open.pop();
+      if (index == to)
+        break;
+      if (priority > cost[index] + octile(index) + 1e-9)
+        continue;
+      for (int k = 0; k < 8; ++k)
+      {
+        if (!(moves[index] & (1u << k)))
+          continue;
+        const int next = index + kMoveRow[k] * width + kMoveCol[k];
+        const double next_cost = cost[index] + (k % 2 ? std::sqrt(2.0) : 1.0);
+        if (next_cost < cost[next])
+        {
+          cost[next] = next_cost;
+          parent[next] = index;
+          open.push({next_cost + octile(next), next});
+        }
+      }
+    }
+    if (from != to && parent[to] < 0)
+      return false;
+    path.clear();
+    for (int index = to; index >= 0; index = index == from ? -1 : parent[index])
+      path.push_back(centre(index % width, index / width));
+    std::reverse(path.begin(), path.end());
+    return true;
+  }
+
   // --- the roadmap --------------------------------------------------------------------------
   ConnectionRule connectionRule(int candidate_factor) const
   {
@@ -162,25 +341,118 @@ struct PrmPlanner::Impl
     return [this](const Point2D& a, const Point2D& b) { return isMotionFree(a, b); };
   }
 
-  /// A uniform sample of the free space: a uniformly chosen free cell, a uniform point in it.
-  Point2D sampleFreePoint()
+  /// An admissible point of a uniformly chosen cell of the list (a uniform point in it).
+  bool samplePointIn(const std::vector<int>& cells, Point2D& p)
   {
-    const int cell = free_cells[rng.uniformInt(0, static_cast<int>(free_cells.size()) - 1)];
+    if (cells.empty())
+      return false;
+    const int cell = cells[rng.uniformInt(0, static_cast<int>(cells.size()) - 1)];
     const int col = cell % inflated.width();
     const int row = cell / inflated.width();
-    return {col + rng.uniformReal(0.0, 1.0), row + rng.uniformReal(0.0, 1.0)};
+    p = {col + rng.uniformReal(0.0, 1.0), row + rng.uniformReal(0.0, 1.0)};
+    if (!isFree(p))
+      p = centre(col, row);  // grid cells have an admissible centre
+    return true;
   }
 
-  void growTo(int node_count)
+  void addConnected(const Point2D& p)
   {
-    if (free_cells.empty() || static_cast<int>(roadmap.size()) >= node_count)
-      return;
-    const ConnectionRule rule = connectionRule(1);
-    const SegmentCheck is_free = motionCheck();
-    while (static_cast<int>(roadmap.size()) < node_count)
+    roadmap.addNode(p, roadmap.visibleEdges(p, connectionRule(1), motionCheck()));
+  }
+
+  /// The convex corners of the grown obstacles: where a cell corner has exactly one obstacle
+  /// cell among its four, a node on the bisector just beyond the required clearance. Shortest
+  /// paths bend there; with them the roadmap holds a visibility graph of the map.
+  void addCornerNodes()
+  {
+    const int width = inflated.width(), height = inflated.height();
+    const auto blocked = [&](int c, int r) {
+      return inflated.contains({c, r}) && inflated.at({c, r}) == kOccupiedCell;
+    };
+    const auto open = [&](int c, int r) {
+      return inflated.contains({c, r}) && inflated.at({c, r}) != kOccupiedCell;
+    };
+    const double offset = (robot_radius_cells + kCornerNodeOffset) / std::sqrt(2.0);
+    for (int row = 0; row <= height; ++row)
     {
-      const Point2D p = sampleFreePoint();
-      roadmap.addNode(p, roadmap.visibleEdges(p, rule, is_free));
+      for (int col = 0; col <= width; ++col)
+      {
+        // The four cells around corner (col, row): lower-left, lower-right, upper-left,
+        // upper-right.
+        const int cs[4] = {col - 1, col, col - 1, col};
+        const int rs[4] = {row - 1, row - 1, row, row};
+        int obstacles = 0, opens = 0, which = -1;
+        for (int k = 0; k < 4; ++k)
+        {
+          if (blocked(cs[k], rs[k]))
+          {
+            ++obstacles;
+            which = k;
+          }
+          else if (open(cs[k], rs[k]))
+            ++opens;
+        }
+        if (obstacles != 1 || opens != 3)
+          continue;
+        const double dx = (which % 2 == 0) ? 1.0 : -1.0;  // away from the obstacle cell
+        const double dy = (which < 2) ? 1.0 : -1.0;
+        const Point2D p{col + dx * offset, row + dy * offset};
+        if (isFree(p))
+          corner_nodes.push_back(p);
+      }
+    }
+    // Cluttered maps (random obstacles) have a convex corner at nearly every obstacle cell: past
+    // the budget, keep one corner per square block, the smallest blocks that fit it. The
+    // shortcut pulls the path around the corners left out.
+    const std::size_t budget =
+        std::max<std::size_t>(kMinCornerBudget, free_cells.size() / kFreeCellsPerCorner);
+    for (double block : {2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0})
+    {
+      if (corner_nodes.size() <= budget)
+        break;
+      std::vector<std::uint8_t> taken(
+          static_cast<std::size_t>(std::ceil((width + 1) / block) + 1) *
+              static_cast<std::size_t>(std::ceil((height + 1) / block) + 1),
+          0);
+      const int blocks_per_row = static_cast<int>(std::ceil((width + 1) / block)) + 1;
+      std::vector<Point2D> kept;
+      for (const Point2D& p : corner_nodes)
+      {
+        const int bucket =
+            static_cast<int>(p.y / block) * blocks_per_row + static_cast<int>(p.x / block);
+        if (!taken[bucket])
+        {
+          taken[bucket] = 1;
+          kept.push_back(p);
+        }
+      }
+      corner_nodes = std::move(kept);
+    }
+  }
+
+  void growTo(int sample_count)
+  {
+    if (!structure_added)
+    {
+      structure_added = true;
+      addCornerNodes();
+      for (const Point2D& p : corner_nodes)
+        addConnected(p);
+    }
+    if (free_cells.empty() || samples >= sample_count)
+      return;
+    while (samples < sample_count)
+    {
+      Point2D p;
+      const double kind = rng.uniform01();
+      const std::vector<int>* cells = &free_cells;
+      if (kind < kNarrowShare && !narrow_cells.empty())
+        cells = &narrow_cells;
+      else if (kind < kNarrowShare + kMedialShare && !ridge_cells.empty())
+        cells = &ridge_cells;
+      if (samplePointIn(*cells, p))
+        addConnected(p);
+      ++samples;
     }
     roadmap.placeLandmarks();
   }
@@ -194,37 +466,58 @@ struct PrmPlanner::Impl
                                 roadmap.visibleEdges(to, rule, is_free), path);
   }
 
-  /// The nearest point of free space a start inside the inflated zone reaches by a straight
-  /// segment that crosses no obstacle cell.
-  bool findZoneExit(const Point2D& start, Point2D& exit) const
+  /// Repairs the roadmap where it lacks the path between two points of one grid component: the
+  /// grid path between their cells, pulled taut, becomes roadmap nodes (kept for later queries),
+  /// each joined to the previous one and to its neighbours. The pulled path is the result.
+  bool repairRoadmap(const Point2D& from, int from_cell, const Point2D& to, int to_cell,
+                     std::vector<Point2D>& path)
   {
-    const int reach = static_cast<int>(std::ceil(robot_radius_cells)) + kExitSearchMargin;
-    const int start_col = static_cast<int>(std::floor(start.x));
-    const int start_row = static_cast<int>(std::floor(start.y));
-    std::vector<std::pair<double, Point2D>> candidates;
-    for (int row = start_row - reach; row <= start_row + reach; ++row)
+    std::vector<Point2D> cells;
+    if (!gridPath(from_cell, to_cell, cells))
+      return false;
+    cells.insert(cells.begin(), from);
+    cells.push_back(to);
+    const SegmentCheck is_free = motionCheck();
+    path = shortcutPath(extendWhileVisible(cells, is_free), is_free);
+    int previous = -1;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
     {
-      for (int col = start_col - reach; col <= start_col + reach; ++col)
-      {
-        if (!inflated.contains({col, row}) || !isFreeValue(inflated.at({col, row})))
-          continue;
-        const Point2D nearest_in_cell{std::clamp(start.x, col + kExitInset, col + 1 - kExitInset),
-                                      std::clamp(start.y, row + kExitInset, row + 1 - kExitInset)};
-        candidates.push_back({std::hypot(nearest_in_cell.x - start.x, nearest_in_cell.y - start.y),
-                              nearest_in_cell});
-      }
+      std::vector<Roadmap::Edge> edges = roadmap.visibleEdges(path[i], connectionRule(1), is_free);
+      if (previous >= 0 && std::none_of(edges.begin(), edges.end(),
+                                        [&](const Roadmap::Edge& e) { return e.to == previous; }))
+        edges.push_back({previous, distance(path[i], path[i - 1])});
+      roadmap.addNode(path[i], edges);
+      previous = static_cast<int>(roadmap.size()) - 1;
     }
-    std::sort(candidates.begin(), candidates.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    roadmap.placeLandmarks();
+    return true;
+  }
+
+  /// The nearest admissible point within max_distance [cells] of p, reached from p by a
+  /// straight segment that crosses no obstacle cell when `through_free_cells` (a start leaving
+  /// the inflated zone); false when there is none.
+  bool nearestAdmissible(const Point2D& p, double max_distance, bool through_free_cells,
+                         Point2D& result) const
+  {
     const auto is_not_obstacle = [](std::int8_t value) { return value != kOccupiedCell; };
-    for (const auto& candidate : candidates)
+    for (double r = kSearchStep; r <= max_distance + 1e-12; r += kSearchStep)
     {
-      if (isSegmentAllowed(inflated, start.x, start.y, candidate.second.x, candidate.second.y,
-                           is_not_obstacle))
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < kSearchDirections; ++k)
       {
-        exit = candidate.second;
-        return true;
+        const double angle = 2.0 * M_PI * k / kSearchDirections;
+        const Point2D q{p.x + r * std::cos(angle), p.y + r * std::sin(angle)};
+        const double c = field.clearance(q.x, q.y);
+        if (c > robot_radius_cells + 2.0 * ClearanceField::kSlack && -c < best &&
+            (!through_free_cells ||
+             isSegmentAllowed(inflated, p.x, p.y, q.x, q.y, is_not_obstacle)))
+        {
+          best = -c;  // the most clearance at this distance
+          result = q;
+        }
       }
+      if (std::isfinite(best))
+        return true;
     }
     return false;
   }
@@ -237,10 +530,9 @@ struct PrmPlanner::Impl
                          static_cast<int>(std::floor(grid_point.y))};
     if (!std::isfinite(grid_point.x) || !std::isfinite(grid_point.y) || !inflated.contains(cell))
       return what + " " + formatPoint(pose) + " is off the map";
-    const std::int8_t value = inflated.at(cell);
-    if (value == kOccupiedCell)
+    if (inflated.at(cell) == kOccupiedCell)
       return what + " " + formatPoint(pose) + " is in an obstacle";
-    if (value == kInflatedCell && !may_be_in_zone)
+    if (!may_be_in_zone && !isFree(grid_point))
       return what + " " + formatPoint(pose) +
              " is within the inflation (robot_radius + safety margin) of an obstacle";
     return "";
@@ -256,7 +548,8 @@ struct PrmPlanner::Impl
       problem = endpointProblem("goal", goal, goal_grid, false);
     if (problem.empty() && !isFree(start_grid))
     {
-      left_inflated_zone = findZoneExit(start_grid, from);
+      left_inflated_zone =
+          nearestAdmissible(start_grid, robot_radius_cells + kExitSearchMargin, true, from);
       if (!left_inflated_zone)
         problem = "start " + formatPoint(start) +
                   " is within the inflation (robot_radius + safety margin) of obstacles with no "
@@ -265,22 +558,25 @@ struct PrmPlanner::Impl
     return problem;
   }
 
-  /// The straight segment when it is free, else the roadmap path; the roadmap doubles (up to
-  /// max_samples) while there is none.
-  bool searchGrowingRoadmap(const Point2D& from, const Point2D& to, std::vector<Point2D>& path,
-                            int& growths)
+  /// The straight segment when it is free, else the roadmap path; a pair the grid connects
+  /// repairs the roadmap when it has no path, other pairs double it (up to max_samples).
+  bool searchGrowingRoadmap(const Point2D& from, int from_cell, const Point2D& to, int to_cell,
+                            std::vector<Point2D>& path, int& growths)
   {
     if (isMotionFree(from, to))
     {
       path = {from, to};
       return true;
     }
+    if (searchRoadmap(from, to, path))
+      return true;
+    if (from_cell >= 0 && to_cell >= 0 && component[from_cell] == component[to_cell])
+      return repairRoadmap(from, from_cell, to, to_cell, path);
     while (!searchRoadmap(from, to, path))
     {
-      const int size = static_cast<int>(roadmap.size());
-      if (size >= params.max_samples || free_cells.empty())
+      if (samples >= params.max_samples || free_cells.empty())
         return false;
-      growTo(std::min(2 * size, params.max_samples));
+      growTo(std::min(2 * std::max(samples, 1), params.max_samples));
       ++growths;
     }
     return true;
@@ -301,15 +597,23 @@ struct PrmPlanner::Impl
     return waypoints;
   }
 
-  OccupancyGrid inflated;
+  ClearanceField field;
+  const OccupancyGrid& inflated;  ///< field's configuration grid
   PrmParams params;
-  double robot_radius_cells;
+  double robot_radius_cells;  ///< The required clearance [cells]
   double connection_radius_cells;
   ompl::RNG rng;
   ob::SpaceInformationPtr si;
   ob::State* scratch_from = nullptr;
   ob::State* scratch_to = nullptr;
-  std::vector<int> free_cells;  ///< Indices of the free cells of inflated, for sampling
+  std::vector<int> free_cells;        ///< Grid cells (admissible centre), for sampling
+  std::vector<int> ridge_cells;       ///< Grid cells on the medial axis
+  std::vector<int> narrow_cells;      ///< Ridge cells of narrow passages
+  std::vector<std::uint8_t> moves;    ///< Per cell: admissible moves (bits, kMoveCol order)
+  std::vector<int> component;         ///< Per cell: connected component, -1 off the grid
+  std::vector<Point2D> corner_nodes;  ///< Roadmap nodes at convex corners
+  bool structure_added = false;       ///< Corner nodes are in the roadmap
+  int samples = 0;                    ///< Sampled roadmap nodes (uniform and medial)
   Roadmap roadmap;
 };
 
@@ -335,27 +639,80 @@ void PrmPlanner::buildRoadmap()
   impl_->growTo(impl_->params.num_samples);
 }
 
-PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
+std::size_t PrmPlanner::cornerNodeCount() const
+{
+  return impl_->corner_nodes.size();
+}
+
+bool PrmPlanner::isAdmissible(const Point2D& point) const
+{
+  return impl_->isFree(impl_->toGrid(point.x, point.y));
+}
+
+double PrmPlanner::clearance(const Point2D& point) const
+{
+  const Point2D p = impl_->toGrid(point.x, point.y);
+  return impl_->field.clearance(p.x, p.y) * impl_->inflated.resolution();
+}
+
+bool PrmPlanner::areConnected(const Point2D& a, const Point2D& b) const
+{
+  const int from = impl_->anchorCell(impl_->toGrid(a.x, a.y));
+  const int to = impl_->anchorCell(impl_->toGrid(b.x, b.y));
+  return from >= 0 && to >= 0 && impl_->component[from] == impl_->component[to];
+}
+
+PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal_tolerance)
 {
   Impl& impl = *impl_;
   PlanResult result;
   const Point2D start_grid = impl.toGrid(start.x, start.y);
-  const Point2D goal_grid = impl.toGrid(goal.x, goal.y);
+  Point2D goal_grid = impl.toGrid(goal.x, goal.y);
+  Pose2D planned_goal = goal;
+  if (goal_tolerance > 0.0 && std::isfinite(goal_tolerance) && std::isfinite(goal_grid.x) &&
+      std::isfinite(goal_grid.y) && !impl.isFree(goal_grid))
+  {
+    // As move_base: the nearest admissible point within the tolerance stands in for the goal.
+    Point2D replaced;
+    if (!impl.nearestAdmissible(goal_grid, goal_tolerance / impl.inflated.resolution(), false,
+                                replaced))
+    {
+      result.failure_reason = "goal " + formatPoint(goal) +
+                              " has no admissible point (outside robot_radius + safety margin "
+                              "of every obstacle) within the tolerance of " +
+                              std::to_string(goal_tolerance) + " m";
+      return result;
+    }
+    goal_grid = replaced;
+    planned_goal = impl.toWorld(replaced, goal.theta);
+    result.goal_replaced = true;
+  }
   Point2D from = start_grid;  // where the roadmap part begins
-  result.failure_reason =
-      impl.queryProblem(start, start_grid, goal, goal_grid, from, result.left_inflated_zone);
+  result.failure_reason = impl.queryProblem(start, start_grid, planned_goal, goal_grid, from,
+                                            result.left_inflated_zone);
   if (!result.failure_reason.empty())
     return result;
 
+  // The grid's components answer an unconnected pair at once.
+  const int from_cell = impl.anchorCell(from);
+  const int to_cell = impl.anchorCell(goal_grid);
+  if (from_cell >= 0 && to_cell >= 0 && impl.component[from_cell] != impl.component[to_cell])
+  {
+    result.failure_reason = "no path: start and goal are not connected (start " +
+                            formatPoint(start) + ", goal " + formatPoint(planned_goal) + ")";
+    return result;
+  }
+
   buildRoadmap();
   std::vector<Point2D> path;
-  const bool found = impl.searchGrowingRoadmap(from, goal_grid, path, result.roadmap_growths);
+  const bool found =
+      impl.searchGrowingRoadmap(from, from_cell, goal_grid, to_cell, path, result.roadmap_growths);
   result.roadmap_nodes = impl.roadmap.size();
   result.roadmap_edges = impl.roadmap.edgeCount();
   if (!found)
   {
     result.failure_reason =
-        "no path from " + formatPoint(start) + " to " + formatPoint(goal) +
+        "no path from " + formatPoint(start) + " to " + formatPoint(planned_goal) +
         " on a roadmap of max_samples = " + std::to_string(impl.params.max_samples) + " nodes";
     return result;
   }
@@ -367,7 +724,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal)
   }
   if (result.left_inflated_zone)
     path.insert(path.begin(), start_grid);
-  result.waypoints = impl.toWaypoints(path, start, goal);
+  result.waypoints = impl.toWaypoints(path, start, planned_goal);
   result.length = pathLength(result.waypoints);
   result.success = true;
   return result;

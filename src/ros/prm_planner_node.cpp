@@ -138,8 +138,9 @@ void PrmPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal)
 bool PrmPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& request,
                                 nav_msgs::GetPlan::Response& response)
 {
-  // As global_planner's make_plan: the plan is returned (empty on failure), not executed.
-  response.plan = planPath(request.start, request.goal);
+  // As global_planner's make_plan: the plan is returned (empty on failure), not executed. With
+  // tolerance > 0 a goal in the inflation moves to the nearest admissible point within it.
+  response.plan = planPath(request.start, request.goal, request.tolerance);
   return true;
 }
 
@@ -168,7 +169,8 @@ bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2
 }
 
 nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
-                                        const geometry_msgs::PoseStamped& goal)
+                                        const geometry_msgs::PoseStamped& goal,
+                                        double goal_tolerance)
 {
   nav_msgs::Path empty;
   empty.header.frame_id = params_.global_frame;
@@ -187,7 +189,7 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
     return empty;
   }
   const auto begin = std::chrono::steady_clock::now();
-  const PlanResult result = planner_->plan(start_pose, goal_pose);
+  const PlanResult result = planner_->plan(start_pose, goal_pose, goal_tolerance);
   const double seconds = secondsSince(begin);
   publishRoadmap(&result);
   if (!result.success)

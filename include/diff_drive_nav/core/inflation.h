@@ -4,6 +4,7 @@
 /// that radius around each obstacle cell, not a square.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "diff_drive_nav/core/occupancy_grid.h"
@@ -31,12 +32,12 @@ struct InflationParams
   int occupied_threshold = 65;
   /// Clearance kept on top of robot_radius, for the controller's tracking error [m], >= 0
   double safety_margin = 0.03;
-  /// Grow by one cell diagonal more: the distance transform measures centre to centre, but the
-  /// robot's centre may be anywhere in a free cell and an obstacle fills its whole cell. With
-  /// this on, a free cell guarantees robot_radius + safety_margin between the robot's centre
-  /// and every obstacle cell's area (what the simulator's collision check measures). Off: the
-  /// seed's plain centre-to-centre inflation.
-  bool cover_cells = true;
+  /// Grow by one cell diagonal more. For inflate(): the distance transform measures centre to
+  /// centre, but the robot's centre may be anywhere in a free cell and an obstacle fills its
+  /// whole cell; with this on, a free cell guarantees robot_radius + safety_margin between the
+  /// robot's centre and every obstacle cell's area. The planner's ClearanceField is exact
+  /// without it (off by default); on, it keeps the old whole-cell conservatism there too.
+  bool cover_cells = false;
 
   /// Distance from an obstacle cell's centre within which a cell is inflated [m].
   /// \param resolution  Cell edge length of the map [m/cell]
@@ -54,5 +55,76 @@ bool isObstacleCell(std::int8_t value, const InflationParams& params);
 /// cell just outside the map border, is <= inflationRadius(), kFreeCell (0) elsewhere. The robot's
 /// centre may be exactly where value == 0. Same size, resolution and origin as the map.
 OccupancyGrid inflate(const OccupancyGrid& map, const InflationParams& params);
+
+/// Cell value of the planner's configuration grid (ClearanceField::cellMap()) for a cell whose
+/// centre is not admissible but whose area may hold admissible points: the trajectory
+/// generator's corner check ([0, 50] free) accepts it, so it accepts every point the planner
+/// admits.
+constexpr std::int8_t kPartlyFreeCell = 50;
+
+/// Exact clearance on an occupancy grid (SPEC §2 step 0, "grow the obstacles"): the Euclidean
+/// distance from a point to the nearest obstacle cell's square (obstacle: isObstacleCell(); the
+/// area outside the map counts as obstacle). A point is admissible exactly when the disc of
+/// radius robot_radius + safety_margin (+ a cell diagonal with cover_cells) around it touches no
+/// obstacle square: clearance > requiredClearance(). Coordinates are grid coordinates [cells]
+/// (OccupancyGrid::worldToGrid).
+///
+/// The exact distance from each cell's centre to the nearest obstacle square is one separable
+/// distance transform (three lower envelopes of parabolas per line, linear time); a point's
+/// clearance is bounded by it within half a cell diagonal (the distance is 1-Lipschitz), and
+/// computed exactly from the obstacle squares around it wherever that bound cannot decide.
+class ClearanceField
+{
+public:
+  ClearanceField() = default;
+  /// \throws std::invalid_argument when the inflation parameters are invalid
+  ClearanceField(const OccupancyGrid& map, const InflationParams& params);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  /// robot_radius + safety_margin (+ cell diagonal with cover_cells) [cells]
+  double requiredClearance() const { return required_; }
+
+  /// Distance from (x, y) [cells] to the nearest obstacle square [cells]: exact whenever it is
+  /// below requiredClearance() + kExactBand, otherwise a lower bound of at least that. 0 in an
+  /// obstacle or off the map.
+  double clearance(double x, double y) const;
+
+  /// Exact distance from the centre of cell (col, row) to the nearest obstacle square [cells].
+  double centreClearance(int col, int row) const
+  {
+    return centre_clearance_[static_cast<std::size_t>(row) * width_ + col];
+  }
+
+  /// True when the disc of requiredClearance() around the point clears every obstacle square
+  /// by more than kSlack (a point exactly tangent does not count).
+  bool isAdmissible(double x, double y) const { return clearance(x, y) > required_ + kSlack; }
+
+  /// True when every point of the segment is admissible; sphere tracing: from each point the
+  /// disc of its clearance minus requiredClearance() is admissible, so the next point checked is
+  /// that far along. Refuses a segment whose clearance dips below requiredClearance() + kSlack
+  /// (never loses more than kSlack against the exact geometry).
+  bool isSegmentAdmissible(double x0, double y0, double x1, double y1) const;
+
+  /// The planner's configuration grid: kOccupiedCell on obstacles, kFreeCell where the cell's
+  /// centre is admissible, kPartlyFreeCell where the centre is not but some point of the cell
+  /// may be, kInflatedCell where no point of the cell is admissible. Same geometry as the map.
+  const OccupancyGrid& cellMap() const { return cell_map_; }
+
+  /// Clearance below which clearance() is exact (above requiredClearance()) [cells].
+  static constexpr double kExactBand = 1.5;
+  /// Margin of every admissibility decision [cells] (sphere tracing needs a positive step).
+  static constexpr double kSlack = 1e-6;
+
+private:
+  bool isObstacle(int col, int row) const;  ///< Off the map counts as obstacle
+
+  int width_ = 0;
+  int height_ = 0;
+  double required_ = 0.0;
+  std::vector<double> centre_clearance_;  ///< Row-major, [cells]
+  std::vector<std::uint8_t> obstacle_;    ///< Row-major flags of the map's obstacle cells
+  OccupancyGrid cell_map_;
+};
 
 }  // namespace diff_drive_nav

@@ -1,8 +1,11 @@
 /// \file
 /// The probabilistic roadmap of SPEC §2 on OMPL: a 2D state space over the map, a validity
-/// checker on the inflated grid, a motion validator that walks every cell a segment touches
-/// (supercover line), a roadmap built once per map and reused for every query, A* on it,
-/// roadmap growth when a query fails, and a deterministic shortcut of the path.
+/// checker and a motion validator on the exact clearance (ClearanceField: the disc of
+/// robot_radius + safety_margin touches no obstacle cell), a roadmap built once per map (nodes
+/// at the convex corners of the grown obstacles, medial-axis and uniform samples) and reused for
+/// every query, A* on it, the free grid's connected components (an unconnected pair fails at
+/// once, a connected one always gets a path: the roadmap is repaired along a grid path where it
+/// lacks one), growth when neither applies, and a deterministic shortcut of the path.
 /// ROS-free; OMPL stays behind the implementation.
 #pragma once
 
@@ -66,6 +69,8 @@ struct PlanResult
   std::size_t roadmap_edges = 0;
   int roadmap_growths = 0;          ///< Times the roadmap was grown during this query
   bool left_inflated_zone = false;  ///< The start was within robot_radius of an obstacle
+  bool goal_replaced = false;  ///< The goal was not admissible; the last waypoint is the nearest
+                               ///< admissible point within the tolerance
 };
 
 /// The PRM on one map. Construction inflates the map; the roadmap is built by buildRoadmap()
@@ -79,26 +84,42 @@ public:
   PrmPlanner(const PrmPlanner&) = delete;
   PrmPlanner& operator=(const PrmPlanner&) = delete;
 
-  /// The configuration space: the map inflated by robot_radius (see inflate()).
+  /// The configuration grid (ClearanceField::cellMap()): 0 where a cell's centre is admissible,
+  /// kPartlyFreeCell where some of its points may be, kInflatedCell where none is, 100 obstacles.
   const OccupancyGrid& inflatedMap() const;
 
-  /// Samples num_samples nodes (if the roadmap is smaller) and connects them.
+  /// Adds the corner nodes (first time) and samples num_samples nodes (if fewer were sampled)
+  /// and connects them.
   void buildRoadmap();
 
   /// Plans from start to goal (map frame). Start and goal are connected to the roadmap for this
   /// query only. A start within robot_radius of an obstacle (but not in one) first leaves the
-  /// inflated zone by the shortest straight way. When the roadmap holds no path, it doubles up
-  /// to max_samples and tries again; the grown roadmap is kept.
-  PlanResult plan(const Pose2D& start, const Pose2D& goal);
+  /// inflated zone by the shortest straight way. Start and goal in different components of the
+  /// free grid fail at once ("no path: start and goal are not connected"); in one component the
+  /// roadmap is repaired where it has no path (the new nodes are kept). Endpoints that see no grid
+  /// cell fall back to doubling the samples up to max_samples.
+  /// \param goal_tolerance  [m] As move_base: > 0 lets a goal in the inflation or an obstacle be
+  ///                        replaced by the nearest admissible point within this distance; 0
+  ///                        refuses such a goal with the reason
+  PlanResult plan(const Pose2D& start, const Pose2D& goal, double goal_tolerance = 0.0);
+
+  /// True when the robot's centre may be at this map-frame point (exact clearance).
+  bool isAdmissible(const Point2D& point) const;
+  /// Distance from the map-frame point to the nearest obstacle cell [m] (exact up to the
+  /// required clearance + 1.5 cells, a lower bound beyond).
+  double clearance(const Point2D& point) const;
+  /// True when both points see a cell of the same connected component of the free grid.
+  bool areConnected(const Point2D& a, const Point2D& b) const;
+  /// Roadmap nodes placed at the convex corners of the grown obstacles.
+  std::size_t cornerNodeCount() const;
 
   /// Roadmap nodes in the map frame [m] (for display).
   std::vector<Point2D> roadmapNodes() const;
   /// Roadmap edges as index pairs into roadmapNodes().
   std::vector<std::pair<int, int>> roadmapEdges() const;
 
-  /// True when the straight segment between two map-frame points stays in free space of the
-  /// inflated map (every cell it touches is free): the check every roadmap edge and shortcut
-  /// passes.
+  /// True when every point of the straight segment between two map-frame points is admissible
+  /// (exact clearance): the check every roadmap edge and shortcut passes.
   bool isSegmentFree(const Point2D& from, const Point2D& to) const;
 
 private:

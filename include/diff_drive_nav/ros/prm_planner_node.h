@@ -37,7 +37,7 @@ private:
   /// Plans between two poses given in any frame tf knows; logs the outcome and updates
   /// ~roadmap. An empty path on failure.
   nav_msgs::Path planPath(const geometry_msgs::PoseStamped& start,
-                          const geometry_msgs::PoseStamped& goal);
+                          const geometry_msgs::PoseStamped& goal, double goal_tolerance = 0.0);
   /// The pose in global_frame; false (with the reason logged) when tf cannot give it.
   bool toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result) const;
   nav_msgs::Path toPathMsg(const PlanResult& result) const;
