@@ -10,6 +10,8 @@
 // map_server maps with sampled queries (default robot): the PRM, grid A* and OMPL's stock
 // og::PRM (default settings, a time budget per query) on the same queries; per-query rows in
 // DIR/planner_queries.csv, roadmap build times in DIR/planner_roadmaps.csv (see suite below).
+// The suite also runs the generated narrow-passage maps (narrow_maps.h); --no-ompl leaves og::PRM
+// out (a quick look at the package's planner and A*).
 //
 // BENCHMARK_DIR is the third-party folder with movingai/ and mapserver/ (see CMake's
 // benchmark_dir).
@@ -199,16 +201,20 @@ int run(int argc, char** argv)
   const CsvOutput csv(argc, argv);
   const bool suite = takeFlag(argc, argv, "--suite");
   const bool quick = takeFlag(argc, argv, "--quick");
+  const bool no_ompl = takeFlag(argc, argv, "--no-ompl");
   if (argc < 2)
   {
     std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
                  "[max_simplify_rounds]\n"
-                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--csv DIR]\n";
+                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR]\n";
     return 1;
   }
   if (!suite)
     return runAnya(argc, argv);
-  runSuite(argv[1], quick ? SuiteSize::quick() : SuiteSize::full(), csv);
+  SuiteSize size = quick ? SuiteSize::quick() : SuiteSize::full();
+  if (no_ompl)
+    size.ompl_budget = 0.0;
+  runSuite(argv[1], size, csv);
   return 0;
 }
 }  // namespace

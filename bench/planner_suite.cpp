@@ -11,6 +11,10 @@
 // corners (nudged into the named cell) and the lengths are also compared with Anya's optimum.
 // map_server maps: the default robot (robot_radius, safety_margin of config/), start and goal
 // drawn from the free cells of the inflated map with a fixed seed, kept when A* connects them.
+// Generated maps (narrow_maps.h, fixed seeds): mazes with corridors of 1, 2 and 4 cells and
+// rooms with 1-cell doors for a point robot at 1 m cells; robot-sized variants at 0.05 m with
+// the default robot (corridors and doors 1, 2 and 4 cells wider than the robot's clearance
+// diameter); sampled queries as on the map_server maps.
 #include "planner_suite.h"
 
 #include <algorithm>
@@ -40,6 +44,7 @@
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 #include "grid_astar.h"
+#include "narrow_maps.h"
 
 namespace diff_drive_nav
 {
@@ -295,6 +300,16 @@ Outcome runAStar(const OccupancyGrid& space, const SuiteQuery& q)
 
 const char* const kPlanners[] = {"prm", "astar", "ompl"};
 
+/// The q-quantile (nearest rank) of the values; q = 1 is the largest.
+double quantileOf(std::vector<double> values, double q)
+{
+  if (values.empty())
+    return NAN;
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * values.size()));
+  return values[std::min(values.size() - 1, rank > 0 ? rank - 1 : 0)];
+}
+
 double medianOf(std::vector<double> values)
 {
   if (values.empty())
@@ -308,7 +323,9 @@ double medianOf(std::vector<double> values)
 void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
               std::ostream& roadmaps)
 {
+  const auto setup_begin = std::chrono::steady_clock::now();
   PrmPlanner planner(map.grid, map.inflation, map.prm);
+  const double setup_time = secondsSince(setup_begin);
   const OccupancyGrid& space = planner.inflatedMap();
   const auto build_begin = std::chrono::steady_clock::now();
   planner.buildRoadmap();
@@ -317,15 +334,19 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
   const std::vector<SuiteQuery> queries =
       map.source == "movingai" ? scenQueries(map.folder, map.name, space, size.scen_queries)
                                : sampledQueries(space, size.sampled_queries);
+  // (og::PRM is built even when it does not run: it costs nothing before solve().)
   OmplPrm ompl(planner, space);
-  std::vector<double> ratios[3], times[3];
+  std::vector<double> ratios[3], times[3], octile_ratios;
   int solved[3] = {0, 0, 0};
   for (const SuiteQuery& q : queries)
   {
-    const Outcome outcomes[3] = {runPrm(planner, q), runAStar(space, q),
-                                 ompl.solve(q.start, q.goal, size.ompl_budget)};
+    Outcome outcomes[3] = {runPrm(planner, q), runAStar(space, q), Outcome{}};
+    if (size.ompl_budget > 0.0)
+      outcomes[2] = ompl.solve(q.start, q.goal, size.ompl_budget);
     for (int p = 0; p < 3; ++p)
     {
+      if (p == 2 && size.ompl_budget <= 0.0)
+        continue;
       const Outcome& o = outcomes[p];
       rows << map.name << ',' << map.source << ',' << q.id << ',' << kPlanners[p] << ','
            << o.success << ',' << o.length << ',' << outcomes[1].length << ',' << q.scen_octile
@@ -335,17 +356,34 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
       if (o.success && outcomes[1].success)
         ratios[p].push_back(o.length / outcomes[1].length);
     }
+    if (outcomes[0].success && q.scen_octile > 0.0)
+      octile_ratios.push_back(outcomes[0].length / q.scen_octile);
   }
   roadmaps << map.name << ",prm," << build_time << ',' << built_nodes << ','
-           << planner.roadmapNodes().size() << '\n'
-           << map.name << ",ompl,nan,0," << ompl.milestones() << '\n';
-  std::printf("%s (%s, %d x %d, %zu queries): prm roadmap %zu nodes in %.3f s (%zu after)\n",
-              map.name.c_str(), map.source.c_str(), space.width(), space.height(), queries.size(),
-              built_nodes, build_time, planner.roadmapNodes().size());
+           << planner.roadmapNodes().size() << '\n';
+  if (size.ompl_budget > 0.0)
+    roadmaps << map.name << ",ompl,nan,0," << ompl.milestones() << '\n';
+  std::printf(
+      "%s (%s, %d x %d, %zu queries): prm roadmap %zu nodes (%zu corners) in %.3f s after "
+      "%.3f s of clearance and grid set-up (%zu after)\n",
+      map.name.c_str(), map.source.c_str(), space.width(), space.height(), queries.size(),
+      built_nodes, planner.cornerNodeCount(), build_time, setup_time,
+      planner.roadmapNodes().size());
   for (int p = 0; p < 3; ++p)
-    std::printf("  %-5s solved %2d/%zu, length / A* median %.4f, time median %.3f ms\n",
-                kPlanners[p], solved[p], queries.size(), medianOf(ratios[p]),
-                1e3 * medianOf(times[p]));
+  {
+    if (p == 2 && size.ompl_budget <= 0.0)
+      continue;
+    std::printf(
+        "  %-5s solved %3d/%zu, length / A* median %.4f p95 %.4f worst %.4f, time median "
+        "%.3f ms\n",
+        kPlanners[p], solved[p], queries.size(), medianOf(ratios[p]), quantileOf(ratios[p], 0.95),
+        quantileOf(ratios[p], 1.0), 1e3 * medianOf(times[p]));
+  }
+  if (!octile_ratios.empty())
+    std::printf("  prm   length / .scen octile median %.4f worst %.4f\n", medianOf(octile_ratios),
+                quantileOf(octile_ratios, 1.0));
+  std::printf("  median A* query / median prm query %.2f\n",
+              medianOf(times[1]) / medianOf(times[0]));
   std::fflush(stdout);
 }
 
@@ -365,6 +403,27 @@ std::vector<SuiteMap> suiteMaps(const std::string& benchmark_dir)
     map.prm.max_samples = 16 * kMovingAiSamples;
     maps.push_back(map);
   }
+  // Generated narrow-passage maps, point robot at 1 m cells.
+  const InflationParams point_robot{0.0, false, 65, 0.0, false};
+  PrmParams generated_prm;
+  generated_prm.num_samples = kMovingAiSamples;
+  generated_prm.max_samples = 16 * kMovingAiSamples;
+  for (int width : {1, 2, 4})
+    maps.push_back({"maze_w" + std::to_string(width), "generated", "",
+                    generateMaze(128 / (width + 1), width, 1.0, 10 + width), point_robot,
+                    generated_prm});
+  maps.push_back({"rooms_door1", "generated", "", generateRooms(8, 24, 1, 1.0, 21), point_robot,
+                  generated_prm});
+  // Robot-sized: the default robot at 0.05 m; passages 1, 2, 4 cells wider than 2 x 0.23 m.
+  const InflationParams robot;
+  const int diameter =
+      static_cast<int>(std::ceil(2.0 * (robot.robot_radius + robot.safety_margin) / 0.05));
+  for (int extra : {1, 2, 4})
+    maps.push_back({"robot_maze_w" + std::to_string(extra), "generated", "",
+                    generateMaze(240 / (diameter + extra + 1), diameter + extra, 0.05, 30 + extra),
+                    robot, PrmParams()});
+  maps.push_back({"robot_rooms_door1", "generated", "",
+                  generateRooms(6, 40, diameter + 1, 0.05, 41), robot, PrmParams()});
   for (const char* yaml : kMapServerMaps)
   {
     const std::string path(yaml);

@@ -14,13 +14,14 @@ struct SuiteSize
 {
   int scen_queries;     ///< Per Moving AI map: evenly spaced over its solvable .scen lines
   int sampled_queries;  ///< Per map_server map: random connected pairs, fixed seed
-  double ompl_budget;   ///< og::PRM's time budget per query [s]
+  double ompl_budget;   ///< og::PRM's time budget per query [s]; 0: og::PRM is not run
 
   static SuiteSize full() { return {200, 100, 2.0}; }
   static SuiteSize quick() { return {10, 10, 0.5}; }
 };
 
 /// Runs every map of benchmark_dir (movingai/*.map with their .scen, the three mapserver/
-/// maps), prints a summary per map and writes planner_queries.csv and planner_roadmaps.csv.
+/// maps) and the generated narrow-passage maps (narrow_maps.h), prints a summary per map and writes
+/// planner_queries.csv and planner_roadmaps.csv.
 void runSuite(const std::string& benchmark_dir, const SuiteSize& size, const CsvOutput& csv);
 }  // namespace diff_drive_nav
