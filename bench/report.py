@@ -589,7 +589,7 @@ def header(raw, quick, commit, total):
 - Machine: {machine()}
 - Command: `scripts/bench{" --quick" if quick else ""}` (builds a snapshot of the commit in
   Release, runs every benchmark, writes this file and `docs/bench/*.png`; raw outputs in
-  `.build/bench/`)
+  `<clone>_build/bench/` beside the clone)
 - Wall time: {timing}
 
 Every figure is a ratio or a distribution against a baseline measured in the same run; raw
