@@ -5,6 +5,9 @@
   <arg name="video" default="$(env HOME)/.ros/diff_drive_nav_demo.mp4" doc="the video file"/>
   <arg name="summary_file" default="" doc="the summary is written here as well"/>
   <arg name="rviz" default="true" doc="start rviz"/>
+  <!-- North-east room through the south-east one, the north-west room, then home. -->
+  <arg name="goals" default="[[8.5, 6.5, 1.5708], [2.5, 7.0, 3.1416], [1.0, 1.0, 0.0]]"
+       doc="the tour: a YAML list of [x, y, yaw] goals in the map frame"/>
 
   <include file="$(find diff_drive_nav)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -14,8 +17,7 @@
 
   <node pkg="diff_drive_nav" type="demo_mission" name="demo_mission" required="true"
         output="screen">
-    <!-- North-east room through the south-east one, the north-west room, then home. -->
-    <rosparam param="goals">[[8.5, 6.5, 1.5708], [2.5, 7.0, 3.1416], [1.0, 1.0, 0.0]]</rosparam>
+    <rosparam param="goals" subst_value="true">$(arg goals)</rosparam>
     <param name="summary_file" value="$(arg summary_file)"/>
     <!-- Let rviz draw the map and the recording settle before the first goal [s]. -->
     <param name="start_delay" value="4.0"/>
