@@ -3,6 +3,9 @@
 mode: motors            # motors: /wheel_cmd drives the DC motor models (motor_driver needed);
                         # ideal: /cmd_vel is integrated directly (no motors, no driver; the
                         # simulator then also publishes /odom, odom -> base_link, /joint_states)
+                        # wheels: the wheels turn elsewhere (a motor board, the robot's own
+                        # driver); their true angles on true_wheel_states move the robot, and the
+                        # simulator is the rest of the world (pose, map -> odom, /scan, collisions)
 x: 0.0                  # initial pose in the map frame [m] (sim.launch sets it from its args)
 y: 0.0                  # [m]
 theta: 0.0              # [rad]

@@ -72,8 +72,8 @@ void loadLaserParams(const ros::NodeHandle& private_nh, SimulatorParams& p)
 
 void SimulatorParams::validate() const
 {
-  if (mode != "motors" && mode != "ideal")
-    throw std::invalid_argument("mode = " + mode + ": must be motors or ideal");
+  if (mode != "motors" && mode != "ideal" && mode != "wheels")
+    throw std::invalid_argument("mode = " + mode + ": must be motors, ideal or wheels");
   if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) ||
       !std::isfinite(initial_pose.theta))
     throw std::invalid_argument("x, y, theta: must be finite");
@@ -193,7 +193,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   }
   else
   {
-    wheel_cmd_sub_ = nh.subscribe("wheel_cmd", 10, &SimulatorNode::onWheelCmd, this);
+    if (p.wheels())
+      true_wheels_sub_ = nh.subscribe("true_wheel_states", 50, &SimulatorNode::onTrueWheels, this);
+    else
+      wheel_cmd_sub_ = nh.subscribe("wheel_cmd", 10, &SimulatorNode::onWheelCmd, this);
     odom_sub_ = nh.subscribe("odom", 10, &SimulatorNode::onOdom, this);
   }
   trail_.header.frame_id = p.map_frame;
@@ -240,6 +243,22 @@ void SimulatorNode::step()
       cmd_vel_ = Twist2D();
     simulation_->stepTwist(cmd_vel_, (time_ - previous).toSec());
   }
+  else if (params_.wheels())
+  {
+    // The wheels' turn reported by the last true_wheel_states, spread evenly over the steps of
+    // one message period (so the true twist stays smooth between messages), each share an arc
+    // of the same curvature. After a gap in the messages, the whole gap's turn is one arc.
+    const double dt = (time_ - previous).toSec();
+    WheelSpeeds speeds;
+    if (spread_steps_ > 0)
+    {
+      const double share = 1.0 / spread_steps_--;
+      speeds = {pending_wheel_turn_.right * share / dt, pending_wheel_turn_.left * share / dt};
+      pending_wheel_turn_.right *= 1.0 - share;
+      pending_wheel_turn_.left *= 1.0 - share;
+    }
+    simulation_->stepTwist(forwardKinematics(params_.simulation.robot.geometry(), speeds), dt);
+  }
   else
   {
     if (!wheel_cmd_timed_out_ && (time_ - last_wheel_cmd_).toSec() > params_.wheel_cmd_timeout)
@@ -270,7 +289,7 @@ void SimulatorNode::step()
   }
   collision_reported_ = simulation_->inCollision();
 
-  if (total_steps_ % wheel_state_every_ == 0)
+  if (total_steps_ % wheel_state_every_ == 0 && !params_.wheels())  // wheels: the board's
   {
     publishWheelStates();
     if (params_.ideal())
@@ -393,6 +412,38 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
   voltages_ = {msg->right, msg->left};
   last_wheel_cmd_ = time_;
   wheel_cmd_timed_out_ = false;
+}
+
+void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  const auto angle = [&msg](const char* joint, double& value)
+  {
+    const auto found = std::find(msg->name.begin(), msg->name.end(), joint);
+    const auto index = static_cast<std::size_t>(found - msg->name.begin());
+    if (found == msg->name.end() || index >= msg->position.size() ||
+        !std::isfinite(msg->position[index]))
+      return false;
+    value = msg->position[index];
+    return true;
+  };
+  WheelSpeeds angles;
+  if (!angle(kRightWheelJoint, angles.right) || !angle(kLeftWheelJoint, angles.left))
+  {
+    ROS_WARN_THROTTLE(1.0, "%s: true_wheel_states without finite %s and %s positions dropped",
+                      ros::this_node::getName().c_str(), kLeftWheelJoint, kRightWheelJoint);
+    return;
+  }
+  if (true_wheels_received_)
+  {
+    pending_wheel_turn_.right += angles.right - true_wheel_angles_.right;
+    pending_wheel_turn_.left += angles.left - true_wheel_angles_.left;
+    // Over as many steps as the message period (at most 0.1 s, at least one step).
+    const double period = (msg->header.stamp - true_wheels_stamp_).toSec();
+    spread_steps_ = static_cast<int>(std::lround(std::clamp(period, dt_, 0.1) / dt_));
+  }
+  true_wheel_angles_ = angles;
+  true_wheels_stamp_ = msg->header.stamp;
+  true_wheels_received_ = true;
 }
 
 void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)

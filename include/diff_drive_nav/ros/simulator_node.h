@@ -7,6 +7,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -24,7 +25,10 @@ namespace diff_drive_nav
 /// The simulator's own parameters (config/simulator.yaml); the robot's come from robot.yaml.
 struct SimulatorParams
 {
-  std::string mode = "motors";      ///< "motors" (wheel_cmd -> DC motors) or "ideal" (cmd_vel)
+  /// "motors" (wheel_cmd -> DC motors), "ideal" (cmd_vel) or "wheels" (the wheels turn
+  /// elsewhere, e.g. behind a motor board: their true angles on true_wheel_states move the
+  /// robot, and the simulator stands in for the rest of the world: pose, map -> odom, /scan)
+  std::string mode = "motors";
   Pose2D initial_pose;              ///< ~x [m], ~y [m], ~theta [rad] in the map frame
   double physics_rate = 400.0;      ///< Physics steps per simulated second [Hz], >= 200
   double wheel_state_rate = 200.0;  ///< /wheel_states rate [Hz], <= physics_rate
@@ -48,6 +52,7 @@ struct SimulatorParams
   std::vector<Obstacle> obstacles;  ///< ~obstacles: unplanned obstacles present from the start
 
   bool ideal() const { return mode == "ideal"; }
+  bool wheels() const { return mode == "wheels"; }
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
 };
@@ -69,6 +74,7 @@ private:
   void updateTrail();
   void onWheelCmd(const WheelCmd::ConstPtr& msg);
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onObstacleUpdates(const visualization_msgs::MarkerArray::ConstPtr& msg);
@@ -99,6 +105,12 @@ private:
   ros::Time last_cmd_vel_;
   bool had_cmd_vel_ = false;
   bool odom_received_ = false;
+  // wheels mode: the last true wheel angles [rad] and the turn not yet applied to the pose [rad]
+  bool true_wheels_received_ = false;
+  WheelSpeeds true_wheel_angles_;
+  WheelSpeeds pending_wheel_turn_;
+  ros::Time true_wheels_stamp_;  ///< header stamp of the last true_wheel_states
+  int spread_steps_ = 0;         ///< physics steps left to spread the pending turn over
   bool collision_reported_ = false;
 
   struct Stamped
@@ -113,6 +125,7 @@ private:
   ros::Publisher odom_pub_, joint_states_pub_;  // ideal mode: stands in for the driver
   ros::Publisher scan_pub_, obstacles_pub_;
   ros::Subscriber wheel_cmd_sub_, cmd_vel_sub_, map_sub_, odom_sub_, obstacle_updates_sub_;
+  ros::Subscriber true_wheels_sub_;  // wheels mode
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::WallTimer timer_;
 };
