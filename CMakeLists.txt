@@ -413,4 +413,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
+
+  # Deployment (issue 18): navigation.launch on a stand-in base under other names.
+  add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
 endif()

@@ -40,4 +40,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- Deployment tests (issue 18): test/two_machines.py watches /tf. -->
+  <test_depend>tf2_msgs</test_depend>
 </package>

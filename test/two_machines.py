@@ -20,6 +20,7 @@ import threading
 
 import rospy
 from sensor_msgs.msg import JointState
+from tf2_msgs.msg import TFMessage
 
 from diff_drive_nav.mission import Mission
 
@@ -78,6 +79,9 @@ def main():
     args = parser.parse_args(rospy.myargv()[1:])
     rospy.init_node("two_machines_test")
     board = Board()
+    links = set()  # (parent, child) seen on /tf
+    rospy.Subscriber("/tf", TFMessage, lambda msg: links.update(
+        (t.header.frame_id, t.child_frame_id) for t in msg.transforms))
     mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5))
     failures = []
 
@@ -87,6 +91,14 @@ def main():
     if board.wait_for(lambda _: True, WAIT) is None:
         print("FAILED: no fake_motor_board/wheels")
         return 1
+    # The pose the planner starts from: map -> odom from the workstation, odom -> base_link from
+    # the robot's driver.
+    deadline = rospy.get_time() + WAIT
+    while not {("map", "odom"), ("odom", "base_link")} <= links:
+        if rospy.get_time() > deadline or rospy.is_shutdown():
+            print(f"FAILED: no tf map -> odom -> base_link in {WAIT:.0f} s (seen: {links})")
+            return 1
+        rospy.sleep(0.1)
     cmd_timeout = rospy.get_param("/motor_driver/cmd_timeout")
 
     first = mission.go_to(2.5, 1.0, 0.0)

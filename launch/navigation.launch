@@ -1,0 +1,70 @@
+<launch>
+  <!-- The navigation stack alone, for a base that has its own driver (CONTRACT.md): map,
+       localisation, planner, trajectory generator, controller. No simulator, no motor_driver,
+       no robot description: the base publishes its odometry (odom -> base_frame on tf, and
+       odom_topic), its laser scan and its model, and takes cmd_vel_topic. -->
+  <arg name="map" default="$(find diff_drive_nav)/maps/default.yaml"
+       doc="map_server YAML of the map (with localization:=mapping the node builds /map instead)"/>
+  <arg name="localization" default="external"
+       doc="external: map -> odom comes from elsewhere (a localisation of the base's own, a
+            motion-capture system, a simulator); localize | mapping: the scan-matching node
+            `localizer` of the localisation issue, started by launch/localization.launch
+            (until that file exists, roslaunch stops with 'No such file' naming it)"/>
+  <arg name="cmd_vel_topic" default="cmd_vel" doc="where the base takes its velocity commands"/>
+  <arg name="odom_topic" default="odom"
+       doc="the base's odometry topic (the localisation and bag:=true use it; the stack itself
+            follows tf odom -> base_frame)"/>
+  <arg name="scan_topic" default="scan" doc="the base's laser scan (obstacle stop, localisation)"/>
+  <arg name="base_frame" default="base_link" doc="the base's frame: base_link or base_footprint"/>
+  <arg name="odom_frame" default="odom" doc="the base's odometry frame"/>
+  <arg name="x" default="0.0" doc="initial x in the map frame for the localisation [m]"/>
+  <arg name="y" default="0.0" doc="initial y [m]"/>
+  <arg name="theta" default="0.0" doc="initial heading [rad]"/>
+  <arg name="controller_mode" default="tracking" doc="tracking | point_to_point | lyapunov"/>
+  <arg name="rviz" default="false" doc="start rviz with the package's view"/>
+  <arg name="params_overlay" default=""
+       doc="YAML file loaded after every default, to override any node's parameters"/>
+
+  <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
+
+  <node unless="$(eval localization == 'mapping')" pkg="diff_drive_nav" type="map_publisher"
+        name="map_publisher">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
+    <param name="map_file" value="$(arg map)"/>
+  </node>
+
+  <!-- Localisation (map -> odom). external: nothing to start. localize, mapping: the include
+       point of the localisation issue's node; launch/localization.launch takes these args. -->
+  <include unless="$(eval localization == 'external')"
+           file="$(find diff_drive_nav)/launch/localization.launch">
+    <arg name="mode" value="$(arg localization)"/>
+    <arg name="x" value="$(arg x)"/>
+    <arg name="y" value="$(arg y)"/>
+    <arg name="theta" value="$(arg theta)"/>
+    <arg name="scan_topic" value="$(arg scan_topic)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="base_frame" value="$(arg base_frame)"/>
+    <arg name="odom_frame" value="$(arg odom_frame)"/>
+  </include>
+
+  <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+    <param name="robot_frame" value="$(arg base_frame)"/>
+  </node>
+  <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
+        output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/trajectory_generator.yaml"/>
+  </node>
+  <node pkg="diff_drive_nav" type="controller" name="controller" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>
+    <param name="mode" value="$(arg controller_mode)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
+    <remap from="scan" to="$(arg scan_topic)"/>
+  </node>
+
+  <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+
+  <!-- Last, so that it wins: an overlay YAML of parameters in their node namespaces. -->
+  <rosparam if="$(eval params_overlay != '')" command="load" file="$(arg params_overlay)"/>
+</launch>
