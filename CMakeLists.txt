@@ -420,4 +420,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # Hardening (issue 19): hostile /map messages against every node that reads /map.
   add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
+  # Deployment (issue 18): navigation.launch on a stand-in base under other names.
+  add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
 endif()
