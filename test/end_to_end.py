@@ -7,7 +7,8 @@ Parameters (from the .test file):
   ~unreachable_goal  [x, y, yaw] that cannot be reached: the robot must stay where it is
   ~preempting_goals  optional [[x, y, yaw], [x, y, yaw]]: the second is sent while the robot
                      drives to the first; it must be reached, and the robot's speed must change
-                     no faster than the controller's acceleration limit (no jolt)
+                     no faster than the controller's acceleration limit (no jolt), measured
+                     on simulated time
 Throughout, the simulator must report no collision, and the true pose must stay within the
 planner's safety margin (the clearance it keeps for tracking errors) of the trajectory's path.
 Every wait is bounded (Mission.go_to).
@@ -23,8 +24,10 @@ from diff_drive_nav.mission import Mission
 STILLNESS_WINDOW = 3.0
 # Speed at which the robot counts as under way, before a preempting goal is sent [m/s].
 UNDER_WAY_SPEED = 0.3
-# The acceleration measured from the simulator's truth may exceed the controller's command limit
-# by the motor loops' overshoot (a few percent) and the finite difference's noise.
+# The acceleration is measured on the simulator's clock (the ground truth's stamps), as the change
+# of the true speed over Mission's ACCELERATION_WINDOW: it may exceed the controller's command
+# limit by the motor loops' lag and overshoot, and by one late control cycle's ramp of at most two
+# periods (MotionController::setControlPeriod) within the window.
 ACCELERATION_SLACK = 1.5
 
 

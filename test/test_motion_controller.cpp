@@ -209,6 +209,36 @@ TEST(PointToPoint, AccelerationLimitHoldsEveryCycle)
   EXPECT_TRUE(run.outputs.back().goal_reached);
 }
 
+TEST(PointToPoint, ALateCycleRampsOverAtMostTwoControlPeriods)
+{
+  // A loaded machine: the cycles stop for half a second while the robot keeps the last command.
+  ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  controller.setControlPeriod(kControlPeriod);
+  controller.setGoal({3.0, 0.0, 0.0});
+  Pose2D pose{0.0, 0.0, 0.0};
+  Twist2D previous = controller.update(pose, 0.0).command;
+  double time = 0.0;
+  for (int cycle = 1; cycle < 100; ++cycle)
+  {
+    time += cycle == 20 ? 0.5 : kControlPeriod;
+    const Twist2D command = controller.update(pose, time).command;
+    EXPECT_LE(std::abs(command.v - previous.v),
+              2.0 * kControlPeriod * params.limits.acceleration.max_linear + 1e-12)
+        << "cycle " << cycle;
+    pose = integrateUnicycle(pose, command, kControlPeriod);
+    previous = command;
+  }
+  EXPECT_GT(previous.v, 0.3);  // it did get under way
+
+  // Without a period (the default) the late cycle may take the whole ramp at once.
+  MotionController uncapped(params);
+  uncapped.setGoal({3.0, 0.0, 0.0});
+  uncapped.update({0.0, 0.0, 0.0}, 0.0);
+  EXPECT_GT(uncapped.update({0.0, 0.0, 0.0}, 0.5).command.v,
+            10.0 * kControlPeriod * params.limits.acceleration.max_linear);
+}
+
 TEST(PointToPoint, PassesIntermediateWaypointsInOrder)
 {
   ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);

@@ -349,7 +349,10 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time)
 
   const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached;
   // Stopping is never ramped: at the goal the command is already small, and a cancel must stop.
-  output.command = stopped ? Twist2D{} : limitTwist(requested, last_command_, dt, params_.limits);
+  // A late cycle ramps over at most two control periods (setControlPeriod).
+  const double ramp_dt = control_period_ > 0.0 ? std::min(dt, 2.0 * control_period_) : dt;
+  output.command =
+      stopped ? Twist2D{} : limitTwist(requested, last_command_, ramp_dt, params_.limits);
   last_command_ = output.command;
   output.phase = phase_;
   output.goal_reached = goal_reached_;

@@ -4,6 +4,7 @@ Used by scripts/demo (through the demo_mission node) and by the end-to-end roste
 the demo's summary and the tests' verdicts come from the same measurements. Every wait is
 bounded: a goal gets 2 x plan length / max_linear_speed plus a margin.
 """
+import collections
 import math
 import threading
 
@@ -22,6 +23,12 @@ PLAN_TIMEOUT = 15.0
 # Speeds below these count as "at rest" [m/s, rad/s].
 REST_LINEAR_SPEED = 0.005
 REST_ANGULAR_SPEED = 0.01
+# The acceleration is the change of the true forward speed over this much simulated time (the
+# ground truth's stamps), not between two consecutive samples: on a loaded machine the control
+# nodes can miss a few cycles while the simulator runs on, and the motors' answer to the late
+# command then shows as a spike one sample wide that no command asked for. Over the window the
+# speed can change by no more than the commanded acceleration allows, plus the motors' lag [s].
+ACCELERATION_WINDOW = 0.25
 
 
 def yaw_of(quaternion):
@@ -69,7 +76,8 @@ class GoalResult:
         self.heading_error = float("nan")
         self.at_rest = False
         self.max_trail_deviation = 0.0  # largest distance of the true pose from ~path [m]
-        self.max_acceleration = 0.0  # largest |dv/dt| of the true forward speed [m/s^2]
+        # largest |dv/dt| of the true forward speed over ACCELERATION_WINDOW of simulated time
+        self.max_acceleration = 0.0  # [m/s^2]
         self.reason = ""
 
     def summary(self):
@@ -101,6 +109,7 @@ class Mission:
         self._trajectory_points = []
         self._max_deviation = 0.0
         self._max_acceleration = 0.0
+        self._speeds = collections.deque()  # (stamp [s], true forward speed [m/s])
         self.collisions = 0
         self.collided = False
         self._goal_publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1,
@@ -115,17 +124,29 @@ class Mission:
     # --- callbacks -------------------------------------------------------------------------
     def _on_truth(self, msg):
         with self._lock:
-            if self._truth is not None:
-                dt = (msg.header.stamp - self._truth.header.stamp).to_sec()
-                if dt > 0.0:
-                    dv = msg.twist.twist.linear.x - self._truth.twist.twist.linear.x
-                    self._max_acceleration = max(self._max_acceleration, abs(dv) / dt)
+            self._track_acceleration(msg.header.stamp.to_sec(), msg.twist.twist.linear.x)
             self._truth = msg
             if self._trajectory_points:
                 p = msg.pose.pose.position
                 deviation = distance_to_polyline(p.x, p.y, self._trajectory_points)
                 self._max_deviation = max(self._max_deviation, deviation)
             self._lock.notify_all()
+
+    def _track_acceleration(self, stamp, speed):
+        """Updates the peak of (v(t) - v(t - w)) / w, w >= ACCELERATION_WINDOW (under the lock)."""
+        if self._speeds and stamp <= self._speeds[-1][0]:
+            if stamp < self._speeds[-1][0]:
+                self._speeds.clear()  # the clock went back (a restarted simulator)
+            else:
+                return  # a repeated stamp
+        self._speeds.append((stamp, speed))
+        # Keep the latest sample at least one window old as the reference.
+        while len(self._speeds) > 1 and self._speeds[1][0] <= stamp - ACCELERATION_WINDOW:
+            self._speeds.popleft()
+        then, speed_then = self._speeds[0]
+        if stamp - then >= ACCELERATION_WINDOW:
+            acceleration = abs(speed - speed_then) / (stamp - then)
+            self._max_acceleration = max(self._max_acceleration, acceleration)
 
     def _on_trajectory_path(self, msg):
         with self._lock:

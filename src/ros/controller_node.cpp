@@ -125,6 +125,7 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       robot_radius_(loadRobotParams(nh, private_nh).robot_radius)
 {
   ROS_INFO("controller: %s", describe(controller_.params(), node_params_).c_str());
+  controller_.setControlPeriod(1.0 / node_params_.rate);
   const ObstacleGuardParams& g = guard_.params();
   ROS_INFO(
       "controller: obstacle check %s: deceleration %g m/s^2, latency %g s, stop %g m before "

@@ -6,6 +6,7 @@
 /// returns.
 #pragma once
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <string>
@@ -162,6 +163,11 @@ public:
   /// Forgets the last command, so the acceleration limit ramps up from rest (after the node had
   /// to send zero, e.g. for a stale pose).
   void resetCommand() { last_command_ = Twist2D{}; }
+  /// The control period the caller means to keep [s], > 0; 0 (the default) = none. A cycle that
+  /// comes later than twice this (a loaded machine) changes the command by no more than the
+  /// acceleration limits allow in two periods: the robot, which kept the last command while the
+  /// cycles were missed, is not asked for a step it would follow at the motors' full torque.
+  void setControlPeriod(double period) { control_period_ = std::max(0.0, period); }
 
   /// One control cycle.
   /// \param pose  Measured pose in the goal's frame (x [m], y [m], theta [rad])
@@ -203,6 +209,7 @@ private:
   double cycle_dt_ = 0.0;  ///< Time since the previous update [s]
 
   Twist2D last_command_;
+  double control_period_ = 0.0;  ///< setControlPeriod [s], 0 = no cap on the ramp step
   double last_time_ = 0.0;
   bool has_last_time_ = false;
 };
