@@ -72,10 +72,13 @@ add_library(${PROJECT_NAME}_core
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
   src/core/diff_drive_simulation.cpp
+  src/core/distance_field.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
   src/core/laser_scanner.cpp
+  src/core/localizer.cpp
+  src/core/log_odds_map.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
   src/core/obstacle_guard.cpp
@@ -83,6 +86,7 @@ add_library(${PROJECT_NAME}_core
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
   src/core/robot_params.cpp
+  src/core/scan_matcher.cpp
   src/core/serial_protocol.cpp
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
@@ -97,6 +101,7 @@ add_library(${PROJECT_NAME}_core
 # IO: file formats (robot.yaml, URDF), still ROS-free.
 add_library(${PROJECT_NAME}_io
   src/io/map_loader.cpp
+  src/io/map_saver.cpp
   src/io/png_writer.cpp
   src/io/raw_terminal.cpp
   src/io/robot_description.cpp
@@ -413,4 +418,13 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
+
+  # Tests of localisation and mapping (issue 16): the scan matcher, the localiser's states, the
+  # log-odds map and the map files on synthetic scans.
+  catkin_add_gtest(test_localization
+    test/gtest_main.cpp
+    test/test_localizer.cpp
+    test/test_scan_matcher.cpp
+  )
+  target_link_libraries(test_localization ${PROJECT_NAME}_io)
 endif()

@@ -1,0 +1,207 @@
+#include "diff_drive_nav/core/localizer.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/core/robot_params.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+bool isFinite(const Pose2D& pose)
+{
+  return std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
+}
+
+/// a^-1 * b: the pose b seen from the frame a.
+Pose2D relativePose(const Pose2D& a, const Pose2D& b)
+{
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, angleDifference(b.theta, a.theta)};
+}
+}  // namespace
+
+void LocalizerParams::validate() const
+{
+  if (mode != "localize" && mode != "mapping")
+    throw std::invalid_argument("mode = " + mode + ": must be localize or mapping");
+  if (!isFinite(initial_pose))
+    throw std::invalid_argument("x, y, theta: must be finite");
+  if (!(min_quality > 0.0 && min_quality <= 1.0))
+    throw std::invalid_argument("min_quality = " + std::to_string(min_quality) +
+                                ": must be in (0, 1]");
+  if (lost_after < 1)
+    throw std::invalid_argument("lost_after = " + std::to_string(lost_after) + ": must be >= 1");
+  requirePositive("field_max_distance", field_max_distance);
+  if (occupied_threshold < 1 || occupied_threshold > 100)
+    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
+                                ": must be in 1..100");
+  requireNonNegative("map_update_distance", map_update_distance);
+  requireNonNegative("map_update_angle", map_update_angle);
+  requireNonNegative("field_update_interval", field_update_interval);
+  matcher.validate();
+  if (field_max_distance <= matcher.max_residual)
+    throw std::invalid_argument("field_max_distance: must be > max_residual");
+  map.validate();
+}
+
+std::string toString(LocalizerState state)
+{
+  switch (state)
+  {
+    case LocalizerState::kWaitingForMap:
+      return "waiting_for_map";
+    case LocalizerState::kInitializing:
+      return "initializing";
+    case LocalizerState::kTracking:
+      return "tracking";
+    case LocalizerState::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+Localizer::Localizer(const LocalizerParams& params)
+    : params_(params), matcher_((params.validate(), params.matcher))
+{
+  pose_ = params_.initial_pose;
+  if (params_.mapping())
+  {
+    map_ = std::make_unique<LogOddsMap>(params_.map);
+    state_ = LocalizerState::kInitializing;
+  }
+  else
+    state_ = LocalizerState::kWaitingForMap;
+}
+
+void Localizer::setMap(const OccupancyGrid& map)
+{
+  if (map.width() == 0 || map.height() == 0)
+    throw std::invalid_argument("the map is empty (" + std::to_string(map.width()) + " x " +
+                                std::to_string(map.height()) + " cells)");
+  DistanceField field(map, static_cast<std::int8_t>(params_.occupied_threshold),
+                      params_.field_max_distance);
+  if (field.empty())
+    throw std::invalid_argument("the map has no wall cell (none >= occupied_threshold " +
+                                std::to_string(params_.occupied_threshold) + ")");
+  matcher_.setField(field);
+  if (state_ == LocalizerState::kWaitingForMap)
+    state_ = LocalizerState::kInitializing;
+}
+
+void Localizer::setPose(const Pose2D& pose)
+{
+  if (!isFinite(pose))
+    throw std::invalid_argument("the pose is not finite");
+  pose_ = pose;
+  last_odom_.reset();
+  bad_matches_ = 0;
+  if (state_ != LocalizerState::kWaitingForMap)
+    state_ = LocalizerState::kInitializing;
+}
+
+void Localizer::rebuildField(double stamp)
+{
+  matcher_.setField(DistanceField(map_->toOccupancyGrid(),
+                                  static_cast<std::int8_t>(params_.occupied_threshold),
+                                  params_.field_max_distance));
+  field_dirty_ = false;
+  field_stamp_ = stamp;
+}
+
+LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, double stamp)
+{
+  if (!isFinite(odom))
+    throw std::invalid_argument("odometry pose is not finite");
+  if (!std::isfinite(stamp))
+    throw std::invalid_argument("scan stamp is not finite");
+  LocalizerUpdate update;
+  const Pose2D prediction =
+      last_odom_ ? composePoses(pose_, relativePose(*last_odom_, odom)) : pose_;
+  last_odom_ = odom;
+  pose_ = prediction;
+
+  if (state_ == LocalizerState::kWaitingForMap)
+  {
+    update.state = state_;
+    update.pose = pose_;
+    update.problem = "no usable map yet";
+    return update;
+  }
+
+  if (map_ && map_->empty())
+  {
+    // The first scan of a map: it defines the map around the given start.
+    if (scan.hits.empty())
+    {
+      update.state = state_;
+      update.pose = pose_;
+      update.problem = "the first scan of the map has no return";
+      return update;
+    }
+    map_->insert(scan, pose_);
+    last_inserted_ = pose_;
+    rebuildField(stamp);
+    state_ = LocalizerState::kTracking;
+    update.state = state_;
+    update.good = update.publish = update.map_changed = true;
+    update.pose = pose_;
+    update.covariance = covariance_ = Eigen::Matrix3d::Identity() * 1e-6;
+    update.match.valid = true;
+    update.match.quality = 1.0;
+    return update;
+  }
+  if (map_ && field_dirty_ && stamp - field_stamp_ >= params_.field_update_interval)
+    rebuildField(stamp);
+
+  update.searched = state_ != LocalizerState::kTracking;
+  update.match =
+      update.searched ? matcher_.search(scan, prediction) : matcher_.refine(scan, prediction);
+  update.good = update.match.valid && update.match.quality >= params_.min_quality;
+  if (update.good)
+  {
+    pose_ = update.match.pose;
+    covariance_ = update.match.covariance;
+    bad_matches_ = 0;
+    state_ = LocalizerState::kTracking;
+  }
+  else
+  {
+    update.problem = update.match.valid
+                         ? "match quality " + std::to_string(update.match.quality) +
+                               " < min_quality " + std::to_string(params_.min_quality)
+                         : update.match.error;
+    ++bad_matches_;
+    if (state_ == LocalizerState::kTracking && bad_matches_ >= params_.lost_after)
+      state_ = LocalizerState::kLost;
+  }
+
+  if (map_ && update.good)
+  {
+    const Pose2D moved = relativePose(*last_inserted_, pose_);
+    if (std::hypot(moved.x, moved.y) >= params_.map_update_distance ||
+        std::abs(moved.theta) >= params_.map_update_angle)
+    {
+      map_->insert(scan, pose_);
+      last_inserted_ = pose_;
+      field_dirty_ = true;
+      update.map_changed = true;
+    }
+  }
+  update.state = state_;
+  update.publish = state_ == LocalizerState::kTracking;
+  update.pose = pose_;
+  update.covariance = covariance_;
+  return update;
+}
+
+OccupancyGrid Localizer::builtMap() const
+{
+  return map_ ? map_->toOccupancyGrid() : OccupancyGrid();
+}
+
+}  // namespace diff_drive_nav

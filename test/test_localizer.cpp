@@ -1,0 +1,320 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/core/localizer.h"
+#include "diff_drive_nav/core/log_odds_map.h"
+#include "diff_drive_nav/io/map_loader.h"
+#include "diff_drive_nav/io/map_saver.h"
+#include "localization_world.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Issue 16: localisation error RMS < 2 cm, worst < 5 cm, heading < 1 deg.
+constexpr double kWorstPosition = 0.05;
+constexpr double kWorstHeading = M_PI / 180.0;
+
+/// A drive through the world: straight, turning, straight (poses 0.1 s apart at ~0.3 m/s).
+std::vector<Pose2D> tour()
+{
+  std::vector<Pose2D> poses;
+  Pose2D pose{1.0, 1.0, 0.0};
+  for (int i = 0; i < 150; ++i)
+  {
+    poses.push_back(pose);
+    const Twist2D twist{0.3, i >= 25 && i < 45 ? 0.6 : 0.0};
+    pose = integrateUnicycle(pose, twist, 0.1);
+  }
+  return poses;
+}
+
+/// Odometry that drifts: 5 % long and turning 5 % too much, expressed from the start.
+std::vector<Pose2D> driftingOdometry(const std::vector<Pose2D>& truth)
+{
+  std::vector<Pose2D> odom{Pose2D{}};
+  for (std::size_t i = 1; i < truth.size(); ++i)
+  {
+    const Pose2D& a = truth[i - 1];
+    const Pose2D& b = truth[i];
+    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    const Pose2D step{1.05 * (c * (b.x - a.x) + s * (b.y - a.y)),
+                      1.05 * (-s * (b.x - a.x) + c * (b.y - a.y)),
+                      1.05 * angleDifference(b.theta, a.theta)};
+    odom.push_back(composePoses(odom.back(), step));
+  }
+  return odom;
+}
+
+double positionError(const Pose2D& a, const Pose2D& b)
+{
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+TEST(Localizer, WaitsForAMapThenRecoversAnInitialErrorAndTracksDriftingOdometry)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.initial_pose = {truth[0].x + 0.3, truth[0].y - 0.1, truth[0].theta + 0.26};  // 15 deg
+  Localizer localizer(params);
+  const ScanPoints first = test_world::scanAt(grid, truth[0]);
+  LocalizerUpdate update = localizer.process(first, odom[0], 0.0);
+  EXPECT_EQ(update.state, LocalizerState::kWaitingForMap);
+  EXPECT_FALSE(update.publish);
+
+  localizer.setMap(grid);
+  EXPECT_EQ(localizer.state(), LocalizerState::kInitializing);
+  double odom_worst = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+  {
+    update = localizer.process(test_world::scanAt(grid, truth[i], 10 + i), odom[i], 0.1 * i);
+    EXPECT_EQ(update.searched, i == 0) << i;
+    ASSERT_TRUE(update.good) << i << ": " << update.problem;
+    EXPECT_EQ(update.state, LocalizerState::kTracking);
+    EXPECT_TRUE(update.publish);
+    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
+    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
+    const Pose2D dead_reckoned = composePoses(truth[0], odom[i]);
+    odom_worst = std::max(odom_worst, positionError(dead_reckoned, truth[i]));
+  }
+  EXPECT_GT(odom_worst, 0.15);  // the odometry alone would be far off: the matcher corrects it
+}
+
+TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
+{
+  const OccupancyGrid grid = test_world::world();
+  LocalizerParams params;
+  params.initial_pose = {3.0, 2.0, 0.4};
+  params.lost_after = 3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  const Pose2D truth = params.initial_pose;
+  const LocalizerUpdate start = localizer.process(test_world::scanAt(grid, truth), Pose2D{}, 0.0);
+  ASSERT_TRUE(start.good);
+
+  // The robot is carried away (the odometry sees nothing): scans from elsewhere do not match.
+  const Pose2D elsewhere{8.0, 3.0, -1.0};
+  for (int i = 1; i <= 3; ++i)
+  {
+    const LocalizerUpdate update =
+        localizer.process(test_world::scanAt(grid, elsewhere, i), Pose2D{}, 0.1 * i);
+    EXPECT_FALSE(update.good);
+    EXPECT_NE(update.problem.find("min_quality"), std::string::npos) << update.problem;
+    // The dead-reckoned pose is kept, not the bad match.
+    EXPECT_LT(positionError(update.pose, start.pose), 1e-9);
+    EXPECT_EQ(update.state, i < 3 ? LocalizerState::kTracking : LocalizerState::kLost) << i;
+    EXPECT_EQ(update.publish, i < 3) << i;
+  }
+  // Lost: every scan searches, around the dead-reckoned pose, so not at the far-off truth.
+  LocalizerUpdate update = localizer.process(test_world::scanAt(grid, elsewhere, 7), Pose2D{}, 0.5);
+  EXPECT_TRUE(update.searched);
+  EXPECT_EQ(update.state, LocalizerState::kLost);
+  // A pose estimate near the truth (rviz's 2D Pose Estimate): found again.
+  localizer.setPose(Pose2D{elsewhere.x - 0.25, elsewhere.y + 0.2, elsewhere.theta - 0.2});
+  EXPECT_EQ(localizer.state(), LocalizerState::kInitializing);
+  update = localizer.process(test_world::scanAt(grid, elsewhere, 8), Pose2D{}, 0.6);
+  ASSERT_TRUE(update.good) << update.problem;
+  EXPECT_EQ(update.state, LocalizerState::kTracking);
+  EXPECT_LT(positionError(update.pose, elsewhere), 0.01);
+}
+
+TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
+{
+  Localizer localizer{LocalizerParams()};
+  try
+  {
+    localizer.setMap(OccupancyGrid());
+    ADD_FAILURE() << "empty map accepted";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("empty"), std::string::npos) << error.what();
+  }
+  try
+  {
+    localizer.setMap(OccupancyGrid(50, 50, 0.05, Pose2D{}, kUnknownCell));
+    ADD_FAILURE() << "map without walls accepted";
+  }
+  catch (const std::invalid_argument& error)
+  {
+    EXPECT_NE(std::string(error.what()).find("no wall"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(localizer.state(), LocalizerState::kWaitingForMap);
+  EXPECT_THROW(localizer.process(ScanPoints(), Pose2D{std::nan(""), 0.0, 0.0}, 0.0),
+               std::invalid_argument);
+}
+
+TEST(LocalizerParams, RejectsBadValuesNamingThem)
+{
+  auto rejects = [](void (*change)(LocalizerParams&), const std::string& name)
+  {
+    LocalizerParams params;
+    change(params);
+    try
+    {
+      params.validate();
+      ADD_FAILURE() << name << " accepted";
+    }
+    catch (const std::invalid_argument& error)
+    {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+  };
+  rejects([](LocalizerParams& p) { p.mode = "slam"; }, "mode");
+  rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
+  rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
+  rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
+  rejects([](LocalizerParams& p) { p.occupied_threshold = 101; }, "occupied_threshold");
+  rejects([](LocalizerParams& p) { p.initial_pose.x = std::nan(""); }, "x, y, theta");
+  rejects([](LocalizerParams& p) { p.map.resolution = 0.0; }, "map_resolution");
+  rejects([](LocalizerParams& p) { p.map.miss_log_odds = 0.5; }, "map_miss_log_odds");
+  rejects([](LocalizerParams& p) { p.map.max_size = 1.0; }, "map_max_size");
+  EXPECT_NO_THROW(LocalizerParams().validate());
+}
+
+/// Share of the built map's known cells that agree with the true map (occupied or not), and the
+/// share of the true map's free cells the built map knows.
+void compare(const OccupancyGrid& built, const OccupancyGrid& truth, double& agreement,
+             double& seen)
+{
+  int known = 0, agree = 0;
+  for (int row = 0; row < built.height(); ++row)
+    for (int col = 0; col < built.width(); ++col)
+    {
+      const std::int8_t value = built.at({col, row});
+      if (value == kUnknownCell)
+        continue;
+      double x = 0.0, y = 0.0;
+      built.cellCenter({col, row}, x, y);
+      CellIndex cell;
+      if (!truth.worldToCell(x, y, cell))
+        continue;
+      ++known;
+      agree += (value >= 65) == (truth.at(cell) >= 65) ? 1 : 0;
+    }
+  int free = 0, free_seen = 0;
+  for (int row = 0; row < truth.height(); ++row)
+    for (int col = 0; col < truth.width(); ++col)
+    {
+      if (truth.at({col, row}) != kFreeCell)
+        continue;
+      ++free;
+      double x = 0.0, y = 0.0;
+      truth.cellCenter({col, row}, x, y);
+      CellIndex cell;
+      free_seen += built.worldToCell(x, y, cell) && built.at(cell) != kUnknownCell ? 1 : 0;
+    }
+  agreement = known > 0 ? static_cast<double>(agree) / known : 0.0;
+  seen = free > 0 ? static_cast<double>(free_seen) / free : 0.0;
+}
+
+TEST(LogOddsMap, ScansFromKnownPosesBuildTheTrueMapAndLeaveTheRestUnknown)
+{
+  const OccupancyGrid grid = test_world::world();
+  LogOddsMap map{LogOddsMapParams()};
+  EXPECT_TRUE(map.empty());
+  for (const Pose2D& pose : tour())
+    ASSERT_TRUE(map.insert(test_world::scanAt(grid, pose), pose));
+  const OccupancyGrid built = map.toOccupancyGrid();
+  double agreement = 0.0, seen = 0.0;
+  compare(built, grid, agreement, seen);
+  EXPECT_GE(agreement, 0.97);  // issue 16
+  EXPECT_GT(seen, 0.3);
+  // Behind the south wall (y < 0) no ray has been: unknown, not free.
+  CellIndex cell;
+  ASSERT_TRUE(built.worldToCell(2.0, -0.5, cell)) << "the grid grew around the first scan";
+  EXPECT_EQ(built.at(cell), kUnknownCell);
+  // A wall face the tour sees squarely is occupied, the cell in front of it free.
+  ASSERT_TRUE(built.worldToCell(3.975, 1.0, cell));
+  EXPECT_EQ(built.at(cell), kFreeCell);
+  ASSERT_TRUE(built.worldToCell(4.025, 1.0, cell));
+  EXPECT_EQ(built.at(cell), kOccupiedCell);
+}
+
+TEST(LogOddsMap, GrowsToTakeInWhatTheLaserSeesKeepingOldCells)
+{
+  const OccupancyGrid grid = test_world::world();
+  LogOddsMapParams params;
+  params.initial_size = 2.0;
+  params.grow_margin = 0.5;
+  LogOddsMap map(params);
+  const Pose2D a{1.0, 1.0, 0.0};
+  map.insert(test_world::scanAt(grid, a), a);
+  const OccupancyGrid first = map.toOccupancyGrid();
+  // The scan reaches the wall at x = 4 m: the grid grew beyond the 2 m start.
+  EXPECT_GT(first.width() * first.resolution(), 3.0);
+  const double at_wall = map.logOdds(3.975, 1.0);  // at the wall face: hit or missed
+  EXPECT_NE(at_wall, 0.0);
+  const Pose2D b{8.5, 6.5, 0.0};
+  map.insert(test_world::scanAt(grid, b), b);
+  EXPECT_DOUBLE_EQ(map.logOdds(3.975, 1.0), at_wall);  // the old cell moved with the origin
+  const OccupancyGrid second = map.toOccupancyGrid();
+  CellIndex cell;
+  EXPECT_TRUE(second.worldToCell(9.95, 7.5, cell));  // reached the far wall
+  EXPECT_FALSE(map.insert(ScanPoints(), Pose2D{std::nan(""), 0.0, 0.0}));
+}
+
+TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.mode = "mapping";
+  params.initial_pose = truth[0];
+  params.field_update_interval = 0.0;
+  Localizer localizer(params);
+  EXPECT_TRUE(localizer.builtMap().data().empty());
+  for (std::size_t i = 0; i < truth.size(); ++i)
+  {
+    const LocalizerUpdate update =
+        localizer.process(test_world::scanAt(grid, truth[i], 20 + i), odom[i], 0.1 * i);
+    ASSERT_TRUE(update.good) << i << ": " << update.problem;
+    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
+    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
+  }
+  EXPECT_GT(localizer.mapScans(), 20);
+  double agreement = 0.0, seen = 0.0;
+  compare(localizer.builtMap(), grid, agreement, seen);
+  EXPECT_GE(agreement, 0.97);
+}
+
+TEST(MapSaver, WritesAMapServerMapThatLoadsBackUnchanged)
+{
+  OccupancyGrid grid(37, 21, 0.05, Pose2D{-1.25, 2.5, 0.0}, kUnknownCell);
+  for (int row = 0; row < grid.height(); ++row)
+    for (int col = 0; col < grid.width(); ++col)
+      grid.set({col, row}, (col * 7 + row * 3) % 5 == 0 ? kOccupiedCell
+                           : (col + row) % 3 == 0       ? kUnknownCell
+                                                        : kFreeCell);
+  const std::string base =
+      (std::filesystem::temp_directory_path() / ("localizer_map_" + std::to_string(::getpid())))
+          .string();
+  const std::string yaml = saveMapYaml(grid, base);
+  EXPECT_EQ(yaml, base + ".yaml");
+  const OccupancyGrid loaded = loadMapYaml(yaml);
+  EXPECT_EQ(loaded.width(), grid.width());
+  EXPECT_EQ(loaded.height(), grid.height());
+  EXPECT_DOUBLE_EQ(loaded.resolution(), grid.resolution());
+  EXPECT_DOUBLE_EQ(loaded.origin().x, grid.origin().x);
+  EXPECT_DOUBLE_EQ(loaded.origin().y, grid.origin().y);
+  EXPECT_EQ(loaded.data(), grid.data());
+  std::remove(yaml.c_str());
+  std::remove((base + ".pgm").c_str());
+  EXPECT_THROW(saveMapYaml(OccupancyGrid(), base), std::invalid_argument);
+  EXPECT_THROW(saveMapYaml(grid, "/nonexistent-folder/x"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
