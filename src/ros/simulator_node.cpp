@@ -238,6 +238,7 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
 void SimulatorNode::step()
 {
   ++total_steps_;
+  const ros::Time previous = time_;
   time_ = time_start_ + ros::Duration(pacer_->advance());
   if (params_.ideal())
   {
