@@ -570,12 +570,32 @@ system's share. Not part of a quick run.
 """, []
 
 
+def fuzz_section(raw, _plots):
+    rows = read_csv(raw, "fuzz")
+    if not rows:
+        return "", []
+    body = table(["harness", "executions", "seconds", "result"],
+                 [[r["harness"], r["executions"], r["seconds"], r["result"]] for r in rows])
+    fewest = min(int(r["executions"]) for r in rows)
+    clean = sum(1 for r in rows if r["result"].startswith("no crash"))
+    return f"""## Fuzzing
+
+Command: `scripts/fuzz --runs 1000000 3000` (scripts/bench adds `--csv`; not part of a quick
+run): each libFuzzer harness of `test/fuzz/` (clang, `-fsanitize=fuzzer,address,undefined`)
+from a fresh copy of its seed corpus until 10^6 executions or 3000 s. A result other than "no
+crash, leak or UB" names the sanitizer report; its input is kept in `.build/fuzz/artifacts/`.
+
+{body}
+""", [["Fuzzing: harnesses without a crash, leak or UB report",
+       f"{clean} / {len(rows)}", f"fewest executions of a harness: {fewest}"]]
+
+
 # -------------------------------------------------------------------------------- document
 
 def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
-              "obstacles", "end_to_end", "node_cpu")}
+              "obstacles", "end_to_end", "node_cpu", "fuzz")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
     if total is not None:
         timing = f"{total} s in all, build included ({timing})"
@@ -614,7 +634,7 @@ def main():
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
-                    obstacles_section, end_to_end_section, node_cpu_section):
+                    obstacles_section, end_to_end_section, node_cpu_section, fuzz_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows

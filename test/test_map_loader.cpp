@@ -455,6 +455,16 @@ TEST_F(MapLoaderTest, FuzzFoundBmpOfZeroBitsPerPixelIsRefused)
       "the decoded image has an unsupported layout (2 x 2 pixels of 0 bits)");
 }
 
+TEST_F(MapLoaderTest, FuzzFoundPngChunkLongerThanTheFileIsRefused)
+{
+  // fuzz_map_yaml (timeout): after IHDR a chunk claims 1768252511 bytes of a 195-byte file;
+  // SDL_image ignores the short reads and libpng checksummed that much nothing (seconds).
+  const std::string yaml = writeFuzzInput(folder_, "timeout_png_chunk_longer_than_file");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); },
+                              "PNG chunk at byte 33 claims 1768252511 bytes of data");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "truncated or corrupt");
+}
+
 TEST_F(MapLoaderTest, AOneByOneMapLoads)
 {
   writePgm(folder_ + "/one.pgm", 1, 1, {0});

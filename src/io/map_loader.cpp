@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -162,6 +163,39 @@ bool imageSizeFromHeader(const std::string& path, long long& width, long long& h
   return false;
 }
 
+/// Refuses a PNG whose chunks do not fit in the file. SDL_image ignores a short read, so libpng
+/// goes on checksumming the chunk length a corrupt chunk claims (up to 2 GB of nothing): a
+/// 195-byte file took seconds (found by fuzz_map_yaml). A file that is no PNG is left alone.
+void requirePngChunksWithinFile(const std::string& path)
+{
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  const long long size = static_cast<long long>(file.tellg());
+  char signature[8] = {};
+  file.seekg(0);
+  if (!file.read(signature, sizeof(signature)) ||
+      std::string(signature, sizeof(signature)) != "\x89PNG\r\n\x1a\n")
+    return;
+  long long at = sizeof(signature);
+  while (at < size)
+  {
+    unsigned char chunk[8] = {};
+    file.seekg(at);
+    if (!file.read(reinterpret_cast<char*>(chunk), sizeof(chunk)))
+      throwMapError(path, "PNG chunk at byte " + std::to_string(at) + " is cut off");
+    const long long length = bigEndian32(chunk);
+    const std::string type(reinterpret_cast<const char*>(chunk) + 4, 4);
+    // Length, type, data, CRC.
+    if (at + 12 + length > size)
+      throwMapError(path, "PNG chunk at byte " + std::to_string(at) + " claims " +
+                              std::to_string(length) + " bytes of data, the file has " +
+                              std::to_string(std::max(0LL, size - at - 12)) +
+                              " left: truncated or corrupt");
+    if (type == "IEND")
+      return;
+    at += 12 + length;
+  }
+}
+
 struct SurfaceDeleter
 {
   void operator()(SDL_Surface* surface) const { SDL_FreeSurface(surface); }
@@ -263,6 +297,7 @@ OccupancyGrid loadMapImage(const MapMetadataFile& metadata)
   long long header_width = 0, header_height = 0;
   if (imageSizeFromHeader(metadata.image, header_width, header_height))
     requireImageSizeWithinLimits(metadata.image, header_width, header_height);
+  requirePngChunksWithinFile(metadata.image);
   const std::unique_ptr<SDL_Surface, SurfaceDeleter> image(IMG_Load(metadata.image.c_str()));
   if (!image)
     throwMapError(metadata.image, std::string("cannot read the image: ") + IMG_GetError());
