@@ -574,8 +574,13 @@ def fuzz_section(raw, _plots):
     rows = read_csv(raw, "fuzz")
     if not rows:
         return "", []
+    def result(row):
+        text = row["result"]
+        for stripped in sorted(STRIPPED_PATHS, key=len, reverse=True):
+            text = text.replace(stripped, ".")
+        return text
     body = table(["harness", "executions", "seconds", "result"],
-                 [[r["harness"], r["executions"], r["seconds"], r["result"]] for r in rows])
+                 [[r["harness"], r["executions"], r["seconds"], result(r)] for r in rows])
     fewest = min(int(r["executions"]) for r in rows)
     clean = sum(1 for r in rows if r["result"].startswith("no crash"))
     return f"""## Fuzzing
