@@ -9,13 +9,17 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  actionlib_msgs
   geometry_msgs
   message_generation
+  move_base_msgs
   nav_msgs
   roscpp
   rosgraph_msgs
   sensor_msgs
   std_msgs
+  std_srvs
   tf2
   tf2_geometry_msgs
   tf2_ros
@@ -37,20 +41,28 @@ add_message_files(FILES
   ControllerState.msg
   Trajectory.msg
   WheelCmd.msg
+  # the move_base server (issue 15)
+  NavigationProgress.msg
 )
-generate_messages(DEPENDENCIES std_msgs)
+add_service_files(FILES PlanPath.srv)
+add_action_files(FILES FollowWaypoints.action)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    actionlib
+    actionlib_msgs
     geometry_msgs
     message_runtime
+    move_base_msgs
     nav_msgs
     roscpp
     rosgraph_msgs
     sensor_msgs
     std_msgs
+    std_srvs
     tf2
     tf2_geometry_msgs
     tf2_ros
@@ -78,7 +90,9 @@ add_library(${PROJECT_NAME}_core
   src/core/laser_scanner.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/navigation_goal.cpp
   src/core/obstacle_guard.cpp
+  src/core/obstacle_layer.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -212,6 +226,9 @@ target_link_libraries(${PROJECT_NAME}_bench_obstacles ${PROJECT_NAME}_core)
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
 target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
 add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
+
+# move_base: the move_base-compatible navigation server (issue 15)
+add_node(move_base src/nodes/move_base_main.cpp src/ros/move_base_node.cpp)
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
@@ -405,6 +422,18 @@ if(CATKIN_ENABLE_TESTING)
 
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
   add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
+
+  # Tests of the move_base server (issue 15): its ROS-free parts, then the real action clients
+  # on sim.launch.
+  catkin_add_gtest(test_move_base_core
+    test/gtest_main.cpp
+    test/test_navigation_goal.cpp
+    test/test_obstacle_layer.cpp
+  )
+  target_include_directories(test_move_base_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_move_base_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_move_base_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
 
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).

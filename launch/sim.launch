@@ -27,6 +27,8 @@
        doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="map_publisher" default="true"
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
+  <arg name="move_base" default="true"
+       doc="with autonomy: the move_base server (actions move_base and move_base/follow_waypoints) takes /move_base_simple/goal; false: prm_planner takes it directly"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
@@ -58,6 +60,15 @@
   <group if="$(arg autonomy)">
     <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+      <!-- With the move_base server, /move_base_simple/goal is its goal: the planner listens
+           on prm_planner/goal instead, so no goal is planned twice. -->
+      <remap if="$(arg move_base)" from="move_base_simple/goal" to="prm_planner/goal"/>
+    </node>
+    <!-- move_base: the move_base-compatible server (issue 15); named move_base so that its
+         names are those of move_base (move_base/goal, move_base/current_goal, ...). -->
+    <node if="$(arg move_base)" pkg="diff_drive_nav" type="move_base" name="move_base"
+          output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/move_base.yaml"/>
     </node>
     <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
           output="screen">

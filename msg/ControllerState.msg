@@ -2,7 +2,7 @@
 # latched, so the last message (e.g. phase "reached") stays available.
 Header header                 # stamp: the control cycle; frame_id: the map frame
 string mode                   # ~mode in charge of the task: tracking | point_to_point | lyapunov
-string phase                  # idle | turn_to_start | tracking | approach | align | reached | no_pose
+string phase                  # idle | turn_to_start | tracking | approach | align | reached | no_pose | braking
 bool driving_backwards        # the point-to-point law drives in reverse (goal behind)
 # Point-to-point error to the current goal (SPEC 4.1), of the reversed robot when backwards.
 float64 rho                   # distance [m]
@@ -22,3 +22,10 @@ float64 reference_omega       # omega_r [rad/s]
 float64 v                     # [m/s]
 float64 omega                 # [rad/s]
 bool goal_reached             # the task's goal is reached within the tolerances
+# Progress of the task (appended for the move_base server, issue 15). Tracking phases: along the
+# trajectory from the reference robot to its end, at the trajectory's own timing; approach and
+# align (and the point modes): the distance to the current point goal, time 0 (the final
+# settling is not timed); idle and reached: 0.
+float64 distance_remaining    # [m]
+float64 time_remaining        # [s]
+time trajectory_stamp         # header.stamp of the /trajectory of the task (zero: a ~goal)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""End-to-end rostest: goals on /move_base_simple/goal through the whole running system.
+"""End-to-end rostest: move_base action goals through the whole running system.
 
 Parameters (from the .test file):
   ~goals             list of [x, y, yaw]: each must be reached within the controller's

@@ -1,5 +1,8 @@
 """Sends navigation goals to a running diff_drive_nav system and measures how each went.
 
+Goals go through the move_base action (actionlib.SimpleActionClient on `move_base`, as any
+move_base client): the result and its status text say whether and why a goal failed.
+
 Used by scripts/demo (through the demo_mission node) and by the end-to-end rostests, so that
 the demo's summary and the tests' verdicts come from the same measurements. Every wait is
 bounded: a goal gets 2 x plan length / max_linear_speed plus a margin.
@@ -7,8 +10,10 @@ bounded: a goal gets 2 x plan length / max_linear_speed plus a margin.
 import math
 import threading
 
+import actionlib
 import rospy
-from geometry_msgs.msg import PoseStamped
+from actionlib_msgs.msg import GoalStatus
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Bool
 
@@ -103,8 +108,7 @@ class Mission:
         self._max_acceleration = 0.0
         self.collisions = 0
         self.collided = False
-        self._goal_publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1,
-                                               latch=True)
+        self._client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
         rospy.Subscriber("/plan", Path, self._on_plan)
         rospy.Subscriber("/controller/state", ControllerState, self._on_state)
@@ -165,8 +169,9 @@ class Mission:
             return True
 
     def wait_until_ready(self, timeout=60.0):
-        """Waits for the simulator's ground truth and for the planner to have its map."""
-        return self._wait_for(lambda: self._truth is not None and self._planner_has_map, timeout)
+        """Waits for the simulator's ground truth, the planner's map and the move_base server."""
+        return (self._wait_for(lambda: self._truth is not None and self._planner_has_map, timeout)
+                and self._client.wait_for_server(rospy.Duration(timeout)))
 
     def pose(self):
         """True pose (x, y, yaw) from the simulator."""
@@ -186,17 +191,25 @@ class Mission:
 
     # --- goals -----------------------------------------------------------------------------
     def send_goal(self, x, y, yaw):
-        """Publishes a goal as rviz's "2D Nav Goal" does; returns the time it was sent."""
-        goal = PoseStamped()
-        goal.header.frame_id = "map"
-        goal.header.stamp = rospy.get_rostime()
-        goal.pose.position.x = x
-        goal.pose.position.y = y
-        goal.pose.orientation.z = math.sin(yaw / 2.0)
-        goal.pose.orientation.w = math.cos(yaw / 2.0)
+        """Sends a move_base goal (preempting the running one); returns the time it was sent."""
+        goal = MoveBaseGoal()
+        goal.target_pose.header.frame_id = "map"
+        goal.target_pose.header.stamp = rospy.get_rostime()
+        goal.target_pose.pose.position.x = x
+        goal.target_pose.pose.position.y = y
+        goal.target_pose.pose.orientation.z = math.sin(yaw / 2.0)
+        goal.target_pose.pose.orientation.w = math.cos(yaw / 2.0)
         sent = rospy.get_rostime()
-        self._goal_publisher.publish(goal)
+        self._client.send_goal(goal)
         return sent
+
+    def _goal_done(self):
+        return self._client.get_state() not in (GoalStatus.PENDING, GoalStatus.ACTIVE,
+                                                GoalStatus.PREEMPTING, GoalStatus.RECALLING)
+
+    def _goal_text(self):
+        state = self._client.get_state()
+        return f"{GoalStatus.to_string(state)}: {self._client.get_goal_status_text()}"
 
     def go_to(self, x, y, yaw):
         """Sends one goal and waits (bounded) for the plan and the arrival; returns GoalResult."""
@@ -206,20 +219,25 @@ class Mission:
             self._max_deviation = 0.0
             self._max_acceleration = 0.0
         sent = self.send_goal(x, y, yaw)
-        if not self._wait_for(lambda: self._plan_received is not None and self._plan_received >= sent,
-                              PLAN_TIMEOUT):
+
+        def planned():
+            return self._plan_received is not None and self._plan_received >= sent and self._plan.poses
+
+        if not self._wait_for(lambda: planned() or self._goal_done(), PLAN_TIMEOUT):
             result.reason = f"no /plan within {PLAN_TIMEOUT:.0f} s"
             return result
         with self._lock:
-            plan = self._plan
-        if not plan.poses:
-            result.reason = "the planner published an empty plan"
+            plan = self._plan if planned() else None
+        if plan is None:
+            result.reason = f"no plan, the goal ended {self._goal_text()}"
             return result
         result.planned = True
         result.plan_length = path_length(plan)
         budget = 2.0 * result.plan_length / self.max_linear_speed + GOAL_TIME_MARGIN
 
         def arrived():
+            if self._client.get_state() != GoalStatus.SUCCEEDED:
+                return False
             if self._state is None or not self._state.goal_reached or self._state.header.stamp < sent:
                 return False
             position_error, heading_error = self._errors(result.goal)
@@ -234,7 +252,8 @@ class Mission:
             result.max_trail_deviation = self._max_deviation
             result.max_acceleration = self._max_acceleration
         if not result.reached:
-            result.reason = f"not within tolerance and at rest after {budget:.0f} s"
+            result.reason = (f"not within tolerance and at rest after {budget:.0f} s, the goal "
+                             f"{self._goal_text()}")
         return result
 
     def wait_until_moving(self, speed, timeout):

@@ -11,7 +11,9 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/obstacle_layer.h"
 #include "diff_drive_nav/core/spline_reference.h"
+#include "diff_drive_nav/core/twist_limiter.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
@@ -22,6 +24,13 @@ namespace
 {
 /// Seconds between repeats of the same warning while a condition lasts.
 constexpr double kWarningPeriod = 2.0;
+
+/// /obstacle_map is republished at most this often when later scans clear cells of it [s].
+constexpr double kLayerPublishPeriod = 1.0;
+
+/// Below these the braking command counts as rest [m/s, rad/s].
+constexpr double kBrakeRestLinear = 1e-3;
+constexpr double kBrakeRestAngular = 1e-3;
 
 /// How long a goal in another frame may wait for its transform into the map frame [s].
 constexpr double kGoalTransformTimeout = 0.2;
@@ -148,6 +157,9 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
   goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / node_params_.rate), &ControllerNode::onTimer, this);
+  brake_service_ = private_nh.advertiseService("brake", &ControllerNode::onBrake, this);
+  clear_obstacles_service_ =
+      private_nh.advertiseService("clear_obstacles", &ControllerNode::onClearObstacles, this);
 }
 
 void ControllerNode::refreshMode()
@@ -190,11 +202,14 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   }
   refreshMode();
   guard_.reset();
+  braking_ = false;
+  trajectory_stamp_ = msg.header.stamp;
   if (task_mode_ == ControlMode::kTracking)
   {
     const double final_heading = trajectory.finalHeading();
-    controller_.setTrajectory(std::make_shared<SplineReference>(std::move(trajectory)),
-                              msg.start_time.toSec(), final_heading);
+    auto reference = std::make_shared<SplineReference>(std::move(trajectory));
+    progress_ = TrajectoryProgress(*reference);
+    controller_.setTrajectory(reference, msg.start_time.toSec(), final_heading);
   }
   else
   {
@@ -228,6 +243,8 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
     return;
   }
   refreshMode();
+  braking_ = false;
+  trajectory_stamp_ = ros::Time();
   controller_.setGoal(goal);
   active_ = true;
   ROS_INFO(
@@ -267,8 +284,15 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
 
 void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
 {
+  if (layer_dirty_ && (ros::Time::now() - layer_published_).toSec() >= kLayerPublishPeriod)
+    publishObstacleLayer();
   if (!active_)
     return;
+  if (braking_)
+  {
+    brakeStep();
+    return;
+  }
   Pose2D pose;
   if (!lookUpPose(pose))
   {
@@ -323,6 +347,7 @@ void ControllerNode::placePendingScan()
     pending_scan_.reset();
     return;
   }
+  clearSeenThroughCells(scan, toPose2D(laser.transform));
   scan_points_ = scanPoints(toPose2D(laser.transform), scan.angle_min, scan.angle_increment,
                             scan.ranges, scan.range_min, scan.range_max);
   unexplained_points_ = unexplainedPoints(
@@ -401,13 +426,84 @@ void ControllerNode::requestDetour()
   if (!obstacle_layer_)
     obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
   markPoints(unexplained_points_, *obstacle_layer_);
-  obstacle_map_publisher_.publish(toMsg(*obstacle_layer_, map_header_.frame_id, ros::Time::now()));
+  publishObstacleLayer();
   ROS_INFO("controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
            ros::Time::now().toSec() - guard_.stoppedSince(), unexplained_points_.size());
 }
 
+void ControllerNode::publishObstacleLayer()
+{
+  if (!obstacle_layer_)
+    return;
+  obstacle_map_publisher_.publish(toMsg(*obstacle_layer_, map_header_.frame_id, ros::Time::now()));
+  layer_published_ = ros::Time::now();
+  layer_dirty_ = false;
+}
+
+void ControllerNode::clearSeenThroughCells(const sensor_msgs::LaserScan& scan, const Pose2D& laser)
+{
+  if (!obstacle_layer_ || !map_)
+    return;
+  // The obstacle's own cell stays: the beam is walked up to map_tolerance before its return.
+  const std::size_t cleared =
+      clearSeenThrough(*obstacle_layer_, *map_, laser, scan.angle_min, scan.angle_increment,
+                       scan.ranges, scan.range_min, scan.range_max, guard_.params().map_tolerance);
+  if (cleared == 0)
+    return;
+  ROS_INFO("controller: %zu marked obstacle cells seen through by the scan: cleared", cleared);
+  layer_dirty_ = true;
+}
+
+bool ControllerNode::onClearObstacles(std_srvs::Empty::Request& /*request*/,
+                                      std_srvs::Empty::Response& /*response*/)
+{
+  if (!map_)
+  {
+    ROS_INFO("controller: clear_obstacles: no /map yet, nothing marked");
+    return true;
+  }
+  const std::size_t marked = obstacle_layer_ ? markedCells(*obstacle_layer_, *map_) : 0;
+  obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
+  publishObstacleLayer();
+  ROS_INFO("controller: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map", marked);
+  return true;
+}
+
+bool ControllerNode::onBrake(std_srvs::Empty::Request& /*request*/,
+                             std_srvs::Empty::Response& /*response*/)
+{
+  if (!active_ || (std::abs(last_command_.v) < kBrakeRestLinear &&
+                   std::abs(last_command_.omega) < kBrakeRestAngular))
+  {
+    stopRobot();
+    return true;
+  }
+  ROS_INFO("controller: brake: from v %.3f m/s, omega %.3f rad/s to rest", last_command_.v,
+           last_command_.omega);
+  braking_ = true;
+  return true;
+}
+
+void ControllerNode::brakeStep()
+{
+  const ros::Time now = ros::Time::now();
+  const double dt = std::max(0.0, (now - last_command_time_).toSec());
+  const Twist2D command = limitTwist(Twist2D{}, last_command_, dt, controller_.params().limits);
+  if (std::abs(command.v) < kBrakeRestLinear && std::abs(command.omega) < kBrakeRestAngular)
+  {
+    stopRobot();
+    ROS_INFO("controller: braked to rest");
+    return;
+  }
+  publishCommand(command);
+  ControllerOutput output;
+  output.command = command;
+  publishState(output, "braking");
+}
+
 void ControllerNode::stopRobot()
 {
+  braking_ = false;
   controller_.stop();
   publishCommand(Twist2D{});
   publishState(ControllerOutput{}, toString(ControlPhase::kIdle));
@@ -423,6 +519,8 @@ void ControllerNode::publishCommand(const Twist2D& command)
     msg = geometry_msgs::Twist();
   }
   cmd_vel_publisher_.publish(msg);
+  last_command_ = toTwist2D(msg);
+  last_command_time_ = ros::Time::now();
 }
 
 void ControllerNode::publishState(const ControllerOutput& output, const std::string& phase)
@@ -447,6 +545,18 @@ void ControllerNode::publishState(const ControllerOutput& output, const std::str
   state.v = output.command.v;
   state.omega = output.command.omega;
   state.goal_reached = output.goal_reached;
+  state.trajectory_stamp = trajectory_stamp_;
+  const ReferenceTrajectory* tracked = controller_.trackedTrajectory();
+  if (tracked && phase != "braking")
+  {
+    const double clock = controller_.trajectoryClock();
+    state.distance_remaining = progress_.remainingDistance(clock);
+    state.time_remaining = progress_.remainingTime(clock);
+  }
+  else if (phase == toString(ControlPhase::kApproach) || phase == toString(ControlPhase::kAlign))
+  {
+    state.distance_remaining = output.polar.rho;
+  }
   state_publisher_.publish(state);
 }
 

@@ -93,6 +93,7 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   goal_subscriber_ = nh.subscribe("move_base_simple/goal", 1, &PrmPlannerNode::onGoal, this);
   obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &PrmPlannerNode::onObstacleMap, this);
   make_plan_service_ = private_nh.advertiseService("make_plan", &PrmPlannerNode::onMakePlan, this);
+  plan_path_service_ = private_nh.advertiseService("plan_path", &PrmPlannerNode::onPlanPath, this);
 }
 
 void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
@@ -102,6 +103,7 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     const auto begin = std::chrono::steady_clock::now();
     planner_ = std::make_unique<PrmPlanner>(fromMsg(*map), inflation_params_, prm_params_);
     planner_->buildRoadmap();
+    map_stamp_ = map->header.stamp;
     ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
              map->info.width, map->info.height, map->info.resolution,
              planner_->roadmapNodes().size(), secondsSince(begin));
@@ -120,7 +122,14 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
 void PrmPlannerNode::onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
 {
   onMap(map);
-  if (!last_goal_)
+  // A layer that only lost marks (later scans saw through them, or clear_obstacles) leaves the
+  // plan valid: replanning is for a new obstacle, i.e. a cell occupied now that was not.
+  bool grew = obstacle_map_data_.size() != map->data.size();
+  for (std::size_t i = 0; !grew && i < map->data.size(); ++i)
+    grew = map->data[i] >= inflation_params_.occupied_threshold &&
+           obstacle_map_data_[i] < inflation_params_.occupied_threshold;
+  obstacle_map_data_ = map->data;
+  if (!last_goal_ || !grew)
     return;
   ROS_INFO("prm_planner: an obstacle blocks the path: replanning the last goal around it");
   onGoal(last_goal_);
@@ -143,7 +152,16 @@ bool PrmPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& request,
   return true;
 }
 
-bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result) const
+bool PrmPlannerNode::onPlanPath(PlanPath::Request& request, PlanPath::Response& response)
+{
+  response.plan = planPath(request.start, request.goal, &response.reason);
+  response.success = !response.plan.poses.empty();
+  response.map_stamp = map_stamp_;
+  return true;
+}
+
+bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result,
+                                   std::string* reason) const
 {
   if (pose.header.frame_id.empty() || pose.header.frame_id == params_.global_frame)
   {
@@ -161,14 +179,17 @@ bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN("prm_planner: no plan: no transform %s -> %s: %s", pose.header.frame_id.c_str(),
-             params_.global_frame.c_str(), error.what());
+    const std::string text = "no transform " + pose.header.frame_id + " -> " +
+                             params_.global_frame + ": " + error.what();
+    ROS_WARN("prm_planner: no plan: %s", text.c_str());
+    if (reason)
+      *reason = text;
     return false;
   }
 }
 
 nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
-                                        const geometry_msgs::PoseStamped& goal)
+                                        const geometry_msgs::PoseStamped& goal, std::string* reason)
 {
   nav_msgs::Path empty;
   empty.header.frame_id = params_.global_frame;
@@ -176,14 +197,18 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   if (!planner_)
   {
     ROS_WARN("prm_planner: no plan: no map received yet on %s", map_subscriber_.getTopic().c_str());
+    if (reason)
+      *reason = "the planner has no map yet (" + map_subscriber_.getTopic() + ")";
     return empty;
   }
   Pose2D start_pose, goal_pose;
-  if (!toGlobalFrame(start, start_pose) || !toGlobalFrame(goal, goal_pose))
+  if (!toGlobalFrame(start, start_pose, reason) || !toGlobalFrame(goal, goal_pose, reason))
     return empty;
   if (!std::isfinite(start_pose.theta) || !std::isfinite(goal_pose.theta))
   {
     ROS_WARN("prm_planner: no plan: the start or goal orientation is no valid quaternion");
+    if (reason)
+      *reason = "the start or goal orientation is no valid quaternion";
     return empty;
   }
   const auto begin = std::chrono::steady_clock::now();
@@ -193,6 +218,8 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   if (!result.success)
   {
     ROS_WARN("prm_planner: no plan: %s (%.3f s)", result.failure_reason.c_str(), seconds);
+    if (reason)
+      *reason = result.failure_reason;
     return empty;
   }
   ROS_INFO("prm_planner: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",

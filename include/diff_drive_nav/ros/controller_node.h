@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Header.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -18,6 +19,7 @@
 
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/motion_controller.h"
+#include "diff_drive_nav/core/navigation_goal.h"
 #include "diff_drive_nav/core/obstacle_guard.h"
 
 namespace diff_drive_nav
@@ -60,6 +62,19 @@ private:
   /// Path length free of scan points ahead of the reference [m] (+inf: none).
   double freeLength(const ReferenceTrajectory& trajectory) const;
 
+  /// ~brake (std_srvs/Empty, issue 15): ends the task by braking to rest within the
+  /// acceleration limits (phase "braking" on ~state), then idle. A new task ends the braking.
+  bool onBrake(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  /// ~clear_obstacles (std_srvs/Empty): forgets the marked obstacles; /obstacle_map becomes
+  /// the static /map again.
+  bool onClearObstacles(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  /// One braking cycle: the last command ramped towards zero at the acceleration limits.
+  void brakeStep();
+  /// Gives the marked cells a later scan sees through their static value back (published at
+  /// most once per kLayerPublishPeriod).
+  void clearSeenThroughCells(const sensor_msgs::LaserScan& scan, const Pose2D& laser);
+  void publishObstacleLayer();
+
   /// Re-reads ~mode so it can be switched at run time between tasks; a bad name keeps the old.
   void refreshMode();
   /// The map -> base_link pose, if tf has one no older than pose_timeout.
@@ -95,6 +110,16 @@ private:
   GuardState reported_guard_state_ = GuardState::kClear;
   std_msgs::Header map_header_;                    ///< Of /map: frame and stamp for /obstacle_map
   std::unique_ptr<OccupancyGrid> obstacle_layer_;  ///< /map plus the obstacles marked so far
+
+  // Issue 15: braking on request, progress on ~state, obstacles forgotten when gone.
+  ros::ServiceServer brake_service_, clear_obstacles_service_;
+  bool braking_ = false;         ///< ~brake: ramping the command down to rest
+  Twist2D last_command_;         ///< The command last sent on cmd_vel
+  ros::Time last_command_time_;  ///< When it was sent
+  TrajectoryProgress progress_;  ///< Of the tracked trajectory
+  ros::Time trajectory_stamp_;   ///< header.stamp of the task's /trajectory (zero: a ~goal)
+  bool layer_dirty_ = false;     ///< The layer changed since it was last published
+  ros::Time layer_published_;    ///< When /obstacle_map was last published
 };
 
 }  // namespace diff_drive_nav

@@ -14,6 +14,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "diff_drive_nav/PlanPath.h"
 
 #include "diff_drive_nav/planning/prm_planner.h"
 
@@ -33,13 +36,18 @@ private:
   /// rebuilds on it as on a new /map, then replans the last goal from the robot's pose.
   void onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
   bool onMakePlan(nav_msgs::GetPlan::Request& request, nav_msgs::GetPlan::Response& response);
+  /// ~plan_path (diff_drive_nav/PlanPath, issue 15): as ~make_plan, with the reason of a
+  /// failure and the stamp of the map planned on.
+  bool onPlanPath(PlanPath::Request& request, PlanPath::Response& response);
 
   /// Plans between two poses given in any frame tf knows; logs the outcome and updates
-  /// ~roadmap. An empty path on failure.
+  /// ~roadmap. An empty path on failure, its reason in *reason when given.
   nav_msgs::Path planPath(const geometry_msgs::PoseStamped& start,
-                          const geometry_msgs::PoseStamped& goal);
-  /// The pose in global_frame; false (with the reason logged) when tf cannot give it.
-  bool toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result) const;
+                          const geometry_msgs::PoseStamped& goal, std::string* reason = nullptr);
+  /// The pose in global_frame; false (with the reason logged, and in *reason) when tf cannot
+  /// give it.
+  bool toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2D& result,
+                     std::string* reason = nullptr) const;
   nav_msgs::Path toPathMsg(const PlanResult& result) const;
   void publishRoadmap(const PlanResult* result);
 
@@ -58,6 +66,9 @@ private:
   ros::Subscriber obstacle_map_subscriber_;
   geometry_msgs::PoseStamped::ConstPtr last_goal_;  ///< Of /move_base_simple/goal, for detours
   ros::ServiceServer make_plan_service_;
+  ros::ServiceServer plan_path_service_;
+  ros::Time map_stamp_;                         ///< Of the map the roadmap was built on
+  std::vector<std::int8_t> obstacle_map_data_;  ///< The last /obstacle_map's cells
 };
 
 }  // namespace diff_drive_nav

@@ -1,0 +1,708 @@
+#include "diff_drive_nav/ros/move_base_node.h"
+
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "diff_drive_nav/NavigationProgress.h"
+#include "diff_drive_nav/PlanPath.h"
+#include "diff_drive_nav/ros/conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// A detour or recovery waits this long at most for the controller's new /obstacle_map [s].
+constexpr double kObstacleMapWait = 1.0;
+/// The planner must plan on the newest /obstacle_map: how long a plan is retried until its
+/// map_stamp is that one's [s], and how often [s].
+constexpr double kMapStampWait = 2.0;
+constexpr double kMapStampRetry = 0.05;
+/// How long a planning thread waits for the planner's service to appear [s].
+constexpr double kServiceWait = 10.0;
+
+std::string formatXY(double x, double y)
+{
+  std::ostringstream text;
+  text.precision(2);
+  text << std::fixed << "(" << x << ", " << y << ")";
+  return text.str();
+}
+
+Quaternion toQuaternion(const geometry_msgs::Quaternion& q)
+{
+  return {q.x, q.y, q.z, q.w};
+}
+
+}  // namespace
+
+NavigationServerParams loadNavigationServerParams(const ros::NodeHandle& private_nh)
+{
+  NavigationServerParams p;
+  private_nh.param("global_frame", p.global_frame, p.global_frame);
+  private_nh.param("robot_frame", p.robot_frame, p.robot_frame);
+  private_nh.param("feedback_rate", p.feedback_rate, p.feedback_rate);
+  private_nh.param("transform_timeout", p.transform_timeout, p.transform_timeout);
+  private_nh.param("plan_timeout", p.plan_timeout, p.plan_timeout);
+  private_nh.param("controller_timeout", p.controller_timeout, p.controller_timeout);
+  private_nh.param("pose_timeout", p.pose_timeout, p.pose_timeout);
+  private_nh.param("max_blocked_time", p.max_blocked_time, p.max_blocked_time);
+  private_nh.param("brake_timeout", p.brake_timeout, p.brake_timeout);
+  private_nh.param("waypoint_tolerance", p.waypoint_tolerance, p.waypoint_tolerance);
+  p.validate();
+  return p;
+}
+
+MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : params_(loadNavigationServerParams(private_nh)),
+      tf_listener_(tf_buffer_),
+      // The action names move_base clients use: move_base and, for the waypoints,
+      // move_base/follow_waypoints (resolved in the node's namespace).
+      move_base_server_(nh, "move_base", false),
+      waypoint_server_(nh, "move_base/follow_waypoints", false)
+{
+  private_nh.param<std::string>("planner_service", planner_service_, "prm_planner/plan_path");
+  std::string controller = "controller";
+  private_nh.param("controller", controller, controller);
+  brake_service_ = nh.resolveName(controller + "/brake");
+  clear_service_ = nh.resolveName(controller + "/clear_obstacles");
+  planner_service_ = nh.resolveName(planner_service_);
+  ROS_INFO(
+      "move_base: frames %s -> %s, feedback_rate %g Hz, transform_timeout %g s, plan_timeout %g "
+      "s, controller_timeout %g s, pose_timeout %g s, max_blocked_time %g s, brake_timeout %g s, "
+      "waypoint_tolerance %g m, planner %s, controller %s",
+      params_.global_frame.c_str(), params_.robot_frame.c_str(), params_.feedback_rate,
+      params_.transform_timeout, params_.plan_timeout, params_.controller_timeout,
+      params_.pose_timeout, params_.max_blocked_time, params_.brake_timeout,
+      params_.waypoint_tolerance, planner_service_.c_str(), nh.resolveName(controller).c_str());
+
+  plan_publisher_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
+  current_goal_publisher_ =
+      private_nh.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
+  progress_publisher_ = private_nh.advertise<NavigationProgress>("progress", 10);
+  action_goal_publisher_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+  state_subscriber_ = nh.subscribe(controller + "/state", 10, &MoveBaseNode::onState, this);
+  obstacle_state_subscriber_ =
+      nh.subscribe(controller + "/obstacle_state", 10, &MoveBaseNode::onObstacleState, this);
+  obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &MoveBaseNode::onObstacleMap, this);
+  clear_costmaps_service_ =
+      private_nh.advertiseService("clear_costmaps", &MoveBaseNode::onClearCostmaps, this);
+
+  move_base_server_.registerGoalCallback([this] { onMoveBaseGoal(); });
+  move_base_server_.registerPreemptCallback([this] { onMoveBasePreempt(); });
+  waypoint_server_.registerGoalCallback([this] { onWaypointsGoal(); });
+  waypoint_server_.registerPreemptCallback([this] { onWaypointsPreempt(); });
+  move_base_server_.start();
+  waypoint_server_.start();
+  // As move_base: a goal on /move_base_simple/goal (rviz) becomes a goal of the action.
+  simple_goal_subscriber_ =
+      nh.subscribe("move_base_simple/goal", 1, &MoveBaseNode::onSimpleGoal, this);
+  timer_ = nh.createTimer(ros::Duration(1.0 / params_.feedback_rate), &MoveBaseNode::onTimer, this);
+}
+
+MoveBaseNode::~MoveBaseNode()
+{
+  // A planning thread still running holds its own job and strings only.
+  timer_.stop();
+}
+
+// --- goals ------------------------------------------------------------------------------------
+
+void MoveBaseNode::onMoveBaseGoal()
+{
+  const auto goal = move_base_server_.acceptNewGoal();
+  if (waypoint_server_.isActive())
+  {
+    FollowWaypointsResult result;
+    result.waypoints_reached = counter_ ? static_cast<std::uint32_t>(counter_->passed()) : 0;
+    result.failed_waypoint = -1;
+    waypoint_server_.setPreempted(result, "preempted by a new move_base goal");
+  }
+  ROS_INFO("move_base: new goal (%.3f, %.3f) in '%s'", goal->target_pose.pose.position.x,
+           goal->target_pose.pose.position.y, goal->target_pose.header.frame_id.c_str());
+  startTask(Kind::kMoveBase, {goal->target_pose});
+}
+
+void MoveBaseNode::onWaypointsGoal()
+{
+  const auto goal = waypoint_server_.acceptNewGoal();
+  if (move_base_server_.isActive())
+    move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(),
+                                   "preempted by a new follow_waypoints goal");
+  ROS_INFO("move_base: new follow_waypoints goal of %zu waypoints", goal->waypoints.size());
+  startTask(Kind::kWaypoints, goal->waypoints);
+}
+
+void MoveBaseNode::onMoveBasePreempt()
+{
+  // A new goal preempts the running one without stopping: its goal callback follows.
+  if (move_base_server_.isNewGoalAvailable() || kind_ != Kind::kMoveBase)
+    return;
+  cancel();
+}
+
+void MoveBaseNode::onWaypointsPreempt()
+{
+  if (waypoint_server_.isNewGoalAvailable() || kind_ != Kind::kWaypoints)
+    return;
+  cancel();
+}
+
+void MoveBaseNode::onSimpleGoal(const geometry_msgs::PoseStamped& goal)
+{
+  move_base_msgs::MoveBaseActionGoal action_goal;
+  action_goal.header.stamp = ros::Time::now();
+  action_goal.goal_id.stamp = action_goal.header.stamp;
+  action_goal.goal_id.id = "move_base_simple/goal-" + std::to_string(++simple_goal_count_);
+  action_goal.goal.target_pose = goal;
+  action_goal_publisher_.publish(action_goal);
+}
+
+std::string MoveBaseNode::describeGoal(std::size_t index) const
+{
+  const geometry_msgs::PoseStamped& goal = goals_[index];
+  const std::string where = formatXY(goal.pose.position.x, goal.pose.position.y);
+  if (kind_ == Kind::kWaypoints)
+    return "waypoint " + std::to_string(index) + " " + where;
+  return "goal " + where;
+}
+
+void MoveBaseNode::startTask(Kind kind, const std::vector<geometry_msgs::PoseStamped>& goals)
+{
+  kind_ = kind;
+  goals_ = goals;
+  goals_global_.clear();
+  job_.reset();
+  replan_pending_ = false;
+  no_pose_since_ = ros::Time();
+  counter_.reset();
+  budget_.emplace(params_.max_blocked_time);
+  if (goals_.empty())
+  {
+    abort("follow_waypoints goal without waypoints", -1);
+    return;
+  }
+  std::vector<Pose2D> waypoints;
+  for (std::size_t i = 0; i < goals_.size(); ++i)
+  {
+    const geometry_msgs::PoseStamped& goal = goals_[i];
+    const auto& p = goal.pose.position;
+    std::string problem = positionProblem(p.x, p.y, p.z);
+    if (problem.empty())
+      problem = quaternionProblem(toQuaternion(goal.pose.orientation));
+    if (!problem.empty())
+    {
+      abort(describeGoal(i) + " rejected: " + problem, static_cast<int>(i));
+      return;
+    }
+    geometry_msgs::PoseStamped normalised = goal;
+    const double yaw = yawOfValidQuaternion(toQuaternion(goal.pose.orientation));
+    normalised.pose.orientation = quaternionFromYaw(yaw);
+    normalised.pose.position.z = 0.0;
+    const std::string& frame = goal.header.frame_id;
+    if (!frame.empty() && frame != params_.global_frame)
+    {
+      std::string error;
+      if (!tf_buffer_.canTransform(params_.global_frame, frame, ros::Time(0),
+                                   ros::Duration(params_.transform_timeout), &error))
+      {
+        abort(describeGoal(i) + " rejected: unknown frame '" + frame + "' (no transform to '" +
+                  params_.global_frame + "': " + error + ")",
+              static_cast<int>(i));
+        return;
+      }
+      normalised.header.stamp = ros::Time(0);  // the latest transform: goals are given "now"
+      normalised = tf_buffer_.transform(normalised, params_.global_frame);
+    }
+    normalised.header.frame_id = params_.global_frame;
+    normalised.header.stamp = ros::Time::now();
+    goals_global_.push_back(normalised);
+    waypoints.push_back(toPose2D(normalised.pose));
+  }
+  counter_.emplace(waypoints, params_.waypoint_tolerance);
+  publishCurrentGoal();
+  startPlanning(0, "");
+}
+
+void MoveBaseNode::startPlanning(std::size_t first, const std::string& context)
+{
+  replan_is_detour_ = false;
+  geometry_msgs::PoseStamped start;
+  start.header.frame_id = params_.robot_frame;  // the origin of base_link: the robot's pose
+  start.pose.orientation.w = 1.0;
+  job_ = std::make_shared<PlanJob>();
+  job_started_ = ros::Time::now();
+  plan_context_ = context;
+  phase_ = Phase::kPlanning;
+  publishProgress("planning", "");
+  std::thread(&MoveBaseNode::planLegs, job_, planner_service_, start, goals_global_, first,
+              obstacle_map_stamp_, params_.plan_timeout)
+      .detach();
+}
+
+void MoveBaseNode::planLegs(std::shared_ptr<PlanJob> job, std::string service,
+                            geometry_msgs::PoseStamped start,
+                            std::vector<geometry_msgs::PoseStamped> goals, std::size_t first,
+                            ros::Time required_map_stamp, double timeout)
+{
+  // A thread of its own: a query that grows the roadmap to max_samples may take seconds, and
+  // the server keeps answering cancels and publishing feedback meanwhile.
+  if (!ros::service::waitForService(service, ros::Duration(std::min(timeout, kServiceWait))))
+  {
+    job->reason = "the planner's service " + service + " is not available";
+    job->done = true;
+    return;
+  }
+  nav_msgs::Path path;
+  for (std::size_t i = first; i < goals.size(); ++i)
+  {
+    PlanPath srv;
+    srv.request.start = start;
+    srv.request.goal = goals[i];
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(kMapStampWait);
+    for (;;)
+    {
+      if (!ros::service::call(service, srv))
+      {
+        job->reason = "the planner's service " + service + " failed";
+        job->failed_waypoint = static_cast<int>(i);
+        job->done = true;
+        return;
+      }
+      // A plan on an older map than the newest /obstacle_map would ignore the obstacle.
+      if (srv.response.map_stamp >= required_map_stamp || ros::WallTime::now() > give_up ||
+          !ros::ok())
+        break;
+      ros::WallDuration(kMapStampRetry).sleep();
+    }
+    if (!srv.response.success)
+    {
+      job->reason = srv.response.reason.empty() ? "no plan" : srv.response.reason;
+      job->failed_waypoint = static_cast<int>(i);
+      job->done = true;
+      return;
+    }
+    const auto& poses = srv.response.plan.poses;
+    // The legs share their ends: each waypoint once.
+    path.poses.insert(path.poses.end(), poses.begin() + (path.poses.empty() ? 0 : 1), poses.end());
+    path.header.frame_id = srv.response.plan.header.frame_id;
+    start = goals[i];
+  }
+  job->path = path;
+  job->success = true;
+  job->done = true;
+}
+
+void MoveBaseNode::onPlanDone(const PlanJob& job)
+{
+  job_.reset();
+  if (!job.success && replan_is_detour_ && budget_ && budget_->recoverNow(ros::Time::now().toSec()))
+  {
+    // No way around the marked obstacle: the recovery (forget the marks, replan once).
+    ROS_WARN("move_base: no detour (%s): clearing the obstacles and replanning once",
+             job.reason.c_str());
+    clearObstacles();
+    requestReplan("recovery (obstacles cleared) after a detour found no path: " + job.reason,
+                  false);
+    phase_ = Phase::kDriving;
+    return;
+  }
+  if (!job.success)
+  {
+    std::string text = job.reason;
+    if (kind_ == Kind::kWaypoints && job.failed_waypoint >= 0 &&
+        static_cast<std::size_t>(job.failed_waypoint) < goals_.size())
+      text = describeGoal(static_cast<std::size_t>(job.failed_waypoint)) + ": " + text;
+    abort(plan_context_.empty() ? "no plan: " + text : plan_context_ + ": no plan: " + text,
+          job.failed_waypoint);
+    return;
+  }
+  publishPlan(job.path);
+  phase_ = Phase::kDriving;
+  no_pose_since_ = ros::Time();
+  ROS_INFO("move_base: plan of %zu poses published%s%s", job.path.poses.size(),
+           plan_context_.empty() ? "" : " for ", plan_context_.c_str());
+}
+
+void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
+{
+  nav_msgs::Path plan = path;
+  plan.header.frame_id = params_.global_frame;
+  plan.header.stamp = ros::Time::now();
+  for (auto& pose : plan.poses)
+    pose.header = plan.header;
+  plan_stamp_ = plan.header.stamp;
+  awaiting_idle_ = false;  // a new plan: no empty one after it
+  plan_publisher_.publish(plan);
+}
+
+// --- following the controller -----------------------------------------------------------------
+
+void MoveBaseNode::onState(const ControllerState& state)
+{
+  state_ = state;
+  state_received_ = ros::Time::now();
+  if (state.phase == "idle" && awaiting_idle_)
+  {
+    // Braked to rest: the latched /plan (and so /trajectory) must not drive it again.
+    awaiting_idle_ = false;
+    nav_msgs::Path empty;
+    empty.header.frame_id = params_.global_frame;
+    empty.header.stamp = ros::Time::now();
+    plan_publisher_.publish(empty);
+    if (phase_ == Phase::kBraking)
+      finishPreempted("cancelled: the robot braked to rest");
+  }
+  if (phase_ == Phase::kDriving)
+    checkDriving();
+}
+
+void MoveBaseNode::checkDriving()
+{
+  const ros::Time now = ros::Time::now();
+  const bool started =
+      state_ && !state_->trajectory_stamp.isZero() && state_->trajectory_stamp >= plan_stamp_;
+  if (!started)
+  {
+    if ((now - plan_stamp_).toSec() > params_.controller_timeout)
+      abort("controller fault: no trajectory followed within controller_timeout = " +
+            std::to_string(params_.controller_timeout) +
+            " s of the plan (are trajectory_generator and controller running?)");
+    return;
+  }
+  if ((now - state_received_).toSec() > params_.controller_timeout)
+  {
+    abort("controller fault: no ~state from the controller for more than controller_timeout = " +
+          std::to_string(params_.controller_timeout) + " s");
+    return;
+  }
+  const ControllerState& state = *state_;
+  if (state.phase == "reached" && state.goal_reached)
+  {
+    succeed();
+    return;
+  }
+  if (state.phase == "idle")
+  {
+    abort("the controller stopped the task (its trajectory was cancelled or rejected)");
+    return;
+  }
+  if (state.phase == "no_pose")
+  {
+    if (no_pose_since_.isZero())
+      no_pose_since_ = now;
+    else if ((now - no_pose_since_).toSec() > params_.pose_timeout)
+    {
+      abort("pose lost: the controller has had no " + params_.global_frame + " -> " +
+            params_.robot_frame +
+            " pose for more than pose_timeout = " + std::to_string(params_.pose_timeout) + " s");
+      return;
+    }
+  }
+  else
+    no_pose_since_ = ros::Time();
+  geometry_msgs::PoseStamped robot;
+  if (counter_ && robotPose(params_.global_frame, robot))
+  {
+    const std::size_t before = counter_->passed();
+    if (counter_->update(robot.pose.position.x, robot.pose.position.y) != before)
+    {
+      ROS_INFO("move_base: waypoint %zu passed", counter_->passed() - 1);
+      publishCurrentGoal();
+    }
+  }
+  checkObstacles(now);
+}
+
+void MoveBaseNode::onObstacleState(const std_msgs::String& state)
+{
+  const bool turned_blocked = state.data == "blocked" && obstacle_state_ != "blocked";
+  obstacle_state_ = state.data;
+  if (phase_ != Phase::kDriving || !turned_blocked)
+    return;
+  // The controller marks the obstacle on /obstacle_map as it turns blocked: replan around it
+  // once the planner has that map (what prm_planner does for its own goals).
+  ROS_INFO("move_base: blocked by an obstacle: replanning around it");
+  requestReplan("detour around an obstacle", true);
+}
+
+void MoveBaseNode::requestReplan(const std::string& context, bool detour)
+{
+  replan_pending_ = true;
+  replan_context_ = context;
+  replan_next_is_detour_ = detour;
+  replan_map_count_ = obstacle_map_count_;
+  replan_requested_ = ros::Time::now();
+}
+
+void MoveBaseNode::onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
+{
+  ++obstacle_map_count_;
+  obstacle_map_stamp_ = map->header.stamp;
+}
+
+void MoveBaseNode::checkObstacles(const ros::Time& now)
+{
+  if (!budget_)
+    return;
+  budget_->update(obstacle_state_ == "stopped" || obstacle_state_ == "blocked", now.toSec());
+  if (budget_->giveUp(now.toSec()))
+  {
+    geometry_msgs::PoseStamped robot;
+    const bool known = robotPose(params_.global_frame, robot);
+    abort("blocked by an obstacle for more than max_blocked_time = " +
+          std::to_string(params_.max_blocked_time) + " s" +
+          (known ? " near " + formatXY(robot.pose.position.x, robot.pose.position.y) : "") +
+          "; the recovery (obstacles cleared, goal replanned once) did not free the way");
+    return;
+  }
+  if (budget_->recover(now.toSec()))
+  {
+    ROS_WARN("move_base: stopped by obstacles for more than %.1f s: clearing them and replanning",
+             params_.max_blocked_time);
+    clearObstacles();
+    requestReplan("recovery (obstacles cleared) after max_blocked_time", false);
+  }
+}
+
+void MoveBaseNode::succeed()
+{
+  if (counter_)
+    counter_->reachedAll();
+  ROS_INFO("move_base: goal reached");
+  if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
+    move_base_server_.setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
+  if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
+  {
+    FollowWaypointsResult result;
+    result.waypoints_reached = static_cast<std::uint32_t>(goals_.size());
+    result.failed_waypoint = -1;
+    waypoint_server_.setSucceeded(result,
+                                  "all " + std::to_string(goals_.size()) + " waypoints reached");
+  }
+  publishProgress("succeeded", "goal reached");
+  phase_ = Phase::kIdle;
+  kind_ = Kind::kNone;
+}
+
+void MoveBaseNode::abort(const std::string& text, int failed_waypoint)
+{
+  ROS_WARN("move_base: goal aborted: %s", text.c_str());
+  if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
+    move_base_server_.setAborted(move_base_msgs::MoveBaseResult(), text);
+  if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
+  {
+    FollowWaypointsResult result;
+    result.waypoints_reached = counter_ ? static_cast<std::uint32_t>(counter_->passed()) : 0;
+    result.failed_waypoint = failed_waypoint;
+    waypoint_server_.setAborted(result, text);
+  }
+  publishProgress("aborted", text);
+  job_.reset();
+  replan_pending_ = false;
+  phase_ = Phase::kIdle;
+  kind_ = Kind::kNone;
+  // Whatever an earlier goal left driving stops: nothing moves after a rejected goal.
+  stopRobot();
+}
+
+void MoveBaseNode::cancel()
+{
+  ROS_INFO("move_base: goal cancelled: braking to rest");
+  job_.reset();
+  replan_pending_ = false;
+  phase_ = Phase::kBraking;
+  brake_started_ = ros::Time::now();
+  publishProgress("braking", "");
+  stopRobot();
+}
+
+void MoveBaseNode::finishPreempted(const std::string& text)
+{
+  ROS_INFO("move_base: goal preempted: %s", text.c_str());
+  if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
+    move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(), text);
+  if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
+  {
+    FollowWaypointsResult result;
+    result.waypoints_reached = counter_ ? static_cast<std::uint32_t>(counter_->passed()) : 0;
+    result.failed_waypoint = -1;
+    waypoint_server_.setPreempted(result, text);
+  }
+  publishProgress("preempted", text);
+  phase_ = Phase::kIdle;
+  kind_ = Kind::kNone;
+}
+
+void MoveBaseNode::stopRobot()
+{
+  std_srvs::Empty srv;
+  if (ros::service::call(brake_service_, srv))
+  {
+    awaiting_idle_ = true;  // the controller's next "idle" empties /plan
+    return;
+  }
+  // No controller to brake: an empty /plan cancels whatever trajectory is left.
+  ROS_WARN("move_base: %s not available: /plan emptied instead", brake_service_.c_str());
+  awaiting_idle_ = false;
+  nav_msgs::Path empty;
+  empty.header.frame_id = params_.global_frame;
+  empty.header.stamp = ros::Time::now();
+  plan_publisher_.publish(empty);
+  if (phase_ == Phase::kBraking)
+    finishPreempted("cancelled; the controller's brake was not available, /plan emptied");
+}
+
+bool MoveBaseNode::clearObstacles()
+{
+  std_srvs::Empty srv;
+  if (ros::service::call(clear_service_, srv))
+    return true;
+  ROS_WARN("move_base: %s not available: no obstacles cleared", clear_service_.c_str());
+  return false;
+}
+
+bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request& /*request*/,
+                                   std_srvs::Empty::Response& /*response*/)
+{
+  ROS_INFO("move_base: clear_costmaps: clearing the marked obstacles");
+  return clearObstacles();
+}
+
+// --- the periodic part ------------------------------------------------------------------------
+
+void MoveBaseNode::onTimer(const ros::TimerEvent& /*event*/)
+{
+  const ros::Time now = ros::Time::now();
+  if (phase_ == Phase::kPlanning && job_)
+  {
+    if (job_->done)
+    {
+      const std::shared_ptr<PlanJob> job = job_;  // onPlanDone drops job_
+      onPlanDone(*job);
+    }
+    else if ((now - job_started_).toSec() > params_.plan_timeout)
+      abort("no plan: the planner did not answer within plan_timeout = " +
+            std::to_string(params_.plan_timeout) + " s");
+  }
+  else if (phase_ == Phase::kDriving)
+  {
+    if (replan_pending_ && (obstacle_map_count_ != replan_map_count_ ||
+                            (now - replan_requested_).toSec() > kObstacleMapWait))
+    {
+      replan_pending_ = false;
+      startPlanning(counter_ ? counter_->passed() : 0, replan_context_);
+      replan_is_detour_ = replan_next_is_detour_;
+    }
+    else
+      checkDriving();
+  }
+  else if (phase_ == Phase::kBraking && (now - brake_started_).toSec() > params_.brake_timeout)
+  {
+    awaiting_idle_ = false;
+    finishPreempted("cancelled; the controller did not report rest within brake_timeout = " +
+                    std::to_string(params_.brake_timeout) + " s");
+  }
+  if (phase_ != Phase::kIdle)
+  {
+    publishFeedback();
+    publishProgress(phase_ == Phase::kPlanning  ? "planning"
+                    : phase_ == Phase::kDriving ? "driving"
+                                                : "braking",
+                    "");
+  }
+}
+
+bool MoveBaseNode::robotPose(const std::string& frame, geometry_msgs::PoseStamped& pose) const
+{
+  try
+  {
+    const geometry_msgs::TransformStamped transform = tf_buffer_.lookupTransform(
+        frame.empty() ? params_.global_frame : frame, params_.robot_frame, ros::Time(0));
+    pose.header = transform.header;
+    pose.pose.position.x = transform.transform.translation.x;
+    pose.pose.position.y = transform.transform.translation.y;
+    pose.pose.position.z = transform.transform.translation.z;
+    pose.pose.orientation = transform.transform.rotation;
+    return true;
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_WARN_THROTTLE(2.0, "move_base: no pose of %s in '%s': %s", params_.robot_frame.c_str(),
+                      frame.c_str(), error.what());
+    return false;
+  }
+}
+
+void MoveBaseNode::publishFeedback()
+{
+  if (!counter_ || goals_.empty())
+    return;
+  const std::size_t current = counter_->current();
+  // base_position in the frame of the goal driven to, as move_base gives it.
+  geometry_msgs::PoseStamped robot;
+  if (!robotPose(goals_[current].header.frame_id, robot))
+    return;
+  const bool has_progress = state_ && state_->trajectory_stamp >= plan_stamp_ &&
+                            !state_->trajectory_stamp.isZero() && phase_ == Phase::kDriving;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
+  {
+    move_base_msgs::MoveBaseFeedback feedback;
+    feedback.base_position = robot;
+    move_base_server_.publishFeedback(feedback);
+  }
+  if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
+  {
+    FollowWaypointsFeedback feedback;
+    feedback.base_position = robot;
+    feedback.current_waypoint = static_cast<std::uint32_t>(current);
+    feedback.waypoints_reached = static_cast<std::uint32_t>(counter_->passed());
+    feedback.distance_remaining = has_progress ? state_->distance_remaining : nan;
+    feedback.time_remaining = has_progress ? state_->time_remaining : nan;
+    waypoint_server_.publishFeedback(feedback);
+  }
+}
+
+void MoveBaseNode::publishProgress(const std::string& status, const std::string& text)
+{
+  NavigationProgress progress;
+  progress.header.stamp = ros::Time::now();
+  progress.header.frame_id = params_.global_frame;
+  progress.status = status;
+  progress.text = text;
+  progress.waypoint_count = static_cast<std::uint32_t>(goals_.size());
+  if (counter_)
+  {
+    progress.current_waypoint = static_cast<std::uint32_t>(counter_->current());
+    progress.waypoints_reached = static_cast<std::uint32_t>(counter_->passed());
+  }
+  const bool has_progress = state_ && state_->trajectory_stamp >= plan_stamp_ &&
+                            !state_->trajectory_stamp.isZero() && status == "driving";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (status == "succeeded")
+    progress.distance_remaining = progress.time_remaining = 0.0;
+  else
+  {
+    progress.distance_remaining = has_progress ? state_->distance_remaining : nan;
+    progress.time_remaining = has_progress ? state_->time_remaining : nan;
+  }
+  if (std::isfinite(progress.time_remaining))
+    progress.eta = progress.header.stamp + ros::Duration(progress.time_remaining);
+  progress_publisher_.publish(progress);
+}
+
+void MoveBaseNode::publishCurrentGoal()
+{
+  if (!counter_ || goals_global_.empty())
+    return;
+  geometry_msgs::PoseStamped goal = goals_global_[counter_->current()];
+  goal.header.stamp = ros::Time::now();
+  current_goal_publisher_.publish(goal);
+}
+
+}  // namespace diff_drive_nav
