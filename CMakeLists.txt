@@ -434,6 +434,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_move_base_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_move_base_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest_gtest(test_move_base_actions test/move_base_actions.test
+    test/test_move_base_actions.cpp)
+  target_link_libraries(test_move_base_actions ${catkin_LIBRARIES})
+  add_dependencies(test_move_base_actions ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).
