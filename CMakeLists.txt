@@ -39,11 +39,12 @@ catkin_python_setup()
 
 add_message_files(FILES
   ControllerState.msg
+  NavigationProgress.msg
   Trajectory.msg
   WheelCmd.msg
-  # the move_base server (issue 15)
-  NavigationProgress.msg
 )
+# the move_base server (issue 15): NavigationProgress.msg, prm_planner's ~plan_path, the
+# waypoint action
 add_service_files(FILES PlanPath.srv)
 add_action_files(FILES FollowWaypoints.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
@@ -434,6 +435,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_move_base_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_move_base_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/move_base_recovery.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest_gtest(test_move_base_actions test/move_base_actions.test
     test/test_move_base_actions.cpp)
   target_link_libraries(test_move_base_actions ${catkin_LIBRARIES})

@@ -284,6 +284,8 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
 
 void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
 {
+  if (obstacle_layer_)
+    placePendingScan();  // idle too: later scans clear marks of obstacles that have gone
   if (layer_dirty_ && (ros::Time::now() - layer_published_).toSec() >= kLayerPublishPeriod)
     publishObstacleLayer();
   if (!active_)

@@ -25,6 +25,14 @@ constexpr double kMapStampRetry = 0.05;
 /// How long a planning thread waits for the planner's service to appear [s].
 constexpr double kServiceWait = 10.0;
 
+/// "2.5 s"-style seconds for the status texts.
+std::string seconds(double value)
+{
+  std::ostringstream text;
+  text << value << " s";
+  return text.str();
+}
+
 std::string formatXY(double x, double y)
 {
   std::ostringstream text;
@@ -370,14 +378,14 @@ void MoveBaseNode::checkDriving()
   {
     if ((now - plan_stamp_).toSec() > params_.controller_timeout)
       abort("controller fault: no trajectory followed within controller_timeout = " +
-            std::to_string(params_.controller_timeout) +
-            " s of the plan (are trajectory_generator and controller running?)");
+            seconds(params_.controller_timeout) +
+            " of the plan (are trajectory_generator and controller running?)");
     return;
   }
   if ((now - state_received_).toSec() > params_.controller_timeout)
   {
     abort("controller fault: no ~state from the controller for more than controller_timeout = " +
-          std::to_string(params_.controller_timeout) + " s");
+          seconds(params_.controller_timeout));
     return;
   }
   const ControllerState& state = *state_;
@@ -399,7 +407,7 @@ void MoveBaseNode::checkDriving()
     {
       abort("pose lost: the controller has had no " + params_.global_frame + " -> " +
             params_.robot_frame +
-            " pose for more than pose_timeout = " + std::to_string(params_.pose_timeout) + " s");
+            " pose for more than pose_timeout = " + seconds(params_.pose_timeout));
       return;
     }
   }
@@ -455,7 +463,7 @@ void MoveBaseNode::checkObstacles(const ros::Time& now)
     geometry_msgs::PoseStamped robot;
     const bool known = robotPose(params_.global_frame, robot);
     abort("blocked by an obstacle for more than max_blocked_time = " +
-          std::to_string(params_.max_blocked_time) + " s" +
+          seconds(params_.max_blocked_time) +
           (known ? " near " + formatXY(robot.pose.position.x, robot.pose.position.y) : "") +
           "; the recovery (obstacles cleared, goal replanned once) did not free the way");
     return;
@@ -587,7 +595,7 @@ void MoveBaseNode::onTimer(const ros::TimerEvent& /*event*/)
     }
     else if ((now - job_started_).toSec() > params_.plan_timeout)
       abort("no plan: the planner did not answer within plan_timeout = " +
-            std::to_string(params_.plan_timeout) + " s");
+            seconds(params_.plan_timeout));
   }
   else if (phase_ == Phase::kDriving)
   {
@@ -605,7 +613,7 @@ void MoveBaseNode::onTimer(const ros::TimerEvent& /*event*/)
   {
     awaiting_idle_ = false;
     finishPreempted("cancelled; the controller did not report rest within brake_timeout = " +
-                    std::to_string(params_.brake_timeout) + " s");
+                    seconds(params_.brake_timeout));
   }
   if (phase_ != Phase::kIdle)
   {
