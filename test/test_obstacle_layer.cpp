@@ -80,6 +80,53 @@ TEST(ClearSeenThrough, BeamsBesideTheObstacleLeaveIt)
   EXPECT_EQ(markedCells(layer, map), 1u);
 }
 
+TEST(ClearSeenThrough, BeamsGrazingAMarkedWallKeepItsFace)
+{
+  // A marked wall along x = 2.45 m (its face, as markPoints leaves it), seen from (2.1, 1.0):
+  // the beams hit it further and further up at shallower and shallower angles, each crossing
+  // face cells of the others' returns first.
+  const OccupancyGrid map = staticMap();
+  OccupancyGrid layer = map;
+  std::vector<float> ranges;
+  const Pose2D laser{2.1, 1.0, 0.0};
+  const double increment = 0.0175;  // 1 degree, the simulator's
+  for (double angle = -1.3; angle <= 1.3; angle += increment)
+  {
+    const double range = 0.35 / std::cos(angle);
+    ranges.push_back(static_cast<float>(range));
+    markPoints({{laser.x + range * std::cos(angle), laser.y + range * std::sin(angle)}}, layer);
+  }
+  const std::size_t marked = markedCells(layer, map);
+  ASSERT_GT(marked, 20u);
+  EXPECT_EQ(clearSeenThrough(layer, map, laser, -1.3, increment, ranges, 0.05, 6.0, 0.1), 0u);
+  EXPECT_EQ(markedCells(layer, map), marked);
+}
+
+TEST(ClearSeenThrough, NoCellTheBeamCrossesIsSkipped)
+{
+  // Every cell of a region marked; one slanted beam: each cell its centre line crosses (found
+  // by sampling the line every millimetre) is cleared, wherever the line only clips a corner.
+  const OccupancyGrid map = staticMap();
+  OccupancyGrid layer = map;
+  for (int row = 10; row < 60; ++row)
+    for (int col = 10; col < 60; ++col)
+      layer.set({col, row}, kOccupiedCell);
+  const Pose2D laser{0.52, 0.61, 0.0};
+  const double angle = 0.4363, range = 2.0, margin = 0.1;
+  clearSeenThrough(layer, map, laser, angle, 0.1, {static_cast<float>(range)}, 0.05, 6.0, margin);
+  // The cells within margin of the return (a square of 2 cells around its cell) stay.
+  for (double s = 0.0; s <= range - margin - 2.0 * kResolution; s += 0.001)
+  {
+    CellIndex cell;
+    ASSERT_TRUE(
+        layer.worldToCell(laser.x + s * std::cos(angle), laser.y + s * std::sin(angle), cell));
+    EXPECT_EQ(layer.at(cell), map.at(cell))
+        << "cell " << cell.col << ", " << cell.row << " at " << s;
+  }
+  // Cells well off the beam stay marked.
+  EXPECT_EQ(layer.at({55, 15}), kOccupiedCell);
+}
+
 TEST(ClearSeenThrough, RefusesALayerOfAnotherSize)
 {
   OccupancyGrid layer(10, 10, kResolution, {0.0, 0.0, 0.0});

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_set>
+
+#include "diff_drive_nav/core/supercover_line.h"
 
 namespace diff_drive_nav
 {
@@ -21,8 +24,25 @@ std::size_t clearSeenThrough(OccupancyGrid& layer, const OccupancyGrid& static_m
 {
   if (!sameGeometry(layer, static_map))
     throw std::invalid_argument("clearSeenThrough: the layer and the static map differ in size");
-  // Half a cell per step: every cell the beam's centre line crosses is visited.
-  const double step = 0.5 * layer.resolution();
+  // The cells within margin of a return of this scan are kept: a beam that grazes an obstacle
+  // runs along the cells of its face before it hits it, and must not erase them.
+  const int reach = static_cast<int>(std::ceil(margin / layer.resolution()));
+  std::unordered_set<int> kept;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+  {
+    const double range = ranges[i];
+    if (!std::isfinite(range) || range < range_min || range > range_max)
+      continue;
+    const double angle = laser.theta + angle_min + angle_increment * static_cast<double>(i);
+    CellIndex hit;
+    if (!layer.worldToCell(laser.x + range * std::cos(angle), laser.y + range * std::sin(angle),
+                           hit))
+      continue;
+    for (int row = hit.row - reach; row <= hit.row + reach; ++row)
+      for (int col = hit.col - reach; col <= hit.col + reach; ++col)
+        if (layer.contains({col, row}))
+          kept.insert(layer.index({col, row}));
+  }
   std::size_t cleared = 0;
   for (std::size_t i = 0; i < ranges.size(); ++i)
   {
@@ -34,19 +54,24 @@ std::size_t clearSeenThrough(OccupancyGrid& layer, const OccupancyGrid& static_m
     if (free_length <= 0.0)
       continue;
     const double angle = laser.theta + angle_min + angle_increment * static_cast<double>(i);
-    const double dx = std::cos(angle), dy = std::sin(angle);
-    for (double s = 0.0; s <= free_length; s += step)
-    {
-      CellIndex cell;
-      if (!layer.worldToCell(laser.x + s * dx, laser.y + s * dy, cell))
-        break;  // off the grid: the rest of the beam is too
-      const std::int8_t static_value = static_map.at(cell);
-      if (layer.at(cell) != static_value)
-      {
-        layer.set(cell, static_value);
-        ++cleared;
-      }
-    }
+    double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    layer.worldToGrid(laser.x, laser.y, x0, y0);
+    layer.worldToGrid(laser.x + free_length * std::cos(angle),
+                      laser.y + free_length * std::sin(angle), x1, y1);
+    // Every cell the beam touches (a supercover line): none is skipped at a corner.
+    visitSupercoverCells(x0, y0, x1, y1,
+                         [&](const CellIndex& cell)
+                         {
+                           if (!layer.contains(cell) || kept.count(layer.index(cell)) > 0)
+                             return true;
+                           const std::int8_t static_value = static_map.at(cell);
+                           if (layer.at(cell) != static_value)
+                           {
+                             layer.set(cell, static_value);
+                             ++cleared;
+                           }
+                           return true;
+                         });
   }
   return cleared;
 }
