@@ -5,7 +5,9 @@
 //  2. on PRM plans of the default map: the trajectory's total time against the lower bound
 //     path_length / max_linear_speed, with the corner check on the planner's inflated map, and
 //     against the baseline allocation (times proportional to the segment lengths, all scaled by
-//     one factor until every limit holds).
+//     one factor until every limit holds);
+//  3. synthetic PRM-like paths, 4. straight plans against L / v_max + v_max / a_max (both with
+//     knots every kDefaultKnotSpacing along long edges, as the trajectory generator places them).
 // Usage: bench_trajectory [map.yaml] [--csv DIR] [--quick]   (default: the package's
 // maps/default.yaml; --csv: also trajectory_solve.csv and trajectory_totals.csv in DIR, see
 // bench_csv.h; --quick: solve times up to 10^4 waypoints)
@@ -148,7 +150,8 @@ void benchSyntheticPaths(std::ostream& csv)
   for (unsigned seed = 1; seed <= seeds; ++seed)
   {
     const std::vector<Eigen::Vector2d> path = prmLikePath(25, seed);
-    const double duration = fitTimedTrajectory(path, 0.0, limits).duration();
+    const double duration =
+        fitTimedTrajectory(densifyWaypoints(path, kDefaultKnotSpacing), 0.0, limits).duration();
     const double bound = polylineLength(path) / limits.max_linear_speed;
     const double uniform = uniformlyScaledDuration(path, limits);
     ratio_sum += duration / bound;
@@ -159,6 +162,25 @@ void benchSyntheticPaths(std::ostream& csv)
   }
   std::printf("mean over %u paths: T / (L / v_max) = %.2f, T / uniform = %.2f\n", seeds,
               ratio_sum / seeds, uniform_ratio_sum / seeds);
+}
+
+/// Straight plans: the duration against accelerating at a_max to v_max, cruising, braking.
+void benchStraightPlans(std::ostream& csv)
+{
+  const TrajectoryLimits limits;
+  std::printf("\n4. Straight plans (knots every %.2f m)\n", kDefaultKnotSpacing);
+  std::printf("%10s %8s %22s %10s\n", "length[m]", "T [s]", "L/v_max + v_max/a_max", "ratio");
+  for (double length : {1.0, 2.0, 4.0, 7.0, 10.0, 20.0})
+  {
+    const std::vector<Eigen::Vector2d> plan =
+        densifyWaypoints({{0.0, 0.0}, {length, 0.0}}, kDefaultKnotSpacing);
+    const double duration = fitTimedTrajectory(plan, 0.0, limits).duration();
+    const double bound =
+        length / limits.max_linear_speed + limits.max_linear_speed / limits.max_acceleration;
+    writeTotal(csv, "straight", length, bound, duration,
+               uniformlyScaledDuration({{0.0, 0.0}, {length, 0.0}}, limits));
+    std::printf("%10.2f %8.2f %22.2f %10.3f\n", length, duration, bound, duration / bound);
+  }
 }
 
 void benchPlannerPaths(const std::string& map_file, std::ostream& csv)
@@ -196,8 +218,10 @@ void benchPlannerPaths(const std::string& map_file, std::ostream& csv)
     std::vector<Eigen::Vector2d> waypoints;
     for (const Pose2D& pose : plan.waypoints)
       waypoints.emplace_back(pose.x, pose.y);
+    // As the trajectory generator does: knots every kDefaultKnotSpacing along long edges.
     const CollisionFreeFit fit =
-        fitCollisionFreeTrajectory(waypoints, goal.theta, limits, inflated, corner_check);
+        fitCollisionFreeTrajectory(densifyWaypoints(waypoints, kDefaultKnotSpacing), goal.theta,
+                                   limits, inflated, corner_check);
     const double bound = polylineLength(waypoints) / limits.max_linear_speed;
     const double ratio = fit.trajectory.duration() / bound;
     const double uniform = uniformlyScaledDuration(waypoints, limits);
@@ -238,5 +262,6 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "bench_trajectory: planner paths skipped: %s\n", error.what());
   }
   benchSyntheticPaths(totals_csv);
+  benchStraightPlans(totals_csv);
   return 0;
 }

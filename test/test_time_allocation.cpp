@@ -113,6 +113,83 @@ TEST(TimeAllocation, PeakSpeedIsTheExactMaximumOfTheSegment)
   }
 }
 
+// The yaw-rate peak comes from the roots of a quintic, not from samples: it is never below a
+// dense sampling and within that sampling's shortfall of it, also on tight turns.
+TEST(TimeAllocation, PeakYawRateIsTheExactMaximumOfTheSegment)
+{
+  const SplineTrajectory trajectory = fitRestToRestTrajectory(
+      {0.0, 0.7, 1.2, 2.5, 3.1}, {{0, 0}, {1, 0.1}, {1.1, 0.9}, {0.2, 1.3}, {0.3, 0.2}}, 0.0);
+  for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
+  {
+    const double start = trajectory.knotTimes()[i], end = trajectory.knotTimes()[i + 1];
+    double sampled = 0.0;
+    for (double t = start; t <= end; t += 1e-5)
+      sampled = std::max(sampled, std::abs(trajectory.evaluate(t).angular_speed));
+    const double peak = segmentPeaks(trajectory, i).angular_speed;
+    EXPECT_GE(peak, sampled - kRoundOff) << "segment " << i;
+    EXPECT_NEAR(peak, sampled, 1e-6 * std::max(1.0, peak)) << "segment " << i;
+  }
+}
+
+// Cruise: a straight plan with knots every kDefaultKnotSpacing takes at most 5 % more than
+// accelerating at a_max to v_max, cruising and braking (L / v_max + v_max / a_max).
+TEST(TimeAllocation, StraightPlanCruisesAtTheSpeedLimit)
+{
+  TrajectoryLimits limits;  // 0.5 m/s, 2 rad/s, 0.5 m/s^2
+  for (double length : {2.0, 7.0, 20.0})
+  {
+    const std::vector<Eigen::Vector2d> plan = densifyWaypoints(
+        {{1.0, 2.0}, {1.0 + 0.6 * length, 2.0 + 0.8 * length}}, kDefaultKnotSpacing);
+    const SplineTrajectory trajectory = fitTimedTrajectory(plan, 0.0, limits);
+    const double bound =
+        length / limits.max_linear_speed + limits.max_linear_speed / limits.max_acceleration;
+    EXPECT_LE(trajectory.duration(), 1.05 * bound) << length << " m";
+    const MotionPeaks peaks = trajectoryPeaks(trajectory);
+    EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff);
+    EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff);
+    // Half-way it cruises at the limit.
+    EXPECT_NEAR(trajectory.evaluate(0.5 * trajectory.duration()).linear_speed,
+                limits.max_linear_speed, 0.01);
+  }
+}
+
+TEST(TimeAllocation, DensifyCutsLongEdgesOnTheEdgeAndLeavesCornersFree)
+{
+  const std::vector<Eigen::Vector2d> dense =
+      densifyWaypoints({{0.0, 0.0}, {2.2, 0.0}, {2.2, 0.3}, {2.2, 3.3}}, 0.5, 1.0);
+  // First edge: from the start (no corner) to 1 m before the corner: 1.2 m in 3 pieces of
+  // 0.4 m, then the corner. Second edge (0.3 m, corners at both ends): untouched. Third edge:
+  // a point 1 m after the corner, then 2 m to the goal in 4 pieces of 0.5 m.
+  const std::vector<Eigen::Vector2d> expected = {{0.0, 0.0}, {0.4, 0.0}, {0.8, 0.0}, {1.2, 0.0},
+                                                 {2.2, 0.0}, {2.2, 0.3}, {2.2, 1.3}, {2.2, 1.8},
+                                                 {2.2, 2.3}, {2.2, 2.8}, {2.2, 3.3}};
+  ASSERT_EQ(dense.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_NEAR((dense[i] - expected[i]).norm(), 0.0, kRoundOff) << "point " << i;
+  // No corner: every edge is cut all along.
+  EXPECT_EQ(densifyWaypoints({{0.0, 0.0}, {1.2, 0.0}}, 0.5, 1.0).size(), 4u);
+  EXPECT_THROW(densifyWaypoints(dense, 0.0), std::invalid_argument);
+  EXPECT_THROW(densifyWaypoints(dense, 0.5, -1.0), std::invalid_argument);
+}
+
+// A replan from a moving reference: the trajectory starts with the given velocity and still
+// meets every limit exactly.
+TEST(TimeAllocation, StartsWithTheGivenVelocityWithinTheLimits)
+{
+  const TrajectoryLimits limits;
+  const std::vector<Eigen::Vector2d> plan =
+      densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+  const Eigen::Vector2d start_velocity(0.45, 0.1);
+  const SplineTrajectory trajectory = fitTimedTrajectory(plan, 0.0, limits, start_velocity);
+  EXPECT_NEAR((trajectory.evaluate(0.0).velocity - start_velocity).norm(), 0.0, kRoundOff);
+  const MotionPeaks peaks = trajectoryPeaks(trajectory);
+  EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff);
+  EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff);
+  EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff);
+  EXPECT_THROW(fitTimedTrajectory(plan, 0.0, limits, {0.6, 0.0}), std::invalid_argument);
+  EXPECT_THROW(fitTimedTrajectory(plan, 0.0, limits, {std::nan(""), 0.0}), std::invalid_argument);
+}
+
 class RandomPaths : public testing::TestWithParam<unsigned>
 {
 };

@@ -95,12 +95,13 @@ std::vector<Deviation> findDeviations(const SplineTrajectory& trajectory,
 CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& waypoints,
                                             double final_heading, const TrajectoryLimits& limits,
                                             const OccupancyGrid& grid,
-                                            const CornerCheckParams& params)
+                                            const CornerCheckParams& params,
+                                            const Eigen::Vector2d& start_velocity)
 {
   params.validate();
   CollisionFreeFit fit;
   fit.waypoints = waypoints;
-  fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits);
+  fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits, start_velocity);
   fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
   while (!fit.remaining.empty() && fit.rounds < params.max_corner_rounds)
   {
@@ -110,7 +111,7 @@ CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& 
       break;
     fit.inserted_waypoints += inserted;
     ++fit.rounds;
-    fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits);
+    fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits, start_velocity);
     fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
   }
   return fit;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -12,131 +13,231 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Bisection steps for a root of v . a: halves the bracket below 1e-18 of the segment.
-constexpr int kBisectionSteps = 60;
 /// A change of one segment's duration reaches the knot slopes k knots away attenuated by about
 /// (2 - sqrt(3))^k ~ 0.27^k (the decay of the tridiagonal system's inverse), below 1e-6 at
 /// k = 12: farther segments keep their measured peaks while stretching. The final check over
 /// every segment does not rely on this.
 constexpr std::size_t kInfluenceRadius = 12;
-/// Golden-section steps refining a yaw-rate peak: shrink the bracket by 0.618^30 ~ 5e-7.
-constexpr int kGoldenSectionSteps = 30;
+/// Segments on either side of an offending one that are slowed down with it.
+constexpr std::size_t kStretchRadius = 1;
+/// Iterations of the safeguarded Newton search for one root (bisection halves the bracket at
+/// least every other step, so this is more than double precision needs).
+constexpr int kMaxRootIterations = 100;
+/// A root's bracket is refined down to this fraction of the segment's duration: the peak of a
+/// smooth function found that close to its extremum is exact to ~1e-18 of its curvature.
+constexpr double kRootTolerance = 1e-9;
+/// Bisection steps of cubicTime(): 2^-20 of the bracket.
+constexpr int kCubicTimeSteps = 20;
 
-/// A cubic c3 s^3 + c2 s^2 + c1 s + c0.
-struct Cubic
+/// A polynomial of degree <= 5 in local time: c[k] is the coefficient of s^k.
+struct Polynomial
 {
-  double c3 = 0.0, c2 = 0.0, c1 = 0.0, c0 = 0.0;
-  double operator()(double s) const { return ((c3 * s + c2) * s + c1) * s + c0; }
+  std::array<double, 6> c{};
+  int degree = 0;
+
+  double operator()(double s) const
+  {
+    double value = 0.0;
+    for (int k = degree; k >= 0; --k)
+      value = value * s + c[static_cast<std::size_t>(k)];
+    return value;
+  }
+  Polynomial derivative() const
+  {
+    Polynomial d;
+    d.degree = std::max(0, degree - 1);
+    for (int k = 1; k <= degree; ++k)
+      d.c[static_cast<std::size_t>(k - 1)] = k * c[static_cast<std::size_t>(k)];
+    return d;
+  }
 };
 
-/// v . a of a segment, the derivative of |v|^2 / 2: per axis
-/// (3 a s^2 + 2 b s + c)(6 a s + 2 b) = 18 a^2 s^3 + 18 a b s^2 + (4 b^2 + 6 a c) s + 2 b c.
-Cubic speedSquaredSlope(const CubicSegment& x, const CubicSegment& y)
+/// Points of an interval, at most degree + 2 of them: the roots found plus the ends.
+struct Roots
 {
-  Cubic g;
-  g.c3 = 18.0 * (x.a * x.a + y.a * y.a);
-  g.c2 = 18.0 * (x.a * x.b + y.a * y.b);
-  g.c1 = 4.0 * (x.b * x.b + y.b * y.b) + 6.0 * (x.a * x.c + y.a * y.c);
-  g.c0 = 2.0 * (x.b * x.c + y.b * y.c);
-  return g;
-}
+  std::array<double, 8> s{};
+  std::size_t count = 0;
+  void push(double value) { s[count++] = value; }
+};
 
-/// Real roots of q2 s^2 + q1 s + q0 (the numerically stable form, also for tiny q2).
-std::vector<double> quadraticRoots(double q2, double q1, double q0)
+/// The root of p in [low, high], where p(low) and p(high) have opposite signs: Newton steps,
+/// replaced by bisection whenever they leave the bracket.
+double bracketedRoot(const Polynomial& p, const Polynomial& slope, double low, double high,
+                     double tolerance)
 {
-  if (q2 == 0.0)
-    return q1 != 0.0 ? std::vector<double>{-q0 / q1} : std::vector<double>{};
-  const double discriminant = q1 * q1 - 4.0 * q2 * q0;
-  if (discriminant < 0.0)
-    return {};
-  const double q = -0.5 * (q1 + std::copysign(std::sqrt(discriminant), q1));
-  std::vector<double> roots = {q / q2};
-  if (q != 0.0)
-    roots.push_back(q0 / q);
-  return roots;
-}
-
-/// The root of g in [low, high], where g changes sign, by bisection.
-double bisectRoot(const Cubic& g, double low, double high)
-{
-  const bool rising = g(low) < 0.0;
-  for (int step = 0; step < kBisectionSteps; ++step)
+  const bool rising = p(low) < 0.0;
+  double x = 0.5 * (low + high);
+  for (int iteration = 0; iteration < kMaxRootIterations; ++iteration)
   {
-    const double middle = 0.5 * (low + high);
-    if ((g(middle) < 0.0) == rising)
-      low = middle;
+    const double value = p(x);
+    if (value == 0.0)
+      return x;
+    if ((value < 0.0) == rising)
+      low = x;
     else
-      high = middle;
+      high = x;
+    const double derivative = slope(x);
+    double next = derivative != 0.0 ? x - value / derivative : low - 1.0;
+    if (!(next > low && next < high))
+      next = 0.5 * (low + high);
+    // A Newton step this small leaves an error of about its square; a bisection step this
+    // small leaves at most its length.
+    if (std::abs(next - x) <= tolerance || high - low <= tolerance)
+      return next;
+    x = next;
   }
-  return 0.5 * (low + high);
+  return x;
 }
 
-/// Exact peak speed of a segment: the roots of g' cut [0, h] into pieces where g = v . a is
-/// monotonic, so each piece holds at most one sign change of g, i.e. one extremum of |v|.
-double peakSpeed(const CubicSegment& x, const CubicSegment& y, double duration)
+/// Every point of (low, high) where p changes sign, in increasing order. The roots of p' (found
+/// the same way, down to a quadratic) cut the interval into pieces where p is monotonic, so
+/// each piece holds at most one sign change; the search is exact up to rounding.
+void signChanges(const Polynomial& p, double low, double high, Roots& roots, double tolerance)
 {
-  auto speed = [&](double s) { return std::hypot(x.firstDerivative(s), y.firstDerivative(s)); };
-  const Cubic g = speedSquaredSlope(x, y);
-  std::vector<double> cuts = {0.0, duration};
-  for (double root : quadraticRoots(3.0 * g.c3, 2.0 * g.c2, g.c1))
-    if (root > 0.0 && root < duration)
-      cuts.push_back(root);
-  std::sort(cuts.begin(), cuts.end());
-  double peak = std::max(speed(0.0), speed(duration));
-  for (std::size_t k = 0; k + 1 < cuts.size(); ++k)
-    if ((g(cuts[k]) < 0.0) != (g(cuts[k + 1]) < 0.0))
-      peak = std::max(peak, speed(bisectRoot(g, cuts[k], cuts[k + 1])));
-  return peak;
+  int degree = p.degree;
+  while (degree > 0 && p.c[static_cast<std::size_t>(degree)] == 0.0)
+    --degree;
+  if (degree == 0)
+    return;
+  Polynomial q = p;
+  q.degree = degree;
+  Roots cuts;
+  cuts.push(low);
+  if (degree >= 2)
+    signChanges(q.derivative(), low, high, cuts, tolerance);
+  cuts.push(high);
+  const Polynomial slope = q.derivative();
+  for (std::size_t k = 0; k + 1 < cuts.count; ++k)
+  {
+    const double a = cuts.s[k], b = cuts.s[k + 1];
+    const double pa = q(a), pb = q(b);
+    if (pa == 0.0 && k > 0)
+      roots.push(a);
+    else if ((pa < 0.0) != (pb < 0.0) && pb != 0.0)
+      roots.push(bracketedRoot(q, slope, a, b, tolerance));
+  }
 }
 
-/// Largest |omega_r| on [low, high] around a sampled local maximum, by golden-section search
-/// (|omega_r| is unimodal there unless the samples missed a feature narrower than their step).
-double refineYawRatePeak(const SplineTrajectory& trajectory, std::size_t i, double low, double high)
+double cross(double ax, double ay, double bx, double by)
 {
+  return ax * by - ay * bx;
+}
+
+/// |v|^2 of a segment, a quartic: per axis (3 a s^2 + 2 b s + c)^2.
+Polynomial speedSquared(const CubicSegment& x, const CubicSegment& y)
+{
+  Polynomial d;
+  d.degree = 4;
+  d.c[4] = 9.0 * (x.a * x.a + y.a * y.a);
+  d.c[3] = 12.0 * (x.a * x.b + y.a * y.b);
+  d.c[2] = 4.0 * (x.b * x.b + y.b * y.b) + 6.0 * (x.a * x.c + y.a * y.c);
+  d.c[1] = 4.0 * (x.b * x.c + y.b * y.c);
+  d.c[0] = x.c * x.c + y.c * y.c;
+  return d;
+}
+
+/// Exact peak speed of a segment: |v|^2 peaks at an end or where its derivative changes sign.
+/// Exact peak and lowest speed of a segment: |v|^2 has its extrema at the ends or where its
+/// derivative changes sign.
+void speedRange(const Polynomial& speed_squared, double duration, double& peak, double& lowest)
+{
+  double high = std::max(speed_squared(0.0), speed_squared(duration));
+  double low = std::min(speed_squared(0.0), speed_squared(duration));
+  Roots roots;
+  signChanges(speed_squared.derivative(), 0.0, duration, roots, kRootTolerance * duration);
+  for (std::size_t k = 0; k < roots.count; ++k)
+  {
+    high = std::max(high, speed_squared(roots.s[k]));
+    low = std::min(low, speed_squared(roots.s[k]));
+  }
+  peak = std::sqrt(std::max(0.0, high));
+  lowest = std::sqrt(std::max(0.0, low));
+}
+
+/// Exact peak |omega_r| of a segment. omega_r = N / D with N = cross(v, a), a quadratic
+/// (-6 cross(A, B) s^2 + 6 cross(C, A) s + 2 cross(C, B) for the coefficient vectors A, B, C of
+/// s^3, s^2, s), and D = |v|^2, a quartic; between the ends it peaks where
+/// (N / D)' = (N' D - N D') / D^2 changes sign, i.e. at a sign change of a quintic. Where the
+/// speed is below kRestSpeed the value comes from evaluateInSegment (the limit at rest).
+double peakYawRate(const SplineTrajectory& trajectory, std::size_t i, const Polynomial& d,
+                   double duration)
+{
+  const CubicSegment& x = trajectory.x().segments()[i];
+  const CubicSegment& y = trajectory.y().segments()[i];
+  Polynomial n;
+  n.degree = 2;
+  n.c[2] = -6.0 * cross(x.a, y.a, x.b, y.b);
+  n.c[1] = 6.0 * cross(x.c, y.c, x.a, y.a);
+  n.c[0] = 2.0 * cross(x.c, y.c, x.b, y.b);
+  const Polynomial dn = n.derivative(), dd = d.derivative();
+  Polynomial numerator;  // N' D - N D'
+  numerator.degree = 5;
+  for (int j = 0; j <= dn.degree; ++j)
+    for (int k = 0; k <= d.degree; ++k)
+      numerator.c[static_cast<std::size_t>(j + k)] +=
+          dn.c[static_cast<std::size_t>(j)] * d.c[static_cast<std::size_t>(k)];
+  for (int j = 0; j <= n.degree; ++j)
+    for (int k = 0; k <= dd.degree; ++k)
+      numerator.c[static_cast<std::size_t>(j + k)] -=
+          n.c[static_cast<std::size_t>(j)] * dd.c[static_cast<std::size_t>(k)];
+
   auto yaw_rate = [&](double s)
-  { return std::abs(trajectory.evaluateInSegment(i, s).angular_speed); };
-  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
-  double left = high - ratio * (high - low), right = low + ratio * (high - low);
-  double left_value = yaw_rate(left), right_value = yaw_rate(right);
-  for (int step = 0; step < kGoldenSectionSteps; ++step)
   {
-    if (left_value > right_value)
-    {
-      high = right;
-      right = left, right_value = left_value;
-      left = high - ratio * (high - low), left_value = yaw_rate(left);
-    }
-    else
-    {
-      low = left;
-      left = right, left_value = right_value;
-      right = low + ratio * (high - low), right_value = yaw_rate(right);
-    }
-  }
-  return std::max(left_value, right_value);
+    const double speed_squared = d(s);
+    if (speed_squared >= kRestSpeed * kRestSpeed)
+      return std::abs(n(s) / speed_squared);
+    return std::abs(trajectory.evaluateInSegment(i, s).angular_speed);
+  };
+  double peak = std::max(yaw_rate(0.0), yaw_rate(duration));
+  Roots roots;
+  signChanges(numerator, 0.0, duration, roots, kRootTolerance * duration);
+  for (std::size_t k = 0; k < roots.count; ++k)
+    peak = std::max(peak, yaw_rate(roots.s[k]));
+  return peak;
 }
 
-/// Peak |omega_r| of a segment: kYawRateSamples samples, each local maximum among them refined.
-double peakYawRate(const SplineTrajectory& trajectory, std::size_t i, double duration)
+/// Shortest time over a straight piece of length [m] from speed u0 to u1 [m/s] with |dv/dt| <=
+/// acceleration and speed <= cap (accelerate, cruise, brake); the end speeds are reachable
+/// from each other (the profile's passes make them so).
+double profileTime(double length, double u0, double u1, double acceleration, double cap)
 {
-  const double step = duration / static_cast<double>(kYawRateSamples - 1);
-  std::array<double, kYawRateSamples> samples;
-  for (std::size_t k = 0; k < kYawRateSamples; ++k)
-    samples[k] =
-        std::abs(trajectory.evaluateInSegment(i, step * static_cast<double>(k)).angular_speed);
-  double peak = *std::max_element(samples.begin(), samples.end());
-  for (std::size_t k = 0; k < kYawRateSamples; ++k)
-  {
-    const bool above_previous = k == 0 || samples[k] >= samples[k - 1];
-    const bool above_next = k + 1 == kYawRateSamples || samples[k] >= samples[k + 1];
-    if (above_previous && above_next)
-    {
-      const double low = step * static_cast<double>(k == 0 ? 0 : k - 1);
-      const double high = std::min(duration, step * static_cast<double>(k + 1));
-      peak = std::max(peak, refineYawRatePeak(trajectory, i, low, high));
-    }
-  }
-  return peak;
+  const double peak =
+      std::min(cap, std::sqrt(std::max(0.0, acceleration * length + 0.5 * (u0 * u0 + u1 * u1))));
+  const double ramps = (2.0 * peak * peak - u0 * u0 - u1 * u1) / (2.0 * acceleration);
+  const double cruise = std::max(0.0, length - ramps) / peak;
+  return (std::max(0.0, peak - u0) + std::max(0.0, peak - u1)) / acceleration + cruise;
+}
+/// The peaks of segment i, except that the yaw rate is only bounded, by
+/// max |a| / min |v| >= |cross(v, a)| / |v|^2, when that bound is at most yaw_rate_limit [rad/s]
+/// (the exact search is then not needed to know that the limit holds).
+MotionPeaks peaksWithin(const SplineTrajectory& trajectory, std::size_t i, double yaw_rate_limit)
+{
+  const CubicSegment& x = trajectory.x().segments()[i];
+  const CubicSegment& y = trajectory.y().segments()[i];
+  const double duration = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
+  const Polynomial speed_squared = speedSquared(x, y);
+  MotionPeaks peaks;
+  double lowest_speed = 0.0;
+  speedRange(speed_squared, duration, peaks.linear_speed, lowest_speed);
+  peaks.acceleration =
+      std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
+               std::hypot(x.secondDerivative(duration), y.secondDerivative(duration)));
+  if (std::isfinite(yaw_rate_limit) && lowest_speed >= kRestSpeed &&
+      peaks.acceleration <= yaw_rate_limit * lowest_speed)
+    peaks.angular_speed = peaks.acceleration / lowest_speed;
+  else
+    peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, duration);
+  return peaks;
+}
+
+/// requiredStretch() over every segment, with peaksWithin().
+double trajectoryStretch(const SplineTrajectory& trajectory, const TrajectoryLimits& limits)
+{
+  double stretch = 0.0;
+  for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
+    stretch = std::max(
+        stretch, requiredStretch(peaksWithin(trajectory, i, limits.max_angular_speed), limits));
+  return stretch;
 }
 
 /// Marks the segments whose peaks a change of segment i's duration can move noticeably.
@@ -148,54 +249,148 @@ void markNeighbourhood(std::size_t i, std::vector<bool>& changed)
             changed.begin() + static_cast<std::ptrdiff_t>(last) + 1, true);
 }
 
+/// The spline through the waypoints with these segment durations, starting with start_velocity
+/// and ending at rest.
 SplineTrajectory fitWithDurations(const std::vector<Eigen::Vector2d>& waypoints,
-                                  const std::vector<double>& durations, double final_heading)
+                                  const std::vector<double>& durations, double final_heading,
+                                  const Eigen::Vector2d& start_velocity)
 {
   std::vector<double> knot_times(durations.size() + 1, 0.0);
   for (std::size_t i = 0; i < durations.size(); ++i)
     knot_times[i + 1] = knot_times[i] + durations[i];
-  return fitRestToRestTrajectory(knot_times, waypoints, final_heading);
+  std::vector<double> xs(waypoints.size()), ys(waypoints.size());
+  for (std::size_t i = 0; i < waypoints.size(); ++i)
+  {
+    xs[i] = waypoints[i].x();
+    ys[i] = waypoints[i].y();
+  }
+  return SplineTrajectory(fitClampedCubicSpline(knot_times, xs, start_velocity.x(), 0.0),
+                          fitClampedCubicSpline(knot_times, ys, start_velocity.y(), 0.0),
+                          final_heading);
 }
 
-/// Step 3 of the method: stretches the segments that break a limit, from the lower bounds.
+/// Shortest duration [s] of one cubic (a Hermite segment along a straight piece of length [m]
+/// from speed u0 to u1 [m/s]) whose speed stays below cap, by bisection: a single cubic cannot
+/// accelerate, cruise and brake, so on a long piece between slow corners this bounds the time,
+/// not profileTime. (Its accelerations are left to the stretching: the spline chooses its own
+/// knot slopes, and with the profile's as hard end conditions a short ramp would look
+/// infeasible.)
+double cubicTime(double length, double u0, double u1, double cap)
+{
+  auto feasible = [&](double h)
+  {
+    // Speed in normalised time tau: u0 + B tau + A tau^2 with the mean speed m = length / h.
+    const double m = length / h;
+    const double a = 3.0 * (u0 + u1) - 6.0 * m, b = 6.0 * m - 4.0 * u0 - 2.0 * u1;
+    double peak = std::max(u0, u1);
+    if (a < 0.0 && -b / (2.0 * a) > 0.0 && -b / (2.0 * a) < 1.0)
+      peak = std::max(peak, u0 - b * b / (4.0 * a));
+    return peak <= cap;
+  };
+  double low = length / cap, high = 2.0 * low;
+  for (int k = 0; k < 60 && !feasible(high); ++k)
+    low = high, high *= 2.0;
+  for (int k = 0; k < kCubicTimeSteps; ++k)
+  {
+    const double middle = 0.5 * (low + high);
+    (feasible(middle) ? high : low) = middle;
+  }
+  return high;
+}
+
+/// Step 1 of the method: the durations of a speed profile along the polyline (see the header).
+std::vector<double> profileDurations(const std::vector<Eigen::Vector2d>& waypoints,
+                                     double start_speed, const TrajectoryLimits& limits)
+{
+  const std::size_t n = waypoints.size() - 1;
+  std::vector<double> lengths(n);
+  for (std::size_t i = 0; i < n; ++i)
+    lengths[i] = (waypoints[i + 1] - waypoints[i]).norm();
+  const double cap = kProfileSpeedFraction * limits.max_linear_speed;
+  const double acceleration = kProfileAccelerationFraction * limits.max_acceleration;
+  std::vector<double> speeds(n + 1, cap);
+  speeds[0] = std::min(start_speed, limits.max_linear_speed);
+  speeds[n] = 0.0;
+  for (std::size_t i = 1; i < n; ++i)
+  {
+    // The spline rounds the corner over about the shorter neighbouring edge: curvature
+    // ~ 2 sin(turn / 2) / length, and v^2 kappa <= a_max, v kappa <= omega_max there.
+    const Eigen::Vector2d in = (waypoints[i] - waypoints[i - 1]) / lengths[i - 1];
+    const Eigen::Vector2d out = (waypoints[i + 1] - waypoints[i]) / lengths[i];
+    const double half_turn_sine = 0.5 * (out - in).norm();
+    const double curvature = 2.0 * half_turn_sine / std::min(lengths[i - 1], lengths[i]);
+    if (curvature > 0.0)
+      speeds[i] = std::min(
+          {speeds[i], limits.max_angular_speed / curvature, std::sqrt(acceleration / curvature)});
+  }
+  for (std::size_t i = 0; i < n; ++i)  // forward: accelerate at most `acceleration`
+    speeds[i + 1] =
+        std::min(speeds[i + 1], std::sqrt(speeds[i] * speeds[i] + 2.0 * acceleration * lengths[i]));
+  for (std::size_t i = n - 1; i >= 1; --i)  // backward: brake at most `acceleration`
+    speeds[i] = std::min(
+        speeds[i], std::sqrt(speeds[i + 1] * speeds[i + 1] + 2.0 * acceleration * lengths[i]));
+  std::vector<double> durations(n);
+  for (std::size_t i = 0; i < n; ++i)
+    durations[i] = std::max({lengths[i] / limits.max_linear_speed,
+                             profileTime(lengths[i], speeds[i], speeds[i + 1], acceleration, cap),
+                             cubicTime(lengths[i], speeds[i], speeds[i + 1], cap)});
+  return durations;
+}
+
+/// Step 2 of the method: stretches the segments that break a limit.
 SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
                                   std::vector<double> durations, double final_heading,
+                                  const Eigen::Vector2d& start_velocity,
                                   const TrajectoryLimits& limits)
 {
-  SplineTrajectory trajectory = fitWithDurations(waypoints, durations, final_heading);
+  SplineTrajectory trajectory =
+      fitWithDurations(waypoints, durations, final_heading, start_velocity);
   std::vector<MotionPeaks> peaks(durations.size());
   std::vector<bool> changed(durations.size(), true);  // peaks to (re)measure
+  std::vector<std::size_t> stretched;
   for (std::size_t round = 0; round < kMaxStretchRounds; ++round)
   {
-    std::vector<std::size_t> stretched;
+    stretched.clear();
     for (std::size_t i = 0; i < durations.size(); ++i)
     {
       if (changed[i])
-        peaks[i] = segmentPeaks(trajectory, i);
-      const double stretch = requiredStretch(peaks[i], limits);
-      if (stretch > 1.0 + kStretchTolerance)
-      {
-        durations[i] *= std::sqrt(stretch);  // damped step, see the header
+        peaks[i] = peaksWithin(trajectory, i, limits.max_angular_speed);
+      if (requiredStretch(peaks[i], limits) > 1.0 + kStretchTolerance)
         stretched.push_back(i);
-      }
     }
     if (stretched.empty())
       break;
-    std::fill(changed.begin(), changed.end(), false);
+    // Each offending segment is slowed down by its ratio and its neighbours by the square root
+    // of it: scaled (nearly) together, the segments around it keep the shape of the curve
+    // there, as a uniform scaling would, so the ratio is about what they need, while slowing
+    // the neighbours less keeps a ramp's overshoot from spreading.
+    std::vector<double> factors(durations.size(), 1.0);
     for (std::size_t i : stretched)
-      markNeighbourhood(i, changed);
-    trajectory = fitWithDurations(waypoints, durations, final_heading);
+    {
+      const double stretch = requiredStretch(peaks[i], limits);
+      const std::size_t first = i > kStretchRadius ? i - kStretchRadius : 0;
+      const std::size_t last = std::min(durations.size() - 1, i + kStretchRadius);
+      for (std::size_t j = first; j <= last; ++j)
+        factors[j] = std::max(factors[j], j == i ? stretch : std::sqrt(stretch));
+    }
+    for (std::size_t i = 0; i < durations.size(); ++i)
+      durations[i] *= factors[i];
+    std::fill(changed.begin(), changed.end(), false);
+    for (std::size_t i = 0; i < durations.size(); ++i)
+      if (factors[i] > 1.0)
+        markNeighbourhood(i, changed);
+    trajectory = fitWithDurations(waypoints, durations, final_heading, start_velocity);
   }
   return trajectory;
 }
 
-/// Step 4 of the method: the same rest-to-rest spline slowed down uniformly until every limit
+/// Step 3 of the method: the same rest-to-rest spline slowed down uniformly until every limit
 /// holds (unchanged when they already do).
 SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory,
                                 const std::vector<Eigen::Vector2d>& waypoints,
                                 const TrajectoryLimits& limits)
 {
-  const double stretch = requiredStretch(trajectoryPeaks(trajectory), limits);
+  const double stretch = trajectoryStretch(trajectory, limits);
   if (stretch <= 1.0)
     return trajectory;
   std::vector<double> knot_times = trajectory.knotTimes();
@@ -221,16 +416,7 @@ double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits)
 
 MotionPeaks segmentPeaks(const SplineTrajectory& trajectory, std::size_t i)
 {
-  const CubicSegment& x = trajectory.x().segments()[i];
-  const CubicSegment& y = trajectory.y().segments()[i];
-  const double duration = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
-  MotionPeaks peaks;
-  peaks.linear_speed = peakSpeed(x, y, duration);
-  peaks.acceleration =
-      std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
-               std::hypot(x.secondDerivative(duration), y.secondDerivative(duration)));
-  peaks.angular_speed = peakYawRate(trajectory, i, duration);
-  return peaks;
+  return peaksWithin(trajectory, i, std::numeric_limits<double>::infinity());
 }
 
 MotionPeaks trajectoryPeaks(const SplineTrajectory& trajectory)
@@ -261,20 +447,79 @@ void requireUsableWaypoints(const std::vector<Eigen::Vector2d>& waypoints)
   }
 }
 
+std::vector<Eigen::Vector2d> densifyWaypoints(const std::vector<Eigen::Vector2d>& waypoints,
+                                              double max_spacing, double corner_length)
+{
+  requirePositive("max_spacing", max_spacing);
+  requireNonNegative("corner_length", corner_length);
+  std::vector<Eigen::Vector2d> dense;
+  if (waypoints.empty())
+    return dense;
+  dense.reserve(waypoints.size());
+  dense.push_back(waypoints.front());
+  const std::size_t last = waypoints.size() - 1;
+  for (std::size_t i = 1; i <= last; ++i)
+  {
+    const Eigen::Vector2d from = waypoints[i - 1], edge = waypoints[i] - from;
+    const double length = edge.norm();
+    // Free of knots near an inner waypoint: the spline rounds the corner over this stretch.
+    const double begin = i - 1 == 0 ? 0.0 : corner_length;
+    const double end = i == last ? length : length - corner_length;
+    if (end - begin > max_spacing * 1e-9 && length > 0.0)
+    {
+      const auto pieces =
+          static_cast<std::size_t>(std::max(1.0, std::ceil((end - begin) / max_spacing - 1e-9)));
+      for (std::size_t k = begin > 0.0 ? 0 : 1; k <= pieces; ++k)
+      {
+        const double along =
+            begin + (end - begin) * static_cast<double>(k) / static_cast<double>(pieces);
+        if (along < length * (1.0 - 1e-12))
+          dense.push_back(from + (along / length) * edge);
+      }
+    }
+    dense.push_back(waypoints[i]);
+  }
+  return dense;
+}
+
 SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoints,
-                                    double final_heading, const TrajectoryLimits& limits)
+                                    double final_heading, const TrajectoryLimits& limits,
+                                    const Eigen::Vector2d& start_velocity)
 {
   requireUsableWaypoints(waypoints);
   limits.validate();
+  if (!start_velocity.allFinite())
+    throw std::invalid_argument("start_velocity is not finite");
+  if (start_velocity.norm() > limits.max_linear_speed * (1.0 + kStartSpeedTolerance))
+    throw std::invalid_argument(
+        "start_velocity: |v| = " + std::to_string(start_velocity.norm()) +
+        " m/s is above max_linear_speed = " + std::to_string(limits.max_linear_speed) + " m/s");
+  const bool from_rest = start_velocity.squaredNorm() == 0.0;
+  const std::vector<double> durations = profileDurations(waypoints, start_velocity.norm(), limits);
+  if (!from_rest)
+  {
+    // A start slope fixed in m/s does not scale with the times: the local stretching aims at
+    // limits tightened by its tolerance, and its result is kept only when it meets the limits
+    // exactly, else the trajectory starts at rest.
+    TrajectoryLimits strict = limits;
+    strict.max_linear_speed /= 1.0 + kStretchTolerance;
+    strict.max_angular_speed /= 1.0 + kStretchTolerance;
+    strict.max_acceleration /= (1.0 + kStretchTolerance) * (1.0 + kStretchTolerance);
+    const SplineTrajectory moving =
+        stretchedLocally(waypoints, durations, final_heading, start_velocity, strict);
+    if (trajectoryStretch(moving, limits) <= 1.0)
+      return moving;
+    return fitTimedTrajectory(waypoints, final_heading, limits, Eigen::Vector2d::Zero());
+  }
+  const SplineTrajectory stretched =
+      stretchedLocally(waypoints, durations, final_heading, start_velocity, limits);
+  const SplineTrajectory profiled = scaledToLimits(stretched, waypoints, limits);
   std::vector<double> lower_bounds(waypoints.size() - 1);
   for (std::size_t i = 0; i < lower_bounds.size(); ++i)
     lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
-
-  const SplineTrajectory stretched = scaledToLimits(
-      stretchedLocally(waypoints, lower_bounds, final_heading, limits), waypoints, limits);
-  const SplineTrajectory uniform =
-      scaledToLimits(fitWithDurations(waypoints, lower_bounds, final_heading), waypoints, limits);
-  return stretched.duration() <= uniform.duration() ? stretched : uniform;
+  const SplineTrajectory uniform = scaledToLimits(
+      fitWithDurations(waypoints, lower_bounds, final_heading, start_velocity), waypoints, limits);
+  return profiled.duration() <= uniform.duration() ? profiled : uniform;
 }
 
 }  // namespace diff_drive_nav

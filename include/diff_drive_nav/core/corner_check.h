@@ -69,10 +69,12 @@ struct CollisionFreeFit
 
 /// Timed trajectory through the waypoints (fitTimedTrajectory) that stays in the free space
 /// of grid wherever the waypoints' straight edges do (the method in the file comment).
+/// \param start_velocity  As for fitTimedTrajectory: 0 from rest, else a replan from a moving
+///                        reference [m/s]
 /// \throws std::invalid_argument on unusable waypoints or invalid limits or parameters
-CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& waypoints,
-                                            double final_heading, const TrajectoryLimits& limits,
-                                            const OccupancyGrid& grid,
-                                            const CornerCheckParams& params);
+CollisionFreeFit fitCollisionFreeTrajectory(
+    const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
+    const TrajectoryLimits& limits, const OccupancyGrid& grid, const CornerCheckParams& params,
+    const Eigen::Vector2d& start_velocity = Eigen::Vector2d::Zero());
 
 }  // namespace diff_drive_nav

@@ -1,32 +1,43 @@
 /// \file
-/// Time allocation: the knot times of the rest-to-rest spline through a plan's waypoints, chosen
-/// so that the spline's actual speed, yaw rate and acceleration stay within the robot's limits
-/// (SPEC §3 only bounds each segment's average speed, which a cubic overshoots between knots).
+/// Time allocation: the knot times of the spline through a plan's waypoints, chosen so that the
+/// spline's actual speed, yaw rate and acceleration stay within the robot's limits (SPEC §3 only
+/// bounds each segment's average speed, which a cubic overshoots between knots), and so that it
+/// cruises at max_linear_speed wherever the limits allow.
 ///
 /// Method:
-///  1. Start every segment at its lower bound h_i = |P_{i+1} - P_i| / max_linear_speed (no
-///     segment can be faster on average than the peak speed allows).
-///  2. Fit the spline and measure each segment's peaks: the speed exactly (|v|^2 is a quartic
-///     in local time; its maxima are at the ends or at the sign changes of v . a, found by
-///     bisection between the roots of that cubic's derivative), the acceleration exactly (a is
-///     affine in local time, so |a| peaks at an end), the yaw rate on kYawRateSamples samples with
-///     each local maximum among them refined by golden-section search.
-///  3. Stretch every segment that breaks a limit and go to 2, until every segment is within
-///     1 + kStretchTolerance of its limits or after kMaxStretchRounds rounds. The stretch a
-///     segment needs is its worst ratio, requiredStretch() (speed and yaw rate scale as 1 / h,
-///     acceleration as 1 / h^2); it gets the square root of that, because through the C2
-///     coupling a segment often breaks a limit because of its neighbours and the full ratio
-///     overshoots (on random 25-point walks the total time came out ~20 % longer). Only the
-///     segments near a stretched one are re-measured: the coupling decays by ~0.27 per knot.
-///  4. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest
+///  1. A speed profile along the polyline gives the first durations: the speed at each inner
+///     waypoint is capped where the spline has to turn (it rounds a corner of turn angle phi
+///     over about the shorter neighbouring edge l: curvature 2 sin(phi / 2) / l, and there
+///     v kappa <= max_angular_speed, v^2 kappa <= max_acceleration), a forward and a backward
+///     pass limit the speed changes to kProfileAccelerationFraction of max_acceleration, and each
+///     segment gets the shortest time of accelerating, cruising at kProfileSpeedFraction of
+///     max_linear_speed and braking between its end speeds (never less than its length over
+///     max_linear_speed). With waypoints every densifyWaypoints() spacing along long edges, a
+///     straight plan of length L so takes about L / v_max + v_max / a_max.
+///  2. Fit the spline and measure each segment's exact peaks (segmentPeaks): the speed (|v|^2 is
+///     a quartic in local time: its maxima are at the ends or at the sign changes of its
+///     derivative), the acceleration (affine in local time, so |a| peaks at an end) and the yaw
+///     rate (omega_r = cross(v, a) / |v|^2, a quadratic over a quartic: its extrema are at the
+///     ends or at the sign changes of a quintic). Each sign change is isolated by the roots of the
+///     polynomial's derivatives, found the same way down to a quadratic, and refined by
+///     safeguarded Newton steps: no sampling, so no peak is missed. Stretch every segment that
+///     breaks a limit and repeat, until every segment is within 1 + kStretchTolerance of its
+///     limits or after kMaxStretchRounds rounds. The stretch a segment needs is its worst ratio,
+///     requiredStretch() (speed and yaw rate scale as 1 / h, acceleration as 1 / h^2); it gets
+///     the square root of that, because through the C2 coupling a segment often breaks a limit
+///     because of its neighbours and the full ratio overshoots. Only the segments near a
+///     stretched one are re-measured: the coupling decays by ~0.27 per knot.
+///  3. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest
 ///     spline through uniformly scaled times is the same curve slowed down uniformly (the
-///     clamped spline is unique), so this last step enforces the speed and acceleration limits
-///     exactly and the yaw rate limit at its refined peaks, whatever the stretching left behind.
-///  5. Step 4 alone applied to the lower bounds (times proportional to the segment lengths,
+///     clamped spline is unique), so this last step enforces every limit exactly, whatever the
+///     stretching left behind.
+///  4. Step 3 alone applied to the lower bounds (times proportional to the segment lengths,
 ///     slowed down uniformly) is the simplest allocation that meets the limits; it is computed
-///     too and the shorter of the two returned. Local stretching usually wins by 10-50 % (only
-///     segments that break a limit are slowed), but not on every path.
-/// Both candidates meet the limits, so the result does.
+///     too and the shorter of the two returned.
+/// A trajectory that starts moving (start_velocity, a replan from the reference's current
+/// state) cannot be slowed down uniformly (its start slope is fixed in m/s): the result of step
+/// 2 is returned when its exact peaks meet every limit, else the rest-to-rest trajectory.
+/// Every step is O(n) in the number of waypoints, so the result meets the limits.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,13 +67,27 @@ struct MotionPeaks
   double acceleration = 0.0;   ///< Peak |(x_ddot, y_ddot)| [m/s^2]
 };
 
-/// Yaw-rate samples per segment (both ends included) in the peak search, before refinement.
+/// Yaw-rate samples per segment of the former sampled peak search (kept for callers; the peak
+/// search is exact now and does not sample).
 constexpr std::size_t kYawRateSamples = 33;
+/// Fractions of max_linear_speed and max_acceleration the speed profile of step 1 plans with:
+/// the spline through the profile's knot times overshoots it slightly, which stretching would
+/// otherwise have to take back.
+constexpr double kProfileSpeedFraction = 1.0;
+constexpr double kProfileAccelerationFraction = 0.9;
+/// A start_velocity up to this fraction above max_linear_speed is accepted (the rounding of a
+/// reference evaluated at its peak speed).
+constexpr double kStartSpeedTolerance = 1e-6;
+/// Default spacing of the waypoints densifyWaypoints() adds along long edges [m]: a few knots
+/// per acceleration ramp at the default limits, so the spline can follow the speed profile.
+constexpr double kDefaultKnotSpacing = 0.25;
+/// Default knot-free length next to a corner for densifyWaypoints() [m].
+constexpr double kDefaultCornerLength = 1.0;
 /// A segment whose worst limit ratio is at most 1 + kStretchTolerance counts as within limits
 /// while stretching (step 3); the final scaling (step 4) removes the rest exactly.
 constexpr double kStretchTolerance = 0.01;
 /// Stretch rounds before the final uniform scaling.
-constexpr std::size_t kMaxStretchRounds = 50;
+constexpr std::size_t kMaxStretchRounds = 20;
 /// Consecutive waypoints closer than this [m] are rejected: a zero-length segment has no
 /// direction and would need zero time.
 constexpr double kMinWaypointSpacing = 1e-6;
@@ -82,12 +107,30 @@ double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits)
 /// finite, or two consecutive ones are closer than kMinWaypointSpacing.
 void requireUsableWaypoints(const std::vector<Eigen::Vector2d>& waypoints);
 
-/// The rest-to-rest trajectory through the waypoints with the knot times of the method above.
-/// \param waypoints      The plan's points, the first the robot's position [m]
-/// \param final_heading  The goal's yaw [rad]
-/// \param limits         Speed, yaw rate and acceleration limits (validated)
-/// \throws std::invalid_argument on unusable waypoints or invalid limits
-SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoints,
-                                    double final_heading, const TrajectoryLimits& limits);
+/// The waypoints with extra points on the straight edges (which the planner checked): every
+/// stretch of an edge farther than corner_length from an inner waypoint is cut into equal
+/// pieces no longer than max_spacing, with a point at each end of the stretch. Extra knots along
+/// a long edge let the spline accelerate, hold max_linear_speed and brake; none near a corner,
+/// where the spline needs room to turn within the yaw-rate and acceleration limits (knots there
+/// would pull it onto the sharp corner of the polyline).
+/// \param max_spacing    Longest piece of the cut stretches [m], > 0
+/// \param corner_length  Knot-free length next to an inner waypoint [m], >= 0
+/// \throws std::invalid_argument when max_spacing or corner_length breaks its rule
+std::vector<Eigen::Vector2d> densifyWaypoints(const std::vector<Eigen::Vector2d>& waypoints,
+                                              double max_spacing,
+                                              double corner_length = kDefaultCornerLength);
+
+/// The trajectory through the waypoints with the knot times of the method above, ending at rest.
+/// \param waypoints       The plan's points, the first the reference's position [m]
+/// \param final_heading   The goal's yaw [rad]
+/// \param limits          Speed, yaw rate and acceleration limits (validated)
+/// \param start_velocity  Velocity at the first waypoint [m/s] (0: from rest; else a replan
+///                        from a moving reference, |start_velocity| <= max_linear_speed)
+/// \throws std::invalid_argument on unusable waypoints, invalid limits or a start velocity that
+///         is not finite or above max_linear_speed
+SplineTrajectory fitTimedTrajectory(
+    const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
+    const TrajectoryLimits& limits,
+    const Eigen::Vector2d& start_velocity = Eigen::Vector2d::Zero());
 
 }  // namespace diff_drive_nav
