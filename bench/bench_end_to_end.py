@@ -2,14 +2,19 @@
 """End-to-end benchmark: the whole simulated system on the three map_server maps.
 
     bench/bench_end_to_end.py --benchmark-dir DIR [--csv OUT_DIR] [--quick]
+        [--real-time-factor F ...] [--maps NAME ...]
 
-For each map it starts launch/sim.launch (use_sim_time, real_time_factor 2) with a ROS master
+For each map (the three map_server maps and the package's default map) and each
+real_time_factor (default 2) it starts launch/sim.launch (use_sim_time) with a ROS master
 of its own on a free port, so it never meets another roscore on the machine, then sends a
 fixed list of goals on /move_base_simple/goal through diff_drive_nav.mission (the module the
 demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
-goal (simulated), final errors and collisions. Rows go to OUT_DIR/end_to_end.csv. Measures;
-asserts nothing. --quick sends only each map's first goal. Needs the workspace's setup.bash
-sourced (scripts/bench does it).
+goal (simulated), final errors, collisions, the peak |dv/dt| of the true speed (over 0.25 s of
+simulated time) and the largest distance of the true pose from the trajectory. A goal written
+[x1, y1, yaw1, x2, y2, yaw2] is a preemption: the first is sent, and once the robot is under
+way the second replaces it (the row is the second's). Rows go to OUT_DIR/end_to_end.csv.
+Measures; asserts nothing. --quick sends only each map's first goal. Needs the workspace's
+setup.bash sourced (scripts/bench does it).
 """
 import argparse
 import csv
@@ -32,9 +37,18 @@ SCENARIOS = [
     ("nav2_depot", "nav2_depot/depot.yaml", [20.0, 8.5, 0.0],
      [[12.0, 1.1, 3.1416], [6.8, 14.4, 1.5708], [1.1, 1.1, 3.1416], [29.3, 1.1, 0.0],
       [29.3, 14.4, 1.5708], [20.0, 8.5, 0.0]]),
+    # The package's map (a path without a directory: under the package's maps/): the goals of
+    # test/end_to_end_default.test, then two preemptions: a new goal ahead while under way
+    # (handed over from the moving reference) and one behind (the robot has to brake).
+    ("default", "default.yaml", [1.0, 1.0, 0.0],
+     [[0.5, 1.6, 3.1416], [8.5, 2.5, 0.0], [3.0, 6.5, 1.5708], [1.0, 1.0, 0.0],
+      [8.5, 2.5, 0.0, 8.5, 4.0, 1.5708], [3.0, 6.5, 1.5708, 1.0, 1.0, 0.0]]),
 ]
 COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", "bound",
-           "time_to_goal", "position_error", "heading_error", "collisions", "reason"]
+           "time_to_goal", "position_error", "heading_error", "collisions", "reason",
+           "real_time_factor", "preempted", "peak_acceleration", "trail_deviation"]
+# Speed at which the robot counts as under way before a preempting goal is sent [m/s].
+UNDER_WAY_SPEED = 0.3
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
 MISSION_TIMEOUT = 900.0
 SHUTDOWN_TIMEOUT = 20.0
@@ -48,13 +62,13 @@ def free_port():
         return probe.getsockname()[1]
 
 
-def run_map(name, map_file, start, goals, out_dir):
+def run_map(name, map_file, start, goals, out_dir, real_time_factor=2.0):
     """Starts the simulation for one map, runs its mission in a child process, stops both."""
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
     port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
     launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                "launch", "sim.launch")
-    arguments = [f"map:={map_file}", "use_sim_time:=true", "real_time_factor:=2.0",
+    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
                  f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
     log = open(os.path.join(out_dir, f"end_to_end_{name}.log"), "w")
     launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
@@ -66,7 +80,8 @@ def run_map(name, map_file, start, goals, out_dir):
             print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
             return
         mission = [sys.executable, os.path.abspath(__file__), "--mission",
-                   json.dumps({"map": name, "goals": goals}), "--csv", out_dir]
+                   json.dumps({"map": name, "goals": goals, "real_time_factor": real_time_factor}),
+                   "--csv", out_dir]
         subprocess.run(mission, env=env, timeout=MISSION_TIMEOUT, check=False)
     except subprocess.TimeoutExpired:
         print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
@@ -122,12 +137,21 @@ def mission(spec, out_dir):
             print(f"{spec['map']}: the system did not come up", flush=True)
             return
         for index, goal in enumerate(spec["goals"]):
+            preempted = len(goal) == 6
+            if preempted:
+                runner.send_goal(*goal[:3])
+                if not runner.wait_until_moving(UNDER_WAY_SPEED, 60.0):
+                    print(f"{spec['map']}: not under way to {goal[:3]}", flush=True)
+                goal = goal[3:]
             result = runner.go_to(*goal)
-            print(f"{spec['map']}: {result.summary()}", flush=True)
+            print(f"{spec['map']}: {result.summary()}, peak |dv/dt| "
+                  f"{result.max_acceleration:.2f} m/s^2", flush=True)
             writer.writerow([spec["map"], index] + list(goal) + [
                 result.planned, result.reached, result.plan_length,
                 result.plan_length / speed, result.time_to_goal, result.position_error,
-                result.heading_error, runner.collisions, result.reason])
+                result.heading_error, runner.collisions, result.reason,
+                spec.get("real_time_factor", 2.0), preempted, result.max_acceleration,
+                result.max_trail_deviation])
             stream.flush()
 
 
@@ -136,6 +160,8 @@ def main():
     parser.add_argument("--benchmark-dir")
     parser.add_argument("--csv", default=".")
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--real-time-factor", type=float, nargs="+", default=[2.0])
+    parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
     parser.add_argument("--mission", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.mission:
@@ -143,11 +169,20 @@ def main():
         return
     if not args.benchmark_dir:
         parser.error("--benchmark-dir is required")
-    for name, map_path, start, goals in SCENARIOS:
-        begin = time.monotonic()
-        run_map(name, os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path), start,
-                goals[:1] if args.quick else goals, args.csv)
-        print(f"{name}: {time.monotonic() - begin:.0f} s wall", flush=True)
+    package_maps = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "maps")
+    for factor in args.real_time_factor:
+        for name, map_path, start, goals in SCENARIOS:
+            if args.maps and name not in args.maps:
+                continue
+            begin = time.monotonic()
+            if os.path.dirname(map_path):
+                map_file = os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path)
+            else:
+                map_file = os.path.join(package_maps, map_path)
+            run_map(name, map_file, start, goals[:1] if args.quick else goals, args.csv, factor)
+            print(f"{name} at real_time_factor {factor:g}: {time.monotonic() - begin:.0f} s wall",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,11 @@ max_acceleration: 0.5        # peak |acceleration| of the reference [m/s^2]
 max_corner_rounds: 10        # corner check: refit rounds at most
 min_split_length: 0.02       # corner check: an edge shorter than this is not split again [m]
 path_sample_period: 0.05     # time between the poses of ~path [s]
+knot_spacing: 0.25           # knots at most this far apart along a plan's long edges, so the
+                             # spline can accelerate, cruise at max_linear_speed and brake [m]
+corner_length: 1.0           # no extra knot this near a corner: room for the spline to turn [m]
+handover_lead: 0.1           # a plan while moving starts from the reference's state this long
+                             # after it arrives (position, velocity: no braking) [s]
 transform_timeout: 0.2       # wait for the transform of a plan not in map_frame [s]
 map_frame: map               # frame of /trajectory and of the corner check
 inflated_map_topic: /prm_planner/inflated_map   # the planner's inflated map (robot as a point)

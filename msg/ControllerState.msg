@@ -22,3 +22,10 @@ float64 reference_omega       # omega_r [rad/s]
 float64 v                     # [m/s]
 float64 omega                 # [rad/s]
 bool goal_reached             # the task's goal is reached within the tolerances
+# The trajectory being tracked (phases turn_to_start and tracking; else zero): its start_time
+# as received on /trajectory, and the time along it of the reference robot. start_time +
+# trajectory_clock falls behind the stamp by the turn in place before the start, a late
+# reception and the obstacle check's slow-downs; trajectory_generator hands a new plan over
+# from the reference's state at this clock.
+time trajectory_start
+float64 trajectory_clock      # [s]

@@ -367,6 +367,57 @@ TEST(Tracking, TurnsInPlaceFirstAndShiftsTheClockByTheTurn)
   EXPECT_LT(std::abs(angleDifference(run.poses[first_tracking].theta, 0.0)), params.yaw_tolerance);
 }
 
+/// The rest of another reference from `offset` on: what the trajectory generator fits from the
+/// reference's state at a hand-over time (here exactly the same motion, marked by a y offset
+/// of kMark so the test can tell which trajectory the reference comes from).
+class ContinuedReference : public ReferenceTrajectory
+{
+public:
+  static constexpr double kMark = 1e-9;
+  ContinuedReference(std::shared_ptr<const ReferenceTrajectory> base, double offset)
+      : base_(std::move(base)), offset_(offset)
+  {
+  }
+  double duration() const override { return base_->duration() - offset_; }
+  ReferenceState at(double t) const override
+  {
+    ReferenceState state = base_->at(offset_ + t);
+    state.pose.y += kMark;
+    return state;
+  }
+
+private:
+  std::shared_ptr<const ReferenceTrajectory> base_;
+  double offset_;
+};
+
+TEST(Tracking, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutAJump)
+{
+  ControllerParams params;
+  MotionController controller(params);
+  auto line = std::make_shared<StraightReference>(4.0, 16.0);
+  controller.setTrajectory(line, 0.0, 0.0);
+  Pose2D pose{0.0, 0.0, 0.0};
+  const double handover = 4.1;  // the new trajectory arrives at 4.0 and starts at 4.1
+  double previous_x = 0.0;
+  for (int cycle = 0; cycle < 400; ++cycle)
+  {
+    const double time = cycle * kControlPeriod;
+    if (cycle == 200)
+      controller.setTrajectory(std::make_shared<ContinuedReference>(line, handover), handover, 0.0);
+    const ControllerOutput output = controller.update(pose, time);
+    ASSERT_EQ(output.phase, ControlPhase::kTracking) << "cycle " << cycle;
+    const bool on_new = output.reference.pose.y > 0.5 * ContinuedReference::kMark;
+    EXPECT_EQ(on_new, time >= handover - 1e-9) << "cycle " << cycle << ", t = " << time;
+    // The reference moves on continuously: it is the old line's state at every cycle.
+    EXPECT_NEAR(output.reference.pose.x, line->at(time).pose.x, 1e-9) << "cycle " << cycle;
+    if (cycle > 0)
+      EXPECT_LE(output.reference.pose.x - previous_x, 0.5 * kControlPeriod) << "cycle " << cycle;
+    previous_x = output.reference.pose.x;
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+}
+
 TEST(Tracking, HandsOverToPointToPointAtTheEndAndSettlesAtTheFinalHeading)
 {
   ControllerParams params;

@@ -232,11 +232,15 @@ TEST_F(Generator, CornerCheckKeepsTheTrajectoryInTheInflatedMap)
   map_publisher.publish(map);
   const OccupancyGrid grid = fromMsg(map);
   // The map and the plan travel on different connections: retry until the node has the map.
+  // The node adds knots along the long edges (densifyWaypoints, config defaults); the corner
+  // check adds more.
+  const std::size_t densified =
+      densifyWaypoints(kLPlan, kDefaultKnotSpacing, kDefaultCornerLength).size();
   bool checked = false;
   for (int attempt = 0; attempt < kMapAttempts && !checked; ++attempt)
   {
     ASSERT_TRUE(send(makePlan(kLPlan, M_PI / 2.0)));
-    checked = trajectories.back().knot_times.size() > kLPlan.size();
+    checked = trajectories.back().knot_times.size() > densified;
   }
   ASSERT_TRUE(checked) << "no waypoint inserted at the corner";
   const SplineTrajectory trajectory = fromMsg(trajectories.back());

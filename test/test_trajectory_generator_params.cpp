@@ -35,6 +35,15 @@ TEST(TrajectoryGeneratorParams, RejectsEachBadParameterByName)
   params.path_sample_period = -0.05;
   expectRejected(params, "path_sample_period");
   params = TrajectoryGeneratorParams();
+  params.knot_spacing = 0.0;
+  expectRejected(params, "knot_spacing");
+  params = TrajectoryGeneratorParams();
+  params.corner_length = -0.1;
+  expectRejected(params, "corner_length");
+  params = TrajectoryGeneratorParams();
+  params.handover_lead = 0.0;
+  expectRejected(params, "handover_lead");
+  params = TrajectoryGeneratorParams();
   params.transform_timeout = -1.0;
   expectRejected(params, "transform_timeout");
   params = TrajectoryGeneratorParams();

@@ -129,6 +129,7 @@ void MotionController::setWaypoints(const std::vector<Pose2D>& waypoints)
   waypoints_ = waypoints;
   waypoint_index_ = 0;
   trajectory_.reset();
+  pending_.reset();
   active_law_ =
       params_.mode == ControlMode::kLyapunov ? ControlMode::kLyapunov : ControlMode::kPointToPoint;
   phase_ = ControlPhase::kApproach;
@@ -144,6 +145,14 @@ void MotionController::setTrajectory(std::shared_ptr<const ReferenceTrajectory> 
     stop();
     return;
   }
+  if (phase_ == ControlPhase::kTracking && trajectory_ && has_last_time_ && start_time > last_time_)
+  {
+    pending_ = std::move(trajectory);
+    pending_start_ = start_time;
+    pending_heading_ = final_heading;
+    return;
+  }
+  pending_.reset();
   trajectory_ = std::move(trajectory);
   trajectory_start_ = start_time;
   final_heading_ = final_heading;
@@ -162,6 +171,7 @@ void MotionController::stop()
 {
   phase_ = ControlPhase::kIdle;
   trajectory_.reset();
+  pending_.reset();
   waypoints_.clear();
   goal_reached_ = false;
 }
@@ -327,6 +337,22 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time)
   last_time_ = time;
   has_last_time_ = true;
   cycle_dt_ = dt;
+
+  if (pending_ && (time >= pending_start_ || phase_ != ControlPhase::kTracking))
+  {
+    // The hand-over: the new trajectory starts where the reference is now, moving as it moves.
+    // (When the old one ended first, the new one starts as any other.)
+    const bool handover = phase_ == ControlPhase::kTracking;
+    const double rate = clock_rate_;
+    std::shared_ptr<const ReferenceTrajectory> next = std::move(pending_);
+    pending_.reset();
+    setTrajectory(std::move(next), pending_start_, pending_heading_);
+    if (handover)
+    {
+      trajectory_clock_started_ = true;  // no turn in place: the heading is the reference's
+      clock_rate_ = rate;                // an obstacle slow-down in force carries over
+    }
+  }
 
   ControllerOutput output;
   Twist2D requested;

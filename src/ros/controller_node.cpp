@@ -448,6 +448,11 @@ void ControllerNode::publishState(const ControllerOutput& output, const std::str
   state.v = output.command.v;
   state.omega = output.command.omega;
   state.goal_reached = output.goal_reached;
+  if (controller_.trackedTrajectory() && controller_.trajectoryStart() >= 0.0)
+  {
+    state.trajectory_start.fromSec(controller_.trajectoryStart());
+    state.trajectory_clock = controller_.trajectoryClock();
+  }
   state_publisher_.publish(state);
 }
 

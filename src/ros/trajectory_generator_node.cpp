@@ -21,6 +21,16 @@ namespace
 /// A goal orientation whose quaternion is shorter than this has no yaw (e.g. all zeros): the
 /// trajectory's own arriving heading is used instead.
 constexpr double kMinQuaternionNorm = 1e-6;
+/// Hand-over (onPlan): the controller's ~state must be this recent [s] and name the
+/// trajectory in force by its start time within kSameStartTime [s]; the reference must move
+/// at least kMinHandoverSpeed [m/s] (else the plan starts from rest as any other); the plan's
+/// first point must be within kMaxHandoverGap [m] of the hand-over point (the planner planned
+/// from about there); plan points nearer than kMinHandoverSpacing [m] to it are dropped.
+constexpr double kMaxStateAge = 0.5;
+constexpr double kSameStartTime = 1e-6;
+constexpr double kMinHandoverSpeed = 0.01;
+constexpr double kMaxHandoverGap = 0.5;
+constexpr double kMinHandoverSpacing = 0.05;
 
 std::string describe(const TrajectoryGeneratorParams& params)
 {
@@ -31,6 +41,8 @@ std::string describe(const TrajectoryGeneratorParams& params)
        << " m/s^2, max_corner_rounds=" << params.corner_check.max_corner_rounds
        << ", min_split_length=" << params.corner_check.min_split_length
        << " m, path_sample_period=" << params.path_sample_period
+       << " s, knot_spacing=" << params.knot_spacing << " m, corner_length=" << params.corner_length
+       << " m, handover_lead=" << params.handover_lead
        << " s, transform_timeout=" << params.transform_timeout
        << " s, map_frame=" << params.map_frame
        << ", inflated_map_topic=" << params.inflated_map_topic;
@@ -78,6 +90,9 @@ void TrajectoryGeneratorParams::validate() const
   limits.validate();
   corner_check.validate();
   requirePositive("path_sample_period", path_sample_period);
+  requirePositive("knot_spacing", knot_spacing);
+  requireNonNegative("corner_length", corner_length);
+  requirePositive("handover_lead", handover_lead);
   requireNonNegative("transform_timeout", transform_timeout);
   if (map_frame.empty())
     throw std::invalid_argument("map_frame = '': must name a frame");
@@ -99,6 +114,9 @@ TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& n
   private_nh.param("min_split_length", params.corner_check.min_split_length,
                    params.corner_check.min_split_length);
   private_nh.param("path_sample_period", params.path_sample_period, params.path_sample_period);
+  private_nh.param("knot_spacing", params.knot_spacing, params.knot_spacing);
+  private_nh.param("corner_length", params.corner_length, params.corner_length);
+  private_nh.param("handover_lead", params.handover_lead, params.handover_lead);
   private_nh.param("transform_timeout", params.transform_timeout, params.transform_timeout);
   private_nh.param("map_frame", params.map_frame, params.map_frame);
   private_nh.param("inflated_map_topic", params.inflated_map_topic, params.inflated_map_topic);
@@ -116,6 +134,32 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   map_subscriber_ =
       nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);
   plan_subscriber_ = nh.subscribe("plan", 1, &TrajectoryGeneratorNode::onPlan, this);
+  state_subscriber_ =
+      nh.subscribe("controller/state", 1, &TrajectoryGeneratorNode::onControllerState, this);
+}
+
+void TrajectoryGeneratorNode::onControllerState(const ControllerState& state)
+{
+  controller_state_ = state;
+}
+
+bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& time,
+                                            TrajectoryPoint& point) const
+{
+  if (last_trajectory_.empty() || !controller_state_)
+    return false;
+  const ControllerState& state = *controller_state_;
+  // The controller must be tracking this very trajectory, and have said so recently.
+  if (state.phase != "tracking" ||
+      std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
+      (now - state.header.stamp).toSec() > kMaxStateAge)
+    return false;
+  time = now + ros::Duration(params_.handover_lead);
+  const double clock = state.trajectory_clock + (time - state.header.stamp).toSec();
+  if (clock <= 0.0 || clock >= last_trajectory_.duration())
+    return false;
+  point = last_trajectory_.evaluate(clock);
+  return point.linear_speed >= kMinHandoverSpeed;
 }
 
 void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
@@ -140,31 +184,78 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
 
 void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
 {
-  const ros::Time start_time = std::max(ros::Time::now(), plan.header.stamp);
+  const ros::Time now = ros::Time::now();
+  ros::Time start_time = std::max(now, plan.header.stamp);
   if (plan.poses.empty())
   {
     ROS_INFO("trajectory_generator: empty plan: trajectory cancelled");
-    publish(SplineTrajectory(), start_time);
+    publish(SplineTrajectory(), start_time, now);
     return;
   }
   try
   {
     double final_heading = 0.0;
-    const std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
-    const SplineTrajectory trajectory = generate(waypoints, final_heading);
+    std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
+    // A plan while the robot moves: start from the reference's state at the hand-over time, so
+    // position and velocity stay continuous (no braking to rest). The planner planned from
+    // about there; its first point gives way to the reference's.
+    ros::Time handover_time;
+    TrajectoryPoint handover;
+    SplineTrajectory trajectory;
+    bool handed_over = false;
+    if (handoverState(now, handover_time, handover) &&
+        (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
+    {
+      std::size_t first = 1;  // drop plan points the hand-over point has already passed
+      while (first + 1 < waypoints.size() &&
+             (waypoints[first] - handover.position).norm() < kMinHandoverSpacing)
+        ++first;
+      const Eigen::Vector2d ahead = waypoints[first] - handover.position;
+      // A plan that turns back would make the spline loop out ahead of the robot, off the
+      // plan: the robot brakes instead (the plan from rest, below).
+      if (ahead.norm() >= kMinWaypointSpacing && ahead.dot(handover.velocity) > 0.0)
+      {
+        std::vector<Eigen::Vector2d> from_handover = {handover.position};
+        from_handover.insert(from_handover.end(),
+                             waypoints.begin() + static_cast<std::ptrdiff_t>(first),
+                             waypoints.end());
+        const double speed = handover.velocity.norm();
+        const Eigen::Vector2d start_velocity =
+            handover.velocity * std::min(1.0, params_.limits.max_linear_speed / speed);
+        bool clean = true;
+        trajectory =
+            generate(densifyWaypoints(from_handover, params_.knot_spacing, params_.corner_length),
+                     final_heading, start_velocity, &clean);
+        handed_over = clean && trajectory.evaluate(0.0).linear_speed >= kMinHandoverSpeed;
+        if (handed_over)
+        {
+          waypoints = from_handover;
+          start_time = handover_time;
+        }
+        else
+          ROS_WARN(
+              "trajectory_generator: no trajectory from the moving reference stays in free "
+              "space within the limits: the robot brakes and starts the plan from rest");
+      }
+    }
+    if (!handed_over)
+      trajectory =
+          generate(densifyWaypoints(waypoints, params_.knot_spacing, params_.corner_length),
+                   final_heading, Eigen::Vector2d::Zero(), nullptr);
     const MotionPeaks peaks = trajectoryPeaks(trajectory);
     ROS_INFO(
         "trajectory_generator: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
-        "%.3f rad/s, %.3f m/s^2",
+        "%.3f rad/s, %.3f m/s^2%s",
         waypoints.size(), trajectory.segmentCount(), trajectory.duration(), peaks.linear_speed,
-        peaks.angular_speed, peaks.acceleration);
-    publish(trajectory, start_time);
+        peaks.angular_speed, peaks.acceleration,
+        handed_over ? ", handed over from the moving reference" : "");
+    publish(trajectory, start_time, now);
   }
   catch (const std::exception& error)  // whatever the plan holds, the node keeps running
   {
     ROS_ERROR("trajectory_generator: plan rejected, previous trajectory cancelled: %s",
               error.what());
-    publish(SplineTrajectory(), start_time);
+    publish(SplineTrajectory(), start_time, now);
   }
 }
 
@@ -207,7 +298,9 @@ std::vector<Eigen::Vector2d> TrajectoryGeneratorNode::waypointsInMapFrame(
 }
 
 SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vector2d>& waypoints,
-                                                   double final_heading)
+                                                   double final_heading,
+                                                   const Eigen::Vector2d& start_velocity,
+                                                   bool* clean)
 {
   const bool has_goal_yaw = std::isfinite(final_heading);
   const double heading = has_goal_yaw ? final_heading : 0.0;
@@ -220,16 +313,18 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
           "check",
           params_.inflated_map_topic.c_str());
     warned_without_map_ = true;
-    trajectory = fitTimedTrajectory(waypoints, heading, params_.limits);
+    trajectory = fitTimedTrajectory(waypoints, heading, params_.limits, start_velocity);
   }
   else
   {
-    const CollisionFreeFit fit = fitCollisionFreeTrajectory(waypoints, heading, params_.limits,
-                                                            *inflated_map_, params_.corner_check);
+    const CollisionFreeFit fit = fitCollisionFreeTrajectory(
+        waypoints, heading, params_.limits, *inflated_map_, params_.corner_check, start_velocity);
     if (fit.inserted_waypoints > 0)
       ROS_INFO("trajectory_generator: corner check inserted %zu waypoints in %d rounds",
                fit.inserted_waypoints, fit.rounds);
-    if (!fit.remaining.empty())
+    if (clean)
+      *clean = fit.remaining.empty();
+    if (!fit.remaining.empty() && !clean)
       ROS_WARN(
           "trajectory_generator: trajectory still leaves free space in %zu segments (first "
           "at (%.2f, %.2f)) after the corner check; published anyway, it stays within one "
@@ -244,11 +339,32 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
 }
 
 void TrajectoryGeneratorNode::publish(const SplineTrajectory& trajectory,
-                                      const ros::Time& start_time)
+                                      const ros::Time& start_time, const ros::Time& from)
 {
   trajectory_publisher_.publish(toMsg(trajectory, params_.map_frame, start_time));
-  path_publisher_.publish(
-      sampledPath(trajectory, params_.map_frame, start_time, params_.path_sample_period));
+  nav_msgs::Path path =
+      sampledPath(trajectory, params_.map_frame, start_time, params_.path_sample_period);
+  if (!trajectory.empty() && !last_trajectory_.empty() && start_time > from && controller_state_)
+  {
+    // The stretch of the trajectory in force the robot still drives before the hand-over.
+    const ControllerState& state = *controller_state_;
+    const double clock = state.trajectory_clock + (from - state.header.stamp).toSec();
+    const double lead = (start_time - from).toSec();
+    std::vector<geometry_msgs::PoseStamped> before;
+    for (double t = 0.0; t < lead; t += params_.path_sample_period)
+    {
+      geometry_msgs::PoseStamped pose;
+      pose.header.frame_id = params_.map_frame;
+      pose.header.stamp = from + ros::Duration(t);
+      pose.pose = toPoseMsg(last_trajectory_.evaluate(clock + t).pose());
+      before.push_back(pose);
+    }
+    path.poses.insert(path.poses.begin(), before.begin(), before.end());
+    path.header.stamp = from;
+  }
+  path_publisher_.publish(path);
+  last_trajectory_ = trajectory;
+  last_start_ = start_time;
 }
 
 }  // namespace diff_drive_nav

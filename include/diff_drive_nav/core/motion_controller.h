@@ -139,6 +139,10 @@ public:
   /// Tracks a trajectory (tracking mode), then settles at its end with the point-to-point law.
   /// Its clock starts at start_time, or at the first update() after this call when that is
   /// later; a turn in place before the start delays it by the time the turn takes.
+  /// A hand-over: while another trajectory is being tracked (phase tracking), the new one waits
+  /// until start_time and then takes over with its clock at time - start_time, without a turn
+  /// in place: the generator fitted it from the reference's state at start_time on the old one,
+  /// so the reference moves on continuously.
   /// \param start_time     Absolute time of the trajectory's t = 0 [s]
   /// \param final_heading  Heading to settle at the end [rad]
   void setTrajectory(std::shared_ptr<const ReferenceTrajectory> trajectory, double start_time,
@@ -159,6 +163,8 @@ public:
   const ReferenceTrajectory* trackedTrajectory() const;
   /// The trajectory clock of the last update [s] (time along the trajectory, not wall time).
   double trajectoryClock() const { return trajectory_clock_; }
+  /// The start_time of the trajectory being tracked [s] (as given to setTrajectory()).
+  double trajectoryStart() const { return trajectory_start_; }
 
   /// Forgets the last command, so the acceleration limit ramps up from rest (after the node had
   /// to send zero, e.g. for a stale pose).
@@ -198,6 +204,10 @@ private:
   bool direction_chosen_ = false;
 
   std::shared_ptr<const ReferenceTrajectory> trajectory_;
+  /// A hand-over waiting for its start time (see setTrajectory()).
+  std::shared_ptr<const ReferenceTrajectory> pending_;
+  double pending_start_ = 0.0;
+  double pending_heading_ = 0.0;
   double trajectory_start_ = 0.0;
   double final_heading_ = 0.0;
   double clock_shift_ = 0.0;  ///< [s] added to the start: late reception plus the initial turn
