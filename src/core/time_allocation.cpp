@@ -207,27 +207,81 @@ double profileTime(double length, double u0, double u1, double acceleration, dou
   const double cruise = std::max(0.0, length - ramps) / peak;
   return (std::max(0.0, peak - u0) + std::max(0.0, peak - u1)) / acceleration + cruise;
 }
-/// The peaks of segment i, except that the yaw rate is only bounded, by
-/// max |a| / min |v| >= |cross(v, a)| / |v|^2, when that bound is at most yaw_rate_limit [rad/s]
-/// (the exact search is then not needed to know that the limit holds).
-MotionPeaks peaksWithin(const SplineTrajectory& trajectory, std::size_t i, double yaw_rate_limit)
+/// Distance from the origin to the triangle (p0, p1, p2) [m/s]; 0 when it holds the origin.
+double distanceToTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
+                          const Eigen::Vector2d& p2)
+{
+  auto side = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+  { return a.x() * b.y() - a.y() * b.x(); };  // > 0: the origin is left of a -> b
+  const double s0 = side(p0, p1), s1 = side(p1, p2), s2 = side(p2, p0);
+  if ((s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0))
+    return 0.0;
+  auto to_edge = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+  {
+    const Eigen::Vector2d edge = b - a;
+    const double squared = edge.squaredNorm();
+    const double along = squared > 0.0 ? std::clamp(-a.dot(edge) / squared, 0.0, 1.0) : 0.0;
+    return (a + along * edge).norm();
+  };
+  return std::min({to_edge(p0, p1), to_edge(p1, p2), to_edge(p2, p0)});
+}
+
+/// The peaks of segment i, except that a speed or yaw-rate peak is only bounded when the bound
+/// is within its limit (the exact search is then not needed to know that the limit holds, and
+/// requiredStretch() is the same whenever any limit is broken). Bounds: the velocity is a
+/// quadratic Bezier curve in local time, inside the triangle of its control points v(0),
+/// v(0) + v'(0) h / 2, v(h), so |v| is at most their largest norm and at least the triangle's
+/// distance from the origin; |omega_r| = |cross(v, a)| / |v|^2 <= max |a| / min |v|.
+MotionPeaks peaksWithin(const SplineTrajectory& trajectory, std::size_t i,
+                        const TrajectoryLimits& limits)
 {
   const CubicSegment& x = trajectory.x().segments()[i];
   const CubicSegment& y = trajectory.y().segments()[i];
-  const double duration = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
-  const Polynomial speed_squared = speedSquared(x, y);
+  const double h = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
   MotionPeaks peaks;
+  peaks.acceleration = std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
+                                std::hypot(x.secondDerivative(h), y.secondDerivative(h)));
+  const Eigen::Vector2d p0(x.c, y.c), p1(x.c + x.b * h, y.c + y.b * h),
+      p2(x.firstDerivative(h), y.firstDerivative(h));
+  const double speed_bound = std::max({p0.norm(), p1.norm(), p2.norm()});
+  const double lowest_bound = distanceToTriangle(p0, p1, p2);
+  const bool speed_within = speed_bound <= limits.max_linear_speed;
+  const bool yaw_within =
+      lowest_bound >= kRestSpeed && peaks.acceleration <= limits.max_angular_speed * lowest_bound;
+  if (speed_within && yaw_within)
+  {
+    peaks.linear_speed = speed_bound;
+    peaks.angular_speed = peaks.acceleration / lowest_bound;
+    return peaks;
+  }
+  const Polynomial speed_squared = speedSquared(x, y);
   double lowest_speed = 0.0;
-  speedRange(speed_squared, duration, peaks.linear_speed, lowest_speed);
-  peaks.acceleration =
-      std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
-               std::hypot(x.secondDerivative(duration), y.secondDerivative(duration)));
-  if (std::isfinite(yaw_rate_limit) && lowest_speed >= kRestSpeed &&
-      peaks.acceleration <= yaw_rate_limit * lowest_speed)
+  speedRange(speed_squared, h, peaks.linear_speed, lowest_speed);
+  if (yaw_within)
+    peaks.angular_speed = peaks.acceleration / lowest_bound;
+  else if (lowest_speed >= kRestSpeed &&
+           peaks.acceleration <= limits.max_angular_speed * lowest_speed)
     peaks.angular_speed = peaks.acceleration / lowest_speed;
   else
-    peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, duration);
+    peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, h);
   return peaks;
+}
+
+/// requiredStretch() from the speed and acceleration at the knots only: a lower bound of the
+/// trajectory's.
+double knotStretch(const SplineTrajectory& trajectory, const TrajectoryLimits& limits)
+{
+  double stretch = 0.0;
+  const std::vector<CubicSegment>& xs = trajectory.x().segments();
+  const std::vector<CubicSegment>& ys = trajectory.y().segments();
+  for (std::size_t i = 0; i < xs.size(); ++i)
+  {
+    MotionPeaks at_knot;
+    at_knot.linear_speed = std::hypot(xs[i].c, ys[i].c);
+    at_knot.acceleration = 2.0 * std::hypot(xs[i].b, ys[i].b);
+    stretch = std::max(stretch, requiredStretch(at_knot, limits));
+  }
+  return stretch;
 }
 
 /// requiredStretch() over every segment, with peaksWithin().
@@ -235,8 +289,7 @@ double trajectoryStretch(const SplineTrajectory& trajectory, const TrajectoryLim
 {
   double stretch = 0.0;
   for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
-    stretch = std::max(
-        stretch, requiredStretch(peaksWithin(trajectory, i, limits.max_angular_speed), limits));
+    stretch = std::max(stretch, requiredStretch(peaksWithin(trajectory, i, limits), limits));
   return stretch;
 }
 
@@ -354,7 +407,7 @@ SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
     for (std::size_t i = 0; i < durations.size(); ++i)
     {
       if (changed[i])
-        peaks[i] = peaksWithin(trajectory, i, limits.max_angular_speed);
+        peaks[i] = peaksWithin(trajectory, i, limits);
       if (requiredStretch(peaks[i], limits) > 1.0 + kStretchTolerance)
         stretched.push_back(i);
     }
@@ -416,7 +469,17 @@ double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits)
 
 MotionPeaks segmentPeaks(const SplineTrajectory& trajectory, std::size_t i)
 {
-  return peaksWithin(trajectory, i, std::numeric_limits<double>::infinity());
+  const CubicSegment& x = trajectory.x().segments()[i];
+  const CubicSegment& y = trajectory.y().segments()[i];
+  const double h = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
+  const Polynomial speed_squared = speedSquared(x, y);
+  MotionPeaks peaks;
+  double lowest_speed = 0.0;
+  speedRange(speed_squared, h, peaks.linear_speed, lowest_speed);
+  peaks.acceleration = std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
+                                std::hypot(x.secondDerivative(h), y.secondDerivative(h)));
+  peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, h);
+  return peaks;
 }
 
 MotionPeaks trajectoryPeaks(const SplineTrajectory& trajectory)
@@ -517,8 +580,13 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
   std::vector<double> lower_bounds(waypoints.size() - 1);
   for (std::size_t i = 0; i < lower_bounds.size(); ++i)
     lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
-  const SplineTrajectory uniform = scaledToLimits(
-      fitWithDurations(waypoints, lower_bounds, final_heading, start_velocity), waypoints, limits);
+  const SplineTrajectory unscaled =
+      fitWithDurations(waypoints, lower_bounds, final_heading, start_velocity);
+  // Step 4 scales by at least the worst ratio at the knots (speed and acceleration there cost
+  // O(1) each): when even that cannot beat the profiled trajectory, its peak search is skipped.
+  if (unscaled.duration() * std::max(1.0, knotStretch(unscaled, limits)) >= profiled.duration())
+    return profiled;
+  const SplineTrajectory uniform = scaledToLimits(unscaled, waypoints, limits);
   return profiled.duration() <= uniform.duration() ? profiled : uniform;
 }
 
