@@ -29,3 +29,10 @@ bool goal_reached             # the task's goal is reached within the tolerances
 float64 distance_remaining    # [m]
 float64 time_remaining        # [s]
 time trajectory_stamp         # header.stamp of the /trajectory of the task (zero: a ~goal)
+# The trajectory being tracked (phases turn_to_start and tracking; else zero): its start_time
+# as received on /trajectory, and the time along it of the reference robot. start_time +
+# trajectory_clock falls behind the stamp by the turn in place before the start, a late
+# reception and the obstacle check's slow-downs; trajectory_generator hands a new plan over
+# from the reference's state at this clock.
+time trajectory_start
+float64 trajectory_clock      # [s]

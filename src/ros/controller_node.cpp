@@ -561,6 +561,11 @@ void ControllerNode::publishState(const ControllerOutput& output, const std::str
   {
     state.distance_remaining = output.polar.rho;
   }
+  if (tracked && controller_.trajectoryStart() >= 0.0)
+  {
+    state.trajectory_start.fromSec(controller_.trajectoryStart());
+    state.trajectory_clock = controller_.trajectoryClock();
+  }
   state_publisher_.publish(state);
 }
 
