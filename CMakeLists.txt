@@ -38,6 +38,9 @@ add_message_files(FILES
   Trajectory.msg
   WheelCmd.msg
 )
+# The localisation node's ~state and ~save_map (issue 16).
+add_message_files(FILES LocalizationState.msg)
+add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
@@ -217,6 +220,12 @@ target_link_libraries(${PROJECT_NAME}_bench_obstacles ${PROJECT_NAME}_core)
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
 target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
 add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
+
+# localizer: scan matching, localisation and mapping (issue 16); save_map: map_saver's CLI.
+add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
+target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
+add_node(save_map src/tools/save_map.cpp)
+target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
@@ -424,7 +433,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_localization
     test/gtest_main.cpp
     test/test_localizer.cpp
+    test/test_localizer_config.cpp
     test/test_scan_matcher.cpp
   )
-  target_link_libraries(test_localization ${PROJECT_NAME}_io)
+  target_include_directories(test_localization SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_localization ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_localization PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
 endif()

@@ -40,4 +40,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- The localisation rostests (issue 16) watch map -> odom on /tf. -->
+  <test_depend>tf2_msgs</test_depend>
 </package>

@@ -45,3 +45,10 @@ obstacles: []
 map_frame: map
 odom_frame: odom
 base_frame: base_link
+# Localisation (issue 16): sim.launch localization:=localize|mapping sets publish_map_to_odom
+# false, and the localizer publishes map -> odom instead.
+publish_map_to_odom: true
+# Calibration error of the simulated robot: its true wheel radius and separation are
+# robot.yaml's times (1 + error); the driver's odometry uses robot.yaml's (relative, |e| < 0.5).
+wheel_radius_error: 0.0
+wheel_separation_error: 0.0

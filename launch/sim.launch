@@ -27,6 +27,18 @@
        doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="map_publisher" default="true"
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
+  <!-- Localisation (issue 16, docs/localization.md). -->
+  <arg name="localization" default="truth"
+       doc="truth: the simulator publishes map -> odom; localize: the localizer matches /scan on the known map; mapping: the localizer builds /map from nothing (the simulator's world is then on /sim_world)"/>
+  <arg name="localizer_x" default="$(arg x)" doc="the localizer's initial x [m] (default: the true x)"/>
+  <arg name="localizer_y" default="$(arg y)" doc="the localizer's initial y [m]"/>
+  <arg name="localizer_theta" default="$(arg theta)" doc="the localizer's initial heading [rad]"/>
+  <arg name="encoder_noise" default=""
+       doc="simulated odometry noise: random-walk error of the encoders [rad per sqrt(rad)] (empty: config/simulator.yaml)"/>
+  <arg name="wheel_radius_error" default="0.0"
+       doc="the true wheel radius is robot.yaml's times (1 + this): an odometry calibration error"/>
+  <arg name="wheel_separation_error" default="0.0"
+       doc="the true wheel separation is robot.yaml's times (1 + this)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
@@ -34,6 +46,10 @@
   <node if="$(arg map_publisher)" pkg="diff_drive_nav" type="map_publisher" name="map_publisher">
     <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
     <param name="map_file" value="$(arg map)"/>
+    <!-- mapping: the true world is for the simulator only; /map is the localizer's. -->
+    <remap if="$(eval localization == 'mapping')" from="map" to="sim_world"/>
+    <remap if="$(eval localization == 'mapping')" from="map_metadata" to="sim_world_metadata"/>
+    <remap if="$(eval localization == 'mapping')" from="static_map" to="sim_world_static_map"/>
   </node>
 
   <node pkg="diff_drive_nav" type="simulator" name="simulator" output="screen">
@@ -43,6 +59,20 @@
     <param name="y" value="$(arg y)"/>
     <param name="theta" value="$(arg theta)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="publish_map_to_odom" value="$(eval localization == 'truth')"/>
+    <param if="$(eval encoder_noise != '')" name="encoder_noise" value="$(arg encoder_noise)"/>
+    <param name="wheel_radius_error" value="$(arg wheel_radius_error)"/>
+    <param name="wheel_separation_error" value="$(arg wheel_separation_error)"/>
+    <remap if="$(eval localization == 'mapping')" from="map" to="sim_world"/>
+  </node>
+
+  <node if="$(eval localization != 'truth')" pkg="diff_drive_nav" type="localizer"
+        name="localizer" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/localizer.yaml"/>
+    <param name="mode" value="$(arg localization)"/>
+    <param name="x" value="$(arg localizer_x)"/>
+    <param name="y" value="$(arg localizer_y)"/>
+    <param name="theta" value="$(arg localizer_theta)"/>
   </node>
 
   <node if="$(eval sim_mode == 'motors')" pkg="diff_drive_nav" type="motor_driver"

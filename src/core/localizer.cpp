@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/kinematics.h"
@@ -47,6 +48,24 @@ void LocalizerParams::validate() const
   if (field_max_distance <= matcher.max_residual)
     throw std::invalid_argument("field_max_distance: must be > max_residual");
   map.validate();
+}
+
+void LocalizerNodeParams::validate() const
+{
+  for (const auto& [name, value] :
+       {std::pair<const char*, const std::string&>{"map_frame", map_frame},
+        {"odom_frame", odom_frame},
+        {"base_frame", base_frame},
+        {"scan_topic", scan_topic},
+        {"map_topic", map_topic},
+        {"map_file_base", map_file_base}})
+    if (value.empty())
+      throw std::invalid_argument(std::string(name) + " = '': must not be empty");
+  if (map_frame == odom_frame || odom_frame == base_frame || map_frame == base_frame)
+    throw std::invalid_argument("map_frame, odom_frame, base_frame: must be three frames");
+  requireNonNegative("transform_tolerance", transform_tolerance);
+  requirePositive("odom_timeout", odom_timeout);
+  requirePositive("map_publish_period", map_publish_period);
 }
 
 std::string toString(LocalizerState state)

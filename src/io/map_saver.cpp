@@ -1,13 +1,26 @@
 #include "diff_drive_nav/io/map_saver.h"
 
+#include <charconv>
 #include <fstream>
-#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 namespace diff_drive_nav
 {
+namespace
+{
+/// The shortest text that reads back as the same value (a float stays a float: the resolution
+/// of nav_msgs/MapMetaData is a float32, so 0.05 is written as 0.05, not 0.0500000007).
+template <typename T>
+std::string shortest(T value)
+{
+  char buffer[64];
+  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+}  // namespace
+
 std::string saveMapYaml(const OccupancyGrid& grid, const std::string& base, int occupied_threshold,
                         int free_threshold)
 {
@@ -47,10 +60,13 @@ std::string saveMapYaml(const OccupancyGrid& grid, const std::string& base, int 
   std::ofstream yaml(yaml_path);
   if (!yaml)
     throw std::invalid_argument(yaml_path + ": cannot open the file for writing");
-  yaml << std::setprecision(17) << "image: " << image << "\nresolution: " << grid.resolution()
-       << "\norigin: [" << grid.origin().x << ", " << grid.origin().y << ", " << grid.origin().theta
-       << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
-       << "mode: trinary\n";
+  const double resolution = grid.resolution();
+  const bool is_float = static_cast<double>(static_cast<float>(resolution)) == resolution;
+  yaml << "image: " << image << "\nresolution: "
+       << (is_float ? shortest(static_cast<float>(resolution)) : shortest(resolution))
+       << "\norigin: [" << shortest(grid.origin().x) << ", " << shortest(grid.origin().y) << ", "
+       << shortest(grid.origin().theta) << "]\nnegate: 0\noccupied_thresh: 0.65\n"
+       << "free_thresh: 0.196\nmode: trinary\n";
   if (!yaml)
     throw std::invalid_argument(yaml_path + ": writing failed");
   return yaml_path;

@@ -103,6 +103,10 @@ void SimulatorParams::validate() const
     throw std::invalid_argument("laser_frame = '': must name a frame");
   for (const Obstacle& obstacle : obstacles)
     obstacle.validate();
+  if (!(std::abs(wheel_radius_error) < 0.5))
+    throw std::invalid_argument("wheel_radius_error: must be in (-0.5, 0.5)");
+  if (!(std::abs(wheel_separation_error) < 0.5))
+    throw std::invalid_argument("wheel_separation_error: must be in (-0.5, 0.5)");
 }
 
 SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
@@ -139,7 +143,14 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   s.occupied_threshold = static_cast<std::int8_t>(std::clamp(
       private_nh.param("occupied_threshold", static_cast<int>(sd.occupied_threshold)), -1, 127));
   loadLaserParams(private_nh, p);
+  p.publish_map_to_odom = private_nh.param("publish_map_to_odom", defaults.publish_map_to_odom);
+  p.wheel_radius_error = private_nh.param("wheel_radius_error", defaults.wheel_radius_error);
+  p.wheel_separation_error =
+      private_nh.param("wheel_separation_error", defaults.wheel_separation_error);
   p.validate();
+  // The true robot differs from its calibration (robot.yaml, which the driver's odometry uses).
+  s.robot.wheel_radius *= 1.0 + p.wheel_radius_error;
+  s.robot.wheel_separation *= 1.0 + p.wheel_separation_error;
 
   use_sim_time_ = ros::Time::isSimTime() || nh.param("/use_sim_time", false);
   if (!use_sim_time_ && p.real_time_factor != 1.0)
@@ -170,7 +181,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       << p.laser_mount.y << ", " << p.laser_mount.theta << "): " << p.laser.num_beams
       << " beams over " << p.laser.fov << " rad, " << p.laser.range_min << "-" << p.laser.range_max
       << " m, noise " << p.laser.range_noise << " m, " << p.physics_rate / scan_every_ << " Hz; "
-      << p.obstacles.size() << " unplanned obstacles; " << describe(s.robot);
+      << p.obstacles.size() << " unplanned obstacles; "
+      << (p.publish_map_to_odom ? "publishing" : "NOT publishing (localisation does)")
+      << " map -> odom; wheel radius error " << p.wheel_radius_error << ", separation error "
+      << p.wheel_separation_error << "; true " << describe(s.robot);
   ROS_INFO("%s: %s", ros::this_node::getName().c_str(), log.str().c_str());
 
   if (use_sim_time_)
@@ -339,6 +353,8 @@ void SimulatorNode::publishIdealOdometry()
 
 void SimulatorNode::publishMapToOdom(const ros::Time& stamp, const Pose2D& odom_pose)
 {
+  if (!params_.publish_map_to_odom)
+    return;
   // map -> odom = (map -> base_link, the truth) * (odom -> base_link, the odometry)^-1, both at
   // the odometry's stamp: map -> base_link through tf is then the true pose.
   const tf2::Transform map_to_odom = toTf(truePoseAt(stamp)) * toTf(odom_pose).inverse();

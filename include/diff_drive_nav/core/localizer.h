@@ -47,6 +47,30 @@ struct LocalizerParams
   void validate() const;
 };
 
+/// The localisation node's own settings besides LocalizerParams (config/localizer.yaml): the
+/// names navigation.launch sets for a robot of its own, and the timing of the outputs.
+struct LocalizerNodeParams
+{
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string scan_topic = "scan";  ///< sensor_msgs/LaserScan in
+  std::string map_topic = "map";    ///< localize: the map in; mapping: the built map out
+  /// map -> odom is stamped this much after its scan, as amcl does, so that tf lookups at the
+  /// current time find it between scans [s], >= 0.
+  double transform_tolerance = 0.1;
+  /// How long a scan waits for the odometry (odom -> base_link) at its stamp [s], > 0.
+  double odom_timeout = 0.2;
+  /// mapping: the built map is published at most this often [s], > 0.
+  double map_publish_period = 2.0;
+  /// ~save_map with an empty name writes <map_file_base>.yaml / .pgm (relative: to the node's
+  /// working directory, ROS_HOME under roslaunch).
+  std::string map_file_base = "map";
+
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
 /// The localiser's state.
 enum class LocalizerState
 {

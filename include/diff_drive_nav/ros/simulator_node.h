@@ -46,6 +46,14 @@ struct SimulatorParams
   Pose2D laser_mount{0.1, 0.0, 0.0};
   std::string laser_frame = "laser_link";
   std::vector<Obstacle> obstacles;  ///< ~obstacles: unplanned obstacles present from the start
+  /// ~publish_map_to_odom: the simulator stands in for localisation (sim.launch
+  /// localization:=truth); false when the localisation node publishes map -> odom.
+  bool publish_map_to_odom = true;
+  /// ~wheel_radius_error, ~wheel_separation_error: the simulated robot's wheel radius and
+  /// separation are robot.yaml's times (1 + error), a calibration error the driver's odometry
+  /// does not know of (relative, in (-0.5, 0.5)).
+  double wheel_radius_error = 0.0;
+  double wheel_separation_error = 0.0;
 
   bool ideal() const { return mode == "ideal"; }
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.

@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""Rostest of sim.launch localization:=mapping (issue 16), through the real topics.
+
+The localizer builds /map from nothing while the robot drives to goals on that growing map; its
+pose must stay within the issue's bounds of the truth, and the map must agree with the true
+world (on /sim_world, the simulator's) on >= 97 % of the cells it knows. The map is then saved
+through ~save_map and through the save_map CLI, and map_publisher must load each file back
+cell for cell. Every wait is bounded.
+"""
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import threading
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import OccupancyGrid
+
+from diff_drive_nav.localization_watch import LocalizationWatch
+from diff_drive_nav.mission import Mission
+from diff_drive_nav.srv import SaveMap
+
+# Issue 16: localisation error worst < 5 cm, heading < 1 deg; built map agreement >= 97 %.
+WORST_POSITION = 0.05
+WORST_HEADING = math.radians(1.0)
+MIN_AGREEMENT = 0.97
+OCCUPIED = 65
+TIMEOUT = 30.0  # [s]
+
+
+def wait_until(condition, timeout):
+    deadline = rospy.get_rostime() + rospy.Duration(timeout)
+    while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
+        if condition():
+            return True
+        rospy.sleep(0.05)
+    return condition()
+
+
+class MapInbox:
+    """The latest message on a map topic."""
+
+    def __init__(self, topic):
+        self.lock = threading.Lock()
+        self.msg = None
+        self.count = 0
+        self.subscriber = rospy.Subscriber(topic, OccupancyGrid, self._on_map)
+
+    def _on_map(self, msg):
+        with self.lock:
+            self.msg = msg
+            self.count += 1
+
+    def latest(self):
+        with self.lock:
+            return self.msg, self.count
+
+
+def agreement(built, truth):
+    """Share of built's known cells that agree with truth (occupied or not), and their count."""
+    bi, ti = built.info, truth.info
+    known = agree = 0
+    for row in range(bi.height):
+        y = bi.origin.position.y + (row + 0.5) * bi.resolution
+        truth_row = int(math.floor((y - ti.origin.position.y) / ti.resolution))
+        if not 0 <= truth_row < ti.height:
+            continue
+        for col in range(bi.width):
+            value = built.data[row * bi.width + col]
+            if value < 0:
+                continue
+            x = bi.origin.position.x + (col + 0.5) * bi.resolution
+            truth_col = int(math.floor((x - ti.origin.position.x) / ti.resolution))
+            if not 0 <= truth_col < ti.width:
+                continue
+            known += 1
+            agree += (value >= OCCUPIED) == (truth.data[truth_row * ti.width + truth_col] >= OCCUPIED)
+    return (agree / known if known else 0.0), known
+
+
+class MappingMode(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("localization_mapping_test")
+        cls.mission = Mission(
+            max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+            xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + WORST_POSITION,
+            yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + WORST_HEADING)
+        cls.watch = LocalizationWatch()
+        cls.built = MapInbox("/map")
+        cls.truth = MapInbox("/sim_world")
+        cls.folder = tempfile.mkdtemp(prefix="localization_mapping_")
+        assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.folder, ignore_errors=True)
+
+    def test_1_builds_the_map_while_driving_on_it(self):
+        self.assertTrue(self.watch.wait_for_state("tracking", TIMEOUT),
+                        f"not tracking: state {self.watch.state_name()}")
+        self.watch.start()
+        for goal in rospy.get_param("~goals"):
+            result = self.mission.go_to(*goal)
+            rospy.loginfo(result.summary())
+            self.assertTrue(result.reached, result.summary())
+            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+        rospy.loginfo(self.watch.localizer.summary("localizer"))
+        self.assertGreater(self.watch.localizer.count(), 50)
+        self.assertLess(self.watch.localizer.worst(), WORST_POSITION,
+                        self.watch.localizer.summary("localizer"))
+        self.assertLess(self.watch.localizer.worst_heading(), WORST_HEADING,
+                        self.watch.localizer.summary("localizer"))
+        self.assertTrue(wait_until(lambda: self.truth.latest()[0] is not None, TIMEOUT),
+                        "no true map on /sim_world")
+        built, _ = self.built.latest()
+        share, known = agreement(built, self.truth.latest()[0])
+        rospy.loginfo(f"built map {built.info.width} x {built.info.height}: {known} cells known, "
+                      f"{100 * share:.2f} % agree with the true map")
+        self.assertGreater(known, 2000)
+        self.assertGreaterEqual(share, MIN_AGREEMENT)
+
+    def reload(self, yaml, topic):
+        """map_publisher on the saved file, publishing on topic; its first message."""
+        inbox = MapInbox(topic)
+        process = subprocess.Popen(
+            ["rosrun", "diff_drive_nav", "map_publisher", f"_map_file:={yaml}",
+             f"map:={topic}", f"map_metadata:={topic}_metadata", f"static_map:={topic}_static",
+             f"__name:=reload_{topic.strip('/')}"])
+        try:
+            self.assertTrue(wait_until(lambda: inbox.latest()[0] is not None, TIMEOUT),
+                            f"map_publisher published nothing of {yaml}")
+        finally:
+            process.terminate()
+            process.wait(10)
+        return inbox.latest()[0]
+
+    def assertSameMap(self, expected, actual):
+        self.assertEqual((actual.info.width, actual.info.height),
+                         (expected.info.width, expected.info.height))
+        self.assertAlmostEqual(actual.info.resolution, expected.info.resolution, places=7)
+        self.assertAlmostEqual(actual.info.origin.position.x, expected.info.origin.position.x, places=6)
+        self.assertAlmostEqual(actual.info.origin.position.y, expected.info.origin.position.y, places=6)
+        self.assertEqual(list(actual.data), list(expected.data))
+
+    def test_2_saved_map_loads_back_unchanged(self):
+        _, count = self.built.latest()
+        rospy.wait_for_service("/localizer/save_map", TIMEOUT)
+        base = os.path.join(self.folder, "service")
+        response = rospy.ServiceProxy("/localizer/save_map", SaveMap)(base)
+        self.assertTrue(response.success, response.message)
+        self.assertEqual(response.yaml_file, base + ".yaml")
+        # The service publishes the map it saved: compare the file with that message.
+        self.assertTrue(wait_until(lambda: self.built.latest()[1] > count, TIMEOUT),
+                        "no /map after ~save_map")
+        saved, _ = self.built.latest()
+        self.assertSameMap(saved, self.reload(response.yaml_file, "/reloaded_service"))
+
+        # The CLI writes what it receives on /map (the latched last one).
+        cli_base = os.path.join(self.folder, "cli")
+        output = subprocess.run(["rosrun", "diff_drive_nav", "save_map", "-f", cli_base],
+                                capture_output=True, text=True, timeout=60)
+        self.assertEqual(output.returncode, 0, output.stderr)
+        latest, _ = self.built.latest()
+        self.assertSameMap(latest, self.reload(cli_base + ".yaml", "/reloaded_cli"))
+
+        failed = rospy.ServiceProxy("/localizer/save_map", SaveMap)("/nonexistent-folder/map")
+        self.assertFalse(failed.success)
+        self.assertIn("nonexistent-folder", failed.message)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "localization_mapping", MappingMode)
