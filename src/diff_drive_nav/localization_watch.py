@@ -79,7 +79,8 @@ class LocalizationWatch:
         self.recording = False
         self.state = None
         self.states_seen = set()
-        self.match_times = []
+        self.match_times = []  # processing time of each scan [s of wall time]
+        self.searches = 0  # scans that ran a correlative search
         rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
         rospy.Subscriber(localizer + "/pose", PoseWithCovarianceStamped, self._on_pose)
         rospy.Subscriber(localizer + "/state", LocalizationState, self._on_state)
@@ -143,8 +144,9 @@ class LocalizationWatch:
         with self._lock:
             self.state = msg
             self.states_seen.add(msg.state)
-            if self.recording and msg.good:
+            if self.recording:
                 self.match_times.append(msg.match_time)
+                self.searches += int(msg.searched)
             self._lock.notify_all()
 
     def start(self):
@@ -153,6 +155,7 @@ class LocalizationWatch:
             self.localizer = ErrorSeries()
             self.odometry = ErrorSeries()
             self.match_times = []
+            self.searches = 0
             self.recording = True
 
     def wait_for_state(self, name, timeout):

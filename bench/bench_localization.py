@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Localisation benchmark (issue 16): the localizer against the simulator's ground truth.
+
+    bench/bench_localization.py [--csv OUT_DIR] [--quick]
+
+Each scenario starts launch/sim.launch (use_sim_time, real_time_factor 2, the package's default
+map) with a ROS master of its own on a free port, with localization:=localize (the demo's tour
+of goals) or localization:=mapping (a tour that only ever aims at space the robot has seen),
+at the simulator's default odometry noise and at 5 x that noise plus a 1 % wheel-radius error.
+Along the tour every ~pose of the localizer and every /odom pose is compared with the true
+pose at its stamp (diff_drive_nav.localization_watch): RMS / worst position error and worst
+heading error of the localizer, against raw odometry's in the same run. Also the processing time
+per scan (the node's own measurement, ~state match_time, at the simulator's 360 beams) and, for
+mapping, the built map against the true one (/sim_world): the share of the true map's free
+cells it knows, and the agreement (occupied or not) on the cells it knows. Rows go to
+OUT_DIR/localization.csv, a summary to stdout. Measures; asserts nothing. --quick runs the two
+default-noise scenarios only. Needs the workspace's setup.bash sourced (scripts/bench does it).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_end_to_end import free_port, stop, wait_for_parameter  # noqa: E402
+
+# The simulator's default encoder noise (config/simulator.yaml) [rad per sqrt(rad)].
+DEFAULT_ENCODER_NOISE = 0.005
+DEMO_TOUR = [[8.5, 6.5, 1.5708], [2.5, 7.0, 3.1416], [1.0, 1.0, 0.0]]
+# Mapping: each goal lies in space seen from the previous one (the planner does not plan
+# through unknown cells), through every door of the default map and back.
+MAPPING_TOUR = [[3.6, 2.5, 0.0], [6.0, 2.5, 0.0], [8.5, 3.3, 1.5708], [8.5, 5.2, 1.5708],
+                [8.5, 6.5, 3.1416], [4.8, 6.5, 3.1416], [3.0, 6.5, -1.5708],
+                [3.0, 5.2, -1.5708], [3.0, 3.8, -1.5708], [1.0, 1.0, 0.0]]
+NOISY = {"encoder_noise": 5 * DEFAULT_ENCODER_NOISE, "wheel_radius_error": 0.01}
+SCENARIOS = [
+    ("localize", "localize", {}, DEMO_TOUR),
+    ("localize_noisy", "localize", NOISY, DEMO_TOUR),
+    ("mapping", "mapping", {}, MAPPING_TOUR),
+    ("mapping_noisy", "mapping", NOISY, MAPPING_TOUR),
+]
+COLUMNS = ["scenario", "mode", "encoder_noise", "wheel_radius_error", "goals", "reached",
+           "poses", "loc_rms", "loc_worst", "loc_heading_worst", "odom_rms", "odom_worst",
+           "odom_heading_worst", "scans", "time_median", "time_p95", "time_max", "searches",
+           "lost", "map_known", "map_seen", "map_agreement"]
+START = [1.0, 1.0, 0.0]
+MISSION_TIMEOUT = 900.0
+LAUNCH_TIMEOUT = 60.0
+OCCUPIED = 65
+
+
+def run_scenario(name, mode, noise, goals, out_dir):
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
+    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                               "launch", "sim.launch")
+    arguments = ["use_sim_time:=true", "real_time_factor:=2.0", f"localization:={mode}",
+                 f"x:={START[0]}", f"y:={START[1]}", f"theta:={START[2]}"]
+    arguments += [f"{key}:={value}" for key, value in noise.items()]
+    log = open(os.path.join(out_dir, f"localization_{name}.log"), "w")
+    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
+                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
+            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
+            return
+        spec = {"scenario": name, "mode": mode, "goals": goals,
+                "encoder_noise": noise.get("encoder_noise", DEFAULT_ENCODER_NOISE),
+                "wheel_radius_error": noise.get("wheel_radius_error", 0.0)}
+        subprocess.run([sys.executable, os.path.abspath(__file__), "--mission", json.dumps(spec),
+                        "--csv", out_dir], env=env, timeout=MISSION_TIMEOUT, check=False)
+    except subprocess.TimeoutExpired:
+        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
+    finally:
+        stop(launch)
+        log.close()
+
+
+def percentile(values, fraction):
+    if not values:
+        return float("nan")
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(round(fraction * (len(ordered) - 1))))]
+
+
+def compare_maps(built, truth):
+    """(known cells, share of the true free cells known, agreement on the known cells)."""
+    bi, ti = built.info, truth.info
+    known = agree = 0
+    known_truth_cells = set()
+    for row in range(bi.height):
+        y = bi.origin.position.y + (row + 0.5) * bi.resolution
+        truth_row = int(math.floor((y - ti.origin.position.y) / ti.resolution))
+        if not 0 <= truth_row < ti.height:
+            continue
+        for col in range(bi.width):
+            value = built.data[row * bi.width + col]
+            if value < 0:
+                continue
+            x = bi.origin.position.x + (col + 0.5) * bi.resolution
+            truth_col = int(math.floor((x - ti.origin.position.x) / ti.resolution))
+            if not 0 <= truth_col < ti.width:
+                continue
+            index = truth_row * ti.width + truth_col
+            known += 1
+            agree += (value >= OCCUPIED) == (truth.data[index] >= OCCUPIED)
+            known_truth_cells.add(index)
+    free = [i for i, v in enumerate(truth.data) if v == 0]
+    seen = sum(1 for i in free if i in known_truth_cells) / len(free) if free else 0.0
+    return known, seen, (agree / known if known else 0.0)
+
+
+def mission(spec, out_dir):
+    """In the child process: the tour, the watch, the map comparison; one CSV row."""
+    import rospy
+    from nav_msgs.msg import OccupancyGrid
+
+    from diff_drive_nav.localization_watch import LocalizationWatch
+    from diff_drive_nav.mission import Mission
+
+    rospy.init_node("bench_localization")
+    # The controller stops on its own pose: the truth is within its tolerance plus the
+    # localisation error, which is what is measured here (5 cm: the issue's worst bound).
+    runner = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + 0.05,
+                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + 0.02)
+    watch = LocalizationWatch()
+    name = spec["scenario"]
+    if not runner.wait_until_ready() or not watch.wait_for_state("tracking", 60.0):
+        print(f"{name}: the system did not come up", flush=True)
+        return
+    watch.start()
+    reached = 0
+    for goal in spec["goals"]:
+        result = runner.go_to(*goal)
+        print(f"{name}: {result.summary()}", flush=True)
+        reached += result.reached
+    known = seen = agreement = float("nan")
+    if spec["mode"] == "mapping":
+        maps = {}
+        for topic in ("/map", "/sim_world"):
+            try:
+                maps[topic] = rospy.wait_for_message(topic, OccupancyGrid, 30.0)
+            except rospy.ROSException:
+                print(f"{name}: no {topic}", flush=True)
+        if len(maps) == 2:
+            known, seen, agreement = compare_maps(maps["/map"], maps["/sim_world"])
+    times = watch.match_times
+    loc, odom = watch.localizer, watch.odometry
+    row = [name, spec["mode"], spec["encoder_noise"], spec["wheel_radius_error"],
+           len(spec["goals"]), reached, loc.count(), loc.rms(), loc.worst(),
+           loc.worst_heading(), odom.rms(), odom.worst(), odom.worst_heading(), len(times),
+           percentile(times, 0.5), percentile(times, 0.95), max(times, default=float("nan")),
+           watch.searches, int("lost" in watch.states_seen), known, seen, agreement]
+    path = os.path.join(out_dir, "localization.csv")
+    new_file = not os.path.exists(path)
+    with open(path, "a", newline="") as stream:
+        writer = csv.writer(stream)
+        if new_file:
+            writer.writerow(COLUMNS)
+        writer.writerow(row)
+    print(f"{name}: {loc.summary('localizer')}; {odom.summary('odometry')}; processing per "
+          f"scan median {1000 * percentile(times, 0.5):.2f} ms, p95 "
+          f"{1000 * percentile(times, 0.95):.2f} ms"
+          + (f"; map: {known} cells known, {100 * seen:.1f} % of the free cells seen, "
+             f"{100 * agreement:.2f} % agree" if spec["mode"] == "mapping" else ""), flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--csv", default=".")
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--only", help="run this scenario only")
+    parser.add_argument("--mission", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.mission:
+        mission(json.loads(args.mission), args.csv)
+        return
+    for name, mode, noise, goals in SCENARIOS:
+        if (args.quick and noise) or (args.only and name != args.only):
+            continue
+        begin = time.monotonic()
+        run_scenario(name, mode, noise, goals, args.csv)
+        print(f"{name}: {time.monotonic() - begin:.0f} s wall", flush=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""Rostest of the localizer's input checks (issue 16), the node alone on real topics.
+
+An empty map and a map without walls are refused with a warning naming the fault; a scan in a
+frame with no transform to base_link and a scan without odometry (no odom -> base_link) are
+dropped with a warning naming it, and nothing is published for them; a scan with NaN / inf
+ranges is used without them (their count on ~state) and localises in a square room from
+a start 0.1 m off. Every wait is bounded.
+"""
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import OccupancyGrid
+from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import LaserScan
+from tf2_msgs.msg import TFMessage
+
+from diff_drive_nav.msg import LocalizationState
+
+TIMEOUT = 10.0  # [s]
+RESOLUTION = 0.05
+SIZE = 100  # cells: a 5 m square room, walls 0.1 m thick
+INNER = (0.1, 4.9)  # wall faces [m]
+ROBOT = (2.5, 2.3)  # true robot position, heading 0 [m]
+LASER_X = 0.1  # laser_link in base_link [m]
+BEAMS = 360
+
+
+def wait_until(condition, timeout=TIMEOUT):
+    deadline = rospy.get_rostime() + rospy.Duration(timeout)
+    while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
+        if condition():
+            return True
+        rospy.sleep(0.02)
+    return condition()
+
+
+def room(walls=True):
+    grid = OccupancyGrid()
+    grid.header.frame_id = "map"
+    grid.info.resolution = RESOLUTION
+    grid.info.width = grid.info.height = SIZE
+    grid.info.origin.orientation.w = 1.0
+    data = [0] * (SIZE * SIZE)
+    if walls:
+        for row in range(SIZE):
+            for col in range(SIZE):
+                if min(row, col) < 2 or max(row, col) >= SIZE - 2:
+                    data[row * SIZE + col] = 100
+    grid.data = data
+    return grid
+
+
+def transform(parent, child, x, stamp):
+    t = TransformStamped()
+    t.header.frame_id = parent
+    t.header.stamp = stamp
+    t.child_frame_id = child
+    t.transform.translation.x = x
+    t.transform.rotation.w = 1.0
+    return t
+
+
+def room_ranges():
+    """Exact ranges from the laser to the room's wall faces."""
+    ox, oy = ROBOT[0] + LASER_X, ROBOT[1]
+    ranges = []
+    for i in range(BEAMS):
+        a = -math.pi + i * 2 * math.pi / BEAMS
+        c, s = math.cos(a), math.sin(a)
+        hits = []
+        if c > 1e-9:
+            hits.append((INNER[1] - ox) / c)
+        if c < -1e-9:
+            hits.append((INNER[0] - ox) / c)
+        if s > 1e-9:
+            hits.append((INNER[1] - oy) / s)
+        if s < -1e-9:
+            hits.append((INNER[0] - oy) / s)
+        ranges.append(min(hits))
+    return ranges
+
+
+class LocalizerInputs(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("localizer_inputs_test")
+        cls.lock = threading.Lock()
+        cls.logs = []
+        cls.states = []
+        rospy.Subscriber("/rosout", Log, cls.on_log)
+        rospy.Subscriber("/localizer/state", LocalizationState, cls.on_state)
+        cls.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
+        cls.scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
+        cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
+        cls.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        cls.tf_static_pub.publish(
+            TFMessage([transform("base_link", "laser_link", LASER_X, rospy.Time(0))]))
+        assert wait_until(lambda: cls.map_pub.get_num_connections() > 0 and
+                          cls.scan_pub.get_num_connections() > 0, 30.0), "no localizer"
+
+    @classmethod
+    def on_log(cls, msg):
+        if msg.name == "/localizer":
+            with cls.lock:
+                cls.logs.append(msg)
+
+    @classmethod
+    def on_state(cls, msg):
+        with cls.lock:
+            cls.states.append(msg)
+
+    def warned(self, *words, repeat=None):
+        """A warning of the localizer holding every word arrives (bounded wait); repeat() is
+        called every 0.2 s meanwhile (e.g. a scan again, until tf has the laser's mount)."""
+        last = [None]
+
+        def found():
+            now = rospy.get_rostime()
+            if repeat is not None and (last[0] is None or (now - last[0]).to_sec() > 0.2):
+                repeat()
+                last[0] = now
+            with self.lock:
+                return any(m.level >= Log.WARN and all(w in m.msg for w in words)
+                           for m in self.logs)
+        return wait_until(found)
+
+    def scan(self, frame, ranges, stamp):
+        msg = LaserScan()
+        msg.header.frame_id = frame
+        msg.header.stamp = stamp
+        msg.angle_min = -math.pi
+        msg.angle_increment = 2 * math.pi / BEAMS
+        msg.angle_max = msg.angle_min + (BEAMS - 1) * msg.angle_increment
+        msg.range_min = 0.05
+        msg.range_max = 6.0
+        msg.ranges = ranges
+        return msg
+
+    def test_1_empty_map_and_map_without_walls_are_refused(self):
+        empty = OccupancyGrid()
+        empty.header.frame_id = "map"
+        self.map_pub.publish(empty)  # all zero: no resolution either
+        self.assertTrue(self.warned("map on", "ignored", "resolution"))
+        empty.info.resolution = RESOLUTION
+        self.map_pub.publish(empty)
+        self.assertTrue(self.warned("map on", "ignored", "empty"))
+        self.map_pub.publish(room(walls=False))
+        self.assertTrue(self.warned("map on", "ignored", "no wall"))
+
+    def test_2_scan_in_an_unknown_frame_is_dropped(self):
+        self.map_pub.publish(room())
+        with self.lock:
+            before = len(self.states)
+        self.assertTrue(self.warned(
+            "mystery_frame", "no transform to base_link",
+            repeat=lambda: self.scan_pub.publish(
+                self.scan("mystery_frame", room_ranges(), rospy.Time.now()))))
+        with self.lock:
+            self.assertEqual(len(self.states), before, "a state for a dropped scan")
+
+    def test_3_scan_without_odometry_is_dropped(self):
+        with self.lock:
+            before = len(self.states)
+        # Repeated: the first scans may come before tf has the laser's (static) mount.
+        self.assertTrue(self.warned(
+            "no odometry", "odom -> base_link",
+            repeat=lambda: self.scan_pub.publish(
+                self.scan("laser_link", room_ranges(), rospy.Time.now()))))
+        with self.lock:
+            self.assertEqual(len(self.states), before, "a state for a dropped scan")
+
+    def test_4_nan_and_inf_ranges_are_dropped_and_the_rest_localises(self):
+        ranges = room_ranges()
+        for i in range(0, BEAMS, 4):
+            ranges[i] = float("nan")
+        for i in range(1, BEAMS, 37):
+            ranges[i] = float("-inf")
+        for i in range(2, BEAMS, 41):
+            ranges[i] = float("inf")  # no return: not a fault
+        bad = sum(1 for r in ranges if math.isnan(r) or r == float("-inf"))
+        stop = threading.Event()
+
+        def odometry():
+            while not stop.is_set() and not rospy.is_shutdown():
+                self.tf_pub.publish(TFMessage([transform("odom", "base_link", 0.0,
+                                                         rospy.Time.now())]))
+                rospy.sleep(0.02)
+        thread = threading.Thread(target=odometry)
+        thread.start()
+        try:
+            def tracking():
+                rospy.sleep(0.05)
+                self.scan_pub.publish(self.scan("laser_link", ranges,
+                                                rospy.Time.now() - rospy.Duration(0.05)))
+                with self.lock:
+                    return bool(self.states) and self.states[-1].state == "tracking"
+            self.assertTrue(wait_until(tracking), "not tracking")
+        finally:
+            stop.set()
+            thread.join()
+        with self.lock:
+            state = self.states[-1]
+        self.assertEqual(state.invalid_ranges, bad)
+        self.assertTrue(state.good)
+        self.assertGreater(state.quality, 0.95)
+        self.assertTrue(self.warned(f"{bad} of {BEAMS} ranges dropped"))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "localizer_inputs", LocalizerInputs)
