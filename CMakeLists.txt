@@ -226,6 +226,13 @@ add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
 target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
 add_node(save_map src/tools/save_map.cpp)
 target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
+# bench_scan_matcher: the matcher's time and accuracy per scan (bench/; not installed).
+add_executable(${PROJECT_NAME}_bench_scan_matcher bench/bench_scan_matcher.cpp)
+set_target_properties(${PROJECT_NAME}_bench_scan_matcher PROPERTIES OUTPUT_NAME bench_scan_matcher
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_scan_matcher ${PROJECT_NAME}_io)
+target_compile_definitions(${PROJECT_NAME}_bench_scan_matcher PRIVATE
+  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run

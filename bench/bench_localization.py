@@ -31,8 +31,8 @@ from bench_end_to_end import free_port, stop, wait_for_parameter  # noqa: E402
 # The simulator's default encoder noise (config/simulator.yaml) [rad per sqrt(rad)].
 DEFAULT_ENCODER_NOISE = 0.005
 DEMO_TOUR = [[8.5, 6.5, 1.5708], [2.5, 7.0, 3.1416], [1.0, 1.0, 0.0]]
-# Mapping: each goal lies in space seen from the previous one (the planner does not plan
-# through unknown cells), through every door of the default map and back.
+# Mapping: each goal lies in space seen from the previous one, through every door of the
+# default map and back; the planner may cross unknown cells (localization_mapping_params.yaml).
 MAPPING_TOUR = [[3.6, 2.5, 0.0], [6.0, 2.5, 0.0], [8.5, 3.3, 1.5708], [8.5, 5.2, 1.5708],
                 [8.5, 6.5, 3.1416], [4.8, 6.5, 3.1416], [3.0, 6.5, -1.5708],
                 [3.0, 5.2, -1.5708], [3.0, 3.8, -1.5708], [1.0, 1.0, 0.0]]
@@ -61,6 +61,9 @@ def run_scenario(name, mode, noise, goals, out_dir):
     arguments = ["use_sim_time:=true", "real_time_factor:=2.0", f"localization:={mode}",
                  f"x:={START[0]}", f"y:={START[1]}", f"theta:={START[2]}"]
     arguments += [f"{key}:={value}" for key, value in noise.items()]
+    if mode == "mapping":
+        arguments.append("params_overlay:=" + os.path.join(os.path.dirname(
+            os.path.abspath(__file__)), "localization_mapping_params.yaml"))
     log = open(os.path.join(out_dir, f"localization_{name}.log"), "w")
     launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
                               stdout=log, stderr=subprocess.STDOUT, start_new_session=True)

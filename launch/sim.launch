@@ -29,7 +29,7 @@
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
   <!-- Localisation (issue 16, docs/localization.md). -->
   <arg name="localization" default="truth"
-       doc="truth: the simulator publishes map -> odom; localize: the localizer matches /scan on the known map; mapping: the localizer builds /map from nothing (the simulator's world is then on /sim_world)"/>
+       doc="truth: the simulator publishes map -> odom; localize: the localizer matches /scan on the known map; mapping: the localizer builds /map from nothing (the simulator's world is then on /sim_world); external: as mapping, but no localizer (a SLAM system of your own provides map -> odom and /map)"/>
   <arg name="localizer_x" default="$(arg x)" doc="the localizer's initial x [m] (default: the true x)"/>
   <arg name="localizer_y" default="$(arg y)" doc="the localizer's initial y [m]"/>
   <arg name="localizer_theta" default="$(arg theta)" doc="the localizer's initial heading [rad]"/>
@@ -46,10 +46,11 @@
   <node if="$(arg map_publisher)" pkg="diff_drive_nav" type="map_publisher" name="map_publisher">
     <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
     <param name="map_file" value="$(arg map)"/>
-    <!-- mapping: the true world is for the simulator only; /map is the localizer's. -->
-    <remap if="$(eval localization == 'mapping')" from="map" to="sim_world"/>
-    <remap if="$(eval localization == 'mapping')" from="map_metadata" to="sim_world_metadata"/>
-    <remap if="$(eval localization == 'mapping')" from="static_map" to="sim_world_static_map"/>
+    <!-- mapping, external: the true world is for the simulator only; /map is the localizer's
+       (or the external SLAM system's). -->
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map" to="sim_world"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map_metadata" to="sim_world_metadata"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="static_map" to="sim_world_static_map"/>
   </node>
 
   <node pkg="diff_drive_nav" type="simulator" name="simulator" output="screen">
@@ -63,10 +64,10 @@
     <param if="$(eval encoder_noise != '')" name="encoder_noise" value="$(arg encoder_noise)"/>
     <param name="wheel_radius_error" value="$(arg wheel_radius_error)"/>
     <param name="wheel_separation_error" value="$(arg wheel_separation_error)"/>
-    <remap if="$(eval localization == 'mapping')" from="map" to="sim_world"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map" to="sim_world"/>
   </node>
 
-  <node if="$(eval localization != 'truth')" pkg="diff_drive_nav" type="localizer"
+  <node if="$(eval localization not in ('truth', 'external'))" pkg="diff_drive_nav" type="localizer"
         name="localizer" output="screen">
     <rosparam command="load" file="$(find diff_drive_nav)/config/localizer.yaml"/>
     <param name="mode" value="$(arg localization)"/>
