@@ -115,7 +115,7 @@ int main(int argc, char** argv)
           << percentile(s.heading, 1.0) << "\n";
   };
   row("refine (every scan)", "2 cm / 1 deg", tracking);
-  row("search + refine (start, lost)", "30 cm / 15 deg", search);
+  row("search + refine (start; lost)", "30 cm / 15 deg", search);
   std::printf("\nsearch / refine time, medians: %.0f x\n",
               percentile(search.seconds, 0.5) / percentile(tracking.seconds, 0.5));
   return 0;

@@ -570,12 +570,75 @@ system's share. Not part of a quick run.
 """, []
 
 
+# ------------------------------------------------------------------------------ localisation
+
+def localization_section(raw, _plots):
+    rows = read_csv(raw, "localization")
+    matcher = read_csv(raw, "scan_matcher")
+    if not rows and not matcher:
+        return "## Localisation and mapping\n\n(not run)\n", []
+    headline, table_rows = [], []
+    for r in rows:
+        f = {k: float(v) for k, v in r.items()
+             if k not in ("scenario", "mode") and v not in ("", "nan")}
+        mapping = r["mode"] == "mapping"
+        table_rows.append([
+            r["scenario"], f"{fmt(f['encoder_noise'], 3)} / {100 * f['wheel_radius_error']:.0f} %",
+            f"{int(f['reached'])} / {int(f['goals'])}",
+            fmt(100 * f["loc_rms"], 2), fmt(100 * f["loc_worst"], 2),
+            fmt(math.degrees(f["loc_heading_worst"]), 2),
+            fmt(100 * f["odom_rms"], 1), fmt(100 * f["odom_worst"], 1),
+            fmt(math.degrees(f["odom_heading_worst"]), 1),
+            fmt(1e3 * f["time_median"], 2), fmt(1e3 * f["time_p95"], 2),
+            fmt(100 * f["map_seen"], 1) if mapping else "-",
+            fmt(100 * f["map_agreement"], 2) if mapping else "-"])
+        if r["scenario"] == "localize_noisy":
+            headline.append(["Localisation: pose error along the demo tour, 5x odometry noise + "
+                             "1 % wheel radius, RMS / worst",
+                             f"{fmt(100 * f['loc_rms'], 2)} / {fmt(100 * f['loc_worst'], 2)} cm",
+                             f"raw odometry: {fmt(100 * f['odom_rms'], 1)} / "
+                             f"{fmt(100 * f['odom_worst'], 1)} cm"])
+        if r["scenario"] == "mapping":
+            headline.append(["Mapping: built map agreeing with the true map on its known cells",
+                             f"{fmt(100 * f['map_agreement'], 2)} %",
+                             f"{fmt(100 * f['map_seen'], 1)} % of the true free cells seen"])
+    for r in matcher:
+        if r["match"].startswith("refine"):
+            headline.append(["Localisation: scan matching time per scan, 360 beams, median",
+                             f"{fmt(1e3 * float(r['time_median']), 3)} ms",
+                             f"{fmt(100 * float(r['time_median']) / 0.1, 2)} % of the 10 Hz "
+                             "scan period"])
+    text = f"""## Localisation and mapping
+
+Command: `bench/bench_localization.py` (launch/sim.launch with use_sim_time and
+real_time_factor 2 on the package's map; `localization:=localize` along the demo's tour,
+`localization:=mapping` along a tour through every door that only aims at seen space; at the
+default encoder noise and at 5 x that noise plus a 1 % wheel-radius error). Errors are the
+localizer's `~pose` against the simulator's truth at every scan, and raw wheel odometry's
+(`/odom`, carried into the map at the start) in the same run. Processing time per scan is the
+node's own measurement (wall clock, the mapping tail being the distance field rebuilds).
+Mapping: share of the true map's free cells the built map knows, and agreement (occupied or
+not) on the cells it knows. See docs/localization.md.
+
+{table(["scenario", "encoder noise / wheel radius error", "goals", "RMS [cm]", "worst [cm]",
+        "heading worst [deg]", "odometry RMS [cm]", "odometry worst [cm]",
+        "odometry heading worst [deg]", "time median [ms]", "time p95 [ms]", "free cells seen [%]",
+        "map agreement [%]"], table_rows)}
+
+Command: `bench_scan_matcher` (ROS-free, 200 random free poses of the package's map, scans ray
+cast by the simulator's scanner):
+
+{read_text(raw, "scan_matcher")}
+"""
+    return text, headline
+
+
 # -------------------------------------------------------------------------------- document
 
 def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
-              "obstacles", "end_to_end", "node_cpu")}
+              "obstacles", "end_to_end", "node_cpu", "scan_matcher", "localization")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
     if total is not None:
         timing = f"{total} s in all, build included ({timing})"
@@ -614,7 +677,8 @@ def main():
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
-                    obstacles_section, end_to_end_section, node_cpu_section):
+                    obstacles_section, end_to_end_section, node_cpu_section,
+                    localization_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows
