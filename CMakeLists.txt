@@ -9,6 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  diagnostic_updater
   geometry_msgs
   message_generation
   nav_msgs
@@ -47,6 +48,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    diagnostic_updater
     geometry_msgs
     message_runtime
     nav_msgs

@@ -13,6 +13,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Log
@@ -92,7 +93,9 @@ class LocalizerInputs(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.logs = []
         cls.states = []
+        cls.diagnostics = []
         rospy.Subscriber("/rosout", Log, cls.on_log)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         rospy.Subscriber("/localizer/state", LocalizationState, cls.on_state)
         cls.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
         cls.scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
@@ -108,6 +111,27 @@ class LocalizerInputs(unittest.TestCase):
         if msg.name == "/localizer":
             with cls.lock:
                 cls.logs.append(msg)
+
+    @classmethod
+    def on_diagnostics(cls, msg):
+        with cls.lock:
+            cls.diagnostics += [s for s in msg.status if "localization" in s.name]
+
+    def diagnosed(self, level, text, repeat=None):
+        """A /diagnostics status of the localizer at level, its message holding text, arrives
+        after this call (bounded wait); repeat() is called every 0.1 s meanwhile."""
+        with self.lock:
+            seen = len(self.diagnostics)
+        last = [None]
+
+        def found():
+            now = rospy.get_rostime()
+            if repeat is not None and (last[0] is None or (now - last[0]).to_sec() > 0.1):
+                repeat()
+                last[0] = now
+            with self.lock:
+                return any(s.level == level and text in s.message for s in self.diagnostics[seen:])
+        return wait_until(found)
 
     @classmethod
     def on_state(cls, msg):
@@ -142,6 +166,7 @@ class LocalizerInputs(unittest.TestCase):
         return msg
 
     def test_1_empty_map_and_map_without_walls_are_refused(self):
+        self.assertTrue(self.diagnosed(DiagnosticStatus.ERROR, "no scan processed yet"))
         empty = OccupancyGrid()
         empty.header.frame_id = "map"
         self.map_pub.publish(empty)  # all zero: no resolution either
@@ -200,6 +225,10 @@ class LocalizerInputs(unittest.TestCase):
                 with self.lock:
                     return bool(self.states) and self.states[-1].state == "tracking"
             self.assertTrue(wait_until(tracking), "not tracking")
+            self.assertTrue(
+                self.diagnosed(DiagnosticStatus.OK, "tracking", repeat=lambda: self.scan_pub.publish(
+                    self.scan("laser_link", ranges, rospy.Time.now() - rospy.Duration(0.05)))),
+                "no OK on /diagnostics while tracking")
         finally:
             stop.set()
             thread.join()

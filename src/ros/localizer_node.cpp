@@ -18,6 +18,8 @@ namespace
 {
 /// Seconds between repeats of the same warning while a condition lasts.
 constexpr double kWarningPeriod = 2.0;
+/// No scan processed for this long: an error on /diagnostics [s].
+constexpr double kScanSilence = 1.0;
 
 /// a^-1 composed with nothing: the inverse of a planar pose.
 Pose2D inversePose(const Pose2D& a)
@@ -123,6 +125,39 @@ LocalizerNode::LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     map_sub_ = nh.subscribe(node_params_.map_topic, 1, &LocalizerNode::onMap, this);
   initial_pose_sub_ = nh.subscribe("initialpose", 1, &LocalizerNode::onInitialPose, this);
   scan_sub_ = nh.subscribe(node_params_.scan_topic, 1, &LocalizerNode::onScan, this);
+  diagnostics_.setHardwareID("none");
+  diagnostics_.add("localization", this, &LocalizerNode::diagnose);
+  diagnostics_timer_ =
+      nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+}
+
+void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  using diagnostic_msgs::DiagnosticStatus;
+  const LocalizerState state = localizer_.state();
+  const double silence = last_scan_.isZero() ? -1.0 : (ros::Time::now() - last_scan_).toSec();
+  if (last_scan_.isZero() || silence > kScanSilence)
+    status.summary(DiagnosticStatus::ERROR,
+                   last_scan_.isZero() ? "no scan processed yet"
+                                       : "no scan processed for " + std::to_string(silence) + " s");
+  else if (state == LocalizerState::kLost)
+    status.summary(DiagnosticStatus::ERROR, "lost: " + last_update_.problem);
+  else if (state != LocalizerState::kTracking)
+    status.summary(DiagnosticStatus::WARN, toString(state));
+  else if (!last_update_.good)
+    status.summary(DiagnosticStatus::WARN, "tracking, bad match: " + last_update_.problem);
+  else
+    status.summary(DiagnosticStatus::OK, "tracking");
+  status.add("state", toString(state));
+  status.add("mode", localizer_.params().mode);
+  status.add("quality", last_update_.match.quality);
+  status.add("rms_residual [m]", last_update_.match.rms_residual);
+  status.add("returns used", last_update_.match.points);
+  status.add("ranges dropped", last_invalid_);
+  status.add("seconds since the last scan", silence);
+  status.add("x [m]", last_update_.pose.x);
+  status.add("y [m]", last_update_.pose.y);
+  status.add("theta [rad]", last_update_.pose.theta);
 }
 
 bool LocalizerNode::laserMount(const std::string& frame, Pose2D& mount)
@@ -212,6 +247,9 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
     return;
   }
   const double match_time = (ros::WallTime::now() - start).toSec();
+  last_update_ = update;
+  last_scan_ = ros::Time::now();
+  last_invalid_ = points.invalid;
 
   if (update.publish)
   {

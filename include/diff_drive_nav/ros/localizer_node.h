@@ -5,6 +5,7 @@
 /// core/localizer.h; this class reads parameters, wires topics and checks the inputs.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -43,6 +44,8 @@ private:
   bool laserMount(const std::string& frame, Pose2D& mount);
   void publishMap();
   void report(const LocalizerUpdate& update, LocalizerState before);
+  /// /diagnostics: the state, the last match and the age of the last scan.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   LocalizerNodeParams node_params_;
   Localizer localizer_;
@@ -55,6 +58,11 @@ private:
   ros::ServiceServer save_map_service_;
   ros::Timer map_timer_;
   bool map_dirty_ = false;
+  diagnostic_updater::Updater diagnostics_;
+  ros::Timer diagnostics_timer_;
+  LocalizerUpdate last_update_;  ///< Of the last scan processed
+  ros::Time last_scan_;          ///< When the last scan was processed (0: none yet)
+  int last_invalid_ = 0;
 };
 
 }  // namespace diff_drive_nav
