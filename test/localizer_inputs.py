@@ -5,7 +5,8 @@ An empty map and a map without walls are refused with a warning naming the fault
 frame with no transform to base_link and a scan without odometry (no odom -> base_link) are
 dropped with a warning naming it, and nothing is published for them; a scan with NaN / inf
 ranges is used without them (their count on ~state) and localises in a square room from
-a start 0.1 m off. Every wait is bounded.
+a start 0.1 m off; /diagnostics says so; an /initialpose in the map frame restarts the search
+(one in another frame is refused). Every wait is bounded.
 """
 import math
 import threading
@@ -14,7 +15,7 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import TransformStamped
+from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import LaserScan
@@ -94,12 +95,17 @@ class LocalizerInputs(unittest.TestCase):
         cls.logs = []
         cls.states = []
         cls.diagnostics = []
+        cls.pose = None
+        rospy.Subscriber("/localizer/pose", PoseWithCovarianceStamped,
+                         lambda msg: setattr(cls, "pose", msg.pose.pose))
         rospy.Subscriber("/rosout", Log, cls.on_log)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         rospy.Subscriber("/localizer/state", LocalizationState, cls.on_state)
         cls.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
         cls.scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
         cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
+        cls.initial_pose_pub = rospy.Publisher("/initialpose", PoseWithCovarianceStamped,
+                                               queue_size=1)
         cls.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         cls.tf_static_pub.publish(
             TFMessage([transform("base_link", "laser_link", LASER_X, rospy.Time(0))]))
@@ -238,6 +244,56 @@ class LocalizerInputs(unittest.TestCase):
         self.assertTrue(state.good)
         self.assertGreater(state.quality, 0.95)
         self.assertTrue(self.warned(f"{bad} of {BEAMS} ranges dropped"))
+
+    def test_5_initial_pose_restarts_the_search_and_one_in_another_frame_is_refused(self):
+        stop = threading.Event()
+
+        def odometry():
+            while not stop.is_set() and not rospy.is_shutdown():
+                self.tf_pub.publish(TFMessage([transform("odom", "base_link", 0.0,
+                                                         rospy.Time.now())]))
+                rospy.sleep(0.02)
+
+        def publish_scan():
+            self.scan_pub.publish(self.scan("laser_link", room_ranges(),
+                                            rospy.Time.now() - rospy.Duration(0.05)))
+
+        def initial_pose(frame, x, y, yaw):
+            msg = PoseWithCovarianceStamped()
+            msg.header.frame_id = frame
+            msg.header.stamp = rospy.Time.now()
+            msg.pose.pose.position.x = x
+            msg.pose.pose.position.y = y
+            msg.pose.pose.orientation.z = math.sin(yaw / 2)
+            msg.pose.pose.orientation.w = math.cos(yaw / 2)
+            return msg
+        thread = threading.Thread(target=odometry)
+        thread.start()
+        try:
+            self.assertTrue(wait_until(lambda: self.initial_pose_pub.get_num_connections() > 0))
+            self.initial_pose_pub.publish(initial_pose("odom", 1.0, 1.0, 0.0))
+            self.assertTrue(self.warned("initial pose ignored", "'odom'"))
+            with self.lock:
+                seen = len(self.states)
+            # 0.25 m and 0.15 rad off the truth: the next scan searches and finds it.
+            self.initial_pose_pub.publish(initial_pose("map", ROBOT[0] + 0.2, ROBOT[1] - 0.15,
+                                                       0.15))
+
+            def searched_and_tracking():
+                publish_scan()
+                rospy.sleep(0.05)
+                with self.lock:
+                    fresh = self.states[seen:]
+                    return (any(s.searched for s in fresh) and fresh[-1].state == "tracking"
+                            and not fresh[-1].searched)
+            self.assertTrue(wait_until(searched_and_tracking), "no search after /initialpose")
+            self.assertTrue(wait_until(lambda: self.pose is not None and math.hypot(
+                self.pose.position.x - ROBOT[0], self.pose.position.y - ROBOT[1]) < 0.01))
+            self.assertLess(abs(2 * math.atan2(self.pose.orientation.z, self.pose.orientation.w)),
+                            math.radians(0.5))
+        finally:
+            stop.set()
+            thread.join()
 
 
 if __name__ == "__main__":
