@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   actionlib
   actionlib_msgs
+  diagnostic_updater
   geometry_msgs
   message_generation
   move_base_msgs
@@ -47,6 +48,9 @@ add_message_files(FILES
 # waypoint action
 add_service_files(FILES PlanPath.srv)
 add_action_files(FILES FollowWaypoints.action)
+# The localisation node's ~state and ~save_map (issue 16).
+add_message_files(FILES LocalizationState.msg)
+add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
 
 catkin_package(
@@ -55,6 +59,7 @@ catkin_package(
   CATKIN_DEPENDS
     actionlib
     actionlib_msgs
+    diagnostic_updater
     geometry_msgs
     message_runtime
     move_base_msgs
@@ -236,6 +241,18 @@ add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
 
 # move_base: the move_base-compatible navigation server (issue 15)
 add_node(move_base src/nodes/move_base_main.cpp src/ros/move_base_node.cpp)
+# localizer: scan matching, localisation and mapping (issue 16); save_map: map_saver's CLI.
+add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
+target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
+add_node(save_map src/tools/save_map.cpp)
+target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
+# bench_scan_matcher: the matcher's time and accuracy per scan (bench/; not installed).
+add_executable(${PROJECT_NAME}_bench_scan_matcher bench/bench_scan_matcher.cpp)
+set_target_properties(${PROJECT_NAME}_bench_scan_matcher PROPERTIES OUTPUT_NAME bench_scan_matcher
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_scan_matcher ${PROJECT_NAME}_io)
+target_compile_definitions(${PROJECT_NAME}_bench_scan_matcher PRIVATE
+  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
@@ -468,7 +485,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_localization
     test/gtest_main.cpp
     test/test_localizer.cpp
+    test/test_localizer_config.cpp
     test/test_scan_matcher.cpp
   )
-  target_link_libraries(test_localization ${PROJECT_NAME}_io)
+  target_include_directories(test_localization SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_localization ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_localization PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
 endif()

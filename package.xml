@@ -38,6 +38,7 @@
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>diagnostic_updater</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
@@ -45,6 +46,6 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
-  <!-- Deployment tests (issue 18): test/two_machines.py watches /tf. -->
+  <!-- Tests of deployment (issue 18: test/two_machines.py) and localisation (issue 16) watch /tf. -->
   <test_depend>tf2_msgs</test_depend>
 </package>
