@@ -86,6 +86,28 @@ constexpr int kMoveRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 /// clearance, so that edges tangent to the grown corner pass its check [cells].
 constexpr double kCornerNodeOffset = 0.05;
 
+/// The landmarks are placed again once repairs have grown the roadmap by this factor.
+constexpr double kLandmarkRefresh = 1.1;
+
+/// A simplified roadmap path longer than this times the straight line is checked against the
+/// pulled grid path (a roadmap that lacks a passage takes a detour through another one); the
+/// shorter is taken and a better grid path is kept in the roadmap.
+constexpr double kDetourCheckRatio = 1.2;
+/// The grid path is kept as roadmap nodes when it is shorter by more than this fraction.
+constexpr double kDetourGain = 0.01;
+
+/// Sampled nodes look at this many times max_neighbors nearest nodes (keeping the first
+/// max_neighbors visible ones): next to walls the nearest are often behind them, and the samples
+/// are what joins the corner nodes of a room.
+constexpr int kSampleCandidateFactor = 3;
+
+/// Bottleneck nodes: at most one per square block of this many cells, or of half the required
+/// clearance when larger.
+constexpr double kBottleneckSpacing = 2.0;
+/// No bottleneck node where a corner node is within its clearance beyond the required one plus
+/// this [cells].
+constexpr double kBottleneckCornerDistance = 1.5;
+
 /// Corner nodes at most: one per this many grid cells, or kMinCornerBudget.
 constexpr std::size_t kFreeCellsPerCorner = 8;
 constexpr std::size_t kMinCornerBudget = 1000;
@@ -355,9 +377,9 @@ struct PrmPlanner::Impl
     return true;
   }
 
-  void addConnected(const Point2D& p)
+  void addConnected(const Point2D& p, int candidate_factor = 1)
   {
-    roadmap.addNode(p, roadmap.visibleEdges(p, connectionRule(1), motionCheck()));
+    roadmap.addNode(p, roadmap.visibleEdges(p, connectionRule(candidate_factor), motionCheck()));
   }
 
   /// The convex corners of the grown obstacles: where a cell corner has exactly one obstacle
@@ -430,13 +452,89 @@ struct PrmPlanner::Impl
     }
   }
 
+  /// Nodes at the bottlenecks of the free space: saddle cells of the distance transform (doors,
+  /// the narrowest spot of a corridor), the narrowest first and one per block, where no corner
+  /// node already leads through the gap.
+  void addBottleneckNodes()
+  {
+    const int width = inflated.width();
+    std::vector<std::pair<double, int>> candidates;
+    const auto value = [&](int c, int r)
+    { return isGridCell(c, r) ? field.centreClearance(c, r) : -1.0; };
+    for (int index : ridge_cells)
+    {
+      const int col = index % width, row = index / width;
+      const double here = field.centreClearance(col, row);
+      if (here > robot_radius_cells + kNarrowClearance)
+        continue;
+      // A saddle of the distance transform: a maximum across one axis, a minimum along the
+      // perpendicular one, both neighbours there on the grid (a passage, not a dead end).
+      bool saddle = false;
+      for (int k = 0; k < 4 && !saddle; ++k)
+      {
+        const int p = (k + 2) % 4;
+        saddle = here >= value(col + kMoveCol[k], row + kMoveRow[k]) &&
+                 here >= value(col - kMoveCol[k], row - kMoveRow[k]) &&
+                 here <= value(col + kMoveCol[p], row + kMoveRow[p]) &&
+                 here <= value(col - kMoveCol[p], row - kMoveRow[p]);
+      }
+      if (saddle)
+        candidates.push_back({here, index});
+    }
+    // The narrowest first, then one per block around it; none where a corner node is near (in a
+    // gap between two obstacles their corners already lead through).
+    std::sort(candidates.begin(), candidates.end());
+
+    std::vector<std::uint8_t> has_corner(inflated.data().size(), 0);
+    for (const Point2D& p : corner_nodes)
+    {
+      const int c = std::clamp(static_cast<int>(p.x), 0, width - 1);
+      const int r = std::clamp(static_cast<int>(p.y), 0, inflated.height() - 1);
+      has_corner[cellIndex(c, r)] = 1;
+    }
+    const auto corner_near = [&](int col, int row)
+    {
+      // A corner node as close as the gap's own clearance beyond the required one: the gap is
+      // between corners whose nodes lead through it.
+      const double near = std::max(0.0, field.centreClearance(col, row) - robot_radius_cells) +
+                          kBottleneckCornerDistance;
+      const int near_cells = static_cast<int>(std::ceil(near));
+      for (int r = std::max(0, row - near_cells);
+           r <= std::min(inflated.height() - 1, row + near_cells); ++r)
+        for (int c = std::max(0, col - near_cells); c <= std::min(width - 1, col + near_cells); ++c)
+          if (has_corner[cellIndex(c, r)] && std::hypot(c - col, r - row) <= near)
+            return true;
+      return false;
+    };
+    const double block = std::max(kBottleneckSpacing, 0.5 * robot_radius_cells);
+    const int blocks_per_row = static_cast<int>(std::ceil(width / block)) + 1;
+    std::vector<std::uint8_t> taken(
+        static_cast<std::size_t>(blocks_per_row) *
+            (static_cast<std::size_t>(std::ceil(inflated.height() / block)) + 1),
+        0);
+    for (const auto& candidate : candidates)
+    {
+      const int col = candidate.second % width, row = candidate.second / width;
+      const int bucket =
+          static_cast<int>(row / block) * blocks_per_row + static_cast<int>(col / block);
+      if (!taken[bucket] && !corner_near(col, row))
+      {
+        taken[bucket] = 1;
+        bottleneck_nodes.push_back(centre(col, row));
+      }
+    }
+  }
+
   void growTo(int sample_count)
   {
     if (!structure_added)
     {
       structure_added = true;
       addCornerNodes();
+      addBottleneckNodes();
       for (const Point2D& p : corner_nodes)
+        addConnected(p);
+      for (const Point2D& p : bottleneck_nodes)
         addConnected(p);
     }
     if (free_cells.empty() || samples >= sample_count)
@@ -451,10 +549,11 @@ struct PrmPlanner::Impl
       else if (kind < kNarrowShare + kMedialShare && !ridge_cells.empty())
         cells = &ridge_cells;
       if (samplePointIn(*cells, p))
-        addConnected(p);
+        addConnected(p, kSampleCandidateFactor);
       ++samples;
     }
     roadmap.placeLandmarks();
+    nodes_at_landmarks = roadmap.size();
   }
 
   /// The roadmap path from `from` to `to`, both joined to the roadmap for this query only.
@@ -466,11 +565,10 @@ struct PrmPlanner::Impl
                                 roadmap.visibleEdges(to, rule, is_free), path);
   }
 
-  /// Repairs the roadmap where it lacks the path between two points of one grid component: the
-  /// grid path between their cells, pulled taut, becomes roadmap nodes (kept for later queries),
-  /// each joined to the previous one and to its neighbours. The pulled path is the result.
-  bool repairRoadmap(const Point2D& from, int from_cell, const Point2D& to, int to_cell,
-                     std::vector<Point2D>& path)
+  /// The grid path between the cells of two points of one grid component, from `from` to `to`,
+  /// pulled taut (the pulled path's segments are admissible).
+  bool pulledGridPath(const Point2D& from, int from_cell, const Point2D& to, int to_cell,
+                      std::vector<Point2D>& path) const
   {
     std::vector<Point2D> cells;
     if (!gridPath(from_cell, to_cell, cells))
@@ -479,6 +577,15 @@ struct PrmPlanner::Impl
     cells.push_back(to);
     const SegmentCheck is_free = motionCheck();
     path = shortcutPath(extendWhileVisible(cells, is_free), is_free);
+    return true;
+  }
+
+  /// Keeps the inner points of a path whose segments are admissible as roadmap nodes, each
+  /// joined to the previous one and to its neighbours (repairs the roadmap where it lacked
+  /// that path).
+  void keepAsNodes(const std::vector<Point2D>& path)
+  {
+    const SegmentCheck is_free = motionCheck();
     int previous = -1;
     for (std::size_t i = 1; i + 1 < path.size(); ++i)
     {
@@ -489,7 +596,21 @@ struct PrmPlanner::Impl
       roadmap.addNode(path[i], edges);
       previous = static_cast<int>(roadmap.size()) - 1;
     }
-    roadmap.placeLandmarks();
+    if (roadmap.size() > kLandmarkRefresh * nodes_at_landmarks)
+    {
+      roadmap.placeLandmarks();
+      nodes_at_landmarks = roadmap.size();
+    }
+  }
+
+  /// Repairs the roadmap where it lacks the path between two points of one grid component: the
+  /// pulled grid path becomes roadmap nodes (kept for later queries) and is the result.
+  bool repairRoadmap(const Point2D& from, int from_cell, const Point2D& to, int to_cell,
+                     std::vector<Point2D>& path)
+  {
+    if (!pulledGridPath(from, from_cell, to, to_cell, path))
+      return false;
+    keepAsNodes(path);
     return true;
   }
 
@@ -606,14 +727,16 @@ struct PrmPlanner::Impl
   ob::SpaceInformationPtr si;
   ob::State* scratch_from = nullptr;
   ob::State* scratch_to = nullptr;
-  std::vector<int> free_cells;        ///< Grid cells (admissible centre), for sampling
-  std::vector<int> ridge_cells;       ///< Grid cells on the medial axis
-  std::vector<int> narrow_cells;      ///< Ridge cells of narrow passages
-  std::vector<std::uint8_t> moves;    ///< Per cell: admissible moves (bits, kMoveCol order)
-  std::vector<int> component;         ///< Per cell: connected component, -1 off the grid
-  std::vector<Point2D> corner_nodes;  ///< Roadmap nodes at convex corners
-  bool structure_added = false;       ///< Corner nodes are in the roadmap
-  int samples = 0;                    ///< Sampled roadmap nodes (uniform and medial)
+  std::vector<int> free_cells;            ///< Grid cells (admissible centre), for sampling
+  std::vector<int> ridge_cells;           ///< Grid cells on the medial axis
+  std::vector<int> narrow_cells;          ///< Ridge cells of narrow passages
+  std::vector<std::uint8_t> moves;        ///< Per cell: admissible moves (bits, kMoveCol order)
+  std::vector<int> component;             ///< Per cell: connected component, -1 off the grid
+  std::vector<Point2D> corner_nodes;      ///< Roadmap nodes at convex corners
+  std::vector<Point2D> bottleneck_nodes;  ///< Roadmap nodes at bottlenecks of the medial axis
+  bool structure_added = false;           ///< Corner nodes are in the roadmap
+  int samples = 0;                        ///< Sampled roadmap nodes (uniform and medial)
+  std::size_t nodes_at_landmarks = 0;     ///< Roadmap size when the landmarks were placed
   Roadmap roadmap;
 };
 
@@ -641,7 +764,7 @@ void PrmPlanner::buildRoadmap()
 
 std::size_t PrmPlanner::cornerNodeCount() const
 {
-  return impl_->corner_nodes.size();
+  return impl_->corner_nodes.size() + impl_->bottleneck_nodes.size();
 }
 
 bool PrmPlanner::isAdmissible(const Point2D& point) const
@@ -721,6 +844,29 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
     const SegmentCheck is_free = impl.motionCheck();
     path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds),
                               kMinWaypointSpacing, is_free);
+  }
+  if (impl.params.simplify_path && from_cell >= 0 && to_cell >= 0 &&
+      polylineLength(path) > kDetourCheckRatio * distance(from, goal_grid))
+  {
+    std::vector<Point2D> grid_path;
+    if (impl.pulledGridPath(from, from_cell, goal_grid, to_cell, grid_path))
+    {
+      const SegmentCheck is_free = impl.motionCheck();
+      std::vector<Point2D> simplified =
+          mergeCloseVertices(simplifyPath(grid_path, is_free, impl.params.max_simplify_rounds),
+                             kMinWaypointSpacing, is_free);
+      if (polylineLength(simplified) < (1.0 - kDetourGain) * polylineLength(path))
+      {
+        impl.keepAsNodes(grid_path);
+        path = std::move(simplified);
+        result.roadmap_nodes = impl.roadmap.size();
+        result.roadmap_edges = impl.roadmap.edgeCount();
+      }
+      else if (polylineLength(simplified) < polylineLength(path))
+      {
+        path = std::move(simplified);
+      }
+    }
   }
   if (result.left_inflated_zone)
     path.insert(path.begin(), start_grid);

@@ -73,6 +73,9 @@ void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges)
     adjacency_[edge.to].push_back({id, edge.length});
   edge_count_ += edges.size();
   nearest_.add(NodeRef{id, p.x, p.y});
+  // Until placeLandmarks() runs again, the new node has no landmark bounds (the straight line
+  // stands in).
+  landmark_distance_.resize(landmark_distance_.size() + landmark_count_, kInfinity);
 }
 
 std::vector<double> Roadmap::distancesFrom(int source) const

@@ -49,7 +49,8 @@ public:
   void addNode(const Point2D& p, const std::vector<Edge>& edges);
 
   /// Chooses the landmarks and stores the roadmap distances from them; call after adding nodes
-  /// (the A* heuristic uses them).
+  /// (the A* heuristic uses them; nodes added later have none, and edges added later may make
+  /// the old bounds overestimate a little, so call it again after large additions).
   void placeLandmarks();
 
   /// The shortest path from `from` to `to` through the roadmap, each query point joined by its

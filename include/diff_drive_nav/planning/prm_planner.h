@@ -110,7 +110,8 @@ public:
   double clearance(const Point2D& point) const;
   /// True when both points see a cell of the same connected component of the free grid.
   bool areConnected(const Point2D& a, const Point2D& b) const;
-  /// Roadmap nodes placed at the convex corners of the grown obstacles.
+  /// Roadmap nodes placed deterministically: at the convex corners of the grown obstacles and
+  /// at the bottlenecks of the medial axis (not sampled).
   std::size_t cornerNodeCount() const;
 
   /// Roadmap nodes in the map frame [m] (for display).
