@@ -330,9 +330,14 @@ bool ClearanceField::isSegmentAdmissible(double x0, double y0, double x1, double
   for (;;)
   {
     const double px = x0 + t * ux, py = y0 + t * uy;
-    const double step = clearance(px, py) - required_;
-    if (step <= kSlack)
+    if (!(px >= 0.0 && py >= 0.0 && px < width_ && py < height_))
       return false;
+    const int col = static_cast<int>(px), row = static_cast<int>(py);
+    if (isObstacle(col, row))
+      return false;
+    // The cheap lower bound of the clearance (centre's exact value less the offset from it).
+    const double dx = px - (col + 0.5), dy = py - (row + 0.5);
+    const double step = centreClearance(col, row) - std::sqrt(dx * dx + dy * dy) - required_;
     if (step >= kExactStepBelow)
     {
       // The open disc of radius step around p is admissible.
@@ -344,8 +349,9 @@ bool ClearanceField::isSegmentAdmissible(double x0, double y0, double x1, double
     // Close to an obstacle: the next piece exactly against the obstacle squares near it.
     const double end = std::min(length, t + kExactPieceLength);
     const double qx = x0 + end * ux, qy = y0 + end * uy;
-    if (std::min({qx, qy, width_ - qx, height_ - qy}) <= needed)
-      return false;  // the outside of the map (convex: its distance is least at an end)
+    // The outside of the map: the distance to it is concave along the segment, least at an end.
+    if (std::min({px, py, width_ - px, height_ - py, qx, qy, width_ - qx, height_ - qy}) <= needed)
+      return false;
     const double needed2 = needed * needed;
     const int col_begin = std::max(0, static_cast<int>(std::floor(std::min(px, qx) - needed)));
     const int col_end =

@@ -1,9 +1,16 @@
 #include "diff_drive_nav/planning/path_shortcut.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace diff_drive_nav
 {
+namespace
+{
+/// shortcutPath's backward scan below the first hidden galloping probe, checks at most.
+constexpr std::size_t kShortcutScan = 32;
+}  // namespace
+
 double polylineLength(const std::vector<Point2D>& path)
 {
   double length = 0.0;
@@ -18,12 +25,33 @@ std::vector<Point2D> shortcutPath(const std::vector<Point2D>& path, const Segmen
     return path;
   std::vector<Point2D> result{path.front()};
   std::size_t from = 0;
-  while (from + 1 < path.size())
+  const std::size_t last = path.size() - 1;
+  while (from < last)
   {
-    // The next point is always reachable (it is the input's own segment); look further first.
-    std::size_t to = path.size() - 1;
-    while (to > from + 1 && !is_free(path[from], path[to]))
-      --to;
+    // The next point is always reachable (it is the input's own segment). Galloping: the
+    // farthest visible of from + 2, + 4, + 8, ..., then back from the first hidden one down to
+    // it (at most kShortcutScan checks): linear in the path on long winding paths, where a
+    // scan from the end would check every pair.
+    std::size_t to = from + 1;
+    std::size_t probe = from + 2;
+    while (probe <= last && is_free(path[from], path[probe]))
+    {
+      to = probe;
+      probe = from + 2 * (probe - from);
+    }
+    if (probe > last && to < last && is_free(path[from], path[last]))
+      to = last;
+    else
+    {
+      const std::size_t hidden = std::min(probe, last + 1);
+      std::size_t scans = 0;
+      for (std::size_t k = hidden - 1; k > to && scans < kShortcutScan; --k, ++scans)
+        if (is_free(path[from], path[k]))
+        {
+          to = k;
+          break;
+        }
+    }
     result.push_back(path[to]);
     from = to;
   }

@@ -533,9 +533,9 @@ struct PrmPlanner::Impl
       addCornerNodes();
       addBottleneckNodes();
       for (const Point2D& p : corner_nodes)
-        addConnected(p);
+        addConnected(p, kSampleCandidateFactor);
       for (const Point2D& p : bottleneck_nodes)
-        addConnected(p);
+        addConnected(p, kSampleCandidateFactor);
     }
     if (free_cells.empty() || samples >= sample_count)
       return;

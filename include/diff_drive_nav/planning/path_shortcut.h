@@ -13,8 +13,10 @@ namespace diff_drive_nav
 /// True when the straight segment between two points is free.
 using SegmentCheck = std::function<bool(const Point2D& from, const Point2D& to)>;
 
-/// Greedy shortcut: from each kept point, jump to the farthest later point the check can see.
-/// Endpoints are kept; the length never grows (each jump replaces a sub-path by a chord).
+/// Greedy shortcut: from each kept point, jump to a far later point the check can see (the
+/// goal when visible, else the farthest visible of the points 2, 4, 8, ... ahead, or a visible
+/// one just before the first hidden of those). Endpoints are kept; the length never grows (each
+/// jump replaces a sub-path by a chord). Checks grow about linearly with the path.
 std::vector<Point2D> shortcutPath(const std::vector<Point2D>& path, const SegmentCheck& is_free);
 
 /// Cheap first pass: from each kept point, walk on while the next point is still visible
