@@ -151,16 +151,22 @@ def planner_section(raw, plots):
         source = by_planner["astar"][0]["source"]
         build = figures.roadmaps.get((name, "prm"), {})
         cells = [name, source, len(by_planner["astar"])]
+        prm_ratios = figures.ratios(by_planner["prm"], "astar_length")
         for planner in ("prm", "ompl"):
             solved, sent = figures.success(by_planner[planner])
-            cells += [f"{100.0 * solved / sent:.0f} %",
+            cells += [f"{100.0 * solved / sent:.0f} %" if sent else "n/a",
                       fmt(median(figures.ratios(by_planner[planner], "astar_length")))]
+            if planner == "prm":
+                cells += [fmt(percentile(prm_ratios, 0.95)),
+                          fmt(max(prm_ratios) if prm_ratios else None)]
         cells += [fmt(1e3 * float(build.get("build_time", "nan")), 1)]
-        cells += [fmt(1e3 * median(figures.times(by_planner[p])), 2) for p in PLANNERS]
+        times = {p: median(figures.times(by_planner[p])) for p in PLANNERS}
+        cells += [fmt(1e3 * times[p], 2) for p in PLANNERS]
+        cells += [fmt(times["astar"] / times["prm"], 1)]
         rows.append(cells)
-    per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "OMPL solved",
-                     "OMPL len / A*", "PRM build [ms]", "PRM query [ms]", "OMPL query [ms]",
-                     "A* query [ms]"], rows)
+    per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "p95", "worst",
+                     "OMPL solved", "OMPL len / A*", "PRM build [ms]", "PRM query [ms]",
+                     "OMPL query [ms]", "A* query [ms]", "A* / PRM time"], rows)
     anya_rows = []
     for planner, label in PLANNERS.items():
         ratios = figures.ratios(figures.queries(planner), "anya")
@@ -190,11 +196,16 @@ other:
   per query in the CSV).
 
 Queries: on each Moving AI map a fixed subset of its solvable `.scen` lines, evenly spaced over
-the file (all buckets); on each map_server map start/goal pairs drawn from the free cells of
-the inflated map with a fixed seed, kept when A* connects them. Lengths are over the octile
+the file (all buckets); on each map_server map and each generated map (`bench/narrow_maps.h`,
+fixed seeds: mazes `maze_w1/2/4` with corridors of 1, 2, 4 cells and `rooms_door1` with 1-cell
+doors for a point robot at 1 m cells; `robot_*` the same kinds at 0.05 m for the default robot,
+passages 1, 2, 4 cells wider than its clearance diameter) start/goal pairs drawn from the free
+cells of the inflated map with a fixed seed, kept when A* connects them (A* is the completeness
+reference). Lengths are over the octile
 optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
-machine above; a PRM query that finds no path on the roadmap grows it (doubling, up to 16 N
-nodes) and that growth counts in its time.
+machine above; a PRM query whose roadmap lacks a path, or whose path is over 1.2 times the
+straight line, also runs the grid search of its repair / detour check (docs/planner.md), and
+that counts in its time.
 
 {per_map}
 
@@ -245,8 +256,9 @@ def headline_planner(figures):
     ompl_solved, _ = figures.success(ompl)
     anya = figures.ratios(prm, "anya")
     speedup = median(figures.times(astar)) / median(figures.times(prm))
+    ompl_solved = ompl_solved if ompl else "n/a"
     return [
-        ["Planner: queries solved, all 10 maps", f"{prm_solved} / {sent}",
+        [f"Planner: queries solved, all {len(figures.rows)} maps", f"{prm_solved} / {sent}",
          f"OMPL stock PRM: {ompl_solved} / {sent}"],
         ["Planner: median length / octile optimum",
          fmt(median(figures.ratios(prm, "astar_length"))),
