@@ -214,7 +214,7 @@ target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
 add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
 
 # ---------------------------------------------------------------------------------------------
-# The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
+# The scripts under scripts/ (install-deps, build, test, demo, bench, replay) are developer tools run
 # from the source tree; they build the workspace and are not part of an installed package.
 #catkin_lint: ignore uninstalled_script
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros ${NODE_TARGETS}
@@ -416,4 +416,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Deployment (issue 18): navigation.launch on a stand-in base under other names.
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
+  # bag:=true of sim.launch and navigation.launch records the navigation topics.
+  add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
 endif()

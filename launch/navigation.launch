@@ -24,6 +24,8 @@
   <arg name="rviz" default="false" doc="start rviz with the package's view"/>
   <arg name="params_overlay" default=""
        doc="YAML file loaded after every default, to override any node's parameters"/>
+  <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
 
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
 
@@ -64,6 +66,12 @@
   </node>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+  <include if="$(arg bag)" file="$(find diff_drive_nav)/launch/bag.launch">
+    <arg name="bag_file" value="$(arg bag_file)"/>
+    <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
+    <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="scan_topic" value="$(arg scan_topic)"/>
+  </include>
 
   <!-- Last, so that it wins: an overlay YAML of parameters in their node namespaces. -->
   <rosparam if="$(eval params_overlay != '')" command="load" file="$(arg params_overlay)"/>

@@ -27,6 +27,8 @@
        doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="map_publisher" default="true"
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
+  <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
@@ -83,6 +85,13 @@
   </group>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+  <!-- bag:=true: the navigation topics and the simulator's truth to a bag (scripts/replay). -->
+  <include if="$(arg bag)" file="$(find diff_drive_nav)/launch/bag.launch">
+    <arg name="bag_file" value="$(arg bag_file)"/>
+    <arg name="cmd_vel_topic" value="$(eval 'controller/cmd_vel /cmd_vel' if teleop else 'cmd_vel')"/>
+    <arg name="extra_topics" value="/simulator/ground_truth /simulator/collision /simulator/trail
+         /simulator/obstacles"/>
+  </include>
   <!-- record:=true records the display rviz is on ($DISPLAY) with ffmpeg until shutdown. -->
   <node if="$(arg record)" pkg="diff_drive_nav" type="record_display" name="record_display"
         args="$(arg video)" output="screen"/>

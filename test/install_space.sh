@@ -31,10 +31,13 @@ launch=$prefix/share/diff_drive_nav/launch
 [ "$(rospack find diff_drive_nav)" = "$prefix/share/diff_drive_nav" ] || {
   echo "install_space: rospack finds diff_drive_nav at $(rospack find diff_drive_nav)"; exit 1; }
 for file in "$launch"/*.launch; do
-  /usr/bin/python3 "$check" "$prefix" "$file" || failed=1
+  required=()
+  [ "$(basename "$file")" = replay.launch ] && required=(bag:=some.bag)  # its one required arg
+  /usr/bin/python3 "$check" "$prefix" "$file" "${required[@]}" || failed=1
 done
 /usr/bin/python3 "$check" "$prefix" "$launch/sim.launch" rviz:=true record:=true teleop:=true \
-  teleop_keyboard:=true || failed=1
+  teleop_keyboard:=true bag:=true || failed=1
+/usr/bin/python3 "$check" "$prefix" "$launch/navigation.launch" rviz:=true bag:=true || failed=1
 /usr/bin/python3 "$check" "$prefix" "$launch/sim.launch" sim_mode:=ideal autonomy:=false \
   || failed=1
 [ "$failed" = 0 ] || { echo "install_space: a launch file does not resolve from install/"; exit 1; }

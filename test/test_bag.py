@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""rostest of bag:=true (sim.launch, navigation.launch): drive to ~goal, shut the recorder down
+(which closes the bag), then the bag ~bag_file must hold a message on every topic of ~topics, tf's map -> odom
+and odom -> ~base_frame, and on /controller/state the arrival at the goal (the last state says
+goal reached). The bag is removed when all of it holds. Every wait is bounded.
+"""
+import os
+import time
+import unittest
+
+import rosbag
+import rosnode
+import rospy
+import rostest
+
+from diff_drive_nav.mission import Mission
+
+CLOSE_WAIT = 30.0  # bound on the recorder closing the bag after its shutdown [s of wall time]
+
+
+class Bag(unittest.TestCase):
+    def test_bag_holds_the_navigation_topics(self):
+        rospy.init_node("test_bag")
+        bag_file = rospy.get_param("~bag_file")
+        topics = rospy.get_param("~topics")
+        base_frame = rospy.get_param("~base_frame", "base_link")
+        mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+                          xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
+                          yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+        self.assertTrue(mission.wait_until_ready(), "no ground truth or planner map in 60 s")
+        result = mission.go_to(*rospy.get_param("~goal"))
+        self.assertTrue(result.reached, result.summary())
+        time.sleep(0.5)  # the last states reach the recorder
+
+        _, failed = rosnode.kill_nodes(["/bag_recorder"])
+        self.assertEqual(failed, [], "could not shut the recorder down")
+        # Wall time: with the recorder gone nothing may be left to drive a simulated clock.
+        deadline = time.monotonic() + CLOSE_WAIT
+        while not os.path.exists(bag_file) or os.path.exists(bag_file + ".active"):
+            self.assertLess(time.monotonic(), deadline,
+                            f"{bag_file} not closed {CLOSE_WAIT:.0f} s after the recorder's shutdown")
+            time.sleep(0.1)
+
+        with rosbag.Bag(bag_file) as bag:
+            info = bag.get_type_and_topic_info().topics
+            for topic in topics:
+                self.assertIn(topic, info, f"{topic} not in the bag (it has {sorted(info)})")
+                self.assertGreater(info[topic].message_count, 0, f"no message on {topic}")
+            links = set()
+            for _, msg, _ in bag.read_messages(topics=["/tf"]):
+                links.update((t.header.frame_id, t.child_frame_id) for t in msg.transforms)
+            self.assertIn(("map", "odom"), links, "no map -> odom in the bag's /tf")
+            self.assertIn(("odom", base_frame), links, f"no odom -> {base_frame} in the bag's /tf")
+            states = [msg for _, msg, _ in bag.read_messages(topics=["/controller/state"])]
+            self.assertTrue(states and states[-1].goal_reached,
+                            "the bag's last /controller/state does not say goal reached")
+        os.remove(bag_file)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "bag", Bag)
