@@ -419,4 +419,6 @@ if(CATKIN_ENABLE_TESTING)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
+  # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
+  add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()
