@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
   geometry_msgs
   message_generation
   nav_msgs
@@ -44,6 +46,8 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    diagnostic_msgs
+    diagnostic_updater
     geometry_msgs
     message_runtime
     nav_msgs
@@ -71,6 +75,7 @@ add_library(${PROJECT_NAME}_core
   src/core/corner_check.cpp
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
+  src/core/driver_health.cpp
   src/core/diff_drive_simulation.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
@@ -224,6 +229,10 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning
 )
 # Nodes written as scripts: the demo's mission runner and the screen recorder of record:=true.
 catkin_install_python(PROGRAMS nodes/demo_mission
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# diagnostics_status: /diagnostics in a terminal (issue 18).
+catkin_install_python(PROGRAMS nodes/diagnostics_status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(PROGRAMS nodes/record_display
@@ -419,6 +428,13 @@ if(CATKIN_ENABLE_TESTING)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
+  # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
+  catkin_add_gtest(test_health
+    test/gtest_main.cpp
+    test/test_driver_health.cpp
+  )
+  target_link_libraries(test_health ${PROJECT_NAME}_core)
+  add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
   add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()

@@ -33,6 +33,9 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <!-- /diagnostics (issue 18) -->
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

@@ -5,9 +5,11 @@
 #include <sensor_msgs/JointState.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/driver_health.h"
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -118,6 +120,10 @@ MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_n
   cmd_vel_sub_ = nh.subscribe("cmd_vel", 10, &MotorDriverNode::onCmdVel, this,
                               ros::TransportHints().tcpNoDelay());
   timer_ = nh.createTimer(ros::Duration(1.0 / p.rate), &MotorDriverNode::onTimer, this);
+
+  diagnostics_.setHardwareID(p.backend == "serial" ? p.port : "simulated motors");
+  diagnostics_.add("motors and link", this, &MotorDriverNode::diagnose);
+  last_report_ = ros::Time::now().toSec();
 }
 
 MotorDriverNode::~MotorDriverNode()
@@ -135,6 +141,8 @@ void MotorDriverNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
   }
   command_ = toTwist2D(*msg);
   watchdog_.feed(ros::Time::now().toSec());
+  last_cmd_vel_ = ros::Time::now().toSec();
+  stopped_while_moving_ = false;
 }
 
 void MotorDriverNode::onTimer(const ros::TimerEvent&)
@@ -143,6 +151,7 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
   const double period = 1.0 / params_.rate;
   const double dt = last_step_ > 0.0 ? std::clamp(now - last_step_, 0.0, 5.0 * period) : period;
   last_step_ = now;
+  diagnostics_.update();  // publishes once per diagnostic_period (1 s)
 
   integrateSamples();
   if (!has_sample_ || now - last_sample_received_ > params_.encoder_timeout)
@@ -179,10 +188,46 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
       ROS_WARN_THROTTLE(1.0, "%s: no cmd_vel for %g s: stopping", ros::this_node::getName().c_str(),
                         params_.cmd_timeout);
       controller_->reset();  // set-points to zero at once, integrators cleared
+      stopped_while_moving_ = command_.v != 0.0 || command_.omega != 0.0;
     }
     command = Twist2D();
   }
-  backend_->command(controller_->update(command, last_sample_.velocity, dt));
+  const WheelVoltages voltages = controller_->update(command, last_sample_.velocity, dt);
+  backend_->command(voltages);
+  ++steps_since_report_;
+  const double limit = params_.pi.output_limit * (1.0 - 1e-9);
+  if (std::abs(voltages.right) >= limit || std::abs(voltages.left) >= limit)
+    ++saturated_steps_;
+  commanded_since_report_ |= command.v != 0.0 || command.omega != 0.0;
+}
+
+void MotorDriverNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const double now = ros::Time::now().toSec();
+  const double period = std::max(now - last_report_, 1e-3);
+  DriverHealth health;
+  health.has_encoder = has_sample_;
+  health.encoder_age = now - last_sample_received_;
+  health.encoder_rate = samples_since_report_ / period;
+  health.watchdog_expired = watchdog_.expired(now);
+  health.stopped_while_moving = stopped_while_moving_;
+  health.command_age = now - last_cmd_vel_;
+  health.saturated_share =
+      steps_since_report_ > 0 ? static_cast<double>(saturated_steps_) / steps_since_report_ : 0.0;
+  health.commanded = commanded_since_report_;
+  health.link = backend_->status();
+  DriverHealthLimits limits;
+  limits.encoder_timeout = params_.encoder_timeout;
+  const HealthReport report = assessDriver(health, limits);
+  status.summary(static_cast<unsigned char>(report.level), report.message);
+  status.add("link", health.link);
+  status.add("encoder rate [Hz]", health.encoder_rate);
+  status.add("encoder age [s]", has_sample_ ? health.encoder_age : -1.0);
+  status.add("watchdog", health.watchdog_expired ? "expired: set-points held at zero" : "fed");
+  status.add("PI saturated share", health.saturated_share);
+  last_report_ = now;
+  samples_since_report_ = steps_since_report_ = saturated_steps_ = 0;
+  commanded_since_report_ = false;
 }
 
 void MotorDriverNode::integrateSamples()
@@ -200,6 +245,7 @@ void MotorDriverNode::integrateSamples()
     has_sample_ = true;
   }
   last_sample_received_ = ros::Time::now().toSec();
+  samples_since_report_ += static_cast<int>(samples_.size());
   publishOdometry(last_sample_);
 }
 

@@ -3,6 +3,7 @@
 /// (simulator topics or a serial motor board), and wheel odometry from the encoders.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -59,6 +60,8 @@ private:
   void integrateSamples();
   void publishOdometry(const EncoderSample& sample);
   void stopMotors();
+  /// /diagnostics: the verdict of core/driver_health.h on the period since the last report.
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   MotorDriverParams params_;
   RobotParams robot_;
@@ -79,6 +82,16 @@ private:
   ros::Publisher odom_pub_, joint_states_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::Timer timer_;
+
+  // /diagnostics (issue 18): what happened since the last report.
+  diagnostic_updater::Updater diagnostics_;
+  double last_report_ = 0.0;   ///< [s]
+  double last_cmd_vel_ = 0.0;  ///< When the last cmd_vel arrived [s]
+  int samples_since_report_ = 0;
+  int steps_since_report_ = 0;
+  int saturated_steps_ = 0;
+  bool commanded_since_report_ = false;
+  bool stopped_while_moving_ = false;  ///< The watchdog fired with a non-zero command
 };
 
 }  // namespace diff_drive_nav
