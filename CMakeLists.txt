@@ -11,6 +11,7 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
   diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   message_generation
   nav_msgs
@@ -41,6 +42,8 @@ add_message_files(FILES
   WheelCmd.msg
 )
 generate_messages(DEPENDENCIES std_msgs)
+# Live tuning (issue 18): the controller's gains, tolerances and speed limits.
+generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -48,6 +51,7 @@ catkin_package(
   CATKIN_DEPENDS
     diagnostic_msgs
     diagnostic_updater
+    dynamic_reconfigure
     geometry_msgs
     message_runtime
     nav_msgs
@@ -199,7 +203,9 @@ target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
   PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # controller (issue: controller)
-add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
+add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp
+  src/ros/controller_reconfigure.cpp)
+add_dependencies(${PROJECT_NAME}_controller ${PROJECT_NAME}_gencfg)
 # bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
 # Benchmarks are developer tools run from the build tree; none of them is installed.
 #catkin_lint: ignore uninstalled_target
@@ -435,6 +441,8 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_health ${PROJECT_NAME}_core)
   add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
+  # Live tuning of the controller (dynamic_reconfigure).
+  add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
   add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()

@@ -36,6 +36,8 @@
   <!-- /diagnostics (issue 18) -->
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <!-- live tuning of the controller (issue 18) -->
+  <depend>dynamic_reconfigure</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

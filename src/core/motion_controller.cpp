@@ -114,6 +114,12 @@ MotionController::MotionController(const ControllerParams& params) : params_(par
   params_.validate();
 }
 
+void MotionController::setParams(const ControllerParams& params)
+{
+  params.validate();
+  params_ = params;
+}
+
 void MotionController::setGoal(const Pose2D& goal)
 {
   setWaypoints({goal});

@@ -148,6 +148,7 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
   goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
   timer_ = nh.createTimer(ros::Duration(1.0 / node_params_.rate), &ControllerNode::onTimer, this);
+  reconfigure_ = std::make_unique<ControllerReconfigure>(private_nh, controller_);
 }
 
 void ControllerNode::refreshMode()

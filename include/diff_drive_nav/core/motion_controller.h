@@ -123,6 +123,9 @@ public:
   explicit MotionController(const ControllerParams& params);
 
   const ControllerParams& params() const { return params_; }
+  /// Replaces the parameters (live tuning); the task in progress goes on with them.
+  /// \throws std::invalid_argument when params.validate() does; nothing changes then
+  void setParams(const ControllerParams& params);
 
   /// Chooses the law for the next task (the running one keeps its law).
   void setMode(ControlMode mode) { params_.mode = mode; }

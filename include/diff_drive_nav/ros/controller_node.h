@@ -19,6 +19,7 @@
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/obstacle_guard.h"
+#include "diff_drive_nav/ros/controller_reconfigure.h"
 
 namespace diff_drive_nav
 {
@@ -95,6 +96,8 @@ private:
   GuardState reported_guard_state_ = GuardState::kClear;
   std_msgs::Header map_header_;                    ///< Of /map: frame and stamp for /obstacle_map
   std::unique_ptr<OccupancyGrid> obstacle_layer_;  ///< /map plus the obstacles marked so far
+
+  std::unique_ptr<ControllerReconfigure> reconfigure_;  ///< Live tuning (dynamic_reconfigure)
 };
 
 }  // namespace diff_drive_nav
