@@ -11,7 +11,9 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   actionlib
   actionlib_msgs
+  diagnostic_msgs
   diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   message_generation
   move_base_msgs
@@ -52,6 +54,8 @@ add_action_files(FILES FollowWaypoints.action)
 add_message_files(FILES LocalizationState.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
+# Live tuning (issue 18): the controller's gains, tolerances and speed limits.
+generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -59,7 +63,9 @@ catkin_package(
   CATKIN_DEPENDS
     actionlib
     actionlib_msgs
+    diagnostic_msgs
     diagnostic_updater
+    dynamic_reconfigure
     geometry_msgs
     message_runtime
     move_base_msgs
@@ -91,6 +97,7 @@ add_library(${PROJECT_NAME}_core
   src/core/dc_motor.cpp
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
+  src/core/driver_health.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
@@ -220,7 +227,9 @@ target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
   PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # controller (issue: controller)
-add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
+add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp
+  src/ros/controller_reconfigure.cpp)
+add_dependencies(${PROJECT_NAME}_controller ${PROJECT_NAME}_gencfg)
 # bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
 # Benchmarks are developer tools run from the build tree; none of them is installed.
 #catkin_lint: ignore uninstalled_target
@@ -255,7 +264,7 @@ target_compile_definitions(${PROJECT_NAME}_bench_scan_matcher PRIVATE
   PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------------------------------------------------------------------------------------------
-# The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
+# The scripts under scripts/ (install-deps, build, test, demo, bench, replay) are developer tools run
 # from the source tree; they build the workspace and are not part of an installed package.
 #catkin_lint: ignore uninstalled_script
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros ${NODE_TARGETS}
@@ -265,6 +274,10 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning
 )
 # Nodes written as scripts: the demo's mission runner and the screen recorder of record:=true.
 catkin_install_python(PROGRAMS nodes/demo_mission
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# diagnostics_status: /diagnostics in a terminal (issue 18).
+catkin_install_python(PROGRAMS nodes/diagnostics_status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(PROGRAMS nodes/record_display
@@ -494,4 +507,18 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
+  # bag:=true of sim.launch and navigation.launch records the navigation topics.
+  add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
+  # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
+  catkin_add_gtest(test_health
+    test/gtest_main.cpp
+    test/test_driver_health.cpp
+  )
+  target_link_libraries(test_health ${PROJECT_NAME}_core)
+  add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
+  # Live tuning of the controller (dynamic_reconfigure).
+  add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
+  # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
+  add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()

@@ -38,10 +38,16 @@
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
   <depend>std_srvs</depend>
+  <!-- /diagnostics (issue 18) -->
+  <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <!-- live tuning of the controller (issue 18) -->
+  <depend>dynamic_reconfigure</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- bag:=true (launch/bag.launch) and scripts/replay. -->
+  <exec_depend>rosbag</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

@@ -41,6 +41,8 @@
        doc="the true wheel radius is robot.yaml's times (1 + this): an odometry calibration error"/>
   <arg name="wheel_separation_error" default="0.0"
        doc="the true wheel separation is robot.yaml's times (1 + this)"/>
+  <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
@@ -125,6 +127,13 @@
   </group>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+  <!-- bag:=true: the navigation topics and the simulator's truth to a bag (scripts/replay). -->
+  <include if="$(arg bag)" file="$(find diff_drive_nav)/launch/bag.launch">
+    <arg name="bag_file" value="$(arg bag_file)"/>
+    <arg name="cmd_vel_topic" value="$(eval 'controller/cmd_vel /cmd_vel' if teleop else 'cmd_vel')"/>
+    <arg name="extra_topics" value="/simulator/ground_truth /simulator/collision /simulator/trail
+         /simulator/obstacles"/>
+  </include>
   <!-- record:=true records the display rviz is on ($DISPLAY) with ffmpeg until shutdown. -->
   <node if="$(arg record)" pkg="diff_drive_nav" type="record_display" name="record_display"
         args="$(arg video)" output="screen"/>

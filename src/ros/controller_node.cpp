@@ -161,6 +161,7 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   brake_service_ = private_nh.advertiseService("brake", &ControllerNode::onBrake, this);
   clear_obstacles_service_ =
       private_nh.advertiseService("clear_obstacles", &ControllerNode::onClearObstacles, this);
+  reconfigure_ = std::make_unique<ControllerReconfigure>(private_nh, controller_);
 }
 
 void ControllerNode::refreshMode()

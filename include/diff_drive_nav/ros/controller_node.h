@@ -21,6 +21,7 @@
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/navigation_goal.h"
 #include "diff_drive_nav/core/obstacle_guard.h"
+#include "diff_drive_nav/ros/controller_reconfigure.h"
 
 namespace diff_drive_nav
 {
@@ -120,6 +121,7 @@ private:
   ros::Time trajectory_stamp_;   ///< header.stamp of the task's /trajectory (zero: a ~goal)
   bool layer_dirty_ = false;     ///< The layer changed since it was last published
   ros::Time layer_published_;    ///< When /obstacle_map was last published
+  std::unique_ptr<ControllerReconfigure> reconfigure_;  ///< Live tuning (dynamic_reconfigure)
 };
 
 }  // namespace diff_drive_nav
