@@ -2,10 +2,11 @@
 // beams, on the package's default map (ROS-free; measures, asserts nothing).
 //   bench_scan_matcher [--csv DIR]
 // Scans are ray cast by the simulator's LaserScanner (5 mm noise) at random free poses of
-// maps/default.yaml. Tracking (refine, every scan): seeded 2 cm / 1 deg off, as odometry is
-// between two scans. Search (the start, /initialpose, lost): seeded 0.3 m / 15 deg off. Times
-// are wall-clock per scan; the baseline is the scan period of the 10 Hz laser (the share of
-// one core the matcher takes) and, for the search, the refine time in the same run.
+// maps/default.yaml. Every scan (the localizer's small correlative window, then Gauss-Newton;
+// and Gauss-Newton alone for comparison): seeded 2 cm / 1 deg off, as odometry is between two
+// scans. Full window (the start, /initialpose, lost): seeded 0.3 m / 15 deg off. Times are
+// wall-clock per scan; the baselines are the scan period of the 10 Hz laser (the share of one
+// core the matcher takes) and Gauss-Newton alone in the same run.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/localizer.h"
 #include "diff_drive_nav/core/scan_matcher.h"
 #include "diff_drive_nav/io/map_loader.h"
 
@@ -30,6 +32,9 @@ namespace
 constexpr int kPoses = 200;
 constexpr double kScanPeriod = 0.1;  // [s], the simulated laser's 10 Hz
 const Pose2D kMount{0.1, 0.0, 0.0};
+/// The localizer's small window of every scan (LocalizerParams::tracking_*_window) [m, rad].
+const Pose2D kTrackingWindow{LocalizerParams().tracking_linear_window, 0.0,
+                             LocalizerParams().tracking_angular_window};
 
 double percentile(std::vector<double> values, double fraction)
 {
@@ -58,7 +63,7 @@ int main(int argc, char** argv)
   LaserScanner scanner(laser, 7);
   std::mt19937 random(11);
   std::uniform_real_distribution<double> ux(0.3, 9.7), uy(0.3, 7.7), ut(-M_PI, M_PI), sign(-1, 1);
-  Stats tracking, search;
+  Stats refine, tracking, search;
   for (int n = 0; n < kPoses;)
   {
     const Pose2D truth{ux(random), uy(random), ut(random)};
@@ -73,13 +78,14 @@ int main(int argc, char** argv)
     scan.range_max = laser.range_max;
     scan.ranges = scanner.scan(composePoses(truth, kMount), &map, 65, ObstacleSet());
     const ScanPoints points = toScanPoints(scan, kMount);
-    auto run = [&](Stats& stats, const Pose2D& offset, bool wide)
+    auto run = [&](Stats& stats, const Pose2D& offset, double linear, double angular)
     {
       const double a = sign(random) > 0 ? 1.0 : -1.0, b = sign(random) > 0 ? 1.0 : -1.0;
       const Pose2D seed{truth.x + a * offset.x, truth.y + b * offset.y,
                         truth.theta + (a * b) * offset.theta};
       const auto begin = std::chrono::steady_clock::now();
-      const MatchResult result = wide ? matcher.search(points, seed) : matcher.refine(points, seed);
+      const MatchResult result = linear > 0.0 ? matcher.search(points, seed, linear, angular)
+                                              : matcher.refine(points, seed);
       stats.seconds.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
       const double position = std::hypot(result.pose.x - truth.x, result.pose.y - truth.y);
@@ -88,8 +94,11 @@ int main(int argc, char** argv)
       stats.heading.push_back(heading);
       stats.recovered += position < 0.01 && heading < 0.3 * M_PI / 180.0 ? 1 : 0;
     };
-    run(tracking, Pose2D{0.02 / std::sqrt(2.0), 0.02 / std::sqrt(2.0), M_PI / 180.0}, false);
-    run(search, Pose2D{0.3 / std::sqrt(2.0), 0.3 / std::sqrt(2.0), 15.0 * M_PI / 180.0}, true);
+    const Pose2D near{0.02 / std::sqrt(2.0), 0.02 / std::sqrt(2.0), M_PI / 180.0};
+    run(refine, near, 0.0, 0.0);
+    run(tracking, near, kTrackingWindow.x, kTrackingWindow.theta);
+    run(search, Pose2D{0.3 / std::sqrt(2.0), 0.3 / std::sqrt(2.0), 15.0 * M_PI / 180.0},
+        matcher.params().search_linear_window, matcher.params().search_angular_window);
   }
 
   std::printf(
@@ -114,9 +123,11 @@ int main(int argc, char** argv)
           << p95 << "," << percentile(s.position, 0.5) << "," << percentile(s.position, 1.0) << ","
           << percentile(s.heading, 1.0) << "\n";
   };
-  row("refine (every scan)", "2 cm / 1 deg", tracking);
-  row("search + refine (start; lost)", "30 cm / 15 deg", search);
-  std::printf("\nsearch / refine time, medians: %.0f x\n",
-              percentile(search.seconds, 0.5) / percentile(tracking.seconds, 0.5));
+  row("Gauss-Newton alone", "2 cm / 1 deg", refine);
+  row("every scan: small window + Gauss-Newton", "2 cm / 1 deg", tracking);
+  row("full window + Gauss-Newton (start; lost)", "30 cm / 15 deg", search);
+  std::printf("\nmedian times over Gauss-Newton alone: every scan %.1f x, full window %.0f x\n",
+              percentile(tracking.seconds, 0.5) / percentile(refine.seconds, 0.5),
+              percentile(search.seconds, 0.5) / percentile(refine.seconds, 0.5));
   return 0;
 }

@@ -16,7 +16,10 @@ odom_timeout: 0.2         # a scan waits this long for odom -> base_link at its 
 min_quality: 0.5          # a match explaining fewer returns than this share is bad
 lost_after: 5             # this many bad matches in a row: lost, map -> odom stops
 inlier_distance: 0.1      # a return this near a wall is explained [m]
-# Gauss-Newton on the signed distance field (every scan, seeded by odometry).
+# Every scan: a small correlative search around the odometry's prediction, then Gauss-Newton
+# on the signed distance field; a bad match retries with the full search window.
+tracking_linear_window: 0.05  # half-width [m] (0 and 0: Gauss-Newton alone)
+tracking_angular_window: 0.1  # half-width [rad]
 field_max_distance: 0.5   # clamp of the distance field [m], > max_residual
 max_residual: 0.2         # returns farther from a wall are outliers [m]
 huber_delta: 0.03         # Huber weight threshold [m]

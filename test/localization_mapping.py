@@ -17,6 +17,7 @@ import unittest
 
 import rospy
 import rostest
+from roslib.packages import find_node
 from nav_msgs.msg import OccupancyGrid
 
 from diff_drive_nav.localization_watch import LocalizationWatch
@@ -29,6 +30,13 @@ WORST_HEADING = math.radians(1.0)
 MIN_AGREEMENT = 0.97
 OCCUPIED = 65
 TIMEOUT = 30.0  # [s]
+
+
+def executable(name):
+    """The package's executable (not through rosrun, whose search walks the whole package)."""
+    found = find_node("diff_drive_nav", name)
+    assert found, f"no executable {name} in diff_drive_nav"
+    return found[0]
 
 
 def wait_until(condition, timeout):
@@ -127,7 +135,7 @@ class MappingMode(unittest.TestCase):
         """map_publisher on the saved file, publishing on topic; its first message."""
         inbox = MapInbox(topic)
         process = subprocess.Popen(
-            ["rosrun", "diff_drive_nav", "map_publisher", f"_map_file:={yaml}",
+            [executable("map_publisher"), f"_map_file:={yaml}",
              f"map:={topic}", f"map_metadata:={topic}_metadata", f"static_map:={topic}_static",
              f"__name:=reload_{topic.strip('/')}"])
         try:
@@ -138,34 +146,41 @@ class MappingMode(unittest.TestCase):
             process.wait(10)
         return inbox.latest()[0]
 
-    def assertSameMap(self, expected, actual):
-        self.assertEqual((actual.info.width, actual.info.height),
-                         (expected.info.width, expected.info.height))
-        self.assertAlmostEqual(actual.info.resolution, expected.info.resolution, places=7)
-        self.assertAlmostEqual(actual.info.origin.position.x, expected.info.origin.position.x, places=6)
-        self.assertAlmostEqual(actual.info.origin.position.y, expected.info.origin.position.y, places=6)
-        self.assertEqual(list(actual.data), list(expected.data))
+    def same_map(self, expected, actual):
+        """Equal size, resolution, origin and cells."""
+        e, a = expected.info, actual.info
+        return ((a.width, a.height) == (e.width, e.height)
+                and abs(a.resolution - e.resolution) < 1e-7
+                and abs(a.origin.position.x - e.origin.position.x) < 1e-6
+                and abs(a.origin.position.y - e.origin.position.y) < 1e-6
+                and list(actual.data) == list(expected.data))
+
+    def assert_published_map_is(self, reloaded, what):
+        """/map (its latest message, waited for) is the reloaded file, cell for cell."""
+        self.assertTrue(wait_until(lambda: self.built.latest()[0] is not None and self.same_map(
+            self.built.latest()[0], reloaded), TIMEOUT),
+            f"{what}: the file loads back as {reloaded.info.width} x {reloaded.info.height}, "
+            f"/map is {self.built.latest()[0].info.width} x {self.built.latest()[0].info.height}"
+            " or differs in its cells")
 
     def test_2_saved_map_loads_back_unchanged(self):
-        _, count = self.built.latest()
         rospy.wait_for_service("/localizer/save_map", TIMEOUT)
         base = os.path.join(self.folder, "service")
         response = rospy.ServiceProxy("/localizer/save_map", SaveMap)(base)
         self.assertTrue(response.success, response.message)
         self.assertEqual(response.yaml_file, base + ".yaml")
-        # The service publishes the map it saved: compare the file with that message.
-        self.assertTrue(wait_until(lambda: self.built.latest()[1] > count, TIMEOUT),
-                        "no /map after ~save_map")
-        saved, _ = self.built.latest()
-        self.assertSameMap(saved, self.reload(response.yaml_file, "/reloaded_service"))
+        # The service publishes the map it saved on /map.
+        reloaded = self.reload(response.yaml_file, "/reloaded_service")
+        self.assertGreater(sum(1 for v in reloaded.data if v == 100), 100)
+        self.assertGreater(sum(1 for v in reloaded.data if v == 0), 1000)
+        self.assert_published_map_is(reloaded, "~save_map")
 
         # The CLI writes what it receives on /map (the latched last one).
         cli_base = os.path.join(self.folder, "cli")
-        output = subprocess.run(["rosrun", "diff_drive_nav", "save_map", "-f", cli_base],
+        output = subprocess.run([executable("save_map"), "-f", cli_base],
                                 capture_output=True, text=True, timeout=60)
         self.assertEqual(output.returncode, 0, output.stderr)
-        latest, _ = self.built.latest()
-        self.assertSameMap(latest, self.reload(cli_base + ".yaml", "/reloaded_cli"))
+        self.assert_published_map_is(self.reload(cli_base + ".yaml", "/reloaded_cli"), "save_map")
 
         failed = rospy.ServiceProxy("/localizer/save_map", SaveMap)("/nonexistent-folder/map")
         self.assertFalse(failed.success)

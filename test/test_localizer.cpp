@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -91,6 +93,46 @@ TEST(Localizer, WaitsForAMapThenRecoversAnInitialErrorAndTracksDriftingOdometry)
   EXPECT_GT(odom_worst, 0.15);  // the odometry alone would be far off: the matcher corrects it
 }
 
+TEST(Localizer, TracksThroughOdometryGlitchesBeyondTheGaussNewtonBasin)
+{
+  // Odometry that is late or wrong for a scan or two (a starved driver, a slipping wheel): the
+  // prediction is off by 6 cm and 6 deg, 0.25 m and 20 deg, 0.4 m and 17 deg.
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  std::vector<Pose2D> odom = driftingOdometry(truth);
+  const std::vector<std::pair<std::size_t, Pose2D>> glitches{{30, {0.06, 0.0, 0.105}},
+                                                             {60, {0.25, -0.05, 0.35}},
+                                                             {61, {0.25, -0.05, 0.35}},
+                                                             {90, {0.4, 0.1, -0.3}},
+                                                             {91, {0.4, 0.1, -0.3}}};
+  std::set<std::size_t> disturbed;
+  for (const auto& [i, offset] : glitches)
+  {
+    odom[i] = composePoses(odom[i], offset);
+    disturbed.insert({i, i + 1});  // the scan after it predicts from the glitch back
+  }
+  LocalizerParams params;
+  params.initial_pose = truth[0];
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  int searches = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+  {
+    const LocalizerUpdate update =
+        localizer.process(test_world::scanAt(grid, truth[i], 40 + i), odom[i], 0.1 * i);
+    ASSERT_TRUE(update.good) << i << ": " << update.problem;
+    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
+    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
+    searches += update.searched ? 1 : 0;
+    // Undisturbed scans track with the small window alone.
+    if (i > 0 && disturbed.count(i) == 0)
+    {
+      EXPECT_FALSE(update.searched) << i;
+    }
+  }
+  EXPECT_LE(searches, 1 + static_cast<int>(disturbed.size()));
+}
+
 TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
 {
   const OccupancyGrid grid = test_world::world();
@@ -175,6 +217,8 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
   rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
   rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
+  rejects([](LocalizerParams& p) { p.tracking_angular_window = 4.0; }, "tracking_angular_window");
+  rejects([](LocalizerParams& p) { p.tracking_linear_window = -1.0; }, "tracking_linear_window");
   rejects([](LocalizerParams& p) { p.occupied_threshold = 101; }, "occupied_threshold");
   rejects([](LocalizerParams& p) { p.initial_pose.x = std::nan(""); }, "x, y, theta");
   rejects([](LocalizerParams& p) { p.map.resolution = 0.0; }, "map_resolution");

@@ -37,6 +37,10 @@ void LocalizerParams::validate() const
                                 ": must be in (0, 1]");
   if (lost_after < 1)
     throw std::invalid_argument("lost_after = " + std::to_string(lost_after) + ": must be >= 1");
+  requireNonNegative("tracking_linear_window", tracking_linear_window);
+  requireNonNegative("tracking_angular_window", tracking_angular_window);
+  if (tracking_angular_window > M_PI)
+    throw std::invalid_argument("tracking_angular_window: must be <= pi");
   requirePositive("field_max_distance", field_max_distance);
   if (occupied_threshold < 1 || occupied_threshold > 100)
     throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +

@@ -226,15 +226,21 @@ MatchResult ScanMatcher::refinePoints(const std::vector<Eigen::Vector2d>& points
 
 MatchResult ScanMatcher::search(const ScanPoints& scan, const Pose2D& seed) const
 {
+  return search(scan, seed, params_.search_linear_window, params_.search_angular_window);
+}
+
+MatchResult ScanMatcher::search(const ScanPoints& scan, const Pose2D& seed, double linear_window,
+                                double angular_window) const
+{
   const std::vector<Eigen::Vector2d> points = selectPoints(scan);
   if (field_.empty() || static_cast<int>(points.size()) < kMinPoints)
     return refinePoints(points, seed);  // reports why
   const OccupancyGrid& geometry = field_.geometry();
   const int width = geometry.width(), height = geometry.height();
   const double resolution = geometry.resolution();
-  const int cells = static_cast<int>(std::ceil(params_.search_linear_window / resolution));
+  const int cells = static_cast<int>(std::ceil(std::max(0.0, linear_window) / resolution));
   const int angles =
-      static_cast<int>(std::ceil(params_.search_angular_window / params_.search_angular_step));
+      static_cast<int>(std::ceil(std::max(0.0, angular_window) / params_.search_angular_step));
   const double ct = std::cos(geometry.origin().theta), st = std::sin(geometry.origin().theta);
   std::vector<int> cols(points.size()), rows(points.size());
   double best = -1.0;

@@ -56,6 +56,8 @@ LocalizerParams loadLocalizerParams(const ros::NodeHandle& private_nh)
   private_nh.param("theta", p.initial_pose.theta, p.initial_pose.theta);
   private_nh.param("min_quality", p.min_quality, p.min_quality);
   private_nh.param("lost_after", p.lost_after, p.lost_after);
+  private_nh.param("tracking_linear_window", p.tracking_linear_window, p.tracking_linear_window);
+  private_nh.param("tracking_angular_window", p.tracking_angular_window, p.tracking_angular_window);
   private_nh.param("field_max_distance", p.field_max_distance, p.field_max_distance);
   private_nh.param("occupied_threshold", p.occupied_threshold, p.occupied_threshold);
   private_nh.param("map_update_distance", p.map_update_distance, p.map_update_distance);

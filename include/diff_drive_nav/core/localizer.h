@@ -28,6 +28,11 @@ struct LocalizerParams
   double min_quality = 0.5;
   /// This many bad matches in a row: lost (no map -> odom until a search finds the pose), >= 1.
   int lost_after = 5;
+  /// Every scan: a correlative search over this small window around the odometry's prediction
+  /// before Gauss-Newton, which widens its basin (odometry lagging, a fast turn) [m], [rad],
+  /// >= 0 (0: Gauss-Newton alone). A bad match then retries with the full search window.
+  double tracking_linear_window = 0.05;
+  double tracking_angular_window = 0.1;
   /// Distance field clamp [m], > 0 (> the matcher's max_residual).
   double field_max_distance = 0.5;
   /// Cells of the given map >= this are walls, 1..100.

@@ -108,6 +108,9 @@ public:
   /// Correlative search over the window around the seed, then refine() from the best pose:
   /// recovers errors up to the window (0.5 m, 0.35 rad by default).
   MatchResult search(const ScanPoints& scan, const Pose2D& seed) const;
+  /// The same over a window of the given half-widths [m], [rad] (>= 0).
+  MatchResult search(const ScanPoints& scan, const Pose2D& seed, double linear_window,
+                     double angular_window) const;
 
   /// Share of the returns within inlier_distance of a wall with the robot at pose, in [0, 1].
   double quality(const ScanPoints& scan, const Pose2D& pose) const;
