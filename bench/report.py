@@ -603,7 +603,7 @@ def localization_section(raw, _plots):
                              f"{fmt(100 * f['map_agreement'], 2)} %",
                              f"{fmt(100 * f['map_seen'], 1)} % of the true free cells seen"])
     for r in matcher:
-        if r["match"].startswith("refine"):
+        if r["match"].startswith("every scan"):
             headline.append(["Localisation: scan matching time per scan, 360 beams, median",
                              f"{fmt(1e3 * float(r['time_median']), 3)} ms",
                              f"{fmt(100 * float(r['time_median']) / 0.1, 2)} % of the 10 Hz "
