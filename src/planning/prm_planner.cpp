@@ -93,6 +93,13 @@ constexpr double kLandmarkRefresh = 1.1;
 /// pulled grid path (a roadmap that lacks a passage takes a detour through another one); the
 /// shorter is taken and a better grid path is kept in the roadmap.
 constexpr double kDetourCheckRatio = 1.2;
+/// ... and longer than this times the grid landmarks' lower bound of the octile grid distance
+/// (any-angle paths are no longer than octile ones: a roadmap path within this of the bound
+/// has no detour worth a grid search).
+constexpr double kDetourOverGridBound = 1.03;
+/// Grid landmarks of that bound (octile Dijkstra over the grid once per map each).
+constexpr int kGridLandmarks = 2;
+
 /// The grid path is kept as roadmap nodes when it is shorter by more than this fraction.
 constexpr double kDetourGain = 0.01;
 
@@ -152,6 +159,7 @@ struct PrmPlanner::Impl
     scratch_from = si->allocState();
     scratch_to = si->allocState();
     labelComponents();
+    placeGridLandmarks();
   }
 
   ~Impl()
@@ -306,6 +314,72 @@ struct PrmPlanner::Impl
   }
 
   /// 8-connected A* on the grid's admissible moves between two cells; the cell centres.
+  /// Octile distances over the grid's moves from one cell (infinity where unreached).
+  std::vector<float> gridDistancesFrom(int source) const
+  {
+    const int width = inflated.width();
+    std::vector<float> cost(inflated.data().size(), std::numeric_limits<float>::infinity());
+    using Entry = std::pair<float, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    cost[source] = 0.0f;
+    open.push({0.0f, source});
+    while (!open.empty())
+    {
+      const auto [d, index] = open.top();
+      open.pop();
+      if (d > cost[index])
+        continue;
+      for (int k = 0; k < 8; ++k)
+      {
+        if (!(moves[index] & (1u << k)))
+          continue;
+        const int next = index + kMoveRow[k] * width + kMoveCol[k];
+        const float next_cost = d + (k % 2 ? static_cast<float>(std::sqrt(2.0)) : 1.0f);
+        if (next_cost < cost[next])
+        {
+          cost[next] = next_cost;
+          open.push({next_cost, next});
+        }
+      }
+    }
+    return cost;
+  }
+
+  /// Grid landmarks (farthest-point, per component reached): their octile distances bound the
+  /// grid distance between two cells from below, |d(L, a) - d(L, b)|, for the detour check.
+  void placeGridLandmarks()
+  {
+    grid_landmarks.clear();
+    if (free_cells.empty())
+      return;
+    std::vector<float> nearest(inflated.data().size(), std::numeric_limits<float>::infinity());
+    int next = free_cells.front();
+    for (int l = 0; l < kGridLandmarks; ++l)
+    {
+      grid_landmarks.push_back(gridDistancesFrom(next));
+      float farthest = -1.0f;
+      for (int index : free_cells)
+      {
+        nearest[index] = std::min(nearest[index], grid_landmarks.back()[index]);
+        if (std::isfinite(nearest[index]) && nearest[index] > farthest)
+        {
+          farthest = nearest[index];
+          next = index;
+        }
+      }
+    }
+  }
+
+  /// A lower bound of the octile grid distance between two grid cells of one component.
+  double gridDistanceLowerBound(int a, int b) const
+  {
+    double bound = 0.0;
+    for (const std::vector<float>& d : grid_landmarks)
+      if (std::isfinite(d[a]) && std::isfinite(d[b]))
+        bound = std::max(bound, static_cast<double>(std::abs(d[a] - d[b])));
+    return bound;
+  }
+
   bool gridPath(int from, int to, std::vector<Point2D>& path) const
   {
     const int width = inflated.width();
@@ -727,10 +801,11 @@ struct PrmPlanner::Impl
   ob::SpaceInformationPtr si;
   ob::State* scratch_from = nullptr;
   ob::State* scratch_to = nullptr;
-  std::vector<int> free_cells;            ///< Grid cells (admissible centre), for sampling
-  std::vector<int> ridge_cells;           ///< Grid cells on the medial axis
-  std::vector<int> narrow_cells;          ///< Ridge cells of narrow passages
-  std::vector<std::uint8_t> moves;        ///< Per cell: admissible moves (bits, kMoveCol order)
+  std::vector<int> free_cells;      ///< Grid cells (admissible centre), for sampling
+  std::vector<int> ridge_cells;     ///< Grid cells on the medial axis
+  std::vector<int> narrow_cells;    ///< Ridge cells of narrow passages
+  std::vector<std::uint8_t> moves;  ///< Per cell: admissible moves (bits, kMoveCol order)
+  std::vector<std::vector<float>> grid_landmarks;  ///< Octile distances from grid landmarks
   std::vector<int> component;             ///< Per cell: connected component, -1 off the grid
   std::vector<Point2D> corner_nodes;      ///< Roadmap nodes at convex corners
   std::vector<Point2D> bottleneck_nodes;  ///< Roadmap nodes at bottlenecks of the medial axis
@@ -846,7 +921,8 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
                               kMinWaypointSpacing, is_free);
   }
   if (impl.params.simplify_path && from_cell >= 0 && to_cell >= 0 &&
-      polylineLength(path) > kDetourCheckRatio * distance(from, goal_grid))
+      polylineLength(path) > kDetourCheckRatio * distance(from, goal_grid) &&
+      polylineLength(path) > kDetourOverGridBound * impl.gridDistanceLowerBound(from_cell, to_cell))
   {
     std::vector<Point2D> grid_path;
     if (impl.pulledGridPath(from, from_cell, goal_grid, to_cell, grid_path))
