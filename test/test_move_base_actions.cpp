@@ -209,6 +209,12 @@ TEST_F(MoveBaseActions, ANewGoalFromAnotherClientPreemptsTheRunningOneWithoutBra
   EXPECT_EQ(client_.getState(), State::PREEMPTED) << client_.getState().getText();
   ASSERT_TRUE(second.waitForResult(ros::Duration(kDriveTimeout))) << "the second goal did not end";
   EXPECT_EQ(second.getState(), State::SUCCEEDED) << second.getState().getText();
+  // The robot coasts a little after the controller's "reached"; a loaded machine delivers the
+  // truth late: wait for a truth sample after the result that shows it at rest.
+  const double result_time = ros::Time::now().toSec();
+  ASSERT_TRUE(pollUntil(
+      mutex_, [&] { return truth_.back().t >= result_time && atRest(); }, 30.0))
+      << "not at rest after the second goal";
   std::lock_guard<std::mutex> lock(mutex_);
   EXPECT_LT(std::hypot(truth_.back().x - 1.5, truth_.back().y - 1.5), kXyTolerance);
   // No brake and no cancelled trajectory between the two goals.

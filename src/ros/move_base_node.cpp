@@ -22,6 +22,8 @@ constexpr double kObstacleMapWait = 1.0;
 /// map_stamp is that one's [s], and how often [s].
 constexpr double kMapStampWait = 2.0;
 constexpr double kMapStampRetry = 0.05;
+/// Plan poses closer than this are one [m].
+constexpr double kSamePosition = 1e-3;
 /// How long a planning thread waits for the planner's service to appear [s].
 constexpr double kServiceWait = 10.0;
 
@@ -93,6 +95,7 @@ MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       private_nh.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
   progress_publisher_ = private_nh.advertise<NavigationProgress>("progress", 10);
   action_goal_publisher_ = nh.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+  controller_goal_publisher_ = nh.advertise<geometry_msgs::PoseStamped>(controller + "/goal", 1);
   state_subscriber_ = nh.subscribe(controller + "/state", 10, &MoveBaseNode::onState, this);
   obstacle_state_subscriber_ =
       nh.subscribe(controller + "/obstacle_state", 10, &MoveBaseNode::onObstacleState, this);
@@ -294,9 +297,19 @@ void MoveBaseNode::planLegs(std::shared_ptr<PlanJob> job, std::string service,
       job->done = true;
       return;
     }
-    const auto& poses = srv.response.plan.poses;
-    // The legs share their ends: each waypoint once.
-    path.poses.insert(path.poses.end(), poses.begin() + (path.poses.empty() ? 0 : 1), poses.end());
+    // The legs share their ends: each waypoint once, and no pose on top of the previous one (a
+    // waypoint where the robot stands), which the trajectory generator would reject.
+    for (const auto& pose : srv.response.plan.poses)
+    {
+      if (!path.poses.empty() &&
+          std::hypot(pose.pose.position.x - path.poses.back().pose.position.x,
+                     pose.pose.position.y - path.poses.back().pose.position.y) < kSamePosition)
+      {
+        path.poses.back().pose.orientation = pose.pose.orientation;
+        continue;
+      }
+      path.poses.push_back(pose);
+    }
     path.header.frame_id = srv.response.plan.header.frame_id;
     start = goals[i];
   }
@@ -329,11 +342,29 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
           job.failed_waypoint);
     return;
   }
-  publishPlan(job.path);
+  if (job.path.poses.size() < 2)
+  {
+    // The goal is where the robot stands (a turn on the spot): no trajectory to lay, the
+    // controller's point-to-point law turns it to the goal heading.
+    geometry_msgs::PoseStamped goal = goals_global_.back();
+    goal.header.stamp = ros::Time::now();
+    plan_stamp_ = goal.header.stamp;
+    point_goal_ = true;
+    awaiting_idle_ = false;
+    controller_goal_publisher_.publish(goal);
+  }
+  else
+  {
+    point_goal_ = false;
+    publishPlan(job.path);
+  }
   phase_ = Phase::kDriving;
   no_pose_since_ = ros::Time();
-  ROS_INFO("move_base: plan of %zu poses published%s%s", job.path.poses.size(),
-           plan_context_.empty() ? "" : " for ", plan_context_.c_str());
+  if (point_goal_)
+    ROS_INFO("move_base: the robot stands on the goal: sent to the controller as a point goal");
+  else
+    ROS_INFO("move_base: plan of %zu poses published%s%s", job.path.poses.size(),
+             plan_context_.empty() ? "" : " for ", plan_context_.c_str());
 }
 
 void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
@@ -372,8 +403,13 @@ void MoveBaseNode::onState(const ControllerState& state)
 void MoveBaseNode::checkDriving()
 {
   const ros::Time now = ros::Time::now();
+  // A trajectory task: the controller follows the /trajectory of our plan; a point goal: it
+  // reports a ~goal task (no trajectory) since the goal was sent.
   const bool started =
-      state_ && !state_->trajectory_stamp.isZero() && state_->trajectory_stamp >= plan_stamp_;
+      state_ &&
+      (point_goal_ ? state_->trajectory_stamp.isZero() && state_->header.stamp >= plan_stamp_ &&
+                         state_->phase != "idle"
+                   : !state_->trajectory_stamp.isZero() && state_->trajectory_stamp >= plan_stamp_);
   if (!started)
   {
     if ((now - plan_stamp_).toSec() > params_.controller_timeout)

@@ -125,7 +125,7 @@ private:
   MoveBaseServer move_base_server_;
   WaypointServer waypoint_server_;
   ros::Publisher action_goal_publisher_, plan_publisher_, current_goal_publisher_;
-  ros::Publisher progress_publisher_;
+  ros::Publisher progress_publisher_, controller_goal_publisher_;
   ros::Subscriber simple_goal_subscriber_, state_subscriber_, obstacle_state_subscriber_;
   ros::Subscriber obstacle_map_subscriber_;
   ros::ServiceServer clear_costmaps_service_;
@@ -143,6 +143,7 @@ private:
   ros::Time job_started_;
   std::string plan_context_;  ///< What the running plan is for, in a failure's text
   ros::Time plan_stamp_;      ///< header.stamp of the /plan of the goal
+  bool point_goal_ = false;   ///< The goal went to controller/goal (the robot stands on it)
   ros::Time no_pose_since_;   ///< Zero: the controller has a pose
   ros::Time brake_started_;
 
