@@ -5,7 +5,7 @@
 
 For each map it starts launch/sim.launch (use_sim_time, real_time_factor 2) with a ROS master
 of its own on a free port, so it never meets another roscore on the machine, then sends a
-fixed list of goals on /move_base_simple/goal through diff_drive_nav.mission (the module the
+fixed list of goals as move_base action goals through diff_drive_nav.mission (the module the
 demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
 goal (simulated), final errors and collisions. Rows go to OUT_DIR/end_to_end.csv. Measures;
 asserts nothing. --quick sends only each map's first goal. Needs the workspace's setup.bash

@@ -516,7 +516,7 @@ def end_to_end_section(raw, plots):
 
 Command: `bench/bench_end_to_end.py` (launch/sim.launch with use_sim_time and
 real_time_factor 2, the whole system: planner, trajectory generator, controller, motor driver,
-simulator with the motor model; goals on /move_base_simple/goal through
+simulator with the motor model; move_base action goals through
 `diff_drive_nav.mission`). Time to goal is in simulated time, from the goal to the controller
 reporting it reached, over the lower bound plan length / max_linear_speed.
 

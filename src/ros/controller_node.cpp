@@ -452,7 +452,8 @@ void ControllerNode::clearSeenThroughCells(const sensor_msgs::LaserScan& scan, c
                        scan.ranges, scan.range_min, scan.range_max, guard_.params().map_tolerance);
   if (cleared == 0)
     return;
-  ROS_INFO("controller: %zu marked obstacle cells seen through by the scan: cleared", cleared);
+  ROS_INFO_THROTTLE(kWarningPeriod, "controller: %zu marked obstacle cells seen through: cleared",
+                    cleared);
   layer_dirty_ = true;
 }
 
