@@ -7,7 +7,7 @@
 For each map (the three map_server maps and the package's default map) and each
 real_time_factor (default 2) it starts launch/sim.launch (use_sim_time) with a ROS master
 of its own on a free port, so it never meets another roscore on the machine, then sends a
-fixed list of goals on /move_base_simple/goal through diff_drive_nav.mission (the module the
+fixed list of goals as move_base action goals through diff_drive_nav.mission (the module the
 demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
 goal (simulated), final errors, collisions, the peak |dv/dt| of the true speed (over 0.25 s of
 simulated time) and the largest distance of the true pose from the trajectory. A goal written
