@@ -493,9 +493,16 @@ def plot_drift(drift, plots):
 # ------------------------------------------------------------------------------ end to end
 
 def end_to_end_section(raw, plots):
-    rows = read_csv(raw, "end_to_end")
-    if not rows:
+    every = read_csv(raw, "end_to_end")
+    if not every:
         return "## End to end\n\n(not run)\n", []
+    # The per-map figures come from the first real_time_factor and the plain goals; preemptions
+    # and the other factors have tables of their own (older CSVs lack those columns).
+    factors = list(dict.fromkeys(r.get("real_time_factor", "2.0") for r in every))
+    rows = [r for r in every if r.get("real_time_factor", "2.0") == factors[0]
+            and r.get("preempted", "False") != "True"]
+    preempted = [r for r in every if r.get("real_time_factor", "2.0") == factors[0]
+                 and r.get("preempted", "False") == "True"]
     per_map, headline = [], []
     maps = list(dict.fromkeys(r["map"] for r in rows))
     for name in maps:
@@ -508,14 +515,36 @@ def end_to_end_section(raw, plots):
                         sum(int(r["collisions"]) for r in goals[-1:])])
     reached = [r for r in rows if r["reached"] == "True"]
     ratios = [float(r["time_to_goal"]) / float(r["bound"]) for r in reached]
-    headline.append(["End to end: goals reached / sent (3 map_server maps)",
+    headline.append([f"End to end: goals reached / sent ({', '.join(maps)})",
                      f"{len(reached)} / {len(rows)}",
                      f"time to goal / (path_length / v_max): median {fmt(median(ratios), 2)}"])
     image = plot_end_to_end(rows, plots)
+    extra = ""
+    if preempted:
+        extra += "\nA new goal while under way (preemption: the row is the second goal):\n\n" + table(
+            ["map", "goal", "reached", "time / (L / v_max)", "peak |dv/dt| [m/s^2]",
+             "trail from the trajectory [mm]"],
+            [[r["map"], f"({float(r['x']):.1f}, {float(r['y']):.1f})", r["reached"],
+              fmt(float(r["time_to_goal"]) / float(r["bound"]), 2),
+              fmt(float(r["peak_acceleration"]), 2), fmt(1e3 * float(r["trail_deviation"]), 1)]
+             for r in preempted]) + "\n"
+    if len(factors) > 1:
+        by_factor = []
+        for factor in factors:
+            goals = [r for r in every if r.get("real_time_factor") == factor]
+            done = [r for r in goals if r["reached"] == "True"]
+            by_factor.append([factor, f"{len(done)} / {len(goals)}",
+                              fmt(median([float(r["time_to_goal"]) / float(r["bound"])
+                                          for r in done]), 2),
+                              " ".join(f"{1e3 * float(r['position_error']):.1f}" for r in goals),
+                              " ".join(f"{float(r['plan_length']):.2f}" for r in goals)])
+        extra += "\nThe same goals at several real_time_factor values:\n\n" + table(
+            ["real_time_factor", "reached / sent", "time / (L / v_max), median",
+             "final errors [mm]", "plan lengths [m]"], by_factor) + "\n"
     text = f"""## End to end
 
 Command: `bench/bench_end_to_end.py` (launch/sim.launch with use_sim_time and
-real_time_factor 2, the whole system: planner, trajectory generator, controller, motor driver,
+real_time_factor 2, the three map_server maps and the package's default map, the whole system: planner, trajectory generator, controller, motor driver,
 simulator with the motor model; goals on /move_base_simple/goal through
 `diff_drive_nav.mission`). Time to goal is in simulated time, from the goal to the controller
 reporting it reached, over the lower bound plan length / max_linear_speed.
@@ -524,7 +553,7 @@ reporting it reached, over the lower bound plan length / max_linear_speed.
         "collisions"], per_map)}
 
 {image}
-
+{extra}
 {code_block(read_text(raw, "end_to_end"))}
 """
     return text, headline

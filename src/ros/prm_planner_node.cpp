@@ -92,6 +92,9 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   map_subscriber_ = nh.subscribe("map", 1, &PrmPlannerNode::onMap, this);
   goal_subscriber_ = nh.subscribe("move_base_simple/goal", 1, &PrmPlannerNode::onGoal, this);
   obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &PrmPlannerNode::onObstacleMap, this);
+  controller_state_subscriber_ = nh.subscribe<ControllerState>(
+      "controller/state", 1,
+      [this](const ControllerState::ConstPtr& state) { controller_state_ = *state; });
   make_plan_service_ = private_nh.advertiseService("make_plan", &PrmPlannerNode::onMakePlan, this);
 }
 
@@ -132,6 +135,16 @@ void PrmPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal)
   geometry_msgs::PoseStamped robot;
   robot.header.frame_id = params_.robot_frame;
   robot.pose.orientation.w = 1.0;  // the origin of base_link: the robot's pose
+  const ControllerState& state = controller_state_;
+  if (state.phase == "tracking" && (ros::Time::now() - state.header.stamp).toSec() <= 0.5)
+  {
+    // Moving along a trajectory: from the reference robot, where the new plan takes over.
+    robot.header.frame_id = state.header.frame_id;
+    robot.pose.position.x = state.reference_x;
+    robot.pose.position.y = state.reference_y;
+    robot.pose.orientation.z = std::sin(0.5 * state.reference_theta);
+    robot.pose.orientation.w = std::cos(0.5 * state.reference_theta);
+  }
   plan_publisher_.publish(planPath(robot, *goal));
 }
 

@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 
+#include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 
 namespace diff_drive_nav
@@ -57,6 +58,11 @@ private:
   ros::Subscriber goal_subscriber_;
   ros::Subscriber obstacle_map_subscriber_;
   geometry_msgs::PoseStamped::ConstPtr last_goal_;  ///< Of /move_base_simple/goal, for detours
+  /// The controller's latest ~state: while it tracks a trajectory, a goal is planned from the
+  /// reference robot's pose (where trajectory_generator hands the new plan over), not from
+  /// the robot's.
+  ControllerState controller_state_;
+  ros::Subscriber controller_state_subscriber_;
   ros::ServiceServer make_plan_service_;
 };
 
