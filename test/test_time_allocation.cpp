@@ -172,6 +172,30 @@ TEST(TimeAllocation, DensifyCutsLongEdgesOnTheEdgeAndLeavesCornersFree)
   EXPECT_THROW(densifyWaypoints(dense, 0.5, -1.0), std::invalid_argument);
 }
 
+// A plan through intermediate goals (legs joined into one /plan) is one spline: it keeps cruising
+// through a goal on a straight line and only slows down, without stopping, at a goal where the
+// path turns.
+TEST(TimeAllocation, PassesIntermediateGoalsWithoutStopping)
+{
+  const TrajectoryLimits limits;
+  const Eigen::Vector2d straight_goal(4.0, 0.0), corner_goal(8.0, 0.0);
+  const std::vector<Eigen::Vector2d> plan =
+      densifyWaypoints({{0.0, 0.0}, straight_goal, corner_goal, {8.0, 4.0}}, kDefaultKnotSpacing);
+  const SplineTrajectory trajectory = fitTimedTrajectory(plan, 0.0, limits);
+  double straight_speed = -1.0, corner_speed = -1.0;
+  for (std::size_t k = 0; k <= trajectory.segmentCount(); ++k)
+  {
+    const double speed = trajectory.evaluate(trajectory.knotTimes()[k]).linear_speed;
+    if ((trajectory.waypoint(k) - straight_goal).norm() < kRoundOff)
+      straight_speed = speed;
+    if ((trajectory.waypoint(k) - corner_goal).norm() < kRoundOff)
+      corner_speed = speed;
+  }
+  EXPECT_NEAR(straight_speed, limits.max_linear_speed, 0.01);
+  EXPECT_GT(corner_speed, 0.2 * limits.max_linear_speed);
+  EXPECT_LT(corner_speed, 0.9 * limits.max_linear_speed);
+}
+
 // A replan from a moving reference: the trajectory starts with the given velocity and still
 // meets every limit exactly.
 TEST(TimeAllocation, StartsWithTheGivenVelocityWithinTheLimits)
