@@ -418,6 +418,46 @@ TEST(Tracking, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutAJump)
   }
 }
 
+TEST(Tracking, ANewTrajectoryFromRestWhileTrackingStartsWithATurnInPlace)
+{
+  // The plan turns back: the generator starts it from rest, behind the robot; the controller
+  // turns in place first instead of tracking a reference that points the other way.
+  ControllerParams params;
+  MotionController controller(params);
+  auto line = std::make_shared<StraightReference>(4.0, 16.0);
+  controller.setTrajectory(line, 0.0, 0.0);
+  Pose2D pose{0.0, 0.0, 0.0};
+  for (int cycle = 0; cycle < 200; ++cycle)
+    pose = integrateUnicycle(pose, controller.update(pose, cycle * kControlPeriod).command,
+                             kControlPeriod);
+  // A line back along -x from where the robot is, starting at rest.
+  class Back : public ReferenceTrajectory
+  {
+  public:
+    explicit Back(double x) : x_(x) {}
+    double duration() const override { return 8.0; }
+    ReferenceState at(double t) const override
+    {
+      const double tau = std::min(std::max(t / 8.0, 0.0), 1.0);
+      return {{x_ - 2.0 * (3 * tau * tau - 2 * tau * tau * tau), 0.0, M_PI},
+              2.0 * 6.0 * tau * (1.0 - tau) / 8.0,
+              0.0};
+    }
+
+  private:
+    double x_;
+  };
+  controller.setTrajectory(std::make_shared<Back>(pose.x), 200 * kControlPeriod + 0.01, M_PI);
+  bool turned = false;
+  for (int cycle = 200; cycle < 260; ++cycle)
+  {
+    const ControllerOutput output = controller.update(pose, cycle * kControlPeriod);
+    turned = turned || output.phase == ControlPhase::kTurnToStart;
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+  EXPECT_TRUE(turned);
+}
+
 TEST(Tracking, HandsOverToPointToPointAtTheEndAndSettlesAtTheFinalHeading)
 {
   ControllerParams params;

@@ -24,6 +24,9 @@ constexpr double kAimFraction = 0.5;
 /// Below this reference speed the ramp of the clock rate is computed as at this speed [m/s]:
 /// near the trajectory's ends the reference is slow and the rate may rise quickly.
 constexpr double kMinRampSpeed = 0.05;
+/// A trajectory taking over while tracking that starts at least this fast is a hand-over from
+/// the moving reference (no turn in place) [m/s]; a slower one starts as from rest.
+constexpr double kMovingStartSpeed = 1e-3;
 
 void requireInRange(const std::string& name, double value, double low, bool low_inclusive,
                     double high, bool high_inclusive, const std::string& range)
@@ -341,10 +344,12 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time)
   if (pending_ && (time >= pending_start_ || phase_ != ControlPhase::kTracking))
   {
     // The hand-over: the new trajectory starts where the reference is now, moving as it moves.
-    // (When the old one ended first, the new one starts as any other.)
-    const bool handover = phase_ == ControlPhase::kTracking;
-    const double rate = clock_rate_;
+    // (When the old one ended first, or the new one starts at rest, it starts as any other,
+    // with a turn in place if its heading differs.)
     std::shared_ptr<const ReferenceTrajectory> next = std::move(pending_);
+    const bool handover =
+        phase_ == ControlPhase::kTracking && std::abs(next->at(0.0).v) >= kMovingStartSpeed;
+    const double rate = clock_rate_;
     pending_.reset();
     setTrajectory(std::move(next), pending_start_, pending_heading_);
     if (handover)

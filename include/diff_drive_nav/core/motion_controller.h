@@ -140,9 +140,10 @@ public:
   /// Its clock starts at start_time, or at the first update() after this call when that is
   /// later; a turn in place before the start delays it by the time the turn takes.
   /// A hand-over: while another trajectory is being tracked (phase tracking), the new one waits
-  /// until start_time and then takes over with its clock at time - start_time, without a turn
-  /// in place: the generator fitted it from the reference's state at start_time on the old one,
-  /// so the reference moves on continuously.
+  /// until start_time and then takes over. One that starts moving takes over with its clock at
+  /// time - start_time, without a turn in place: the generator fitted it from the reference's
+  /// state at start_time on the old one, so the reference moves on continuously. One that
+  /// starts at rest starts as any other.
   /// \param start_time     Absolute time of the trajectory's t = 0 [s]
   /// \param final_heading  Heading to settle at the end [rad]
   void setTrajectory(std::shared_ptr<const ReferenceTrajectory> trajectory, double start_time,
