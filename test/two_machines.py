@@ -9,7 +9,7 @@ to the fake motor board, so that the board stays observable while the link is cu
 2. A far goal; once the board's wheels turn at speed, CMD --link-down cuts the link. The
    driver's watchdog must stop the motors within cmd_timeout + 0.5 s, measured on the board's
    true wheel speeds (fake_motor_board/wheels, stamped by the board), and they must stay
-   stopped while the link is down.
+   stopped while the link is down; the driver's /diagnostics must say why (WARN, watchdog).
 3. CMD --link-up restores the link; the next goal must be reached.
 Exit status 0 when all of it holds; every wait is bounded. Prints the measured figures.
 """
@@ -19,6 +19,7 @@ import sys
 import threading
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import JointState
 from tf2_msgs.msg import TFMessage
 
@@ -79,6 +80,9 @@ def main():
     args = parser.parse_args(rospy.myargv()[1:])
     rospy.init_node("two_machines_test")
     board = Board()
+    driver_status = []  # the driver's /diagnostics statuses, as they come
+    rospy.Subscriber("/diagnostics", DiagnosticArray, lambda msg: driver_status.extend(
+        s for s in msg.status if s.name == "motor_driver: motors and link"))
     links = set()  # (parent, child) seen on /tf
     rospy.Subscriber("/tf", TFMessage, lambda msg: links.update(
         (t.header.frame_id, t.child_frame_id) for t in msg.transforms))
@@ -123,6 +127,11 @@ def main():
             rospy.sleep(HOLD_DOWN)
             after = [s for s in board.since(stopped[0]) if s[0] > stopped[0]]
             creep = max(max(abs(s[1]), abs(s[2])) for s in after)
+            seen = len(driver_status)
+            deadline = rospy.get_time() + 3.0  # /diagnostics come once a second
+            while len(driver_status) == seen and rospy.get_time() < deadline:
+                rospy.sleep(0.05)
+            status_down = driver_status[-1] if len(driver_status) > seen else None
     finally:
         run(args.link_up)
     if stopped is None:
@@ -138,6 +147,14 @@ def main():
                         f"{cmd_timeout + STOP_MARGIN:.2f} s")
     if creep >= STOPPED_WHEEL_SPEED:
         failures.append(f"the wheels moved again ({creep:.3f} rad/s) with the link down")
+    if status_down is None:
+        failures.append("no /diagnostics from the driver with the link down")
+    else:
+        print(f"driver diagnostics with the link down: level {status_down.level}: "
+              f"{status_down.message}")
+        if status_down.level != DiagnosticStatus.WARN or "watchdog" not in status_down.message:
+            failures.append(f"the driver's diagnostics with the link down say level "
+                            f"{status_down.level}: {status_down.message}")
 
     third = mission.go_to(1.0, 1.0, 0.0)
     print(f"goal 3 after the link came back: {third.summary()}")
