@@ -43,7 +43,7 @@ add_message_files(FILES
 )
 generate_messages(DEPENDENCIES std_msgs)
 # Live tuning (issue 18): the controller's gains, tolerances and speed limits.
-generate_dynamic_reconfigure_options(cfg/Controller.cfg)
+generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Planner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -174,6 +174,7 @@ target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
 target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
+add_dependencies(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_gencfg)
 target_link_libraries(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_planning)
 # plan_map: the planner on a map file, no roscore (rosrun diff_drive_nav plan_map).
 add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
@@ -443,6 +444,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
   # Live tuning of the controller (dynamic_reconfigure).
   add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/planner_reconfigure.test DEPENDENCIES ${PROJECT_NAME}_prm_planner
+    ${PROJECT_NAME}_map_publisher)
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
   add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()

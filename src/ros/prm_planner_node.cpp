@@ -93,10 +93,42 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   goal_subscriber_ = nh.subscribe("move_base_simple/goal", 1, &PrmPlannerNode::onGoal, this);
   obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &PrmPlannerNode::onObstacleMap, this);
   make_plan_service_ = private_nh.advertiseService("make_plan", &PrmPlannerNode::onMakePlan, this);
+
+  reconfigure_ =
+      std::make_unique<dynamic_reconfigure::Server<PlannerConfig>>(reconfigure_mutex_, private_nh);
+  PlannerConfig config = PlannerConfig::__getDefault__();
+  config.safety_margin = inflation_params_.safety_margin;  // start from the node's value
+  reconfigure_->updateConfig(config);
+  reconfigure_->setCallback([this](PlannerConfig& c, uint32_t level) { onReconfigure(c, level); });
+}
+
+void PrmPlannerNode::onReconfigure(PlannerConfig& config, uint32_t)
+{
+  if (config.safety_margin == inflation_params_.safety_margin)
+    return;
+  InflationParams candidate = inflation_params_;
+  candidate.safety_margin = config.safety_margin;
+  try
+  {
+    candidate.validate();
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_ERROR("prm_planner: reconfigure refused: %s; keeping safety_margin=%.3f m", error.what(),
+              inflation_params_.safety_margin);
+    config.safety_margin = inflation_params_.safety_margin;  // reported back as current
+    return;
+  }
+  inflation_params_ = candidate;
+  ROS_INFO("prm_planner: reconfigured: safety_margin=%.3f m%s", inflation_params_.safety_margin,
+           last_map_ ? ": re-inflating the map, rebuilding the roadmap" : "");
+  if (last_map_)
+    onMap(last_map_);
 }
 
 void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
 {
+  last_map_ = map;
   try
   {
     const auto begin = std::chrono::steady_clock::now();

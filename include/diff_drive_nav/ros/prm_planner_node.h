@@ -4,6 +4,7 @@
 /// (nav_msgs/GetPlan, start from the request) with the plan in the response.
 #pragma once
 
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetPlan.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -15,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "diff_drive_nav/PlannerConfig.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 
 namespace diff_drive_nav
@@ -58,6 +60,12 @@ private:
   ros::Subscriber obstacle_map_subscriber_;
   geometry_msgs::PoseStamped::ConstPtr last_goal_;  ///< Of /move_base_simple/goal, for detours
   ros::ServiceServer make_plan_service_;
+
+  // Live tuning of safety_margin (dynamic_reconfigure, cfg/Planner.cfg; issue 18).
+  void onReconfigure(PlannerConfig& config, uint32_t level);
+  nav_msgs::OccupancyGrid::ConstPtr last_map_;  ///< The map the roadmap was built on
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PlannerConfig>> reconfigure_;
 };
 
 }  // namespace diff_drive_nav
