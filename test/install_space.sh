@@ -4,6 +4,7 @@
 #  - every launch file of install/share/diff_drive_nav/launch loads with its default arguments
 #    and with the optional parts switched on, and each of its nodes resolves to one executable
 #    under install/ (test/check_launch.py);
+#  - the diagnostics tool runs and the dynamic_reconfigure Python modules import;
 #  - demo.launch runs from it (no rviz, no video) with one goal: the summary of demo_mission
 #    (the Python node and the diff_drive_nav.mission module, installed) says it was reached.
 # Run by scripts/test; exit status 0 when all of it holds.
@@ -41,6 +42,11 @@ done
 /usr/bin/python3 "$check" "$prefix" "$launch/sim.launch" sim_mode:=ideal autonomy:=false \
   || failed=1
 [ "$failed" = 0 ] || { echo "install_space: a launch file does not resolve from install/"; exit 1; }
+# The Python parts: the diagnostics tool runs, the dynamic_reconfigure modules import.
+rosrun diff_drive_nav diagnostics_status --help >/dev/null || {
+  echo "install_space: rosrun diff_drive_nav diagnostics_status does not run from install/"; exit 1; }
+/usr/bin/python3 -c "from diff_drive_nav.cfg import ControllerConfig, PlannerConfig" || {
+  echo "install_space: the dynamic_reconfigure modules do not import from install/"; exit 1; }
 
 # demo.launch from install/, one short goal, on a port of its own.
 port=$((20000 + RANDOM % 20000))
