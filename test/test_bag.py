@@ -33,7 +33,8 @@ class Bag(unittest.TestCase):
         time.sleep(0.5)  # the last states reach the recorder
 
         _, failed = rosnode.kill_nodes(["/bag_recorder"])
-        self.assertEqual(failed, [], "could not shut the recorder down")
+        self.assertEqual(failed, [], "the recorder /bag_recorder is not running (could it not "
+                         f"open {bag_file}?)")
         # Wall time: with the recorder gone nothing may be left to drive a simulated clock.
         deadline = time.monotonic() + CLOSE_WAIT
         while not os.path.exists(bag_file) or os.path.exists(bag_file + ".active"):
