@@ -4,6 +4,7 @@
 /// (nav_msgs/GetPlan, start from the request) with the plan in the response.
 #pragma once
 
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetPlan.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -19,6 +20,7 @@
 #include "diff_drive_nav/PlanPath.h"
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/PlannerConfig.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 
 namespace diff_drive_nav
@@ -76,6 +78,12 @@ private:
   ros::ServiceServer plan_path_service_;
   ros::Time map_stamp_;                         ///< Of the map the roadmap was built on
   std::vector<std::int8_t> obstacle_map_data_;  ///< The last /obstacle_map's cells
+
+  // Live tuning of safety_margin (dynamic_reconfigure, cfg/Planner.cfg; issue 18).
+  void onReconfigure(PlannerConfig& config, uint32_t level);
+  nav_msgs::OccupancyGrid::ConstPtr last_map_;  ///< The map the roadmap was built on
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PlannerConfig>> reconfigure_;
 };
 
 }  // namespace diff_drive_nav
