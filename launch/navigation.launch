@@ -8,8 +8,7 @@
   <arg name="localization" default="external"
        doc="external: map -> odom comes from elsewhere (a localisation of the base's own, a
             motion-capture system, a simulator); localize | mapping: the scan-matching node
-            `localizer` of the localisation issue, started by launch/localization.launch
-            (until that file exists, roslaunch stops with 'No such file' naming it)"/>
+            `localizer` (launch/localization.launch, docs/localization.md)"/>
   <arg name="cmd_vel_topic" default="cmd_vel" doc="where the base takes its velocity commands"/>
   <arg name="odom_topic" default="odom"
        doc="the base's odometry topic (the localisation and bag:=true use it; the stack itself
@@ -35,8 +34,8 @@
     <param name="map_file" value="$(arg map)"/>
   </node>
 
-  <!-- Localisation (map -> odom). external: nothing to start. localize, mapping: the include
-       point of the localisation issue's node; launch/localization.launch takes these args. -->
+  <!-- Localisation (map -> odom). external: nothing to start. localize, mapping: the
+       scan-matching node (launch/localization.launch). -->
   <include unless="$(eval localization == 'external')"
            file="$(find diff_drive_nav)/launch/localization.launch">
     <arg name="mode" value="$(arg localization)"/>
@@ -51,6 +50,13 @@
 
   <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
     <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+    <param name="robot_frame" value="$(arg base_frame)"/>
+    <!-- /move_base_simple/goal is the move_base server's (as in sim.launch). -->
+    <remap from="move_base_simple/goal" to="prm_planner/goal"/>
+  </node>
+  <!-- The move_base-compatible action server (docs/move_base.md). -->
+  <node pkg="diff_drive_nav" type="move_base" name="move_base" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/move_base.yaml"/>
     <param name="robot_frame" value="$(arg base_frame)"/>
   </node>
   <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"

@@ -71,14 +71,13 @@
     <remap if="$(eval localization in ('mapping', 'external'))" from="map" to="sim_world"/>
   </node>
 
-  <node if="$(eval localization not in ('truth', 'external'))" pkg="diff_drive_nav" type="localizer"
-        name="localizer" output="screen">
-    <rosparam command="load" file="$(find diff_drive_nav)/config/localizer.yaml"/>
-    <param name="mode" value="$(arg localization)"/>
-    <param name="x" value="$(arg localizer_x)"/>
-    <param name="y" value="$(arg localizer_y)"/>
-    <param name="theta" value="$(arg localizer_theta)"/>
-  </node>
+  <include if="$(eval localization not in ('truth', 'external'))"
+           file="$(find diff_drive_nav)/launch/localization.launch">
+    <arg name="mode" value="$(arg localization)"/>
+    <arg name="x" value="$(arg localizer_x)"/>
+    <arg name="y" value="$(arg localizer_y)"/>
+    <arg name="theta" value="$(arg localizer_theta)"/>
+  </include>
 
   <node if="$(eval sim_mode == 'motors')" pkg="diff_drive_nav" type="motor_driver"
         name="motor_driver" output="screen">

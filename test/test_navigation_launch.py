@@ -7,7 +7,7 @@ to the base under the names it was given and nothing else, and drive it to its g
   robot_state_publisher) is running;
 - the controller and the planner follow the base frame given (base_footprint: there is no
   base_link at all, so a wrong frame leaves the robot without a pose and it never moves);
-- each goal of ~goals, sent on /move_base_simple/goal, is reached within the controller's
+- each goal of ~goals, sent to the move_base action, is reached within the controller's
   tolerances, at rest, without a collision.
 Every wait is bounded.
 """
@@ -58,6 +58,7 @@ class NavigationLaunch(unittest.TestCase):
             self.assertNotIn(node, nodes, f"{node} runs: navigation.launch must not start it")
         self.assertEqual(rospy.get_param("/controller/base_frame"), "base_footprint")
         self.assertEqual(rospy.get_param("/prm_planner/robot_frame"), "base_footprint")
+        self.assertEqual(rospy.get_param("/move_base/robot_frame"), "base_footprint")
 
     def test_2_goals_reached(self):
         for goal in rospy.get_param("~goals"):
