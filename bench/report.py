@@ -630,7 +630,7 @@ def fuzz_section(raw, _plots):
 Command: `scripts/fuzz --runs 1000000 3000` (scripts/bench adds `--csv`; not part of a quick
 run): each libFuzzer harness of `test/fuzz/` (clang, `-fsanitize=fuzzer,address,undefined`)
 from a fresh copy of its seed corpus until 10^6 executions or 3000 s. A result other than "no
-crash, leak or UB" names the sanitizer report; its input is kept in `.build/fuzz/artifacts/`.
+crash, leak or UB" names the sanitizer report; its input is kept in `<clone>_build/fuzz/artifacts/`.
 
 {body}
 """, [["Fuzzing: harnesses without a crash, leak or UB report",
