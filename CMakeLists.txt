@@ -76,6 +76,7 @@ add_library(${PROJECT_NAME}_core
   src/core/inflation.cpp
   src/core/kinematics.cpp
   src/core/laser_scanner.cpp
+  src/core/message_age.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
   src/core/obstacle_guard.cpp
@@ -256,6 +257,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_angles.cpp
     test/test_kinematics.cpp
+    test/test_message_age.cpp
     test/test_occupancy_grid.cpp
     test/test_robot_params.cpp
   )
@@ -369,6 +371,8 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_trajectory_generator_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_trajectory_generator_node ${PROJECT_NAME}_trajectory_generator)
+  target_compile_definitions(test_trajectory_generator_node PRIVATE
+    TRAJECTORY_GENERATOR_EXECUTABLE="$<TARGET_FILE:${PROJECT_NAME}_trajectory_generator>")
 
   # Tests of the controller
   catkin_add_gtest(test_controller_core

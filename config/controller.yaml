@@ -23,6 +23,7 @@ waypoint_tolerance: 0.1     # point modes on a /trajectory: its waypoints count 
 max_linear_acceleration: 1.0   # [m/s^2], 0 = unlimited
 max_angular_acceleration: 4.0  # [rad/s^2], 0 = unlimited
 pose_timeout: 0.5           # a map -> base_link pose older than this stops the robot [s]
+max_trajectory_age: 1.0     # a /trajectory starting further from now (or a repeat) is refused: a latched one never replays [s]
 map_frame: map
 base_frame: base_link
 # Unplanned obstacles (tracking mode, /scan): the robot's disc is swept along the next stretch of

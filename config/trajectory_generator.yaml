@@ -6,5 +6,6 @@ max_corner_rounds: 10        # corner check: refit rounds at most
 min_split_length: 0.02       # corner check: an edge shorter than this is not split again [m]
 path_sample_period: 0.05     # time between the poses of ~path [s]
 transform_timeout: 0.2       # wait for the transform of a plan not in map_frame [s]
+max_plan_age: 1.0            # a plan stamped further from now (or unstamped) is refused: a latched /plan never replays [s]
 map_frame: map               # frame of /trajectory and of the corner check
 inflated_map_topic: /prm_planner/inflated_map   # the planner's inflated map (robot as a point)

@@ -37,6 +37,7 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
       {"scan_timeout", guard.scan_timeout},
       {"rate", node.rate},
       {"pose_timeout", node.pose_timeout},
+      {"max_trajectory_age", node.max_trajectory_age},
       {"k_rho", params.point_to_point.k_rho},
       {"k_alpha", params.point_to_point.k_alpha},
       {"k_beta", params.point_to_point.k_beta},
@@ -91,6 +92,9 @@ TEST(ControllerNodeParams, RejectsBadRateTimeoutAndFrames)
   params = ControllerNodeParams();
   params.pose_timeout = -1.0;
   expect_rejected(params, "pose_timeout");
+  params = ControllerNodeParams();
+  params.max_trajectory_age = 0.0;
+  expect_rejected(params, "max_trajectory_age");
   params = ControllerNodeParams();
   params.base_frame.clear();
   expect_rejected(params, "base_frame");

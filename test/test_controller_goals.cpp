@@ -7,6 +7,8 @@
 
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+#include "node_process.h"
 #include "wait_for.h"
 
 #include <array>
@@ -226,6 +228,49 @@ TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
   ASSERT_TRUE(WIFEXITED(status)) << output;
   EXPECT_EQ(WEXITSTATUS(status), 1) << output;
   EXPECT_NE(output.find("k_beta must be < 0"), std::string::npos) << output;
+}
+
+// Last in this file: it replaces the launch file's controller by one it starts itself.
+TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
+{
+  // issue 19 D3: a restarted controller took the latched /trajectory again and drove off.
+  setMode("tracking");
+  trajectory_publisher_.shutdown();
+  ros::Publisher latched = nh_.advertise<Trajectory>("trajectory", 1, true);  // as the generator
+  ASSERT_TRUE(waitFor([&] { return latched.getNumSubscribers() > 0; }, kStartupTimeout));
+  const ros::Time sent = ros::Time::now();
+  latched.publish(trajectoryThrough({{2.2, 1.6}}, 0.3, 0.0));
+  expectReached({2.2, 1.6, 0.0}, sent, "tracking");
+  // Elsewhere, so that a replay of the trajectory would have to drive.
+  driveToGoal({1.5, 1.2, M_PI / 2.0}, "point_to_point");
+  setMode("tracking");
+
+  std::vector<std::string> refusals;
+  ros::Subscriber rosout = nh_.subscribe<rosgraph_msgs::Log>(
+      "/rosout", 100,
+      [&](const rosgraph_msgs::Log::ConstPtr& log)
+      {
+        if (log->name == "/controller" && log->msg.find("/trajectory refused") != std::string::npos)
+          refusals.push_back(log->msg);
+      });
+  ASSERT_TRUE(waitFor([&] { return rosout.getNumPublishers() > 0; }, kStartupTimeout));
+  const Pose2D rest = truth_;
+  NodeProcess restarted({CONTROLLER_EXECUTABLE, "__name:=controller"});
+  ASSERT_TRUE(restarted.started());
+  const auto moved = [&] { return std::hypot(truth_.x - rest.x, truth_.y - rest.y) > 0.05; };
+  ASSERT_TRUE(waitFor([&] { return !refusals.empty() || moved(); }, kGoalTimeout))
+      << "the restarted controller neither refused the latched trajectory nor drove";
+  ASSERT_FALSE(refusals.empty()) << "the restarted controller replayed the latched trajectory";
+  EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+  // And the robot stays where it is, over the next second of ground truth.
+  const int first = truth_count_;
+  ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+  EXPECT_LT(std::hypot(truth_.x - rest.x, truth_.y - rest.y), kStillDistance);
+  EXPECT_LT(std::abs(angleDifference(truth_.theta, rest.theta)), kStillYaw);
+
+  // The restarted controller takes the next task.
+  ASSERT_TRUE(waitFor([&] { return goal_publisher_.getNumSubscribers() > 0; }, kStartupTimeout));
+  driveToGoal({2.0, 1.0, 0.0}, "point_to_point");
 }
 
 }  // namespace

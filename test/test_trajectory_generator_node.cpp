@@ -3,7 +3,10 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+
+#include "node_process.h"
 
 #include <cmath>
 #include <functional>
@@ -113,6 +116,8 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   EXPECT_NEAR(value, defaults.path_sample_period, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));
   EXPECT_NEAR(value, defaults.transform_timeout, kSameLiteral);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_plan_age", value));
+  EXPECT_NEAR(value, defaults.max_plan_age, kSameLiteral);
   int rounds = 0;
   ASSERT_TRUE(ros::param::get("trajectory_generator/max_corner_rounds", rounds));
   EXPECT_EQ(rounds, defaults.corner_check.max_corner_rounds);
@@ -243,6 +248,55 @@ TEST_F(Generator, CornerCheckKeepsTheTrajectoryInTheInflatedMap)
   expectPassesInOrder(trajectory, kLPlan);
   for (double t = 0.0; t <= trajectory.duration(); t += 0.001)
     ASSERT_TRUE(isFree(grid, trajectory.evaluate(t).position)) << "t = " << t;
+}
+
+// Last in this file: it replaces the launch file's generator by one it starts itself.
+TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
+{
+  // issue 19 D3: a restarted generator took the latched /plan again and the robot drove off.
+  const nav_msgs::Path old_plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0);
+  ASSERT_TRUE(send(old_plan));  // stays latched on plan_publisher
+  const Trajectory executed = trajectories.back();
+  ASSERT_FALSE(executed.knot_times.empty());
+  EXPECT_EQ(executed.start_time, old_plan.header.stamp);
+  double max_age = 0.0;
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_plan_age", max_age));
+  // The plan grows stale (as any plan executed to its end does).
+  ASSERT_TRUE(waitFor([&] { return (ros::Time::now() - old_plan.header.stamp).toSec() > max_age; },
+                      max_age + kReplyTimeout));
+
+  std::vector<std::string> refusals;
+  ros::Subscriber rosout = nh.subscribe<rosgraph_msgs::Log>(
+      "/rosout", 100,
+      [&](const rosgraph_msgs::Log::ConstPtr& log)
+      {
+        if (log->name == "/trajectory_generator" &&
+            log->msg.find("plan on /plan refused") != std::string::npos)
+          refusals.push_back(log->msg);
+      });
+  ASSERT_TRUE(waitFor([&] { return rosout.getNumPublishers() > 0; }));
+  NodeProcess restarted({TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator"});
+  ASSERT_TRUE(restarted.started());
+  // Trajectories other than the one already executed (the old node's latched copy).
+  std::vector<Trajectory> replayed;
+  ros::Subscriber after = nh.subscribe<Trajectory>("trajectory", 10,
+                                                   [&](const Trajectory::ConstPtr& msg)
+                                                   {
+                                                     if (msg->start_time != executed.start_time)
+                                                       replayed.push_back(*msg);
+                                                   });
+  ASSERT_TRUE(waitFor([&] { return !refusals.empty() || !replayed.empty(); }, 3 * kReplyTimeout))
+      << "the restarted generator neither refused the latched plan nor published";
+  EXPECT_TRUE(replayed.empty()) << "the restarted generator replayed the latched plan";
+  ASSERT_FALSE(refusals.empty());
+  EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+
+  // The restarted generator serves the next plan.
+  const nav_msgs::Path new_plan = makePlan({{0.0, 0.0}, {0.0, 1.0}, {1.0, 2.0}}, 0.0);
+  plan_publisher.publish(new_plan);
+  ASSERT_TRUE(waitFor([&] { return !replayed.empty(); })) << "no trajectory for a new plan";
+  EXPECT_EQ(replayed.front().start_time, new_plan.header.stamp);
+  EXPECT_FALSE(replayed.front().knot_times.empty());
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ TEST(TrajectoryGeneratorParams, RejectsEachBadParameterByName)
   params.transform_timeout = -1.0;
   expectRejected(params, "transform_timeout");
   params = TrajectoryGeneratorParams();
+  params.max_plan_age = 0.0;
+  expectRejected(params, "max_plan_age");
+  params = TrajectoryGeneratorParams();
   params.map_frame.clear();
   expectRejected(params, "map_frame");
   params = TrajectoryGeneratorParams();

@@ -103,6 +103,7 @@ void ControllerNodeParams::validate() const
 {
   requirePositive("rate", rate);
   requirePositive("pose_timeout", pose_timeout);
+  requirePositive("max_trajectory_age", max_trajectory_age);
   if (map_frame.empty())
     throw std::invalid_argument("map_frame = '': must name a frame");
   if (base_frame.empty())

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -41,7 +42,8 @@ std::string describe(const ControllerParams& params, const ControllerNodeParams&
        << " rad, waypoint_tolerance=" << params.waypoint_tolerance
        << " m, max_linear_acceleration=" << params.limits.acceleration.max_linear
        << " m/s^2, max_angular_acceleration=" << params.limits.acceleration.max_angular
-       << " rad/s^2, pose_timeout=" << node.pose_timeout << " s, frames " << node.map_frame
+       << " rad/s^2, pose_timeout=" << node.pose_timeout
+       << " s, max_trajectory_age=" << node.max_trajectory_age << " s, frames " << node.map_frame
        << " -> " << node.base_frame;
   return text.str();
 }
@@ -51,6 +53,7 @@ ControllerNodeParams loadNodeParams(const ros::NodeHandle& private_nh)
   ControllerNodeParams params;
   private_nh.param("rate", params.rate, params.rate);
   private_nh.param("pose_timeout", params.pose_timeout, params.pose_timeout);
+  private_nh.param("max_trajectory_age", params.max_trajectory_age, params.max_trajectory_age);
   private_nh.param("map_frame", params.map_frame, params.map_frame);
   private_nh.param("base_frame", params.base_frame, params.base_frame);
   params.validate();
@@ -188,6 +191,18 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     stopRobot();
     return;
   }
+  // A replay (a latched /trajectory handed to a restarted controller, or the same one again)
+  // must not move the robot: it is ignored, and a task in progress goes on.
+  std::string stale = stalenessError(msg.start_time.toSec(), ros::Time::now().toSec(),
+                                     node_params_.max_trajectory_age);
+  if (stale.empty() && !last_start_time_.isZero() && msg.start_time <= last_start_time_)
+    stale = "it does not start after the last trajectory accepted: a repeat";
+  if (!stale.empty())
+  {
+    ROS_ERROR("controller: /trajectory refused, %s", stale.c_str());
+    return;
+  }
+  last_start_time_ = msg.start_time;
   refreshMode();
   guard_.reset();
   if (task_mode_ == ControlMode::kTracking)

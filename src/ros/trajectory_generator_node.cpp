@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
@@ -32,7 +33,7 @@ std::string describe(const TrajectoryGeneratorParams& params)
        << ", min_split_length=" << params.corner_check.min_split_length
        << " m, path_sample_period=" << params.path_sample_period
        << " s, transform_timeout=" << params.transform_timeout
-       << " s, map_frame=" << params.map_frame
+       << " s, max_plan_age=" << params.max_plan_age << " s, map_frame=" << params.map_frame
        << ", inflated_map_topic=" << params.inflated_map_topic;
   return text.str();
 }
@@ -79,6 +80,7 @@ void TrajectoryGeneratorParams::validate() const
   corner_check.validate();
   requirePositive("path_sample_period", path_sample_period);
   requireNonNegative("transform_timeout", transform_timeout);
+  requirePositive("max_plan_age", max_plan_age);
   if (map_frame.empty())
     throw std::invalid_argument("map_frame = '': must name a frame");
   if (inflated_map_topic.empty())
@@ -100,6 +102,7 @@ TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& n
                    params.corner_check.min_split_length);
   private_nh.param("path_sample_period", params.path_sample_period, params.path_sample_period);
   private_nh.param("transform_timeout", params.transform_timeout, params.transform_timeout);
+  private_nh.param("max_plan_age", params.max_plan_age, params.max_plan_age);
   private_nh.param("map_frame", params.map_frame, params.map_frame);
   private_nh.param("inflated_map_topic", params.inflated_map_topic, params.inflated_map_topic);
   params.validate();
@@ -140,13 +143,26 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
 
 void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
 {
-  const ros::Time start_time = std::max(ros::Time::now(), plan.header.stamp);
+  const ros::Time now = ros::Time::now();
   if (plan.poses.empty())
   {
+    // A cancel is always safe, however old: it can only stop the robot.
     ROS_INFO("trajectory_generator: empty plan: trajectory cancelled");
-    publish(SplineTrajectory(), start_time);
+    publish(SplineTrajectory(), std::max(now, plan.header.stamp));
     return;
   }
+  const std::string stale =
+      stalenessError(plan.header.stamp.toSec(), now.toSec(), params_.max_plan_age);
+  if (!stale.empty())
+  {
+    // Not cancelled either: the trajectory in force (if any) came from a newer plan.
+    ROS_ERROR("trajectory_generator: plan on %s refused, %s", plan_subscriber_.getTopic().c_str(),
+              stale.c_str());
+    return;
+  }
+  // The plan's own stamp (not the time of arrival): a plan handed over again yields the same
+  // trajectory, start time included, which the controller recognises as a repeat.
+  const ros::Time start_time = plan.header.stamp;
   try
   {
     double final_heading = 0.0;

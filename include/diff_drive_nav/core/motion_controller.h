@@ -94,8 +94,12 @@ struct ControllerParams
 /// The controller node's own settings besides ControllerParams (config/controller.yaml).
 struct ControllerNodeParams
 {
-  double rate = 50.0;                    ///< Control rate [Hz], > 0
-  double pose_timeout = 0.5;             ///< A pose older than this stops the robot [s], > 0
+  double rate = 50.0;         ///< Control rate [Hz], > 0
+  double pose_timeout = 0.5;  ///< A pose older than this stops the robot [s], > 0
+  /// A /trajectory whose start_time is further than this from now (or unset), or not newer
+  /// than the last one accepted, is refused: a latched one replayed after a restart never moves
+  /// the robot again (core/message_age.h) [s], > 0
+  double max_trajectory_age = 1.0;
   std::string map_frame = "map";         ///< Frame of goals, trajectories and the pose
   std::string base_frame = "base_link";  ///< The robot's frame
 

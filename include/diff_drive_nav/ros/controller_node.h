@@ -83,7 +83,8 @@ private:
   ros::Subscriber scan_subscriber_, map_subscriber_;
   ros::Publisher obstacle_state_publisher_, obstacle_map_publisher_;
   ros::Timer timer_;
-  bool active_ = false;  ///< Publishing commands (a task runs); a zero is sent when it ends
+  bool active_ = false;        ///< Publishing commands (a task runs); a zero is sent when it ends
+  ros::Time last_start_time_;  ///< start_time of the last /trajectory accepted (zero: none)
 
   ObstacleGuard guard_;
   double robot_radius_ = 0.0;                ///< [m]

@@ -31,7 +31,11 @@ struct TrajectoryGeneratorParams
   CornerCheckParams corner_check;    ///< ~max_corner_rounds, ~min_split_length
   double path_sample_period = 0.05;  ///< ~path_sample_period: time between ~path poses [s], > 0
   double transform_timeout = 0.2;    ///< ~transform_timeout: wait for a plan's tf [s], >= 0
-  std::string map_frame = "map";     ///< ~map_frame: frame of /trajectory and the corner check
+  /// ~max_plan_age: a plan whose stamp is further than this from now (or unset) is refused, so
+  /// a latched /plan replayed to a restarted node never moves the robot again
+  /// (core/message_age.h) [s], > 0
+  double max_plan_age = 1.0;
+  std::string map_frame = "map";  ///< ~map_frame: frame of /trajectory and the corner check
   /// ~inflated_map_topic: the planner's map with obstacles grown by robot_radius.
   std::string inflated_map_topic = "/prm_planner/inflated_map";
 
