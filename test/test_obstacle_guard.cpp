@@ -87,6 +87,22 @@ TEST(FreePathLength, StraightLineToAPointAhead)
   EXPECT_TRUE(std::isinf(freePathLength(line, 0.0, 5.0, 0.3, {{3.4, 0.0}}, kSampleTime)));
 }
 
+/// issue 19 (low): after the robot touched an obstacle, the obstacle check held it for about
+/// two minutes: the points already inside the disc blocked every trajectory from there, the
+/// detour away from them included.
+TEST(FreePathLength, APointAlreadyTouchedBlocksOnlyTheWayTowardsIt)
+{
+  const StraightReference line(3.0, 10.0);  // from (0, 0) along +x
+  // Behind the start, inside the disc: driving away is free.
+  EXPECT_TRUE(std::isinf(freePathLength(line, 0.0, 5.0, 0.3, {{-0.25, 0.0}}, kSampleTime)));
+  EXPECT_TRUE(std::isinf(freePathLength(line, 0.0, 5.0, 0.3, {{-0.1, 0.28}}, kSampleTime)));
+  // Ahead, inside the disc: driving into it is blocked at once (within the approach slack).
+  EXPECT_LT(freePathLength(line, 0.0, 5.0, 0.3, {{0.25, 0.0}}, kSampleTime), 0.01);
+  // A touched point behind does not hide one ahead.
+  EXPECT_NEAR(freePathLength(line, 0.0, 5.0, 0.3, {{-0.25, 0.0}, {2.0, 0.0}}, kSampleTime), 1.7,
+              1e-5);
+}
+
 TEST(FreePathLength, CircleArcToAPointOnIt)
 {
   // Radius 1 about (0, 1) at 0.5 m/s; (1, 1) is a quarter circle on. The disc of r = 0.3 first

@@ -16,9 +16,13 @@
 #include <visualization_msgs/MarkerArray.h>
 #include "wait_for.h"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "diff_drive_nav/ControllerState.h"
@@ -220,6 +224,45 @@ TEST_F(ObstacleStop, AWallBesideThePathDoesNotStopTheRobot)
   ASSERT_TRUE(waitReached(along_sent));
   EXPECT_FALSE(stopped_ever_);
   EXPECT_NEAR(truth_.x, 3.0, kXyTolerance);
+  EXPECT_FALSE(collided_);
+}
+
+/// issue 19 (low): scans at 1 kHz in a frame tf does not know took the place of the real ones,
+/// which then never reached the obstacle check: the robot was held (stale scan) for good.
+TEST_F(ObstacleStop, AFloodOfScansInAnUnknownFrameDoesNotHideTheRealOnes)
+{
+  const ros::Time back_sent = ros::Time::now();
+  trajectory_publisher_.publish(straightTo(1.0, 1.0));
+  ASSERT_TRUE(waitReached(back_sent));
+  ros::Publisher flood_publisher = nh_.advertise<sensor_msgs::LaserScan>("scan", 10);
+  ASSERT_TRUE(waitFor([&] { return flood_publisher.getNumSubscribers() > 0; }, kStartupTimeout));
+  sensor_msgs::LaserScan bogus = scan_;
+  bogus.header.frame_id = "nowhere";
+  std::fill(bogus.ranges.begin(), bogus.ranges.end(), bogus.range_max);  // all free
+  std::atomic<bool> flooding{true};
+  std::thread flood(
+      [&]
+      {
+        while (flooding && ros::ok())
+        {
+          bogus.header.stamp = ros::Time::now();
+          flood_publisher.publish(bogus);
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      });
+  setPost(true);
+  stopped_ever_ = false;
+  const ros::Time sent = ros::Time::now();
+  trajectory_publisher_.publish(straightTo(3.5, 1.0));
+  const bool stopped = waitFor([&] { return guard_state_ == "stopped"; }, kTaskTimeout);
+  const double stop_x = truth_.x;
+  setPost(false);
+  const bool reached = waitReached(sent);
+  flooding = false;
+  flood.join();
+  EXPECT_TRUE(stopped) << "the post was not seen; robot at x = " << stop_x;
+  EXPECT_LT(stop_x, kPostX - kPostRadius - kRobotRadius) << "stopped beyond contact";
+  EXPECT_TRUE(reached) << "not arrived after the post was removed; at x = " << truth_.x;
   EXPECT_FALSE(collided_);
 }
 

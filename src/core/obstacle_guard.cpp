@@ -21,22 +21,43 @@ constexpr double kStopSlack = 0.01;
 /// range noise.
 constexpr int kBisections = 12;
 
-bool anyWithin(const std::vector<Point2D>& points, const Pose2D& pose, double radius)
+/// How much closer than at the start a disc must come to a point it already holds before that
+/// point blocks it [m] (about the range noise).
+constexpr double kApproachSlack = 0.005;
+
+/// A point near the path, and its distance from the disc's centre at the start.
+struct NearPoint
 {
-  return std::any_of(points.begin(), points.end(),
-                     [&](const Point2D& point)
-                     { return std::hypot(point.x - pose.x, point.y - pose.y) <= radius; });
+  Point2D point;
+  double start_distance;
+};
+
+/// Whether the disc at `pose` runs into a point. A point the disc already holds at the start
+/// (the robot touched an obstacle, or was pushed against one) blocks only where the disc comes
+/// closer to it: moving away from a contact is free. Otherwise such a point would block every
+/// trajectory from here, the detours included, until range noise happened to move every one
+/// of them out of the disc at once (issue 19: held for about two minutes after a touch).
+bool blocks(const std::vector<NearPoint>& points, const Pose2D& pose, double radius)
+{
+  return std::any_of(
+      points.begin(), points.end(),
+      [&](const NearPoint& near)
+      {
+        const double distance = std::hypot(near.point.x - pose.x, near.point.y - pose.y);
+        return distance <= radius &&
+               (near.start_distance > radius || distance < near.start_distance - kApproachSlack);
+      });
 }
 /// Path length from the free pose at `free_t` to where the disc first touches a point, between
 /// free_t and the blocked blocked_t: bisection, so that the result moves smoothly as the
 /// reference moves (a result in whole samples would make the speed cap jump).
 double blockedLength(const ReferenceTrajectory& trajectory, const Pose2D& free_pose, double free_t,
-                     double blocked_t, double radius, const std::vector<Point2D>& points)
+                     double blocked_t, double radius, const std::vector<NearPoint>& points)
 {
   for (int i = 0; i < kBisections; ++i)
   {
     const double middle = 0.5 * (free_t + blocked_t);
-    (anyWithin(points, trajectory.at(middle).pose, radius) ? blocked_t : free_t) = middle;
+    (blocks(points, trajectory.at(middle).pose, radius) ? blocked_t : free_t) = middle;
   }
   const Pose2D hit = trajectory.at(blocked_t).pose;
   return std::hypot(hit.x - free_pose.x, hit.y - free_pose.y);
@@ -104,11 +125,13 @@ double freePathLength(const ReferenceTrajectory& trajectory, double t0, double h
   const double duration = trajectory.duration();
   Pose2D previous = trajectory.at(std::clamp(t0, 0.0, duration)).pose;
   // Only points the disc can reach within the horizon matter (the path is no longer than it).
-  std::vector<Point2D> near;
-  std::copy_if(points.begin(), points.end(), std::back_inserter(near),
-               [&](const Point2D& point) {
-                 return std::hypot(point.x - previous.x, point.y - previous.y) <= horizon + radius;
-               });
+  std::vector<NearPoint> near;
+  for (const Point2D& point : points)
+  {
+    const double distance = std::hypot(point.x - previous.x, point.y - previous.y);
+    if (distance <= horizon + radius)
+      near.push_back({point, distance});
+  }
   if (near.empty())
     return kInfinity;
   double length = 0.0;
@@ -116,7 +139,7 @@ double freePathLength(const ReferenceTrajectory& trajectory, double t0, double h
   for (double t = previous_t;; t = std::min(t + time_step, duration))
   {
     const Pose2D pose = trajectory.at(t).pose;
-    if (anyWithin(near, pose, radius))
+    if (blocks(near, pose, radius))
       return length + blockedLength(trajectory, previous, previous_t, t, radius, near);
     length += std::hypot(pose.x - previous.x, pose.y - previous.y);
     previous = pose;

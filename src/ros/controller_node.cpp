@@ -138,7 +138,8 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       g.horizon(controller_.params().limits.max_linear_speed));
   if (g.enabled)
   {
-    scan_subscriber_ = nh.subscribe("scan", 1, &ControllerNode::onScan, this);
+    // A queue of several: a burst of bad scans must not push the real one out before onScan.
+    scan_subscriber_ = nh.subscribe("scan", 10, &ControllerNode::onScan, this);
     map_subscriber_ = nh.subscribe("map", 1, &ControllerNode::onMap, this);
   }
   obstacle_state_publisher_ = private_nh.advertise<std_msgs::String>("obstacle_state", 1, true);
@@ -307,6 +308,19 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
 
 void ControllerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
+  // Cheap early rejection: a flood of scans that can never be placed (1 kHz in an unknown
+  // frame) must not take the place of the real ones, which wait here for their transform.
+  // No transform at all between the frames (not merely none yet at the scan's stamp).
+  std::string error;
+  if (msg->header.frame_id.empty() ||
+      !tf_buffer_.canTransform(node_params_.map_frame, msg->header.frame_id, ros::Time(0), &error))
+  {
+    ROS_WARN_THROTTLE(kWarningPeriod,
+                      "controller: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
+                      scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
+                      node_params_.map_frame.c_str(), error.empty() ? "" : ": ", error.c_str());
+    return;
+  }
   // Placed in the timer once tf has the pose of the scan's stamp: waiting for it here would
   // block the control cycles of this single-threaded node.
   pending_scan_ = msg;

@@ -58,6 +58,8 @@ void markPoints(const std::vector<Point2D>& points, OccupancyGrid& grid);
 /// `radius` around it would contain one of the points; +inf when none does within `horizon` [m]
 /// of path (or before the trajectory's end). The path is sampled every `time_step` [s] (> 0), the
 /// first contact located between samples by bisection; each sample's stretch counts as straight.
+/// A point already inside the disc at t0 blocks only where the disc comes closer to it (by more
+/// than the range noise): a robot that touched an obstacle may always move away from it.
 double freePathLength(const ReferenceTrajectory& trajectory, double t0, double horizon,
                       double radius, const std::vector<Point2D>& points, double time_step);
 
