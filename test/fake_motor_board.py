@@ -15,7 +15,14 @@ Topics:
   ~fault   (std_msgs/String, in)     "garbage": a burst of every kind of bad line;
                                      "silence <s>": no ENC/HB for <s> seconds (link stays);
                                      "unplug": socat ends, the link disappears;
-                                     "replug": socat comes back on the same paths
+                                     "replug": socat comes back on the same paths;
+                                     "jump": one well-formed ENC frame with +1e9 ticks;
+                                     "clockback": one ENC frame 5 s back in board time, with
+                                     +1e9 ticks;
+                                     "deaf <s>": CMD frames are not read for <s> seconds (they
+                                     queue up in the link; ENC/HB go on)
+A CMD whose expiry field (board time) has passed when it is read is dropped unapplied and not
+published on ~command.
 """
 import math
 import os
@@ -58,12 +65,13 @@ def parse_command(line):
         if int(line[-2:], 16) != checksum(payload):
             return None
         fields = payload.split(",")
-        if fields[0] != "CMD" or len(fields) != 4:
+        if fields[0] != "CMD" or len(fields) not in (4, 5):
             return None
         values = int(fields[1]), float(fields[2]), float(fields[3])
+        expires_us = int(fields[4]) if len(fields) == 5 else 0
     except ValueError:
         return None
-    return values if all(math.isfinite(v) for v in values[1:]) else None
+    return values + (expires_us,) if all(math.isfinite(v) for v in values[1:]) else None
 
 
 class Motor:
@@ -92,6 +100,8 @@ class FakeBoard:
         self.voltages = (0.0, 0.0)
         self.last_command = None
         self.silent_until = 0.0
+        self.deaf_until = 0.0
+        self.expired = 0
         self.start = time.monotonic()
         self.lock = threading.Lock()
         self.socat = None
@@ -144,6 +154,14 @@ class FakeBoard:
                      + frame("ENC,1,2").encode()                                 # wrong fields
                      + b"noise$HB" + b"\n")                                      # stray bytes
             self.write(burst)
+        elif fault in ("jump", "clockback"):
+            back = 5.0 if fault == "clockback" else 0.0
+            self.write(frame("ENC,%d,%d,%d" % (
+                max(0, int((now - self.start - back) * 1e6)),
+                math.floor(self.right.angle * self.ticks_per_radian) + 10**9,
+                math.floor(self.left.angle * self.ticks_per_radian) + 10**9)))
+        elif fault.startswith("deaf"):
+            self.deaf_until = now + float(fault.split()[1])
         elif fault.startswith("silence"):
             self.silent_until = now + float(fault.split()[1])
         elif fault == "unplug":
@@ -160,7 +178,7 @@ class FakeBoard:
             pass
 
     def read_commands(self, now, buffer):
-        if self.port is None:
+        if self.port is None or now < self.deaf_until:
             return buffer
         try:
             buffer += self.port.read(4096)
@@ -171,6 +189,12 @@ class FakeBoard:
             parsed = parse_command(line.decode("ascii", "replace"))
             if parsed is None:
                 continue
+            if parsed[3] and parsed[3] < int((now - self.start) * 1e6):
+                self.expired += 1  # stale: waited in the link past its expiry
+                continue
+            if self.expired:
+                rospy.loginfo("fake board: %d expired CMD frames dropped", self.expired)
+                self.expired = 0
             self.voltages = parsed[1], parsed[2]
             self.last_command = now
             msg = WheelCmd()

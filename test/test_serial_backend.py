@@ -34,6 +34,7 @@ class SerialBackend(unittest.TestCase):
         cls.odom_times = []
         cls.wheels = None
         cls.command = None
+        cls.command_stamps = []
         cls.link_up = False
         cls.twist = Twist()
         cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
@@ -80,6 +81,7 @@ class SerialBackend(unittest.TestCase):
     def on_command(cls, msg):
         with cls.lock:
             cls.command = msg
+            cls.command_stamps.append(msg.header.stamp.to_sec())
 
     @classmethod
     def on_link(cls, msg):
@@ -178,6 +180,63 @@ class SerialBackend(unittest.TestCase):
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED),
                                       timeout=RECONNECT_PERIOD + 5.0),
                         "no reconnection: wheels %s" % (self.wheel_speeds(),))
+
+    def watch_during_fault(self, fault, seconds):
+        """Largest |voltage| the board was given and largest odometry step while `fault` acts."""
+        largest_voltage, largest_step = 0.0, 0.0
+        with self.lock:
+            last = self.odom.pose.pose.position
+        self.fault_pub.publish(String(fault))
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            with self.lock:
+                command, position = self.command, self.odom.pose.pose.position
+            largest_voltage = max(largest_voltage, abs(command.right), abs(command.left))
+            largest_step = max(largest_step, math.hypot(position.x - last.x, position.y - last.y))
+            last = position
+            time.sleep(0.005)
+        return largest_voltage, largest_step
+
+    def test_6_implausible_encoder_frames_are_refused(self):
+        # issue 19 D7: one checksummed ENC frame with +1e9 ticks drove both motors at +-12 V and
+        # made the odometry jump 76.7 km; a board clock going back with it did the same.
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        with self.lock:
+            steady = max(abs(self.command.right), abs(self.command.left))
+        for fault in ("jump", "clockback"):
+            voltage, step = self.watch_during_fault(fault, 1.0)
+            # At 0.2 m/s a wheel needs ~2.7 V; a step of 1 cm is 2.5 control periods at 0.2 m/s.
+            self.assertLess(voltage, steady + 2.0, "%s: the motors were driven hard" % fault)
+            self.assertLess(step, 0.01, "%s: the odometry jumped %.3f m" % (fault, step))
+            self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=2.0), fault)
+
+    def test_7_commands_held_up_in_the_link_are_dropped_by_the_board(self):
+        # issue 19 D7: after the board stopped reading for 3 s, 320 stale CMD frames reached it
+        # in 0.2 s. Each CMD carries its expiry in board time now: the board drops them.
+        # Measured on the board's stamps of the commands it applied (not on their arrival here,
+        # which a loaded machine delays and smears).
+        self.command_speed(SPEED)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
+        with self.lock:
+            # Starts with the time of the fault: the deaf spell may begin before any command.
+            SerialBackend.command_stamps = [rospy.get_time()]
+        stamps = SerialBackend.command_stamps
+        self.fault_pub.publish(String("deaf 3.0"))
+
+        def first_after_gap():
+            return next((stamps[i] for i in range(1, len(stamps))
+                         if stamps[i] - stamps[i - 1] > 1.0), None)
+        # The board goes deaf (no command applied for > 1 s), then reads again.
+        self.assertTrue(self.wait_for(lambda: first_after_gap() is not None, timeout=15.0),
+                        "no deaf spell in the %d commands the board applied" % len(stamps))
+        resumed = first_after_gap()
+        self.assertTrue(self.wait_for(lambda: stamps[-1] > resumed + 0.2, timeout=5.0))
+        burst = sum(1 for t in stamps if resumed <= t <= resumed + 0.2)
+        # Fresh commands come at the driver's 100 Hz: 20 in 0.2 s, not the 300 queued.
+        self.assertLess(burst, 30, "%d commands applied within 0.2 s after the board read "
+                        "again" % burst)
+        self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=5.0))
 
     def test_5_stream_stopping_stops_the_wheels(self):
         self.command_speed(SPEED)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -154,6 +156,68 @@ TEST(FrameReader, RandomBytesNeverCrashAndFramesAroundThemSurvive)
   }
   EXPECT_EQ(received, expected);
   EXPECT_GT(reader.badFrames(), 0u);
+}
+
+TEST(SerialProtocol, CommandCarriesItsExpiryWhenSet)
+{
+  Frame frame;
+  ASSERT_EQ(parseLine(encode(CommandFrame{7, 1.0, -1.0, 123456789012345ULL}), frame),
+            ParseError::kNone);
+  EXPECT_EQ(frame.command.expires_us, 123456789012345ULL);
+  EXPECT_EQ(encode(CommandFrame{3, 1.5, -2.25, 0}), "$CMD,3,1.500,-2.250*79\n");  // as before
+  ASSERT_EQ(parseLine("$CMD,3,1.500,-2.250*79", frame), ParseError::kNone);
+  EXPECT_EQ(frame.command.expires_us, 0u);
+  EXPECT_EQ(parseLine(frameLine("CMD,3,1.5,-2.25,-4"), frame), ParseError::kFields);
+}
+
+// 4096 ticks per revolution, 15 rad/s with margin 2: 19557 ticks/s.
+constexpr double kMaxTicksPerSecond = 2.0 * 15.0 * 4096.0 / (2.0 * M_PI);
+
+/// issue 19 D7: +1e9 ticks in one well-formed frame, or with the board clock going back.
+TEST(EncoderPlausibility, RefusesCountsFasterThanTheWheelsAndKeepsTheReference)
+{
+  EncoderPlausibility check(kMaxTicksPerSecond);
+  std::string why;
+  using Verdict = EncoderPlausibility::Verdict;
+  EXPECT_EQ(check.check({1000000, 500, -500}, why), Verdict::kFirst);
+  EXPECT_EQ(check.check({1010000, 600, -600}, why), Verdict::kAccepted);  // 10 ms at 10000/s
+  EXPECT_EQ(check.check({1020000, 600 + 1000000000LL, -600}, why), Verdict::kRefused);
+  EXPECT_NE(why.find("implausible"), std::string::npos) << why;
+  EXPECT_EQ(check.reference().right_ticks, 600);  // the reference stays
+  // The next good frame is judged against it: 20 ms since, fine.
+  EXPECT_EQ(check.check({1030000, 700, -700}, why), Verdict::kAccepted);
+  // Just above the limit over 10 ms (195.6 + 8 slack ticks) is refused, just below accepted.
+  EXPECT_EQ(check.check({1040000, 700 + 205, -700}, why), Verdict::kRefused);
+  EXPECT_EQ(check.check({1040000, 700 + 203, -700}, why), Verdict::kAccepted);
+  // Extremes of int64 do not overflow the check.
+  EXPECT_EQ(check.check({1050000, INT64_MAX, INT64_MIN}, why), Verdict::kRefused);
+}
+
+TEST(EncoderPlausibility, ABoardRestartIsBelievedOnlyWithCountsItCouldHaveMade)
+{
+  EncoderPlausibility check(kMaxTicksPerSecond);
+  std::string why;
+  using Verdict = EncoderPlausibility::Verdict;
+  ASSERT_EQ(check.check({50000000, 800000, 800000}, why), Verdict::kFirst);
+  // Clock back by 5 s with +1e9 ticks: no restart, refused.
+  EXPECT_EQ(check.check({45000000, 1000800000LL, 1000800000LL}, why), Verdict::kRefused);
+  EXPECT_NE(why.find("clock went back"), std::string::npos) << why;
+  // A real restart: the clock and the counts start again from about zero.
+  EXPECT_EQ(check.check({20000, 3, -2}, why), Verdict::kRestarted);
+  EXPECT_EQ(check.check({30000, 100, 90}, why), Verdict::kAccepted);
+}
+
+TEST(EncoderPlausibility, CountsRefusedForLongAreTakenAfreshAsAReference)
+{
+  EncoderPlausibility check(kMaxTicksPerSecond);
+  std::string why;
+  using Verdict = EncoderPlausibility::Verdict;
+  ASSERT_EQ(check.check({1000000, 0, 0}, why), Verdict::kFirst);
+  std::uint64_t t = 1000000;
+  for (int i = 0; i < EncoderPlausibility::kMaxRefusedInARow; ++i)
+    EXPECT_EQ(check.check({t += 10000, 5000000, 5000000}, why), Verdict::kRefused);
+  EXPECT_EQ(check.check({t += 10000, 5000000, 5000000}, why), Verdict::kRestarted);
+  EXPECT_EQ(check.check({t += 10000, 5000100, 5000100}, why), Verdict::kAccepted);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
+#include <stdexcept>
 
 namespace diff_drive_nav
 {
@@ -103,11 +105,14 @@ ParseError parseFields(const std::vector<std::string>& fields, Frame& frame)
   if (type == "CMD")
   {
     double right = 0.0, left = 0.0;
-    if (fields.size() != 4 || !parseInteger(fields[1], false, a) || a > 0xFFFFFFFFLL ||
-        !parseDecimal(fields[2], right) || !parseDecimal(fields[3], left))
+    long long expires = 0;
+    if ((fields.size() != 4 && fields.size() != 5) || !parseInteger(fields[1], false, a) ||
+        a > 0xFFFFFFFFLL || !parseDecimal(fields[2], right) || !parseDecimal(fields[3], left) ||
+        (fields.size() == 5 && !parseInteger(fields[4], false, expires)))
       return ParseError::kFields;
     frame.type = FrameType::kCommand;
-    frame.command = {static_cast<std::uint32_t>(a), right, left};
+    frame.command = {static_cast<std::uint32_t>(a), right, left,
+                     static_cast<std::uint64_t>(expires)};
     return ParseError::kNone;
   }
   return ParseError::kUnknownType;
@@ -169,9 +174,62 @@ std::string encode(const CommandFrame& frame)
   // Millivolts; the decimal field takes at most 9 integer digits, far above any supply.
   const auto volts = [](double value) { return std::isfinite(value) ? value : 0.0; };
   char payload[kMaxLineLength];
-  std::snprintf(payload, sizeof(payload), "CMD,%" PRIu32 ",%.3f,%.3f", frame.sequence,
-                volts(frame.right), volts(frame.left));
+  if (frame.expires_us == 0)
+    std::snprintf(payload, sizeof(payload), "CMD,%" PRIu32 ",%.3f,%.3f", frame.sequence,
+                  volts(frame.right), volts(frame.left));
+  else
+    std::snprintf(payload, sizeof(payload), "CMD,%" PRIu32 ",%.3f,%.3f,%" PRIu64, frame.sequence,
+                  volts(frame.right), volts(frame.left), frame.expires_us);
   return frameLine(payload);
+}
+
+EncoderPlausibility::EncoderPlausibility(double max_ticks_per_second)
+    : max_ticks_per_second_(max_ticks_per_second)
+{
+  if (!(max_ticks_per_second > 0.0) || !std::isfinite(max_ticks_per_second))
+    throw std::invalid_argument("EncoderPlausibility: max_ticks_per_second must be > 0");
+}
+
+EncoderPlausibility::Verdict EncoderPlausibility::check(const EncoderFrame& frame, std::string& why)
+{
+  Verdict verdict = Verdict::kRefused;
+  if (!has_reference_ || refused_in_a_row_ >= kMaxRefusedInARow)
+  {
+    verdict = has_reference_ ? Verdict::kRestarted : Verdict::kFirst;
+  }
+  else
+  {
+    // Differences in double: int64 counts of a hostile frame may differ by more than 2^63.
+    const bool forward = frame.time_us > reference_.time_us;
+    const double seconds =
+        1e-6 * static_cast<double>(forward ? frame.time_us - reference_.time_us : frame.time_us);
+    const double right = forward ? static_cast<double>(frame.right_ticks) -
+                                       static_cast<double>(reference_.right_ticks)
+                                 : static_cast<double>(frame.right_ticks);
+    const double left =
+        forward ? static_cast<double>(frame.left_ticks) - static_cast<double>(reference_.left_ticks)
+                : static_cast<double>(frame.left_ticks);
+    const double limit = max_ticks_per_second_ * seconds + kSlackTicks;
+    if (std::abs(right) <= limit && std::abs(left) <= limit)
+    {
+      verdict = forward ? Verdict::kAccepted : Verdict::kRestarted;
+    }
+    else
+    {
+      std::ostringstream text;
+      text << "implausible encoder frame dropped: " << (forward ? "" : "board clock went back, ")
+           << "counts " << (forward ? "moved " : "since the restart ") << right << " / " << left
+           << " ticks (right / left) in " << seconds << " s, more than the " << limit
+           << " the wheels can turn";
+      why = text.str();
+      ++refused_in_a_row_;
+      return Verdict::kRefused;
+    }
+  }
+  has_reference_ = true;
+  reference_ = frame;
+  refused_in_a_row_ = 0;
+  return verdict;
 }
 
 ParseError parseLine(const std::string& line, Frame& frame)

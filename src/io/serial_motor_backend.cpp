@@ -1,6 +1,7 @@
 #include "diff_drive_nav/io/serial_motor_backend.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,16 +20,28 @@ std::string seconds(double value)
   text << value << " s";
   return text.str();
 }
+
+/// The host clock the board clock is mapped to: monotonic, whatever ROS time does [s].
+double steadySeconds()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }  // namespace
 
 SerialMotorBackend::SerialMotorBackend(const SerialBackendParams& params, Clock clock, Logger log)
     : params_(params),
       clock_(std::move(clock)),
       log_(std::move(log)),
-      radians_per_tick_(kTwoPi / params.ticks_per_revolution)
+      radians_per_tick_(kTwoPi / params.ticks_per_revolution),
+      plausibility_(kEncoderSpeedMargin * params.max_wheel_speed * params.ticks_per_revolution /
+                    kTwoPi)
 {
   if (params.ticks_per_revolution <= 0)
     throw std::invalid_argument("ticks_per_revolution: must be > 0");
+  if (!(params.max_wheel_speed > 0.0))
+    throw std::invalid_argument("max_wheel_speed: must be > 0");
+  if (!(params.command_lifetime > 0.0))
+    throw std::invalid_argument("command_lifetime: must be > 0");
   thread_ = std::thread(&SerialMotorBackend::run, this);
 }
 
@@ -45,8 +58,14 @@ void SerialMotorBackend::command(const WheelVoltages& voltages)
   std::lock_guard<std::mutex> lock(port_mutex_);
   if (!port_)
     return;  // nothing to talk to; the board's own watchdog has stopped the motors
-  port_->write(serial_protocol::encode(
-      serial_protocol::CommandFrame{sequence_++, voltages.right, voltages.left}));
+  serial_protocol::CommandFrame frame{sequence_++, voltages.right, voltages.left, 0};
+  // Stale on the board after command_lifetime: frames that sat in a buffer while the board did
+  // not read are dropped there, not applied in a burst (issue 19 D7).
+  const double board_now = steadySeconds() + board_clock_offset_.load();
+  if (std::isfinite(board_now) && board_now + params_.command_lifetime > 0.0)
+    frame.expires_us =
+        static_cast<std::uint64_t>(std::llround((board_now + params_.command_lifetime) * 1e6));
+  port_->write(serial_protocol::encode(frame));
 }
 
 void SerialMotorBackend::takeSamples(std::vector<EncoderSample>& samples)
@@ -119,7 +138,7 @@ bool SerialMotorBackend::open()
   }
   open_failure_reported_ = false;
   reader_.clear();
-  has_previous_ = false;
+  plausibility_.clear();
   connected_ = true;
   ++connects_;
   log_(LogLevel::kInfo, "connected to the motor board on " + params_.port);
@@ -156,24 +175,43 @@ void SerialMotorBackend::handle(const serial_protocol::Frame& frame)
   if (frame.type != FrameType::kEncoder)
     return;  // a board does not send commands; ignore an echo
   const serial_protocol::EncoderFrame& encoder = frame.encoder;
+  using Verdict = serial_protocol::EncoderPlausibility::Verdict;
+  std::string why;
+  const Verdict verdict = plausibility_.check(encoder, why);
+  if (verdict == Verdict::kRefused)
+  {
+    ++implausible_;
+    const double now = clock_();
+    if (now - last_implausible_report_ >= kBadFrameReportPeriod)
+    {
+      log_(LogLevel::kWarn, why + " (" + std::to_string(implausible_ - reported_implausible_) +
+                                " such frame(s), " + std::to_string(implausible_) + " in all)");
+      reported_implausible_ = implausible_;
+      last_implausible_report_ = now;
+    }
+    return;
+  }
+  board_clock_offset_ = 1e-6 * static_cast<double>(encoder.time_us) - steadySeconds();
   EncoderSample sample;
   sample.stamp = clock_();
   sample.position = {encoder.right_ticks * radians_per_tick_,
                      encoder.left_ticks * radians_per_tick_};
-  if (has_previous_ && encoder.time_us > previous_.time_us)
+  if (verdict == Verdict::kAccepted)
   {
     // Speeds from the count differences over the board's own clock (no host jitter).
     const double dt = static_cast<double>(encoder.time_us - previous_.time_us) * 1e-6;
     sample.velocity = {(encoder.right_ticks - previous_.right_ticks) * radians_per_tick_ / dt,
                        (encoder.left_ticks - previous_.left_ticks) * radians_per_tick_ / dt};
   }
-  else if (has_previous_)
+  else if (verdict == Verdict::kRestarted)
   {
-    // The board clock went back: the board restarted, and its counts with it.
+    // The board clock went back: the board restarted, and its counts with it (or its counts
+    // were refused for too long: taken afresh as the reference).
     sample.restarted = true;
-    log_(LogLevel::kWarn, "motor board clock went back: board restarted, odometry re-referenced");
+    log_(LogLevel::kWarn,
+         "motor board clock went back or its counts jumped: board restarted, "
+         "odometry re-referenced");
   }
-  has_previous_ = true;
   previous_ = encoder;
   std::lock_guard<std::mutex> lock(samples_mutex_);
   pending_.push_back(sample);

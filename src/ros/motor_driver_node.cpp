@@ -102,7 +102,7 @@ MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_n
   if (p.backend == "sim")
     backend_ = std::make_unique<SimMotorBackend>(nh, p.right_joint, p.left_joint);
   else
-    backend_ = makeSerialMotorBackend(p);
+    backend_ = makeSerialMotorBackend(p, robot_.max_wheel_speed);
 
   std::ostringstream log;
   log << "backend=" << p.backend << (p.backend == "serial" ? " port=" + p.port : "") << ", rate "

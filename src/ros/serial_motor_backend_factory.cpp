@@ -9,7 +9,8 @@
 
 namespace diff_drive_nav
 {
-std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params)
+std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params,
+                                                     double max_wheel_speed)
 {
   if (!isStandardBaudRate(params.baud))
     throw std::invalid_argument("baud = " + std::to_string(params.baud) +
@@ -19,6 +20,7 @@ std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& pa
   serial.baud = params.baud;
   serial.ticks_per_revolution = params.ticks_per_revolution;
   serial.reconnect_period = params.reconnect_period;
+  serial.max_wheel_speed = max_wheel_speed;
   const std::string node = ros::this_node::getName();
   return std::make_unique<SerialMotorBackend>(
       serial, [] { return ros::Time::now().toSec(); },

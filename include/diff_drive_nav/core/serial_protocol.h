@@ -38,6 +38,9 @@ struct CommandFrame
   std::uint32_t sequence = 0;  ///< Increments with every command (wraps)
   double right = 0.0;          ///< Right motor [V], finite
   double left = 0.0;           ///< Left motor [V], finite
+  /// Board time after which the command is stale and the board drops it unapplied [us];
+  /// 0 = none (the field is then not sent: the three-field CMD of the first protocol version).
+  std::uint64_t expires_us = 0;
 };
 
 /// Which frame a line held.
@@ -79,13 +82,59 @@ std::string frameLine(const std::string& payload);
 
 std::string encode(const EncoderFrame& frame);
 std::string encode(const HeartbeatFrame& frame);
-/// Voltages with millivolt resolution. Non-finite voltages are sent as 0.
+/// Voltages with millivolt resolution. Non-finite voltages are sent as 0. expires_us is sent
+/// as a fourth field when it is not 0.
 std::string encode(const CommandFrame& frame);
 
 /// Parses one line (with or without its trailing "\r\n" / "\n").
 /// \param line   The received line
 /// \param frame  Set when the result is kNone
 ParseError parseLine(const std::string& line, Frame& frame);
+
+/// Refuses encoder frames no wheel can produce (issue 19 D7): a count that moved faster than
+/// the fastest plausible wheel speed since the last accepted frame, or a "restart" (board clock
+/// going back) whose counts are larger than the board could have counted since it restarted.
+/// One correctly checksummed frame with +1e9 ticks would otherwise be a 76 km odometry jump
+/// and a wheel speed that drives the PI loops into saturation.
+class EncoderPlausibility
+{
+public:
+  /// Counts within this many ticks of the limit are accepted (latch jitter, quantisation).
+  static constexpr double kSlackTicks = 8.0;
+  /// After this many refusals in a row the next frame is taken as a new reference (counted as
+  /// a restart: no odometry step), so a board whose counts really jumped is not refused for
+  /// good. Until then the driver's encoder timeout holds the motors at 0 V.
+  static constexpr int kMaxRefusedInARow = 50;
+
+  enum class Verdict
+  {
+    kFirst,      ///< The first frame: taken as the reference
+    kAccepted,   ///< Plausible against the reference; it becomes the new reference
+    kRestarted,  ///< The board clock went back with plausible counts: a board restart
+    kRefused,    ///< Implausible: dropped, the reference stays
+  };
+
+  /// \param max_ticks_per_second  Fastest plausible count rate of either wheel [ticks/s], > 0
+  explicit EncoderPlausibility(double max_ticks_per_second);
+
+  /// Checks a frame against the last accepted one.
+  /// \param why  Set to the reason when the verdict is kRefused
+  Verdict check(const EncoderFrame& frame, std::string& why);
+  /// The frame accepted last (valid after a verdict other than kRefused).
+  const EncoderFrame& reference() const { return reference_; }
+  /// Forgets the reference (after the link was reopened).
+  void clear()
+  {
+    has_reference_ = false;
+    refused_in_a_row_ = 0;
+  }
+
+private:
+  double max_ticks_per_second_;
+  bool has_reference_ = false;
+  EncoderFrame reference_;
+  int refused_in_a_row_ = 0;
+};
 
 /// Splits a byte stream into lines and parses them. Garbage of any kind (bytes between frames,
 /// corrupted or truncated lines, over-long runs without a line end) is counted and dropped.

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -27,7 +28,17 @@ struct SerialBackendParams
   int baud = 115200;                  ///< Line speed [bit/s]
   int ticks_per_revolution = 4096;    ///< Encoder ticks per wheel revolution, > 0
   double reconnect_period = 1.0;      ///< Wait between attempts to (re)open the port [s], > 0
+  /// Fastest commanded wheel speed (robot.yaml max_wheel_speed) [rad/s], > 0: encoder counts
+  /// moving faster than kEncoderSpeedMargin times this are refused as implausible.
+  double max_wheel_speed = 15.0;
+  /// Lifetime of a CMD frame on the board's clock [s], > 0: a command that waited longer in a
+  /// buffer (a board that stopped reading) is dropped by the board instead of applied.
+  double command_lifetime = 0.1;
 };
+
+/// Encoder counts may move this many times faster than max_wheel_speed (a wheel pushed, or
+/// spinning freely at the full supply) before a frame is refused.
+constexpr double kEncoderSpeedMargin = 2.0;
 
 enum class LogLevel
 {
@@ -73,7 +84,10 @@ private:
   std::uint32_t sequence_ = 0;
 
   // Reader-thread state
-  bool has_previous_ = false;
+  serial_protocol::EncoderPlausibility plausibility_;
+  std::uint64_t implausible_ = 0;
+  std::uint64_t reported_implausible_ = 0;
+  double last_implausible_report_ = -1e9;
   serial_protocol::EncoderFrame previous_;
   std::uint32_t board_status_ = 0;
   std::uint64_t reported_bad_ = 0;
@@ -82,6 +96,10 @@ private:
 
   mutable std::mutex samples_mutex_;
   std::vector<EncoderSample> pending_;
+
+  /// Board clock minus the host's steady clock [s], from the latest accepted ENC frame; NaN
+  /// until one arrived. Stamps the expiry of each CMD in board time.
+  std::atomic<double> board_clock_offset_{std::numeric_limits<double>::quiet_NaN()};
 
   std::atomic<bool> stop_{false};
   std::atomic<bool> connected_{false};

@@ -11,6 +11,8 @@ namespace diff_drive_nav
 {
 /// The serial backend for the driver's parameters (port, baud, ticks_per_revolution,
 /// reconnect_period). It opens the port in the background and keeps retrying while it is gone.
-std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params);
+/// max_wheel_speed [rad/s] (robot.yaml) bounds the encoder counts accepted as plausible.
+std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params,
+                                                     double max_wheel_speed);
 
 }  // namespace diff_drive_nav
