@@ -170,11 +170,12 @@ TEST_F(Generator, PlanInAnotherFrameIsTransformedToMap)
   shifted.child_frame_id = "shifted";
   shifted.transform = toTransformMsg(Pose2D{1.0, 2.0, M_PI / 2.0});
   broadcaster.sendTransform(shifted);
-  const nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
+  nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
   bool transformed = false;
   // The static transform may reach the node after the first plan: retry a bounded number of times.
   for (int attempt = 0; attempt < kMapAttempts && !transformed; ++attempt)
   {
+    plan.header.stamp = ros::Time::now();  // a plan older than max_plan_age would be refused
     ASSERT_TRUE(send(plan));
     transformed = !trajectories.back().knot_times.empty();
   }
@@ -200,13 +201,17 @@ TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
       makePlan({{0.0, 0.0}, {nan, 0.0}, {2.0, 1.0}}, 0.0),              // NaN
       makePlan({{0.0, 0.0}}, 0.0),                                      // one waypoint
       makePlan({{0.0, 0.0}, {1.0, 0.0}}, 0.0, "odom"),                  // no transform
+      makePlan(std::vector<Eigen::Vector2d>(100001, {0.0, 0.0}), 0.0),  // too long
       nav_msgs::Path(),                                                 // empty: stop
   };
   for (std::size_t i = 0; i < bad.size(); ++i)
   {
     ASSERT_TRUE(send(makePlan(kLPlan, 0.0))) << "case " << i;
     ASSERT_FALSE(trajectories.back().knot_times.empty()) << "case " << i;
-    ASSERT_TRUE(send(bad[i])) << "case " << i;
+    nav_msgs::Path plan = bad[i];
+    if (!plan.poses.empty())
+      plan.header.stamp = ros::Time::now();  // current: refused for its content, not its age
+    ASSERT_TRUE(send(plan)) << "case " << i;
     EXPECT_TRUE(trajectories.back().knot_times.empty()) << "case " << i;
     EXPECT_TRUE(trajectories.back().x_coefficients.empty()) << "case " << i;
     EXPECT_TRUE(paths.back().poses.empty()) << "case " << i;

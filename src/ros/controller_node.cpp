@@ -200,7 +200,7 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     stale = "it does not start after the last trajectory accepted: a repeat";
   if (!stale.empty())
   {
-    ROS_ERROR("controller: /trajectory refused, %s", stale.c_str());
+    ROS_ERROR_THROTTLE(1.0, "controller: /trajectory refused, %s", stale.c_str());
     return;
   }
   last_start_time_ = msg.start_time;

@@ -22,6 +22,9 @@ namespace
 /// A goal orientation whose quaternion is shorter than this has no yaw (e.g. all zeros): the
 /// trajectory's own arriving heading is used instead.
 constexpr double kMinQuaternionNorm = 1e-6;
+/// Longest plan accepted [poses]: far beyond any planner's (one pose per 5 cm cell across a
+/// 5 km map), so that a hostile 10^7-pose Path is refused before a spline is fitted to it.
+constexpr std::size_t kMaxPlanPoses = 100000;
 
 std::string describe(const TrajectoryGeneratorParams& params)
 {
@@ -156,8 +159,8 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   if (!stale.empty())
   {
     // Not cancelled either: the trajectory in force (if any) came from a newer plan.
-    ROS_ERROR("trajectory_generator: plan on %s refused, %s", plan_subscriber_.getTopic().c_str(),
-              stale.c_str());
+    ROS_ERROR_THROTTLE(1.0, "trajectory_generator: plan on %s refused, %s",
+                       plan_subscriber_.getTopic().c_str(), stale.c_str());
     return;
   }
   // The plan's own stamp (not the time of arrival): a plan handed over again yields the same
@@ -165,6 +168,9 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   const ros::Time start_time = plan.header.stamp;
   try
   {
+    if (plan.poses.size() > kMaxPlanPoses)
+      throw std::invalid_argument(std::to_string(plan.poses.size()) + " poses, more than the " +
+                                  std::to_string(kMaxPlanPoses) + " accepted");
     double final_heading = 0.0;
     const std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
     const SplineTrajectory trajectory = generate(waypoints, final_heading);
