@@ -233,9 +233,11 @@ class SerialBackend(unittest.TestCase):
         resumed = first_after_gap()
         self.assertTrue(self.wait_for(lambda: stamps[-1] > resumed + 0.2, timeout=5.0))
         burst = sum(1 for t in stamps if resumed <= t <= resumed + 0.2)
-        # Fresh commands come at the driver's 100 Hz: 20 in 0.2 s, not the 300 queued.
-        self.assertLess(burst, 30, "%d commands applied within 0.2 s after the board read "
-                        "again" % burst)
+        # At the driver's 100 Hz: the queued ones still within their 0.1 s lifetime (<= 10 + 1)
+        # and the fresh ones of the 0.2 s (<= 20 + 1); not the 300 queued (156 applied in 0.2 s
+        # with the board's expiry check disabled).
+        self.assertLessEqual(burst, 32, "%d commands applied within 0.2 s after the board read "
+                             "again" % burst)
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=5.0))
 
     def test_5_stream_stopping_stops_the_wheels(self):

@@ -209,8 +209,11 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   pacing.dt = dt_;
   pacing.real_time_factor = p.real_time_factor;
   pacing.max_steps_per_tick = kMaxStepsPerTick;
-  pacing.max_backlog = kMaxBacklog;
-  pacing.follow_wall_clock = !use_sim_time_;  // then every stamp is compared with wall time
+  // Wall time: every stamp is compared with the wall clock, so a stall is caught up (0.1 s) or
+  // skipped. Own /clock: everyone follows it, and a burst of catch-up steps would outrun the
+  // nodes that react to it; a backlog beyond one tick's steps is dropped (the clock runs slow).
+  pacing.max_backlog = use_sim_time_ ? 0.0 : kMaxBacklog;
+  pacing.follow_wall_clock = !use_sim_time_;
   pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
   history_.push_back({time_, simulation_->pose()});
   if (simulation_->collides(p.initial_pose))
