@@ -12,6 +12,7 @@ Topics:
   ~wheels  (sensor_msgs/JointState)  true wheel angles [rad] and speeds [rad/s], 50 Hz
   ~command (diff_drive_nav/WheelCmd) the last CMD received, stamped on arrival
   ~link_up (std_msgs/Bool, latched)  whether the pty pair exists
+  ~expired (std_msgs/UInt32, latched) CMD frames dropped unapplied as expired, in all
   ~fault   (std_msgs/String, in)     "garbage": a burst of every kind of bad line;
                                      "silence <s>": no ENC/HB for <s> seconds (link stays);
                                      "unplug": socat ends, the link disappears;
@@ -35,7 +36,7 @@ from functools import reduce
 import rospy
 import serial
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Bool, String
+from std_msgs.msg import Bool, String, UInt32
 
 from diff_drive_nav.msg import WheelCmd
 
@@ -110,6 +111,8 @@ class FakeBoard:
         self.wheels_pub = rospy.Publisher("~wheels", JointState, queue_size=10)
         self.command_pub = rospy.Publisher("~command", WheelCmd, queue_size=10)
         self.link_pub = rospy.Publisher("~link_up", Bool, queue_size=1, latch=True)
+        self.expired_pub = rospy.Publisher("~expired", UInt32, queue_size=1, latch=True)
+        self.expired_total = 0
         rospy.Subscriber("~fault", String, self.on_fault)
         self.plug()
 
@@ -194,6 +197,8 @@ class FakeBoard:
                 continue
             if self.expired:
                 rospy.loginfo("fake board: %d expired CMD frames dropped", self.expired)
+                self.expired_total += self.expired
+                self.expired_pub.publish(UInt32(self.expired_total))
                 self.expired = 0
             self.voltages = parsed[1], parsed[2]
             self.last_command = now

@@ -14,7 +14,7 @@ import rostest
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Bool, String
+from std_msgs.msg import Bool, String, UInt32
 
 from diff_drive_nav.msg import WheelCmd
 
@@ -35,6 +35,7 @@ class SerialBackend(unittest.TestCase):
         cls.wheels = None
         cls.command = None
         cls.command_stamps = []
+        cls.expired = 0
         cls.link_up = False
         cls.twist = Twist()
         cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
@@ -43,6 +44,7 @@ class SerialBackend(unittest.TestCase):
         rospy.Subscriber("fake_motor_board/wheels", JointState, cls.on_wheels)
         rospy.Subscriber("fake_motor_board/command", WheelCmd, cls.on_command)
         rospy.Subscriber("fake_motor_board/link_up", Bool, cls.on_link)
+        rospy.Subscriber("fake_motor_board/expired", UInt32, cls.on_expired)
         # cmd_vel at 20 Hz from a thread, so the tests only set what is commanded.
         cls.streaming = True
         cls.thread = threading.Thread(target=cls.stream, daemon=True)
@@ -82,6 +84,11 @@ class SerialBackend(unittest.TestCase):
         with cls.lock:
             cls.command = msg
             cls.command_stamps.append(msg.header.stamp.to_sec())
+
+    @classmethod
+    def on_expired(cls, msg):
+        with cls.lock:
+            cls.expired = msg.data
 
     @classmethod
     def on_link(cls, msg):
@@ -221,6 +228,7 @@ class SerialBackend(unittest.TestCase):
         with self.lock:
             # Starts with the time of the fault: the deaf spell may begin before any command.
             SerialBackend.command_stamps = [rospy.get_time()]
+            expired_before = self.expired
         stamps = SerialBackend.command_stamps
         self.fault_pub.publish(String("deaf 3.0"))
 
@@ -232,12 +240,17 @@ class SerialBackend(unittest.TestCase):
                         "no deaf spell in the %d commands the board applied" % len(stamps))
         resumed = first_after_gap()
         self.assertTrue(self.wait_for(lambda: stamps[-1] > resumed + 0.2, timeout=5.0))
+        # The ~300 commands sent while the board was deaf (100 Hz for 3 s) are recognised as
+        # stale by their expiry: all but those of the last 0.1 s (their lifetime) are dropped
+        # (~290; at least 200 even if the driver fell behind its rate).
+        self.assertTrue(self.wait_for(lambda: self.expired - expired_before >= 200, timeout=5.0),
+                        "only %d stale commands dropped" % (self.expired - expired_before))
         burst = sum(1 for t in stamps if resumed <= t <= resumed + 0.2)
-        # At the driver's 100 Hz: the queued ones still within their 0.1 s lifetime (<= 10 + 1)
-        # and the fresh ones of the 0.2 s (<= 20 + 1); not the 300 queued (156 applied in 0.2 s
-        # with the board's expiry check disabled).
-        self.assertLessEqual(burst, 32, "%d commands applied within 0.2 s after the board read "
-                             "again" % burst)
+        # Applied in the 0.2 s after: the fresh ones (20 at 100 Hz) and the last 0.1 s of the
+        # queue, give or take the board's own scheduling on a loaded machine; not a burst of the
+        # queue (156 applied in 0.2 s with the board's expiry check disabled).
+        self.assertLess(burst, 60, "%d commands applied within 0.2 s after the board read "
+                        "again" % burst)
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=5.0))
 
     def test_5_stream_stopping_stops_the_wheels(self):
