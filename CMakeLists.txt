@@ -9,13 +9,20 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  actionlib_msgs
+  diagnostic_msgs
+  diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   message_generation
+  move_base_msgs
   nav_msgs
   roscpp
   rosgraph_msgs
   sensor_msgs
   std_msgs
+  std_srvs
   tf2
   tf2_geometry_msgs
   tf2_ros
@@ -35,22 +42,39 @@ catkin_python_setup()
 
 add_message_files(FILES
   ControllerState.msg
+  NavigationProgress.msg
   Trajectory.msg
   WheelCmd.msg
 )
-generate_messages(DEPENDENCIES std_msgs)
+# the move_base server (issue 15): NavigationProgress.msg, prm_planner's ~plan_path, the
+# waypoint action
+add_service_files(FILES PlanPath.srv)
+add_action_files(FILES FollowWaypoints.action)
+# The localisation node's ~state and ~save_map (issue 16).
+add_message_files(FILES LocalizationState.msg)
+add_service_files(FILES SaveMap.srv)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
+# Live tuning (issue 18): the controller's gains, tolerances and speed limits.
+generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
   CATKIN_DEPENDS
+    actionlib
+    actionlib_msgs
+    diagnostic_msgs
+    diagnostic_updater
+    dynamic_reconfigure
     geometry_msgs
     message_runtime
+    move_base_msgs
     nav_msgs
     roscpp
     rosgraph_msgs
     sensor_msgs
     std_msgs
+    std_srvs
     tf2
     tf2_geometry_msgs
     tf2_ros
@@ -73,6 +97,7 @@ add_library(${PROJECT_NAME}_core
   src/core/dc_motor.cpp
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
+  src/core/driver_health.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
@@ -82,7 +107,9 @@ add_library(${PROJECT_NAME}_core
   src/core/message_age.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/navigation_goal.cpp
   src/core/obstacle_guard.cpp
+  src/core/obstacle_layer.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -201,7 +228,9 @@ target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
   PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # controller (issue: controller)
-add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp)
+add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp
+  src/ros/controller_reconfigure.cpp)
+add_dependencies(${PROJECT_NAME}_controller ${PROJECT_NAME}_gencfg)
 # bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
 # Benchmarks are developer tools run from the build tree; none of them is installed.
 #catkin_lint: ignore uninstalled_target
@@ -220,8 +249,23 @@ add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keybo
 target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
 add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
 
+# move_base: the move_base-compatible navigation server (issue 15)
+add_node(move_base src/nodes/move_base_main.cpp src/ros/move_base_node.cpp)
+# localizer: scan matching, localisation and mapping (issue 16); save_map: map_saver's CLI.
+add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
+target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
+add_node(save_map src/tools/save_map.cpp)
+target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
+# bench_scan_matcher: the matcher's time and accuracy per scan (bench/; not installed).
+add_executable(${PROJECT_NAME}_bench_scan_matcher bench/bench_scan_matcher.cpp)
+set_target_properties(${PROJECT_NAME}_bench_scan_matcher PROPERTIES OUTPUT_NAME bench_scan_matcher
+  PREFIX "")
+target_link_libraries(${PROJECT_NAME}_bench_scan_matcher ${PROJECT_NAME}_io)
+target_compile_definitions(${PROJECT_NAME}_bench_scan_matcher PRIVATE
+  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # ---------------------------------------------------------------------------------------------
-# The scripts under scripts/ (install-deps, build, test, demo, bench) are developer tools run
+# The scripts under scripts/ (install-deps, build, test, demo, bench, replay) are developer tools run
 # from the source tree; they build the workspace and are not part of an installed package.
 #catkin_lint: ignore uninstalled_script
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros ${NODE_TARGETS}
@@ -231,6 +275,10 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning
 )
 # Nodes written as scripts: the demo's mission runner and the screen recorder of record:=true.
 catkin_install_python(PROGRAMS nodes/demo_mission
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# diagnostics_status: /diagnostics in a terminal (issue 18).
+catkin_install_python(PROGRAMS nodes/diagnostics_status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(PROGRAMS nodes/record_display
@@ -419,6 +467,24 @@ if(CATKIN_ENABLE_TESTING)
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
   add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
 
+  # Tests of the move_base server (issue 15): its ROS-free parts, then the real action clients
+  # on sim.launch.
+  catkin_add_gtest(test_move_base_core
+    test/gtest_main.cpp
+    test/test_navigation_goal.cpp
+    test/test_obstacle_layer.cpp
+  )
+  target_include_directories(test_move_base_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_move_base_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_move_base_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/move_base_recovery.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/move_base_forget.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest_gtest(test_move_base_actions test/move_base_actions.test
+    test/test_move_base_actions.cpp)
+  target_link_libraries(test_move_base_actions ${catkin_LIBRARIES})
+  add_dependencies(test_move_base_actions ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).
   add_rostest(test/end_to_end_default.test DEPENDENCIES ${NODE_TARGETS})
@@ -436,7 +502,27 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_localization
     test/gtest_main.cpp
     test/test_localizer.cpp
+    test/test_localizer_config.cpp
     test/test_scan_matcher.cpp
   )
-  target_link_libraries(test_localization ${PROJECT_NAME}_io)
+  target_include_directories(test_localization SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_localization ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_localization PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
+  # bag:=true of sim.launch and navigation.launch records the navigation topics.
+  add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
+  # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
+  catkin_add_gtest(test_health
+    test/gtest_main.cpp
+    test/test_driver_health.cpp
+  )
+  target_link_libraries(test_health ${PROJECT_NAME}_core)
+  add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
+  # Live tuning of the controller (dynamic_reconfigure).
+  add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
+  # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
+  add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
 endif()

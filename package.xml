@@ -33,13 +33,25 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <!-- the move_base server (issue 15) -->
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
+  <depend>std_srvs</depend>
+  <!-- /diagnostics (issue 18) -->
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <!-- live tuning of the controller (issue 18) -->
+  <depend>dynamic_reconfigure</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- bag:=true (launch/bag.launch) and scripts/replay. -->
+  <exec_depend>rosbag</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
-  <!-- Deployment tests (issue 18): test/two_machines.py watches /tf. -->
+  <!-- Tests of deployment (issue 18: test/two_machines.py) and localisation (issue 16) watch /tf. -->
   <test_depend>tf2_msgs</test_depend>
 </package>

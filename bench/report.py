@@ -151,16 +151,22 @@ def planner_section(raw, plots):
         source = by_planner["astar"][0]["source"]
         build = figures.roadmaps.get((name, "prm"), {})
         cells = [name, source, len(by_planner["astar"])]
+        prm_ratios = figures.ratios(by_planner["prm"], "astar_length")
         for planner in ("prm", "ompl"):
             solved, sent = figures.success(by_planner[planner])
-            cells += [f"{100.0 * solved / sent:.0f} %",
+            cells += [f"{100.0 * solved / sent:.0f} %" if sent else "n/a",
                       fmt(median(figures.ratios(by_planner[planner], "astar_length")))]
+            if planner == "prm":
+                cells += [fmt(percentile(prm_ratios, 0.95)),
+                          fmt(max(prm_ratios) if prm_ratios else None)]
         cells += [fmt(1e3 * float(build.get("build_time", "nan")), 1)]
-        cells += [fmt(1e3 * median(figures.times(by_planner[p])), 2) for p in PLANNERS]
+        times = {p: median(figures.times(by_planner[p])) for p in PLANNERS}
+        cells += [fmt(1e3 * times[p], 2) for p in PLANNERS]
+        cells += [fmt(times["astar"] / times["prm"], 1)]
         rows.append(cells)
-    per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "OMPL solved",
-                     "OMPL len / A*", "PRM build [ms]", "PRM query [ms]", "OMPL query [ms]",
-                     "A* query [ms]"], rows)
+    per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "p95", "worst",
+                     "OMPL solved", "OMPL len / A*", "PRM build [ms]", "PRM query [ms]",
+                     "OMPL query [ms]", "A* query [ms]", "A* / PRM time"], rows)
     anya_rows = []
     for planner, label in PLANNERS.items():
         ratios = figures.ratios(figures.queries(planner), "anya")
@@ -190,11 +196,16 @@ other:
   per query in the CSV).
 
 Queries: on each Moving AI map a fixed subset of its solvable `.scen` lines, evenly spaced over
-the file (all buckets); on each map_server map start/goal pairs drawn from the free cells of
-the inflated map with a fixed seed, kept when A* connects them. Lengths are over the octile
+the file (all buckets); on each map_server map and each generated map (`bench/narrow_maps.h`,
+fixed seeds: mazes `maze_w1/2/4` with corridors of 1, 2, 4 cells and `rooms_door1` with 1-cell
+doors for a point robot at 1 m cells; `robot_*` the same kinds at 0.05 m for the default robot,
+passages 1, 2, 4 cells wider than its clearance diameter) start/goal pairs drawn from the free
+cells of the inflated map with a fixed seed, kept when A* connects them (A* is the completeness
+reference). Lengths are over the octile
 optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
-machine above; a PRM query that finds no path on the roadmap grows it (doubling, up to 16 N
-nodes) and that growth counts in its time.
+machine above; a PRM query whose roadmap lacks a path, or whose path is over 1.2 times the
+straight line, also runs the grid search of its repair / detour check (docs/planner.md), and
+that counts in its time.
 
 {per_map}
 
@@ -245,8 +256,9 @@ def headline_planner(figures):
     ompl_solved, _ = figures.success(ompl)
     anya = figures.ratios(prm, "anya")
     speedup = median(figures.times(astar)) / median(figures.times(prm))
+    ompl_solved = ompl_solved if ompl else "n/a"
     return [
-        ["Planner: queries solved, all 10 maps", f"{prm_solved} / {sent}",
+        [f"Planner: queries solved, all {len(figures.rows)} maps", f"{prm_solved} / {sent}",
          f"OMPL stock PRM: {ompl_solved} / {sent}"],
         ["Planner: median length / octile optimum",
          fmt(median(figures.ratios(prm, "astar_length"))),
@@ -570,12 +582,100 @@ system's share. Not part of a quick run.
 """, []
 
 
+def fuzz_section(raw, _plots):
+    rows = read_csv(raw, "fuzz")
+    if not rows:
+        return "", []
+    def result(row):
+        text = row["result"]
+        for stripped in sorted(STRIPPED_PATHS, key=len, reverse=True):
+            text = text.replace(stripped, ".")
+        return text
+    body = table(["harness", "executions", "seconds", "result"],
+                 [[r["harness"], r["executions"], r["seconds"], result(r)] for r in rows])
+    fewest = min(int(r["executions"]) for r in rows)
+    clean = sum(1 for r in rows if r["result"].startswith("no crash"))
+    return f"""## Fuzzing
+
+Command: `scripts/fuzz --runs 1000000 3000` (scripts/bench adds `--csv`; not part of a quick
+run): each libFuzzer harness of `test/fuzz/` (clang, `-fsanitize=fuzzer,address,undefined`)
+from a fresh copy of its seed corpus until 10^6 executions or 3000 s. A result other than "no
+crash, leak or UB" names the sanitizer report; its input is kept in `.build/fuzz/artifacts/`.
+
+{body}
+""", [["Fuzzing: harnesses without a crash, leak or UB report",
+       f"{clean} / {len(rows)}", f"fewest executions of a harness: {fewest}"]]
+
+
+# ------------------------------------------------------------------------------ localisation
+
+def localization_section(raw, _plots):
+    rows = read_csv(raw, "localization")
+    matcher = read_csv(raw, "scan_matcher")
+    if not rows and not matcher:
+        return "## Localisation and mapping\n\n(not run)\n", []
+    headline, table_rows = [], []
+    for r in rows:
+        f = {k: float(v) for k, v in r.items()
+             if k not in ("scenario", "mode") and v not in ("", "nan")}
+        mapping = r["mode"] == "mapping"
+        table_rows.append([
+            r["scenario"], f"{fmt(f['encoder_noise'], 3)} / {100 * f['wheel_radius_error']:.0f} %",
+            f"{int(f['reached'])} / {int(f['goals'])}",
+            fmt(100 * f["loc_rms"], 2), fmt(100 * f["loc_worst"], 2),
+            fmt(math.degrees(f["loc_heading_worst"]), 2),
+            fmt(100 * f["odom_rms"], 1), fmt(100 * f["odom_worst"], 1),
+            fmt(math.degrees(f["odom_heading_worst"]), 1),
+            fmt(1e3 * f["time_median"], 2), fmt(1e3 * f["time_p95"], 2),
+            fmt(100 * f["map_seen"], 1) if mapping else "-",
+            fmt(100 * f["map_agreement"], 2) if mapping else "-"])
+        if r["scenario"] == "localize_noisy":
+            headline.append(["Localisation: pose error along the demo tour, 5x odometry noise + "
+                             "1 % wheel radius, RMS / worst",
+                             f"{fmt(100 * f['loc_rms'], 2)} / {fmt(100 * f['loc_worst'], 2)} cm",
+                             f"raw odometry: {fmt(100 * f['odom_rms'], 1)} / "
+                             f"{fmt(100 * f['odom_worst'], 1)} cm"])
+        if r["scenario"] == "mapping":
+            headline.append(["Mapping: built map agreeing with the true map on its known cells",
+                             f"{fmt(100 * f['map_agreement'], 2)} %",
+                             f"{fmt(100 * f['map_seen'], 1)} % of the true free cells seen"])
+    for r in matcher:
+        if r["match"].startswith("every scan"):
+            headline.append(["Localisation: scan matching time per scan, 360 beams, median",
+                             f"{fmt(1e3 * float(r['time_median']), 3)} ms",
+                             f"{fmt(100 * float(r['time_median']) / 0.1, 2)} % of the 10 Hz "
+                             "scan period"])
+    text = f"""## Localisation and mapping
+
+Command: `bench/bench_localization.py` (launch/sim.launch with use_sim_time and
+real_time_factor 2 on the package's map; `localization:=localize` along the demo's tour,
+`localization:=mapping` along a tour through every door that only aims at seen space; at the
+default encoder noise and at 5 x that noise plus a 1 % wheel-radius error). Errors are the
+localizer's `~pose` against the simulator's truth at every scan, and raw wheel odometry's
+(`/odom`, carried into the map at the start) in the same run. Processing time per scan is the
+node's own measurement (wall clock, the mapping tail being the distance field rebuilds).
+Mapping: share of the true map's free cells the built map knows, and agreement (occupied or
+not) on the cells it knows. See docs/localization.md.
+
+{table(["scenario", "encoder noise / wheel radius error", "goals", "RMS [cm]", "worst [cm]",
+        "heading worst [deg]", "odometry RMS [cm]", "odometry worst [cm]",
+        "odometry heading worst [deg]", "time median [ms]", "time p95 [ms]", "free cells seen [%]",
+        "map agreement [%]"], table_rows)}
+
+Command: `bench_scan_matcher` (ROS-free, 200 random free poses of the package's map, scans ray
+cast by the simulator's scanner):
+
+{read_text(raw, "scan_matcher")}
+"""
+    return text, headline
+
+
 # -------------------------------------------------------------------------------- document
 
 def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
-              "obstacles", "end_to_end", "node_cpu")}
+              "obstacles", "end_to_end", "node_cpu", "fuzz", "scan_matcher", "localization")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
     if total is not None:
         timing = f"{total} s in all, build included ({timing})"
@@ -614,7 +714,8 @@ def main():
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
-                    obstacles_section, end_to_end_section, node_cpu_section):
+                    obstacles_section, end_to_end_section, node_cpu_section, fuzz_section,
+                    localization_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows

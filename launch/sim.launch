@@ -27,6 +27,22 @@
        doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="map_publisher" default="true"
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
+  <arg name="move_base" default="true"
+       doc="with autonomy: the move_base server (actions move_base and move_base/follow_waypoints) takes /move_base_simple/goal; false: prm_planner takes it directly"/>
+  <!-- Localisation (issue 16, docs/localization.md). -->
+  <arg name="localization" default="truth"
+       doc="truth: the simulator publishes map -> odom; localize: the localizer matches /scan on the known map; mapping: the localizer builds /map from nothing (the simulator's world is then on /sim_world); external: as mapping, but no localizer (a SLAM system of your own provides map -> odom and /map)"/>
+  <arg name="localizer_x" default="$(arg x)" doc="the localizer's initial x [m] (default: the true x)"/>
+  <arg name="localizer_y" default="$(arg y)" doc="the localizer's initial y [m]"/>
+  <arg name="localizer_theta" default="$(arg theta)" doc="the localizer's initial heading [rad]"/>
+  <arg name="encoder_noise" default=""
+       doc="simulated odometry noise: random-walk error of the encoders [rad per sqrt(rad)] (empty: config/simulator.yaml)"/>
+  <arg name="wheel_radius_error" default="0.0"
+       doc="the true wheel radius is robot.yaml's times (1 + this): an odometry calibration error"/>
+  <arg name="wheel_separation_error" default="0.0"
+       doc="the true wheel separation is robot.yaml's times (1 + this)"/>
+  <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
@@ -34,6 +50,11 @@
   <node if="$(arg map_publisher)" pkg="diff_drive_nav" type="map_publisher" name="map_publisher">
     <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
     <param name="map_file" value="$(arg map)"/>
+    <!-- mapping, external: the true world is for the simulator only; /map is the localizer's
+       (or the external SLAM system's). -->
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map" to="sim_world"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map_metadata" to="sim_world_metadata"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="static_map" to="sim_world_static_map"/>
   </node>
 
   <node pkg="diff_drive_nav" type="simulator" name="simulator" output="screen">
@@ -43,6 +64,20 @@
     <param name="y" value="$(arg y)"/>
     <param name="theta" value="$(arg theta)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="publish_map_to_odom" value="$(eval localization == 'truth')"/>
+    <param if="$(eval encoder_noise != '')" name="encoder_noise" value="$(arg encoder_noise)"/>
+    <param name="wheel_radius_error" value="$(arg wheel_radius_error)"/>
+    <param name="wheel_separation_error" value="$(arg wheel_separation_error)"/>
+    <remap if="$(eval localization in ('mapping', 'external'))" from="map" to="sim_world"/>
+  </node>
+
+  <node if="$(eval localization not in ('truth', 'external'))" pkg="diff_drive_nav" type="localizer"
+        name="localizer" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/localizer.yaml"/>
+    <param name="mode" value="$(arg localization)"/>
+    <param name="x" value="$(arg localizer_x)"/>
+    <param name="y" value="$(arg localizer_y)"/>
+    <param name="theta" value="$(arg localizer_theta)"/>
   </node>
 
   <node if="$(eval sim_mode == 'motors')" pkg="diff_drive_nav" type="motor_driver"
@@ -58,6 +93,15 @@
   <group if="$(arg autonomy)">
     <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+      <!-- With the move_base server, /move_base_simple/goal is its goal: the planner listens
+           on prm_planner/goal instead, so no goal is planned twice. -->
+      <remap if="$(arg move_base)" from="move_base_simple/goal" to="prm_planner/goal"/>
+    </node>
+    <!-- move_base: the move_base-compatible server (issue 15); named move_base so that its
+         names are those of move_base (move_base/goal, move_base/current_goal, ...). -->
+    <node if="$(arg move_base)" pkg="diff_drive_nav" type="move_base" name="move_base"
+          output="screen">
+      <rosparam command="load" file="$(find diff_drive_nav)/config/move_base.yaml"/>
     </node>
     <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
           output="screen">
@@ -83,6 +127,13 @@
   </group>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
+  <!-- bag:=true: the navigation topics and the simulator's truth to a bag (scripts/replay). -->
+  <include if="$(arg bag)" file="$(find diff_drive_nav)/launch/bag.launch">
+    <arg name="bag_file" value="$(arg bag_file)"/>
+    <arg name="cmd_vel_topic" value="$(eval 'controller/cmd_vel /cmd_vel' if teleop else 'cmd_vel')"/>
+    <arg name="extra_topics" value="/simulator/ground_truth /simulator/collision /simulator/trail
+         /simulator/obstacles"/>
+  </include>
   <!-- record:=true records the display rviz is on ($DISPLAY) with ffmpeg until shutdown. -->
   <node if="$(arg record)" pkg="diff_drive_nav" type="record_display" name="record_display"
         args="$(arg video)" output="screen"/>

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/kinematics.h"
@@ -36,6 +37,10 @@ void LocalizerParams::validate() const
                                 ": must be in (0, 1]");
   if (lost_after < 1)
     throw std::invalid_argument("lost_after = " + std::to_string(lost_after) + ": must be >= 1");
+  requireNonNegative("tracking_linear_window", tracking_linear_window);
+  requireNonNegative("tracking_angular_window", tracking_angular_window);
+  if (tracking_angular_window > M_PI)
+    throw std::invalid_argument("tracking_angular_window: must be <= pi");
   requirePositive("field_max_distance", field_max_distance);
   if (occupied_threshold < 1 || occupied_threshold > 100)
     throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
@@ -47,6 +52,24 @@ void LocalizerParams::validate() const
   if (field_max_distance <= matcher.max_residual)
     throw std::invalid_argument("field_max_distance: must be > max_residual");
   map.validate();
+}
+
+void LocalizerNodeParams::validate() const
+{
+  for (const auto& [name, value] :
+       {std::pair<const char*, const std::string&>{"map_frame", map_frame},
+        {"odom_frame", odom_frame},
+        {"base_frame", base_frame},
+        {"scan_topic", scan_topic},
+        {"map_topic", map_topic},
+        {"map_file_base", map_file_base}})
+    if (value.empty())
+      throw std::invalid_argument(std::string(name) + " = '': must not be empty");
+  if (map_frame == odom_frame || odom_frame == base_frame || map_frame == base_frame)
+    throw std::invalid_argument("map_frame, odom_frame, base_frame: must be three frames");
+  requireNonNegative("transform_tolerance", transform_tolerance);
+  requirePositive("odom_timeout", odom_timeout);
+  requirePositive("map_publish_period", map_publish_period);
 }
 
 std::string toString(LocalizerState state)

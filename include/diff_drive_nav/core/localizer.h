@@ -28,6 +28,11 @@ struct LocalizerParams
   double min_quality = 0.5;
   /// This many bad matches in a row: lost (no map -> odom until a search finds the pose), >= 1.
   int lost_after = 5;
+  /// Every scan: a correlative search over this small window around the odometry's prediction
+  /// before Gauss-Newton, which widens its basin (odometry lagging, a fast turn) [m], [rad],
+  /// >= 0 (0: Gauss-Newton alone). A bad match then retries with the full search window.
+  double tracking_linear_window = 0.05;
+  double tracking_angular_window = 0.1;
   /// Distance field clamp [m], > 0 (> the matcher's max_residual).
   double field_max_distance = 0.5;
   /// Cells of the given map >= this are walls, 1..100.
@@ -43,6 +48,30 @@ struct LocalizerParams
   LogOddsMapParams map;
 
   bool mapping() const { return mode == "mapping"; }
+  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
+  void validate() const;
+};
+
+/// The localisation node's own settings besides LocalizerParams (config/localizer.yaml): the
+/// names navigation.launch sets for a robot of its own, and the timing of the outputs.
+struct LocalizerNodeParams
+{
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string scan_topic = "scan";  ///< sensor_msgs/LaserScan in
+  std::string map_topic = "map";    ///< localize: the map in; mapping: the built map out
+  /// map -> odom is stamped this much after its scan, as amcl does, so that tf lookups at the
+  /// current time find it between scans [s], >= 0.
+  double transform_tolerance = 0.1;
+  /// How long a scan waits for the odometry (odom -> base_link) at its stamp [s], > 0.
+  double odom_timeout = 0.2;
+  /// mapping: the built map is published at most this often [s], > 0.
+  double map_publish_period = 2.0;
+  /// ~save_map with an empty name writes <map_file_base>.yaml / .pgm (relative: to the node's
+  /// working directory, ROS_HOME under roslaunch).
+  std::string map_file_base = "map";
+
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
 };
