@@ -11,5 +11,6 @@ corner_length: 1.0           # no extra knot this near a corner: room for the sp
 handover_lead: 0.1           # a plan while moving starts from the reference's state this long
                              # after it arrives (position, velocity: no braking) [s]
 transform_timeout: 0.2       # wait for the transform of a plan not in map_frame [s]
+max_plan_age: 1.0            # a plan stamped further from now (or unstamped) is refused: a latched /plan never replays [s]
 map_frame: map               # frame of /trajectory and of the corner check
 inflated_map_topic: /prm_planner/inflated_map   # the planner's inflated map (robot as a point)

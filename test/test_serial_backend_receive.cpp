@@ -85,5 +85,23 @@ TEST_F(SerialReceiveTest, GarbageIsCountedAndReportedAndABoardRestartIsMarked)
   EXPECT_FALSE(backend_->connected());
 }
 
+/// issue 19 D7: one well-formed ENC frame with +1e9 ticks (76.7 km of odometry, both motors at
+/// +-12 V) is dropped by name; the next frame is judged against the last accepted one.
+TEST_F(SerialReceiveTest, ImplausibleEncoderFramesAreDroppedAndNamed)
+{
+  using serial_protocol::EncoderFrame;
+  receive(serial_protocol::encode(EncoderFrame{1000000, 0, 0}));
+  receive(serial_protocol::encode(EncoderFrame{1010000, 1000000000, 1000000000}));
+  receive(serial_protocol::encode(EncoderFrame{500000, 1000000000, 1000000000}));  // clock back
+  receive(serial_protocol::encode(EncoderFrame{1020000, 20, 20}));
+  const std::vector<EncoderSample> taken = samples();
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_FALSE(taken[1].restarted);
+  EXPECT_NEAR(taken[1].velocity.right, 20.0 / 1000.0 * kTwoPi / 0.02, 1e-9);
+  ASSERT_FALSE(warnings_.empty());
+  EXPECT_NE(warnings_.front().find("implausible encoder frame dropped"), std::string::npos)
+      << warnings_.front();
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

@@ -3,7 +3,10 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+
+#include "node_process.h"
 
 #include <cmath>
 #include <functional>
@@ -113,6 +116,8 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   EXPECT_NEAR(value, defaults.path_sample_period, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));
   EXPECT_NEAR(value, defaults.transform_timeout, kSameLiteral);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_plan_age", value));
+  EXPECT_NEAR(value, defaults.max_plan_age, kSameLiteral);
   int rounds = 0;
   ASSERT_TRUE(ros::param::get("trajectory_generator/max_corner_rounds", rounds));
   EXPECT_EQ(rounds, defaults.corner_check.max_corner_rounds);
@@ -165,11 +170,12 @@ TEST_F(Generator, PlanInAnotherFrameIsTransformedToMap)
   shifted.child_frame_id = "shifted";
   shifted.transform = toTransformMsg(Pose2D{1.0, 2.0, M_PI / 2.0});
   broadcaster.sendTransform(shifted);
-  const nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
+  nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
   bool transformed = false;
   // The static transform may reach the node after the first plan: retry a bounded number of times.
   for (int attempt = 0; attempt < kMapAttempts && !transformed; ++attempt)
   {
+    plan.header.stamp = ros::Time::now();  // a plan older than max_plan_age would be refused
     ASSERT_TRUE(send(plan));
     transformed = !trajectories.back().knot_times.empty();
   }
@@ -195,13 +201,17 @@ TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
       makePlan({{0.0, 0.0}, {nan, 0.0}, {2.0, 1.0}}, 0.0),              // NaN
       makePlan({{0.0, 0.0}}, 0.0),                                      // one waypoint
       makePlan({{0.0, 0.0}, {1.0, 0.0}}, 0.0, "odom"),                  // no transform
+      makePlan(std::vector<Eigen::Vector2d>(100001, {0.0, 0.0}), 0.0),  // too long
       nav_msgs::Path(),                                                 // empty: stop
   };
   for (std::size_t i = 0; i < bad.size(); ++i)
   {
     ASSERT_TRUE(send(makePlan(kLPlan, 0.0))) << "case " << i;
     ASSERT_FALSE(trajectories.back().knot_times.empty()) << "case " << i;
-    ASSERT_TRUE(send(bad[i])) << "case " << i;
+    nav_msgs::Path plan = bad[i];
+    if (!plan.poses.empty())
+      plan.header.stamp = ros::Time::now();  // current: refused for its content, not its age
+    ASSERT_TRUE(send(plan)) << "case " << i;
     EXPECT_TRUE(trajectories.back().knot_times.empty()) << "case " << i;
     EXPECT_TRUE(trajectories.back().x_coefficients.empty()) << "case " << i;
     EXPECT_TRUE(paths.back().poses.empty()) << "case " << i;
@@ -247,6 +257,54 @@ TEST_F(Generator, CornerCheckKeepsTheTrajectoryInTheInflatedMap)
   expectPassesInOrder(trajectory, kLPlan);
   for (double t = 0.0; t <= trajectory.duration(); t += 0.001)
     ASSERT_TRUE(isFree(grid, trajectory.evaluate(t).position)) << "t = " << t;
+}
+
+// Last in this file: it replaces the launch file's generator by one it starts itself.
+TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
+{
+  // issue 19 D3: a restarted generator took the latched /plan again and the robot drove off.
+  const nav_msgs::Path old_plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0);
+  ASSERT_TRUE(send(old_plan));  // stays latched on plan_publisher
+  const Trajectory executed = trajectories.back();
+  ASSERT_FALSE(executed.knot_times.empty());
+  double max_age = 0.0;
+  ASSERT_TRUE(ros::param::get("trajectory_generator/max_plan_age", max_age));
+  // The plan grows stale (as any plan executed to its end does).
+  ASSERT_TRUE(waitFor([&] { return (ros::Time::now() - old_plan.header.stamp).toSec() > max_age; },
+                      max_age + kReplyTimeout));
+
+  std::vector<std::string> refusals;
+  ros::Subscriber rosout = nh.subscribe<rosgraph_msgs::Log>(
+      "/rosout", 100,
+      [&](const rosgraph_msgs::Log::ConstPtr& log)
+      {
+        if (log->name == "/trajectory_generator" &&
+            log->msg.find("plan on /plan refused") != std::string::npos)
+          refusals.push_back(log->msg);
+      });
+  ASSERT_TRUE(waitFor([&] { return rosout.getNumPublishers() > 0; }));
+  NodeProcess restarted({TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator"});
+  ASSERT_TRUE(restarted.started());
+  // Trajectories other than the one already executed (the old node's latched copy).
+  std::vector<Trajectory> replayed;
+  ros::Subscriber after = nh.subscribe<Trajectory>("trajectory", 10,
+                                                   [&](const Trajectory::ConstPtr& msg)
+                                                   {
+                                                     if (msg->start_time != executed.start_time)
+                                                       replayed.push_back(*msg);
+                                                   });
+  ASSERT_TRUE(waitFor([&] { return !refusals.empty() || !replayed.empty(); }, 3 * kReplyTimeout))
+      << "the restarted generator neither refused the latched plan nor published";
+  EXPECT_TRUE(replayed.empty()) << "the restarted generator replayed the latched plan";
+  ASSERT_FALSE(refusals.empty());
+  EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+
+  // The restarted generator serves the next plan.
+  const nav_msgs::Path new_plan = makePlan({{0.0, 0.0}, {0.0, 1.0}, {1.0, 2.0}}, 0.0);
+  plan_publisher.publish(new_plan);
+  ASSERT_TRUE(waitFor([&] { return !replayed.empty(); })) << "no trajectory for a new plan";
+  EXPECT_GE(replayed.front().start_time, new_plan.header.stamp);
+  EXPECT_FALSE(replayed.front().knot_times.empty());
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/core/obstacle_layer.h"
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/core/twist_limiter.h"
@@ -50,7 +51,8 @@ std::string describe(const ControllerParams& params, const ControllerNodeParams&
        << " rad, waypoint_tolerance=" << params.waypoint_tolerance
        << " m, max_linear_acceleration=" << params.limits.acceleration.max_linear
        << " m/s^2, max_angular_acceleration=" << params.limits.acceleration.max_angular
-       << " rad/s^2, pose_timeout=" << node.pose_timeout << " s, frames " << node.map_frame
+       << " rad/s^2, pose_timeout=" << node.pose_timeout
+       << " s, max_trajectory_age=" << node.max_trajectory_age << " s, frames " << node.map_frame
        << " -> " << node.base_frame;
   return text.str();
 }
@@ -60,6 +62,7 @@ ControllerNodeParams loadNodeParams(const ros::NodeHandle& private_nh)
   ControllerNodeParams params;
   private_nh.param("rate", params.rate, params.rate);
   private_nh.param("pose_timeout", params.pose_timeout, params.pose_timeout);
+  private_nh.param("max_trajectory_age", params.max_trajectory_age, params.max_trajectory_age);
   private_nh.param("map_frame", params.map_frame, params.map_frame);
   private_nh.param("base_frame", params.base_frame, params.base_frame);
   params.validate();
@@ -145,7 +148,8 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       g.horizon(controller_.params().limits.max_linear_speed));
   if (g.enabled)
   {
-    scan_subscriber_ = nh.subscribe("scan", 1, &ControllerNode::onScan, this);
+    // A queue of several: a burst of bad scans must not push the real one out before onScan.
+    scan_subscriber_ = nh.subscribe("scan", 10, &ControllerNode::onScan, this);
     map_subscriber_ = nh.subscribe("map", 1, &ControllerNode::onMap, this);
   }
   obstacle_state_publisher_ = private_nh.advertise<std_msgs::String>("obstacle_state", 1, true);
@@ -202,6 +206,18 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     stopRobot();
     return;
   }
+  // A replay (a latched /trajectory handed to a restarted controller, or the same one again)
+  // must not move the robot: it is ignored, and a task in progress goes on.
+  std::string stale = stalenessError(msg.start_time.toSec(), ros::Time::now().toSec(),
+                                     node_params_.max_trajectory_age);
+  if (stale.empty() && !last_start_time_.isZero() && msg.start_time <= last_start_time_)
+    stale = "it does not start after the last trajectory accepted: a repeat";
+  if (!stale.empty())
+  {
+    ROS_ERROR_THROTTLE(1.0, "controller: /trajectory refused, %s", stale.c_str());
+    return;
+  }
+  last_start_time_ = msg.start_time;
   refreshMode();
   guard_.reset();
   braking_ = false;
@@ -320,6 +336,19 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
 
 void ControllerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
+  // Cheap early rejection: a flood of scans that can never be placed (1 kHz in an unknown
+  // frame) must not take the place of the real ones, which wait here for their transform.
+  // No transform at all between the frames (not merely none yet at the scan's stamp).
+  std::string error;
+  if (msg->header.frame_id.empty() ||
+      !tf_buffer_.canTransform(node_params_.map_frame, msg->header.frame_id, ros::Time(0), &error))
+  {
+    ROS_WARN_THROTTLE(kWarningPeriod,
+                      "controller: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
+                      scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
+                      node_params_.map_frame.c_str(), error.empty() ? "" : ": ", error.c_str());
+    return;
+  }
   // Placed in the timer once tf has the pose of the scan's stamp: waiting for it here would
   // block the control cycles of this single-threaded node.
   pending_scan_ = msg;

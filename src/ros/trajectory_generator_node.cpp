@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
@@ -21,6 +22,9 @@ namespace
 /// A goal orientation whose quaternion is shorter than this has no yaw (e.g. all zeros): the
 /// trajectory's own arriving heading is used instead.
 constexpr double kMinQuaternionNorm = 1e-6;
+/// Longest plan accepted [poses]: far beyond any planner's (one pose per 5 cm cell across a
+/// 5 km map), so that a hostile 10^7-pose Path is refused before a spline is fitted to it.
+constexpr std::size_t kMaxPlanPoses = 100000;
 /// Hand-over (onPlan): the controller's ~state must be this recent [s] and name the
 /// trajectory in force by its start time within kSameStartTime [s]; the reference must move
 /// at least kMinHandoverSpeed [m/s] (else the plan starts from rest as any other); the plan's
@@ -44,7 +48,7 @@ std::string describe(const TrajectoryGeneratorParams& params)
        << " s, knot_spacing=" << params.knot_spacing << " m, corner_length=" << params.corner_length
        << " m, handover_lead=" << params.handover_lead
        << " s, transform_timeout=" << params.transform_timeout
-       << " s, map_frame=" << params.map_frame
+       << " s, max_plan_age=" << params.max_plan_age << " s, map_frame=" << params.map_frame
        << ", inflated_map_topic=" << params.inflated_map_topic;
   return text.str();
 }
@@ -94,6 +98,7 @@ void TrajectoryGeneratorParams::validate() const
   requireNonNegative("corner_length", corner_length);
   requirePositive("handover_lead", handover_lead);
   requireNonNegative("transform_timeout", transform_timeout);
+  requirePositive("max_plan_age", max_plan_age);
   if (map_frame.empty())
     throw std::invalid_argument("map_frame = '': must name a frame");
   if (inflated_map_topic.empty())
@@ -118,6 +123,7 @@ TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& n
   private_nh.param("corner_length", params.corner_length, params.corner_length);
   private_nh.param("handover_lead", params.handover_lead, params.handover_lead);
   private_nh.param("transform_timeout", params.transform_timeout, params.transform_timeout);
+  private_nh.param("max_plan_age", params.max_plan_age, params.max_plan_age);
   private_nh.param("map_frame", params.map_frame, params.map_frame);
   private_nh.param("inflated_map_topic", params.inflated_map_topic, params.inflated_map_topic);
   params.validate();
@@ -188,12 +194,25 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   ros::Time start_time = std::max(now, plan.header.stamp);
   if (plan.poses.empty())
   {
+    // A cancel is always safe, however old: it can only stop the robot.
     ROS_INFO("trajectory_generator: empty plan: trajectory cancelled");
     publish(SplineTrajectory(), start_time, now);
     return;
   }
+  const std::string stale =
+      stalenessError(plan.header.stamp.toSec(), now.toSec(), params_.max_plan_age);
+  if (!stale.empty())
+  {
+    // Not cancelled either: the trajectory in force (if any) came from a newer plan.
+    ROS_ERROR_THROTTLE(1.0, "trajectory_generator: plan on %s refused, %s",
+                       plan_subscriber_.getTopic().c_str(), stale.c_str());
+    return;
+  }
   try
   {
+    if (plan.poses.size() > kMaxPlanPoses)
+      throw std::invalid_argument(std::to_string(plan.poses.size()) + " poses, more than the " +
+                                  std::to_string(kMaxPlanPoses) + " accepted");
     double final_heading = 0.0;
     std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
     // A plan while the robot moves: start from the reference's state at the hand-over time, so

@@ -39,7 +39,11 @@ struct TrajectoryGeneratorParams
   /// reference's state this long after the plan arrives, on the trajectory in force [s], > 0
   double handover_lead = 0.1;
   double transform_timeout = 0.2;  ///< ~transform_timeout: wait for a plan's tf [s], >= 0
-  std::string map_frame = "map";   ///< ~map_frame: frame of /trajectory and the corner check
+  /// ~max_plan_age: a plan whose stamp is further than this from now (or unset) is refused, so
+  /// a latched /plan replayed to a restarted node never moves the robot again
+  /// (core/message_age.h) [s], > 0
+  double max_plan_age = 1.0;
+  std::string map_frame = "map";  ///< ~map_frame: frame of /trajectory and the corner check
   /// ~inflated_map_topic: the planner's map with obstacles grown by robot_radius.
   std::string inflated_map_topic = "/prm_planner/inflated_map";
 
