@@ -98,6 +98,7 @@ add_library(${PROJECT_NAME}_core
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
   src/core/driver_health.cpp
+  src/core/node_health.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
@@ -515,9 +516,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_health
     test/gtest_main.cpp
     test/test_driver_health.cpp
+    test/test_node_health.cpp
   )
   target_link_libraries(test_health ${PROJECT_NAME}_core)
   add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
+  # /diagnostics of the controller and the planner.
+  add_rostest(test/diagnostics_nodes.test DEPENDENCIES ${PROJECT_NAME}_controller
+    ${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_generate_messages_py)
   # Live tuning of the controller (dynamic_reconfigure).
   add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/planner_reconfigure.test DEPENDENCIES ${PROJECT_NAME}_prm_planner

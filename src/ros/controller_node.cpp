@@ -6,11 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/core/obstacle_layer.h"
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/core/twist_limiter.h"
@@ -162,6 +164,41 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   clear_obstacles_service_ =
       private_nh.advertiseService("clear_obstacles", &ControllerNode::onClearObstacles, this);
   reconfigure_ = std::make_unique<ControllerReconfigure>(private_nh, controller_);
+  diagnostics_.setHardwareID("none");
+  diagnostics_.add("pose, obstacles and task", this, &ControllerNode::diagnose);
+  diagnostics_timer_ =
+      nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+}
+
+void ControllerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  ControllerHealth health;
+  health.pose_timeout = node_params_.pose_timeout;
+  try
+  {
+    const geometry_msgs::TransformStamped pose =
+        tf_buffer_.lookupTransform(node_params_.map_frame, node_params_.base_frame, ros::Time(0));
+    health.has_pose = true;
+    health.pose_age = (ros::Time::now() - pose.header.stamp).toSec();
+  }
+  catch (const tf2::TransformException& error)
+  {
+    health.pose_problem = error.what();
+  }
+  health.task = active_;
+  health.phase = last_phase_;
+  health.goal = goal_text_;
+  health.obstacle = toString(guard_.state());
+  const HealthReport report = assessController(health);
+  status.summary(static_cast<unsigned char>(report.level), report.message);
+  status.add("pose", node_params_.map_frame + " -> " + node_params_.base_frame);
+  status.add("pose age [s]", health.has_pose ? health.pose_age : -1.0);
+  status.add("pose_timeout [s]", health.pose_timeout);
+  status.add("obstacle state", health.obstacle);
+  status.add("task", active_ ? "running" : "none");
+  status.add("phase", last_phase_);
+  status.add("goal", goal_text_.empty() ? "none" : goal_text_);
+  status.add("mode", toString(task_mode_));
 }
 
 void ControllerNode::refreshMode()
@@ -206,6 +243,13 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   guard_.reset();
   braking_ = false;
   trajectory_stamp_ = msg.header.stamp;
+  {
+    const Eigen::Vector2d end = trajectory.waypoint(trajectory.segmentCount());
+    char text[80];
+    std::snprintf(text, sizeof(text), "(%.2f, %.2f, %.2f), trajectory of %.1f s", end.x(), end.y(),
+                  trajectory.finalHeading(), trajectory.duration());
+    goal_text_ = text;
+  }
   if (task_mode_ == ControlMode::kTracking)
   {
     const double final_heading = trajectory.finalHeading();
@@ -249,6 +293,11 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
   trajectory_stamp_ = ros::Time();
   controller_.setGoal(goal);
   active_ = true;
+  {
+    char text[80];
+    std::snprintf(text, sizeof(text), "(%.2f, %.2f, %.2f)", goal.x, goal.y, goal.theta);
+    goal_text_ = text;
+  }
   ROS_INFO(
       "controller: new goal (%.3f, %.3f, %.3f), mode %s%s", goal.x, goal.y, goal.theta,
       toString(task_mode_).c_str(),
@@ -536,6 +585,7 @@ void ControllerNode::publishState(const ControllerOutput& output, const std::str
   state.header.frame_id = node_params_.map_frame;
   state.mode = toString(task_mode_);
   state.phase = phase;
+  last_phase_ = phase;
   state.driving_backwards = output.direction == DriveDirection::kBackward;
   state.rho = output.polar.rho;
   state.alpha = output.polar.alpha;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
 
@@ -104,6 +105,46 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   config.safety_margin = inflation_params_.safety_margin;  // start from the node's value
   reconfigure_->updateConfig(config);
   reconfigure_->setCallback([this](PlannerConfig& c, uint32_t level) { onReconfigure(c, level); });
+  diagnostics_.setHardwareID("none");
+  diagnostics_.add("roadmap and queries", this, &PrmPlannerNode::diagnose);
+  diagnostics_timer_ =
+      nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+}
+
+void PrmPlannerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  PlannerHealth health;
+  health.has_map = planner_ != nullptr;
+  health.map_topic = map_subscriber_.getTopic();
+  health.map_refused = map_refused_;
+  health.has_query = has_query_;
+  health.query_ok = query_ok_;
+  health.query_failure = query_failure_;
+  health.query_length = query_length_;
+  health.query_age = has_query_ ? (ros::Time::now() - query_time_).toSec() : 0.0;
+  const HealthReport report = assessPlanner(health);
+  status.summary(static_cast<unsigned char>(report.level), report.message);
+  status.add("roadmap nodes", planner_ ? planner_->roadmapNodes().size() : 0);
+  status.add("roadmap edges", planner_ ? planner_->roadmapEdges().size() : 0);
+  status.add("map", planner_ ? "received" : "none");
+  status.add("map refused", map_refused_.empty() ? "no" : map_refused_);
+  status.add("last query", !has_query_ ? "none" : (query_ok_ ? "plan found" : query_failure_));
+  status.add("last plan length [m]", query_length_);
+  status.add("last query age [s]", health.query_age);
+}
+
+void PrmPlannerNode::recordQuery(const nav_msgs::Path& path, const std::string& reason)
+{
+  has_query_ = true;
+  query_time_ = ros::Time::now();
+  query_ok_ = !path.poses.empty();
+  query_failure_ = query_ok_ ? "" : (reason.empty() ? "no plan" : reason);
+  if (!query_ok_)
+    return;
+  query_length_ = 0.0;
+  for (std::size_t i = 1; i < path.poses.size(); ++i)
+    query_length_ += std::hypot(path.poses[i].pose.position.x - path.poses[i - 1].pose.position.x,
+                                path.poses[i].pose.position.y - path.poses[i - 1].pose.position.y);
 }
 
 void PrmPlannerNode::onReconfigure(PlannerConfig& config, uint32_t)
@@ -141,6 +182,7 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     planner_ = std::move(planner);
     map_stamp_ = map->header.stamp;
     last_map_ = map;
+    map_refused_.clear();
     ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
              map->info.width, map->info.height, map->info.resolution,
              planner_->roadmapNodes().size(), secondsSince(begin));
@@ -149,6 +191,7 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   {
     ROS_ERROR("prm_planner: map on %s refused, %s: %s", map_subscriber_.getTopic().c_str(),
               planner_ ? "keeping the previous map" : "still no map", error.what());
+    map_refused_ = error.what();
     return;
   }
   inflated_map_publisher_.publish(
@@ -188,7 +231,10 @@ void PrmPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal)
     robot.pose.orientation.z = std::sin(0.5 * state.reference_theta);
     robot.pose.orientation.w = std::cos(0.5 * state.reference_theta);
   }
-  plan_publisher_.publish(planPath(robot, *goal));
+  std::string reason;
+  const nav_msgs::Path plan = planPath(robot, *goal, 0.0, &reason);
+  recordQuery(plan, reason);
+  plan_publisher_.publish(plan);
 }
 
 bool PrmPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& request,
@@ -196,7 +242,9 @@ bool PrmPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& request,
 {
   // As global_planner's make_plan: the plan is returned (empty on failure), not executed. With
   // tolerance > 0 a goal in the inflation moves to the nearest admissible point within it.
-  response.plan = planPath(request.start, request.goal, request.tolerance);
+  std::string reason;
+  response.plan = planPath(request.start, request.goal, request.tolerance, &reason);
+  recordQuery(response.plan, reason);
   return true;
 }
 
@@ -204,6 +252,7 @@ bool PrmPlannerNode::onPlanPath(PlanPath::Request& request, PlanPath::Response& 
 {
   response.plan = planPath(request.start, request.goal, 0.0, &response.reason);
   response.success = !response.plan.poses.empty();
+  recordQuery(response.plan, response.reason);
   response.map_stamp = map_stamp_;
   return true;
 }

@@ -4,6 +4,7 @@
 /// this class reads parameters, wires topics and guards against a missing or stale pose.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -122,6 +123,13 @@ private:
   bool layer_dirty_ = false;     ///< The layer changed since it was last published
   ros::Time layer_published_;    ///< When /obstacle_map was last published
   std::unique_ptr<ControllerReconfigure> reconfigure_;  ///< Live tuning (dynamic_reconfigure)
+
+  // /diagnostics (issue 18): pose age, obstacle state and task (core/node_health.h).
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  diagnostic_updater::Updater diagnostics_;
+  ros::Timer diagnostics_timer_;
+  std::string last_phase_ = "idle";  ///< The last phase published on ~state
+  std::string goal_text_;            ///< The task's goal, for /diagnostics
 };
 
 }  // namespace diff_drive_nav

@@ -4,6 +4,7 @@
 /// (nav_msgs/GetPlan, start from the request) with the plan in the response.
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetPlan.h>
@@ -84,6 +85,18 @@ private:
   nav_msgs::OccupancyGrid::ConstPtr last_map_;  ///< The map the roadmap was built on
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PlannerConfig>> reconfigure_;
+
+  // /diagnostics (issue 18): roadmap size, map, last query (core/node_health.h).
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  /// Remembers the outcome of a query for /diagnostics.
+  void recordQuery(const nav_msgs::Path& path, const std::string& reason);
+  diagnostic_updater::Updater diagnostics_;
+  ros::Timer diagnostics_timer_;
+  std::string map_refused_;  ///< Why the last map was refused ("" when accepted)
+  bool has_query_ = false, query_ok_ = false;
+  std::string query_failure_;
+  double query_length_ = 0.0;  ///< [m]
+  ros::Time query_time_;
 };
 
 }  // namespace diff_drive_nav
