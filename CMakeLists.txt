@@ -98,7 +98,6 @@ add_library(${PROJECT_NAME}_core
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
   src/core/driver_health.cpp
-  src/core/node_health.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
@@ -108,6 +107,7 @@ add_library(${PROJECT_NAME}_core
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
   src/core/navigation_goal.cpp
+  src/core/node_health.cpp
   src/core/obstacle_guard.cpp
   src/core/obstacle_layer.cpp
   src/core/obstacles.cpp
