@@ -108,6 +108,7 @@ add_library(${PROJECT_NAME}_core
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
   src/core/navigation_goal.cpp
+  src/core/node_health.cpp
   src/core/obstacle_guard.cpp
   src/core/obstacle_layer.cpp
   src/core/obstacles.cpp
@@ -519,9 +520,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_health
     test/gtest_main.cpp
     test/test_driver_health.cpp
+    test/test_node_health.cpp
   )
   target_link_libraries(test_health ${PROJECT_NAME}_core)
   add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
+  # /diagnostics of the controller and the planner.
+  add_rostest(test/diagnostics_nodes.test DEPENDENCIES ${PROJECT_NAME}_controller
+    ${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_generate_messages_py)
   # Live tuning of the controller (dynamic_reconfigure).
   add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/planner_reconfigure.test DEPENDENCIES ${PROJECT_NAME}_prm_planner
