@@ -477,6 +477,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/move_base_recovery.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/move_base_forget.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/move_base_faults.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest_gtest(test_move_base_actions test/move_base_actions.test
     test/test_move_base_actions.cpp)
   target_link_libraries(test_move_base_actions ${catkin_LIBRARIES})

@@ -54,4 +54,6 @@
   <test_depend>gtest</test_depend>
   <!-- Tests of deployment (issue 18: test/two_machines.py) and localisation (issue 16) watch /tf. -->
   <test_depend>tf2_msgs</test_depend>
+  <!-- move_base_faults.py (issue 15) kills the controller; test_bag.py stops the recorder. -->
+  <test_depend>rosnode</test_depend>
 </package>
