@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -259,6 +260,17 @@ TEST_F(Generator, CornerCheckKeepsTheTrajectoryInTheInflatedMap)
     ASSERT_TRUE(isFree(grid, trajectory.evaluate(t).position)) << "t = " << t;
 }
 
+/// The XML-RPC URI the master has for a node; empty when it has none.
+std::string nodeUri(const std::string& node)
+{
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = node;
+  if (!ros::master::execute("lookupNode", request, response, payload, false))
+    return "";
+  return static_cast<std::string>(payload);
+}
+
 // Last in this file: it replaces the launch file's generator by one it starts itself.
 TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
 {
@@ -283,6 +295,8 @@ TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
           refusals.push_back(log->msg);
       });
   ASSERT_TRUE(waitFor([&] { return rosout.getNumPublishers() > 0; }));
+  const std::string old_uri = nodeUri("/trajectory_generator");
+  ASSERT_FALSE(old_uri.empty());
   NodeProcess restarted({TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator"});
   ASSERT_TRUE(restarted.started());
   // Trajectories other than the one already executed (the old node's latched copy).
@@ -293,11 +307,17 @@ TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
                                                      if (msg->start_time != executed.start_time)
                                                        replayed.push_back(*msg);
                                                    });
-  ASSERT_TRUE(waitFor([&] { return !refusals.empty() || !replayed.empty(); }, 3 * kReplyTimeout))
-      << "the restarted generator neither refused the latched plan nor published";
+  // The restarted node is up once the master knows it under the name (a new URI).
+  ASSERT_TRUE(
+      waitFor([&] { return nodeUri("/trajectory_generator") != old_uri; }, 3 * kReplyTimeout))
+      << "the restarted generator did not register";
+  // Its refusal is logged once, and roscpp drops a /rosout message published before the
+  // connection to this test's subscriber stands: the log is waited for but cannot be demanded.
+  // What matters is asserted: no trajectory of the latched plan in the generator's reply time.
+  waitFor([&] { return !refusals.empty() || !replayed.empty(); }, kReplyTimeout);
   EXPECT_TRUE(replayed.empty()) << "the restarted generator replayed the latched plan";
-  ASSERT_FALSE(refusals.empty());
-  EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+  if (!refusals.empty())
+    EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
 
   // The restarted generator serves the next plan.
   const nav_msgs::Path new_plan = makePlan({{0.0, 0.0}, {0.0, 1.0}, {1.0, 2.0}}, 0.0);
