@@ -13,8 +13,11 @@
   <arg name="base_topics" value="$(eval ' '.join(t if t.startswith('/') else '/' + t
        for t in (cmd_vel_topic + ' ' + odom_topic + ' ' + scan_topic).split()))"/>
   <!-- tf, the map and what the planner, the trajectory generator and the controller made of it,
-       the goals, the base's commands, odometry, laser and joints. -->
-  <arg name="topics" value="/tf /tf_static /map /move_base_simple/goal /plan /trajectory
+       the goals (rviz's and the move_base action's, with its feedback and results), the base's
+       commands, odometry, laser and joints. -->
+  <arg name="topics" value="/tf /tf_static /map /move_base_simple/goal /move_base/goal
+       /move_base/feedback /move_base/result /move_base/status /move_base/current_goal
+       /move_base/follow_waypoints/goal /move_base/follow_waypoints/result /plan /trajectory
        /trajectory_generator/path /prm_planner/inflated_map /prm_planner/roadmap /controller/state
        $(arg base_topics) /joint_states $(arg extra_topics)"/>
   <arg name="output" value="$(eval ('-O ' + bag_file) if bag_file else ('-o ' + bag_prefix))"/>

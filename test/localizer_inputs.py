@@ -173,15 +173,20 @@ class LocalizerInputs(unittest.TestCase):
 
     def test_1_empty_map_and_map_without_walls_are_refused(self):
         self.assertTrue(self.diagnosed(DiagnosticStatus.ERROR, "no scan processed yet"))
+        # Each map is sent again until its warning arrives: /rosout drops what the localizer
+        # logs before its connection to this test stands (a loaded machine makes that late).
         empty = OccupancyGrid()
-        empty.header.frame_id = "map"
-        self.map_pub.publish(empty)  # all zero: no resolution either
-        self.assertTrue(self.warned("map on", "ignored", "resolution"))
-        empty.info.resolution = RESOLUTION
-        self.map_pub.publish(empty)
-        self.assertTrue(self.warned("map on", "ignored", "empty"))
-        self.map_pub.publish(room(walls=False))
-        self.assertTrue(self.warned("map on", "ignored", "no wall"))
+        empty.header.frame_id = "map"  # all zero: no resolution either
+        self.assertTrue(self.warned("map on", "ignored", "resolution",
+                                    repeat=lambda: self.map_pub.publish(empty)))
+        sized = OccupancyGrid()
+        sized.header.frame_id = "map"
+        sized.info.resolution = RESOLUTION
+        self.assertTrue(self.warned("map on", "ignored", "empty",
+                                    repeat=lambda: self.map_pub.publish(sized)))
+        no_walls = room(walls=False)
+        self.assertTrue(self.warned("map on", "ignored", "no wall",
+                                    repeat=lambda: self.map_pub.publish(no_walls)))
 
     def test_2_scan_in_an_unknown_frame_is_dropped(self):
         self.map_pub.publish(room())
