@@ -176,14 +176,13 @@ class LocalizerInputs(unittest.TestCase):
         # Each map is sent again until its warning arrives: /rosout drops what the localizer
         # logs before its connection to this test stands (a loaded machine makes that late).
         empty = OccupancyGrid()
-        empty.header.frame_id = "map"  # all zero: no resolution either
-        self.assertTrue(self.warned("map on", "ignored", "resolution",
-                                    repeat=lambda: self.map_pub.publish(empty)))
-        sized = OccupancyGrid()
-        sized.header.frame_id = "map"
-        sized.info.resolution = RESOLUTION
+        empty.header.frame_id = "map"  # all zero: no cells, no resolution either
         self.assertTrue(self.warned("map on", "ignored", "empty",
-                                    repeat=lambda: self.map_pub.publish(sized)))
+                                    repeat=lambda: self.map_pub.publish(empty)))
+        unscaled = room()
+        unscaled.info.resolution = 0.0  # cells, but no size for them
+        self.assertTrue(self.warned("map on", "ignored", "resolution",
+                                    repeat=lambda: self.map_pub.publish(unscaled)))
         no_walls = room(walls=False)
         self.assertTrue(self.warned("map on", "ignored", "no wall",
                                     repeat=lambda: self.map_pub.publish(no_walls)))
