@@ -356,6 +356,7 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   else
   {
     point_goal_ = false;
+    plan_resent_ = false;
     publishPlan(job.path);
   }
   phase_ = Phase::kDriving;
@@ -376,6 +377,7 @@ void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
     pose.header = plan.header;
   plan_stamp_ = plan.header.stamp;
   awaiting_idle_ = false;  // a new plan: no empty one after it
+  published_plan_ = plan;
   plan_publisher_.publish(plan);
 }
 
@@ -412,7 +414,20 @@ void MoveBaseNode::checkDriving()
                    : !state_->trajectory_stamp.isZero() && state_->trajectory_stamp >= plan_stamp_);
   if (!started)
   {
-    if ((now - plan_stamp_).toSec() > params_.controller_timeout)
+    const double waited = (now - plan_stamp_).toSec();
+    if (!point_goal_ && !plan_resent_ && waited > 0.5 * params_.controller_timeout)
+    {
+      // Seen once in a test: the controller never received the trajectory of a plan. The plan
+      // goes out once more, freshly stamped, before the goal is given up as a controller fault.
+      ROS_WARN(
+          "move_base: the controller has not taken up the plan's trajectory after %.1f s: "
+          "the plan is published once more",
+          waited);
+      plan_resent_ = true;
+      publishPlan(published_plan_);
+      return;
+    }
+    if (waited > params_.controller_timeout)
       abort("controller fault: no trajectory followed within controller_timeout = " +
             seconds(params_.controller_timeout) +
             " of the plan (are trajectory_generator and controller running?)");
