@@ -46,15 +46,15 @@ add_message_files(FILES
   Trajectory.msg
   WheelCmd.msg
 )
-# the move_base server (issue 15): NavigationProgress.msg, prm_planner's ~plan_path, the
+# the move_base server: NavigationProgress.msg, prm_planner's ~plan_path, the
 # waypoint action
 add_service_files(FILES PlanPath.srv)
 add_action_files(FILES FollowWaypoints.action)
-# The localisation node's ~state and ~save_map (issue 16).
+# The localisation node's ~state and ~save_map.
 add_message_files(FILES LocalizationState.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
-# Live tuning (issue 18): the controller's gains, tolerances and speed limits.
+# Live tuning: the controller's gains, tolerances and speed limits.
 generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Planner.cfg)
 
 catkin_package(
@@ -177,7 +177,7 @@ function(add_node name)
   set(NODE_TARGETS ${NODE_TARGETS} ${target} PARENT_SCOPE)
 endfunction()
 
-# simulator and motor_driver (issue: simulator and motor driver)
+# simulator and motor_driver
 add_node(simulator src/nodes/simulator_main.cpp src/ros/simulator_node.cpp)
 add_node(motor_driver
   src/nodes/motor_driver_main.cpp
@@ -196,7 +196,7 @@ add_executable(${PROJECT_NAME}_bench_driver bench/bench_driver.cpp)
 set_target_properties(${PROJECT_NAME}_bench_driver PROPERTIES OUTPUT_NAME bench_driver PREFIX "")
 target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)
 
-# map_publisher and prm_planner (issue: maps and the PRM planner)
+# map_publisher and prm_planner
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
 target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
@@ -217,7 +217,7 @@ target_include_directories(${PROJECT_NAME}_bench_planner SYSTEM PRIVATE ${OMPL_I
 target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${PROJECT_NAME}_io
   ${OMPL_LIBRARIES})
 
-# trajectory_generator (issue: trajectory generator)
+# trajectory_generator
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
 # bench_trajectory: solve times and total time vs path_length / v_max (bench/; measures, asserts
 # nothing; not installed).
@@ -229,7 +229,7 @@ target_link_libraries(${PROJECT_NAME}_bench_trajectory ${PROJECT_NAME}_planning 
 target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
   PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# controller (issue: controller)
+# controller
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp
   src/ros/controller_reconfigure.cpp)
 add_dependencies(${PROJECT_NAME}_controller ${PROJECT_NAME}_gencfg)
@@ -246,14 +246,14 @@ set_target_properties(${PROJECT_NAME}_bench_obstacles PROPERTIES OUTPUT_NAME ben
   PREFIX "")
 target_link_libraries(${PROJECT_NAME}_bench_obstacles ${PROJECT_NAME}_core)
 
-# teleop_keyboard and cmd_mux (issue: operating modes)
+# teleop_keyboard and cmd_mux
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
 target_link_libraries(${PROJECT_NAME}_teleop_keyboard ${PROJECT_NAME}_io)
 add_node(cmd_mux src/nodes/cmd_mux_main.cpp src/ros/cmd_mux_node.cpp)
 
-# move_base: the move_base-compatible navigation server (issue 15)
+# move_base: the move_base-compatible navigation server
 add_node(move_base src/nodes/move_base_main.cpp src/ros/move_base_node.cpp)
-# localizer: scan matching, localisation and mapping (issue 16); save_map: map_saver's CLI.
+# localizer: scan matching, localisation and mapping; save_map: map_saver's CLI.
 add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
 target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
 add_node(save_map src/tools/save_map.cpp)
@@ -279,7 +279,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning
 catkin_install_python(PROGRAMS nodes/demo_mission
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
-# diagnostics_status: /diagnostics in a terminal (issue 18).
+# diagnostics_status: /diagnostics in a terminal.
 catkin_install_python(PROGRAMS nodes/diagnostics_status
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
@@ -469,7 +469,7 @@ if(CATKIN_ENABLE_TESTING)
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
   add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
 
-  # Tests of the move_base server (issue 15): its ROS-free parts, then the real action clients
+  # Tests of the move_base server: its ROS-free parts, then the real action clients
   # on sim.launch.
   catkin_add_gtest(test_move_base_core
     test/gtest_main.cpp
@@ -496,11 +496,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES ${NODE_TARGETS})
 
-  # Hardening (issue 19): hostile /map messages against every node that reads /map.
+  # Hardening: hostile /map messages against every node that reads /map.
   add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
-  # Deployment (issue 18): navigation.launch on a stand-in base under other names.
+  # Deployment: navigation.launch on a stand-in base under other names.
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
-  # Tests of localisation and mapping (issue 16): the scan matcher, the localiser's states, the
+  # Tests of localisation and mapping: the scan matcher, the localiser's states, the
   # log-odds map and the map files on synthetic scans.
   catkin_add_gtest(test_localization
     test/gtest_main.cpp

@@ -33,15 +33,15 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
-  <!-- the move_base server (issue 15) -->
+  <!-- the move_base server -->
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
   <depend>std_srvs</depend>
-  <!-- /diagnostics (issue 18) -->
+  <!-- /diagnostics -->
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
-  <!-- live tuning of the controller (issue 18) -->
+  <!-- live tuning of the controller -->
   <depend>dynamic_reconfigure</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
@@ -52,8 +52,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
-  <!-- Tests of deployment (issue 18: test/two_machines.py) and localisation (issue 16) watch /tf. -->
+  <!-- Tests of deployment (test/two_machines.py) and localisation watch /tf. -->
   <test_depend>tf2_msgs</test_depend>
-  <!-- move_base_faults.py (issue 15) kills the controller; test_bag.py stops the recorder. -->
+  <!-- move_base_faults.py kills the controller; test_bag.py stops the recorder. -->
   <test_depend>rosnode</test_depend>
 </package>

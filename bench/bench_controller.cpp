@@ -1,4 +1,4 @@
-// Benchmark of the controller (issue 6 figures), two plants measured in the same run:
+// Benchmark of the controller's figures, two plants measured in the same run:
 //   ideal  : the body follows cmd_vel exactly (DiffDriveSimulation::stepTwist);
 //   motors : the motor driver's chain (WheelSpeedController: PI loops at 100 Hz) driving the
 //            DC motor models (DiffDriveSimulation::stepMotors) with the default constants.

@@ -1,4 +1,4 @@
-// Benchmark of the stop for unplanned obstacles (issue 9 figures), ROS-free: the loop of
+// Benchmark of the stop for unplanned obstacles: its figures, ROS-free: the loop of
 // test/obstacle_loop.h (ideal actuation, 10 Hz laser with the default noise, controller 50 Hz,
 // default obstacle parameters) on straight rest-to-rest trajectories. Prints
 //   1. stopping distance against speed: a post placed so that braking starts at the

@@ -1,4 +1,4 @@
-# move_base: the move_base-compatible navigation server (issue 15). Defaults equal
+# move_base: the move_base-compatible navigation server. Defaults equal
 # NavigationServerParams. Planner: prm_planner/plan_path; controller: controller/state, ~brake,
 # ~clear_obstacles, ~obstacle_state.
 global_frame: map          # frame of the plan and the controller

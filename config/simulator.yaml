@@ -48,7 +48,7 @@ obstacles: []
 map_frame: map
 odom_frame: odom
 base_frame: base_link
-# Localisation (issue 16): sim.launch localization:=localize|mapping sets publish_map_to_odom
+# Localisation: sim.launch localization:=localize|mapping sets publish_map_to_odom
 # false, and the localizer publishes map -> odom instead.
 publish_map_to_odom: true
 # Calibration error of the simulated robot: its true wheel radius and separation are

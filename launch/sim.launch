@@ -29,7 +29,7 @@
        doc="start map_publisher (false: whoever launches publishes /map, e.g. a test)"/>
   <arg name="move_base" default="true"
        doc="with autonomy: the move_base server (actions move_base and move_base/follow_waypoints) takes /move_base_simple/goal; false: prm_planner takes it directly"/>
-  <!-- Localisation (issue 16, docs/localization.md). -->
+  <!-- Localisation (docs/localization.md). -->
   <arg name="localization" default="truth"
        doc="truth: the simulator publishes map -> odom; localize: the localizer matches /scan on the known map; mapping: the localizer builds /map from nothing (the simulator's world is then on /sim_world); external: as mapping, but no localizer (a SLAM system of your own provides map -> odom and /map)"/>
   <arg name="localizer_x" default="$(arg x)" doc="the localizer's initial x [m] (default: the true x)"/>
@@ -96,7 +96,7 @@
            on prm_planner/goal instead, so no goal is planned twice. -->
       <remap if="$(arg move_base)" from="move_base_simple/goal" to="prm_planner/goal"/>
     </node>
-    <!-- move_base: the move_base-compatible server (issue 15); named move_base so that its
+    <!-- move_base: the move_base-compatible server; named move_base so that its
          names are those of move_base (move_base/goal, move_base/current_goal, ...). -->
     <node if="$(arg move_base)" pkg="diff_drive_nav" type="move_base" name="move_base"
           output="screen">

@@ -22,7 +22,7 @@ float64 reference_omega       # omega_r [rad/s]
 float64 v                     # [m/s]
 float64 omega                 # [rad/s]
 bool goal_reached             # the task's goal is reached within the tolerances
-# Progress of the task (appended for the move_base server, issue 15). Tracking phases: along the
+# Progress of the task (appended for the move_base server). Tracking phases: along the
 # trajectory from the reference robot to its end, at the trajectory's own timing; approach and
 # align (and the point modes): the distance to the current point goal, time 0 (the final
 # settling is not timed); idle and reached: 0.

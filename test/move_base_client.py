@@ -30,7 +30,7 @@ from diff_drive_nav.msg import (ControllerState, FollowWaypointsAction, FollowWa
 DRIVE_TIMEOUT = 90.0
 REJECT_TIMEOUT = 10.0
 SETTLE_TIMEOUT = 20.0  # [s] of simulated time
-# The feedback rate [Hz].
+# The required feedback rate [Hz].
 MIN_FEEDBACK_RATE = 5.0
 # The robot counts as not moved within [m].
 STILL_DISTANCE = 0.01

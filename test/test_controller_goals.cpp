@@ -31,7 +31,7 @@ namespace
 // The controller's default tolerances (config/controller.yaml), the acceptance criterion.
 constexpr double kXyTolerance = 0.02;   // [m]
 constexpr double kYawTolerance = 0.03;  // [rad]
-// Tracking with the motor model and PI loops (the issue's target for the maximum error).
+// Tracking with the motor model and PI loops (the required target for the maximum error).
 constexpr double kMaxTrackingError = 0.03;  // [m]
 // At rest after the goal: how far the true pose may still move, over kStillMessages messages.
 constexpr double kStillDistance = 0.002;  // [m]
@@ -233,7 +233,7 @@ TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
 // Last in this file: it replaces the launch file's controller by one it starts itself.
 TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
 {
-  // issue 19 D3: a restarted controller took the latched /trajectory again and drove off.
+  // A restarted controller took the latched /trajectory again and drove off.
   setMode("tracking");
   trajectory_publisher_.shutdown();
   ros::Publisher latched = nh_.advertise<Trajectory>("trajectory", 1, true);  // as the generator

@@ -20,7 +20,7 @@ geometry_msgs::Quaternion quaternion(double x, double y, double z, double w)
   return q;
 }
 
-/// issue 19 (low): (0, 0, 1e200, 1e200) is a rotation by pi/2 about z at a huge scale; its
+/// (0, 0, 1e200, 1e200) is a rotation by pi/2 about z at a huge scale; its
 /// squared norm overflows, and tf2 alone read it as the identity (yaw 0).
 TEST(Conversions, YawOfAnUnnormalisedQuaternionAtAnyScale)
 {
@@ -51,7 +51,7 @@ nav_msgs::OccupancyGrid gridMsg(std::uint32_t width, std::uint32_t height)
   return msg;
 }
 
-/// issue 19 D1: the message of the issue killed three nodes with std::bad_alloc, since the
+/// This message killed three nodes with std::bad_alloc, since the
 /// conversion allocated width x height cells before checking the data length.
 TEST(Conversions, GridClaimingTwoToTheSixtyTwoCellsIsRefusedWithoutAllocating)
 {

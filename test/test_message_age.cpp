@@ -23,7 +23,7 @@ TEST(MessageAge, CurrentTimesAreAccepted)
   EXPECT_EQ(stalenessError(0.2, 0.5, 1.0), "");      // early simulated time
 }
 
-/// issue 19 D3: a latched plan or trajectory handed to a restarted node again.
+/// A latched plan or trajectory handed to a restarted node again.
 TEST(MessageAge, ReplaysUnsetAndFutureTimesAreRefusedByName)
 {
   EXPECT_TRUE(refusedFor(90.0, 100.0, "10 s in the past"));

@@ -227,7 +227,7 @@ TEST_F(ObstacleStop, AWallBesideThePathDoesNotStopTheRobot)
   EXPECT_FALSE(collided_);
 }
 
-/// issue 19 (low): scans at 1 kHz in a frame tf does not know took the place of the real ones,
+/// Scans at 1 kHz in a frame tf does not know took the place of the real ones,
 /// which then never reached the obstacle check: the robot was held (stale scan) for good.
 TEST_F(ObstacleStop, AFloodOfScansInAnUnknownFrameDoesNotHideTheRealOnes)
 {

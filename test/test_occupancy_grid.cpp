@@ -61,7 +61,7 @@ TEST(OccupancyGrid, RejectsNonPositiveResolution)
   EXPECT_THROW(OccupancyGrid(2, 2, 0.0, {}), std::invalid_argument);
 }
 
-/// issue 19 D1, D4, D6: every geometry a /map message can claim is checked before allocation.
+/// Every geometry a /map message can claim is checked before allocation.
 TEST(GridGeometry, AcceptsAnOrdinaryMap)
 {
   EXPECT_EQ(gridGeometryError(200, 160, 0.05, {-1.0, 2.0, 0.3}, 200 * 160), "");

@@ -85,7 +85,7 @@ TEST_F(SerialReceiveTest, GarbageIsCountedAndReportedAndABoardRestartIsMarked)
   EXPECT_FALSE(backend_->connected());
 }
 
-/// issue 19 D7: one well-formed ENC frame with +1e9 ticks (76.7 km of odometry, both motors at
+/// One well-formed ENC frame with +1e9 ticks (76.7 km of odometry, both motors at
 /// +-12 V) is dropped by name; the next frame is judged against the last accepted one.
 TEST_F(SerialReceiveTest, ImplausibleEncoderFramesAreDroppedAndNamed)
 {

@@ -173,7 +173,7 @@ TEST(SerialProtocol, CommandCarriesItsExpiryWhenSet)
 // 4096 ticks per revolution, 15 rad/s with margin 2: 19557 ticks/s.
 constexpr double kMaxTicksPerSecond = 2.0 * 15.0 * 4096.0 / (2.0 * M_PI);
 
-/// issue 19 D7: +1e9 ticks in one well-formed frame, or with the board clock going back.
+/// +1e9 ticks in one well-formed frame, or with the board clock going back.
 TEST(EncoderPlausibility, RefusesCountsFasterThanTheWheelsAndKeepsTheReference)
 {
   EncoderPlausibility check(kMaxTicksPerSecond);

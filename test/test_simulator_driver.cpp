@@ -27,7 +27,7 @@ namespace diff_drive_nav
 namespace
 {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kRelativeTolerance = 0.05;  // the issue's +-5 % on travel, turn and radius
+constexpr double kRelativeTolerance = 0.05;  // the required +-5 % on travel, turn and radius
 constexpr double kOdometryTolerance = 0.03;  // odometry within 3 % of the true travel
 constexpr double kCmdTimeout = 0.5;          // config/motor_driver.yaml
 constexpr double kRobotRadius = 0.2;         // config/robot.yaml

@@ -27,7 +27,7 @@ from diff_drive_nav.mission import Mission
 
 MOVING_WHEEL_SPEED = 4.0   # wheels "at speed" before the cut: 0.2 m/s with r = 0.05 m [rad/s]
 STOPPED_WHEEL_SPEED = 0.05  # both wheels below this: the motors have stopped [rad/s]
-STOP_MARGIN = 0.5           # the bound: cmd_timeout + this [s]
+STOP_MARGIN = 0.5           # the required bound: cmd_timeout + this [s]
 HOLD_DOWN = 1.5             # the link stays down this long after the stop [s]
 WAIT = 60.0                 # bound of the waits for the system and for motion [s]
 

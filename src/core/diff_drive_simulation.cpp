@@ -83,12 +83,6 @@ WheelSpeeds DiffDriveSimulation::encoderPositions() const
   return {right_encoder_.position(), left_encoder_.position()};
 }
 
-void DiffDriveSimulation::encoderTicks(std::int64_t& right, std::int64_t& left) const
-{
-  right = right_encoder_.ticks();
-  left = left_encoder_.ticks();
-}
-
 WheelSpeeds DiffDriveSimulation::measuredWheelSpeeds()
 {
   if (params_.velocity_noise <= 0.0)

@@ -36,7 +36,7 @@ struct NearPoint
 /// (the robot touched an obstacle, or was pushed against one) blocks only where the disc comes
 /// closer to it: moving away from a contact is free. Otherwise such a point would block every
 /// trajectory from here, the detours included, until range noise happened to move every one
-/// of them out of the disc at once (issue 19: held for about two minutes after a touch).
+/// of them out of the disc at once (held for about two minutes after a touch).
 bool blocks(const std::vector<NearPoint>& points, const Pose2D& pose, double radius)
 {
   return std::any_of(

@@ -74,7 +74,7 @@ void SerialMotorBackend::command(const WheelVoltages& voltages)
     return;  // nothing to talk to; the board's own watchdog has stopped the motors
   serial_protocol::CommandFrame frame{sequence_++, voltages.right, voltages.left, 0};
   // Stale on the board after command_lifetime: frames that sat in a buffer while the board did
-  // not read are dropped there, not applied in a burst (issue 19 D7).
+  // not read are dropped there, not applied in a burst.
   const double board_now = steadySeconds() + board_clock_offset_.load();
   if (std::isfinite(board_now) && board_now + params_.command_lifetime > 0.0)
     frame.expires_us =

@@ -66,7 +66,7 @@ namespace
 constexpr int kWriteTimeoutMs = 50;
 }  // namespace
 
-SerialPort::SerialPort(const std::string& device, int baud) : device_(device)
+SerialPort::SerialPort(const std::string& device, int baud)
 {
   const speed_t speed = baudConstant(baud);
   fd_ = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);

@@ -32,8 +32,6 @@ public:
     return edge;
   }
 
-  double timeout() const { return timeout_; }
-
 private:
   double timeout_;
   double last_ = 0.0;

@@ -188,8 +188,6 @@ public:
   /// \param time  Absolute time [s], non-decreasing between calls
   ControllerOutput update(const Pose2D& pose, double time);
 
-  ControlPhase phase() const { return phase_; }
-
 private:
   void startApproach(const Pose2D& pose);
   Twist2D trackingStep(const Pose2D& pose, double time, ControllerOutput& output);

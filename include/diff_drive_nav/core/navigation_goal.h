@@ -1,5 +1,5 @@
 /// \file
-/// ROS-free parts of the move_base server (issue 15): goal validation with move_base's rules,
+/// ROS-free parts of the move_base server: goal validation with move_base's rules,
 /// the server's parameters, the bounded obstacle recovery, the waypoint counter and the progress
 /// along a timed trajectory.
 #pragma once

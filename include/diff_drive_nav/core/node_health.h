@@ -1,6 +1,6 @@
 /// \file
 /// The controller's and the planner's health for /diagnostics: what the node knows, and the
-/// verdict OK / WARN / ERROR with the reason (ROS-free, unit-tested; issue 18).
+/// verdict OK / WARN / ERROR with the reason (ROS-free, unit-tested).
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 /// \file
-/// Forgetting obstacles that are gone (issue 15): the cells of the controller's obstacle layer
+/// Forgetting obstacles that are gone: the cells of the controller's obstacle layer
 /// (/obstacle_map: the static map plus the cells markPoints marked) that a later scan sees
 /// through get their static value back. ROS-free.
 #pragma once

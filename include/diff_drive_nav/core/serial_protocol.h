@@ -91,7 +91,7 @@ std::string encode(const CommandFrame& frame);
 /// \param frame  Set when the result is kNone
 ParseError parseLine(const std::string& line, Frame& frame);
 
-/// Refuses encoder frames no wheel can produce (issue 19 D7): a count that moved faster than
+/// Refuses encoder frames no wheel can produce: a count that moved faster than
 /// the fastest plausible wheel speed since the last accepted frame, or a "restart" (board clock
 /// going back) whose counts are larger than the board could have counted since it restarted.
 /// One correctly checksummed frame with +1e9 ticks would otherwise be a 76 km odometry jump

@@ -42,10 +42,7 @@ public:
   /// \return false when the device is gone or the bytes could not be written
   bool write(const std::string& bytes);
 
-  const std::string& device() const { return device_; }
-
 private:
-  std::string device_;
   int fd_ = -1;
 };
 

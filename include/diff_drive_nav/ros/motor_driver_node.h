@@ -83,7 +83,7 @@ private:
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   ros::Timer timer_;
 
-  // /diagnostics (issue 18): what happened since the last report.
+  // /diagnostics: what happened since the last report.
   diagnostic_updater::Updater diagnostics_;
   double last_report_ = 0.0;   ///< [s]
   double last_cmd_vel_ = 0.0;  ///< When the last cmd_vel arrived [s]

@@ -1,5 +1,5 @@
 /// \file
-/// The move_base server (issue 15): a move_base-compatible navigation interface on top of
+/// The move_base server: a move_base-compatible navigation interface on top of
 /// prm_planner, trajectory_generator and controller. Actions `move_base`
 /// (move_base_msgs/MoveBaseAction) and `move_base/follow_waypoints` (FollowWaypointsAction),
 /// `/move_base_simple/goal` as a goal of the same server, `move_base/current_goal`,

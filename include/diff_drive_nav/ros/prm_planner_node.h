@@ -40,7 +40,7 @@ private:
   /// rebuilds on it as on a new /map, then replans the last goal from the robot's pose.
   void onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
   bool onMakePlan(nav_msgs::GetPlan::Request& request, nav_msgs::GetPlan::Response& response);
-  /// ~plan_path (diff_drive_nav/PlanPath, issue 15): as ~make_plan, with the reason of a
+  /// ~plan_path (diff_drive_nav/PlanPath): as ~make_plan, with the reason of a
   /// failure and the stamp of the map planned on.
   bool onPlanPath(PlanPath::Request& request, PlanPath::Response& response);
 
@@ -80,13 +80,13 @@ private:
   ros::Time map_stamp_;                         ///< Of the map the roadmap was built on
   std::vector<std::int8_t> obstacle_map_data_;  ///< The last /obstacle_map's cells
 
-  // Live tuning of safety_margin (dynamic_reconfigure, cfg/Planner.cfg; issue 18).
+  // Live tuning of safety_margin (dynamic_reconfigure, cfg/Planner.cfg).
   void onReconfigure(PlannerConfig& config, uint32_t level);
   nav_msgs::OccupancyGrid::ConstPtr last_map_;  ///< The map the roadmap was built on
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PlannerConfig>> reconfigure_;
 
-  // /diagnostics (issue 18): roadmap size, map, last query (core/node_health.h).
+  // /diagnostics: roadmap size, map, last query (core/node_health.h).
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// Remembers the outcome of a query for /diagnostics.
   void recordQuery(const nav_msgs::Path& path, const std::string& reason);
