@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """Counts the test cases in catkin's JUnit result files and prints "N passed, M failed".
 
-Usage: count_test_results.py RESULTS_DIR LINT_FAILED
+Usage: count_test_results.py RESULTS_DIR [NAME=FAILED ...]
 Each <testcase> is one test; it failed when it holds a <failure> or <error>. A result file that
-is not valid XML counts as one failure, and so does finding no test at all. catkin_lint counts
-as one more test case (LINT_FAILED is 0 or 1). Exit status 0 only when nothing failed.
+is not valid XML counts as one failure, and so does finding no test at all. Each NAME=FAILED
+(the lint checks run before the build: catkin_lint, clang-format) counts as one more test
+case, failed when FAILED is 1. Exit status 0 only when nothing failed.
 """
 import pathlib
 import sys
@@ -32,14 +33,16 @@ def count(results_dir):
 
 
 def main():
-    results_dir, lint_failed = sys.argv[1], int(sys.argv[2])
+    results_dir, checks = sys.argv[1], sys.argv[2:]
     passed, failed, failures = count(results_dir)
-    if lint_failed:
-        failed += 1
-        failures.append("catkin_lint -W2 --strict")
-    else:
-        passed += 1
-    if passed + failed <= 1:
+    for check in checks:
+        name, _, check_failed = check.rpartition("=")
+        if int(check_failed):
+            failed += 1
+            failures.append(name)
+        else:
+            passed += 1
+    if passed + failed <= len(checks):
         failed += 1
         failures.append(f"no test results under {results_dir}")
     for failure in failures:
