@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "wait_for.h"
+
 namespace
 {
 constexpr double kWaitSeconds = 10.0;   ///< Bound of every wait for a condition [s]
@@ -23,17 +25,10 @@ constexpr double kTeleopSpeed = 0.3;    ///< linear.x of the teleop stream [m/s]
 constexpr double kAutonomySpeed = 0.1;  ///< linear.x of the controller stream [m/s]
 constexpr double kTolerance = 1e-9;
 
-/// Polls a condition every 10 ms until it holds or kWaitSeconds pass.
+/// Polls a condition (the callbacks run on an AsyncSpinner) until it holds or kWaitSeconds pass.
 bool waitFor(const std::function<bool()>& condition)
 {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kWaitSeconds);
-  while (ros::ok() && ros::WallTime::now() < deadline)
-  {
-    if (condition())
-      return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return condition();
+  return diff_drive_nav::waitUntil(condition, kWaitSeconds);
 }
 
 /// Publishes a constant Twist at a rate on its own thread while running.

@@ -95,15 +95,7 @@ TEST(ControlMode, NamesRoundTripAndUnknownNamesAreRejected)
   for (const ControlMode mode :
        {ControlMode::kTracking, ControlMode::kPointToPoint, ControlMode::kLyapunov})
     EXPECT_EQ(parseControlMode(toString(mode)), mode);
-  try
-  {
-    parseControlMode("pure_pursuit");
-    FAIL() << "an unknown mode was accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("mode = 'pure_pursuit'"), std::string::npos);
-  }
+  expectInvalidArgumentNaming([] { parseControlMode("pure_pursuit"); }, "mode = 'pure_pursuit'");
 }
 
 // --- Point-to-point error and law (SPEC §4.1) --------------------------------------------------

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "expect_rejected.h"
+
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -74,30 +76,18 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
 TEST(ControllerNodeParams, RejectsBadRateTimeoutAndFrames)
 {
   EXPECT_NO_THROW(ControllerNodeParams().validate());
-  const auto expect_rejected = [](const ControllerNodeParams& params, const std::string& name)
-  {
-    try
-    {
-      params.validate();
-      FAIL() << name << " accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-    }
-  };
   ControllerNodeParams params;
   params.rate = 0.0;
-  expect_rejected(params, "rate");
+  expectRejected(params, "rate");
   params = ControllerNodeParams();
   params.pose_timeout = -1.0;
-  expect_rejected(params, "pose_timeout");
+  expectRejected(params, "pose_timeout");
   params = ControllerNodeParams();
   params.max_trajectory_age = 0.0;
-  expect_rejected(params, "max_trajectory_age");
+  expectRejected(params, "max_trajectory_age");
   params = ControllerNodeParams();
   params.base_frame.clear();
-  expect_rejected(params, "base_frame");
+  expectRejected(params, "base_frame");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -118,26 +120,10 @@ TEST(CornerCheckParams, RejectsBadValuesNamingThem)
   CornerCheckParams params;
   EXPECT_NO_THROW(params.validate());
   params.max_corner_rounds = 0;
-  try
-  {
-    params.validate();
-    FAIL() << "max_corner_rounds = 0 accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("max_corner_rounds"), std::string::npos);
-  }
+  expectRejected(params, "max_corner_rounds");
   params = CornerCheckParams();
   params.min_split_length = -1.0;
-  try
-  {
-    params.validate();
-    FAIL() << "min_split_length = -1 accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("min_split_length"), std::string::npos);
-  }
+  expectRejected(params, "min_split_length");
 }
 
 }  // namespace

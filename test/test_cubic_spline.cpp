@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
@@ -15,7 +17,7 @@ namespace
 {
 /// Round-off of a few operations on values of order 1.
 constexpr double kExactTolerance = 1e-12;
-/// What the issue asks of the continuity at the knots.
+/// What is asked of the continuity at the knots.
 constexpr double kContinuityTolerance = 1e-9;
 
 void expectSegment(const CubicSegment& segment, double a, double b, double c, double d)
@@ -188,15 +190,8 @@ TEST(CubicSpline, RejectsBadInputWithAMessage)
   EXPECT_THROW(fitClampedCubicSpline({0.0, nan}, {1.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(fitClampedCubicSpline({0.0, 1.0}, {nan, 2.0}), std::invalid_argument);
   EXPECT_THROW(fitClampedCubicSpline({0.0, 1.0}, {1.0, 2.0}, nan), std::invalid_argument);
-  try
-  {
-    fitClampedCubicSpline({0.0, 1.0, 1.0}, {1.0, 2.0, 3.0});
-    FAIL() << "repeated knot time accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("increase"), std::string::npos) << error.what();
-  }
+  const auto repeated_knot_time = [] { fitClampedCubicSpline({0.0, 1.0, 1.0}, {1.0, 2.0, 3.0}); };
+  expectInvalidArgumentNaming(repeated_knot_time, "increase");
 }
 
 TEST(PiecewiseCubic, RejectsMismatchedSizes)

@@ -2,6 +2,8 @@
 // the exact clearance field against brute force, the simulator's and the corner check's models.
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -230,15 +232,7 @@ TEST(InflationParams, RejectsBadValues)
   InflationParams params;
   EXPECT_NO_THROW(params.validate());
   params.robot_radius = -0.1;
-  try
-  {
-    params.validate();
-    ADD_FAILURE() << "negative robot_radius accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("robot_radius"), std::string::npos);
-  }
+  expectRejected(params, "robot_radius");
   params = InflationParams();
   params.safety_margin = -0.01;
   EXPECT_THROW(params.validate(), std::invalid_argument);

@@ -10,6 +10,7 @@
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
 #include "diff_drive_nav/core/obstacles.h"
+#include "expect_rejected.h"
 
 namespace diff_drive_nav
 {
@@ -175,17 +176,7 @@ TEST(LaserScanner, RangeLimitsAndNoise)
 TEST(LaserScanParams, ValidateNamesTheParameter)
 {
   const auto message = [](const LaserScanParams& params)
-  {
-    try
-    {
-      params.validate();
-    }
-    catch (const std::invalid_argument& error)
-    {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
+  { return invalidArgumentMessage([&params] { params.validate(); }); };
   EXPECT_EQ(message(LaserScanParams()), "");
   LaserScanParams params;
   params.fov = 7.0;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +24,7 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Issue 16: localisation error RMS < 2 cm, worst < 5 cm, heading < 1 deg.
+/// Required: localisation error RMS < 2 cm, worst < 5 cm, heading < 1 deg.
 constexpr double kWorstPosition = 0.05;
 constexpr double kWorstHeading = M_PI / 180.0;
 
@@ -174,24 +176,9 @@ TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
 TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
 {
   Localizer localizer{LocalizerParams()};
-  try
-  {
-    localizer.setMap(OccupancyGrid());
-    ADD_FAILURE() << "empty map accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("empty"), std::string::npos) << error.what();
-  }
-  try
-  {
-    localizer.setMap(OccupancyGrid(50, 50, 0.05, Pose2D{}, kUnknownCell));
-    ADD_FAILURE() << "map without walls accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("no wall"), std::string::npos) << error.what();
-  }
+  expectInvalidArgumentNaming([&] { localizer.setMap(OccupancyGrid()); }, "empty");
+  expectInvalidArgumentNaming(
+      [&] { localizer.setMap(OccupancyGrid(50, 50, 0.05, Pose2D{}, kUnknownCell)); }, "no wall");
   EXPECT_EQ(localizer.state(), LocalizerState::kWaitingForMap);
   EXPECT_THROW(localizer.process(ScanPoints(), Pose2D{std::nan(""), 0.0, 0.0}, 0.0),
                std::invalid_argument);
@@ -203,15 +190,7 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   {
     LocalizerParams params;
     change(params);
-    try
-    {
-      params.validate();
-      ADD_FAILURE() << name << " accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-    }
+    expectRejected(params, name);
   };
   rejects([](LocalizerParams& p) { p.mode = "slam"; }, "mode");
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
@@ -273,7 +252,7 @@ TEST(LogOddsMap, ScansFromKnownPosesBuildTheTrueMapAndLeaveTheRestUnknown)
   const OccupancyGrid built = map.toOccupancyGrid();
   double agreement = 0.0, seen = 0.0;
   compare(built, grid, agreement, seen);
-  EXPECT_GE(agreement, 0.97);  // issue 16
+  EXPECT_GE(agreement, 0.97);  // the required agreement
   EXPECT_GT(seen, 0.3);
   // Behind the south wall (y < 0) no ray has been: unknown, not free.
   CellIndex cell;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "expect_rejected.h"
+
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -86,15 +88,7 @@ TEST(LocalizerConfig, NodeParamsRejectBadValuesNamingThem)
   {
     LocalizerNodeParams params;
     change(params);
-    try
-    {
-      params.validate();
-      ADD_FAILURE() << name << " accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-    }
+    expectRejected(params, name);
   };
   rejects([](LocalizerNodeParams& p) { p.scan_topic = ""; }, "scan_topic");
   rejects([](LocalizerNodeParams& p) { p.odom_frame = ""; }, "odom_frame");

@@ -171,15 +171,7 @@ TEST_F(MapLoaderTest, ColourPngAveragesTheChannels)
 /// The message of the std::invalid_argument that loading throws ("" when it does not throw).
 std::string loadError(const std::string& yaml)
 {
-  try
-  {
-    loadMapYaml(yaml);
-  }
-  catch (const std::invalid_argument& error)
-  {
-    return error.what();
-  }
-  return "";
+  return invalidArgumentMessage([&yaml] { loadMapYaml(yaml); });
 }
 
 TEST_F(MapLoaderTest, ErrorsNameTheFileAndTheField)
@@ -258,15 +250,7 @@ TEST_F(MapLoaderTest, MovingAiErrorsNameTheProblem)
   auto error = [&](const std::string& text)
   {
     writeFile(path, text);
-    try
-    {
-      loadMovingAiMap(path);
-    }
-    catch (const std::invalid_argument& e)
-    {
-      return std::string(e.what());
-    }
-    return std::string();
+    return invalidArgumentMessage([&path] { loadMovingAiMap(path); });
   };
   EXPECT_NE(error("type octile\nheight 1\nwidth 2\nmap\n.x\n").find("unknown symbol 'x'"),
             std::string::npos);
@@ -326,7 +310,7 @@ TEST(BenchmarkMaps, MovingAiArenaLoads)
 }
 
 // ---------------------------------------------------------------------------------------------
-// Map files at the limits (issue 19): files that are no regular file, sizes beyond the stated
+// Map files at the limits: files that are no regular file, sizes beyond the stated
 // limits (refused from the header, before any cell is decoded), inputs the fuzzer found, and
 // maps that load but hold no free cell.
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/navigation_goal.h"
+#include "expect_rejected.h"
 #include "reference_curves.h"
 
 namespace diff_drive_nav
@@ -85,17 +86,7 @@ TEST(NavigationServerParams, YamlHoldsTheStructDefaults)
 TEST(NavigationServerParams, ValidateNamesTheBrokenParameter)
 {
   const auto expectNamed = [](NavigationServerParams p, const std::string& name)
-  {
-    try
-    {
-      p.validate();
-      ADD_FAILURE() << name << ": accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_TRUE(contains(error.what(), name)) << error.what();
-    }
-  };
+  { expectRejected(p, name); };
   NavigationServerParams p;
   p.feedback_rate = 4.0;  // below the 5 Hz move_base clients get
   expectNamed(p, "feedback_rate");

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -87,7 +89,7 @@ TEST(FreePathLength, StraightLineToAPointAhead)
   EXPECT_TRUE(std::isinf(freePathLength(line, 0.0, 5.0, 0.3, {{3.4, 0.0}}, kSampleTime)));
 }
 
-/// issue 19 (low): after the robot touched an obstacle, the obstacle check held it for about
+/// After the robot touched an obstacle, the obstacle check held it for about
 /// two minutes: the points already inside the disc blocked every trajectory from there, the
 /// detour away from them included.
 TEST(FreePathLength, APointAlreadyTouchedBlocksOnlyTheWayTowardsIt)
@@ -144,15 +146,7 @@ TEST(ObstacleGuard, BrakesStopsWaitsResumesAndReportsABlockage)
 
 std::string validationMessage(const ObstacleGuardParams& params, double max_acceleration)
 {
-  try
-  {
-    params.validate(max_acceleration);
-  }
-  catch (const std::invalid_argument& error)
-  {
-    return error.what();
-  }
-  return "";
+  return invalidArgumentMessage([&] { params.validate(max_acceleration); });
 }
 
 TEST(ObstacleGuardParams, ValidateNamesTheParameter)

@@ -2,6 +2,8 @@
 // actions, and the ~obstacles parameter list.
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -128,17 +130,8 @@ TEST(ObstaclesParam, ListOfCirclesAndBoxes)
   list[1]["x"] = 3.0;
   list[1]["y"] = 1.0;
   list[1]["length"] = 0.8;  // no width
-  try
-  {
-    obstaclesFromParam(list);
-    FAIL() << "a box without width was accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("obstacles[1]: missing key 'width'"),
-              std::string::npos)
-        << error.what();
-  }
+  expectInvalidArgumentNaming([&list] { obstaclesFromParam(list); },
+                              "obstacles[1]: missing key 'width'");
   list[1]["shape"] = "sphere";
   EXPECT_THROW(obstaclesFromParam(list), std::invalid_argument);
 }

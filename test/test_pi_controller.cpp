@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -137,17 +139,7 @@ TEST(PiController, NonFiniteInputGivesZeroAndKeepsTheIntegrator)
 TEST(PiController, RejectsBadParameters)
 {
   const auto rejected = [](PiParams params, const std::string& name)
-  {
-    try
-    {
-      params.validate();
-      ADD_FAILURE() << name << " accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-    }
-  };
+  { expectRejected(params, name); };
   PiParams params;
   params.kp = -1.0;
   rejected(params, "kp");

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "expect_rejected.h"
+
 #include <string>
 
 #include "diff_drive_nav/io/map_loader.h"
@@ -68,15 +70,7 @@ TEST(PrmPlannerNodeParams, RejectsBadValues)
   EXPECT_THROW(params.validate(), std::invalid_argument);
   params = PrmPlannerNodeParams();
   params.transform_timeout = 0.0;
-  try
-  {
-    params.validate();
-    ADD_FAILURE() << "transform_timeout = 0 accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find("transform_timeout"), std::string::npos);
-  }
+  expectRejected(params, "transform_timeout");
 }
 
 }  // namespace

@@ -17,11 +17,12 @@
 #include <vector>
 
 #include "diff_drive_nav/ros/map_publisher_node.h"
+#include "expect_rejected.h"
+#include "wait_for.h"
 
 namespace
 {
 constexpr double kWaitSeconds = 30.0;
-constexpr double kPollSeconds = 0.05;
 constexpr double kPoseTolerance = 1e-6;  // poses pass through float-free double fields [m, rad]
 
 double param(const std::string& name)
@@ -66,10 +67,7 @@ public:
   /// Waits (bounded) until more than `seen` messages arrived.
   bool waitForMoreThan(int seen) const
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kWaitSeconds);
-    while (count_ <= seen && ros::ok() && ros::WallTime::now() < deadline)
-      ros::WallDuration(kPollSeconds).sleep();
-    return count_ > seen;
+    return diff_drive_nav::waitUntil([&] { return count_ > seen; }, kWaitSeconds);
   }
 
   typename Message::ConstPtr message_;
@@ -142,15 +140,8 @@ TEST(MapPublisher, ABadMapFileThrowsBeforeAnythingIsAdvertised)
   ros::NodeHandle private_nh("broken/map_publisher");
   const std::string missing = "no_such_folder/no_such_map.yaml";
   private_nh.setParam("map_file", missing);
-  try
-  {
-    diff_drive_nav::MapPublisherNode node(nh, private_nh);
-    ADD_FAILURE() << "a missing map file was accepted";
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(missing), std::string::npos) << error.what();
-  }
+  expectInvalidArgumentNaming([&] { diff_drive_nav::MapPublisherNode node(nh, private_nh); },
+                              missing);
   ros::master::V_TopicInfo topics;
   ASSERT_TRUE(ros::master::getTopics(topics));
   for (const auto& topic : topics)
@@ -222,10 +213,8 @@ TEST_F(PlannerNodeTest, AGoalOnMoveBaseSimplePublishesThePlanFromTheRobotPose)
   Latest<nav_msgs::Path> plan("/plan");
   ros::Publisher goal_publisher =
       nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1);
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kWaitSeconds);
-  while (goal_publisher.getNumSubscribers() == 0 && ros::WallTime::now() < deadline)
-    ros::WallDuration(kPollSeconds).sleep();
-  ASSERT_GT(goal_publisher.getNumSubscribers(), 0u);
+  ASSERT_TRUE(diff_drive_nav::waitUntil([&] { return goal_publisher.getNumSubscribers() > 0; },
+                                        kWaitSeconds));
   const int seen = plan.count_;  // /plan is latched: an earlier plan may be there already
   goal_publisher.publish(goal_);
   ASSERT_TRUE(plan.waitForMoreThan(seen));

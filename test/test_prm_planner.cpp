@@ -2,6 +2,8 @@
 // reasons, roadmap growth and reuse, reproducibility.
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <cmath>
 
 #include "diff_drive_nav/core/footprint.h"
@@ -362,17 +364,7 @@ TEST(PrmParams, RejectsBadValues)
 {
   EXPECT_NO_THROW(PrmParams().validate());
   const auto message = [](const PrmParams& params)
-  {
-    try
-    {
-      params.validate();
-    }
-    catch (const std::invalid_argument& error)
-    {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
+  { return invalidArgumentMessage([&params] { params.validate(); }); };
   PrmParams params;
   params.num_samples = 0;
   EXPECT_NE(message(params).find("num_samples"), std::string::npos);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,21 +30,6 @@ std::string writeTemporaryFile(const std::string& text)
   std::ofstream(path) << text;
   close(fd);
   return path;
-}
-
-/// The message of the std::invalid_argument that body throws ("" when it throws none).
-template <typename Body>
-std::string invalidArgumentMessage(Body body)
-{
-  try
-  {
-    body();
-  }
-  catch (const std::invalid_argument& error)
-  {
-    return error.what();
-  }
-  return "";
 }
 
 TEST(RobotYaml, PackageFileEqualsTheStructDefaults)

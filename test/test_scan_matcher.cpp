@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "expect_rejected.h"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -17,7 +19,7 @@ namespace
 {
 using test_world::kResolution;
 
-/// What the matcher must reach from a seed inside its window (issue: localisation RMS < 2 cm,
+/// What the matcher must reach from a seed inside its window (required: localisation RMS < 2 cm,
 /// heading < 1 deg): 1 cm and 0.3 deg on a clean synthetic scan.
 constexpr double kPositionTolerance = 0.01;
 constexpr double kHeadingTolerance = 0.3 * M_PI / 180.0;
@@ -216,15 +218,7 @@ TEST(ScanMatcherParams, RejectsBadValuesNamingThem)
   {
     ScanMatcherParams params;
     change(params);
-    try
-    {
-      params.validate();
-      ADD_FAILURE() << name << " accepted";
-    }
-    catch (const std::invalid_argument& error)
-    {
-      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
-    }
+    expectRejected(params, name);
   };
   rejects([](ScanMatcherParams& p) { p.max_residual = 0.0; }, "max_residual");
   rejects([](ScanMatcherParams& p) { p.max_iterations = 0; }, "max_iterations");

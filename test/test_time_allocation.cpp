@@ -17,7 +17,7 @@ namespace
 {
 /// Round-off of the fit and of the final uniform scaling.
 constexpr double kRoundOff = 1e-9;
-/// Sampling step the issue prescribes for the speed check [s].
+/// Prescribed sampling step for the speed check [s].
 constexpr double kCheckStep = 1e-3;
 /// |v| near its peak is quadratic in time, so 1 ms samples fall short of it by ~|v''| dt^2.
 constexpr double kSampledPeakShortfall = 1e-5;
@@ -62,15 +62,7 @@ TEST(TrajectoryLimits, RejectsNonPositiveOrNonFiniteLimits)
 
 void expectWaypointsRejected(const std::vector<Eigen::Vector2d>& waypoints, const std::string& why)
 {
-  try
-  {
-    fitTimedTrajectory(waypoints, 0.0, TrajectoryLimits());
-    FAIL() << "expected the waypoints to be rejected for " << why;
-  }
-  catch (const std::invalid_argument& error)
-  {
-    EXPECT_NE(std::string(error.what()).find(why), std::string::npos) << error.what();
-  }
+  expectInvalidArgumentNaming([&] { fitTimedTrajectory(waypoints, 0.0, TrajectoryLimits()); }, why);
 }
 
 TEST(TimeAllocation, RejectsUnusableWaypointsNamingTheProblem)

@@ -18,6 +18,7 @@
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
 #include "diff_drive_nav/ros/trajectory_generator_node.h"
+#include "wait_for.h"
 
 namespace diff_drive_nav
 {
@@ -52,15 +53,7 @@ struct Generator : testing::Test
 
   static bool waitFor(const std::function<bool()>& condition, double timeout = kReplyTimeout)
   {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      if (condition())
-        return true;
-      ros::WallDuration(0.01).sleep();
-    }
-    return condition();
+    return spinUntil(condition, timeout);
   }
 
   /// Publishes a plan and waits for the trajectory and path it produces.
@@ -274,7 +267,7 @@ std::string nodeUri(const std::string& node)
 // Last in this file: it replaces the launch file's generator by one it starts itself.
 TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
 {
-  // issue 19 D3: a restarted generator took the latched /plan again and the robot drove off.
+  // A restarted generator took the latched /plan again and the robot drove off.
   const nav_msgs::Path old_plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0);
   ASSERT_TRUE(send(old_plan));  // stays latched on plan_publisher
   const Trajectory executed = trajectories.back();

@@ -28,22 +28,33 @@ inline bool spinUntil(const std::function<bool()>& condition, double timeout)
   return false;
 }
 
+/// For tests whose callbacks run on an AsyncSpinner and whose condition takes the locks it
+/// needs itself (or reads what the callbacks write under no lock): polls condition() until it
+/// holds or timeout [s of wall time] passes. \return whether it held in time
+inline bool waitUntil(const std::function<bool()>& condition, double timeout)
+{
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && ros::WallTime::now() < deadline)
+  {
+    if (condition())
+      return true;
+    ros::WallDuration(kWaitPollPeriod).sleep();
+  }
+  return false;
+}
+
 /// For tests whose callbacks run on an AsyncSpinner: polls condition() with mutex held (the
 /// one the callbacks take) until it holds or timeout [s of wall time] passes.
 /// \return whether it held in time
 inline bool pollUntil(std::mutex& mutex, const std::function<bool()>& condition, double timeout)
 {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (ros::ok() && ros::WallTime::now() < deadline)
-  {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (condition())
-        return true;
-    }
-    ros::WallDuration(kWaitPollPeriod).sleep();
-  }
-  return false;
+  return waitUntil(
+      [&]
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        return condition();
+      },
+      timeout);
 }
 
 }  // namespace diff_drive_nav
