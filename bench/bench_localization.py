@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Localisation benchmark (issue 16): the localizer against the simulator's ground truth.
+"""Localisation benchmark: the localizer against the simulator's ground truth.
 
     bench/bench_localization.py [--csv OUT_DIR] [--quick]
 
@@ -19,7 +19,6 @@ default-noise scenarios only. Needs the workspace's setup.bash sourced (scripts/
 import argparse
 import csv
 import json
-import math
 import os
 import subprocess
 import sys
@@ -90,44 +89,17 @@ def percentile(values, fraction):
     return ordered[min(len(ordered) - 1, int(round(fraction * (len(ordered) - 1))))]
 
 
-def compare_maps(built, truth):
-    """(known cells, share of the true free cells known, agreement on the known cells)."""
-    bi, ti = built.info, truth.info
-    known = agree = 0
-    known_truth_cells = set()
-    for row in range(bi.height):
-        y = bi.origin.position.y + (row + 0.5) * bi.resolution
-        truth_row = int(math.floor((y - ti.origin.position.y) / ti.resolution))
-        if not 0 <= truth_row < ti.height:
-            continue
-        for col in range(bi.width):
-            value = built.data[row * bi.width + col]
-            if value < 0:
-                continue
-            x = bi.origin.position.x + (col + 0.5) * bi.resolution
-            truth_col = int(math.floor((x - ti.origin.position.x) / ti.resolution))
-            if not 0 <= truth_col < ti.width:
-                continue
-            index = truth_row * ti.width + truth_col
-            known += 1
-            agree += (value >= OCCUPIED) == (truth.data[index] >= OCCUPIED)
-            known_truth_cells.add(index)
-    free = [i for i, v in enumerate(truth.data) if v == 0]
-    seen = sum(1 for i in free if i in known_truth_cells) / len(free) if free else 0.0
-    return known, seen, (agree / known if known else 0.0)
-
-
 def mission(spec, out_dir):
     """In the child process: the tour, the watch, the map comparison; one CSV row."""
     import rospy
     from nav_msgs.msg import OccupancyGrid
 
-    from diff_drive_nav.localization_watch import LocalizationWatch
+    from diff_drive_nav.localization_watch import LocalizationWatch, compare_maps
     from diff_drive_nav.mission import Mission
 
     rospy.init_node("bench_localization")
     # The controller stops on its own pose: the truth is within its tolerance plus the
-    # localisation error, which is what is measured here (5 cm: the issue's worst bound).
+    # localisation error, which is what is measured here (5 cm: the required worst bound).
     runner = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
                      xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + 0.05,
                      yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + 0.02)
@@ -151,7 +123,7 @@ def mission(spec, out_dir):
             except rospy.ROSException:
                 print(f"{name}: no {topic}", flush=True)
         if len(maps) == 2:
-            known, seen, agreement = compare_maps(maps["/map"], maps["/sim_world"])
+            known, seen, agreement = compare_maps(maps["/map"], maps["/sim_world"], OCCUPIED)
     times = watch.match_times
     loc, odom = watch.localizer, watch.odometry
     row = [name, spec["mode"], spec["encoder_noise"], spec["wheel_radius_error"],

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Rostest of sim.launch localization:=localize (issue 16), through the real topics.
+"""Rostest of sim.launch localization:=localize, through the real topics.
 
 The localizer starts with an initial pose error (the .test file gives it 0.3 m and 15 deg off
-the truth), must find the true pose, keep it along the goals within the issue's bounds (worst
+the truth), must find the true pose, keep it along the goals within the required bounds (worst
 5 cm, heading 1 deg), and the goals must be reached. Then unplanned boxes walled around the
 robot hide the map from the laser: the localizer must report "lost", map -> odom must go stale,
 the controller must stop on the stale pose ("no_pose"); with the boxes gone it must find the
@@ -17,10 +17,11 @@ from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
 from diff_drive_nav.localization_watch import LocalizationWatch
-from diff_drive_nav.mission import Mission
+from diff_drive_nav.rostest_fixture import (assert_localised_within, box_marker, drive_to_goals,
+                                            localisation_mission, wait_until)
 from diff_drive_nav.msg import ControllerState
 
-# Issue 16: localisation error worst < 5 cm, heading < 1 deg.
+# Required: localisation error worst < 5 cm, heading < 1 deg.
 WORST_POSITION = 0.05
 WORST_HEADING = math.radians(1.0)
 # Timeouts [s of ROS time].
@@ -31,33 +32,18 @@ RING = 0.5
 
 
 def ring_markers(x, y, action):
-    markers = MarkerArray()
-    for i, (dx, dy, length, width) in enumerate(
-            [(RING, 0.0, 0.1, 2 * RING + 0.1), (-RING, 0.0, 0.1, 2 * RING + 0.1),
-             (0.0, RING, 2 * RING + 0.1, 0.1), (0.0, -RING, 2 * RING + 0.1, 0.1)]):
-        m = Marker()
-        m.header.frame_id = "map"
-        m.ns = f"hide_{i}"
-        m.type = Marker.CUBE
-        m.action = action
-        m.pose.position.x = x + dx
-        m.pose.position.y = y + dy
-        m.pose.orientation.w = 1.0
-        m.scale.x, m.scale.y, m.scale.z = length, width, 0.5
-        markers.markers.append(m)
-    return markers
+    sides = [(RING, 0.0, 0.1, 2 * RING + 0.1), (-RING, 0.0, 0.1, 2 * RING + 0.1),
+             (0.0, RING, 2 * RING + 0.1, 0.1), (0.0, -RING, 2 * RING + 0.1, 0.1)]
+    return MarkerArray(markers=[box_marker(f"hide_{i}", x + dx, y + dy, length, width, 0.5,
+                                           action=action)
+                                for i, (dx, dy, length, width) in enumerate(sides)])
 
 
 class LocalizeMode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("localization_localize_test")
-        # The controller stops when ITS pose is within its tolerance; the true pose is then
-        # within that plus the localisation error (issue 16 bounds it by 5 cm, 1 deg).
-        cls.mission = Mission(
-            max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-            xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + WORST_POSITION,
-            yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + WORST_HEADING)
+        cls.mission = localisation_mission(WORST_POSITION, WORST_HEADING)
         cls.watch = LocalizationWatch()
         cls.controller_phase = None
         rospy.Subscriber("/controller/state", ControllerState,
@@ -73,18 +59,9 @@ class LocalizeMode(unittest.TestCase):
                         f"not localised within {LOCALISED_TIMEOUT} s: state "
                         f"{self.watch.state_name()}")
         self.watch.start()
-        for goal in rospy.get_param("~goals"):
-            result = self.mission.go_to(*goal)
-            rospy.loginfo(result.summary())
-            self.assertTrue(result.reached, result.summary())
-            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
-        rospy.loginfo(self.watch.localizer.summary("localizer"))
+        drive_to_goals(self, self.mission, rospy.get_param("~goals"))
         rospy.loginfo(self.watch.odometry.summary("odometry"))
-        self.assertGreater(self.watch.localizer.count(), 50)
-        self.assertLess(self.watch.localizer.worst(), WORST_POSITION,
-                        self.watch.localizer.summary("localizer"))
-        self.assertLess(self.watch.localizer.worst_heading(), WORST_HEADING,
-                        self.watch.localizer.summary("localizer"))
+        assert_localised_within(self, self.watch.localizer, WORST_POSITION, WORST_HEADING)
         self.assertNotIn("lost", self.watch.states_seen)
 
     @classmethod
@@ -107,15 +84,11 @@ class LocalizeMode(unittest.TestCase):
         # No fresh map -> odom: it ages past the controller's pose_timeout, and a goal now
         # finds the controller without a pose.
         pose_timeout = rospy.get_param("/controller/pose_timeout", 0.5)
-        deadline = rospy.get_rostime() + rospy.Duration(LOST_TIMEOUT)
-        while self.map_to_odom_age() <= pose_timeout + 0.2 and rospy.get_rostime() < deadline:
-            rospy.sleep(0.1)
+        wait_until(lambda: self.map_to_odom_age() > pose_timeout + 0.2, LOST_TIMEOUT, period=0.1)
         self.assertGreater(self.map_to_odom_age(), pose_timeout)
         goal = rospy.get_param("~goal_after_lost")
         self.mission.send_goal(*goal)
-        deadline = rospy.get_rostime() + rospy.Duration(LOST_TIMEOUT)
-        while self.controller_phase != "no_pose" and rospy.get_rostime() < deadline:
-            rospy.sleep(0.05)
+        wait_until(lambda: self.controller_phase == "no_pose", LOST_TIMEOUT)
         self.assertEqual(self.controller_phase, "no_pose")
         self.assertTrue(self.mission.stays_still(2.0), "the robot moved while lost")
         # The boxes go: the search around the dead-reckoned pose finds it again.

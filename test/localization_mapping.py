@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Rostest of sim.launch localization:=mapping (issue 16), through the real topics.
+"""Rostest of sim.launch localization:=mapping, through the real topics.
 
 The localizer builds /map from nothing while the robot drives to goals on that growing map; its
-pose must stay within the issue's bounds of the truth, and the map must agree with the true
+pose must stay within the required bounds of the truth, and the map must agree with the true
 world (on /sim_world, the simulator's) on >= 97 % of the cells it knows. The map is then saved
 through ~save_map and through the save_map CLI, and map_publisher must load each file back
 cell for cell. Every wait is bounded.
@@ -12,7 +12,6 @@ import os
 import shutil
 import subprocess
 import tempfile
-import threading
 import unittest
 
 import rospy
@@ -20,11 +19,12 @@ import rostest
 from roslib.packages import find_node
 from nav_msgs.msg import OccupancyGrid
 
-from diff_drive_nav.localization_watch import LocalizationWatch
-from diff_drive_nav.mission import Mission
+from diff_drive_nav.localization_watch import LocalizationWatch, compare_maps
+from diff_drive_nav.rostest_fixture import (TopicRecorder, assert_localised_within,
+                                            drive_to_goals, localisation_mission, wait_until)
 from diff_drive_nav.srv import SaveMap
 
-# Issue 16: localisation error worst < 5 cm, heading < 1 deg; built map agreement >= 97 %.
+# Required: localisation error worst < 5 cm, heading < 1 deg; built map agreement >= 97 %.
 WORST_POSITION = 0.05
 WORST_HEADING = math.radians(1.0)
 MIN_AGREEMENT = 0.97
@@ -39,67 +39,14 @@ def executable(name):
     return found[0]
 
 
-def wait_until(condition, timeout):
-    deadline = rospy.get_rostime() + rospy.Duration(timeout)
-    while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
-        if condition():
-            return True
-        rospy.sleep(0.05)
-    return condition()
-
-
-class MapInbox:
-    """The latest message on a map topic."""
-
-    def __init__(self, topic):
-        self.lock = threading.Lock()
-        self.msg = None
-        self.count = 0
-        self.subscriber = rospy.Subscriber(topic, OccupancyGrid, self._on_map)
-
-    def _on_map(self, msg):
-        with self.lock:
-            self.msg = msg
-            self.count += 1
-
-    def latest(self):
-        with self.lock:
-            return self.msg, self.count
-
-
-def agreement(built, truth):
-    """Share of built's known cells that agree with truth (occupied or not), and their count."""
-    bi, ti = built.info, truth.info
-    known = agree = 0
-    for row in range(bi.height):
-        y = bi.origin.position.y + (row + 0.5) * bi.resolution
-        truth_row = int(math.floor((y - ti.origin.position.y) / ti.resolution))
-        if not 0 <= truth_row < ti.height:
-            continue
-        for col in range(bi.width):
-            value = built.data[row * bi.width + col]
-            if value < 0:
-                continue
-            x = bi.origin.position.x + (col + 0.5) * bi.resolution
-            truth_col = int(math.floor((x - ti.origin.position.x) / ti.resolution))
-            if not 0 <= truth_col < ti.width:
-                continue
-            known += 1
-            agree += (value >= OCCUPIED) == (truth.data[truth_row * ti.width + truth_col] >= OCCUPIED)
-    return (agree / known if known else 0.0), known
-
-
 class MappingMode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("localization_mapping_test")
-        cls.mission = Mission(
-            max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-            xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + WORST_POSITION,
-            yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + WORST_HEADING)
+        cls.mission = localisation_mission(WORST_POSITION, WORST_HEADING)
         cls.watch = LocalizationWatch()
-        cls.built = MapInbox("/map")
-        cls.truth = MapInbox("/sim_world")
+        cls.built = TopicRecorder("/map", OccupancyGrid, keep_all=False)
+        cls.truth = TopicRecorder("/sim_world", OccupancyGrid, keep_all=False)
         cls.folder = tempfile.mkdtemp(prefix="localization_mapping_")
         assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
 
@@ -111,21 +58,12 @@ class MappingMode(unittest.TestCase):
         self.assertTrue(self.watch.wait_for_state("tracking", TIMEOUT),
                         f"not tracking: state {self.watch.state_name()}")
         self.watch.start()
-        for goal in rospy.get_param("~goals"):
-            result = self.mission.go_to(*goal)
-            rospy.loginfo(result.summary())
-            self.assertTrue(result.reached, result.summary())
-            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
-        rospy.loginfo(self.watch.localizer.summary("localizer"))
-        self.assertGreater(self.watch.localizer.count(), 50)
-        self.assertLess(self.watch.localizer.worst(), WORST_POSITION,
-                        self.watch.localizer.summary("localizer"))
-        self.assertLess(self.watch.localizer.worst_heading(), WORST_HEADING,
-                        self.watch.localizer.summary("localizer"))
-        self.assertTrue(wait_until(lambda: self.truth.latest()[0] is not None, TIMEOUT),
+        drive_to_goals(self, self.mission, rospy.get_param("~goals"))
+        assert_localised_within(self, self.watch.localizer, WORST_POSITION, WORST_HEADING)
+        self.assertTrue(wait_until(lambda: self.truth.latest is not None, TIMEOUT),
                         "no true map on /sim_world")
-        built, _ = self.built.latest()
-        share, known = agreement(built, self.truth.latest()[0])
+        built = self.built.latest
+        known, _, share = compare_maps(built, self.truth.latest, OCCUPIED)
         rospy.loginfo(f"built map {built.info.width} x {built.info.height}: {known} cells known, "
                       f"{100 * share:.2f} % agree with the true map")
         self.assertGreater(known, 2000)
@@ -133,18 +71,18 @@ class MappingMode(unittest.TestCase):
 
     def reload(self, yaml, topic):
         """map_publisher on the saved file, publishing on topic; its first message."""
-        inbox = MapInbox(topic)
+        inbox = TopicRecorder(topic, OccupancyGrid, keep_all=False)
         process = subprocess.Popen(
             [executable("map_publisher"), f"_map_file:={yaml}",
              f"map:={topic}", f"map_metadata:={topic}_metadata", f"static_map:={topic}_static",
              f"__name:=reload_{topic.strip('/')}"])
         try:
-            self.assertTrue(wait_until(lambda: inbox.latest()[0] is not None, TIMEOUT),
+            self.assertTrue(wait_until(lambda: inbox.latest is not None, TIMEOUT),
                             f"map_publisher published nothing of {yaml}")
         finally:
             process.terminate()
             process.wait(10)
-        return inbox.latest()[0]
+        return inbox.latest
 
     def same_map(self, expected, actual):
         """Equal size, resolution, origin and cells."""
@@ -157,10 +95,10 @@ class MappingMode(unittest.TestCase):
 
     def assert_published_map_is(self, reloaded, what):
         """/map (its latest message, waited for) is the reloaded file, cell for cell."""
-        self.assertTrue(wait_until(lambda: self.built.latest()[0] is not None and self.same_map(
-            self.built.latest()[0], reloaded), TIMEOUT),
+        self.assertTrue(wait_until(lambda: self.built.latest is not None and self.same_map(
+            self.built.latest, reloaded), TIMEOUT),
             f"{what}: the file loads back as {reloaded.info.width} x {reloaded.info.height}, "
-            f"/map is {self.built.latest()[0].info.width} x {self.built.latest()[0].info.height}"
+            f"/map is {self.built.latest.info.width} x {self.built.latest.info.height}"
             " or differs in its cells")
 
     def test_2_saved_map_loads_back_unchanged(self):

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Rostest of the localizer's input checks (issue 16), the node alone on real topics.
+"""Rostest of the localizer's input checks, the node alone on real topics.
 
 An empty map and a map without walls are refused with a warning naming the fault; a scan in a
 frame with no transform to base_link and a scan without odometry (no odom -> base_link) are
@@ -21,6 +21,7 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
+from diff_drive_nav import rostest_fixture
 from diff_drive_nav.msg import LocalizationState
 
 TIMEOUT = 10.0  # [s]
@@ -33,12 +34,7 @@ BEAMS = 360
 
 
 def wait_until(condition, timeout=TIMEOUT):
-    deadline = rospy.get_rostime() + rospy.Duration(timeout)
-    while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
-        if condition():
-            return True
-        rospy.sleep(0.02)
-    return condition()
+    return rostest_fixture.wait_until(condition, timeout, period=0.02)
 
 
 def room(walls=True):

@@ -9,105 +9,67 @@ the goal ends ABORTED naming the reason, after exactly two plans. Then the cage 
 next scans see through the marked cells, /obstacle_map is /map again without any clear request,
 and the same goal is reached. Every wait is bounded; simulated time.
 """
-import threading
 import unittest
 
 import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
-from nav_msgs.msg import OccupancyGrid, Path
+from move_base_msgs.msg import MoveBaseAction
 from visualization_msgs.msg import Marker, MarkerArray
 
-from diff_drive_nav.mission import Mission
+from diff_drive_nav.rostest_fixture import ObstacleScenario, box_marker, move_base_goal, wait_until
 
 RESULT_TIMEOUT = 150.0  # [s] wall
 GOAL = (3.3, 1.0)
 
 
-class MoveBaseForget(unittest.TestCase):
+class MoveBaseForget(ObstacleScenario, unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("move_base_forget_test")
-        cls.mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5))
-        assert cls.mission.wait_until_ready(), "no ground truth, planner map or move_base server"
-        cls.lock = threading.Lock()
-        cls.plans = []
-        cls.obstacle_maps = []
-        cls.map = rospy.wait_for_message("/map", OccupancyGrid, 30.0)
-        rospy.Subscriber("/plan", Path, cls.on_plan)
-        rospy.Subscriber("/obstacle_map", OccupancyGrid, cls.on_obstacle_map)
-        cls.obstacles = rospy.Publisher("/simulator/obstacle_updates", MarkerArray, queue_size=1,
-                                        latch=True)
+        cls.set_up_scenario("move_base_forget_test")
         cls.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         assert cls.client.wait_for_server(rospy.Duration(30.0))
-
-    @classmethod
-    def on_plan(cls, msg):
-        with cls.lock:
-            cls.plans.append(msg)
-
-    @classmethod
-    def on_obstacle_map(cls, msg):
-        with cls.lock:
-            cls.obstacle_maps.append(msg)
-
-    def wait_until(self, condition, timeout):
-        deadline = rospy.get_time() + timeout
-        while not rospy.is_shutdown() and rospy.get_time() < deadline:
-            with self.lock:
-                if condition():
-                    return True
-            rospy.sleep(0.05)
-        return False
 
     def marked(self, grid):
         return sum(1 for a, b in zip(grid.data, self.map.data) if a != b)
 
     def go(self):
-        goal = MoveBaseGoal()
-        goal.target_pose.header.frame_id = "map"
-        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = GOAL
-        goal.target_pose.pose.orientation.w = 1.0
-        self.client.send_goal(goal)
+        self.client.send_goal(move_base_goal(*GOAL))
         self.assertTrue(self.client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)), "no result")
         return self.client.get_state(), self.client.get_goal_status_text()
 
     def cage(self):
         """Four boxes around the start (1, 1): 1.1 m x 1.1 m inside, 0.2 m thick."""
-        boxes = []
-        for name, x, y, sx, sy in (("east", 1.65, 1.0, 0.2, 1.5), ("west", 0.35, 1.0, 0.2, 1.5),
-                                   ("north", 1.0, 1.65, 1.5, 0.2), ("south", 1.0, 0.35, 1.5, 0.2)):
-            box = Marker(ns=name, type=Marker.CUBE, action=Marker.ADD)
-            box.header.frame_id = "map"
-            box.pose.position.x, box.pose.position.y = x, y
-            box.pose.orientation.w = 1.0
-            box.scale.x, box.scale.y, box.scale.z = sx, sy, 0.4
-            boxes.append(box)
+        boxes = [box_marker(name, x, y, sx, sy, 0.4)
+                 for name, x, y, sx, sy in (("east", 1.65, 1.0, 0.2, 1.5),
+                                            ("west", 0.35, 1.0, 0.2, 1.5),
+                                            ("north", 1.0, 1.65, 1.5, 0.2),
+                                            ("south", 1.0, 0.35, 1.5, 0.2))]
         self.obstacles.publish(MarkerArray(markers=boxes))
 
     def test_1_no_way_past_the_obstacle_aborts_after_one_recovery(self):
         self.cage()
-        with self.lock:
-            self.plans.clear()
+        self.plans.clear()
         state, text = self.go()
         self.assertEqual(state, GoalStatus.ABORTED, text)
         self.assertIn("detour around an obstacle: no plan", text)
         self.assertIn("no path", text)
         with self.lock:
-            self.assertEqual(len([p for p in self.plans if p.poses]), 2, "not one recovery")
-            self.assertGreater(self.marked(self.obstacle_maps[-1]), 40, "the cage is not marked")
+            self.assertEqual(len([p for p in self.plans.messages if p.poses]), 2,
+                             "not one recovery")
+            self.assertGreater(self.marked(self.obstacle_maps.latest), 40,
+                               "the cage is not marked")
         self.assertTrue(self.mission.stays_still(1.0), "the robot moved after the abort")
         self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
 
     def test_2_the_cage_removed_is_forgotten_and_the_goal_reached(self):
-        with self.lock:
-            self.obstacle_maps.clear()
+        self.obstacle_maps.clear()
         self.obstacles.publish(MarkerArray(markers=[Marker(action=Marker.DELETEALL)]))
         # No clear request: the scans that now see through the marked cells clear them.
-        self.assertTrue(self.wait_until(lambda: self.obstacle_maps
-                                        and self.marked(self.obstacle_maps[-1]) == 0, 30.0),
+        self.assertTrue(wait_until(lambda: self.obstacle_maps.messages
+                                   and self.marked(self.obstacle_maps.messages[-1]) == 0, 30.0,
+                                   self.lock),
                         "the marks stay on /obstacle_map")
         state, text = self.go()
         self.assertEqual(state, GoalStatus.SUCCEEDED, text)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest (issue 19 D1, D4, D5, D6): /map messages that are hostile or broken must be refused
+"""rostest: /map messages that are hostile or broken must be refused
 by every node that reads /map, each with a logged reason, and each node must keep running on the
 last valid map: the planner still plans on it, the simulator's walls still stop the robot.
 Every wait is bounded.
@@ -17,6 +17,8 @@ from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetPlan
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Bool
+
+from diff_drive_nav.rostest_fixture import wait_until
 
 WAIT = 30.0          # bound of every wait [s of wall time]
 WALL_X = 3.0         # the good map's wall: every cell with x >= WALL_X is occupied [m]
@@ -38,7 +40,7 @@ def good_map():
 
 
 def bad_maps():
-    """(name, message, words the refusal must contain) of each fault from the issue."""
+    """(name, message, words the refusal must contain) of each fault listed here."""
     maps = []
     huge = good_map()
     huge.info.width = huge.info.height = 2147483647  # D1: 4.6e18 cells claimed, no data
@@ -88,13 +90,7 @@ class BadMaps(unittest.TestCase):
             cls.collision = cls.collision or msg.data
 
     def wait_for(self, condition, timeout=WAIT):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if condition():
-                    return True
-            time.sleep(0.02)
-        return False
+        return wait_until(condition, timeout, self.lock, period=0.02, wall_clock=True)
 
     def plan_to(self, x, y):
         start, goal = PoseStamped(), PoseStamped()

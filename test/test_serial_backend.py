@@ -17,6 +17,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, String, UInt32
 
 from diff_drive_nav.msg import WheelCmd
+from diff_drive_nav.rostest_fixture import wait_until
 
 WHEEL_RADIUS = 0.05     # config/robot.yaml
 ENCODER_TIMEOUT = 0.25  # config/motor_driver.yaml
@@ -97,14 +98,7 @@ class SerialBackend(unittest.TestCase):
 
     @classmethod
     def wait_for(cls, condition, timeout=WAIT):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with cls.lock:
-                if condition():
-                    return True
-            time.sleep(0.01)
-        with cls.lock:
-            return condition()
+        return wait_until(condition, timeout, cls.lock, period=0.01, wall_clock=True)
 
     def command_speed(self, v, omega=0.0):
         twist = Twist()
@@ -205,7 +199,7 @@ class SerialBackend(unittest.TestCase):
         return largest_voltage, largest_step
 
     def test_6_implausible_encoder_frames_are_refused(self):
-        # issue 19 D7: one checksummed ENC frame with +1e9 ticks drove both motors at +-12 V and
+        # One checksummed ENC frame with +1e9 ticks drove both motors at +-12 V and
         # made the odometry jump 76.7 km; a board clock going back with it did the same.
         self.command_speed(SPEED)
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
@@ -219,7 +213,7 @@ class SerialBackend(unittest.TestCase):
             self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=2.0), fault)
 
     def test_7_commands_held_up_in_the_link_are_dropped_by_the_board(self):
-        # issue 19 D7: after the board stopped reading for 3 s, 320 stale CMD frames reached it
+        # After the board stopped reading for 3 s, 320 stale CMD frames reached it
         # in 0.2 s. Each CMD carries its expiry in board time now: the board drops them.
         # Measured on the board's stamps of the commands it applied (not on their arrival here,
         # which a loaded machine delays and smears).

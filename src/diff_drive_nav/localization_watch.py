@@ -1,4 +1,4 @@
-"""Watches the localisation node against the simulator's ground truth (issue 16).
+"""Watches the localisation node against the simulator's ground truth.
 
 Used by the localisation rostests and bench/bench_localization.py, so that the tests' verdicts
 and the benchmark's figures come from the same measurement: every ~pose of the localizer is
@@ -63,6 +63,36 @@ class ErrorSeries:
     def summary(self, name):
         return (f"{name}: {self.count()} poses, RMS {100 * self.rms():.2f} cm, worst "
                 f"{100 * self.worst():.2f} cm, heading worst {math.degrees(self.worst_heading()):.2f} deg")
+
+
+def compare_maps(built, truth, occupied):
+    """A built map against the true one (their cells matched by position; both
+    nav_msgs/OccupancyGrid): (the built map's known cells, the share of the true free cells it
+    knows, the share of its known cells that agree with the truth, occupied (>= occupied) or
+    not)."""
+    bi, ti = built.info, truth.info
+    known = agree = 0
+    known_truth_cells = set()
+    for row in range(bi.height):
+        y = bi.origin.position.y + (row + 0.5) * bi.resolution
+        truth_row = int(math.floor((y - ti.origin.position.y) / ti.resolution))
+        if not 0 <= truth_row < ti.height:
+            continue
+        for col in range(bi.width):
+            value = built.data[row * bi.width + col]
+            if value < 0:
+                continue
+            x = bi.origin.position.x + (col + 0.5) * bi.resolution
+            truth_col = int(math.floor((x - ti.origin.position.x) / ti.resolution))
+            if not 0 <= truth_col < ti.width:
+                continue
+            index = truth_row * ti.width + truth_col
+            known += 1
+            agree += (value >= occupied) == (truth.data[index] >= occupied)
+            known_truth_cells.add(index)
+    free = [i for i, v in enumerate(truth.data) if v == 0]
+    seen = sum(1 for i in free if i in known_truth_cells) / len(free) if free else 0.0
+    return known, seen, (agree / known if known else 0.0)
 
 
 class LocalizationWatch:
