@@ -177,6 +177,25 @@ function(add_node name)
   set(NODE_TARGETS ${NODE_TARGETS} ${target} PARENT_SCOPE)
 endfunction()
 
+# Command-line tools and benchmarks (no node of the graph):
+#   add_tool(NAME [INSTALL] SOURCES files... LIBRARIES libraries...)
+# builds target ${PROJECT_NAME}_NAME with the output name NAME. INSTALL: a user's tool, installed
+# (plan_map). Without it a benchmark (bench/: measures, asserts nothing), a developer tool run
+# from the build tree and not installed, which finds the package's files through
+# PACKAGE_SOURCE_DIR.
+function(add_tool name)
+  cmake_parse_arguments(tool "INSTALL" "" "SOURCES;LIBRARIES" ${ARGN})
+  set(target ${PROJECT_NAME}_${name})
+  add_executable(${target} ${tool_SOURCES})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name} PREFIX "")
+  target_link_libraries(${target} ${tool_LIBRARIES})
+  if(tool_INSTALL)
+    install(TARGETS ${target} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  else()
+    target_compile_definitions(${target} PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endfunction()
+
 # simulator and motor_driver
 add_node(simulator src/nodes/simulator_main.cpp src/ros/simulator_node.cpp)
 add_node(motor_driver
@@ -189,12 +208,10 @@ add_node(motor_driver
 find_package(Threads REQUIRED)
 target_link_libraries(${PROJECT_NAME}_io Threads::Threads)
 target_link_libraries(${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_io)
-# bench_driver: wheel step response and odometry drift (bench/; measures, asserts nothing; not
-# installed). Run: bench_driver
-#catkin_lint: ignore_once missing_install_target
-add_executable(${PROJECT_NAME}_bench_driver bench/bench_driver.cpp)
-set_target_properties(${PROJECT_NAME}_bench_driver PROPERTIES OUTPUT_NAME bench_driver PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)
+# Benchmarks are developer tools run from the build tree (add_tool without INSTALL).
+#catkin_lint: ignore uninstalled_target
+# bench_driver: wheel step response and odometry drift. Run: bench_driver
+add_tool(bench_driver SOURCES bench/bench_driver.cpp LIBRARIES ${PROJECT_NAME}_core)
 
 # map_publisher and prm_planner
 add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
@@ -203,48 +220,29 @@ add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp
 add_dependencies(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_gencfg)
 target_link_libraries(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_planning)
 # plan_map: the planner on a map file, no roscore (rosrun diff_drive_nav plan_map).
-add_executable(${PROJECT_NAME}_plan_map src/tools/plan_map.cpp)
-set_target_properties(${PROJECT_NAME}_plan_map PROPERTIES OUTPUT_NAME plan_map PREFIX "")
-target_link_libraries(${PROJECT_NAME}_plan_map ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
-install(TARGETS ${PROJECT_NAME}_plan_map RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+add_tool(plan_map INSTALL SOURCES src/tools/plan_map.cpp
+  LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
 # bench_planner: PRM vs Anya's optimum and a grid A* on AR0500SR; with --suite every map against
-# grid A* and OMPL's stock PRM (bench/; measures, asserts nothing; not installed).
-# Run: bench_planner <the shared/benchmark folder> [--suite]; scripts/bench runs it.
-#catkin_lint: ignore_once missing_install_target
-add_executable(${PROJECT_NAME}_bench_planner bench/bench_planner.cpp bench/planner_suite.cpp)
-set_target_properties(${PROJECT_NAME}_bench_planner PROPERTIES OUTPUT_NAME bench_planner PREFIX "")
+# grid A* and OMPL's stock PRM. Run: bench_planner <the shared/benchmark folder> [--suite];
+# scripts/bench runs it.
+add_tool(bench_planner SOURCES bench/bench_planner.cpp bench/planner_suite.cpp
+  LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${OMPL_LIBRARIES})
 target_include_directories(${PROJECT_NAME}_bench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${PROJECT_NAME}_io
-  ${OMPL_LIBRARIES})
 
 # trajectory_generator
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
-# bench_trajectory: solve times and total time vs path_length / v_max (bench/; measures, asserts
-# nothing; not installed).
-add_executable(${PROJECT_NAME}_bench_trajectory bench/bench_trajectory.cpp)
-set_target_properties(${PROJECT_NAME}_bench_trajectory PROPERTIES OUTPUT_NAME bench_trajectory
-  PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_trajectory ${PROJECT_NAME}_planning ${PROJECT_NAME}_io
-  ${PROJECT_NAME}_core)
-target_compile_definitions(${PROJECT_NAME}_bench_trajectory PRIVATE
-  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_trajectory: solve times and total time vs path_length / v_max.
+add_tool(bench_trajectory SOURCES bench/bench_trajectory.cpp
+  LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${PROJECT_NAME}_core)
 
 # controller
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp
   src/ros/controller_reconfigure.cpp)
 add_dependencies(${PROJECT_NAME}_controller ${PROJECT_NAME}_gencfg)
-# bench_controller: the controller's figures (bench/; measures, asserts nothing; not installed).
-# Benchmarks are developer tools run from the build tree; none of them is installed.
-#catkin_lint: ignore uninstalled_target
-add_executable(${PROJECT_NAME}_bench_controller bench/bench_controller.cpp)
-set_target_properties(${PROJECT_NAME}_bench_controller PROPERTIES OUTPUT_NAME bench_controller
-  PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_controller ${PROJECT_NAME}_core)
-# bench_obstacles: the obstacle stop's figures (stopping distance, time lost; not installed).
-add_executable(${PROJECT_NAME}_bench_obstacles bench/bench_obstacles.cpp)
-set_target_properties(${PROJECT_NAME}_bench_obstacles PROPERTIES OUTPUT_NAME bench_obstacles
-  PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_obstacles ${PROJECT_NAME}_core)
+# bench_controller: the controller's figures.
+add_tool(bench_controller SOURCES bench/bench_controller.cpp LIBRARIES ${PROJECT_NAME}_core)
+# bench_obstacles: the obstacle stop's figures (stopping distance, time lost).
+add_tool(bench_obstacles SOURCES bench/bench_obstacles.cpp LIBRARIES ${PROJECT_NAME}_core)
 
 # teleop_keyboard and cmd_mux
 add_node(teleop_keyboard src/nodes/teleop_keyboard_main.cpp src/ros/teleop_keyboard_node.cpp)
@@ -258,13 +256,8 @@ add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
 target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
 add_node(save_map src/tools/save_map.cpp)
 target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
-# bench_scan_matcher: the matcher's time and accuracy per scan (bench/; not installed).
-add_executable(${PROJECT_NAME}_bench_scan_matcher bench/bench_scan_matcher.cpp)
-set_target_properties(${PROJECT_NAME}_bench_scan_matcher PROPERTIES OUTPUT_NAME bench_scan_matcher
-  PREFIX "")
-target_link_libraries(${PROJECT_NAME}_bench_scan_matcher ${PROJECT_NAME}_io)
-target_compile_definitions(${PROJECT_NAME}_bench_scan_matcher PRIVATE
-  PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_scan_matcher: the matcher's time and accuracy per scan.
+add_tool(bench_scan_matcher SOURCES bench/bench_scan_matcher.cpp LIBRARIES ${PROJECT_NAME}_io)
 
 # ---------------------------------------------------------------------------------------------
 # The scripts under scripts/ (install-deps, build, test, demo, bench, replay) are developer tools run
@@ -306,187 +299,187 @@ if(CATKIN_ENABLE_TESTING)
     set(benchmark_dir "${package_real_dir}/../shared/benchmark")
   endif()
 
-  # Unit tests of the ROS-free libraries: no roscore.
-  # A ROS-free unit test executable: the test sources plus the shared gtest main.
-  catkin_add_gtest(test_core
-    test/gtest_main.cpp
-    test/test_angles.cpp
-    test/test_kinematics.cpp
-    test/test_message_age.cpp
-    test/test_occupancy_grid.cpp
-    test/test_robot_params.cpp
-  )
-  target_link_libraries(test_core ${PROJECT_NAME}_core)
+  # add_unit_test(NAME SOURCES files... LIBRARIES libraries...): a gtest executable without
+  # roscore: the test sources plus the shared gtest main, with yaml-cpp and PACKAGE_SOURCE_DIR
+  # for the tests that read the package's files (config/, maps/, urdf/).
+  function(add_unit_test name)
+    cmake_parse_arguments(test "" "" "SOURCES;LIBRARIES" ${ARGN})
+    catkin_add_gtest(${name} test/gtest_main.cpp ${test_SOURCES})
+    if(TARGET ${name})
+      target_include_directories(${name} SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+      target_link_libraries(${name} ${test_LIBRARIES} ${YAML_CPP_LIBRARIES})
+      target_compile_definitions(${name} PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+  endfunction()
+  # add_node_test(NAME LAUNCH SOURCES files... [LIBRARIES libraries...] [DEPENDS targets...]): a
+  # gtest run by rostest on LAUNCH (its own roscore), linked to roscpp and the libraries, built
+  # after the nodes it starts.
+  function(add_node_test name launch)
+    cmake_parse_arguments(test "" "" "SOURCES;LIBRARIES;DEPENDS" ${ARGN})
+    add_rostest_gtest(${name} ${launch} ${test_SOURCES})
+    if(TARGET ${name})
+      target_link_libraries(${name} ${test_LIBRARIES} ${catkin_LIBRARIES})
+      if(test_DEPENDS)
+        add_dependencies(${name} ${test_DEPENDS})
+      endif()
+    endif()
+  endfunction()
 
-  catkin_add_gtest(test_io
-    test/gtest_main.cpp
-    test/test_robot_description.cpp
-    test/test_serial_backend_receive.cpp
-  )
-  target_link_libraries(test_io ${PROJECT_NAME}_io)
-  target_compile_definitions(test_io PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Unit tests of the ROS-free libraries: no roscore.
+  add_unit_test(test_core
+    SOURCES
+      test/test_angles.cpp
+      test/test_kinematics.cpp
+      test/test_message_age.cpp
+      test/test_occupancy_grid.cpp
+      test/test_robot_params.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
+
+  add_unit_test(test_io
+    SOURCES
+      test/test_robot_description.cpp
+      test/test_serial_backend_receive.cpp
+    LIBRARIES ${PROJECT_NAME}_io)
 
   # Integration tests through the real topics, each with its own roscore.
-  add_rostest_gtest(test_description_tf test/description.test test/test_description_tf.cpp)
-  target_link_libraries(test_description_tf ${catkin_LIBRARIES})
+  add_node_test(test_description_tf test/description.test SOURCES test/test_description_tf.cpp)
 
   # Tests of the simulator and motor driver
-  catkin_add_gtest(test_driver
-    test/gtest_main.cpp
-    test/test_dc_motor.cpp
-    test/test_diff_drive_simulation.cpp
-    test/test_motion_limits.cpp
-    test/test_pi_controller.cpp
-    test/test_serial_protocol.cpp
-    test/test_step_pacer.cpp
-    test/test_wheel_odometry.cpp
-    test/test_wheel_speed_controller.cpp
-  )
-  target_link_libraries(test_driver ${PROJECT_NAME}_core)
+  add_unit_test(test_driver
+    SOURCES
+      test/test_dc_motor.cpp
+      test/test_diff_drive_simulation.cpp
+      test/test_motion_limits.cpp
+      test/test_pi_controller.cpp
+      test/test_serial_protocol.cpp
+      test/test_step_pacer.cpp
+      test/test_wheel_odometry.cpp
+      test/test_wheel_speed_controller.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
 
-  add_rostest_gtest(test_simulator_driver test/simulator_driver.test test/test_simulator_driver.cpp)
-  target_link_libraries(test_simulator_driver ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_simulator_driver ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
+  add_node_test(test_simulator_driver test/simulator_driver.test
+    SOURCES test/test_simulator_driver.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
   # Tests of obstacle sensing and the stop for unplanned obstacles
-  catkin_add_gtest(test_obstacles
-    test/gtest_main.cpp
-    test/test_laser_scanner.cpp
-    test/test_obstacle_guard.cpp
-  )
-  target_include_directories(test_obstacles SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_obstacles ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_obstacles PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catkin_add_gtest(test_obstacles_ros
-    test/gtest_main.cpp
-    test/test_obstacle_markers.cpp
-  )
-  target_link_libraries(test_obstacles_ros ${PROJECT_NAME}_ros)
-  catkin_add_gtest(test_laser_mount
-    test/gtest_main.cpp
-    test/test_laser_mount.cpp
-  )
-  target_include_directories(test_laser_mount SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_laser_mount ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_laser_mount PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_rostest_gtest(test_obstacle_stop test/obstacle_stop.test test/test_obstacle_stop.cpp)
-  target_link_libraries(test_obstacle_stop ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_obstacle_stop ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
-    ${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_map_publisher)
+  add_unit_test(test_obstacles
+    SOURCES
+      test/test_laser_scanner.cpp
+      test/test_obstacle_guard.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
+  add_unit_test(test_obstacles_ros
+    SOURCES
+      test/test_obstacle_markers.cpp
+    LIBRARIES ${PROJECT_NAME}_ros)
+  add_unit_test(test_laser_mount
+    SOURCES
+      test/test_laser_mount.cpp
+    LIBRARIES ${PROJECT_NAME}_io)
+  add_node_test(test_obstacle_stop test/obstacle_stop.test
+    SOURCES test/test_obstacle_stop.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver
+      ${PROJECT_NAME}_map_publisher)
   add_rostest(test/obstacle_detour.test DEPENDENCIES test_obstacle_stop ${NODE_TARGETS})
 
-  add_rostest_gtest(test_simulator_ideal test/simulator_ideal.test test/test_simulator_ideal.cpp)
-  target_link_libraries(test_simulator_ideal ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_simulator_ideal ${PROJECT_NAME}_simulator)
+  add_node_test(test_simulator_ideal test/simulator_ideal.test
+    SOURCES test/test_simulator_ideal.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_simulator)
 
   # The serial backend against a fake board over a socat pty pair (socat, python3-serial).
   add_rostest(test/serial_backend.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
 
   # Tests of the maps and the PRM planner
-  catkin_add_gtest(test_maps
-    test/gtest_main.cpp
-    test/test_map_loader.cpp
-  )
-  target_link_libraries(test_maps ${PROJECT_NAME}_io)
-  target_compile_definitions(test_maps PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BENCHMARK_DIR="${benchmark_dir}")
-  catkin_add_gtest(test_planning
-    test/gtest_main.cpp
-    test/test_inflation.cpp
-    test/test_path_shortcut.cpp
-    test/test_planner_config.cpp
-    test/test_prm_planner.cpp
-    test/test_supercover_line.cpp
-  )
-  target_link_libraries(test_planning ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_planning PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp
-    src/ros/map_publisher_node.cpp)
-  target_link_libraries(test_planner_node ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
+  add_unit_test(test_maps
+    SOURCES
+      test/test_map_loader.cpp
+    LIBRARIES ${PROJECT_NAME}_io)
+  target_compile_definitions(test_maps PRIVATE BENCHMARK_DIR="${benchmark_dir}")
+  add_unit_test(test_planning
+    SOURCES
+      test/test_inflation.cpp
+      test/test_path_shortcut.cpp
+      test/test_planner_config.cpp
+      test/test_prm_planner.cpp
+      test/test_supercover_line.cpp
+    LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
+  add_node_test(test_planner_node test/planner.test
+    SOURCES test/test_planner_node.cpp src/ros/map_publisher_node.cpp
+    LIBRARIES ${PROJECT_NAME}_io ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
   add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
     DEPENDENCIES test_planner_node)
 
   # Tests of the trajectory generator
-  catkin_add_gtest(test_trajectory
-    test/gtest_main.cpp
-    test/test_corner_check.cpp
-    test/test_cubic_spline.cpp
-    test/test_spline_trajectory.cpp
-    test/test_time_allocation.cpp
-  )
-  target_link_libraries(test_trajectory ${PROJECT_NAME}_core)
-  catkin_add_gtest(test_trajectory_ros
-    test/gtest_main.cpp
-    test/test_trajectory_conversions.cpp
-    test/test_trajectory_generator_params.cpp
-    test/test_conversions.cpp
-  )
-  target_link_libraries(test_trajectory_ros ${PROJECT_NAME}_ros)
-  add_rostest_gtest(test_trajectory_generator_node test/trajectory_generator.test
-    test/test_trajectory_generator_node.cpp
-  )
-  target_link_libraries(test_trajectory_generator_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_trajectory_generator_node ${PROJECT_NAME}_trajectory_generator)
+  add_unit_test(test_trajectory
+    SOURCES
+      test/test_corner_check.cpp
+      test/test_cubic_spline.cpp
+      test/test_spline_trajectory.cpp
+      test/test_time_allocation.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
+  add_unit_test(test_trajectory_ros
+    SOURCES
+      test/test_trajectory_conversions.cpp
+      test/test_trajectory_generator_params.cpp
+      test/test_conversions.cpp
+    LIBRARIES ${PROJECT_NAME}_ros)
+  add_node_test(test_trajectory_generator_node test/trajectory_generator.test
+    SOURCES test/test_trajectory_generator_node.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_trajectory_generator)
   target_compile_definitions(test_trajectory_generator_node PRIVATE
     TRAJECTORY_GENERATOR_EXECUTABLE="$<TARGET_FILE:${PROJECT_NAME}_trajectory_generator>")
 
   # Tests of the controller
-  catkin_add_gtest(test_controller_core
-    test/gtest_main.cpp
-    test/test_control_laws.cpp
-    test/test_controller_config.cpp
-    test/test_motion_controller.cpp
-    test/test_spline_reference.cpp
-  )
-  target_include_directories(test_controller_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_controller_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_controller_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_rostest_gtest(test_controller_goals test/controller.test test/test_controller_goals.cpp)
-  target_link_libraries(test_controller_goals ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_controller_goals ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator
-    ${PROJECT_NAME}_motor_driver)
+  add_unit_test(test_controller_core
+    SOURCES
+      test/test_control_laws.cpp
+      test/test_controller_config.cpp
+      test/test_motion_controller.cpp
+      test/test_spline_reference.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
+  add_node_test(test_controller_goals test/controller.test
+    SOURCES test/test_controller_goals.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
   target_compile_definitions(test_controller_goals PRIVATE
     CONTROLLER_EXECUTABLE="$<TARGET_FILE:${PROJECT_NAME}_controller>")
-  add_rostest_gtest(test_controller_pose test/controller_pose.test test/test_controller_pose.cpp)
-  target_link_libraries(test_controller_pose ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
-  add_dependencies(test_controller_pose ${PROJECT_NAME}_controller)
+  add_node_test(test_controller_pose test/controller_pose.test
+    SOURCES test/test_controller_pose.cpp
+    LIBRARIES ${PROJECT_NAME}_ros
+    DEPENDS ${PROJECT_NAME}_controller)
 
   # Tests of teleoperation
-  catkin_add_gtest(test_teleop
-    test/gtest_main.cpp
-    test/test_command_mux.cpp
-    test/test_teleop_config.cpp
-    test/test_teleop_keys.cpp
-  )
-  target_include_directories(test_teleop SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_teleop ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_teleop PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_unit_test(test_teleop
+    SOURCES
+      test/test_command_mux.cpp
+      test/test_teleop_config.cpp
+      test/test_teleop_keys.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
 
-  add_rostest_gtest(test_cmd_mux_node test/cmd_mux.test test/test_cmd_mux_node.cpp)
-  target_link_libraries(test_cmd_mux_node ${catkin_LIBRARIES})
-  add_dependencies(test_cmd_mux_node ${PROJECT_NAME}_cmd_mux)
+  add_node_test(test_cmd_mux_node test/cmd_mux.test
+    SOURCES test/test_cmd_mux_node.cpp
+    DEPENDS ${PROJECT_NAME}_cmd_mux)
 
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).
   add_rostest(test/teleop_keyboard.test DEPENDENCIES ${PROJECT_NAME}_teleop_keyboard)
 
   # Tests of the move_base server: its ROS-free parts, then the real action clients
   # on sim.launch.
-  catkin_add_gtest(test_move_base_core
-    test/gtest_main.cpp
-    test/test_navigation_goal.cpp
-    test/test_obstacle_layer.cpp
-  )
-  target_include_directories(test_move_base_core SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_move_base_core ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_move_base_core PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_unit_test(test_move_base_core
+    SOURCES
+      test/test_navigation_goal.cpp
+      test/test_obstacle_layer.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
   add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/move_base_recovery.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/move_base_forget.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/move_base_faults.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest_gtest(test_move_base_actions test/move_base_actions.test
-    test/test_move_base_actions.cpp)
-  target_link_libraries(test_move_base_actions ${catkin_LIBRARIES})
-  add_dependencies(test_move_base_actions ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+  add_node_test(test_move_base_actions test/move_base_actions.test
+    SOURCES test/test_move_base_actions.cpp
+    DEPENDS ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).
@@ -502,15 +495,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
   # Tests of localisation and mapping: the scan matcher, the localiser's states, the
   # log-odds map and the map files on synthetic scans.
-  catkin_add_gtest(test_localization
-    test/gtest_main.cpp
-    test/test_localizer.cpp
-    test/test_localizer_config.cpp
-    test/test_scan_matcher.cpp
-  )
-  target_include_directories(test_localization SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_localization ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
-  target_compile_definitions(test_localization PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_unit_test(test_localization
+    SOURCES
+      test/test_localizer.cpp
+      test/test_localizer_config.cpp
+      test/test_scan_matcher.cpp
+    LIBRARIES ${PROJECT_NAME}_io)
   add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
@@ -518,12 +508,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
   # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
-  catkin_add_gtest(test_health
-    test/gtest_main.cpp
-    test/test_driver_health.cpp
-    test/test_node_health.cpp
-  )
-  target_link_libraries(test_health ${PROJECT_NAME}_core)
+  add_unit_test(test_health
+    SOURCES
+      test/test_driver_health.cpp
+      test/test_node_health.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
   add_rostest(test/diagnostics_driver.test DEPENDENCIES ${PROJECT_NAME}_motor_driver)
   # /diagnostics of the controller and the planner.
   add_rostest(test/diagnostics_nodes.test DEPENDENCIES ${PROJECT_NAME}_controller
