@@ -114,6 +114,7 @@ add_library(${PROJECT_NAME}_core
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
+  src/core/pose_history.cpp
   src/core/robot_params.cpp
   src/core/scan_matcher.cpp
   src/core/serial_protocol.cpp
@@ -126,6 +127,7 @@ add_library(${PROJECT_NAME}_core
   src/core/wheel_encoder.cpp
   src/core/wheel_odometry.cpp
   src/core/wheel_speed_controller.cpp
+  src/core/wheel_turn_spread.cpp
 )
 
 # IO: file formats (robot.yaml, URDF), still ROS-free.
@@ -351,10 +353,12 @@ if(CATKIN_ENABLE_TESTING)
       test/test_diff_drive_simulation.cpp
       test/test_motion_limits.cpp
       test/test_pi_controller.cpp
+      test/test_pose_history.cpp
       test/test_serial_protocol.cpp
       test/test_step_pacer.cpp
       test/test_wheel_odometry.cpp
       test/test_wheel_speed_controller.cpp
+      test/test_wheel_turn_spread.cpp
     LIBRARIES ${PROJECT_NAME}_core)
 
   add_node_test(test_simulator_driver test/simulator_driver.test

@@ -11,7 +11,7 @@ namespace diff_drive_nav
 namespace
 {
 constexpr double kDt = 0.0025;        // the simulator's 400 Hz
-constexpr double kStall = 0.6;        // issue 19 D2: kill -STOP for 0.6 s [s]
+constexpr double kStall = 0.6;        // kill -STOP for 0.6 s [s]
 constexpr double kPoseTimeout = 0.5;  // config/controller.yaml
 
 StepPacerParams params(bool follow_wall_clock, double real_time_factor = 1.0)
@@ -77,7 +77,7 @@ TEST(StepPacer, LateTicksAreCaughtUpWithoutLoss)
   EXPECT_EQ(loop.skipped, 0.0);
 }
 
-/// issue 19 D2: without /clock the other nodes compare the simulator's stamps with the wall
+/// Without /clock the other nodes compare the simulator's stamps with the wall
 /// clock. The old pacing re-anchored at the lagging simulated time, which stayed 0.57 s behind
 /// for good ("pose 0.57 s old: robot stopped"); now the stall is skipped over.
 TEST(StepPacer, FollowingTheWallClockStampsAreFreshSoonAfterAStall)
@@ -146,6 +146,16 @@ TEST(StepPacer, ParametersAreChecked)
   p = params(true);
   p.max_backlog = -0.1;
   expectRejected(p, "max_backlog");
+}
+
+TEST(Decimation, OutputsComeAtTheNearestRateTheStepsAllow)
+{
+  EXPECT_EQ(decimation(400.0, 200.0), 2);  // the simulator's wheel_states
+  EXPECT_EQ(decimation(400.0, 50.0), 8);   // its ground truth
+  EXPECT_EQ(decimation(400.0, 2.0), 200);  // its trail
+  EXPECT_EQ(decimation(400.0, 15.0), 27);  // 26.67 steps: rounded, 14.8 Hz
+  EXPECT_EQ(decimation(400.0, 400.0), 1);
+  EXPECT_EQ(decimation(400.0, 1000.0), 1);  // faster than the steps: every step
 }
 
 }  // namespace

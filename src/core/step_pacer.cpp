@@ -25,6 +25,11 @@ StepPacer::StepPacer(const StepPacerParams& params, double wall_now)
   params_.validate();
 }
 
+int decimation(double step_rate, double rate)
+{
+  return std::max(1, static_cast<int>(std::lround(step_rate / rate)));
+}
+
 PacerTick StepPacer::tick(double wall_now)
 {
   PacerTick result;

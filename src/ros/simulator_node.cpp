@@ -45,12 +45,6 @@ Pose2D fromTf(const tf2::Transform& transform)
   return {transform.getOrigin().x(), transform.getOrigin().y(), wrapAngle(yaw)};
 }
 
-/// Every n-th physics step makes a publication at about the wanted rate.
-int decimation(double physics_rate, double rate)
-{
-  return std::max(1, static_cast<int>(std::lround(physics_rate / rate)));
-}
-
 /// The ~laser_* parameters and the ~obstacles list.
 void loadLaserParams(const ros::NodeHandle& private_nh, SimulatorParams& p)
 {
@@ -112,6 +106,7 @@ void SimulatorParams::validate() const
 }
 
 SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : history_(kHistorySeconds)
 {
   const SimulatorParams defaults;
   SimulatorParams& p = params_;
@@ -163,6 +158,9 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   }
   simulation_ = std::make_unique<DiffDriveSimulation>(p.simulation, p.initial_pose);
   dt_ = 1.0 / p.physics_rate;
+  wheel_turns_ = std::make_unique<WheelTurnSpread>(dt_);
+  wheel_cmd_watchdog_ = CommandWatchdog(p.wheel_cmd_timeout);
+  cmd_vel_watchdog_ = CommandWatchdog(p.cmd_timeout);
   wheel_state_every_ = decimation(p.physics_rate, p.wheel_state_rate);
   ground_truth_every_ = decimation(p.physics_rate, p.ground_truth_rate);
   trail_every_ = decimation(p.physics_rate, p.trail_rate);
@@ -215,7 +213,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       wheel_cmd_sub_ = nh.subscribe("wheel_cmd", 10, &SimulatorNode::onWheelCmd, this);
     odom_sub_ = nh.subscribe("odom", 10, &SimulatorNode::onOdom, this);
   }
-  trail_.header.frame_id = p.map_frame;
+  PoseTrailParams trail;
+  trail.spacing = p.trail_spacing;
+  trail.max_poses = p.trail_max_poses;
+  trail_ = std::make_unique<PoseTrail>(trail);
 
   time_start_ = use_sim_time_ ? ros::Time(0) : ros::Time::now();
   time_ = time_start_;
@@ -229,7 +230,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   pacing.max_backlog = use_sim_time_ ? 0.0 : kMaxBacklog;
   pacing.follow_wall_clock = !use_sim_time_;
   pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
-  history_.push_back({time_, simulation_->pose()});
+  history_.add(0.0, simulation_->pose());
   if (simulation_->collides(p.initial_pose))
     ROS_WARN("%s: the initial pose touches a wall", ros::this_node::getName().c_str());
   std_msgs::Bool collision;
@@ -242,7 +243,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
 {
   // StepPacer: late ticks are caught up; after a stall the clock skips (wall time) or slows
-  // (own /clock) instead of lagging the wall clock for good (issue 19 D2).
+  // (own /clock) instead of lagging the wall clock for good.
   const PacerTick tick = pacer_->tick(ros::WallTime::now().toSec());
   if (tick.skipped > 0.0)
     ROS_WARN_THROTTLE(5.0,
@@ -259,31 +260,22 @@ void SimulatorNode::step()
   time_ = time_start_ + ros::Duration(pacer_->advance());
   if (params_.ideal())
   {
-    if (had_cmd_vel_ && (time_ - last_cmd_vel_).toSec() > params_.cmd_timeout)
+    if (cmd_vel_watchdog_.expired((time_ - time_start_).toSec()))
       cmd_vel_ = Twist2D();
     simulation_->stepTwist(cmd_vel_, dt_);
   }
   else if (params_.wheels())
   {
-    // The wheels' turn reported by the last true_wheel_states, spread evenly over the steps of
-    // one message period (so the true twist stays smooth between messages), each share an arc
-    // of the same curvature. After a gap in the messages, the whole gap's turn is one arc.
+    // The wheels' turn reported by the last true_wheel_states, spread over the steps of one
+    // message period (WheelTurnSpread).
     const double dt = (time_ - previous).toSec();
-    WheelSpeeds speeds;
-    if (spread_steps_ > 0)
-    {
-      const double share = 1.0 / spread_steps_--;
-      speeds = {pending_wheel_turn_.right * share / dt, pending_wheel_turn_.left * share / dt};
-      pending_wheel_turn_.right *= 1.0 - share;
-      pending_wheel_turn_.left *= 1.0 - share;
-    }
+    const WheelSpeeds speeds = wheel_turns_->next(dt);
     simulation_->stepTwist(forwardKinematics(params_.simulation.robot.geometry(), speeds), dt);
   }
   else
   {
-    if (!wheel_cmd_timed_out_ && (time_ - last_wheel_cmd_).toSec() > params_.wheel_cmd_timeout)
+    if (wheel_cmd_watchdog_.justExpired((time_ - time_start_).toSec()))
     {
-      wheel_cmd_timed_out_ = true;
       voltages_ = WheelVoltages();
       ROS_WARN("%s: no wheel_cmd for %g s, motors off", ros::this_node::getName().c_str(),
                params_.wheel_cmd_timeout);
@@ -297,9 +289,7 @@ void SimulatorNode::step()
     clock.clock = time_;
     clock_pub_.publish(clock);
   }
-  history_.push_back({time_, simulation_->pose()});
-  while (history_.size() > 2 && (time_ - history_.front().stamp).toSec() > kHistorySeconds)
-    history_.pop_front();
+  history_.add((time_ - time_start_).toSec(), simulation_->pose());
 
   if (simulation_->inCollision() && !collision_reported_)
   {
@@ -317,9 +307,9 @@ void SimulatorNode::step()
   }
   if (total_steps_ % ground_truth_every_ == 0)
     publishGroundTruth();
-  updateTrail();
+  trail_->add((time_ - time_start_).toSec(), simulation_->pose());
   if (total_steps_ % trail_every_ == 0)
-    trail_pub_.publish(trail_);
+    publishTrail();
   if (total_steps_ % scan_every_ == 0)
     publishScan();
   if (!params_.ideal() && !odom_received_ && total_steps_ % ground_truth_every_ == 0)
@@ -391,37 +381,27 @@ void SimulatorNode::publishMapToOdom(const ros::Time& stamp, const Pose2D& odom_
   tf_broadcaster_.sendTransform(transform);
 }
 
-void SimulatorNode::updateTrail()
+void SimulatorNode::publishTrail()
 {
-  const Pose2D& pose = simulation_->pose();
-  if (!trail_.poses.empty())
+  nav_msgs::Path trail;
+  trail.header.frame_id = params_.map_frame;
+  trail.poses.reserve(trail_->poses().size());
+  for (const StampedPose& kept : trail_->poses())
   {
-    const geometry_msgs::Point& last = trail_.poses.back().pose.position;
-    if (std::hypot(pose.x - last.x, pose.y - last.y) < params_.trail_spacing)
-      return;
+    geometry_msgs::PoseStamped stamped;
+    stamped.header.stamp = time_start_ + ros::Duration(kept.time);
+    stamped.header.frame_id = params_.map_frame;
+    stamped.pose = toPoseMsg(kept.pose);
+    trail.poses.push_back(stamped);
   }
-  geometry_msgs::PoseStamped stamped;
-  stamped.header.stamp = time_;
-  stamped.header.frame_id = params_.map_frame;
-  stamped.pose = toPoseMsg(pose);
-  trail_.poses.push_back(stamped);
-  if (static_cast<int>(trail_.poses.size()) > params_.trail_max_poses)
-    trail_.poses.erase(trail_.poses.begin(),
-                       trail_.poses.begin() + params_.trail_max_poses / 10);  // amortised
-  trail_.header.stamp = time_;
+  if (!trail.poses.empty())
+    trail.header.stamp = trail.poses.back().header.stamp;  // when the robot was last there
+  trail_pub_.publish(trail);
 }
 
 Pose2D SimulatorNode::truePoseAt(const ros::Time& stamp) const
 {
-  const auto later = std::lower_bound(history_.begin(), history_.end(), stamp,
-                                      [](const Stamped& entry, const ros::Time& time)
-                                      { return entry.stamp < time; });
-  if (later == history_.end())
-    return history_.back().pose;
-  if (later == history_.begin())
-    return later->pose;
-  const auto earlier = std::prev(later);
-  return (stamp - earlier->stamp) < (later->stamp - stamp) ? earlier->pose : later->pose;
+  return history_.at((stamp - time_start_).toSec());
 }
 
 void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
@@ -432,8 +412,7 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
     return;
   }
   voltages_ = {msg->right, msg->left};
-  last_wheel_cmd_ = time_;
-  wheel_cmd_timed_out_ = false;
+  wheel_cmd_watchdog_.feed((time_ - time_start_).toSec());
 }
 
 void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)
@@ -455,17 +434,7 @@ void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)
                       ros::this_node::getName().c_str(), kLeftWheelJoint, kRightWheelJoint);
     return;
   }
-  if (true_wheels_received_)
-  {
-    pending_wheel_turn_.right += angles.right - true_wheel_angles_.right;
-    pending_wheel_turn_.left += angles.left - true_wheel_angles_.left;
-    // Over as many steps as the message period (at most 0.1 s, at least one step).
-    const double period = (msg->header.stamp - true_wheels_stamp_).toSec();
-    spread_steps_ = static_cast<int>(std::lround(std::clamp(period, dt_, 0.1) / dt_));
-  }
-  true_wheel_angles_ = angles;
-  true_wheels_stamp_ = msg->header.stamp;
-  true_wheels_received_ = true;
+  wheel_turns_->report(angles, (msg->header.stamp - time_start_).toSec());
 }
 
 void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
@@ -476,8 +445,7 @@ void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
     return;
   }
   cmd_vel_ = toTwist2D(*msg);
-  last_cmd_vel_ = time_;
-  had_cmd_vel_ = true;
+  cmd_vel_watchdog_.feed((time_ - time_start_).toSec());
 }
 
 void SimulatorNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)

@@ -29,6 +29,10 @@ struct StepPacerParams
   void validate() const;
 };
 
+/// Every how many steps an output is made so that it comes at about `rate` [Hz] from steps at
+/// `step_rate` [Hz]: round(step_rate / rate), at least 1 (every step).
+int decimation(double step_rate, double rate);
+
 /// What one tick asks for.
 struct PacerTick
 {

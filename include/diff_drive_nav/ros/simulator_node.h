@@ -11,15 +11,17 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "diff_drive_nav/WheelCmd.h"
+#include "diff_drive_nav/core/command_watchdog.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/pose_history.h"
 #include "diff_drive_nav/core/step_pacer.h"
+#include "diff_drive_nav/core/wheel_turn_spread.h"
 
 namespace diff_drive_nav
 {
@@ -80,7 +82,8 @@ private:
   void publishGroundTruth();
   void publishIdealOdometry();
   void publishMapToOdom(const ros::Time& stamp, const Pose2D& odom_pose);
-  void updateTrail();
+  /// ~trail: the poses kept so far as a nav_msgs/Path in the map frame.
+  void publishTrail();
   void onWheelCmd(const WheelCmd::ConstPtr& msg);
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg);
@@ -107,27 +110,17 @@ private:
   std::unique_ptr<LaserScanner> laser_;
 
   WheelVoltages voltages_;
-  ros::Time last_wheel_cmd_;
-  bool wheel_cmd_timed_out_ = true;
+  /// No /wheel_cmd for wheel_cmd_timeout: 0 V (times since step 0 [s])
+  CommandWatchdog wheel_cmd_watchdog_{SimulatorParams().wheel_cmd_timeout};
   Twist2D cmd_vel_;
-  ros::Time last_cmd_vel_;
-  bool had_cmd_vel_ = false;
+  /// Ideal mode: no /cmd_vel for cmd_timeout: stop (times since step 0 [s])
+  CommandWatchdog cmd_vel_watchdog_{SimulatorParams().cmd_timeout};
   bool odom_received_ = false;
-  // wheels mode: the last true wheel angles [rad] and the turn not yet applied to the pose [rad]
-  bool true_wheels_received_ = false;
-  WheelSpeeds true_wheel_angles_;
-  WheelSpeeds pending_wheel_turn_;
-  ros::Time true_wheels_stamp_;  ///< header stamp of the last true_wheel_states
-  int spread_steps_ = 0;         ///< physics steps left to spread the pending turn over
+  std::unique_ptr<WheelTurnSpread> wheel_turns_;  ///< wheels mode: the true wheels' turn
   bool collision_reported_ = false;
 
-  struct Stamped
-  {
-    ros::Time stamp;
-    Pose2D pose;
-  };
-  std::deque<Stamped> history_;
-  nav_msgs::Path trail_;
+  PoseHistory history_;               ///< True poses, for map -> odom at the odometry's stamp
+  std::unique_ptr<PoseTrail> trail_;  ///< Where the robot went (~trail)
 
   ros::Publisher clock_pub_, wheel_states_pub_, ground_truth_pub_, collision_pub_, trail_pub_;
   ros::Publisher odom_pub_, joint_states_pub_;  // ideal mode: stands in for the driver
