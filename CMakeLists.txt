@@ -111,6 +111,7 @@ add_library(${PROJECT_NAME}_core
   src/core/node_health.cpp
   src/core/obstacle_guard.cpp
   src/core/obstacle_layer.cpp
+  src/core/obstacle_scene.cpp
   src/core/obstacles.cpp
   src/core/occupancy_grid.cpp
   src/core/pi_controller.cpp
@@ -370,6 +371,7 @@ if(CATKIN_ENABLE_TESTING)
     SOURCES
       test/test_laser_scanner.cpp
       test/test_obstacle_guard.cpp
+      test/test_obstacle_scene.cpp
     LIBRARIES ${PROJECT_NAME}_core)
   add_unit_test(test_obstacles_ros
     SOURCES

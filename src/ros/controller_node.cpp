@@ -14,7 +14,6 @@
 #include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/core/node_health.h"
-#include "diff_drive_nav/core/obstacle_layer.h"
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/core/twist_limiter.h"
 #include "diff_drive_nav/ros/conversions.h"
@@ -136,7 +135,8 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       tf_listener_(tf_buffer_),
       guard_(loadObstacleGuardParams(private_nh, controller_.params()),
              controller_.params().limits.acceleration.max_linear),
-      robot_radius_(loadRobotParams(nh, private_nh).robot_radius)
+      robot_radius_(loadRobotParams(nh, private_nh).robot_radius),
+      scene_(guard_.params(), robot_radius_)
 {
   ROS_INFO("controller: %s", describe(controller_.params(), node_params_).c_str());
   controller_.setControlPeriod(1.0 / node_params_.rate);
@@ -351,7 +351,7 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
 
 void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
 {
-  if (obstacle_layer_)
+  if (scene_.layer())
     placePendingScan();  // idle too: later scans clear marks of obstacles that have gone
   if (layer_dirty_ && (ros::Time::now() - layer_published_).toSec() >= kLayerPublishPeriod)
     publishObstacleLayer();
@@ -429,11 +429,20 @@ void ControllerNode::placePendingScan()
     pending_scan_.reset();
     return;
   }
-  clearSeenThroughCells(scan, toPose2D(laser.transform));
-  scan_points_ = scanPoints(toPose2D(laser.transform), scan.angle_min, scan.angle_increment,
-                            scan.ranges, scan.range_min, scan.range_max);
-  unexplained_points_ = unexplainedPoints(
-      scan_points_, map_.get(), guard_.params().occupied_threshold, guard_.params().map_tolerance);
+  LaserScanData data;
+  data.laser = toPose2D(laser.transform);
+  data.angle_min = scan.angle_min;
+  data.angle_increment = scan.angle_increment;
+  data.ranges = scan.ranges;
+  data.range_min = scan.range_min;
+  data.range_max = scan.range_max;
+  const std::size_t cleared = scene_.addScan(data);
+  if (cleared > 0)
+  {
+    ROS_INFO_THROTTLE(kWarningPeriod, "controller: %zu marked obstacle cells seen through: cleared",
+                      cleared);
+    layer_dirty_ = true;  // published at most once per kLayerPublishPeriod
+  }
   scan_stamp_ = scan.header.stamp;
   pending_scan_.reset();
 }
@@ -442,29 +451,14 @@ void ControllerNode::onMap(const nav_msgs::OccupancyGrid& msg)
 {
   try
   {
-    map_ = std::make_unique<OccupancyGrid>(fromMsg(msg));
+    scene_.setMap(fromMsg(msg));
     map_header_ = msg.header;
-    obstacle_layer_.reset();
   }
   catch (const std::invalid_argument& error)
   {
     ROS_ERROR("controller: /map refused, %s: %s",
-              map_ ? "keeping the previous map" : "still no map", error.what());
+              scene_.map() ? "keeping the previous map" : "still no map", error.what());
   }
-}
-
-double ControllerNode::freeLength(const ReferenceTrajectory& trajectory) const
-{
-  // Two rules (docs/obstacles.md): a point the static map does not explain blocks within the
-  // corridor robot_radius + corridor_margin; any point at all, a wall included, blocks within
-  // the bare robot_radius, since the robot would touch it there.
-  const ObstacleGuardParams& p = guard_.params();
-  const double horizon = p.horizon(controller_.params().limits.max_linear_speed);
-  const double clock = controller_.trajectoryClock();
-  return std::min(
-      freePathLength(trajectory, clock, horizon, robot_radius_ + p.corridor_margin,
-                     unexplained_points_, p.sample_time),
-      freePathLength(trajectory, clock, horizon, robot_radius_, scan_points_, p.sample_time));
 }
 
 void ControllerNode::checkObstacles()
@@ -479,7 +473,9 @@ void ControllerNode::checkObstacles()
     ROS_WARN_THROTTLE(kWarningPeriod,
                       "controller: latest scan %.2f s old (> scan_timeout): waiting", age);
   else
-    cap = guard_.update(freeLength(*trajectory), ros::Time::now().toSec());
+    cap = guard_.update(scene_.freeLength(*trajectory, controller_.trajectoryClock(),
+                                          controller_.params().limits.max_linear_speed),
+                        ros::Time::now().toSec());
   controller_.setReferenceSpeedCap(cap, guard_.params().deceleration);
   reportGuardState();
 }
@@ -499,55 +495,36 @@ void ControllerNode::reportGuardState()
 
 void ControllerNode::requestDetour()
 {
-  if (!map_)
+  // The layer keeps what earlier detours marked (one seen again from another side is still
+  // there); a new /map starts it afresh.
+  if (!scene_.markUnexplained())
   {
     ROS_WARN("controller: blocked, but no /map to mark the obstacle in: waiting");
     return;
   }
-  // The layer keeps what earlier detours marked (one seen again from another side is still
-  // there); a new /map starts it afresh.
-  if (!obstacle_layer_)
-    obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
-  markPoints(unexplained_points_, *obstacle_layer_);
   publishObstacleLayer();
   ROS_INFO("controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
-           ros::Time::now().toSec() - guard_.stoppedSince(), unexplained_points_.size());
+           ros::Time::now().toSec() - guard_.stoppedSince(), scene_.unexplainedPoints().size());
 }
 
 void ControllerNode::publishObstacleLayer()
 {
-  if (!obstacle_layer_)
+  if (!scene_.layer())
     return;
-  obstacle_map_publisher_.publish(toMsg(*obstacle_layer_, map_header_.frame_id, ros::Time::now()));
+  obstacle_map_publisher_.publish(toMsg(*scene_.layer(), map_header_.frame_id, ros::Time::now()));
   layer_published_ = ros::Time::now();
   layer_dirty_ = false;
-}
-
-void ControllerNode::clearSeenThroughCells(const sensor_msgs::LaserScan& scan, const Pose2D& laser)
-{
-  if (!obstacle_layer_ || !map_)
-    return;
-  // The obstacle's own cell stays: the beam is walked up to map_tolerance before its return.
-  const std::size_t cleared =
-      clearSeenThrough(*obstacle_layer_, *map_, laser, scan.angle_min, scan.angle_increment,
-                       scan.ranges, scan.range_min, scan.range_max, guard_.params().map_tolerance);
-  if (cleared == 0)
-    return;
-  ROS_INFO_THROTTLE(kWarningPeriod, "controller: %zu marked obstacle cells seen through: cleared",
-                    cleared);
-  layer_dirty_ = true;
 }
 
 bool ControllerNode::onClearObstacles(std_srvs::Empty::Request& /*request*/,
                                       std_srvs::Empty::Response& /*response*/)
 {
-  if (!map_)
+  if (!scene_.map())
   {
     ROS_INFO("controller: clear_obstacles: no /map yet, nothing marked");
     return true;
   }
-  const std::size_t marked = obstacle_layer_ ? markedCells(*obstacle_layer_, *map_) : 0;
-  obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
+  const std::size_t marked = scene_.clearLayer();
   publishObstacleLayer();
   ROS_INFO("controller: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map", marked);
   return true;

@@ -22,6 +22,7 @@
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/navigation_goal.h"
 #include "diff_drive_nav/core/obstacle_guard.h"
+#include "diff_drive_nav/core/obstacle_scene.h"
 #include "diff_drive_nav/ros/controller_reconfigure.h"
 
 namespace diff_drive_nav
@@ -61,10 +62,8 @@ private:
   /// Blocked for longer than replan_timeout: publishes /map with the unexplained scan points
   /// marked (/obstacle_map), on which the planner replans its last goal from here.
   void requestDetour();
-  /// Path length free of scan points ahead of the reference [m] (+inf: none).
-  double freeLength(const ReferenceTrajectory& trajectory) const;
 
-  /// ~brake (std_srvs/Empty, issue 15): ends the task by braking to rest within the
+  /// ~brake (std_srvs/Empty): ends the task by braking to rest within the
   /// acceleration limits (phase "braking" on ~state), then idle. A new task ends the braking.
   bool onBrake(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   /// ~clear_obstacles (std_srvs/Empty): forgets the marked obstacles; /obstacle_map becomes
@@ -72,9 +71,6 @@ private:
   bool onClearObstacles(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   /// One braking cycle: the last command ramped towards zero at the acceleration limits.
   void brakeStep();
-  /// Gives the marked cells a later scan sees through their static value back (published at
-  /// most once per kLayerPublishPeriod).
-  void clearSeenThroughCells(const sensor_msgs::LaserScan& scan, const Pose2D& laser);
   void publishObstacleLayer();
 
   /// Re-reads ~mode so it can be switched at run time between tasks; a bad name keeps the old.
@@ -104,17 +100,14 @@ private:
   ros::Time last_start_time_;  ///< start_time of the last /trajectory accepted (zero: none)
 
   ObstacleGuard guard_;
-  double robot_radius_ = 0.0;                ///< [m]
-  std::unique_ptr<OccupancyGrid> map_;       ///< The static map, once /map has arrived
-  std::vector<Point2D> scan_points_;         ///< Latest scan in the map frame [m]
-  std::vector<Point2D> unexplained_points_;  ///< Those the static map does not explain
-  ros::Time scan_stamp_;                     ///< Stamp of the latest placed scan (zero: none yet)
+  double robot_radius_ = 0.0;  ///< [m]
+  ObstacleScene scene_;        ///< Latest scan, static map and obstacle layer
+  ros::Time scan_stamp_;       ///< Stamp of the latest placed scan (zero: none yet)
   sensor_msgs::LaserScan::ConstPtr pending_scan_;  ///< Received, not yet placed
   GuardState reported_guard_state_ = GuardState::kClear;
-  std_msgs::Header map_header_;                    ///< Of /map: frame and stamp for /obstacle_map
-  std::unique_ptr<OccupancyGrid> obstacle_layer_;  ///< /map plus the obstacles marked so far
+  std_msgs::Header map_header_;  ///< Of /map: frame and stamp for /obstacle_map
 
-  // Issue 15: braking on request, progress on ~state, obstacles forgotten when gone.
+  // Braking on request, progress on ~state, obstacles forgotten when gone.
   ros::ServiceServer brake_service_, clear_obstacles_service_;
   bool braking_ = false;         ///< ~brake: ramping the command down to rest
   Twist2D last_command_;         ///< The command last sent on cmd_vel
@@ -125,7 +118,7 @@ private:
   ros::Time layer_published_;    ///< When /obstacle_map was last published
   std::unique_ptr<ControllerReconfigure> reconfigure_;  ///< Live tuning (dynamic_reconfigure)
 
-  // /diagnostics (issue 18): pose age, obstacle state and task (core/node_health.h).
+  // /diagnostics: pose age, obstacle state and task (core/node_health.h).
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diagnostics_timer_;
