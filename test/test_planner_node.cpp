@@ -140,8 +140,8 @@ TEST(MapPublisher, ABadMapFileThrowsBeforeAnythingIsAdvertised)
   ros::NodeHandle private_nh("broken/map_publisher");
   const std::string missing = "no_such_folder/no_such_map.yaml";
   private_nh.setParam("map_file", missing);
-  expectInvalidArgumentNaming([&] { diff_drive_nav::MapPublisherNode node(nh, private_nh); },
-                              missing);
+  diff_drive_nav::expectInvalidArgumentNaming(
+      [&] { diff_drive_nav::MapPublisherNode node(nh, private_nh); }, missing);
   ros::master::V_TopicInfo topics;
   ASSERT_TRUE(ros::master::getTopics(topics));
   for (const auto& topic : topics)
