@@ -123,6 +123,7 @@ add_library(${PROJECT_NAME}_core
   src/core/teleop_keys.cpp
   src/core/time_allocation.cpp
   src/core/twist_limiter.cpp
+  src/core/validation.cpp
   src/core/wheel_encoder.cpp
   src/core/wheel_odometry.cpp
   src/core/wheel_speed_controller.cpp
@@ -315,6 +316,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_message_age.cpp
     test/test_occupancy_grid.cpp
     test/test_robot_params.cpp
+    test/test_validation.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core)
 

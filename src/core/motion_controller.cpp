@@ -9,6 +9,7 @@
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -28,18 +29,6 @@ constexpr double kMinRampSpeed = 0.05;
 /// the moving reference (no turn in place) [m/s]; a slower one starts as from rest.
 constexpr double kMovingStartSpeed = 1e-3;
 
-void requireInRange(const std::string& name, double value, double low, bool low_inclusive,
-                    double high, bool high_inclusive, const std::string& range)
-{
-  const bool above = low_inclusive ? value >= low : value > low;
-  const bool below = high_inclusive ? value <= high : value < high;
-  if (!std::isfinite(value) || !above || !below)
-  {
-    std::ostringstream message;
-    message << name << " = " << value << ": must be in " << range;
-    throw std::invalid_argument(message.str());
-  }
-}
 }  // namespace
 
 std::string toString(ControlMode mode)
@@ -58,14 +47,8 @@ std::string toString(ControlMode mode)
 
 ControlMode parseControlMode(const std::string& name)
 {
-  for (const ControlMode mode :
-       {ControlMode::kTracking, ControlMode::kPointToPoint, ControlMode::kLyapunov})
-  {
-    if (toString(mode) == name)
-      return mode;
-  }
-  throw std::invalid_argument("mode = '" + name +
-                              "': must be one of tracking, point_to_point, lyapunov");
+  return parseChoice("mode", name,
+                     {ControlMode::kTracking, ControlMode::kPointToPoint, ControlMode::kLyapunov});
 }
 
 std::string toString(ControlPhase phase)
@@ -96,9 +79,10 @@ void ControllerParams::validate() const
   limits.validate();
   requirePositive("xy_tolerance", xy_tolerance);
   requirePositive("yaw_tolerance", yaw_tolerance);
-  requireInRange("reverse_hysteresis", reverse_hysteresis, 0.0, true, M_PI / 2.0, false,
-                 "[0, pi/2)");
-  requireInRange("start_turn_threshold", start_turn_threshold, 0.0, false, M_PI, true, "(0, pi]");
+  requireInRange("reverse_hysteresis", reverse_hysteresis, 0.0, M_PI / 2.0, Bound::kClosed,
+                 Bound::kOpen);
+  requireInRange("start_turn_threshold", start_turn_threshold, 0.0, M_PI, Bound::kOpen,
+                 Bound::kClosed);
   requirePositive("waypoint_tolerance", waypoint_tolerance);
 }
 
@@ -107,10 +91,8 @@ void ControllerNodeParams::validate() const
   requirePositive("rate", rate);
   requirePositive("pose_timeout", pose_timeout);
   requirePositive("max_trajectory_age", max_trajectory_age);
-  if (map_frame.empty())
-    throw std::invalid_argument("map_frame = '': must name a frame");
-  if (base_frame.empty())
-    throw std::invalid_argument("base_frame = '': must name a frame");
+  requireNonEmpty("map_frame", map_frame, "a frame");
+  requireNonEmpty("base_frame", base_frame, "a frame");
 }
 
 MotionController::MotionController(const ControllerParams& params) : params_(params)

@@ -18,6 +18,7 @@
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/core/twist_limiter.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
 
@@ -25,8 +26,7 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Seconds between repeats of the same warning while a condition lasts.
-constexpr double kWarningPeriod = 2.0;
+constexpr char kLogName[] = "controller";
 
 /// /obstacle_map is republished at most this often when later scans clear cells of it [s].
 constexpr double kLayerPublishPeriod = 1.0;
@@ -38,116 +38,83 @@ constexpr double kBrakeRestAngular = 1e-3;
 /// How long a goal in another frame may wait for its transform into the map frame [s].
 constexpr double kGoalTransformTimeout = 0.2;
 
-std::string describe(const ControllerParams& params, const ControllerNodeParams& node)
-{
-  std::ostringstream text;
-  text << "mode=" << toString(params.mode) << ", k_rho=" << params.point_to_point.k_rho
-       << ", k_alpha=" << params.point_to_point.k_alpha
-       << ", k_beta=" << params.point_to_point.k_beta << ", k_v=" << params.lyapunov.k_v
-       << ", k_omega=" << params.lyapunov.k_omega << ", k1=" << params.tracking.k1
-       << ", k3=" << params.tracking.k3 << ", k4=" << params.tracking.k4 << ", rate=" << node.rate
-       << " Hz, xy_tolerance=" << params.xy_tolerance
-       << " m, yaw_tolerance=" << params.yaw_tolerance
-       << " rad, reverse_hysteresis=" << params.reverse_hysteresis
-       << " rad, start_turn_threshold=" << params.start_turn_threshold
-       << " rad, waypoint_tolerance=" << params.waypoint_tolerance
-       << " m, max_linear_acceleration=" << params.limits.acceleration.max_linear
-       << " m/s^2, max_angular_acceleration=" << params.limits.acceleration.max_angular
-       << " rad/s^2, pose_timeout=" << node.pose_timeout
-       << " s, max_trajectory_age=" << node.max_trajectory_age << " s, frames " << node.map_frame
-       << " -> " << node.base_frame;
-  return text.str();
-}
-
-ControllerNodeParams loadNodeParams(const ros::NodeHandle& private_nh)
-{
-  ControllerNodeParams params;
-  private_nh.param("rate", params.rate, params.rate);
-  private_nh.param("pose_timeout", params.pose_timeout, params.pose_timeout);
-  private_nh.param("max_trajectory_age", params.max_trajectory_age, params.max_trajectory_age);
-  private_nh.param("map_frame", params.map_frame, params.map_frame);
-  private_nh.param("base_frame", params.base_frame, params.base_frame);
-  params.validate();
-  return params;
-}
-
 bool isFinite(const Pose2D& pose)
 {
   return std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
 }
 }  // namespace
 
-ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+ControllerSettings loadControllerSettings(const ros::NodeHandle& nh,
+                                          const ros::NodeHandle& private_nh)
 {
-  ControllerParams params;
-  params.limits = TwistLimits::fromRobot(loadRobotParams(nh, private_nh));
-  std::string mode = toString(params.mode);
-  private_nh.param("mode", mode, mode);
-  params.mode = parseControlMode(mode);
-  PointToPointGains& p2p = params.point_to_point;
-  private_nh.param("k_rho", p2p.k_rho, p2p.k_rho);
-  private_nh.param("k_alpha", p2p.k_alpha, p2p.k_alpha);
-  private_nh.param("k_beta", p2p.k_beta, p2p.k_beta);
-  private_nh.param("k_v", params.lyapunov.k_v, params.lyapunov.k_v);
-  private_nh.param("k_omega", params.lyapunov.k_omega, params.lyapunov.k_omega);
-  private_nh.param("k1", params.tracking.k1, params.tracking.k1);
-  private_nh.param("k3", params.tracking.k3, params.tracking.k3);
-  private_nh.param("k4", params.tracking.k4, params.tracking.k4);
-  private_nh.param("xy_tolerance", params.xy_tolerance, params.xy_tolerance);
-  private_nh.param("yaw_tolerance", params.yaw_tolerance, params.yaw_tolerance);
-  private_nh.param("reverse_hysteresis", params.reverse_hysteresis, params.reverse_hysteresis);
-  private_nh.param("start_turn_threshold", params.start_turn_threshold,
-                   params.start_turn_threshold);
-  private_nh.param("waypoint_tolerance", params.waypoint_tolerance, params.waypoint_tolerance);
-  AccelerationLimits& acceleration = params.limits.acceleration;
-  private_nh.param("max_linear_acceleration", acceleration.max_linear, acceleration.max_linear);
-  private_nh.param("max_angular_acceleration", acceleration.max_angular, acceleration.max_angular);
-  params.validate();
-  return params;
-}
+  ParameterReader reader(nh, private_nh);
+  ControllerSettings settings;
+  ControllerNodeParams& node = settings.node;
+  reader.read("rate", node.rate, "Hz");
+  reader.read("pose_timeout", node.pose_timeout, "s");
+  reader.read("max_trajectory_age", node.max_trajectory_age, "s");
+  reader.read("map_frame", node.map_frame);
+  reader.read("base_frame", node.base_frame);
+  node.validate();
 
-ObstacleGuardParams loadObstacleGuardParams(const ros::NodeHandle& private_nh,
-                                            const ControllerParams& controller)
-{
-  ObstacleGuardParams p;
-  private_nh.param("obstacle_check", p.enabled, p.enabled);
-  private_nh.param("obstacle_deceleration", p.deceleration, p.deceleration);
-  private_nh.param("obstacle_latency", p.latency, p.latency);
-  private_nh.param("obstacle_stop_distance", p.stop_distance, p.stop_distance);
-  private_nh.param("obstacle_corridor_margin", p.corridor_margin, p.corridor_margin);
-  private_nh.param("obstacle_map_tolerance", p.map_tolerance, p.map_tolerance);
-  private_nh.param("obstacle_resume_distance", p.resume_distance, p.resume_distance);
-  private_nh.param("obstacle_sample_time", p.sample_time, p.sample_time);
-  private_nh.param("replan_timeout", p.replan_timeout, p.replan_timeout);
-  private_nh.param("scan_timeout", p.scan_timeout, p.scan_timeout);
-  int threshold = p.occupied_threshold;
-  private_nh.param("occupied_threshold", threshold, threshold);
-  // Clamped into the type's range only; validate() then names a value outside 1..100.
-  p.occupied_threshold = static_cast<std::int8_t>(std::clamp(threshold, -1, 127));
-  p.validate(controller.limits.acceleration.max_linear);
-  return p;
+  ControllerParams& control = settings.control;
+  control.limits = TwistLimits::fromRobot(reader.robot());
+  settings.robot_radius = reader.robot().robot_radius;
+  reader.readChoice("mode", control.mode, parseControlMode);
+  PointToPointGains& p2p = control.point_to_point;
+  reader.read("k_rho", p2p.k_rho);
+  reader.read("k_alpha", p2p.k_alpha);
+  reader.read("k_beta", p2p.k_beta);
+  reader.read("k_v", control.lyapunov.k_v);
+  reader.read("k_omega", control.lyapunov.k_omega);
+  reader.read("k1", control.tracking.k1);
+  reader.read("k3", control.tracking.k3);
+  reader.read("k4", control.tracking.k4);
+  reader.read("xy_tolerance", control.xy_tolerance, "m");
+  reader.read("yaw_tolerance", control.yaw_tolerance, "rad");
+  reader.read("reverse_hysteresis", control.reverse_hysteresis, "rad");
+  reader.read("start_turn_threshold", control.start_turn_threshold, "rad");
+  reader.read("waypoint_tolerance", control.waypoint_tolerance, "m");
+  AccelerationLimits& acceleration = control.limits.acceleration;
+  reader.read("max_linear_acceleration", acceleration.max_linear, "m/s^2");
+  reader.read("max_angular_acceleration", acceleration.max_angular, "rad/s^2");
+  control.validate();
+
+  ObstacleGuardParams& guard = settings.guard;
+  reader.read("obstacle_check", guard.enabled);
+  reader.read("obstacle_deceleration", guard.deceleration, "m/s^2");
+  reader.read("obstacle_latency", guard.latency, "s");
+  reader.read("obstacle_stop_distance", guard.stop_distance, "m");
+  reader.read("obstacle_corridor_margin", guard.corridor_margin, "m");
+  reader.read("obstacle_map_tolerance", guard.map_tolerance, "m");
+  reader.read("obstacle_resume_distance", guard.resume_distance, "m");
+  reader.read("obstacle_sample_time", guard.sample_time, "s");
+  reader.read("replan_timeout", guard.replan_timeout, "s");
+  reader.read("scan_timeout", guard.scan_timeout, "s");
+  reader.readInteger("occupied_threshold", guard.occupied_threshold);
+  guard.validate(acceleration.max_linear);
+  reader.note("obstacle_look_ahead", guard.horizon(control.limits.max_linear_speed), "m");
+  reader.log(kLogName);
+  return settings;
 }
 
 ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : ControllerNode(nh, private_nh, loadControllerSettings(nh, private_nh))
+{
+}
+
+ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+                               const ControllerSettings& settings)
     : private_nh_(private_nh),
-      node_params_(loadNodeParams(private_nh)),
-      controller_(loadControllerParams(nh, private_nh)),
+      node_params_(settings.node),
+      controller_(settings.control),
       task_mode_(controller_.params().mode),
       tf_listener_(tf_buffer_),
-      guard_(loadObstacleGuardParams(private_nh, controller_.params()),
-             controller_.params().limits.acceleration.max_linear),
-      robot_radius_(loadRobotParams(nh, private_nh).robot_radius)
+      guard_(settings.guard, controller_.params().limits.acceleration.max_linear),
+      robot_radius_(settings.robot_radius)
 {
-  ROS_INFO("controller: %s", describe(controller_.params(), node_params_).c_str());
   controller_.setControlPeriod(1.0 / node_params_.rate);
   const ObstacleGuardParams& g = guard_.params();
-  ROS_INFO(
-      "controller: obstacle check %s: deceleration %g m/s^2, latency %g s, stop %g m before "
-      "contact, corridor robot_radius %g + %g m, map tolerance %g m, resume after %g m free, "
-      "replan_timeout %g s, scan_timeout %g s, look-ahead %g m",
-      g.enabled ? "on" : "off", g.deceleration, g.latency, g.stop_distance, robot_radius_,
-      g.corridor_margin, g.map_tolerance, g.resume_distance, g.replan_timeout, g.scan_timeout,
-      g.horizon(controller_.params().limits.max_linear_speed));
   if (g.enabled)
   {
     // A queue of several: a burst of bad scans must not push the real one out before onScan.
@@ -215,8 +182,8 @@ void ControllerNode::refreshMode()
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("controller: %s; keeping mode %s", error.what(),
-              toString(controller_.params().mode).c_str());
+    ROS_ERROR_NAMED(kLogName, "controller: %s; keeping mode %s", error.what(),
+                    toString(controller_.params().mode).c_str());
   }
   task_mode_ = controller_.params().mode;
 }
@@ -233,13 +200,13 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("controller: /trajectory rejected, robot stopped: %s", error.what());
+    ROS_ERROR_NAMED(kLogName, "controller: /trajectory rejected, robot stopped: %s", error.what());
     stopRobot();
     return;
   }
   if (trajectory.empty())
   {
-    ROS_INFO("controller: empty /trajectory: robot stopped");
+    ROS_INFO_NAMED(kLogName, "controller: empty /trajectory: robot stopped");
     stopRobot();
     return;
   }
@@ -251,7 +218,8 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     stale = "it does not start after the last trajectory accepted: a repeat";
   if (!stale.empty())
   {
-    ROS_ERROR_THROTTLE(1.0, "controller: /trajectory refused, %s", stale.c_str());
+    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "controller: /trajectory refused, %s",
+                             stale.c_str());
     return;
   }
   last_start_time_ = msg.start_time;
@@ -278,8 +246,8 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     controller_.setWaypoints(waypointPoses(trajectory));
   }
   active_ = true;
-  ROS_INFO("controller: new trajectory, %zu segments, %.2f s, mode %s", msg.knot_times.size() - 1,
-           msg.knot_times.back(), toString(task_mode_).c_str());
+  ROS_INFO_NAMED(kLogName, "controller: new trajectory, %zu segments, %.2f s, mode %s",
+                 msg.knot_times.size() - 1, msg.knot_times.back(), toString(task_mode_).c_str());
 }
 
 void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
@@ -295,13 +263,13 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_ERROR("controller: goal in frame '%s' ignored, no transform to '%s': %s",
-              msg.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
+    ROS_ERROR_NAMED(kLogName, "controller: goal in frame '%s' ignored, no transform to '%s': %s",
+                    msg.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
     return;
   }
   if (!isFinite(goal))
   {
-    ROS_ERROR("controller: goal ignored, it is not finite");
+    ROS_ERROR_NAMED(kLogName, "controller: goal ignored, it is not finite");
     return;
   }
   refreshMode();
@@ -314,8 +282,8 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
     std::snprintf(text, sizeof(text), "(%.2f, %.2f, %.2f)", goal.x, goal.y, goal.theta);
     goal_text_ = text;
   }
-  ROS_INFO(
-      "controller: new goal (%.3f, %.3f, %.3f), mode %s%s", goal.x, goal.y, goal.theta,
+  ROS_INFO_NAMED(
+      kLogName, "controller: new goal (%.3f, %.3f, %.3f), mode %s%s", goal.x, goal.y, goal.theta,
       toString(task_mode_).c_str(),
       task_mode_ == ControlMode::kTracking ? " (a goal has no reference: point_to_point law)" : "");
 }
@@ -330,19 +298,20 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod, "controller: no pose %s -> %s (%s): robot stopped",
-                      node_params_.map_frame.c_str(), node_params_.base_frame.c_str(),
-                      error.what());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName, "controller: no pose %s -> %s (%s): robot stopped",
+        node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), error.what());
     return false;
   }
   const double age = (ros::Time::now() - transform.header.stamp).toSec();
   if (age > node_params_.pose_timeout)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "controller: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
-                      "stopped",
-                      node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), age,
-                      node_params_.pose_timeout);
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName,
+        "controller: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
+        "stopped",
+        node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), age,
+        node_params_.pose_timeout);
     return false;
   }
   pose = toPose2D(transform.transform);
@@ -379,7 +348,8 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   {
     active_ = false;  // the zero just sent stops the robot; stay silent until the next task
     if (output.goal_reached)
-      ROS_INFO("controller: goal reached at (%.3f, %.3f, %.3f)", pose.x, pose.y, pose.theta);
+      ROS_INFO_NAMED(kLogName, "controller: goal reached at (%.3f, %.3f, %.3f)", pose.x, pose.y,
+                     pose.theta);
   }
 }
 
@@ -392,10 +362,11 @@ void ControllerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   if (msg->header.frame_id.empty() ||
       !tf_buffer_.canTransform(node_params_.map_frame, msg->header.frame_id, ros::Time(0), &error))
   {
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "controller: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
-                      scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
-                      node_params_.map_frame.c_str(), error.empty() ? "" : ": ", error.c_str());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName,
+        "controller: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
+        scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
+        node_params_.map_frame.c_str(), error.empty() ? "" : ": ", error.c_str());
     return;
   }
   // Placed in the timer once tf has the pose of the scan's stamp: waiting for it here would
@@ -424,8 +395,9 @@ void ControllerNode::placePendingScan()
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod, "controller: scan in '%s' dropped, no transform to '%s': %s",
-                      scan.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName, "controller: scan in '%s' dropped, no transform to '%s': %s",
+        scan.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
     pending_scan_.reset();
     return;
   }
@@ -448,8 +420,8 @@ void ControllerNode::onMap(const nav_msgs::OccupancyGrid& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("controller: /map refused, %s: %s",
-              map_ ? "keeping the previous map" : "still no map", error.what());
+    ROS_ERROR_NAMED(kLogName, "controller: /map refused, %s: %s",
+                    map_ ? "keeping the previous map" : "still no map", error.what());
   }
 }
 
@@ -476,8 +448,8 @@ void ControllerNode::checkObstacles()
   double cap = 0.0;  // a stale scan holds the robot
   const double age = (ros::Time::now() - scan_stamp_).toSec();
   if (age > guard_.params().scan_timeout)
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "controller: latest scan %.2f s old (> scan_timeout): waiting", age);
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "controller: latest scan %.2f s old (> scan_timeout): waiting", age);
   else
     cap = guard_.update(freeLength(*trajectory), ros::Time::now().toSec());
   controller_.setReferenceSpeedCap(cap, guard_.params().deceleration);
@@ -489,7 +461,8 @@ void ControllerNode::reportGuardState()
   if (guard_.state() == reported_guard_state_)
     return;
   reported_guard_state_ = guard_.state();
-  ROS_INFO("controller: obstacle check: %s", toString(reported_guard_state_).c_str());
+  ROS_INFO_NAMED(kLogName, "controller: obstacle check: %s",
+                 toString(reported_guard_state_).c_str());
   std_msgs::String state;
   state.data = toString(reported_guard_state_);
   obstacle_state_publisher_.publish(state);
@@ -501,7 +474,7 @@ void ControllerNode::requestDetour()
 {
   if (!map_)
   {
-    ROS_WARN("controller: blocked, but no /map to mark the obstacle in: waiting");
+    ROS_WARN_NAMED(kLogName, "controller: blocked, but no /map to mark the obstacle in: waiting");
     return;
   }
   // The layer keeps what earlier detours marked (one seen again from another side is still
@@ -510,8 +483,10 @@ void ControllerNode::requestDetour()
     obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
   markPoints(unexplained_points_, *obstacle_layer_);
   publishObstacleLayer();
-  ROS_INFO("controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
-           ros::Time::now().toSec() - guard_.stoppedSince(), unexplained_points_.size());
+  ROS_INFO_NAMED(
+      kLogName,
+      "controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
+      ros::Time::now().toSec() - guard_.stoppedSince(), unexplained_points_.size());
 }
 
 void ControllerNode::publishObstacleLayer()
@@ -533,8 +508,8 @@ void ControllerNode::clearSeenThroughCells(const sensor_msgs::LaserScan& scan, c
                        scan.ranges, scan.range_min, scan.range_max, guard_.params().map_tolerance);
   if (cleared == 0)
     return;
-  ROS_INFO_THROTTLE(kWarningPeriod, "controller: %zu marked obstacle cells seen through: cleared",
-                    cleared);
+  ROS_INFO_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                          "controller: %zu marked obstacle cells seen through: cleared", cleared);
   layer_dirty_ = true;
 }
 
@@ -543,13 +518,15 @@ bool ControllerNode::onClearObstacles(std_srvs::Empty::Request& /*request*/,
 {
   if (!map_)
   {
-    ROS_INFO("controller: clear_obstacles: no /map yet, nothing marked");
+    ROS_INFO_NAMED(kLogName, "controller: clear_obstacles: no /map yet, nothing marked");
     return true;
   }
   const std::size_t marked = obstacle_layer_ ? markedCells(*obstacle_layer_, *map_) : 0;
   obstacle_layer_ = std::make_unique<OccupancyGrid>(*map_);
   publishObstacleLayer();
-  ROS_INFO("controller: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map", marked);
+  ROS_INFO_NAMED(kLogName,
+                 "controller: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map",
+                 marked);
   return true;
 }
 
@@ -562,8 +539,8 @@ bool ControllerNode::onBrake(std_srvs::Empty::Request& /*request*/,
     stopRobot();
     return true;
   }
-  ROS_INFO("controller: brake: from v %.3f m/s, omega %.3f rad/s to rest", last_command_.v,
-           last_command_.omega);
+  ROS_INFO_NAMED(kLogName, "controller: brake: from v %.3f m/s, omega %.3f rad/s to rest",
+                 last_command_.v, last_command_.omega);
   braking_ = true;
   return true;
 }
@@ -576,7 +553,7 @@ void ControllerNode::brakeStep()
   if (std::abs(command.v) < kBrakeRestLinear && std::abs(command.omega) < kBrakeRestAngular)
   {
     stopRobot();
-    ROS_INFO("controller: braked to rest");
+    ROS_INFO_NAMED(kLogName, "controller: braked to rest");
     return;
   }
   publishCommand(command);
@@ -599,7 +576,8 @@ void ControllerNode::publishCommand(const Twist2D& command)
   geometry_msgs::Twist msg = toTwistMsg(command);
   if (!diff_drive_nav::isFinite(msg))
   {
-    ROS_ERROR_THROTTLE(kWarningPeriod, "controller: non-finite command replaced by zero");
+    ROS_ERROR_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                             "controller: non-finite command replaced by zero");
     msg = geometry_msgs::Twist();
   }
   cmd_vel_publisher_.publish(msg);

@@ -1,24 +1,50 @@
 #include "diff_drive_nav/ros/parameters.h"
 
+#include <ros/console.h>
+
 #include <sstream>
 
 namespace diff_drive_nav
 {
+ParameterReader::ParameterReader(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+    : nh_(nh), private_nh_(private_nh)
+{
+}
+
+const RobotParams& ParameterReader::robot()
+{
+  if (robot_read_)
+    return robot_;
+  RobotParams params;
+  readShared("wheel_radius", params.wheel_radius, "m");
+  readShared("wheel_separation", params.wheel_separation, "m");
+  readShared("robot_radius", params.robot_radius, "m");
+  readShared("max_linear_speed", params.max_linear_speed, "m/s");
+  readShared("max_angular_speed", params.max_angular_speed, "rad/s");
+  readShared("max_wheel_speed", params.max_wheel_speed, "rad/s");
+  params.validate();
+  robot_ = params;
+  robot_read_ = true;
+  return robot_;
+}
+
+std::string ParameterReader::summary() const
+{
+  std::string text;
+  for (const std::string& entry : entries_)
+    text += (text.empty() ? "" : ", ") + entry;
+  return text;
+}
+
+void ParameterReader::log(const std::string& log_name) const
+{
+  ROS_INFO_NAMED(log_name, "%s: parameters: %s", log_name.c_str(), summary().c_str());
+}
+
 RobotParams loadRobotParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
 {
-  const RobotParams defaults;
-  RobotParams params;
-  params.wheel_radius = readParam(nh, private_nh, "wheel_radius", defaults.wheel_radius);
-  params.wheel_separation =
-      readParam(nh, private_nh, "wheel_separation", defaults.wheel_separation);
-  params.robot_radius = readParam(nh, private_nh, "robot_radius", defaults.robot_radius);
-  params.max_linear_speed =
-      readParam(nh, private_nh, "max_linear_speed", defaults.max_linear_speed);
-  params.max_angular_speed =
-      readParam(nh, private_nh, "max_angular_speed", defaults.max_angular_speed);
-  params.max_wheel_speed = readParam(nh, private_nh, "max_wheel_speed", defaults.max_wheel_speed);
-  params.validate();
-  return params;
+  ParameterReader reader(nh, private_nh);
+  return reader.robot();
 }
 
 std::string describe(const RobotParams& params)

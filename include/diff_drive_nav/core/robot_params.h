@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "diff_drive_nav/core/validation.h"  // requirePositive, requireNonNegative
+
 namespace diff_drive_nav
 {
 /// Geometry of a differential drive: what the wheel-speed transform needs (SPEC §1).
@@ -30,12 +32,5 @@ struct RobotParams
   /// The wheel-speed transform's geometry (r, l = wheel_separation / 2).
   DiffDriveGeometry geometry() const { return {wheel_radius, 0.5 * wheel_separation}; }
 };
-
-/// Throws std::invalid_argument("<name> = <value>: must be <rule>") unless value > 0 and finite.
-/// The one check behind every "must be positive" parameter of the package.
-void requirePositive(const std::string& name, double value);
-
-/// Throws std::invalid_argument("<name> = <value>: must be >= 0") unless value >= 0 and finite.
-void requireNonNegative(const std::string& name, double value);
 
 }  // namespace diff_drive_nav

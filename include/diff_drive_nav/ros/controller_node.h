@@ -26,16 +26,20 @@
 
 namespace diff_drive_nav
 {
-/// Reads the controller's parameters (private names, defaults = the structs' initialisers) and
-/// the robot's speed limits (loadRobotParams), and validates them.
-/// \throws std::invalid_argument naming the parameter or gain condition that is broken
-ControllerParams loadControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+/// Everything the controller reads at start-up.
+struct ControllerSettings
+{
+  ControllerNodeParams node;  ///< Rate, timeouts, frames
+  ControllerParams control;   ///< Mode, gains, tolerances, limits (robot.yaml's speed limits)
+  ObstacleGuardParams guard;  ///< The stop for unplanned obstacles
+  double robot_radius = 0.0;  ///< From robot.yaml [m]
+};
 
-/// Reads the obstacle stop's parameters (~obstacle_*, ~replan_timeout, ~scan_timeout) and
-/// validates them against the controller's acceleration limit.
-/// \throws std::invalid_argument naming the parameter that is broken
-ObstacleGuardParams loadObstacleGuardParams(const ros::NodeHandle& private_nh,
-                                            const ControllerParams& controller);
+/// Reads the controller's parameters (ParameterReader: private names, defaults = the structs'
+/// initialisers; the robot's through reader.robot()), validates them and logs them once.
+/// \throws std::invalid_argument naming the parameter or gain condition that is broken
+ControllerSettings loadControllerSettings(const ros::NodeHandle& nh,
+                                          const ros::NodeHandle& private_nh);
 
 class ControllerNode
 {
@@ -45,6 +49,9 @@ public:
   ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
 
 private:
+  ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+                 const ControllerSettings& settings);
+
   void onTrajectory(const Trajectory& msg);
   void onGoal(const geometry_msgs::PoseStamped& msg);
   void onTimer(const ros::TimerEvent& event);
