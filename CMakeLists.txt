@@ -107,6 +107,7 @@ add_library(${PROJECT_NAME}_core
   src/core/message_age.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/motor_driver_params.cpp
   src/core/navigation_goal.cpp
   src/core/node_health.cpp
   src/core/obstacle_guard.cpp
@@ -117,11 +118,13 @@ add_library(${PROJECT_NAME}_core
   src/core/robot_params.cpp
   src/core/scan_matcher.cpp
   src/core/serial_protocol.cpp
+  src/core/simulator_params.cpp
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
   src/core/step_pacer.cpp
   src/core/teleop_keys.cpp
   src/core/time_allocation.cpp
+  src/core/trajectory_generator_params.cpp
   src/core/twist_limiter.cpp
   src/core/validation.cpp
   src/core/wheel_encoder.cpp
@@ -159,10 +162,12 @@ add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
   src/ros/obstacle_markers.cpp
   src/ros/parameters.cpp
+  src/ros/map_publisher_node.cpp
   src/ros/trajectory_conversions.cpp
-  src/ros/trajectory_generator_node.cpp
 )
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+# map_publisher's node class is here (not in its executable) because test_planner_node runs it
+# in its own process.
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------------------------------------
@@ -198,7 +203,7 @@ set_target_properties(${PROJECT_NAME}_bench_driver PROPERTIES OUTPUT_NAME bench_
 target_link_libraries(${PROJECT_NAME}_bench_driver ${PROJECT_NAME}_core)
 
 # map_publisher and prm_planner (issue: maps and the PRM planner)
-add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
+add_node(map_publisher src/nodes/map_publisher_main.cpp)
 target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
 add_dependencies(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_gencfg)
@@ -219,7 +224,8 @@ target_link_libraries(${PROJECT_NAME}_bench_planner ${PROJECT_NAME}_planning ${P
   ${OMPL_LIBRARIES})
 
 # trajectory_generator (issue: trajectory generator)
-add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
+add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp
+  src/ros/trajectory_generator_node.cpp)
 # bench_trajectory: solve times and total time vs path_length / v_max (bench/; measures, asserts
 # nothing; not installed).
 add_executable(${PROJECT_NAME}_bench_trajectory bench/bench_trajectory.cpp)
@@ -401,8 +407,7 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_planning ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_planning PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp
-    src/ros/map_publisher_node.cpp)
+  add_rostest_gtest(test_planner_node test/planner.test test/test_planner_node.cpp)
   target_link_libraries(test_planner_node ${PROJECT_NAME}_io ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
   add_dependencies(test_planner_node ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
   add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
@@ -415,12 +420,12 @@ if(CATKIN_ENABLE_TESTING)
     test/test_cubic_spline.cpp
     test/test_spline_trajectory.cpp
     test/test_time_allocation.cpp
+    test/test_trajectory_generator_params.cpp
   )
   target_link_libraries(test_trajectory ${PROJECT_NAME}_core)
   catkin_add_gtest(test_trajectory_ros
     test/gtest_main.cpp
     test/test_trajectory_conversions.cpp
-    test/test_trajectory_generator_params.cpp
     test/test_conversions.cpp
   )
   target_link_libraries(test_trajectory_ros ${PROJECT_NAME}_ros)
@@ -536,4 +541,13 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_map_publisher)
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
   add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
+
+  # The simulator's and the motor driver's parameters (ROS-free, issue 12).
+  catkin_add_gtest(test_node_params
+    test/gtest_main.cpp
+    test/test_node_params.cpp
+  )
+  target_include_directories(test_node_params SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_node_params ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_node_params PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

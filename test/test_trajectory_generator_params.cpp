@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "diff_drive_nav/ros/trajectory_generator_node.h"
+#include "diff_drive_nav/core/trajectory_generator_params.h"
 
 namespace diff_drive_nav
 {

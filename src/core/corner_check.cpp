@@ -6,6 +6,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -45,9 +46,7 @@ std::size_t splitOffendingEdges(const std::vector<Deviation>& deviations, double
 
 void CornerCheckParams::validate() const
 {
-  if (max_corner_rounds < 1)
-    throw std::invalid_argument("max_corner_rounds = " + std::to_string(max_corner_rounds) +
-                                ": must be >= 1");
+  requireAtLeast("max_corner_rounds", max_corner_rounds, 1);
   requirePositive("min_split_length", min_split_length);
 }
 

@@ -5,6 +5,7 @@
 
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -14,9 +15,7 @@ void SimulationParams::validate() const
   motor.validate();
   encoder.validate();
   requireNonNegative("velocity_noise", velocity_noise);
-  if (occupied_threshold < 1 || occupied_threshold > 100)
-    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
-                                ": must be in 1..100");
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
 }
 
 DiffDriveSimulation::DiffDriveSimulation(const SimulationParams& params, const Pose2D& initial_pose)
@@ -78,7 +77,7 @@ void DiffDriveSimulation::move(const Twist2D& arc, double dt)
   pose_ = next;
 }
 
-WheelSpeeds DiffDriveSimulation::encoderPositions() const
+WheelAngles DiffDriveSimulation::encoderPositions() const
 {
   return {right_encoder_.position(), left_encoder_.position()};
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -181,9 +182,7 @@ void InflationParams::validate() const
 {
   requireNonNegative("robot_radius", robot_radius);
   requireNonNegative("safety_margin", safety_margin);
-  if (occupied_threshold < 1 || occupied_threshold > 100)
-    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
-                                ": must be in [1, 100]");
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
 }
 
 bool isObstacleCell(std::int8_t value, const InflationParams& params)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -58,15 +58,12 @@ double LaserScanParams::angleIncrement() const
 void LaserScanParams::validate() const
 {
   requirePositive("laser_fov", fov);
-  if (fov > kTwoPi + kFullCircleSlack)
-    throw std::invalid_argument("laser_fov = " + std::to_string(fov) + ": must be <= 2 pi");
-  if (num_beams < 2)
-    throw std::invalid_argument("laser_num_beams = " + std::to_string(num_beams) +
-                                ": must be >= 2");
+  requireAtMost("laser_fov", fov, kTwoPi + kFullCircleSlack, "2 pi");
+  requireAtLeast("laser_num_beams", num_beams, 2);
   requireNonNegative("laser_range_min", range_min);
   requirePositive("laser_range_max", range_max);
   if (range_max <= range_min)
-    throw std::invalid_argument("laser_range_max: must be > laser_range_min");
+    throwRuleBroken("laser_range_max", range_max, "> laser_range_min = " + formatNumber(range_min));
   requireNonNegative("laser_range_noise", range_noise);
   requirePositive("laser_rate", rate);
 }

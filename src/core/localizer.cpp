@@ -7,16 +7,12 @@
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
-bool isFinite(const Pose2D& pose)
-{
-  return std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
-}
-
 /// a^-1 * b: the pose b seen from the frame a.
 Pose2D relativePose(const Pose2D& a, const Pose2D& b)
 {
@@ -32,39 +28,30 @@ void LocalizerParams::validate() const
     throw std::invalid_argument("mode = " + mode + ": must be localize or mapping");
   if (!isFinite(initial_pose))
     throw std::invalid_argument("x, y, theta: must be finite");
-  if (!(min_quality > 0.0 && min_quality <= 1.0))
-    throw std::invalid_argument("min_quality = " + std::to_string(min_quality) +
-                                ": must be in (0, 1]");
-  if (lost_after < 1)
-    throw std::invalid_argument("lost_after = " + std::to_string(lost_after) + ": must be >= 1");
+  requireInRange("min_quality", min_quality, 0.0, 1.0, Bound::kOpen, Bound::kClosed);
+  requireAtLeast("lost_after", lost_after, 1);
   requireNonNegative("tracking_linear_window", tracking_linear_window);
-  requireNonNegative("tracking_angular_window", tracking_angular_window);
-  if (tracking_angular_window > M_PI)
-    throw std::invalid_argument("tracking_angular_window: must be <= pi");
+  requireInRange("tracking_angular_window", tracking_angular_window, 0.0, M_PI);
   requirePositive("field_max_distance", field_max_distance);
-  if (occupied_threshold < 1 || occupied_threshold > 100)
-    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
-                                ": must be in 1..100");
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
   requireNonNegative("map_update_distance", map_update_distance);
   requireNonNegative("map_update_angle", map_update_angle);
   requireNonNegative("field_update_interval", field_update_interval);
   matcher.validate();
   if (field_max_distance <= matcher.max_residual)
-    throw std::invalid_argument("field_max_distance: must be > max_residual");
+    throwRuleBroken("field_max_distance", field_max_distance,
+                    "> max_residual = " + formatNumber(matcher.max_residual));
   map.validate();
 }
 
 void LocalizerNodeParams::validate() const
 {
-  for (const auto& [name, value] :
-       {std::pair<const char*, const std::string&>{"map_frame", map_frame},
-        {"odom_frame", odom_frame},
-        {"base_frame", base_frame},
-        {"scan_topic", scan_topic},
-        {"map_topic", map_topic},
-        {"map_file_base", map_file_base}})
-    if (value.empty())
-      throw std::invalid_argument(std::string(name) + " = '': must not be empty");
+  requireNonEmpty("map_frame", map_frame, "a frame");
+  requireNonEmpty("odom_frame", odom_frame, "a frame");
+  requireNonEmpty("base_frame", base_frame, "a frame");
+  requireNonEmpty("scan_topic", scan_topic, "a topic");
+  requireNonEmpty("map_topic", map_topic, "a topic");
+  requireNonEmpty("map_file_base", map_file_base, "a file");
   if (map_frame == odom_frame || odom_frame == base_frame || map_frame == base_frame)
     throw std::invalid_argument("map_frame, odom_frame, base_frame: must be three frames");
   requireNonNegative("transform_tolerance", transform_tolerance);

@@ -7,6 +7,7 @@
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/core/robot_params.h"
 #include "diff_drive_nav/core/supercover_line.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -25,8 +26,7 @@ void LogOddsMapParams::validate() const
   requirePositive("map_initial_size", initial_size);
   requirePositive("map_grow_margin", grow_margin);
   requirePositive("map_max_size", max_size);
-  if (max_size < initial_size)
-    throw std::invalid_argument("map_max_size: must be >= map_initial_size");
+  requireAtLeast("map_max_size", max_size, initial_size, "map_initial_size");
   if (max_size / resolution > 20000.0)
     throw std::invalid_argument("map_max_size / map_resolution: must be <= 20000 cells");
   requirePositive("map_hit_log_odds", hit_log_odds);
@@ -121,7 +121,7 @@ void LogOddsMap::update(int col, int row, double delta)
 
 bool LogOddsMap::insert(const ScanPoints& scan, const Pose2D& pose)
 {
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+  if (!isFinite(pose))
     return false;
   const Pose2D laser = composePoses(pose, scan.sensor);
   const Eigen::Vector2d origin(laser.x, laser.y);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -53,17 +54,9 @@ std::string positionProblem(double x, double y, double z)
 
 void NavigationServerParams::validate() const
 {
-  if (global_frame.empty())
-    throw std::invalid_argument("global_frame = '': must name a frame");
-  if (robot_frame.empty())
-    throw std::invalid_argument("robot_frame = '': must name a frame");
-  requirePositive("feedback_rate", feedback_rate);
-  if (feedback_rate < kMinFeedbackRate)
-  {
-    std::ostringstream text;
-    text << "feedback_rate = " << feedback_rate << ": must be >= " << kMinFeedbackRate << " Hz";
-    throw std::invalid_argument(text.str());
-  }
+  requireNonEmpty("global_frame", global_frame, "a frame");
+  requireNonEmpty("robot_frame", robot_frame, "a frame");
+  requireAtLeast("feedback_rate", feedback_rate, kMinFeedbackRate);
   requirePositive("transform_timeout", transform_timeout);
   requirePositive("plan_timeout", plan_timeout);
   requirePositive("controller_timeout", controller_timeout);

@@ -7,6 +7,7 @@
 
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -157,10 +158,9 @@ double ObstacleGuardParams::horizon(double max_speed) const
 void ObstacleGuardParams::validate(double max_linear_acceleration) const
 {
   requirePositive("obstacle_deceleration", deceleration);
-  if (max_linear_acceleration > 0.0 && deceleration > max_linear_acceleration)
-    throw std::invalid_argument("obstacle_deceleration = " + std::to_string(deceleration) +
-                                ": must be <= max_linear_acceleration (" +
-                                std::to_string(max_linear_acceleration) + ")");
+  if (max_linear_acceleration > 0.0)  // 0: no acceleration limit
+    requireAtMost("obstacle_deceleration", deceleration, max_linear_acceleration,
+                  "max_linear_acceleration");
   requireNonNegative("obstacle_latency", latency);
   requireNonNegative("obstacle_stop_distance", stop_distance);
   requireNonNegative("obstacle_corridor_margin", corridor_margin);
@@ -169,9 +169,7 @@ void ObstacleGuardParams::validate(double max_linear_acceleration) const
   requirePositive("replan_timeout", replan_timeout);
   requirePositive("scan_timeout", scan_timeout);
   requirePositive("obstacle_sample_time", sample_time);
-  if (occupied_threshold < 1 || occupied_threshold > 100)
-    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
-                                ": must be in 1..100");
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
 }
 
 std::string toString(GuardState state)

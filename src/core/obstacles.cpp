@@ -92,7 +92,7 @@ Obstacle Obstacle::box(const std::string& id, const Pose2D& pose, double length,
 void Obstacle::validate() const
 {
   const std::string name = "obstacle '" + id + "': ";
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+  if (!isFinite(pose))
     throw std::invalid_argument(name + "x, y, yaw must be finite");
   if (shape == Shape::kCircle)
     requirePositive(name + "radius", radius);

@@ -36,7 +36,7 @@ std::string gridGeometryError(std::uint64_t width, std::uint64_t height, double 
            resolution > kMaxGridResolution)
     why << "resolution " << resolution << " m/cell: must be within [" << kMinGridResolution << ", "
         << kMaxGridResolution << "]";
-  else if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.theta))
+  else if (!isFinite(origin))
     why << "origin (" << origin.x << ", " << origin.y << ", yaw " << origin.theta
         << "): must be finite (orientation a valid quaternion)";
   else if (std::abs(origin.x) > kMaxGridOriginDistance ||

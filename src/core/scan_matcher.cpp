@@ -9,6 +9,7 @@
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -60,22 +61,16 @@ void ScanMatcherParams::validate() const
   requirePositive("max_residual", max_residual);
   requirePositive("huber_delta", huber_delta);
   requirePositive("inlier_distance", inlier_distance);
-  if (max_iterations < 1)
-    throw std::invalid_argument("max_iterations = " + std::to_string(max_iterations) +
-                                ": must be >= 1");
+  requireAtLeast("max_iterations", max_iterations, 1);
   requirePositive("convergence", convergence);
   requirePositive("prior_linear_sigma", prior_linear_sigma);
   requirePositive("prior_angular_sigma", prior_angular_sigma);
   requirePositive("residual_sigma", residual_sigma);
   requireNonNegative("search_linear_window", search_linear_window);
-  requireNonNegative("search_angular_window", search_angular_window);
-  if (search_angular_window > M_PI)
-    throw std::invalid_argument("search_angular_window: must be <= pi");
+  requireInRange("search_angular_window", search_angular_window, 0.0, M_PI);
   requirePositive("search_angular_step", search_angular_step);
   requirePositive("search_sigma", search_sigma);
-  if (max_points < kMinPoints)
-    throw std::invalid_argument("max_points = " + std::to_string(max_points) +
-                                ": must be >= " + std::to_string(kMinPoints));
+  requireAtLeast("max_points", max_points, kMinPoints);
 }
 
 ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params)

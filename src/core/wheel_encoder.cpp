@@ -5,6 +5,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -15,9 +16,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 void EncoderParams::validate() const
 {
-  if (ticks_per_revolution < 0)
-    throw std::invalid_argument("ticks_per_revolution = " + std::to_string(ticks_per_revolution) +
-                                ": must be >= 0 (0 = no quantisation)");
+  requireNonNegative("ticks_per_revolution", ticks_per_revolution);  // 0 = no quantisation
   requireNonNegative("encoder_noise", noise);
 }
 

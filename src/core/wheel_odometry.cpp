@@ -16,7 +16,7 @@ void WheelOdometry::reset(const Pose2D& pose)
   distance_ = 0.0;
 }
 
-bool WheelOdometry::update(const WheelSpeeds& positions, double dt)
+bool WheelOdometry::update(const WheelAngles& positions, double dt)
 {
   if (!has_reference_)
   {

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -224,14 +224,11 @@ std::int8_t cellValue(const MapMetadataFile& metadata, double color_avg, int alp
 
 void MapMetadataFile::validate() const
 {
-  if (image.empty())
-    throw std::invalid_argument("image: must name an image file");
+  requireNonEmpty("image", image, "an image file");
   requirePositive("resolution", resolution);
-  if (!std::isfinite(origin.x) || !std::isfinite(origin.y) || !std::isfinite(origin.theta))
+  if (!isFinite(origin))
     throw std::invalid_argument("origin: must be three finite numbers [x, y, yaw]");
-  if (!(occupied_thresh >= 0.0 && occupied_thresh <= 1.0))
-    throw std::invalid_argument("occupied_thresh = " + std::to_string(occupied_thresh) +
-                                ": must be in [0, 1]");
+  requireInRange("occupied_thresh", occupied_thresh, 0.0, 1.0);
   if (!(free_thresh >= 0.0 && free_thresh < occupied_thresh))
     throw std::invalid_argument(
         "free_thresh = " + std::to_string(free_thresh) +
@@ -466,10 +463,8 @@ OccupancyGrid loadAnyMap(const std::string& path)
 
 void MapPublisherParams::validate() const
 {
-  if (map_file.empty())
-    throw std::invalid_argument("map_file: must be set to a map_server YAML (or a .map file)");
-  if (frame_id.empty())
-    throw std::invalid_argument("frame_id: must not be empty");
+  requireNonEmpty("map_file", map_file, "a map_server YAML (or a .map file)");
+  requireNonEmpty("frame_id", frame_id, "a frame");
 }
 
 }  // namespace diff_drive_nav

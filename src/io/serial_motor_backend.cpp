@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/validation.h"
+
 namespace diff_drive_nav
 {
 namespace
@@ -49,12 +51,9 @@ SerialMotorBackend::SerialMotorBackend(const SerialBackendParams& params, Clock 
       plausibility_(kEncoderSpeedMargin * params.max_wheel_speed * params.ticks_per_revolution /
                     kTwoPi)
 {
-  if (params.ticks_per_revolution <= 0)
-    throw std::invalid_argument("ticks_per_revolution: must be > 0");
-  if (!(params.max_wheel_speed > 0.0))
-    throw std::invalid_argument("max_wheel_speed: must be > 0");
-  if (!(params.command_lifetime > 0.0))
-    throw std::invalid_argument("command_lifetime: must be > 0");
+  requirePositive("ticks_per_revolution", params.ticks_per_revolution);
+  requirePositive("max_wheel_speed", params.max_wheel_speed);
+  requirePositive("command_lifetime", params.command_lifetime);
   if (start_reader)
     thread_ = std::thread(&SerialMotorBackend::run, this);
 }

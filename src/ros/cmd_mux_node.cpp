@@ -5,20 +5,24 @@
 #include <boost/bind/bind.hpp>
 
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
-CommandMuxParams loadCommandMuxParams(const ros::NodeHandle& private_nh)
+constexpr char kLogName[] = "cmd_mux";
+
+CommandMuxParams loadCommandMuxParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
 {
+  ParameterReader reader(nh, private_nh);
   CommandMuxParams params;
-  private_nh.param("teleop_timeout", params.teleop_timeout, params.teleop_timeout);
-  private_nh.param("autonomy_timeout", params.autonomy_timeout, params.autonomy_timeout);
-  private_nh.param("rate", params.rate, params.rate);
+  reader.read("teleop_timeout", params.teleop_timeout, "s");
+  reader.read("autonomy_timeout", params.autonomy_timeout, "s");
+  reader.read("rate", params.rate, "Hz");
   params.validate();
-  ROS_INFO("cmd_mux: teleop_timeout=%.3f s, autonomy_timeout=%.3f s, rate=%.1f Hz",
-           params.teleop_timeout, params.autonomy_timeout, params.rate);
+  reader.log(kLogName);
   return params;
 }
 
@@ -31,7 +35,7 @@ double nowSeconds()
 }  // namespace
 
 CmdMuxNode::CmdMuxNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
-    : params_(loadCommandMuxParams(private_nh)), mux_(params_)
+    : params_(loadCommandMuxParams(nh, private_nh)), mux_(params_)
 {
   command_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   active_source_publisher_ = private_nh.advertise<std_msgs::String>("active_source", 1, true);
@@ -50,8 +54,9 @@ void CmdMuxNode::onCommand(CommandSource source, const geometry_msgs::Twist::Con
 {
   if (!isFinite(*command))
   {
-    ROS_WARN_THROTTLE(1.0, "cmd_mux: dropped a non-finite command from %s",
-                      toString(source).c_str());
+    ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
+                            "cmd_mux: dropped a non-finite command from %s",
+                            toString(source).c_str());
     return;
   }
   const MuxDecision decision = mux_.offer(source, nowSeconds());
@@ -70,7 +75,7 @@ void CmdMuxNode::apply(const MuxDecision& decision)
   if (decision.source_changed)
   {
     publishActiveSource();
-    ROS_INFO("cmd_mux: %s in charge", toString(mux_.activeSource()).c_str());
+    ROS_INFO_NAMED(kLogName, "cmd_mux: %s in charge", toString(mux_.activeSource()).c_str());
   }
   if (decision.send_stop)
     command_publisher_.publish(geometry_msgs::Twist());

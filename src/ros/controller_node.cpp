@@ -38,10 +38,6 @@ constexpr double kBrakeRestAngular = 1e-3;
 /// How long a goal in another frame may wait for its transform into the map frame [s].
 constexpr double kGoalTransformTimeout = 0.2;
 
-bool isFinite(const Pose2D& pose)
-{
-  return std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta);
-}
 }  // namespace
 
 ControllerSettings loadControllerSettings(const ros::NodeHandle& nh,

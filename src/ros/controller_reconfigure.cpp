@@ -2,8 +2,15 @@
 
 #include <stdexcept>
 
+#include "diff_drive_nav/ros/logging.h"
+
 namespace diff_drive_nav
 {
+namespace
+{
+constexpr char kLogName[] = "controller";
+}  // namespace
+
 ControllerParams withConfig(const ControllerParams& params, const ControllerConfig& config)
 {
   ControllerParams p = params;
@@ -57,7 +64,8 @@ void ControllerReconfigure::onReconfigure(ControllerConfig& config, uint32_t)
   try
   {
     controller_.setParams(candidate);
-    ROS_INFO(
+    ROS_INFO_NAMED(
+        kLogName,
         "controller: reconfigured: k_rho=%g k_alpha=%g k_beta=%g k_v=%g k_omega=%g k1=%g "
         "k3=%g k4=%g xy_tolerance=%g m yaw_tolerance=%g rad max_linear_speed=%g m/s "
         "max_angular_speed=%g rad/s",
@@ -67,7 +75,8 @@ void ControllerReconfigure::onReconfigure(ControllerConfig& config, uint32_t)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("controller: reconfigure refused: %s; the old values are kept", error.what());
+    ROS_ERROR_NAMED(kLogName, "controller: reconfigure refused: %s; the old values are kept",
+                    error.what());
     config = toConfig(controller_.params(), config);  // reported back as the current values
   }
 }

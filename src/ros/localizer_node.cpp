@@ -11,13 +11,14 @@
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/io/map_saver.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
-/// Seconds between repeats of the same warning while a condition lasts.
-constexpr double kWarningPeriod = 2.0;
+constexpr char kLogName[] = "localizer";
 /// No scan processed for this long: an error on /diagnostics [s].
 constexpr double kScanSilence = 1.0;
 
@@ -28,92 +29,81 @@ Pose2D inversePose(const Pose2D& a)
   return {-(c * a.x + s * a.y), s * a.x - c * a.y, -a.theta};
 }
 
-std::string describe(const LocalizerParams& p, const LocalizerNodeParams& n)
-{
-  const ScanMatcherParams& m = p.matcher;
-  std::ostringstream text;
-  text << "mode=" << p.mode << ", start (" << p.initial_pose.x << ", " << p.initial_pose.y << ", "
-       << p.initial_pose.theta << "), min_quality=" << p.min_quality
-       << ", lost_after=" << p.lost_after << " scans, search window +-" << m.search_linear_window
-       << " m +-" << m.search_angular_window << " rad, max_residual=" << m.max_residual
-       << " m, inlier_distance=" << m.inlier_distance << " m, frames " << n.map_frame << " -> "
-       << n.odom_frame << " -> " << n.base_frame << ", scan topic " << n.scan_topic
-       << ", map topic " << n.map_topic << ", transform_tolerance=" << n.transform_tolerance
-       << " s";
-  if (p.mapping())
-    text << ", map " << p.map.resolution << " m/cell from " << p.map.initial_size
-         << " m, published every " << n.map_publish_period << " s";
-  return text.str();
-}
 }  // namespace
 
-LocalizerParams loadLocalizerParams(const ros::NodeHandle& private_nh)
+LocalizerParams loadLocalizerParams(ParameterReader& reader)
 {
   LocalizerParams p;
-  private_nh.param("mode", p.mode, p.mode);
-  private_nh.param("x", p.initial_pose.x, p.initial_pose.x);
-  private_nh.param("y", p.initial_pose.y, p.initial_pose.y);
-  private_nh.param("theta", p.initial_pose.theta, p.initial_pose.theta);
-  private_nh.param("min_quality", p.min_quality, p.min_quality);
-  private_nh.param("lost_after", p.lost_after, p.lost_after);
-  private_nh.param("tracking_linear_window", p.tracking_linear_window, p.tracking_linear_window);
-  private_nh.param("tracking_angular_window", p.tracking_angular_window, p.tracking_angular_window);
-  private_nh.param("field_max_distance", p.field_max_distance, p.field_max_distance);
-  private_nh.param("occupied_threshold", p.occupied_threshold, p.occupied_threshold);
-  private_nh.param("map_update_distance", p.map_update_distance, p.map_update_distance);
-  private_nh.param("map_update_angle", p.map_update_angle, p.map_update_angle);
-  private_nh.param("field_update_interval", p.field_update_interval, p.field_update_interval);
+  reader.read("mode", p.mode);
+  reader.read("x", p.initial_pose.x);
+  reader.read("y", p.initial_pose.y);
+  reader.read("theta", p.initial_pose.theta);
+  reader.read("min_quality", p.min_quality);
+  reader.read("lost_after", p.lost_after);
+  reader.read("tracking_linear_window", p.tracking_linear_window);
+  reader.read("tracking_angular_window", p.tracking_angular_window);
+  reader.read("field_max_distance", p.field_max_distance);
+  reader.read("occupied_threshold", p.occupied_threshold);
+  reader.read("map_update_distance", p.map_update_distance);
+  reader.read("map_update_angle", p.map_update_angle);
+  reader.read("field_update_interval", p.field_update_interval);
   ScanMatcherParams& m = p.matcher;
-  private_nh.param("max_residual", m.max_residual, m.max_residual);
-  private_nh.param("huber_delta", m.huber_delta, m.huber_delta);
-  private_nh.param("inlier_distance", m.inlier_distance, m.inlier_distance);
-  private_nh.param("max_iterations", m.max_iterations, m.max_iterations);
-  private_nh.param("convergence", m.convergence, m.convergence);
-  private_nh.param("prior_linear_sigma", m.prior_linear_sigma, m.prior_linear_sigma);
-  private_nh.param("prior_angular_sigma", m.prior_angular_sigma, m.prior_angular_sigma);
-  private_nh.param("residual_sigma", m.residual_sigma, m.residual_sigma);
-  private_nh.param("search_linear_window", m.search_linear_window, m.search_linear_window);
-  private_nh.param("search_angular_window", m.search_angular_window, m.search_angular_window);
-  private_nh.param("search_angular_step", m.search_angular_step, m.search_angular_step);
-  private_nh.param("search_sigma", m.search_sigma, m.search_sigma);
-  private_nh.param("max_points", m.max_points, m.max_points);
+  reader.read("max_residual", m.max_residual);
+  reader.read("huber_delta", m.huber_delta);
+  reader.read("inlier_distance", m.inlier_distance);
+  reader.read("max_iterations", m.max_iterations);
+  reader.read("convergence", m.convergence);
+  reader.read("prior_linear_sigma", m.prior_linear_sigma);
+  reader.read("prior_angular_sigma", m.prior_angular_sigma);
+  reader.read("residual_sigma", m.residual_sigma);
+  reader.read("search_linear_window", m.search_linear_window);
+  reader.read("search_angular_window", m.search_angular_window);
+  reader.read("search_angular_step", m.search_angular_step);
+  reader.read("search_sigma", m.search_sigma);
+  reader.read("max_points", m.max_points);
   LogOddsMapParams& map = p.map;
-  private_nh.param("map_resolution", map.resolution, map.resolution);
-  private_nh.param("map_initial_size", map.initial_size, map.initial_size);
-  private_nh.param("map_grow_margin", map.grow_margin, map.grow_margin);
-  private_nh.param("map_max_size", map.max_size, map.max_size);
-  private_nh.param("map_hit_log_odds", map.hit_log_odds, map.hit_log_odds);
-  private_nh.param("map_miss_log_odds", map.miss_log_odds, map.miss_log_odds);
-  private_nh.param("map_min_log_odds", map.min_log_odds, map.min_log_odds);
-  private_nh.param("map_max_log_odds", map.max_log_odds, map.max_log_odds);
-  private_nh.param("map_occupied_log_odds", map.occupied_log_odds, map.occupied_log_odds);
+  reader.read("map_resolution", map.resolution);
+  reader.read("map_initial_size", map.initial_size);
+  reader.read("map_grow_margin", map.grow_margin);
+  reader.read("map_max_size", map.max_size);
+  reader.read("map_hit_log_odds", map.hit_log_odds);
+  reader.read("map_miss_log_odds", map.miss_log_odds);
+  reader.read("map_min_log_odds", map.min_log_odds);
+  reader.read("map_max_log_odds", map.max_log_odds);
+  reader.read("map_occupied_log_odds", map.occupied_log_odds);
   p.validate();
   return p;
 }
 
-LocalizerNodeParams loadLocalizerNodeParams(const ros::NodeHandle& private_nh)
+LocalizerNodeParams loadLocalizerNodeParams(ParameterReader& reader)
 {
   LocalizerNodeParams p;
-  private_nh.param("map_frame", p.map_frame, p.map_frame);
-  private_nh.param("odom_frame", p.odom_frame, p.odom_frame);
-  private_nh.param("base_frame", p.base_frame, p.base_frame);
-  private_nh.param("scan_topic", p.scan_topic, p.scan_topic);
-  private_nh.param("map_topic", p.map_topic, p.map_topic);
-  private_nh.param("transform_tolerance", p.transform_tolerance, p.transform_tolerance);
-  private_nh.param("odom_timeout", p.odom_timeout, p.odom_timeout);
-  private_nh.param("map_publish_period", p.map_publish_period, p.map_publish_period);
-  private_nh.param("map_file_base", p.map_file_base, p.map_file_base);
+  reader.read("map_frame", p.map_frame);
+  reader.read("odom_frame", p.odom_frame);
+  reader.read("base_frame", p.base_frame);
+  reader.read("scan_topic", p.scan_topic);
+  reader.read("map_topic", p.map_topic);
+  reader.read("transform_tolerance", p.transform_tolerance);
+  reader.read("odom_timeout", p.odom_timeout);
+  reader.read("map_publish_period", p.map_publish_period);
+  reader.read("map_file_base", p.map_file_base);
   p.validate();
   return p;
 }
 
 LocalizerNode::LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
-    : node_params_(loadLocalizerNodeParams(private_nh)),
-      localizer_(loadLocalizerParams(private_nh)),
+    : LocalizerNode(nh, private_nh, ParameterReader(nh, private_nh))
+{
+}
+
+LocalizerNode::LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+                             ParameterReader reader)
+    : node_params_(loadLocalizerNodeParams(reader)),
+      localizer_(loadLocalizerParams(reader)),
       tf_listener_(tf_buffer_)
 {
   const LocalizerParams& p = localizer_.params();
-  ROS_INFO("%s: %s", ros::this_node::getName().c_str(), describe(p, node_params_).c_str());
+  reader.log(kLogName);
   pose_pub_ = private_nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 10);
   state_pub_ = private_nh.advertise<LocalizationState>("state", 10, true);
   if (p.mapping())
@@ -178,9 +168,10 @@ bool LocalizerNode::laserMount(const std::string& frame, Pose2D& mount)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod, "%s: scan in frame '%s' ignored: no transform to %s (%s)",
-                      ros::this_node::getName().c_str(), frame.c_str(),
-                      node_params_.base_frame.c_str(), error.what());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: scan in frame '%s' ignored: no transform to %s (%s)",
+                            ros::this_node::getName().c_str(), frame.c_str(),
+                            node_params_.base_frame.c_str(), error.what());
     return false;
   }
   mounts_[frame] = mount;
@@ -193,7 +184,8 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   Pose2D mount;
   if (msg->header.frame_id.empty())
   {
-    ROS_WARN_THROTTLE(kWarningPeriod, "%s: scan ignored: empty frame_id", name.c_str());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: scan ignored: empty frame_id",
+                            name.c_str());
     return;
   }
   if (!laserMount(msg->header.frame_id, mount))
@@ -213,12 +205,12 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "%s: scan ignored: no odometry %s -> %s at its stamp %.3f within %.2f s "
-                      "(%s)",
-                      name.c_str(), node_params_.odom_frame.c_str(),
-                      node_params_.base_frame.c_str(), msg->header.stamp.toSec(),
-                      node_params_.odom_timeout, error.what());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName,
+        "%s: scan ignored: no odometry %s -> %s at its stamp %.3f within %.2f s "
+        "(%s)",
+        name.c_str(), node_params_.odom_frame.c_str(), node_params_.base_frame.c_str(),
+        msg->header.stamp.toSec(), node_params_.odom_timeout, error.what());
     return;
   }
 
@@ -230,11 +222,11 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   scan.ranges = msg->ranges;
   const ScanPoints points = toScanPoints(scan, mount);
   if (points.invalid > 0)
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "%s: %d of %zu ranges dropped (NaN, -inf, outside [%g, %g] m or bad "
-                      "angles)",
-                      name.c_str(), points.invalid, msg->ranges.size(), msg->range_min,
-                      msg->range_max);
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: %d of %zu ranges dropped (NaN, -inf, outside [%g, %g] m or bad "
+                            "angles)",
+                            name.c_str(), points.invalid, msg->ranges.size(), msg->range_min,
+                            msg->range_max);
 
   const LocalizerState before = localizer_.state();
   const ros::WallTime start = ros::WallTime::now();
@@ -245,7 +237,8 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_THROTTLE(kWarningPeriod, "%s: scan ignored: %s", name.c_str(), error.what());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: scan ignored: %s", name.c_str(),
+                            error.what());
     return;
   }
   const double match_time = (ros::WallTime::now() - start).toSec();
@@ -303,25 +296,27 @@ void LocalizerNode::report(const LocalizerUpdate& update, LocalizerState before)
   const std::string& name = ros::this_node::getName();
   const Pose2D& pose = update.pose;
   if (update.state == LocalizerState::kWaitingForMap)
-    ROS_WARN_THROTTLE(kWarningPeriod, "%s: no usable map on %s yet: not localising", name.c_str(),
-                      node_params_.map_topic.c_str());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: no usable map on %s yet: not localising",
+                            name.c_str(), node_params_.map_topic.c_str());
   else if (update.state == LocalizerState::kLost && before != LocalizerState::kLost)
-    ROS_WARN(
-        "%s: LOST: %d bad matches in a row (%s); map -> odom is no longer published "
-        "(the controller stops on the stale pose); searching around (%.2f, %.2f, %.2f), "
-        "or give a pose on /initialpose",
-        name.c_str(), localizer_.params().lost_after, update.problem.c_str(), pose.x, pose.y,
-        pose.theta);
+    ROS_WARN_NAMED(kLogName,
+                   "%s: LOST: %d bad matches in a row (%s); map -> odom is no longer published "
+                   "(the controller stops on the stale pose); searching around (%.2f, %.2f, %.2f), "
+                   "or give a pose on /initialpose",
+                   name.c_str(), localizer_.params().lost_after, update.problem.c_str(), pose.x,
+                   pose.y, pose.theta);
   else if (update.state == LocalizerState::kTracking && before != LocalizerState::kTracking)
-    ROS_INFO("%s: localised at (%.3f, %.3f, %.3f), quality %.2f", name.c_str(), pose.x, pose.y,
-             pose.theta, update.match.quality);
+    ROS_INFO_NAMED(kLogName, "%s: localised at (%.3f, %.3f, %.3f), quality %.2f", name.c_str(),
+                   pose.x, pose.y, pose.theta, update.match.quality);
   else if (!update.good && update.state == LocalizerState::kInitializing)
-    ROS_WARN_THROTTLE(kWarningPeriod,
-                      "%s: no match around the initial pose (%s): give a pose on /initialpose",
-                      name.c_str(), update.problem.c_str());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName,
+        "%s: no match around the initial pose (%s): give a pose on /initialpose", name.c_str(),
+        update.problem.c_str());
   else if (!update.good)
-    ROS_WARN_THROTTLE(kWarningPeriod, "%s: bad match (%s): dead-reckoning on odometry",
-                      name.c_str(), update.problem.c_str());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: bad match (%s): dead-reckoning on odometry", name.c_str(),
+                            update.problem.c_str());
 }
 
 void LocalizerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
@@ -329,13 +324,14 @@ void LocalizerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   try
   {
     localizer_.setMap(fromMsg(*msg));
-    ROS_INFO("%s: localising on a %u x %u map at %g m/cell", ros::this_node::getName().c_str(),
-             msg->info.width, msg->info.height, msg->info.resolution);
+    ROS_INFO_NAMED(kLogName, "%s: localising on a %u x %u map at %g m/cell",
+                   ros::this_node::getName().c_str(), msg->info.width, msg->info.height,
+                   msg->info.resolution);
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN("%s: map on %s ignored: %s", ros::this_node::getName().c_str(),
-             node_params_.map_topic.c_str(), error.what());
+    ROS_WARN_NAMED(kLogName, "%s: map on %s ignored: %s", ros::this_node::getName().c_str(),
+                   node_params_.map_topic.c_str(), error.what());
   }
 }
 
@@ -344,20 +340,20 @@ void LocalizerNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped
   const std::string& name = ros::this_node::getName();
   if (!msg->header.frame_id.empty() && msg->header.frame_id != node_params_.map_frame)
   {
-    ROS_WARN("%s: initial pose ignored: in frame '%s', not %s", name.c_str(),
-             msg->header.frame_id.c_str(), node_params_.map_frame.c_str());
+    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: in frame '%s', not %s", name.c_str(),
+                   msg->header.frame_id.c_str(), node_params_.map_frame.c_str());
     return;
   }
   try
   {
     const Pose2D pose = toPose2D(msg->pose.pose);
     localizer_.setPose(pose);
-    ROS_INFO("%s: initial pose (%.3f, %.3f, %.3f): searching around it", name.c_str(), pose.x,
-             pose.y, pose.theta);
+    ROS_INFO_NAMED(kLogName, "%s: initial pose (%.3f, %.3f, %.3f): searching around it",
+                   name.c_str(), pose.x, pose.y, pose.theta);
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN("%s: initial pose ignored: %s", name.c_str(), error.what());
+    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: %s", name.c_str(), error.what());
   }
 }
 
@@ -389,13 +385,13 @@ bool LocalizerNode::onSaveMap(SaveMap::Request& request, SaveMap::Response& resp
     response.success = true;
     response.message = "saved " + response.yaml_file + " (" + std::to_string(grid.width()) + " x " +
                        std::to_string(grid.height()) + " cells)";
-    ROS_INFO("%s: %s", ros::this_node::getName().c_str(), response.message.c_str());
+    ROS_INFO_NAMED(kLogName, "%s: %s", ros::this_node::getName().c_str(), response.message.c_str());
   }
   catch (const std::exception& error)
   {
     response.success = false;
     response.message = error.what();
-    ROS_WARN("%s: save_map: %s", ros::this_node::getName().c_str(), error.what());
+    ROS_WARN_NAMED(kLogName, "%s: save_map: %s", ros::this_node::getName().c_str(), error.what());
   }
   return true;
 }

@@ -4,24 +4,35 @@
 #include <nav_msgs/OccupancyGrid.h>
 
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
+namespace
+{
+constexpr char kLogName[] = "map_publisher";
+}  // namespace
+
 MapPublisherNode::MapPublisherNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 {
+  ParameterReader reader(nh, private_nh);
   MapPublisherParams params;
-  private_nh.param("map_file", params.map_file, params.map_file);
-  private_nh.param("frame_id", params.frame_id, params.frame_id);
+  reader.read("map_file", params.map_file);
+  reader.read("frame_id", params.frame_id);
   params.validate();
+  reader.log(kLogName);
 
   const OccupancyGrid grid = loadAnyMap(params.map_file);
   map_.map = toMsg(grid, params.frame_id, ros::Time::now());
-  ROS_INFO("map_publisher: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame %s",
-           params.map_file.c_str(), grid.width(), grid.height(), grid.resolution(), grid.origin().x,
-           grid.origin().y, grid.origin().theta, params.frame_id.c_str());
+  ROS_INFO_NAMED(
+      kLogName,
+      "map_publisher: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame %s",
+      params.map_file.c_str(), grid.width(), grid.height(), grid.resolution(), grid.origin().x,
+      grid.origin().y, grid.origin().theta, params.frame_id.c_str());
   const std::string problem = mapContentProblem(grid);
   if (!problem.empty())
-    ROS_WARN("map_publisher: %s: %s", params.map_file.c_str(), problem.c_str());
+    ROS_WARN_NAMED(kLogName, "map_publisher: %s: %s", params.map_file.c_str(), problem.c_str());
 
   map_publisher_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_publisher_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);

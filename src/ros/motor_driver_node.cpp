@@ -12,6 +12,7 @@
 #include "diff_drive_nav/core/driver_health.h"
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/serial_motor_backend_factory.h"
 #include "diff_drive_nav/ros/sim_motor_backend.h"
@@ -20,18 +21,46 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Reads a 6-element covariance diagonal; the fallback when the parameter is absent.
-std::array<double, 6> readDiagonal(const ros::NodeHandle& private_nh, const std::string& name,
-                                   const std::array<double, 6>& fallback)
+constexpr char kLogName[] = "motor_driver";
+
+/// Reads a 6-element covariance diagonal into diagonal (kept when the parameter is absent).
+void readDiagonal(ParameterReader& reader, const std::string& name, std::array<double, 6>& diagonal)
 {
-  std::vector<double> values;
-  if (!private_nh.getParam(name, values))
-    return fallback;
+  std::vector<double> values(diagonal.begin(), diagonal.end());
+  reader.read(name, values);
   if (values.size() != 6)
     throw std::invalid_argument(name + ": must list 6 values (x, y, z, roll, pitch, yaw)");
-  std::array<double, 6> diagonal{};
   std::copy(values.begin(), values.end(), diagonal.begin());
-  return diagonal;
+}
+
+/// Reads the driver's parameters and validates them.
+MotorDriverParams readMotorDriverParams(ParameterReader& reader)
+{
+  reader.robot();  // robot.yaml first: its errors are named before the driver's
+  MotorDriverParams p;
+  reader.readChoice("backend", p.backend, parseMotorDriverBackend);
+  reader.read("rate", p.rate, "Hz");
+  reader.read("cmd_timeout", p.cmd_timeout, "s");
+  reader.read("encoder_timeout", p.encoder_timeout, "s");
+  reader.read("kp", p.pi.kp, "V s/rad");
+  reader.read("ki", p.pi.ki, "V/rad");
+  reader.read("max_voltage", p.pi.output_limit, "V");
+  reader.read("feed_forward", p.pi.feed_forward, "V s/rad");
+  reader.read("max_linear_acceleration", p.acceleration.max_linear, "m/s^2");
+  reader.read("max_angular_acceleration", p.acceleration.max_angular, "rad/s^2");
+  reader.read("odom_frame", p.odom_frame);
+  reader.read("base_frame", p.base_frame);
+  reader.read("right_joint", p.right_joint);
+  reader.read("left_joint", p.left_joint);
+  reader.read("publish_tf", p.publish_tf);
+  readDiagonal(reader, "pose_covariance_diagonal", p.pose_covariance);
+  readDiagonal(reader, "twist_covariance_diagonal", p.twist_covariance);
+  reader.read("port", p.port);
+  reader.read("baud", p.baud, "bit/s");
+  reader.read("ticks_per_revolution", p.ticks_per_revolution);
+  reader.read("reconnect_period", p.reconnect_period, "s");
+  p.validate();
+  return p;
 }
 
 template <typename Covariance>
@@ -43,77 +72,26 @@ void fillDiagonal(Covariance& covariance, const std::array<double, 6>& diagonal)
 }
 }  // namespace
 
-void MotorDriverParams::validate() const
+MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : MotorDriverNode(nh, private_nh, ParameterReader(nh, private_nh))
 {
-  if (backend != "sim" && backend != "serial")
-    throw std::invalid_argument("backend = " + backend + ": must be sim or serial");
-  requirePositive("rate", rate);
-  requirePositive("cmd_timeout", cmd_timeout);
-  requirePositive("encoder_timeout", encoder_timeout);
-  pi.validate();
-  acceleration.validate();
-  for (std::size_t i = 0; i < 6; ++i)
-  {
-    requireNonNegative("pose_covariance_diagonal", pose_covariance[i]);
-    requireNonNegative("twist_covariance_diagonal", twist_covariance[i]);
-  }
-  if (baud <= 0)
-    throw std::invalid_argument("baud = " + std::to_string(baud) + ": must be > 0");
-  if (ticks_per_revolution <= 0)
-    throw std::invalid_argument("ticks_per_revolution = " + std::to_string(ticks_per_revolution) +
-                                ": must be > 0");
-  requirePositive("reconnect_period", reconnect_period);
 }
 
-MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
-    : robot_(loadRobotParams(nh, private_nh)),
+MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& /*private_nh*/,
+                                 ParameterReader reader)
+    : params_(readMotorDriverParams(reader)),  // robot.yaml first, then the driver's
+      robot_(reader.robot()),
       odometry_(robot_.geometry()),
-      watchdog_(MotorDriverParams().cmd_timeout)
+      watchdog_(params_.cmd_timeout)
 {
-  const MotorDriverParams defaults;
-  MotorDriverParams& p = params_;
-  p.backend = private_nh.param("backend", defaults.backend);
-  p.rate = private_nh.param("rate", defaults.rate);
-  p.cmd_timeout = private_nh.param("cmd_timeout", defaults.cmd_timeout);
-  p.encoder_timeout = private_nh.param("encoder_timeout", defaults.encoder_timeout);
-  p.pi.kp = private_nh.param("kp", defaults.pi.kp);
-  p.pi.ki = private_nh.param("ki", defaults.pi.ki);
-  p.pi.output_limit = private_nh.param("max_voltage", defaults.pi.output_limit);
-  p.pi.feed_forward = private_nh.param("feed_forward", defaults.pi.feed_forward);
-  p.acceleration.max_linear =
-      private_nh.param("max_linear_acceleration", defaults.acceleration.max_linear);
-  p.acceleration.max_angular =
-      private_nh.param("max_angular_acceleration", defaults.acceleration.max_angular);
-  p.odom_frame = private_nh.param("odom_frame", defaults.odom_frame);
-  p.base_frame = private_nh.param("base_frame", defaults.base_frame);
-  p.right_joint = private_nh.param("right_joint", defaults.right_joint);
-  p.left_joint = private_nh.param("left_joint", defaults.left_joint);
-  p.publish_tf = private_nh.param("publish_tf", defaults.publish_tf);
-  p.pose_covariance =
-      readDiagonal(private_nh, "pose_covariance_diagonal", defaults.pose_covariance);
-  p.twist_covariance =
-      readDiagonal(private_nh, "twist_covariance_diagonal", defaults.twist_covariance);
-  p.port = private_nh.param("port", defaults.port);
-  p.baud = private_nh.param("baud", defaults.baud);
-  p.ticks_per_revolution = private_nh.param("ticks_per_revolution", defaults.ticks_per_revolution);
-  p.reconnect_period = private_nh.param("reconnect_period", defaults.reconnect_period);
-  p.validate();
-
+  const MotorDriverParams& p = params_;
   controller_ = std::make_unique<WheelSpeedController>(robot_, p.pi, p.acceleration);
-  watchdog_ = CommandWatchdog(p.cmd_timeout);
-  if (p.backend == "sim")
+  if (!p.serial())
     backend_ = std::make_unique<SimMotorBackend>(nh, p.right_joint, p.left_joint);
   else
     backend_ = makeSerialMotorBackend(p, robot_.max_wheel_speed);
 
-  std::ostringstream log;
-  log << "backend=" << p.backend << (p.backend == "serial" ? " port=" + p.port : "") << ", rate "
-      << p.rate << " Hz, kp=" << p.pi.kp << " V s/rad, ki=" << p.pi.ki
-      << " V/rad, feed_forward=" << p.pi.feed_forward << " V s/rad, max_voltage "
-      << p.pi.output_limit << " V, cmd_timeout " << p.cmd_timeout << " s, encoder_timeout "
-      << p.encoder_timeout << " s, acceleration limits " << p.acceleration.max_linear << " m/s^2 "
-      << p.acceleration.max_angular << " rad/s^2 (0 = off); " << describe(robot_);
-  ROS_INFO("%s: %s", ros::this_node::getName().c_str(), log.str().c_str());
+  reader.log(kLogName);
 
   odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
   joint_states_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
@@ -121,7 +99,7 @@ MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_n
                               ros::TransportHints().tcpNoDelay());
   timer_ = nh.createTimer(ros::Duration(1.0 / p.rate), &MotorDriverNode::onTimer, this);
 
-  diagnostics_.setHardwareID(p.backend == "serial" ? p.port : "simulated motors");
+  diagnostics_.setHardwareID(p.serial() ? p.port : "simulated motors");
   diagnostics_.add("motors and link", this, &MotorDriverNode::diagnose);
   last_report_ = ros::Time::now().toSec();
 }
@@ -136,7 +114,8 @@ void MotorDriverNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
 {
   if (!isFinite(*msg))
   {
-    ROS_WARN_THROTTLE(1.0, "%s: non-finite cmd_vel dropped", ros::this_node::getName().c_str());
+    ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite cmd_vel dropped",
+                            ros::this_node::getName().c_str());
     return;
   }
   command_ = toTwist2D(*msg);
@@ -158,25 +137,25 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
   {
     if (!has_sample_)
     {
-      ROS_WARN_THROTTLE(5.0, "%s: waiting for encoder data (%s)", ros::this_node::getName().c_str(),
-                        backend_->status().c_str());
+      ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "%s: waiting for encoder data (%s)",
+                              ros::this_node::getName().c_str(), backend_->status().c_str());
     }
     else
     {
       if (!encoder_lost_)
-        ROS_ERROR("%s: no encoder data for %g s: motors commanded to zero (%s)",
-                  ros::this_node::getName().c_str(), params_.encoder_timeout,
-                  backend_->status().c_str());
+        ROS_ERROR_NAMED(kLogName, "%s: no encoder data for %g s: motors commanded to zero (%s)",
+                        ros::this_node::getName().c_str(), params_.encoder_timeout,
+                        backend_->status().c_str());
       encoder_lost_ = true;
-      ROS_ERROR_THROTTLE(5.0, "%s: still no encoder data (%s)", ros::this_node::getName().c_str(),
-                         backend_->status().c_str());
+      ROS_ERROR_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "%s: still no encoder data (%s)",
+                               ros::this_node::getName().c_str(), backend_->status().c_str());
     }
     stopMotors();
     return;
   }
   if (encoder_lost_)
   {
-    ROS_INFO("%s: encoder data is back", ros::this_node::getName().c_str());
+    ROS_INFO_NAMED(kLogName, "%s: encoder data is back", ros::this_node::getName().c_str());
     encoder_lost_ = false;
   }
 
@@ -185,8 +164,8 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
   {
     if (watchdog_.justExpired(now))
     {
-      ROS_WARN_THROTTLE(1.0, "%s: no cmd_vel for %g s: stopping", ros::this_node::getName().c_str(),
-                        params_.cmd_timeout);
+      ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: no cmd_vel for %g s: stopping",
+                              ros::this_node::getName().c_str(), params_.cmd_timeout);
       controller_->reset();  // set-points to zero at once, integrators cleared
       stopped_while_moving_ = command_.v != 0.0 || command_.omega != 0.0;
     }

@@ -10,12 +10,16 @@
 
 #include "diff_drive_nav/NavigationProgress.h"
 #include "diff_drive_nav/PlanPath.h"
+#include "diff_drive_nav/core/validation.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
+constexpr char kLogName[] = "move_base";
+
 /// A detour or recovery waits this long at most for the controller's new /obstacle_map [s].
 constexpr double kObstacleMapWait = 1.0;
 /// The planner must plan on the newest /obstacle_map: how long a plan is retried until its
@@ -50,45 +54,48 @@ Quaternion toQuaternion(const geometry_msgs::Quaternion& q)
 
 }  // namespace
 
-NavigationServerParams loadNavigationServerParams(const ros::NodeHandle& private_nh)
+NavigationServerParams loadNavigationServerParams(ParameterReader& reader)
 {
   NavigationServerParams p;
-  private_nh.param("global_frame", p.global_frame, p.global_frame);
-  private_nh.param("robot_frame", p.robot_frame, p.robot_frame);
-  private_nh.param("feedback_rate", p.feedback_rate, p.feedback_rate);
-  private_nh.param("transform_timeout", p.transform_timeout, p.transform_timeout);
-  private_nh.param("plan_timeout", p.plan_timeout, p.plan_timeout);
-  private_nh.param("controller_timeout", p.controller_timeout, p.controller_timeout);
-  private_nh.param("pose_timeout", p.pose_timeout, p.pose_timeout);
-  private_nh.param("max_blocked_time", p.max_blocked_time, p.max_blocked_time);
-  private_nh.param("brake_timeout", p.brake_timeout, p.brake_timeout);
-  private_nh.param("waypoint_tolerance", p.waypoint_tolerance, p.waypoint_tolerance);
+  reader.read("global_frame", p.global_frame);
+  reader.read("robot_frame", p.robot_frame);
+  reader.read("feedback_rate", p.feedback_rate, "Hz");
+  reader.read("transform_timeout", p.transform_timeout, "s");
+  reader.read("plan_timeout", p.plan_timeout, "s");
+  reader.read("controller_timeout", p.controller_timeout, "s");
+  reader.read("pose_timeout", p.pose_timeout, "s");
+  reader.read("max_blocked_time", p.max_blocked_time, "s");
+  reader.read("brake_timeout", p.brake_timeout, "s");
+  reader.read("waypoint_tolerance", p.waypoint_tolerance, "m");
   p.validate();
   return p;
 }
 
 MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
-    : params_(loadNavigationServerParams(private_nh)),
+    : MoveBaseNode(nh, private_nh, ParameterReader(nh, private_nh))
+{
+}
+
+MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ParameterReader reader)
+    : params_(loadNavigationServerParams(reader)),
       tf_listener_(tf_buffer_),
       // The action names move_base clients use: move_base and, for the waypoints,
       // move_base/follow_waypoints (resolved in the node's namespace).
       move_base_server_(nh, "move_base", false),
       waypoint_server_(nh, "move_base/follow_waypoints", false)
 {
-  private_nh.param<std::string>("planner_service", planner_service_, "prm_planner/plan_path");
+  planner_service_ = "prm_planner/plan_path";
+  reader.read("planner_service", planner_service_);
+  requireNonEmpty("planner_service", planner_service_, "a service");
   std::string controller = "controller";
-  private_nh.param("controller", controller, controller);
+  reader.read("controller", controller);
+  requireNonEmpty("controller", controller, "the controller node");
   brake_service_ = nh.resolveName(controller + "/brake");
   clear_service_ = nh.resolveName(controller + "/clear_obstacles");
   planner_service_ = nh.resolveName(planner_service_);
-  ROS_INFO(
-      "move_base: frames %s -> %s, feedback_rate %g Hz, transform_timeout %g s, plan_timeout %g "
-      "s, controller_timeout %g s, pose_timeout %g s, max_blocked_time %g s, brake_timeout %g s, "
-      "waypoint_tolerance %g m, planner %s, controller %s",
-      params_.global_frame.c_str(), params_.robot_frame.c_str(), params_.feedback_rate,
-      params_.transform_timeout, params_.plan_timeout, params_.controller_timeout,
-      params_.pose_timeout, params_.max_blocked_time, params_.brake_timeout,
-      params_.waypoint_tolerance, planner_service_.c_str(), nh.resolveName(controller).c_str());
+  reader.note("resolved_planner_service", planner_service_, "");
+  reader.note("resolved_controller", nh.resolveName(controller), "");
+  reader.log(kLogName);
 
   plan_publisher_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
   current_goal_publisher_ =
@@ -133,8 +140,9 @@ void MoveBaseNode::onMoveBaseGoal()
     result.failed_waypoint = -1;
     waypoint_server_.setPreempted(result, "preempted by a new move_base goal");
   }
-  ROS_INFO("move_base: new goal (%.3f, %.3f) in '%s'", goal->target_pose.pose.position.x,
-           goal->target_pose.pose.position.y, goal->target_pose.header.frame_id.c_str());
+  ROS_INFO_NAMED(kLogName, "move_base: new goal (%.3f, %.3f) in '%s'",
+                 goal->target_pose.pose.position.x, goal->target_pose.pose.position.y,
+                 goal->target_pose.header.frame_id.c_str());
   startTask(Kind::kMoveBase, {goal->target_pose});
 }
 
@@ -144,7 +152,8 @@ void MoveBaseNode::onWaypointsGoal()
   if (move_base_server_.isActive())
     move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(),
                                    "preempted by a new follow_waypoints goal");
-  ROS_INFO("move_base: new follow_waypoints goal of %zu waypoints", goal->waypoints.size());
+  ROS_INFO_NAMED(kLogName, "move_base: new follow_waypoints goal of %zu waypoints",
+                 goal->waypoints.size());
   startTask(Kind::kWaypoints, goal->waypoints);
 }
 
@@ -324,8 +333,9 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   if (!job.success && replan_is_detour_ && budget_ && budget_->recoverNow(ros::Time::now().toSec()))
   {
     // No way around the marked obstacle: the recovery (forget the marks, replan once).
-    ROS_WARN("move_base: no detour (%s): clearing the obstacles and replanning once",
-             job.reason.c_str());
+    ROS_WARN_NAMED(kLogName,
+                   "move_base: no detour (%s): clearing the obstacles and replanning once",
+                   job.reason.c_str());
     clearObstacles();
     requestReplan("recovery (obstacles cleared) after a detour found no path: " + job.reason,
                   false);
@@ -362,10 +372,12 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   phase_ = Phase::kDriving;
   no_pose_since_ = ros::Time();
   if (point_goal_)
-    ROS_INFO("move_base: the robot stands on the goal: sent to the controller as a point goal");
+    ROS_INFO_NAMED(
+        kLogName,
+        "move_base: the robot stands on the goal: sent to the controller as a point goal");
   else
-    ROS_INFO("move_base: plan of %zu poses published%s%s", job.path.poses.size(),
-             plan_context_.empty() ? "" : " for ", plan_context_.c_str());
+    ROS_INFO_NAMED(kLogName, "move_base: plan of %zu poses published%s%s", job.path.poses.size(),
+                   plan_context_.empty() ? "" : " for ", plan_context_.c_str());
 }
 
 void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
@@ -419,7 +431,8 @@ void MoveBaseNode::checkDriving()
     {
       // Seen once in a test: the controller never received the trajectory of a plan. The plan
       // goes out once more, freshly stamped, before the goal is given up as a controller fault.
-      ROS_WARN(
+      ROS_WARN_NAMED(
+          kLogName,
           "move_base: the controller has not taken up the plan's trajectory after %.1f s: "
           "the plan is published once more",
           waited);
@@ -470,7 +483,7 @@ void MoveBaseNode::checkDriving()
     const std::size_t before = counter_->passed();
     if (counter_->update(robot.pose.position.x, robot.pose.position.y) != before)
     {
-      ROS_INFO("move_base: waypoint %zu passed", counter_->passed() - 1);
+      ROS_INFO_NAMED(kLogName, "move_base: waypoint %zu passed", counter_->passed() - 1);
       publishCurrentGoal();
     }
   }
@@ -485,7 +498,7 @@ void MoveBaseNode::onObstacleState(const std_msgs::String& state)
     return;
   // The controller marks the obstacle on /obstacle_map as it turns blocked: replan around it
   // once the planner has that map (what prm_planner does for its own goals).
-  ROS_INFO("move_base: blocked by an obstacle: replanning around it");
+  ROS_INFO_NAMED(kLogName, "move_base: blocked by an obstacle: replanning around it");
   requestReplan("detour around an obstacle", true);
 }
 
@@ -521,8 +534,10 @@ void MoveBaseNode::checkObstacles(const ros::Time& now)
   }
   if (budget_->recover(now.toSec()))
   {
-    ROS_WARN("move_base: stopped by obstacles for more than %.1f s: clearing them and replanning",
-             params_.max_blocked_time);
+    ROS_WARN_NAMED(
+        kLogName,
+        "move_base: stopped by obstacles for more than %.1f s: clearing them and replanning",
+        params_.max_blocked_time);
     clearObstacles();
     requestReplan("recovery (obstacles cleared) after max_blocked_time", false);
   }
@@ -532,7 +547,7 @@ void MoveBaseNode::succeed()
 {
   if (counter_)
     counter_->reachedAll();
-  ROS_INFO("move_base: goal reached");
+  ROS_INFO_NAMED(kLogName, "move_base: goal reached");
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -550,7 +565,7 @@ void MoveBaseNode::succeed()
 
 void MoveBaseNode::abort(const std::string& text, int failed_waypoint)
 {
-  ROS_WARN("move_base: goal aborted: %s", text.c_str());
+  ROS_WARN_NAMED(kLogName, "move_base: goal aborted: %s", text.c_str());
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setAborted(move_base_msgs::MoveBaseResult(), text);
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -571,7 +586,7 @@ void MoveBaseNode::abort(const std::string& text, int failed_waypoint)
 
 void MoveBaseNode::cancel()
 {
-  ROS_INFO("move_base: goal cancelled: braking to rest");
+  ROS_INFO_NAMED(kLogName, "move_base: goal cancelled: braking to rest");
   job_.reset();
   replan_pending_ = false;
   phase_ = Phase::kBraking;
@@ -582,7 +597,7 @@ void MoveBaseNode::cancel()
 
 void MoveBaseNode::finishPreempted(const std::string& text)
 {
-  ROS_INFO("move_base: goal preempted: %s", text.c_str());
+  ROS_INFO_NAMED(kLogName, "move_base: goal preempted: %s", text.c_str());
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(), text);
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -606,7 +621,8 @@ void MoveBaseNode::stopRobot()
     return;
   }
   // No controller to brake: an empty /plan cancels whatever trajectory is left.
-  ROS_WARN("move_base: %s not available: /plan emptied instead", brake_service_.c_str());
+  ROS_WARN_NAMED(kLogName, "move_base: %s not available: /plan emptied instead",
+                 brake_service_.c_str());
   awaiting_idle_ = false;
   nav_msgs::Path empty;
   empty.header.frame_id = params_.global_frame;
@@ -621,14 +637,15 @@ bool MoveBaseNode::clearObstacles()
   std_srvs::Empty srv;
   if (ros::service::call(clear_service_, srv))
     return true;
-  ROS_WARN("move_base: %s not available: no obstacles cleared", clear_service_.c_str());
+  ROS_WARN_NAMED(kLogName, "move_base: %s not available: no obstacles cleared",
+                 clear_service_.c_str());
   return false;
 }
 
 bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request& /*request*/,
                                    std_srvs::Empty::Response& /*response*/)
 {
-  ROS_INFO("move_base: clear_costmaps: clearing the marked obstacles");
+  ROS_INFO_NAMED(kLogName, "move_base: clear_costmaps: clearing the marked obstacles");
   return clearObstacles();
 }
 
@@ -691,8 +708,8 @@ bool MoveBaseNode::robotPose(const std::string& frame, geometry_msgs::PoseStampe
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE(2.0, "move_base: no pose of %s in '%s': %s", params_.robot_frame.c_str(),
-                      frame.c_str(), error.what());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "move_base: no pose of %s in '%s': %s",
+                            params_.robot_frame.c_str(), frame.c_str(), error.what());
     return false;
   }
 }

@@ -2,8 +2,6 @@
 
 #include <ros/console.h>
 
-#include <sstream>
-
 namespace diff_drive_nav
 {
 ParameterReader::ParameterReader(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
@@ -45,18 +43,6 @@ RobotParams loadRobotParams(const ros::NodeHandle& nh, const ros::NodeHandle& pr
 {
   ParameterReader reader(nh, private_nh);
   return reader.robot();
-}
-
-std::string describe(const RobotParams& params)
-{
-  std::ostringstream text;
-  text << "wheel_radius=" << params.wheel_radius
-       << " m, wheel_separation=" << params.wheel_separation
-       << " m, robot_radius=" << params.robot_radius
-       << " m, max_linear_speed=" << params.max_linear_speed
-       << " m/s, max_angular_speed=" << params.max_angular_speed
-       << " rad/s, max_wheel_speed=" << params.max_wheel_speed << " rad/s";
-  return text.str();
 }
 
 }  // namespace diff_drive_nav

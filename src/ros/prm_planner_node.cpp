@@ -9,6 +9,7 @@
 
 #include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
@@ -20,19 +21,7 @@ constexpr double kNodeMarkerSize = 0.04;
 constexpr double kEdgeMarkerWidth = 0.008;
 constexpr double kPathMarkerWidth = 0.04;
 
-PrmParams loadPrmParams(const ros::NodeHandle& private_nh)
-{
-  PrmParams params;
-  private_nh.param("num_samples", params.num_samples, params.num_samples);
-  private_nh.param("max_samples", params.max_samples, params.max_samples);
-  private_nh.param("max_neighbors", params.max_neighbors, params.max_neighbors);
-  private_nh.param("connection_radius", params.connection_radius, params.connection_radius);
-  private_nh.param("seed", params.seed, params.seed);
-  private_nh.param("simplify_path", params.simplify_path, params.simplify_path);
-  private_nh.param("max_simplify_rounds", params.max_simplify_rounds, params.max_simplify_rounds);
-  params.validate();
-  return params;
-}
+constexpr char kLogName[] = "prm_planner";
 
 std_msgs::ColorRGBA color(float r, float g, float b, float a)
 {
@@ -61,31 +50,7 @@ double secondsSince(std::chrono::steady_clock::time_point begin)
 PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : tf_listener_(tf_buffer_)
 {
-  private_nh.param("global_frame", params_.global_frame, params_.global_frame);
-  private_nh.param("robot_frame", params_.robot_frame, params_.robot_frame);
-  private_nh.param("transform_timeout", params_.transform_timeout, params_.transform_timeout);
-  params_.validate();
-  prm_params_ = loadPrmParams(private_nh);
-  inflation_params_.robot_radius = loadRobotParams(nh, private_nh).robot_radius;
-  private_nh.param("allow_unknown", inflation_params_.allow_unknown,
-                   inflation_params_.allow_unknown);
-  private_nh.param("occupied_threshold", inflation_params_.occupied_threshold,
-                   inflation_params_.occupied_threshold);
-  private_nh.param("safety_margin", inflation_params_.safety_margin,
-                   inflation_params_.safety_margin);
-  private_nh.param("cover_cells", inflation_params_.cover_cells, inflation_params_.cover_cells);
-  inflation_params_.validate();
-  ROS_INFO(
-      "prm_planner: robot_radius=%.3f m, safety_margin=%.3f m, cover_cells=%d, allow_unknown=%d, "
-      "occupied_threshold=%d, "
-      "num_samples=%d, max_samples=%d, max_neighbors=%d, connection_radius=%.3f m, seed=%d, "
-      "simplify_path=%d, max_simplify_rounds=%d, frames %s -> %s",
-      inflation_params_.robot_radius, inflation_params_.safety_margin,
-      inflation_params_.cover_cells, inflation_params_.allow_unknown,
-      inflation_params_.occupied_threshold, prm_params_.num_samples, prm_params_.max_samples,
-      prm_params_.max_neighbors, prm_params_.connection_radius, prm_params_.seed,
-      prm_params_.simplify_path, prm_params_.max_simplify_rounds, params_.global_frame.c_str(),
-      params_.robot_frame.c_str());
+  readParams(ParameterReader(nh, private_nh));
 
   plan_publisher_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
   roadmap_publisher_ = private_nh.advertise<visualization_msgs::MarkerArray>("roadmap", 1, true);
@@ -109,6 +74,29 @@ PrmPlannerNode::PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   diagnostics_.add("roadmap and queries", this, &PrmPlannerNode::diagnose);
   diagnostics_timer_ =
       nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+}
+
+void PrmPlannerNode::readParams(ParameterReader reader)
+{
+  reader.read("global_frame", params_.global_frame);
+  reader.read("robot_frame", params_.robot_frame);
+  reader.read("transform_timeout", params_.transform_timeout, "s");
+  params_.validate();
+  reader.read("num_samples", prm_params_.num_samples);
+  reader.read("max_samples", prm_params_.max_samples);
+  reader.read("max_neighbors", prm_params_.max_neighbors);
+  reader.read("connection_radius", prm_params_.connection_radius, "m");
+  reader.read("seed", prm_params_.seed);
+  reader.read("simplify_path", prm_params_.simplify_path);
+  reader.read("max_simplify_rounds", prm_params_.max_simplify_rounds);
+  prm_params_.validate();
+  inflation_params_.robot_radius = reader.robot().robot_radius;
+  reader.read("allow_unknown", inflation_params_.allow_unknown);
+  reader.read("occupied_threshold", inflation_params_.occupied_threshold);
+  reader.read("safety_margin", inflation_params_.safety_margin, "m");
+  reader.read("cover_cells", inflation_params_.cover_cells);
+  inflation_params_.validate();
+  reader.log(kLogName);
 }
 
 void PrmPlannerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status)
@@ -159,14 +147,15 @@ void PrmPlannerNode::onReconfigure(PlannerConfig& config, uint32_t)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("prm_planner: reconfigure refused: %s; keeping safety_margin=%.3f m", error.what(),
-              inflation_params_.safety_margin);
+    ROS_ERROR_NAMED(kLogName, "prm_planner: reconfigure refused: %s; keeping safety_margin=%.3f m",
+                    error.what(), inflation_params_.safety_margin);
     config.safety_margin = inflation_params_.safety_margin;  // reported back as current
     return;
   }
   inflation_params_ = candidate;
-  ROS_INFO("prm_planner: reconfigured: safety_margin=%.3f m%s", inflation_params_.safety_margin,
-           last_map_ ? ": re-inflating the map, rebuilding the roadmap" : "");
+  ROS_INFO_NAMED(kLogName, "prm_planner: reconfigured: safety_margin=%.3f m%s",
+                 inflation_params_.safety_margin,
+                 last_map_ ? ": re-inflating the map, rebuilding the roadmap" : "");
   if (last_map_)
     onMap(last_map_);
 }
@@ -183,14 +172,16 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     map_stamp_ = map->header.stamp;
     last_map_ = map;
     map_refused_.clear();
-    ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
-             map->info.width, map->info.height, map->info.resolution,
-             planner_->roadmapNodes().size(), secondsSince(begin));
+    ROS_INFO_NAMED(kLogName,
+                   "prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
+                   map->info.width, map->info.height, map->info.resolution,
+                   planner_->roadmapNodes().size(), secondsSince(begin));
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("prm_planner: map on %s refused, %s: %s", map_subscriber_.getTopic().c_str(),
-              planner_ ? "keeping the previous map" : "still no map", error.what());
+    ROS_ERROR_NAMED(kLogName, "prm_planner: map on %s refused, %s: %s",
+                    map_subscriber_.getTopic().c_str(),
+                    planner_ ? "keeping the previous map" : "still no map", error.what());
     map_refused_ = error.what();
     return;
   }
@@ -211,7 +202,8 @@ void PrmPlannerNode::onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   obstacle_map_data_ = map->data;
   if (!last_goal_ || !grew)
     return;
-  ROS_INFO("prm_planner: an obstacle blocks the path: replanning the last goal around it");
+  ROS_INFO_NAMED(kLogName,
+                 "prm_planner: an obstacle blocks the path: replanning the last goal around it");
   onGoal(last_goal_);
 }
 
@@ -278,7 +270,7 @@ bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2
   {
     const std::string text = "no transform " + pose.header.frame_id + " -> " +
                              params_.global_frame + ": " + error.what();
-    ROS_WARN("prm_planner: no plan: %s", text.c_str());
+    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: %s", text.c_str());
     if (reason)
       *reason = text;
     return false;
@@ -294,7 +286,8 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   empty.header.stamp = ros::Time::now();
   if (!planner_)
   {
-    ROS_WARN("prm_planner: no plan: no map received yet on %s", map_subscriber_.getTopic().c_str());
+    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: no map received yet on %s",
+                   map_subscriber_.getTopic().c_str());
     if (reason)
       *reason = "the planner has no map yet (" + map_subscriber_.getTopic() + ")";
     return empty;
@@ -304,7 +297,8 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
     return empty;
   if (!std::isfinite(start_pose.theta) || !std::isfinite(goal_pose.theta))
   {
-    ROS_WARN("prm_planner: no plan: the start or goal orientation is no valid quaternion");
+    ROS_WARN_NAMED(kLogName,
+                   "prm_planner: no plan: the start or goal orientation is no valid quaternion");
     if (reason)
       *reason = "the start or goal orientation is no valid quaternion";
     return empty;
@@ -315,14 +309,17 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   publishRoadmap(&result);
   if (!result.success)
   {
-    ROS_WARN("prm_planner: no plan: %s (%.3f s)", result.failure_reason.c_str(), seconds);
+    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: %s (%.3f s)", result.failure_reason.c_str(),
+                   seconds);
     if (reason)
       *reason = result.failure_reason;
     return empty;
   }
-  ROS_INFO("prm_planner: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",
-           result.waypoints.size(), result.length, seconds, result.roadmap_nodes,
-           result.roadmap_edges, result.left_inflated_zone ? ", start near an obstacle" : "");
+  ROS_INFO_NAMED(
+      kLogName,
+      "prm_planner: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",
+      result.waypoints.size(), result.length, seconds, result.roadmap_nodes, result.roadmap_edges,
+      result.left_inflated_zone ? ", start near an obstacle" : "");
   return toPathMsg(result);
 }
 

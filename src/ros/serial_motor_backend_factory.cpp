@@ -6,9 +6,15 @@
 #include <string>
 
 #include "diff_drive_nav/io/serial_motor_backend.h"
+#include "diff_drive_nav/ros/logging.h"
 
 namespace diff_drive_nav
 {
+namespace
+{
+constexpr char kLogName[] = "motor_driver";
+}  // namespace
+
 std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& params,
                                                      double max_wheel_speed)
 {
@@ -29,13 +35,13 @@ std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& pa
         switch (level)
         {
           case LogLevel::kInfo:
-            ROS_INFO("%s: %s", node.c_str(), text.c_str());
+            ROS_INFO_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
             break;
           case LogLevel::kWarn:
-            ROS_WARN("%s: %s", node.c_str(), text.c_str());
+            ROS_WARN_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
             break;
           case LogLevel::kError:
-            ROS_ERROR("%s: %s", node.c_str(), text.c_str());
+            ROS_ERROR_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
             break;
         }
       });

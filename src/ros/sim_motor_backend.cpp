@@ -5,11 +5,14 @@
 #include <sstream>
 
 #include "diff_drive_nav/WheelCmd.h"
+#include "diff_drive_nav/ros/logging.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
+constexpr char kLogName[] = "motor_driver";
+
 /// Samples kept between two control steps; older ones are dropped (only the odometry would
 /// need them, and a backlog this long means the driver is stalled anyway).
 constexpr std::size_t kMaxPending = 100;
@@ -61,8 +64,9 @@ void SimMotorBackend::onWheelStates(const sensor_msgs::JointState::ConstPtr& msg
   if (right < 0 || left < 0 || msg->position.size() < needed)
   {
     ++rejected_;
-    ROS_WARN_THROTTLE(2.0, "%s: wheel_states without %s and %s positions dropped",
-                      ros::this_node::getName().c_str(), right_joint_.c_str(), left_joint_.c_str());
+    ROS_WARN_THROTTLE_NAMED(
+        kWarningPeriod, kLogName, "%s: wheel_states without %s and %s positions dropped",
+        ros::this_node::getName().c_str(), right_joint_.c_str(), left_joint_.c_str());
     return;
   }
   EncoderSample sample;
@@ -83,8 +87,8 @@ void SimMotorBackend::onWheelStates(const sensor_msgs::JointState::ConstPtr& msg
       !std::isfinite(sample.velocity.right) || !std::isfinite(sample.velocity.left))
   {
     ++rejected_;
-    ROS_WARN_THROTTLE(2.0, "%s: non-finite wheel_states dropped",
-                      ros::this_node::getName().c_str());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: non-finite wheel_states dropped",
+                            ros::this_node::getName().c_str());
     return;
   }
   ++received_;

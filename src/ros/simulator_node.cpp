@@ -17,6 +17,7 @@
 #include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/io/robot_description.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/obstacle_markers.h"
 #include "diff_drive_nav/ros/parameters.h"
 
@@ -51,105 +52,67 @@ int decimation(double physics_rate, double rate)
   return std::max(1, static_cast<int>(std::lround(physics_rate / rate)));
 }
 
-/// The ~laser_* parameters and the ~obstacles list.
-void loadLaserParams(const ros::NodeHandle& private_nh, SimulatorParams& p)
+constexpr char kLogName[] = "simulator";
+
+/// Reads the simulator's parameters (and the robot's) and validates them.
+SimulatorParams readSimulatorParams(ParameterReader& reader, const ros::NodeHandle& private_nh)
 {
-  const SimulatorParams defaults;
+  SimulatorParams p;
+  SimulationParams& s = p.simulation;
+  s.robot = reader.robot();
+  reader.readChoice("mode", p.mode, parseSimulatorMode);
+  reader.read("x", p.initial_pose.x, "m");
+  reader.read("y", p.initial_pose.y, "m");
+  reader.read("theta", p.initial_pose.theta, "rad");
+  reader.read("physics_rate", p.physics_rate, "Hz");
+  reader.read("wheel_state_rate", p.wheel_state_rate, "Hz");
+  reader.read("ground_truth_rate", p.ground_truth_rate, "Hz");
+  reader.read("trail_rate", p.trail_rate, "Hz");
+  reader.read("trail_spacing", p.trail_spacing, "m");
+  reader.read("trail_max_poses", p.trail_max_poses);
+  reader.read("real_time_factor", p.real_time_factor);
+  reader.read("wheel_cmd_timeout", p.wheel_cmd_timeout, "s");
+  reader.read("cmd_timeout", p.cmd_timeout, "s");
+  reader.read("map_frame", p.map_frame);
+  reader.read("odom_frame", p.odom_frame);
+  reader.read("base_frame", p.base_frame);
+  reader.read("motor_gain", s.motor.gain, "rad/s/V");
+  reader.read("motor_time_constant", s.motor.time_constant, "s");
+  reader.read("max_voltage", s.motor.max_voltage, "V");
+  reader.read("ticks_per_revolution", s.encoder.ticks_per_revolution);
+  reader.read("encoder_noise", s.encoder.noise, "rad/sqrt(rad)");
+  reader.read("velocity_noise", s.velocity_noise, "rad/s");
+  reader.readInteger("seed", s.seed);
+  reader.readInteger("occupied_threshold", s.occupied_threshold);
   LaserScanParams& laser = p.laser;
-  laser.fov = private_nh.param("laser_fov", defaults.laser.fov);
-  laser.num_beams = private_nh.param("laser_num_beams", defaults.laser.num_beams);
-  laser.range_min = private_nh.param("laser_range_min", defaults.laser.range_min);
-  laser.range_max = private_nh.param("laser_range_max", defaults.laser.range_max);
-  laser.range_noise = private_nh.param("laser_range_noise", defaults.laser.range_noise);
-  laser.rate = private_nh.param("laser_rate", defaults.laser.rate);
-  p.laser_mount.x = private_nh.param("laser_x", defaults.laser_mount.x);
-  p.laser_mount.y = private_nh.param("laser_y", defaults.laser_mount.y);
-  p.laser_mount.theta = private_nh.param("laser_yaw", defaults.laser_mount.theta);
-  p.laser_frame = private_nh.param("laser_frame", defaults.laser_frame);
+  reader.read("laser_fov", laser.fov, "rad");
+  reader.read("laser_num_beams", laser.num_beams);
+  reader.read("laser_range_min", laser.range_min, "m");
+  reader.read("laser_range_max", laser.range_max, "m");
+  reader.read("laser_range_noise", laser.range_noise, "m");
+  reader.read("laser_rate", laser.rate, "Hz");
+  reader.read("laser_x", p.laser_mount.x, "m");
+  reader.read("laser_y", p.laser_mount.y, "m");
+  reader.read("laser_yaw", p.laser_mount.theta, "rad");
+  reader.read("laser_frame", p.laser_frame);
   XmlRpc::XmlRpcValue list;
   if (private_nh.getParam("obstacles", list))
     p.obstacles = obstaclesFromParam(list);
+  reader.note("obstacles", p.obstacles.size(), "");
+  reader.read("publish_map_to_odom", p.publish_map_to_odom);
+  reader.read("wheel_radius_error", p.wheel_radius_error);
+  reader.read("wheel_separation_error", p.wheel_separation_error);
+  p.validate();
+  return p;
 }
 }  // namespace
 
-void SimulatorParams::validate() const
-{
-  if (mode != "motors" && mode != "ideal" && mode != "wheels")
-    throw std::invalid_argument("mode = " + mode + ": must be motors, ideal or wheels");
-  if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) ||
-      !std::isfinite(initial_pose.theta))
-    throw std::invalid_argument("x, y, theta: must be finite");
-  requirePositive("physics_rate", physics_rate);
-  if (physics_rate < 200.0)
-    throw std::invalid_argument("physics_rate = " + std::to_string(physics_rate) +
-                                ": must be >= 200");
-  requirePositive("wheel_state_rate", wheel_state_rate);
-  if (wheel_state_rate > physics_rate)
-    throw std::invalid_argument("wheel_state_rate: must be <= physics_rate");
-  requirePositive("ground_truth_rate", ground_truth_rate);
-  requirePositive("trail_rate", trail_rate);
-  requirePositive("trail_spacing", trail_spacing);
-  if (trail_max_poses < 2)
-    throw std::invalid_argument("trail_max_poses: must be >= 2");
-  requirePositive("real_time_factor", real_time_factor);
-  requirePositive("wheel_cmd_timeout", wheel_cmd_timeout);
-  requirePositive("cmd_timeout", cmd_timeout);
-  simulation.validate();
-  laser.validate();
-  if (laser.rate > physics_rate)
-    throw std::invalid_argument("laser_rate: must be <= physics_rate");
-  if (!std::isfinite(laser_mount.x) || !std::isfinite(laser_mount.y) ||
-      !std::isfinite(laser_mount.theta))
-    throw std::invalid_argument("laser_x, laser_y, laser_yaw: must be finite");
-  if (laser_frame.empty())
-    throw std::invalid_argument("laser_frame = '': must name a frame");
-  for (const Obstacle& obstacle : obstacles)
-    obstacle.validate();
-  if (!(std::abs(wheel_radius_error) < 0.5))
-    throw std::invalid_argument("wheel_radius_error: must be in (-0.5, 0.5)");
-  if (!(std::abs(wheel_separation_error) < 0.5))
-    throw std::invalid_argument("wheel_separation_error: must be in (-0.5, 0.5)");
-}
-
 SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 {
-  const SimulatorParams defaults;
+  ParameterReader reader(nh, private_nh);
+  params_ = readSimulatorParams(reader, private_nh);
   SimulatorParams& p = params_;
-  p.simulation.robot = loadRobotParams(nh, private_nh);
-  p.mode = private_nh.param("mode", defaults.mode);
-  p.initial_pose.x = private_nh.param("x", defaults.initial_pose.x);
-  p.initial_pose.y = private_nh.param("y", defaults.initial_pose.y);
-  p.initial_pose.theta = private_nh.param("theta", defaults.initial_pose.theta);
-  p.physics_rate = private_nh.param("physics_rate", defaults.physics_rate);
-  p.wheel_state_rate = private_nh.param("wheel_state_rate", defaults.wheel_state_rate);
-  p.ground_truth_rate = private_nh.param("ground_truth_rate", defaults.ground_truth_rate);
-  p.trail_rate = private_nh.param("trail_rate", defaults.trail_rate);
-  p.trail_spacing = private_nh.param("trail_spacing", defaults.trail_spacing);
-  p.trail_max_poses = private_nh.param("trail_max_poses", defaults.trail_max_poses);
-  p.real_time_factor = private_nh.param("real_time_factor", defaults.real_time_factor);
-  p.wheel_cmd_timeout = private_nh.param("wheel_cmd_timeout", defaults.wheel_cmd_timeout);
-  p.cmd_timeout = private_nh.param("cmd_timeout", defaults.cmd_timeout);
-  p.map_frame = private_nh.param("map_frame", defaults.map_frame);
-  p.odom_frame = private_nh.param("odom_frame", defaults.odom_frame);
-  p.base_frame = private_nh.param("base_frame", defaults.base_frame);
-  const SimulationParams& sd = defaults.simulation;
   SimulationParams& s = p.simulation;
-  s.motor.gain = private_nh.param("motor_gain", sd.motor.gain);
-  s.motor.time_constant = private_nh.param("motor_time_constant", sd.motor.time_constant);
-  s.motor.max_voltage = private_nh.param("max_voltage", sd.motor.max_voltage);
-  s.encoder.ticks_per_revolution =
-      private_nh.param("ticks_per_revolution", sd.encoder.ticks_per_revolution);
-  s.encoder.noise = private_nh.param("encoder_noise", sd.encoder.noise);
-  s.velocity_noise = private_nh.param("velocity_noise", sd.velocity_noise);
-  s.seed = static_cast<unsigned>(private_nh.param("seed", static_cast<int>(sd.seed)));
-  s.occupied_threshold = static_cast<std::int8_t>(std::clamp(
-      private_nh.param("occupied_threshold", static_cast<int>(sd.occupied_threshold)), -1, 127));
-  loadLaserParams(private_nh, p);
-  p.publish_map_to_odom = private_nh.param("publish_map_to_odom", defaults.publish_map_to_odom);
-  p.wheel_radius_error = private_nh.param("wheel_radius_error", defaults.wheel_radius_error);
-  p.wheel_separation_error =
-      private_nh.param("wheel_separation_error", defaults.wheel_separation_error);
-  p.validate();
   // The true robot differs from its calibration (robot.yaml, which the driver's odometry uses).
   s.robot.wheel_radius *= 1.0 + p.wheel_radius_error;
   s.robot.wheel_separation *= 1.0 + p.wheel_separation_error;
@@ -157,8 +120,8 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   use_sim_time_ = ros::Time::isSimTime() || nh.param("/use_sim_time", false);
   if (!use_sim_time_ && p.real_time_factor != 1.0)
   {
-    ROS_WARN("%s: real_time_factor = %g needs use_sim_time; running in real time",
-             ros::this_node::getName().c_str(), p.real_time_factor);
+    ROS_WARN_NAMED(kLogName, "%s: real_time_factor = %g needs use_sim_time; running in real time",
+                   ros::this_node::getName().c_str(), p.real_time_factor);
     p.real_time_factor = 1.0;
   }
   simulation_ = std::make_unique<DiffDriveSimulation>(p.simulation, p.initial_pose);
@@ -171,23 +134,12 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   for (const Obstacle& obstacle : p.obstacles)
     simulation_->obstacles().add(obstacle);
 
-  std::ostringstream log;
-  log << "mode=" << p.mode << ", start (" << p.initial_pose.x << ", " << p.initial_pose.y << ", "
-      << p.initial_pose.theta << "), physics " << p.physics_rate << " Hz, wheel_states "
-      << p.physics_rate / wheel_state_every_ << " Hz, motor K=" << s.motor.gain
-      << " rad/s/V tau=" << s.motor.time_constant << " s max " << s.motor.max_voltage
-      << " V, encoder " << s.encoder.ticks_per_revolution << " ticks/rev noise " << s.encoder.noise
-      << " rad/sqrt(rad), velocity_noise " << s.velocity_noise << " rad/s, seed " << s.seed << ", "
-      << (use_sim_time_ ? "publishing /clock at real_time_factor " : "wall time, factor ")
-      << p.real_time_factor << "; /scan in " << p.laser_frame << " at (" << p.laser_mount.x << ", "
-      << p.laser_mount.y << ", " << p.laser_mount.theta << "): " << p.laser.num_beams
-      << " beams over " << p.laser.fov << " rad, " << p.laser.range_min << "-" << p.laser.range_max
-      << " m, noise " << p.laser.range_noise << " m, " << p.physics_rate / scan_every_ << " Hz; "
-      << p.obstacles.size() << " unplanned obstacles; "
-      << (p.publish_map_to_odom ? "publishing" : "NOT publishing (localisation does)")
-      << " map -> odom; wheel radius error " << p.wheel_radius_error << ", separation error "
-      << p.wheel_separation_error << "; true " << describe(s.robot);
-  ROS_INFO("%s: %s", ros::this_node::getName().c_str(), log.str().c_str());
+  reader.note("clock", use_sim_time_ ? "/clock (use_sim_time)" : "wall time", "");
+  reader.note("wheel_states", p.physics_rate / wheel_state_every_, "Hz");
+  reader.note("scan", p.physics_rate / scan_every_, "Hz");
+  reader.note("true_wheel_radius", s.robot.wheel_radius, "m");
+  reader.note("true_wheel_separation", s.robot.wheel_separation, "m");
+  reader.log(kLogName);
 
   if (use_sim_time_)
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -231,7 +183,8 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
   history_.push_back({time_, simulation_->pose()});
   if (simulation_->collides(p.initial_pose))
-    ROS_WARN("%s: the initial pose touches a wall", ros::this_node::getName().c_str());
+    ROS_WARN_NAMED(kLogName, "%s: the initial pose touches a wall",
+                   ros::this_node::getName().c_str());
   std_msgs::Bool collision;
   collision_pub_.publish(collision);
   publishObstacles();
@@ -245,9 +198,10 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
   // (own /clock) instead of lagging the wall clock for good (issue 19 D2).
   const PacerTick tick = pacer_->tick(ros::WallTime::now().toSec());
   if (tick.skipped > 0.0)
-    ROS_WARN_THROTTLE(5.0,
-                      "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
-                      ros::this_node::getName().c_str(), tick.skipped);
+    ROS_WARN_THROTTLE_NAMED(
+        kSlowWarningPeriod, kLogName,
+        "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
+        ros::this_node::getName().c_str(), tick.skipped);
   for (int i = 0; i < tick.steps; ++i)
     step();
 }
@@ -285,8 +239,8 @@ void SimulatorNode::step()
     {
       wheel_cmd_timed_out_ = true;
       voltages_ = WheelVoltages();
-      ROS_WARN("%s: no wheel_cmd for %g s, motors off", ros::this_node::getName().c_str(),
-               params_.wheel_cmd_timeout);
+      ROS_WARN_NAMED(kLogName, "%s: no wheel_cmd for %g s, motors off",
+                     ros::this_node::getName().c_str(), params_.wheel_cmd_timeout);
     }
     simulation_->stepMotors(voltages_, dt_);
   }
@@ -304,8 +258,9 @@ void SimulatorNode::step()
   if (simulation_->inCollision() && !collision_reported_)
   {
     const Pose2D& pose = simulation_->pose();
-    ROS_WARN("%s: collision at (%.3f, %.3f, %.3f), contact %d", ros::this_node::getName().c_str(),
-             pose.x, pose.y, pose.theta, simulation_->contacts());
+    ROS_WARN_NAMED(kLogName, "%s: collision at (%.3f, %.3f, %.3f), contact %d",
+                   ros::this_node::getName().c_str(), pose.x, pose.y, pose.theta,
+                   simulation_->contacts());
   }
   collision_reported_ = simulation_->inCollision();
 
@@ -328,7 +283,7 @@ void SimulatorNode::step()
 
 void SimulatorNode::publishWheelStates()
 {
-  const WheelSpeeds positions = simulation_->encoderPositions();
+  const WheelAngles positions = simulation_->encoderPositions();
   const WheelSpeeds speeds = simulation_->measuredWheelSpeeds();
   sensor_msgs::JointState state;
   state.header.stamp = time_;
@@ -428,7 +383,8 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
 {
   if (!std::isfinite(msg->right) || !std::isfinite(msg->left))
   {
-    ROS_WARN_THROTTLE(1.0, "%s: non-finite wheel_cmd dropped", ros::this_node::getName().c_str());
+    ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite wheel_cmd dropped",
+                            ros::this_node::getName().c_str());
     return;
   }
   voltages_ = {msg->right, msg->left};
@@ -448,11 +404,12 @@ void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)
     value = msg->position[index];
     return true;
   };
-  WheelSpeeds angles;
+  WheelAngles angles;
   if (!angle(kRightWheelJoint, angles.right) || !angle(kLeftWheelJoint, angles.left))
   {
-    ROS_WARN_THROTTLE(1.0, "%s: true_wheel_states without finite %s and %s positions dropped",
-                      ros::this_node::getName().c_str(), kLeftWheelJoint, kRightWheelJoint);
+    ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
+                            "%s: true_wheel_states without finite %s and %s positions dropped",
+                            ros::this_node::getName().c_str(), kLeftWheelJoint, kRightWheelJoint);
     return;
   }
   if (true_wheels_received_)
@@ -472,7 +429,8 @@ void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
 {
   if (!isFinite(*msg))
   {
-    ROS_WARN_THROTTLE(1.0, "%s: non-finite cmd_vel dropped", ros::this_node::getName().c_str());
+    ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite cmd_vel dropped",
+                            ros::this_node::getName().c_str());
     return;
   }
   cmd_vel_ = toTwist2D(*msg);
@@ -485,18 +443,19 @@ void SimulatorNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   try
   {
     simulation_->setMap(fromMsg(*msg));
-    ROS_INFO("%s: map %u x %u at %g m/cell: collisions are checked",
-             ros::this_node::getName().c_str(), msg->info.width, msg->info.height,
-             msg->info.resolution);
+    ROS_INFO_NAMED(kLogName, "%s: map %u x %u at %g m/cell: collisions are checked",
+                   ros::this_node::getName().c_str(), msg->info.width, msg->info.height,
+                   msg->info.resolution);
     if (simulation_->collides(simulation_->pose()))
-      ROS_WARN("%s: the robot touches a wall of the new map", ros::this_node::getName().c_str());
+      ROS_WARN_NAMED(kLogName, "%s: the robot touches a wall of the new map",
+                     ros::this_node::getName().c_str());
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("%s: map on %s refused, %s: %s", ros::this_node::getName().c_str(),
-              map_sub_.getTopic().c_str(),
-              simulation_->hasMap() ? "keeping the previous world" : "still no walls",
-              error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: map on %s refused, %s: %s", ros::this_node::getName().c_str(),
+                    map_sub_.getTopic().c_str(),
+                    simulation_->hasMap() ? "keeping the previous world" : "still no walls",
+                    error.what());
   }
 }
 
@@ -533,12 +492,14 @@ void SimulatorNode::onObstacleUpdates(const visualization_msgs::MarkerArray::Con
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR("%s: obstacle update: %s", ros::this_node::getName().c_str(), error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: obstacle update: %s", ros::this_node::getName().c_str(),
+                    error.what());
   }
-  ROS_INFO("%s: %zu unplanned obstacles", ros::this_node::getName().c_str(),
-           simulation_->obstacles().all().size());
+  ROS_INFO_NAMED(kLogName, "%s: %zu unplanned obstacles", ros::this_node::getName().c_str(),
+                 simulation_->obstacles().all().size());
   if (simulation_->collides(simulation_->pose()))
-    ROS_WARN("%s: an obstacle was put onto the robot", ros::this_node::getName().c_str());
+    ROS_WARN_NAMED(kLogName, "%s: an obstacle was put onto the robot",
+                   ros::this_node::getName().c_str());
   publishObstacles();
 }
 

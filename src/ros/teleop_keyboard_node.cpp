@@ -10,6 +10,7 @@
 #include <string>
 
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
@@ -32,17 +33,23 @@ constexpr const char* kHelp =
     "  q or +           faster           z or -            slower\n"
     "  space            stop             x or ctrl-c       stop and quit\n";
 
-TeleopKeyboardParams loadTeleopKeyboardParams(const ros::NodeHandle& private_nh)
+constexpr char kLogName[] = "teleop_keyboard";
+
+/// Reads the robot's limits and the node's parameters into params, validates and logs them.
+RobotParams loadTeleopKeyboardParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+                                     TeleopKeyboardParams& params)
 {
-  TeleopKeyboardParams params;
-  private_nh.param("linear_speed", params.linear_speed, params.linear_speed);
-  private_nh.param("angular_speed", params.angular_speed, params.angular_speed);
-  private_nh.param("linear_step", params.linear_step, params.linear_step);
-  private_nh.param("angular_step", params.angular_step, params.angular_step);
-  private_nh.param("rate", params.rate, params.rate);
-  private_nh.param("key_timeout", params.key_timeout, params.key_timeout);
+  ParameterReader reader(nh, private_nh);
+  const RobotParams robot = reader.robot();
+  reader.read("linear_speed", params.linear_speed, "m/s");
+  reader.read("angular_speed", params.angular_speed, "rad/s");
+  reader.read("linear_step", params.linear_step, "m/s");
+  reader.read("angular_step", params.angular_step, "rad/s");
+  reader.read("rate", params.rate, "Hz");
+  reader.read("key_timeout", params.key_timeout, "s");
   params.validate();
-  return params;
+  reader.log(kLogName);
+  return robot;
 }
 
 }  // namespace
@@ -62,14 +69,9 @@ TeleopKeyboardNode::TeleopKeyboardNode(ros::NodeHandle& nh, ros::NodeHandle& pri
                              "from a launch file started in a terminal, with output=\"screen\"");
   }
 
-  const RobotParams robot = loadRobotParams(nh, private_nh);
-  const TeleopKeyboardParams params = loadTeleopKeyboardParams(private_nh);
+  TeleopKeyboardParams params;
+  const RobotParams robot = loadTeleopKeyboardParams(nh, private_nh, params);
   teleop_ = std::make_unique<KeyboardTeleop>(params, robot);
-  ROS_INFO(
-      "teleop_keyboard: linear_speed=%.3f m/s, angular_speed=%.3f rad/s, linear_step=%.3f m/s, "
-      "angular_step=%.3f rad/s, rate=%.1f Hz, key_timeout=%.2f s, limits %.3f m/s and %.3f rad/s",
-      params.linear_speed, params.angular_speed, params.linear_step, params.angular_step,
-      params.rate, params.key_timeout, robot.max_linear_speed, robot.max_angular_speed);
 
   command_publisher_ = nh.advertise<geometry_msgs::Twist>("teleop/cmd_vel", 1);
   std::fputs(kHelp, stdout);

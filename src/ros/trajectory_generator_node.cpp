@@ -12,6 +12,7 @@
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
 
@@ -19,6 +20,8 @@ namespace diff_drive_nav
 {
 namespace
 {
+constexpr char kLogName[] = "trajectory_generator";
+
 /// A goal orientation whose quaternion is shorter than this has no yaw (e.g. all zeros): the
 /// trajectory's own arriving heading is used instead.
 constexpr double kMinQuaternionNorm = 1e-6;
@@ -35,23 +38,6 @@ constexpr double kSameStartTime = 1e-6;
 constexpr double kMinHandoverSpeed = 0.01;
 constexpr double kMaxHandoverGap = 0.5;
 constexpr double kMinHandoverSpacing = 0.05;
-
-std::string describe(const TrajectoryGeneratorParams& params)
-{
-  std::ostringstream text;
-  text << "max_linear_speed=" << params.limits.max_linear_speed
-       << " m/s, max_angular_speed=" << params.limits.max_angular_speed
-       << " rad/s, max_acceleration=" << params.limits.max_acceleration
-       << " m/s^2, max_corner_rounds=" << params.corner_check.max_corner_rounds
-       << ", min_split_length=" << params.corner_check.min_split_length
-       << " m, path_sample_period=" << params.path_sample_period
-       << " s, knot_spacing=" << params.knot_spacing << " m, corner_length=" << params.corner_length
-       << " m, handover_lead=" << params.handover_lead
-       << " s, transform_timeout=" << params.transform_timeout
-       << " s, max_plan_age=" << params.max_plan_age << " s, map_frame=" << params.map_frame
-       << ", inflated_map_topic=" << params.inflated_map_topic;
-  return text.str();
-}
 
 bool isFinite(const geometry_msgs::Pose& pose)
 {
@@ -87,53 +73,35 @@ nav_msgs::Path sampledPath(const SplineTrajectory& trajectory, const std::string
   }
   return path;
 }
-}  // namespace
 
-void TrajectoryGeneratorParams::validate() const
-{
-  limits.validate();
-  corner_check.validate();
-  requirePositive("path_sample_period", path_sample_period);
-  requirePositive("knot_spacing", knot_spacing);
-  requireNonNegative("corner_length", corner_length);
-  requirePositive("handover_lead", handover_lead);
-  requireNonNegative("transform_timeout", transform_timeout);
-  requirePositive("max_plan_age", max_plan_age);
-  if (map_frame.empty())
-    throw std::invalid_argument("map_frame = '': must name a frame");
-  if (inflated_map_topic.empty())
-    throw std::invalid_argument("inflated_map_topic = '': must name a topic");
-}
-
+/// Reads (robot limits from robot.yaml), validates and logs the node's parameters.
 TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& nh,
                                                         const ros::NodeHandle& private_nh)
 {
-  const RobotParams robot = loadRobotParams(nh, private_nh);
+  ParameterReader reader(nh, private_nh);
   TrajectoryGeneratorParams params;
-  params.limits.max_linear_speed = robot.max_linear_speed;
-  params.limits.max_angular_speed = robot.max_angular_speed;
-  private_nh.param("max_acceleration", params.limits.max_acceleration,
-                   params.limits.max_acceleration);
-  private_nh.param("max_corner_rounds", params.corner_check.max_corner_rounds,
-                   params.corner_check.max_corner_rounds);
-  private_nh.param("min_split_length", params.corner_check.min_split_length,
-                   params.corner_check.min_split_length);
-  private_nh.param("path_sample_period", params.path_sample_period, params.path_sample_period);
-  private_nh.param("knot_spacing", params.knot_spacing, params.knot_spacing);
-  private_nh.param("corner_length", params.corner_length, params.corner_length);
-  private_nh.param("handover_lead", params.handover_lead, params.handover_lead);
-  private_nh.param("transform_timeout", params.transform_timeout, params.transform_timeout);
-  private_nh.param("max_plan_age", params.max_plan_age, params.max_plan_age);
-  private_nh.param("map_frame", params.map_frame, params.map_frame);
-  private_nh.param("inflated_map_topic", params.inflated_map_topic, params.inflated_map_topic);
+  params.limits.max_linear_speed = reader.robot().max_linear_speed;
+  params.limits.max_angular_speed = reader.robot().max_angular_speed;
+  reader.read("max_acceleration", params.limits.max_acceleration, "m/s^2");
+  reader.read("max_corner_rounds", params.corner_check.max_corner_rounds);
+  reader.read("min_split_length", params.corner_check.min_split_length, "m");
+  reader.read("path_sample_period", params.path_sample_period, "s");
+  reader.read("knot_spacing", params.knot_spacing, "m");
+  reader.read("corner_length", params.corner_length, "m");
+  reader.read("handover_lead", params.handover_lead, "s");
+  reader.read("transform_timeout", params.transform_timeout, "s");
+  reader.read("max_plan_age", params.max_plan_age, "s");
+  reader.read("map_frame", params.map_frame);
+  reader.read("inflated_map_topic", params.inflated_map_topic);
   params.validate();
+  reader.log(kLogName);
   return params;
 }
+}  // namespace
 
 TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : params_(loadTrajectoryGeneratorParams(nh, private_nh)), tf_listener_(tf_buffer_)
 {
-  ROS_INFO("trajectory_generator: %s", describe(params_).c_str());
   // Latched: a controller started later still gets the trajectory in force.
   trajectory_publisher_ = nh.advertise<Trajectory>("trajectory", 1, true);
   path_publisher_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
@@ -172,19 +140,21 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
 {
   if (!map.header.frame_id.empty() && map.header.frame_id != params_.map_frame)
   {
-    ROS_ERROR("trajectory_generator: inflated map in frame '%s', not '%s': ignored",
-              map.header.frame_id.c_str(), params_.map_frame.c_str());
+    ROS_ERROR_NAMED(kLogName, "trajectory_generator: inflated map in frame '%s', not '%s': ignored",
+                    map.header.frame_id.c_str(), params_.map_frame.c_str());
     return;
   }
   try
   {
     inflated_map_ = fromMsg(map);
-    ROS_INFO("trajectory_generator: inflated map %d x %d cells at %.3f m/cell for the corner check",
-             inflated_map_->width(), inflated_map_->height(), inflated_map_->resolution());
+    ROS_INFO_NAMED(
+        kLogName,
+        "trajectory_generator: inflated map %d x %d cells at %.3f m/cell for the corner check",
+        inflated_map_->width(), inflated_map_->height(), inflated_map_->resolution());
   }
   catch (const std::exception& error)
   {
-    ROS_ERROR("trajectory_generator: inflated map ignored: %s", error.what());
+    ROS_ERROR_NAMED(kLogName, "trajectory_generator: inflated map ignored: %s", error.what());
   }
 }
 
@@ -195,7 +165,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   if (plan.poses.empty())
   {
     // A cancel is always safe, however old: it can only stop the robot.
-    ROS_INFO("trajectory_generator: empty plan: trajectory cancelled");
+    ROS_INFO_NAMED(kLogName, "trajectory_generator: empty plan: trajectory cancelled");
     publish(SplineTrajectory(), start_time, now);
     return;
   }
@@ -204,8 +174,9 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   if (!stale.empty())
   {
     // Not cancelled either: the trajectory in force (if any) came from a newer plan.
-    ROS_ERROR_THROTTLE(1.0, "trajectory_generator: plan on %s refused, %s",
-                       plan_subscriber_.getTopic().c_str(), stale.c_str());
+    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
+                             "trajectory_generator: plan on %s refused, %s",
+                             plan_subscriber_.getTopic().c_str(), stale.c_str());
     return;
   }
   try
@@ -252,7 +223,8 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
           start_time = handover_time;
         }
         else
-          ROS_WARN(
+          ROS_WARN_NAMED(
+              kLogName,
               "trajectory_generator: no trajectory from the moving reference stays in free "
               "space within the limits: the robot brakes and starts the plan from rest");
       }
@@ -262,18 +234,19 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
           generate(densifyWaypoints(waypoints, params_.knot_spacing, params_.corner_length),
                    final_heading, Eigen::Vector2d::Zero(), nullptr);
     const MotionPeaks peaks = trajectoryPeaks(trajectory);
-    ROS_INFO(
-        "trajectory_generator: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
-        "%.3f rad/s, %.3f m/s^2%s",
-        waypoints.size(), trajectory.segmentCount(), trajectory.duration(), peaks.linear_speed,
-        peaks.angular_speed, peaks.acceleration,
-        handed_over ? ", handed over from the moving reference" : "");
+    ROS_INFO_NAMED(kLogName,
+                   "trajectory_generator: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
+                   "%.3f rad/s, %.3f m/s^2%s",
+                   waypoints.size(), trajectory.segmentCount(), trajectory.duration(),
+                   peaks.linear_speed, peaks.angular_speed, peaks.acceleration,
+                   handed_over ? ", handed over from the moving reference" : "");
     publish(trajectory, start_time, now);
   }
   catch (const std::exception& error)  // whatever the plan holds, the node keeps running
   {
-    ROS_ERROR("trajectory_generator: plan rejected, previous trajectory cancelled: %s",
-              error.what());
+    ROS_ERROR_NAMED(kLogName,
+                    "trajectory_generator: plan rejected, previous trajectory cancelled: %s",
+                    error.what());
     publish(SplineTrajectory(), start_time, now);
   }
 }
@@ -327,7 +300,8 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
   if (!inflated_map_)
   {
     if (!warned_without_map_)
-      ROS_WARN(
+      ROS_WARN_NAMED(
+          kLogName,
           "trajectory_generator: no inflated map on %s yet: publishing without the corner "
           "check",
           params_.inflated_map_topic.c_str());
@@ -339,12 +313,14 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
     const CollisionFreeFit fit = fitCollisionFreeTrajectory(
         waypoints, heading, params_.limits, *inflated_map_, params_.corner_check, start_velocity);
     if (fit.inserted_waypoints > 0)
-      ROS_INFO("trajectory_generator: corner check inserted %zu waypoints in %d rounds",
-               fit.inserted_waypoints, fit.rounds);
+      ROS_INFO_NAMED(kLogName,
+                     "trajectory_generator: corner check inserted %zu waypoints in %d rounds",
+                     fit.inserted_waypoints, fit.rounds);
     if (clean)
       *clean = fit.remaining.empty();
     if (!fit.remaining.empty() && !clean)
-      ROS_WARN(
+      ROS_WARN_NAMED(
+          kLogName,
           "trajectory_generator: trajectory still leaves free space in %zu segments (first "
           "at (%.2f, %.2f)) after the corner check; published anyway, it stays within one "
           "split of the plan's free edges",

@@ -44,6 +44,7 @@ add_library(code_under_test STATIC
   ${package_dir}/src/core/robot_params.cpp
   ${package_dir}/src/core/serial_protocol.cpp
   ${package_dir}/src/core/spline_trajectory.cpp
+  ${package_dir}/src/core/validation.cpp
   ${package_dir}/src/io/map_loader.cpp
   ${package_dir}/src/io/robot_description.cpp
   ${package_dir}/src/io/serial_motor_backend.cpp

@@ -63,7 +63,7 @@ public:
   /// True wheel speeds (right, left) [rad/s].
   const WheelSpeeds& wheelSpeeds() const { return wheel_speeds_; }
   /// Encoder angles (right, left) [rad]: quantised, with the encoder error.
-  WheelSpeeds encoderPositions() const;
+  WheelAngles encoderPositions() const;
   /// Encoder angles in whole ticks (right, left); 0 without quantisation.
   void encoderTicks(std::int64_t& right, std::int64_t& left) const;
   /// Reported wheel speeds: the true speeds plus the velocity noise [rad/s].

@@ -15,7 +15,7 @@ namespace diff_drive_nav
 struct EncoderSample
 {
   double stamp = 0.0;    ///< When it was taken, on the driver's clock [s]
-  WheelSpeeds position;  ///< Absolute wheel angles (right, left) [rad], positive forward
+  WheelAngles position;  ///< Absolute wheel angles (right, left) [rad], positive forward
   WheelSpeeds velocity;  ///< Wheel speeds (right, left) [rad/s]
   /// The counts restarted (the board was reset): the odometry must not difference this sample
   /// against the previous one.

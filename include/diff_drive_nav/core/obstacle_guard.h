@@ -12,17 +12,10 @@
 
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/occupancy_grid.h"
-#include "diff_drive_nav/core/types.h"
+#include "diff_drive_nav/core/types.h"  // Point2D
 
 namespace diff_drive_nav
 {
-/// A point in the map frame [m].
-struct Point2D
-{
-  double x = 0.0;
-  double y = 0.0;
-};
-
 /// Distance needed to stop from `speed`: the latency at full speed, then constant deceleration,
 /// speed * latency + speed^2 / (2 deceleration) [m].
 /// \param speed         [m/s], >= 0

@@ -23,7 +23,7 @@ public:
   /// \param dt         Time since the previous sample [s]; the twist is the increment over dt
   ///                   (dt <= 0 leaves the twist as it was)
   /// \return false for the first sample after reset (nothing integrated yet)
-  bool update(const WheelSpeeds& positions, double dt);
+  bool update(const WheelAngles& positions, double dt);
 
   const Pose2D& pose() const { return pose_; }
   /// Body twist of the last step (v [m/s], omega [rad/s]).
@@ -35,7 +35,7 @@ private:
   DiffDriveGeometry geometry_;
   Pose2D pose_;
   Twist2D twist_;
-  WheelSpeeds last_positions_;
+  WheelAngles last_positions_;
   bool has_reference_ = false;
   double distance_ = 0.0;
 };

@@ -22,13 +22,6 @@
 
 namespace diff_drive_nav
 {
-/// A point of the plane [m].
-struct Point2D
-{
-  double x = 0.0;  ///< [m]
-  double y = 0.0;  ///< [m]
-};
-
 /// Parameters of the roadmap (config/prm_planner.yaml; CONTRACT.md names).
 struct PrmParams
 {

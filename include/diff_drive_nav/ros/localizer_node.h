@@ -19,14 +19,15 @@
 
 #include "diff_drive_nav/SaveMap.h"
 #include "diff_drive_nav/core/localizer.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
 /// Reads the localiser's parameters (private names; defaults = the structs' initialisers).
 /// \throws std::invalid_argument naming the parameter that is broken
-LocalizerParams loadLocalizerParams(const ros::NodeHandle& private_nh);
+LocalizerParams loadLocalizerParams(ParameterReader& reader);
 /// \throws std::invalid_argument naming the parameter that is broken
-LocalizerNodeParams loadLocalizerNodeParams(const ros::NodeHandle& private_nh);
+LocalizerNodeParams loadLocalizerNodeParams(ParameterReader& reader);
 
 class LocalizerNode
 {
@@ -35,6 +36,7 @@ public:
   LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
 
 private:
+  LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ParameterReader reader);
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);

@@ -9,15 +9,15 @@
 
 namespace diff_drive_nav
 {
-/// Seconds between repeats of a message about bad input that may arrive at every message
-/// (a non-finite command, a refused plan).
+/// Seconds between repeats of a message that may come at every message or cycle (a non-finite
+/// command dropped, a refused plan, a command timeout while moving).
 constexpr double kBadInputLogPeriod = 1.0;
 
 /// Seconds between repeats of the same warning while a condition lasts (no pose, no transform).
 constexpr double kWarningPeriod = 2.0;
 
-/// Seconds between repeats while waiting for something that may take long to come (encoder
-/// data, the first clock).
-constexpr double kWaitingLogPeriod = 5.0;
+/// Seconds between repeats of a warning about a condition that may last long or recur often
+/// (no encoder data yet, the simulator skipping simulated time after a stall).
+constexpr double kSlowWarningPeriod = 5.0;
 
 }  // namespace diff_drive_nav

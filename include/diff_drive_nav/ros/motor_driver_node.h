@@ -15,37 +15,13 @@
 
 #include "diff_drive_nav/core/command_watchdog.h"
 #include "diff_drive_nav/core/motor_backend.h"
+#include "diff_drive_nav/core/motor_driver_params.h"
 #include "diff_drive_nav/core/wheel_odometry.h"
 #include "diff_drive_nav/core/wheel_speed_controller.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
-/// The driver's parameters (config/motor_driver.yaml); the robot's come from robot.yaml.
-struct MotorDriverParams
-{
-  std::string backend = "sim";      ///< "sim" (wheel_cmd / wheel_states) or "serial"
-  double rate = 100.0;              ///< Control loop rate [Hz], > 0
-  double cmd_timeout = 0.5;         ///< No cmd_vel for this long -> stop [s], > 0
-  double encoder_timeout = 0.25;    ///< No encoder data for this long -> motors to zero [s], > 0
-  PiParams pi;                      ///< ~kp, ~ki, ~max_voltage (output limit), ~feed_forward
-  AccelerationLimits acceleration;  ///< ~max_linear_acceleration, ~max_angular_acceleration
-  std::string odom_frame = "odom";
-  std::string base_frame = "base_link";
-  std::string right_joint = "right_wheel_joint";
-  std::string left_joint = "left_wheel_joint";
-  bool publish_tf = true;  ///< Broadcast odom -> base_link
-  std::array<double, 6> pose_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-2}};   ///< Diagonal
-  std::array<double, 6> twist_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-2}};  ///< Diagonal
-  // Serial backend
-  std::string port = "/dev/ttyUSB0";  ///< Serial device of the motor board
-  int baud = 115200;                  ///< Line speed [bit/s]
-  int ticks_per_revolution = 4096;    ///< Encoder ticks per wheel revolution (board's count), > 0
-  double reconnect_period = 1.0;      ///< Retry period while the port is gone [s], > 0
-
-  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
-  void validate() const;
-};
-
 class MotorDriverNode
 {
 public:
@@ -55,6 +31,8 @@ public:
   ~MotorDriverNode();
 
 private:
+  MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ParameterReader reader);
+
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
   void integrateSamples();

@@ -35,12 +35,13 @@
 #include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/FollowWaypointsAction.h"
 #include "diff_drive_nav/core/navigation_goal.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
 /// Reads the server's parameters (private names; defaults = NavigationServerParams).
 /// \throws std::invalid_argument naming the parameter that breaks its rule
-NavigationServerParams loadNavigationServerParams(const ros::NodeHandle& private_nh);
+NavigationServerParams loadNavigationServerParams(ParameterReader& reader);
 
 class MoveBaseNode
 {
@@ -50,6 +51,7 @@ public:
   ~MoveBaseNode();
 
 private:
+  MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ParameterReader reader);
   using MoveBaseServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
   using WaypointServer = actionlib::SimpleActionServer<FollowWaypointsAction>;
   enum class Kind

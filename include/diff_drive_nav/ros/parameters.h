@@ -99,7 +99,8 @@ public:
   void note(const std::string& name, const T& value, const std::string& unit)
   {
     std::ostringstream text;
-    text << std::boolalpha << name << "=" << value;
+    text << std::boolalpha << name << "=";
+    print(text, value);
     if (!unit.empty())
       text << " " << unit;
     entries_.push_back(text.str());
@@ -112,14 +113,25 @@ public:
   void log(const std::string& log_name) const;
 
 private:
+  template <typename T>
+  static void print(std::ostream& out, const T& value)
+  {
+    out << value;
+  }
+  template <typename T>
+  static void print(std::ostream& out, const std::vector<T>& values)
+  {
+    out << "[";
+    for (std::size_t i = 0; i < values.size(); ++i)
+      out << (i > 0 ? ", " : "") << values[i];
+    out << "]";
+  }
+
   ros::NodeHandle nh_, private_nh_;
   bool robot_read_ = false;
   RobotParams robot_;
   std::vector<std::string> entries_;
 };
-
-/// One log line with every robot parameter in use.
-std::string describe(const RobotParams& params);
 
 /// Reads the robot parameters (config/robot.yaml, CONTRACT.md) and validates them; for code
 /// that reads nothing else (a node reads them through its ParameterReader::robot()).

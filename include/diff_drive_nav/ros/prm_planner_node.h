@@ -23,6 +23,7 @@
 #include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/PlannerConfig.h"
 #include "diff_drive_nav/planning/prm_planner.h"
+#include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
 {
@@ -34,6 +35,9 @@ public:
   PrmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
 
 private:
+  /// Reads, validates and logs the node's, the roadmap's and the inflation's parameters.
+  /// \throws std::invalid_argument naming the parameter that breaks its rule
+  void readParams(ParameterReader reader);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& goal);
   /// /obstacle_map (the controller's local layer: /map plus an obstacle that blocks the path):

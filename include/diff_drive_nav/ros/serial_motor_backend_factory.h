@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "diff_drive_nav/core/motor_backend.h"
-#include "diff_drive_nav/ros/motor_driver_node.h"
+#include "diff_drive_nav/core/motor_driver_params.h"
 
 namespace diff_drive_nav
 {

@@ -19,53 +19,11 @@
 #include "diff_drive_nav/WheelCmd.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/simulator_params.h"
 #include "diff_drive_nav/core/step_pacer.h"
 
 namespace diff_drive_nav
 {
-/// The simulator's own parameters (config/simulator.yaml); the robot's come from robot.yaml.
-struct SimulatorParams
-{
-  /// "motors" (wheel_cmd -> DC motors), "ideal" (cmd_vel) or "wheels" (the wheels turn
-  /// elsewhere, e.g. behind a motor board: their true angles on true_wheel_states move the
-  /// robot, and the simulator stands in for the rest of the world: pose, map -> odom, /scan)
-  std::string mode = "motors";
-  Pose2D initial_pose;              ///< ~x [m], ~y [m], ~theta [rad] in the map frame
-  double physics_rate = 400.0;      ///< Physics steps per simulated second [Hz], >= 200
-  double wheel_state_rate = 200.0;  ///< /wheel_states rate [Hz], <= physics_rate
-  double ground_truth_rate = 50.0;  ///< ~ground_truth and ~collision rate [Hz]
-  double trail_rate = 2.0;          ///< ~trail publishing rate [Hz]
-  double trail_spacing = 0.02;      ///< Distance between trail poses [m]
-  int trail_max_poses = 20000;      ///< Oldest trail poses are dropped beyond this
-  double real_time_factor = 1.0;    ///< Simulated seconds per wall second (use_sim_time only)
-  double wheel_cmd_timeout =
-      0.5;                   ///< No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
-  double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
-  std::string map_frame = "map";
-  std::string odom_frame = "odom";
-  std::string base_frame = "base_link";
-  SimulationParams simulation;  ///< Motors, encoders, noise, robot
-  LaserScanParams laser;        ///< The simulated /scan (~laser_* parameters)
-  /// Pose of laser_frame in base_frame (~laser_x [m], ~laser_y [m], ~laser_yaw [rad]); must
-  /// equal the URDF's laser_joint, which places the frame for everyone else.
-  Pose2D laser_mount{0.1, 0.0, 0.0};
-  std::string laser_frame = "laser_link";
-  std::vector<Obstacle> obstacles;  ///< ~obstacles: unplanned obstacles present from the start
-  /// ~publish_map_to_odom: the simulator stands in for localisation (sim.launch
-  /// localization:=truth); false when the localisation node publishes map -> odom.
-  bool publish_map_to_odom = true;
-  /// ~wheel_radius_error, ~wheel_separation_error: the simulated robot's wheel radius and
-  /// separation are robot.yaml's times (1 + error), a calibration error the driver's odometry
-  /// does not know of (relative, in (-0.5, 0.5)).
-  double wheel_radius_error = 0.0;
-  double wheel_separation_error = 0.0;
-
-  bool ideal() const { return mode == "ideal"; }
-  bool wheels() const { return mode == "wheels"; }
-  /// Throws std::invalid_argument naming the first parameter that breaks its rule.
-  void validate() const;
-};
-
 class SimulatorNode
 {
 public:
@@ -115,8 +73,8 @@ private:
   bool odom_received_ = false;
   // wheels mode: the last true wheel angles [rad] and the turn not yet applied to the pose [rad]
   bool true_wheels_received_ = false;
-  WheelSpeeds true_wheel_angles_;
-  WheelSpeeds pending_wheel_turn_;
+  WheelAngles true_wheel_angles_;
+  WheelAngles pending_wheel_turn_;
   ros::Time true_wheels_stamp_;  ///< header stamp of the last true_wheel_states
   int spread_steps_ = 0;         ///< physics steps left to spread the pending turn over
   bool collision_reported_ = false;
