@@ -160,9 +160,9 @@ target_link_libraries(${PROJECT_NAME}_planning ${PROJECT_NAME}_core ${OMPL_LIBRA
 # ROS glue: message conversions and parameter loading shared by the nodes.
 add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
+  src/ros/map_publisher_node.cpp
   src/ros/obstacle_markers.cpp
   src/ros/parameters.cpp
-  src/ros/map_publisher_node.cpp
   src/ros/trajectory_conversions.cpp
 )
 # map_publisher's node class is here (not in its executable) because test_planner_node runs it

@@ -44,6 +44,15 @@ void expectStrings(const YAML::Node& yaml, const std::map<std::string, std::stri
   }
 }
 
+/// Expects Params() changed by change to be rejected, naming needle.
+template <typename Params, typename Change>
+void expectChangeRejected(Change change, const std::string& needle)
+{
+  Params params;
+  change(params);
+  expectRejected(params, needle);
+}
+
 TEST(SimulatorParams, DefaultsAreValid)
 {
   EXPECT_NO_THROW(SimulatorParams().validate());
@@ -72,11 +81,7 @@ TEST(SimulatorParams, ModeIsParsedByNameOnly)
 TEST(SimulatorParams, RejectsEachBadParameterByName)
 {
   const auto rejects = [](auto change, const std::string& needle)
-  {
-    SimulatorParams params;
-    change(params);
-    expectRejected(params, needle);
-  };
+  { expectChangeRejected<SimulatorParams>(change, needle); };
   rejects([](SimulatorParams& p) { p.initial_pose.theta = kNan; }, "x, y, theta");
   rejects([](SimulatorParams& p) { p.physics_rate = 199.0; }, "physics_rate = 199: must be >= 200");
   rejects([](SimulatorParams& p) { p.wheel_state_rate = 0.0; }, "wheel_state_rate");
@@ -175,11 +180,7 @@ TEST(MotorDriverParams, BackendIsParsedByNameOnly)
 TEST(MotorDriverParams, RejectsEachBadParameterByName)
 {
   const auto rejects = [](auto change, const std::string& needle)
-  {
-    MotorDriverParams params;
-    change(params);
-    expectRejected(params, needle);
-  };
+  { expectChangeRejected<MotorDriverParams>(change, needle); };
   rejects([](MotorDriverParams& p) { p.rate = 0.0; }, "rate = 0: must be > 0");
   rejects([](MotorDriverParams& p) { p.cmd_timeout = -1.0; }, "cmd_timeout");
   rejects([](MotorDriverParams& p) { p.encoder_timeout = kNan; }, "encoder_timeout");

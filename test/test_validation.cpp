@@ -1,6 +1,9 @@
 // The validation helpers (core/validation.h): each rule accepts its edge and rejects just past
-// it and any non-finite number, with the one wording "<name> = <value>: must be <rule>".
+// it and any non-finite number, with the one wording "<name> = <value>: must be <rule>" (the
+// whole message is the needle).
 #include <gtest/gtest.h>
+
+#include "expect_rejected.h"
 
 #include <cmath>
 #include <limits>
@@ -14,22 +17,6 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// The message body() throws as std::invalid_argument ("" and a failure when it does not).
-template <typename Body>
-std::string rejection(Body body)
-{
-  try
-  {
-    body();
-  }
-  catch (const std::invalid_argument& error)
-  {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected a std::invalid_argument";
-  return "";
-}
-
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -46,65 +33,70 @@ TEST(Validation, NumbersArePrintedWithoutTrailingZeros)
 TEST(Validation, PositiveRejectsZeroNegativeAndNonFinite)
 {
   EXPECT_NO_THROW(requirePositive("rate", 1e-9));
-  EXPECT_EQ(rejection([] { requirePositive("rate", 0.0); }), "rate = 0: must be > 0");
-  EXPECT_EQ(rejection([] { requirePositive("rate", -2.5); }), "rate = -2.5: must be > 0");
-  EXPECT_EQ(rejection([] { requirePositive("rate", kNan); }), "rate = nan: must be > 0");
-  EXPECT_EQ(rejection([] { requirePositive("rate", kInf); }), "rate = inf: must be > 0");
+  expectInvalidArgumentNaming([] { requirePositive("rate", 0.0); }, "rate = 0: must be > 0");
+  expectInvalidArgumentNaming([] { requirePositive("rate", -2.5); }, "rate = -2.5: must be > 0");
+  expectInvalidArgumentNaming([] { requirePositive("rate", kNan); }, "rate = nan: must be > 0");
+  expectInvalidArgumentNaming([] { requirePositive("rate", kInf); }, "rate = inf: must be > 0");
 }
 
 TEST(Validation, NonNegativeAcceptsZero)
 {
   EXPECT_NO_THROW(requireNonNegative("latency", 0.0));
-  EXPECT_EQ(rejection([] { requireNonNegative("latency", -0.1); }), "latency = -0.1: must be >= 0");
-  EXPECT_EQ(rejection([] { requireNonNegative("latency", kNan); }), "latency = nan: must be >= 0");
+  expectInvalidArgumentNaming([] { requireNonNegative("latency", -0.1); },
+                              "latency = -0.1: must be >= 0");
+  expectInvalidArgumentNaming([] { requireNonNegative("latency", kNan); },
+                              "latency = nan: must be >= 0");
 }
 
 TEST(Validation, AtLeastAndAtMostNameTheirBound)
 {
   EXPECT_NO_THROW(requireAtLeast("trail_max_poses", 2, 2));
-  EXPECT_EQ(rejection([] { requireAtLeast("trail_max_poses", 1, 2); }),
-            "trail_max_poses = 1: must be >= 2");
-  EXPECT_EQ(rejection([] { requireAtLeast("robot_radius", 0.1, 0.15, "wheel_separation / 2"); }),
-            "robot_radius = 0.1: must be >= wheel_separation / 2 = 0.15");
+  expectInvalidArgumentNaming([] { requireAtLeast("trail_max_poses", 1, 2); },
+                              "trail_max_poses = 1: must be >= 2");
+  expectInvalidArgumentNaming(
+      [] { requireAtLeast("robot_radius", 0.1, 0.15, "wheel_separation / 2"); },
+      "robot_radius = 0.1: must be >= wheel_separation / 2 = 0.15");
   EXPECT_NO_THROW(requireAtMost("laser_rate", 200, 200, "physics_rate"));
-  EXPECT_EQ(rejection([] { requireAtMost("laser_rate", 250, 200, "physics_rate"); }),
-            "laser_rate = 250: must be <= physics_rate = 200");
-  EXPECT_EQ(rejection([] { requireAtMost("laser_rate", kInf, 200); }),
-            "laser_rate = inf: must be <= 200");
+  expectInvalidArgumentNaming([] { requireAtMost("laser_rate", 250, 200, "physics_rate"); },
+                              "laser_rate = 250: must be <= physics_rate = 200");
+  expectInvalidArgumentNaming([] { requireAtMost("laser_rate", kInf, 200); },
+                              "laser_rate = inf: must be <= 200");
 }
 
 TEST(Validation, RangesShowWhichBoundsBelongToThem)
 {
   EXPECT_NO_THROW(requireInRange("alpha", 0.0, 0.0, 1.0));
   EXPECT_NO_THROW(requireInRange("alpha", 1.0, 0.0, 1.0));
-  EXPECT_EQ(rejection([] { requireInRange("alpha", 1.5, 0.0, 1.0); }),
-            "alpha = 1.5: must be in [0, 1]");
-  EXPECT_EQ(rejection([] { requireInRange("alpha", kNan, 0.0, 1.0); }),
-            "alpha = nan: must be in [0, 1]");
-  EXPECT_EQ(rejection([] { requireInRange("error", 0.5, -0.5, 0.5, Bound::kOpen, Bound::kOpen); }),
-            "error = 0.5: must be in (-0.5, 0.5)");
-  EXPECT_EQ(
-      rejection([] { requireInRange("quality", 0.0, 0.0, 1.0, Bound::kOpen, Bound::kClosed); }),
+  expectInvalidArgumentNaming([] { requireInRange("alpha", 1.5, 0.0, 1.0); },
+                              "alpha = 1.5: must be in [0, 1]");
+  expectInvalidArgumentNaming([] { requireInRange("alpha", kNan, 0.0, 1.0); },
+                              "alpha = nan: must be in [0, 1]");
+  expectInvalidArgumentNaming(
+      [] { requireInRange("error", 0.5, -0.5, 0.5, Bound::kOpen, Bound::kOpen); },
+      "error = 0.5: must be in (-0.5, 0.5)");
+  expectInvalidArgumentNaming(
+      [] { requireInRange("quality", 0.0, 0.0, 1.0, Bound::kOpen, Bound::kClosed); },
       "quality = 0: must be in (0, 1]");
   EXPECT_NO_THROW(requireInRange("quality", 1.0, 0.0, 1.0, Bound::kOpen, Bound::kClosed));
-  EXPECT_EQ(
-      rejection([] { requireInRange("hysteresis", 1.0, 0.0, 1.0, Bound::kClosed, Bound::kOpen); }),
+  expectInvalidArgumentNaming(
+      [] { requireInRange("hysteresis", 1.0, 0.0, 1.0, Bound::kClosed, Bound::kOpen); },
       "hysteresis = 1: must be in [0, 1)");
 }
 
 TEST(Validation, EmptyStringsNameWhatIsMissing)
 {
   EXPECT_NO_THROW(requireNonEmpty("map_frame", "map", "a frame"));
-  EXPECT_EQ(rejection([] { requireNonEmpty("map_frame", "", "a frame"); }),
-            "map_frame is empty: must name a frame");
+  expectInvalidArgumentNaming([] { requireNonEmpty("map_frame", "", "a frame"); },
+                              "map_frame is empty: must name a frame");
 }
 
 TEST(Validation, ChoicesAreParsedByNameAndListedWhenUnknown)
 {
   EXPECT_EQ(parseControlMode("lyapunov"), ControlMode::kLyapunov);
   EXPECT_EQ(parseControlMode("point_to_point"), ControlMode::kPointToPoint);
-  EXPECT_EQ(rejection([] { parseControlMode("pure_pursuit"); }),
-            "mode = 'pure_pursuit': must be one of tracking, point_to_point, lyapunov");
+  expectInvalidArgumentNaming(
+      [] { parseControlMode("pure_pursuit"); },
+      "mode = 'pure_pursuit': must be one of tracking, point_to_point, lyapunov");
 }
 
 }  // namespace

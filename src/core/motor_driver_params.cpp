@@ -6,14 +6,8 @@ namespace diff_drive_nav
 {
 std::string toString(MotorDriverBackend backend)
 {
-  switch (backend)
-  {
-    case MotorDriverBackend::kSim:
-      return "sim";
-    case MotorDriverBackend::kSerial:
-      return "serial";
-  }
-  return "unknown";
+  static const char* const kNames[] = {"sim", "serial"};  // in declaration order
+  return kNames[static_cast<int>(backend)];
 }
 
 MotorDriverBackend parseMotorDriverBackend(const std::string& name)

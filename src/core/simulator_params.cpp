@@ -24,16 +24,8 @@ void requireFinite(const std::string& names, const Pose2D& pose)
 
 std::string toString(SimulatorMode mode)
 {
-  switch (mode)
-  {
-    case SimulatorMode::kMotors:
-      return "motors";
-    case SimulatorMode::kIdeal:
-      return "ideal";
-    case SimulatorMode::kWheels:
-      return "wheels";
-  }
-  return "unknown";
+  static const char* const kNames[] = {"motors", "ideal", "wheels"};  // in declaration order
+  return kNames[static_cast<int>(mode)];
 }
 
 SimulatorMode parseSimulatorMode(const std::string& name)
