@@ -107,6 +107,7 @@ add_library(${PROJECT_NAME}_core
   src/core/message_age.cpp
   src/core/motion_controller.cpp
   src/core/motion_limits.cpp
+  src/core/motor_driver_params.cpp
   src/core/navigation_goal.cpp
   src/core/node_health.cpp
   src/core/obstacle_guard.cpp
@@ -119,12 +120,15 @@ add_library(${PROJECT_NAME}_core
   src/core/robot_params.cpp
   src/core/scan_matcher.cpp
   src/core/serial_protocol.cpp
+  src/core/simulator_params.cpp
   src/core/spline_reference.cpp
   src/core/spline_trajectory.cpp
   src/core/step_pacer.cpp
   src/core/teleop_keys.cpp
   src/core/time_allocation.cpp
+  src/core/trajectory_generator_params.cpp
   src/core/twist_limiter.cpp
+  src/core/validation.cpp
   src/core/wheel_encoder.cpp
   src/core/wheel_odometry.cpp
   src/core/wheel_speed_controller.cpp
@@ -159,12 +163,14 @@ target_link_libraries(${PROJECT_NAME}_planning ${PROJECT_NAME}_core ${OMPL_LIBRA
 # ROS glue: message conversions and parameter loading shared by the nodes.
 add_library(${PROJECT_NAME}_ros
   src/ros/conversions.cpp
+  src/ros/map_publisher_node.cpp
   src/ros/obstacle_markers.cpp
   src/ros/parameters.cpp
   src/ros/trajectory_conversions.cpp
-  src/ros/trajectory_generator_node.cpp
 )
-target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+# map_publisher's node class is here (not in its executable) because test_planner_node runs it
+# in its own process.
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------------------------------------
@@ -216,8 +222,8 @@ target_link_libraries(${PROJECT_NAME}_motor_driver ${PROJECT_NAME}_io)
 # bench_driver: wheel step response and odometry drift. Run: bench_driver
 add_tool(bench_driver SOURCES bench/bench_driver.cpp LIBRARIES ${PROJECT_NAME}_core)
 
-# map_publisher and prm_planner
-add_node(map_publisher src/nodes/map_publisher_main.cpp src/ros/map_publisher_node.cpp)
+# map_publisher (its node class is in the _ros library) and prm_planner
+add_node(map_publisher src/nodes/map_publisher_main.cpp)
 target_link_libraries(${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_io)
 add_node(prm_planner src/nodes/prm_planner_main.cpp src/ros/prm_planner_node.cpp)
 add_dependencies(${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_gencfg)
@@ -233,7 +239,8 @@ add_tool(bench_planner SOURCES bench/bench_planner.cpp bench/planner_suite.cpp
 target_include_directories(${PROJECT_NAME}_bench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # trajectory_generator
-add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp)
+add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp
+  src/ros/trajectory_generator_node.cpp)
 # bench_trajectory: solve times and total time vs path_length / v_max.
 add_tool(bench_trajectory SOURCES bench/bench_trajectory.cpp
   LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${PROJECT_NAME}_core)
@@ -336,6 +343,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_message_age.cpp
       test/test_occupancy_grid.cpp
       test/test_robot_params.cpp
+      test/test_validation.cpp
     LIBRARIES ${PROJECT_NAME}_core)
 
   add_unit_test(test_io
@@ -411,7 +419,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_supercover_line.cpp
     LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
   add_node_test(test_planner_node test/planner.test
-    SOURCES test/test_planner_node.cpp src/ros/map_publisher_node.cpp
+    SOURCES test/test_planner_node.cpp
     LIBRARIES ${PROJECT_NAME}_io ${PROJECT_NAME}_ros
     DEPENDS ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_prm_planner)
   add_rostest(test/planner_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
@@ -424,11 +432,11 @@ if(CATKIN_ENABLE_TESTING)
       test/test_cubic_spline.cpp
       test/test_spline_trajectory.cpp
       test/test_time_allocation.cpp
+      test/test_trajectory_generator_params.cpp
     LIBRARIES ${PROJECT_NAME}_core)
   add_unit_test(test_trajectory_ros
     SOURCES
       test/test_trajectory_conversions.cpp
-      test/test_trajectory_generator_params.cpp
       test/test_conversions.cpp
     LIBRARIES ${PROJECT_NAME}_ros)
   add_node_test(test_trajectory_generator_node test/trajectory_generator.test
@@ -529,4 +537,10 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_map_publisher)
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
   add_rostest(test/simulator_wheels.test DEPENDENCIES ${PROJECT_NAME}_simulator)
+
+  # The simulator's and the motor driver's parameters (ROS-free).
+  add_unit_test(test_node_params
+    SOURCES
+      test/test_node_params.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
 endif()

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -12,7 +12,7 @@ WheelTurnSpread::WheelTurnSpread(double dt) : dt_(dt)
   requirePositive("dt", dt);
 }
 
-void WheelTurnSpread::report(const WheelSpeeds& angles, double time)
+void WheelTurnSpread::report(const WheelAngles& angles, double time)
 {
   if (received_)
   {

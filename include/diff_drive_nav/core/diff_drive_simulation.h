@@ -63,7 +63,7 @@ public:
   /// True wheel speeds (right, left) [rad/s].
   const WheelSpeeds& wheelSpeeds() const { return wheel_speeds_; }
   /// Encoder angles (right, left) [rad]: quantised, with the encoder error.
-  WheelSpeeds encoderPositions() const;
+  WheelAngles encoderPositions() const;
   /// Reported wheel speeds: the true speeds plus the velocity noise [rad/s].
   WheelSpeeds measuredWheelSpeeds();
 

@@ -24,7 +24,7 @@ public:
   /// reference; each later one adds its turn to what is still pending and spreads the sum over
   /// as many steps as the time since the last message (at least one step, at most
   /// kMaxSpreadPeriod).
-  void report(const WheelSpeeds& angles, double time);
+  void report(const WheelAngles& angles, double time);
 
   /// The wheel speeds (right, left) [rad/s] of the next step, which lasts step [s] (> 0): the
   /// next share of the pending turn; zero when nothing is pending.
@@ -36,9 +36,9 @@ public:
 private:
   double dt_;
   bool received_ = false;
-  WheelSpeeds angles_;   ///< Of the last message [rad]
+  WheelAngles angles_;   ///< Of the last message [rad]
   double time_ = 0.0;    ///< Of the last message [s]
-  WheelSpeeds pending_;  ///< Turn not yet applied [rad]
+  WheelAngles pending_;  ///< Turn not yet applied [rad]
   int steps_left_ = 0;
 };
 
