@@ -34,5 +34,16 @@ TEST(MessageAge, ReplaysUnsetAndFutureTimesAreRefusedByName)
   EXPECT_TRUE(refusedFor(NAN, 100.0, "not finite"));
 }
 
+/// issue 19: a generator restarted within max_plan_age of the last plan.
+TEST(MessageAge, CommandsFromBeforeTheStartAreReplays)
+{
+  EXPECT_EQ(predatesError(100.0, 100.0), "");  // made as the node started
+  EXPECT_EQ(predatesError(100.5, 100.0), "");
+  EXPECT_EQ(predatesError(99.5, 0.0), "");  // start unknown: the age rule alone
+  const std::string why = predatesError(99.5, 100.0);
+  EXPECT_NE(why.find("0.5 s before this node started"), std::string::npos) << why;
+  EXPECT_NE(predatesError(NAN, 100.0), "") << "a NaN time must not pass";
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

@@ -325,6 +325,26 @@ TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
   ASSERT_TRUE(waitFor([&] { return !replayed.empty(); })) << "no trajectory for a new plan";
   EXPECT_GE(replayed.front().start_time, new_plan.header.stamp);
   EXPECT_FALSE(replayed.front().knot_times.empty());
+
+  // issue 19: a restart soon after a plan, while it is still within max_plan_age (here made
+  // longer than any restart takes, so that the age rule cannot be what refuses it): the plan
+  // predates the new node and is not replayed either.
+  ASSERT_TRUE(ros::param::has("trajectory_generator/max_plan_age"));
+  ros::param::set("trajectory_generator/max_plan_age", 60.0);
+  const std::string second_uri = nodeUri("/trajectory_generator");
+  replayed.clear();
+  NodeProcess again({TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator"});
+  ASSERT_TRUE(again.started());
+  ASSERT_TRUE(
+      waitFor([&] { return nodeUri("/trajectory_generator") != second_uri; }, 3 * kReplyTimeout))
+      << "the generator restarted again did not register";
+  waitFor([&] { return !replayed.empty(); }, kReplyTimeout);
+  EXPECT_TRUE(replayed.empty()) << "the generator restarted within max_plan_age replayed the plan";
+  const nav_msgs::Path third_plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {2.0, 1.0}}, 0.0);
+  plan_publisher.publish(third_plan);
+  ASSERT_TRUE(waitFor([&] { return !replayed.empty(); })) << "no trajectory for the next plan";
+  EXPECT_GE(replayed.front().start_time, third_plan.header.stamp);
+  ros::param::set("trajectory_generator/max_plan_age", max_age);
 }
 
 }  // namespace

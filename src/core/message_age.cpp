@@ -20,4 +20,18 @@ std::string stalenessError(double stamp, double now, double max_age)
   return why.str();
 }
 
+std::string predatesError(double stamp, double started)
+{
+  if (started == 0.0 || stamp >= started)
+    return "";
+  std::ostringstream why;
+  if (!std::isfinite(stamp))
+    why << "its time is not finite";
+  else
+    why << "its time is " << started - stamp
+        << " s before this node started: made for an earlier run of it (a latched replay after "
+           "a restart)";
+  return why.str();
+}
+
 }  // namespace diff_drive_nav

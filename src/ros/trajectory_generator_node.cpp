@@ -137,6 +137,14 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   // Latched: a controller started later still gets the trajectory in force.
   trajectory_publisher_ = nh.advertise<Trajectory>("trajectory", 1, true);
   path_publisher_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
+  // Issue 19: the latched /plan a restarted generator is handed again may still be within
+  // max_plan_age (a restart within a second of the plan); a plan made before this node
+  // subscribed is such a replay. With /use_sim_time, now() reads 0 until the first /clock
+  // (roscpp's own thread takes it): wait for it, bounded, so the start time is a real one.
+  if (!ros::Time::waitForValid(ros::WallDuration(kClockWait)))
+    ROS_WARN("trajectory_generator: no /clock within %.0f s: plans are checked for age only",
+             kClockWait);
+  started_ = ros::Time::now();
   map_subscriber_ =
       nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);
   plan_subscriber_ = nh.subscribe("plan", 1, &TrajectoryGeneratorNode::onPlan, this);
@@ -206,6 +214,13 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     // Not cancelled either: the trajectory in force (if any) came from a newer plan.
     ROS_ERROR_THROTTLE(1.0, "trajectory_generator: plan on %s refused, %s",
                        plan_subscriber_.getTopic().c_str(), stale.c_str());
+    return;
+  }
+  const std::string replay = predatesError(plan.header.stamp.toSec(), started_.toSec());
+  if (!replay.empty())
+  {
+    ROS_ERROR_THROTTLE(1.0, "trajectory_generator: plan on %s refused, %s",
+                       plan_subscriber_.getTopic().c_str(), replay.c_str());
     return;
   }
   try

@@ -20,4 +20,13 @@ namespace diff_drive_nav
 /// \param max_age  Largest |now - stamp| accepted [s], > 0
 std::string stalenessError(double stamp, double now, double max_age);
 
+/// Why a timed command is a replay from before the receiver started, or "" when it is not.
+/// The freshness rule above leaves a window: a node restarted within max_age of the last
+/// command is handed it again by the latch while it still counts as current. A command made
+/// before the node was started (subscribed) cannot be meant for it: the sender makes a new one
+/// for every goal (and move_base sends a plan again when no trajectory follows it).
+/// \param stamp    Its time [s]
+/// \param started  When the receiver started, same clock [s]; 0 (unknown): no check
+std::string predatesError(double stamp, double started);
+
 }  // namespace diff_drive_nav

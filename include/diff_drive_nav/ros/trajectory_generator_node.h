@@ -90,8 +90,12 @@ private:
   tf2_ros::TransformListener tf_listener_;
   std::optional<OccupancyGrid> inflated_map_;
   bool warned_without_map_ = false;
-  SplineTrajectory last_trajectory_;                 ///< The trajectory in force (empty: none)
-  ros::Time last_start_;                             ///< Its start_time
+  SplineTrajectory last_trajectory_;  ///< The trajectory in force (empty: none)
+  ros::Time last_start_;              ///< Its start_time
+  /// When this node subscribed to /plan: an older plan is a replay (predatesError)
+  ros::Time started_;
+  /// Longest wait for a valid ROS time (the first /clock) at start-up [s]
+  static constexpr double kClockWait = 10.0;
   std::optional<ControllerState> controller_state_;  ///< The latest ~state of the controller
   ros::Subscriber state_subscriber_;
   ros::Subscriber plan_subscriber_;
