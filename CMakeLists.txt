@@ -498,6 +498,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # Hardening (issue 19): hostile /map messages against every node that reads /map.
   add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
+  # Hardening (issue 19): each node killed mid-goal, respawned by sim.launch.
+  add_rostest(test/node_kill_command_path.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/node_kill_others.test DEPENDENCIES ${NODE_TARGETS})
   # Deployment (issue 18): navigation.launch on a stand-in base under other names.
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
   # Tests of localisation and mapping (issue 16): the scan matcher, the localiser's states, the

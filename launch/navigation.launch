@@ -25,11 +25,13 @@
        doc="YAML file loaded after every default, to override any node's parameters"/>
   <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
   <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
+  <arg name="respawn" default="true"
+       doc="restart a navigation or map node that dies, 1 s later (issue 19; not the localizer)"/>
 
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
 
   <node unless="$(eval localization == 'mapping')" pkg="diff_drive_nav" type="map_publisher"
-        name="map_publisher">
+        name="map_publisher" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
     <param name="map_file" value="$(arg map)"/>
   </node>
@@ -48,22 +50,22 @@
     <arg name="odom_frame" value="$(arg odom_frame)"/>
   </include>
 
-  <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
+  <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
     <param name="robot_frame" value="$(arg base_frame)"/>
     <!-- /move_base_simple/goal is the move_base server's (as in sim.launch). -->
     <remap from="move_base_simple/goal" to="prm_planner/goal"/>
   </node>
   <!-- The move_base-compatible action server (docs/move_base.md). -->
-  <node pkg="diff_drive_nav" type="move_base" name="move_base" output="screen">
+  <node pkg="diff_drive_nav" type="move_base" name="move_base" output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/move_base.yaml"/>
     <param name="robot_frame" value="$(arg base_frame)"/>
   </node>
   <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
-        output="screen">
+        output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/trajectory_generator.yaml"/>
   </node>
-  <node pkg="diff_drive_nav" type="controller" name="controller" output="screen">
+  <node pkg="diff_drive_nav" type="controller" name="controller" output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>
     <param name="mode" value="$(arg controller_mode)"/>
     <param name="base_frame" value="$(arg base_frame)"/>

@@ -43,11 +43,16 @@
        doc="the true wheel separation is robot.yaml's times (1 + this)"/>
   <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
   <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
+  <!-- Issue 19: a node that dies is started again (1 s later); each one gets back what it
+       needs from latched topics and parameters. Not the simulator (it is the world: a restart
+       would move the robot back to its start) nor the localizer (its pose estimate is lost). -->
+  <arg name="respawn" default="true"
+       doc="restart a navigation, driver or map node that dies (false: a test sees it stay dead)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <rosparam command="load" file="$(find diff_drive_nav)/config/robot.yaml"/>
 
-  <node if="$(arg map_publisher)" pkg="diff_drive_nav" type="map_publisher" name="map_publisher">
+  <node if="$(arg map_publisher)" pkg="diff_drive_nav" type="map_publisher" name="map_publisher" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/map_publisher.yaml"/>
     <param name="map_file" value="$(arg map)"/>
     <!-- mapping, external: the true world is for the simulator only; /map is the localizer's
@@ -80,17 +85,19 @@
   </include>
 
   <node if="$(eval sim_mode == 'motors')" pkg="diff_drive_nav" type="motor_driver"
-        name="motor_driver" output="screen">
+        name="motor_driver" output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/motor_driver.yaml"/>
     <param name="backend" value="sim"/>
   </node>
 
-  <include file="$(find diff_drive_nav)/launch/description.launch"/>
+  <include file="$(find diff_drive_nav)/launch/description.launch">
+    <arg name="respawn" value="$(arg respawn)"/>
+  </include>
 
   <!-- autonomy: a goal on /move_base_simple/goal (rviz "2D Nav Goal") -> prm_planner (/plan
        from the robot's pose) -> trajectory_generator (/trajectory) -> controller (/cmd_vel). -->
   <group if="$(arg autonomy)">
-    <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
+    <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" respawn="$(arg respawn)" respawn_delay="1.0" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
       <!-- With the move_base server, /move_base_simple/goal is its goal: the planner listens
            on prm_planner/goal instead, so no goal is planned twice. -->
@@ -99,14 +106,14 @@
     <!-- move_base: the move_base-compatible server (issue 15); named move_base so that its
          names are those of move_base (move_base/goal, move_base/current_goal, ...). -->
     <node if="$(arg move_base)" pkg="diff_drive_nav" type="move_base" name="move_base"
-          output="screen">
+          output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
       <rosparam command="load" file="$(find diff_drive_nav)/config/move_base.yaml"/>
     </node>
-    <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
+    <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator" respawn="$(arg respawn)" respawn_delay="1.0"
           output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/trajectory_generator.yaml"/>
     </node>
-    <node pkg="diff_drive_nav" type="controller" name="controller" output="screen">
+    <node pkg="diff_drive_nav" type="controller" name="controller" respawn="$(arg respawn)" respawn_delay="1.0" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>
       <param name="mode" value="$(arg controller_mode)"/>
       <remap if="$(arg teleop)" from="cmd_vel" to="controller/cmd_vel"/>
@@ -116,7 +123,7 @@
   <!-- teleop: a person drives through teleop/cmd_vel; cmd_mux gives it priority over the
        controller and hands back after ~teleop_timeout of silence. -->
   <group if="$(arg teleop)">
-    <node pkg="diff_drive_nav" type="cmd_mux" name="cmd_mux" output="screen">
+    <node pkg="diff_drive_nav" type="cmd_mux" name="cmd_mux" respawn="$(arg respawn)" respawn_delay="1.0" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/cmd_mux.yaml"/>
     </node>
     <node if="$(arg teleop_keyboard)" pkg="diff_drive_nav" type="teleop_keyboard"

@@ -28,6 +28,13 @@ namespace
 /// Seconds between repeats of the same warning while a condition lasts.
 constexpr double kWarningPeriod = 2.0;
 
+/// Issue 19: a robot this far from its reference robot [m] has not been following the
+/// commands (a cmd_mux or motor_driver restart, a stall that outlasted cmd_timeout, a pose lost
+/// for a while): its reference drove on, and catching up would cut the trajectory's corners
+/// into walls. Tracking errors are a few centimetres otherwise (BENCHMARKS.md), and the obstacle
+/// check slows the reference with the robot. The task is dropped and the robot stopped instead.
+constexpr double kMaxTrackingError = 0.3;
+
 /// /obstacle_map is republished at most this often when later scans clear cells of it [s].
 constexpr double kLayerPublishPeriod = 1.0;
 
@@ -373,6 +380,17 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   }
   checkObstacles();
   const ControllerOutput output = controller_.update(pose, ros::Time::now().toSec());
+  const double tracking_error = std::hypot(output.tracking.e1, output.tracking.e2);
+  if (output.phase == ControlPhase::kTracking && tracking_error > kMaxTrackingError)
+  {
+    ROS_ERROR(
+        "controller: the robot is %.2f m from its reference robot (> %.2f m): the commands "
+        "were not followed (cmd_vel not reaching the wheels, a stall, the pose lost); "
+        "trajectory dropped, robot stopped",
+        tracking_error, kMaxTrackingError);
+    stopRobot();
+    return;
+  }
   publishCommand(output.command);
   publishState(output, toString(output.phase));
   if (output.phase == ControlPhase::kReached || output.phase == ControlPhase::kIdle)
