@@ -501,6 +501,10 @@ if(CATKIN_ENABLE_TESTING)
   # Hardening (issue 19): each node killed mid-goal, respawned by sim.launch.
   add_rostest(test/node_kill_command_path.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/node_kill_others.test DEPENDENCIES ${NODE_TARGETS})
+  # Hardening (issue 19): 10^4 goals per second on both goal inputs of move_base.
+  add_rostest_gtest(test_goal_flood test/goal_flood.test test/test_goal_flood.cpp)
+  target_link_libraries(test_goal_flood ${catkin_LIBRARIES})
+  add_dependencies(test_goal_flood ${NODE_TARGETS})
   # Deployment (issue 18): navigation.launch on a stand-in base under other names.
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
   # Tests of localisation and mapping (issue 16): the scan matcher, the localiser's states, the

@@ -133,8 +133,9 @@ void MoveBaseNode::onMoveBaseGoal()
     result.failed_waypoint = -1;
     waypoint_server_.setPreempted(result, "preempted by a new move_base goal");
   }
-  ROS_INFO("move_base: new goal (%.3f, %.3f) in '%s'", goal->target_pose.pose.position.x,
-           goal->target_pose.pose.position.y, goal->target_pose.header.frame_id.c_str());
+  if (noteGoal(ros::names::resolve("move_base/goal"), action_goal_window_, action_goals_in_window_))
+    ROS_INFO("move_base: new goal (%.3f, %.3f) in '%s'", goal->target_pose.pose.position.x,
+             goal->target_pose.pose.position.y, goal->target_pose.header.frame_id.c_str());
   startTask(Kind::kMoveBase, {goal->target_pose});
 }
 
@@ -163,8 +164,26 @@ void MoveBaseNode::onWaypointsPreempt()
   cancel();
 }
 
+bool MoveBaseNode::noteGoal(const std::string& topic, ros::WallTime& window_start, int& count)
+{
+  const ros::WallTime now = ros::WallTime::now();
+  if ((now - window_start).toSec() >= 1.0)
+  {
+    window_start = now;
+    count = 0;
+  }
+  if (++count <= kMaxGoalRate)
+    return true;
+  ROS_WARN_THROTTLE(1.0,
+                    "move_base: goal flood on %s: more than %d goals within a second; each one "
+                    "preempts the last and only the latest is planned (one planning at a time)",
+                    topic.c_str(), kMaxGoalRate);
+  return false;
+}
+
 void MoveBaseNode::onSimpleGoal(const geometry_msgs::PoseStamped& goal)
 {
+  noteGoal(simple_goal_subscriber_.getTopic(), simple_goal_window_, simple_goals_in_window_);
   move_base_msgs::MoveBaseActionGoal action_goal;
   action_goal.header.stamp = ros::Time::now();
   action_goal.goal_id.stamp = action_goal.header.stamp;
@@ -192,6 +211,7 @@ void MoveBaseNode::startTask(Kind kind, const std::vector<geometry_msgs::PoseSta
   no_pose_since_ = ros::Time();
   counter_.reset();
   budget_.emplace(params_.max_blocked_time);
+  controller_replans_ = 0;
   if (goals_.empty())
   {
     abort("follow_waypoints goal without waypoints", -1);
@@ -242,24 +262,44 @@ void MoveBaseNode::startTask(Kind kind, const std::vector<geometry_msgs::PoseSta
 void MoveBaseNode::startPlanning(std::size_t first, const std::string& context)
 {
   replan_is_detour_ = false;
-  geometry_msgs::PoseStamped start;
-  start.header.frame_id = params_.robot_frame;  // the origin of base_link: the robot's pose
-  start.pose.orientation.w = 1.0;
   job_ = std::make_shared<PlanJob>();
   job_started_ = ros::Time::now();
   plan_context_ = context;
   phase_ = Phase::kPlanning;
   publishProgress("planning", "");
+  launchPlanning(first);
+}
+
+void MoveBaseNode::launchPlanning(std::size_t first)
+{
+  if (planning_threads_->load() > 0)
+  {
+    planning_deferred_ = true;  // onTimer starts it once the running thread is done
+    deferred_first_ = first;
+    return;
+  }
+  planning_deferred_ = false;
+  geometry_msgs::PoseStamped start;
+  start.header.frame_id = params_.robot_frame;  // the origin of base_link: the robot's pose
+  start.pose.orientation.w = 1.0;
+  job_started_ = ros::Time::now();
+  ++*planning_threads_;
   std::thread(&MoveBaseNode::planLegs, job_, planner_service_, start, goals_global_, first,
-              obstacle_map_stamp_, params_.plan_timeout)
+              obstacle_map_stamp_, params_.plan_timeout, planning_threads_)
       .detach();
 }
 
 void MoveBaseNode::planLegs(std::shared_ptr<PlanJob> job, std::string service,
                             geometry_msgs::PoseStamped start,
                             std::vector<geometry_msgs::PoseStamped> goals, std::size_t first,
-                            ros::Time required_map_stamp, double timeout)
+                            ros::Time required_map_stamp, double timeout,
+                            std::shared_ptr<std::atomic<int>> threads)
 {
+  struct Count
+  {
+    std::shared_ptr<std::atomic<int>> threads;
+    ~Count() { --*threads; }
+  } count{std::move(threads)};
   // A thread of its own: a query that grows the roadmap to max_samples may take seconds, and
   // the server keeps answering cancels and publishing feedback meanwhile.
   if (!ros::service::waitForService(service, ros::Duration(std::min(timeout, kServiceWait))))
@@ -447,6 +487,19 @@ void MoveBaseNode::checkDriving()
   }
   if (state.phase == "idle")
   {
+    // Issue 19: the controller drops a trajectory it could not follow (a restarted cmd_mux or
+    // driver, a machine too loaded to keep the pose fresh): plan again from where the robot is,
+    // a bounded number of times.
+    if (controller_replans_ < kMaxControllerReplans)
+    {
+      ++controller_replans_;
+      ROS_WARN(
+          "move_base: the controller stopped the task short of the goal: replanning from "
+          "the robot's pose (%d of %d)",
+          controller_replans_, kMaxControllerReplans);
+      requestReplan("replanning after the controller stopped the task", false);
+      return;
+    }
     abort("the controller stopped the task (its trajectory was cancelled or rejected)");
     return;
   }
@@ -637,6 +690,13 @@ bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request& /*request*/,
 void MoveBaseNode::onTimer(const ros::TimerEvent& /*event*/)
 {
   const ros::Time now = ros::Time::now();
+  if (planning_deferred_ && planning_threads_->load() == 0)
+  {
+    if (phase_ == Phase::kPlanning && job_)
+      launchPlanning(deferred_first_);
+    else
+      planning_deferred_ = false;  // the goal ended meanwhile
+  }
   if (phase_ == Phase::kPlanning && job_)
   {
     if (job_->done)

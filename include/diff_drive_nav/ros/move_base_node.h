@@ -90,10 +90,17 @@ private:
   void startTask(Kind kind, const std::vector<geometry_msgs::PoseStamped>& goals);
   /// Plans from the robot through goals first..last in a thread of its own.
   void startPlanning(std::size_t first, const std::string& context);
+  /// Starts the thread of job_ (planning goals first.. of goals_global_) when no planning
+  /// thread runs; otherwise it is deferred to onTimer (one thread at a time, issue 19).
+  void launchPlanning(std::size_t first);
   static void planLegs(std::shared_ptr<PlanJob> job, std::string service,
                        geometry_msgs::PoseStamped start,
                        std::vector<geometry_msgs::PoseStamped> goals, std::size_t first,
-                       ros::Time required_map_stamp, double timeout);
+                       ros::Time required_map_stamp, double timeout,
+                       std::shared_ptr<std::atomic<int>> threads);
+  /// Counts a goal from topic; past kMaxGoalRate goals in a second of wall time it warns
+  /// (throttled) and returns false, so the caller logs no line per goal.
+  bool noteGoal(const std::string& topic, ros::WallTime& window_start, int& count);
   void onPlanDone(const PlanJob& job);
   void checkDriving();
   void checkObstacles(const ros::Time& now);
@@ -131,6 +138,18 @@ private:
   ros::ServiceServer clear_costmaps_service_;
   ros::Timer timer_;
   unsigned simple_goal_count_ = 0;
+  // Goal floods (issue 19): goals per second on each input, and the planning threads still
+  // running (a new goal drops the job of the last one, not its thread): at most one runs, a
+  // later goal's planning waits for it (planning_deferred_), so a flood starts no more.
+  static constexpr int kMaxGoalRate = 50;  ///< [goals/s] beyond it a flood is warned of
+  ros::WallTime simple_goal_window_, action_goal_window_;
+  int simple_goals_in_window_ = 0, action_goals_in_window_ = 0;
+  std::shared_ptr<std::atomic<int>> planning_threads_ = std::make_shared<std::atomic<int>>(0);
+  bool planning_deferred_ = false;
+  /// Replans of the goal after the controller stopped its task (issue 19), at most kMax...
+  int controller_replans_ = 0;
+  static constexpr int kMaxControllerReplans = 3;
+  std::size_t deferred_first_ = 0;
 
   // The running goal.
   Kind kind_ = Kind::kNone;
