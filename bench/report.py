@@ -727,6 +727,75 @@ times are wall-clock on the machine above. The benchmarks assert nothing.
 """
 
 
+# ------------------------------------------------------------------------------ soak, large maps
+
+def soak_section(raw, _plots):
+    goals = read_csv(raw, "soak_goals")
+    memory = read_csv(raw, "soak_memory")
+    if not goals:
+        return "", []
+    rows, headline = [], []
+    for name in dict.fromkeys(r["map"] for r in goals):
+        mine = [r for r in goals if r["map"] == name]
+        reached = sum(1 for r in mine if r["reached"] == "True")
+        wall = sum(float(r["wall_seconds"]) for r in mine)
+        sim = sum(float(r["sim_seconds"]) for r in mine)
+        reasons = {}
+        for r in mine:
+            if r["reached"] != "True":
+                why = r["reason"].split("the goal ", 1)[-1][:60] or "no plan"
+                reasons[why] = reasons.get(why, 0) + 1
+        rows.append([name, str(len(mine)), str(reached), mine[-1]["collisions"],
+                     fmt(sim / wall if wall else float("nan")),
+                     "; ".join(f"{n} x {why}" for why, n in sorted(reasons.items(),
+                                                                  key=lambda i: -i[1]))])
+    body = table(["map", "goals", "reached", "collisions", "sim s / wall s", "not reached: why"],
+                 rows)
+    growth = table(["map", "node", "goals", "RSS after warm-up [kB]", "at the end [kB]",
+                    "peak [kB]", "growth [kB]"],
+                   [[r["map"], r["node"], r["goals"], r["rss_warm_kb"], r["rss_end_kb"],
+                     r["rss_peak_kb"], r["growth_kb"]] for r in memory])
+    total = len(goals)
+    reached = sum(1 for r in goals if r["reached"] == "True")
+    worst = max((int(r["growth_kb"]) for r in memory), default=0)
+    headline.append(["Soak: random goals reached", f"{reached} / {total}",
+                     f"largest RSS growth of a node after warm-up: {worst} kB"])
+    return f"""## Soak
+
+Command: `bench/bench_soak.py --benchmark-dir DIR --goals 200 --real-time-factor F` (not run
+by scripts/bench unless `--soak`): random goals over the three map_server maps (free and
+connected in the planner's inflated map, 1.5-10 m apart, random heading, fixed seed), one
+sim.launch per map, each goal through the move_base action; memory is each node's VmRSS after
+the first 5 goals (warm-up) and after the last. "sim s / wall s" is the real-time factor the
+machine held over the map's goals.
+
+{body}
+
+{growth}
+""", headline
+
+
+def large_map_section(raw, _plots):
+    rows = read_csv(raw, "large_map")
+    if not rows:
+        return "", []
+    body = table(["case", "cells", "exit", "wall [s]", "roadmap [s]", "query [s]", "peak RSS [MB]",
+                  "path [m]", "last lines of output"],
+                 [[r["case"], f'{r["width"]} x {r["height"]}', r["exit_status"], r["wall_seconds"],
+                   fmt(float(r["build_seconds"])), fmt(float(r["query_seconds"])),
+                   r["peak_rss_mb"], fmt(float(r["path_length"])), r["message"]] for r in rows])
+    return f"""## Maps at the limit
+
+Command: `bench/bench_large_map.py --plan-map plan_map`: a 10000 x 10000 map_server map (0.05
+m per cell, 500 m x 500 m, ten rooms joined by 2 m doors at alternating ends) through
+`plan_map` (the planner library the prm_planner node runs: loading, inflation, roadmap,
+query, and drawing its PNG, all in "wall") under `/usr/bin/time`; then the same map one column
+wider, over the limit of 10^8 cells, which must be refused.
+
+{body}
+""", []
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--raw", required=True)
@@ -745,7 +814,7 @@ def main():
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
                     obstacles_section, end_to_end_section, node_cpu_section, fuzz_section,
-                    localization_section):
+                    localization_section, soak_section, large_map_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows

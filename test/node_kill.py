@@ -6,10 +6,12 @@ Parameters (from the .test file):
                   file: respawn="true")
   ~command_path   the subset of ~nodes that carry the velocity command to the wheels: with one
                   of them dead the robot must stop
-  ~goals          [[x, y, yaw] of the goal during which the node is killed, [x, y, yaw] of the
-                  way back afterwards]: the robot starts at the second
+  ~goals          two far-apart goals [[x, y, yaw], [x, y, yaw]]: each kill happens on the
+                  way to the one farther from the robot, and afterwards the robot drives to
+                  the one farther from where it then is
 
-For each node: a goal is sent and, once the robot drives at speed, the node is killed. Where the
+For each node: a goal is sent (the farther of ~goals) and, once the robot drives at speed, the
+node is killed. Where the
 node is on the command path, the robot (the simulator's ground truth) must come to rest within
 the timeout of whoever watches that command (the motor driver's cmd_timeout for the
 controller's and cmd_mux's cmd_vel, the simulator's wheel_cmd_timeout for the motor driver's
@@ -18,7 +20,8 @@ until the launch file has respawned the node; after that it may move again only 
 trajectory made after the kill (no stale command is replayed). Every node, once respawned,
 must have recovered what it publishes latched (`recovered` below: a new subscriber gets it from
 the new process), and once the goal of the kill has ended (reached, or aborted by move_base)
-the way back must be planned and driven, the goal reached at rest, without collision.
+the farther of the two goals must be planned and driven to, reached at rest, without
+collision.
 Every wait is bounded.
 """
 import os
@@ -173,8 +176,13 @@ class NodeKill(unittest.TestCase):
                                           rospy.Duration(0.1)), RECOVERY_TIMEOUT),
                             "the respawned move_base server did not connect")
 
+    def farther_goal(self):
+        """The one of ~goals farther from the robot."""
+        x, y, _ = self.mission.pose()
+        return max(rospy.get_param("~goals"), key=lambda g: (g[0] - x) ** 2 + (g[1] - y) ** 2)
+
     def kill_during_mission(self, name):
-        goal, back = rospy.get_param("~goals")
+        goal = self.farther_goal()
         self.mission.send_goal(*goal)
         self.assertTrue(self.mission.wait_until_moving(UNDER_WAY_SPEED, MOVING_TIMEOUT),
                         f"the robot did not get under way to {goal} before killing {name}")
@@ -217,12 +225,13 @@ class NodeKill(unittest.TestCase):
                               "without a trajectory made after the kill")
             self.assertEqual(late, [], f"{name} killed: non-zero /cmd_vel after its timeout")
         self.recovered(name, new_uri)
-        # The goal of the kill ends (reached, or aborted by move_base), then the way back: a
-        # new plan, trajectory and drive through every respawned node.
+        # The goal of the kill ends (reached, or aborted by move_base), then a new goal: a new
+        # plan, trajectory and drive through every respawned node.
         self.wait(self.mission._goal_done, GOAL_DONE_TIMEOUT)
         with self.lock:
             NodeKill.watch = None
-        result = self.mission.go_to(*back)
+        # The farther of the two: a real trip however far the robot got before the kill.
+        result = self.mission.go_to(*self.farther_goal())
         rospy.loginfo(f"node_kill: after {name}: {result.summary()}")
         self.assertTrue(result.planned, f"after {name} was respawned: {result.summary()}")
         self.assertTrue(result.reached, f"after {name} was respawned: {result.summary()}")

@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Maps at the limit (issue 19, part 5): load and plan on a 10000 x 10000 map, and one over it.
+
+    bench/bench_large_map.py --plan-map PLAN_MAP [--csv OUT_DIR] [--work DIR] [--size 10000]
+
+Writes map_server maps (PGM + YAML, 0.05 m per cell) of SIZE x SIZE cells into DIR: free space
+with a wall every 1000 cells (50 m), each with a door 2 m wide at alternating ends, so the way
+from one corner to the other winds through every room. Then runs the planner on it through the
+command-line tool plan_map (the library code the prm_planner node runs: map loading, inflation,
+the PRM) under /usr/bin/time, once per case, and records the wall time (loading, inflation,
+roadmap, query and drawing plan_map's PNG), the times plan_map prints (roadmap build, query)
+and the peak resident memory. The last case is SIZE + 1 cells
+wide, one column over the limit of 10^8 cells: it must be refused, and its refusal (the
+message, and how fast and how little memory it took) is recorded too. Rows go to
+OUT_DIR/large_map.csv. Measures; asserts nothing.
+"""
+import argparse
+import csv
+import os
+import re
+import subprocess
+import time
+
+import numpy
+
+COLUMNS = ["case", "width", "height", "cells", "exit_status", "wall_seconds", "build_seconds",
+           "query_seconds", "peak_rss_mb", "path_length", "message"]
+RESOLUTION = 0.05  # [m per cell]
+ROOM = 1000  # cells between walls
+WALL = 4  # cells
+DOOR = 40  # cells
+
+
+def write_map(folder, name, width, height):
+    """The rooms map as name.pgm + name.yaml in folder; returns the YAML's path."""
+    image = numpy.full((height, width), 254, dtype=numpy.uint8)  # free (white)
+    image[:WALL, :] = image[-WALL:, :] = 0
+    image[:, :WALL] = image[:, -WALL:] = 0
+    for index, column in enumerate(range(ROOM, width - WALL, ROOM)):
+        image[:, column:column + WALL] = 0
+        # doors at the top and the bottom in turn (image rows: top first)
+        rows = slice(WALL + 10, WALL + 10 + DOOR) if index % 2 else slice(
+            height - WALL - 10 - DOOR, height - WALL - 10)
+        image[rows, column:column + WALL] = 254
+    pgm = os.path.join(folder, name + ".pgm")
+    with open(pgm, "wb") as stream:
+        stream.write(f"P5\n{width} {height}\n255\n".encode())
+        stream.write(image.tobytes())
+    yaml = os.path.join(folder, name + ".yaml")
+    with open(yaml, "w") as stream:
+        stream.write(f"image: {name}.pgm\nresolution: {RESOLUTION}\norigin: [0.0, 0.0, 0.0]\n"
+                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    return yaml
+
+
+def run_case(plan_map, yaml, width, height, start, goal):
+    command = ["/usr/bin/time", "-f", "peak_rss_kb %M", plan_map, yaml,
+               *(f"{v:.2f}" for v in start[:2]), *(f"{v:.2f}" for v in goal[:2]),
+               "--output", os.path.splitext(yaml)[0] + "_plan.png"]
+    begin = time.monotonic()
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    wall = time.monotonic() - begin
+    output = done.stdout + done.stderr
+
+    def number(pattern):
+        match = re.search(pattern, output)
+        return float(match.group(1)) if match else float("nan")
+
+    lines = [line for line in output.splitlines()
+             if line and not line.startswith(("peak_rss_kb", "  ("))]
+    return {
+        "width": width, "height": height, "cells": width * height,
+        "exit_status": done.returncode, "wall_seconds": f"{wall:.2f}",
+        "build_seconds": number(r"roadmap[^\n]*?built in ([0-9.eE+-]+) s"),
+        "query_seconds": number(r"query: ([0-9.eE+-]+) s"),
+        "peak_rss_mb": f"{number(r'peak_rss_kb ([0-9]+)') / 1024.0:.0f}",
+        "path_length": number(r"length ([0-9.eE+-]+)"),
+        "message": " | ".join(lines[-3:]),
+    }
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--plan-map", required=True, help="the plan_map executable")
+    parser.add_argument("--csv", default=".")
+    parser.add_argument("--work", default=".", help="where the map files are written")
+    parser.add_argument("--size", type=int, default=10000)
+    args = parser.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    size = args.size
+    side = size * RESOLUTION
+    cases = [
+        # name, width, height, start, goal: corner to corner through every room; then a short
+        # query inside the first room; then one column over the limit
+        ("corner_to_corner", size, size, (1.0, 1.0, 0.0), (side - 1.0, side - 1.0, 0.0)),
+        ("within_a_room", size, size, (1.0, 1.0, 0.0), (20.0, 30.0, 0.0)),
+        ("over_the_limit", size + 1, size, (1.0, 1.0, 0.0), (20.0, 30.0, 0.0)),
+    ]
+    rows = []
+    written = {}
+    for name, width, height, start, goal in cases:
+        if (width, height) not in written:
+            written[(width, height)] = write_map(args.work, f"rooms_{width}x{height}", width, height)
+        row = run_case(args.plan_map, written[(width, height)], width, height, start, goal)
+        row["case"] = name
+        print(row, flush=True)
+        rows.append(row)
+    with open(os.path.join(args.csv, "large_map.csv"), "w", newline="") as stream:
+        writer = csv.DictWriter(stream, fieldnames=COLUMNS)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,243 @@
+#!/usr/bin/env python3
+"""Soak benchmark (issue 19, part 4): many random goals over the three map_server maps.
+
+    bench/bench_soak.py --benchmark-dir DIR [--csv OUT_DIR] [--goals 200]
+        [--real-time-factor 5] [--seed 1] [--maps NAME ...]
+
+The goals are split evenly over the maps (turtlebot3_world, willow, nav2_depot). For each map it
+starts launch/sim.launch (use_sim_time, the given real_time_factor) with a ROS master of its
+own on a free port, and a mission in a child process that draws its goals at random (fixed
+seed) among the cells that are free in the planner's inflated map and connected to the robot's
+start there, between MIN_HOP and MAX_HOP metres (straight line) from the previous goal, with a
+random heading, and sends them one after the other through diff_drive_nav.mission (move_base
+action). Per goal (soak_goals.csv): reached, plan length, time to goal (simulated), final
+errors, collisions so far, the wall time and the simulated time elapsed (their ratio is the
+real-time factor the machine held). Per node (soak_memory.csv): resident memory (VmRSS) after
+the warm-up goals and after the last goal, and its peak in between (sampled after each goal),
+from /proc of the pid the node reports itself (getPid over its XML-RPC API, so the nodes of
+other masters on the machine are never counted). Measures; asserts nothing. Needs the
+workspace's setup.bash sourced.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import time
+import xmlrpc.client
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_end_to_end import free_port, stop, wait_for_parameter  # noqa: E402
+
+# name, map_server YAML under mapserver/, start [x, y, yaw] (those of bench_end_to_end.py)
+MAPS = [
+    ("turtlebot3_world", "turtlebot3_world/map.yaml", [-2.0, -0.5, 0.0]),
+    ("willow", "willow/willow-2010-02-18-0.10.yaml", [28.0, 10.0, 0.0]),
+    ("nav2_depot", "nav2_depot/depot.yaml", [20.0, 8.5, 0.0]),
+]
+NODES = ["simulator", "motor_driver", "map_publisher", "prm_planner", "move_base",
+         "trajectory_generator", "controller", "robot_state_publisher"]
+GOAL_COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length",
+                "time_to_goal", "position_error", "heading_error", "collisions", "wall_seconds",
+                "sim_seconds", "real_time_factor", "reason"]
+MEMORY_COLUMNS = ["map", "node", "goals", "warm_up_goals", "rss_warm_kb", "rss_end_kb",
+                  "rss_peak_kb", "growth_kb"]
+WARM_UP_GOALS = 5  # memory is measured from after these goals on
+MIN_HOP = 1.5  # [m] from the previous goal
+MAX_HOP = 10.0  # [m]
+# Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
+MISSION_TIMEOUT = 7200.0
+LAUNCH_TIMEOUT = 60.0
+
+
+def run_map(name, map_file, start, goals, seed, out_dir, real_time_factor):
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_IP="127.0.0.1")
+    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                               "launch", "sim.launch")
+    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
+                 f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
+    log = open(os.path.join(out_dir, f"soak_{name}.log"), "w")
+    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
+                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
+            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
+            return
+        spec = {"map": name, "goals": goals, "seed": seed, "start": start,
+                "real_time_factor": real_time_factor}
+        subprocess.run([sys.executable, os.path.abspath(__file__), "--mission", json.dumps(spec),
+                        "--csv", out_dir], env=env, timeout=MISSION_TIMEOUT, check=False)
+    except subprocess.TimeoutExpired:
+        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
+    finally:
+        stop(launch)
+        log.close()
+
+
+def node_pids(caller):
+    """pid of each node of NODES registered with this master (its own getPid answer)."""
+    import rosgraph
+    import rosnode
+
+    master = rosgraph.Master(caller)
+    pids = {}
+    for node in NODES:
+        try:
+            uri = rosnode.get_api_uri(master, "/" + node, skip_cache=True)
+            code, _, pid = xmlrpc.client.ServerProxy(uri).getPid(caller)
+            if code == 1:
+                pids[node] = pid
+        except (rosnode.ROSNodeIOException, OSError, xmlrpc.client.Error, TypeError):
+            pass
+    return pids
+
+
+def rss_kb(pid):
+    """Resident memory of a process [kB], None when it is gone."""
+    try:
+        with open(f"/proc/{pid}/status") as status:
+            for line in status:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        return None
+    return None
+
+
+def reachable_cells(grid, start):
+    """World (x, y) of the free cells of an OccupancyGrid 4-connected to start's cell."""
+    info = grid.info
+    width, height, resolution = info.width, info.height, info.resolution
+    ox, oy = info.origin.position.x, info.origin.position.y
+    column = int(math.floor((start[0] - ox) / resolution))
+    row = int(math.floor((start[1] - oy) / resolution))
+    data = grid.data
+    if not (0 <= column < width and 0 <= row < height) or data[row * width + column] != 0:
+        return []
+    seen = bytearray(width * height)
+    seen[row * width + column] = 1
+    frontier = [row * width + column]
+    cells = []
+    while frontier:
+        index = frontier.pop()
+        r, c = divmod(index, width)
+        cells.append((ox + (c + 0.5) * resolution, oy + (r + 0.5) * resolution))
+        for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            nr, nc = r + dr, c + dc
+            if 0 <= nr < height and 0 <= nc < width:
+                neighbour = nr * width + nc
+                if not seen[neighbour] and data[neighbour] == 0:
+                    seen[neighbour] = 1
+                    frontier.append(neighbour)
+    return cells
+
+
+def draw_goals(cells, start, count, rng):
+    """count goals [x, y, yaw]: each MIN_HOP..MAX_HOP from the previous one (start first)."""
+    goals = []
+    x, y = start[0], start[1]
+    for _ in range(count):
+        near = [p for p in cells if MIN_HOP <= math.hypot(p[0] - x, p[1] - y) <= MAX_HOP]
+        gx, gy = rng.choice(near if near else cells)
+        goals.append([gx, gy, rng.uniform(-math.pi, math.pi)])
+        x, y = gx, gy
+    return goals
+
+
+def mission(spec, out_dir):
+    """In the child process: one map's random goals, memory sampled after each."""
+    import rospy
+    from nav_msgs.msg import OccupancyGrid
+
+    from diff_drive_nav.mission import Mission
+
+    rospy.init_node("bench_soak")
+    caller = rospy.get_name()
+    speed = rospy.get_param("max_linear_speed", 0.5)
+    runner = Mission(max_linear_speed=speed,
+                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
+                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+    if not runner.wait_until_ready(120.0):
+        print(f"{spec['map']}: the system did not come up", flush=True)
+        return
+    grid = rospy.wait_for_message("/prm_planner/inflated_map", OccupancyGrid, 60.0)
+    cells = reachable_cells(grid, spec["start"])
+    if not cells:
+        print(f"{spec['map']}: the start is not free in the inflated map", flush=True)
+        return
+    goals = draw_goals(cells, spec["start"], spec["goals"], random.Random(spec["seed"]))
+    pids = node_pids(caller)
+    warm, peak, end = {}, {}, {}
+    done = 0
+    goals_path = os.path.join(out_dir, "soak_goals.csv")
+    new_file = not os.path.exists(goals_path)
+    with open(goals_path, "a", newline="") as stream:
+        writer = csv.writer(stream)
+        if new_file:
+            writer.writerow(GOAL_COLUMNS)
+        for index, goal in enumerate(goals):
+            wall, sim = time.monotonic(), rospy.get_rostime().to_sec()
+            result = runner.go_to(*goal)
+            wall, sim = time.monotonic() - wall, rospy.get_rostime().to_sec() - sim
+            print(f"{spec['map']} {index}: {result.summary()}", flush=True)
+            writer.writerow([spec["map"], index] + [f"{v:.3f}" for v in goal] + [
+                result.planned, result.reached, result.plan_length, result.time_to_goal,
+                result.position_error, result.heading_error, runner.collisions, f"{wall:.2f}",
+                f"{sim:.2f}", f"{sim / wall:.3f}" if wall > 0 else "", result.reason])
+            stream.flush()
+            done = index + 1
+            for node, pid in pids.items():
+                rss = rss_kb(pid)
+                if rss is None:
+                    continue
+                if index + 1 == WARM_UP_GOALS:
+                    warm[node] = rss
+                if index + 1 >= WARM_UP_GOALS:
+                    peak[node] = max(peak.get(node, 0), rss)
+                end[node] = rss
+            if rospy.is_shutdown():
+                break
+    memory_path = os.path.join(out_dir, "soak_memory.csv")
+    new_file = not os.path.exists(memory_path)
+    with open(memory_path, "a", newline="") as stream:
+        writer = csv.writer(stream)
+        if new_file:
+            writer.writerow(MEMORY_COLUMNS)
+        for node in NODES:
+            if node in warm:
+                writer.writerow([spec["map"], node, done, WARM_UP_GOALS, warm[node],
+                                 end[node], peak[node], end[node] - warm[node]])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--benchmark-dir")
+    parser.add_argument("--csv", default=".")
+    parser.add_argument("--goals", type=int, default=200, help="in all, split over the maps")
+    parser.add_argument("--real-time-factor", type=float, default=5.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
+    parser.add_argument("--mission", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.mission:
+        mission(json.loads(args.mission), args.csv)
+        return
+    if not args.benchmark_dir:
+        parser.error("--benchmark-dir is required")
+    maps = [m for m in MAPS if not args.maps or m[0] in args.maps]
+    for index, (name, map_path, start) in enumerate(maps):
+        # 200 over 3 maps: 67, 67, 66
+        count = args.goals // len(maps) + (1 if index < args.goals % len(maps) else 0)
+        begin = time.monotonic()
+        map_file = os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path)
+        run_map(name, map_file, start, count, args.seed + index, args.csv, args.real_time_factor)
+        print(f"{name}: {count} goals at real_time_factor {args.real_time_factor:g}: "
+              f"{time.monotonic() - begin:.0f} s wall", flush=True)
+
+
+if __name__ == "__main__":
+    main()
