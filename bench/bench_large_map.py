@@ -68,6 +68,9 @@ def run_case(plan_map, yaml, width, height, start, goal):
 
     lines = [line for line in output.splitlines()
              if line and not line.startswith(("peak_rss_kb", "  ("))]
+    errors = [line for line in lines if line.startswith("plan_map:")]  # a refusal
+    if errors:
+        lines = errors
     return {
         "width": width, "height": height, "cells": width * height,
         "exit_status": done.returncode, "wall_seconds": f"{wall:.2f}",
@@ -85,6 +88,7 @@ def main():
     parser.add_argument("--csv", default=".")
     parser.add_argument("--work", default=".", help="where the map files are written")
     parser.add_argument("--size", type=int, default=10000)
+    parser.add_argument("--only", help="run this case alone; its row replaces the one in the CSV")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
     size = args.size
@@ -98,14 +102,22 @@ def main():
     ]
     rows = []
     written = {}
+    path = os.path.join(args.csv, "large_map.csv")
+    if args.only and os.path.exists(path):
+        with open(path, newline="") as stream:
+            rows = [r for r in csv.DictReader(stream) if r["case"] != args.only]
     for name, width, height, start, goal in cases:
+        if args.only and name != args.only:
+            continue
         if (width, height) not in written:
             written[(width, height)] = write_map(args.work, f"rooms_{width}x{height}", width, height)
         row = run_case(args.plan_map, written[(width, height)], width, height, start, goal)
         row["case"] = name
         print(row, flush=True)
         rows.append(row)
-    with open(os.path.join(args.csv, "large_map.csv"), "w", newline="") as stream:
+    order = [case[0] for case in cases]
+    rows.sort(key=lambda r: order.index(r["case"]) if r["case"] in order else len(order))
+    with open(path, "w", newline="") as stream:
         writer = csv.DictWriter(stream, fieldnames=COLUMNS)
         writer.writeheader()
         writer.writerows(rows)
