@@ -501,6 +501,7 @@ if(CATKIN_ENABLE_TESTING)
   # Hardening (issue 19): each node killed mid-goal, respawned by sim.launch.
   add_rostest(test/node_kill_command_path.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/node_kill_others.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/node_kill_localizer.test DEPENDENCIES ${NODE_TARGETS})
   # Hardening (issue 19): 10^4 goals per second on both goal inputs of move_base.
   add_rostest_gtest(test_goal_flood test/goal_flood.test test/test_goal_flood.cpp)
   target_link_libraries(test_goal_flood ${catkin_LIBRARIES})

@@ -784,7 +784,8 @@ def large_map_section(raw, _plots):
                  [[r["case"], f'{r["width"]} x {r["height"]}', r["exit_status"], r["wall_seconds"],
                    fmt(float(r["build_seconds"])), fmt(float(r["query_seconds"])),
                    r["peak_rss_mb"], fmt(float(r["path_length"])),
-                   re.sub(r"\S*/(rooms_\S+)", r"\1", r["message"])] for r in rows])
+                   re.sub(r"\S*/(rooms_\S+)", r"\1", r["message"]).replace(" | ", "; ")]
+                  for r in rows])
     return f"""## Maps at the limit
 
 Command: `bench/bench_large_map.py --plan-map plan_map`: a 10000 x 10000 map_server map (0.05

@@ -6,6 +6,9 @@ Parameters (from the .test file):
                   file: respawn="true")
   ~command_path   the subset of ~nodes that carry the velocity command to the wheels: with one
                   of them dead the robot must stop
+  ~not_respawned  the subset of ~nodes the launch file does not restart (the localizer): with
+                  one of them dead the robot must stop (its pose goes stale) and stay stopped;
+                  it is the last node killed
   ~goals          two far-apart goals [[x, y, yaw], [x, y, yaw]]: each kill happens on the
                   way to the one farther from the robot, and afterwards the robot drives to
                   the one farther from where it then is
@@ -51,6 +54,7 @@ MOVING_AGAIN_SPEED = 0.02
 MOVING_TIMEOUT = 40.0  # goal sent -> under way [s simulated]
 RESPAWN_TIMEOUT = 40.0  # kill -> the master knows a new process under the name [s simulated]
 RECOVERY_TIMEOUT = 40.0  # respawn -> the latched topics of the new process [s simulated]
+STILL_WINDOW = 3.0  # a node that is not respawned: the robot stays put this long [s simulated]
 GOAL_DONE_TIMEOUT = 60.0  # respawn -> the goal of the kill has ended one way or another
 
 
@@ -137,6 +141,8 @@ class NodeKill(unittest.TestCase):
         """Timeout [s] of the node that watches the command `name` produces."""
         if name == "/motor_driver":
             return rospy.get_param("/simulator/wheel_cmd_timeout")
+        if name == "/localizer":  # no map -> odom: the controller's pose goes stale
+            return rospy.get_param("/controller/pose_timeout")
         return rospy.get_param("/motor_driver/cmd_timeout")
 
     def latched_from_new_process(self, topic, msg_type, new_uri):
@@ -192,7 +198,8 @@ class NodeKill(unittest.TestCase):
             NodeKill.watch = Watch(rospy.get_rostime())
         os.kill(pid, signal.SIGKILL)
         rospy.loginfo(f"node_kill: killed {name} (pid {pid}) at {self.watch.kill_time.to_sec():.3f}")
-        on_command_path = name in rospy.get_param("~command_path")
+        not_respawned = name in rospy.get_param("~not_respawned", [])
+        on_command_path = name in rospy.get_param("~command_path") or not_respawned
 
         def respawned():
             uri, new_pid = node_pid(name)
@@ -206,6 +213,13 @@ class NodeKill(unittest.TestCase):
             rospy.loginfo(f"node_kill: {name} killed: robot at rest {stopped_after:.3f} s later")
             self.assertLessEqual(stopped_after, bound, f"{name} killed: the robot stopped only "
                                  f"{stopped_after:.3f} s later (> {bound:.2f} s)")
+        if not_respawned:
+            # Nothing brings the pose back: the robot must stay where it stopped.
+            self.assertTrue(self.mission.stays_still(STILL_WINDOW, 0.005),
+                            f"the robot moved after {name} was killed")
+            self.assertIsNone(self.watch.moved_without_new_trajectory)
+            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+            return
         self.assertTrue(self.wait(respawned, RESPAWN_TIMEOUT), f"{name} was not respawned")
         new_uri, new_pid = node_pid(name)
         with self.lock:
