@@ -28,12 +28,14 @@ namespace
 /// Seconds between repeats of the same warning while a condition lasts.
 constexpr double kWarningPeriod = 2.0;
 
-/// Issue 19: a robot this far from its reference robot [m] has not been following the
-/// commands (a cmd_mux or motor_driver restart, a stall that outlasted cmd_timeout, a pose lost
-/// for a while): its reference drove on, and catching up would cut the trajectory's corners
-/// into walls. Tracking errors are a few centimetres otherwise (BENCHMARKS.md), and the obstacle
-/// check slows the reference with the robot. The task is dropped and the robot stopped instead.
-constexpr double kMaxTrackingError = 0.3;
+/// Issue 19: a robot this far behind its reference robot, along its heading [m], has not been
+/// following the commands (a cmd_mux or motor_driver restart, a stall that outlasted
+/// cmd_timeout, a pose lost for a while): the reference drove on, and catching up would cut the
+/// trajectory's corners into walls. Tracking errors are a few centimetres otherwise
+/// (BENCHMARKS.md), and the obstacle check slows the reference with the robot. The task is
+/// dropped and the robot stopped instead. Only behind: a robot ahead of a reference that starts
+/// from rest where the plan began (a hand-over that turned back) drives back to it at once.
+constexpr double kMaxTrackingLag = 0.3;
 
 /// /obstacle_map is republished at most this often when later scans clear cells of it [s].
 constexpr double kLayerPublishPeriod = 1.0;
@@ -380,14 +382,13 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   }
   checkObstacles();
   const ControllerOutput output = controller_.update(pose, ros::Time::now().toSec());
-  const double tracking_error = std::hypot(output.tracking.e1, output.tracking.e2);
-  if (output.phase == ControlPhase::kTracking && tracking_error > kMaxTrackingError)
+  if (output.phase == ControlPhase::kTracking && -output.tracking.e1 > kMaxTrackingLag)
   {
     ROS_ERROR(
-        "controller: the robot is %.2f m from its reference robot (> %.2f m): the commands "
-        "were not followed (cmd_vel not reaching the wheels, a stall, the pose lost); "
-        "trajectory dropped, robot stopped",
-        tracking_error, kMaxTrackingError);
+        "controller: the robot is %.2f m behind its reference robot (> %.2f m): the "
+        "commands were not followed (cmd_vel not reaching the wheels, a stall, the pose "
+        "lost); trajectory dropped, robot stopped",
+        -output.tracking.e1, kMaxTrackingLag);
     stopRobot();
     return;
   }

@@ -490,6 +490,8 @@ void MoveBaseNode::checkDriving()
     // Issue 19: the controller drops a trajectory it could not follow (a restarted cmd_mux or
     // driver, a machine too loaded to keep the pose fresh): plan again from where the robot is,
     // a bounded number of times.
+    if (replan_pending_)
+      return;  // asked already; the idle state stands until the new trajectory
     if (controller_replans_ < kMaxControllerReplans)
     {
       ++controller_replans_;
