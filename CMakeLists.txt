@@ -505,6 +505,14 @@ if(CATKIN_ENABLE_TESTING)
 
   # Hardening: hostile /map messages against every node that reads /map.
   add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
+  # Hardening: each node killed mid-goal, respawned by sim.launch.
+  add_rostest(test/node_kill_command_path.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/node_kill_others.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/node_kill_localizer.test DEPENDENCIES ${NODE_TARGETS})
+  # Hardening: 10^4 goals per second on both goal inputs of move_base.
+  add_node_test(test_goal_flood test/goal_flood.test
+    SOURCES test/test_goal_flood.cpp
+    DEPENDS ${NODE_TARGETS})
   # Deployment: navigation.launch on a stand-in base under other names.
   add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
   # Tests of localisation and mapping: the scan matcher, the localiser's states, the
