@@ -274,6 +274,34 @@ TEST_P(RandomPaths, IsNeverSlowerThanUniformScaling)
   EXPECT_LE(fitTimedTrajectory(waypoints, 0.0, limits).duration(), uniform * (1.0 + kRoundOff));
 }
 
+// Long walks: the stretching is local (windows around the offending segments) and its cheap
+// bounds decide most segments without a root search; the result must still meet every limit
+// exactly (the exact peaks, not samples), and a few hard corners must not slow the whole
+// trajectory down (before, a segment the 20 stretching rounds left unresolved scaled every
+// segment: 1000 waypoints took 2 x the time per metre of 100).
+TEST_P(RandomPaths, LongWalksMeetTheLimitsExactlyAndAreNotSlowedDownAsAWhole)
+{
+  const std::vector<Eigen::Vector2d> waypoints = randomWalk(GetParam(), 1500);
+  const std::vector<Eigen::Vector2d> start(waypoints.begin(), waypoints.begin() + 100);
+  const TrajectoryLimits limits;
+  auto length = [](const std::vector<Eigen::Vector2d>& path)
+  {
+    double total = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      total += (path[i] - path[i - 1]).norm();
+    return total;
+  };
+  const SplineTrajectory trajectory = fitTimedTrajectory(waypoints, 0.0, limits);
+  const MotionPeaks peaks = trajectoryPeaks(trajectory);
+  EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff);
+  EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff);
+  EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff);
+  EXPECT_GT(peaks.linear_speed, 0.99 * limits.max_linear_speed);
+  const double per_metre = trajectory.duration() / length(waypoints);
+  const double short_per_metre = fitTimedTrajectory(start, 0.0, limits).duration() / length(start);
+  EXPECT_LT(per_metre, 2.0 * short_per_metre);
+}
+
 INSTANTIATE_TEST_SUITE_P(FixedSeeds, RandomPaths, testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u));
 
 }  // namespace

@@ -18,8 +18,28 @@ namespace
 /// k = 12: farther segments keep their measured peaks while stretching. The final check over
 /// every segment does not rely on this.
 constexpr std::size_t kInfluenceRadius = 12;
+/// A stretching round re-measures a changed segment's neighbours up to kMeasureRadius segments
+/// away (its stretch moves their peaks by less than ~1e-3 farther out; the check of the whole
+/// spline after the rounds catches what that misses).
+constexpr std::size_t kMeasureRadius = 5;
 /// Segments on either side of an offending one that are slowed down with it.
 constexpr std::size_t kStretchRadius = 1;
+/// Rounds a segment may offend before its stretch is escalated: then its neighbourhood is
+/// slowed down by its full ratio, with a radius that doubles every round it offends again, up to
+/// 2^kMaxEscalation segments.
+constexpr int kEscalateAfter = 2;
+/// Sample intervals of a segment's limit ratios in a stretching round.
+constexpr int kRoundSamples = 8;
+/// Pieces of a segment's refined bounds (the bounds' excess shrinks with the square of the
+/// piece length) before the exact root search.
+constexpr int kFinePieces = 8;
+/// Checks of the whole spline (exact where the bounds leave it open) between stretching rounds.
+constexpr std::size_t kMaxStretchChecks = 8;
+/// Largest stretch of one segment in one round: a segment much slower than its neighbours
+/// bends the spline there (it overshoots into a loop whose yaw rate grows with the stretch),
+/// so large ratios are taken in steps.
+constexpr double kMaxRoundStretch = 1.3;
+constexpr int kMaxEscalation = 1;
 /// Iterations of the safeguarded Newton search for one root (bisection halves the bracket at
 /// least every other step, so this is more than double precision needs).
 constexpr int kMaxRootIterations = 100;
@@ -226,81 +246,232 @@ double distanceToTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
   return std::min({to_edge(p0, p1), to_edge(p1, p2), to_edge(p2, p0)});
 }
 
-/// The peaks of segment i, except that a speed or yaw-rate peak is only bounded when the bound
-/// is within its limit (the exact search is then not needed to know that the limit holds, and
-/// requiredStretch() is the same whenever any limit is broken). Bounds: the velocity is a
-/// quadratic Bezier curve in local time, inside the triangle of its control points v(0),
-/// v(0) + v'(0) h / 2, v(h), so |v| is at most their largest norm and at least the triangle's
-/// distance from the origin; |omega_r| = |cross(v, a)| / |v|^2 <= max |a| / min |v|.
-MotionPeaks peaksWithin(const SplineTrajectory& trajectory, std::size_t i,
-                        const TrajectoryLimits& limits)
+/// Bounds of one segment's requiredStretch() without a root search, from its cubics x, y over
+/// [0, h]. The velocity is a quadratic Bezier curve in local time; split at h / 2 (de Casteljau),
+/// each half lies in the triangle of its control points, so |v| is at most their largest norm
+/// and at least the triangle's distance from the origin. The yaw rate is N / |v|^2 with
+/// N = cross(v, a) a quadratic, whose largest |N| on each half is exact (its ends and vertex):
+/// |omega_r| <= max |N| / min |v|^2 per half. The acceleration is affine, exact at the ends.
+/// The lower bound is the ratio of the values at five points of the segment.
+struct StretchBounds
 {
-  const CubicSegment& x = trajectory.x().segments()[i];
-  const CubicSegment& y = trajectory.y().segments()[i];
-  const double h = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
-  MotionPeaks peaks;
-  peaks.acceleration = std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
-                                std::hypot(x.secondDerivative(h), y.secondDerivative(h)));
-  const Eigen::Vector2d p0(x.c, y.c), p1(x.c + x.b * h, y.c + y.b * h),
-      p2(x.firstDerivative(h), y.firstDerivative(h));
-  const double speed_bound = std::max({p0.norm(), p1.norm(), p2.norm()});
-  const double lowest_bound = distanceToTriangle(p0, p1, p2);
-  const bool speed_within = speed_bound <= limits.max_linear_speed;
-  const bool yaw_within =
-      lowest_bound >= kRestSpeed && peaks.acceleration <= limits.max_angular_speed * lowest_bound;
-  if (speed_within && yaw_within)
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+/// Largest |q(s)| of a quadratic q = c2 s^2 + c1 s + c0 over [s0, s1].
+double quadraticPeak(double c2, double c1, double c0, double s0, double s1)
+{
+  auto q = [&](double s) { return (c2 * s + c1) * s + c0; };
+  double peak = std::max(std::abs(q(s0)), std::abs(q(s1)));
+  if (c2 != 0.0)
   {
-    peaks.linear_speed = speed_bound;
-    peaks.angular_speed = peaks.acceleration / lowest_bound;
-    return peaks;
+    const double vertex = -c1 / (2.0 * c2);
+    if (vertex > s0 && vertex < s1)
+      peak = std::max(peak, std::abs(q(vertex)));
   }
-  const Polynomial speed_squared = speedSquared(x, y);
-  double lowest_speed = 0.0;
-  speedRange(speed_squared, h, peaks.linear_speed, lowest_speed);
-  if (yaw_within)
-    peaks.angular_speed = peaks.acceleration / lowest_bound;
-  else if (lowest_speed >= kRestSpeed &&
-           peaks.acceleration <= limits.max_angular_speed * lowest_speed)
-    peaks.angular_speed = peaks.acceleration / lowest_speed;
-  else
-    peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, h);
-  return peaks;
+  return peak;
 }
 
-/// requiredStretch() from the speed and acceleration at the knots only: a lower bound of the
-/// trajectory's.
-double knotStretch(const SplineTrajectory& trajectory, const TrajectoryLimits& limits)
+StretchBounds stretchBounds(const CubicSegment& x, const CubicSegment& y, double h,
+                            const TrajectoryLimits& limits, int pieces = 2)
 {
-  double stretch = 0.0;
-  const std::vector<CubicSegment>& xs = trajectory.x().segments();
-  const std::vector<CubicSegment>& ys = trajectory.y().segments();
-  for (std::size_t i = 0; i < xs.size(); ++i)
+  const double ax0 = x.secondDerivative(0.0), ay0 = y.secondDerivative(0.0),
+               ax1 = x.secondDerivative(h), ay1 = y.secondDerivative(h);
+  const double acceleration = std::sqrt(std::max(ax0 * ax0 + ay0 * ay0, ax1 * ax1 + ay1 * ay1));
+  // N(s) = cross(v, a) = n2 s^2 + n1 s + n0 (see peakYawRate).
+  const double n2 = -6.0 * cross(x.a, y.a, x.b, y.b), n1 = 6.0 * cross(x.c, y.c, x.a, y.a),
+               n0 = 2.0 * cross(x.c, y.c, x.b, y.b);
+  const double step = h / pieces;
+  double speed_upper = 0.0, yaw_upper = 0.0, speed_lower = 0.0, yaw_lower = 0.0;
+  Eigen::Vector2d start(x.c, y.c);
+  auto sample = [&](double s, const Eigen::Vector2d& v)
   {
-    MotionPeaks at_knot;
-    at_knot.linear_speed = std::hypot(xs[i].c, ys[i].c);
-    at_knot.acceleration = 2.0 * std::hypot(xs[i].b, ys[i].b);
-    stretch = std::max(stretch, requiredStretch(at_knot, limits));
+    const double squared = v.squaredNorm();
+    speed_lower = std::max(speed_lower, squared);
+    if (squared >= kRestSpeed * kRestSpeed)
+      yaw_lower = std::max(yaw_lower, std::abs((n2 * s + n1) * s + n0) / squared);
+  };
+  sample(0.0, start);
+  for (int piece = 0; piece < pieces; ++piece)
+  {
+    // The velocity over [s0, s1] is the quadratic Bezier curve of v(s0), v(s0) + v'(s0) step / 2,
+    // v(s1); its middle is sampled too.
+    const double s0 = step * piece, s1 = piece + 1 == pieces ? h : s0 + step;
+    const Eigen::Vector2d control =
+        start + 0.5 * step * Eigen::Vector2d(x.secondDerivative(s0), y.secondDerivative(s0));
+    const Eigen::Vector2d end(x.firstDerivative(s1), y.firstDerivative(s1));
+    speed_upper =
+        std::max({speed_upper, start.squaredNorm(), control.squaredNorm(), end.squaredNorm()});
+    const double lowest = distanceToTriangle(start, control, end);
+    yaw_upper = lowest < kRestSpeed
+                    ? std::numeric_limits<double>::infinity()
+                    : std::max(yaw_upper, quadraticPeak(n2, n1, n0, s0, s1) / (lowest * lowest));
+    sample(0.5 * (s0 + s1), 0.25 * (start + end) + 0.5 * control);
+    sample(s1, end);
+    start = end;
   }
-  return stretch;
+  const double acceleration_ratio = std::sqrt(acceleration / limits.max_acceleration);
+  StretchBounds bounds;
+  bounds.lower = std::max({std::sqrt(speed_lower) / limits.max_linear_speed,
+                           yaw_lower / limits.max_angular_speed, acceleration_ratio});
+  bounds.upper = std::max({std::sqrt(speed_upper) / limits.max_linear_speed,
+                           yaw_upper / limits.max_angular_speed, acceleration_ratio});
+  bounds.upper = std::max(bounds.upper, bounds.lower);
+  return bounds;
 }
 
-/// requiredStretch() over every segment, with peaksWithin().
+/// The exact requiredStretch() of one segment (segmentPeaks on a trajectory of that segment).
+double exactStretch(const CubicSegment& x, const CubicSegment& y, double h,
+                    const TrajectoryLimits& limits)
+{
+  const SplineTrajectory one(PiecewiseCubic({0.0, h}, {x}), PiecewiseCubic({0.0, h}, {y}), 0.0);
+  return requiredStretch(segmentPeaks(one, 0), limits);
+}
+
+/// requiredStretch() of one segment as far as the comparison with threshold needs it: the
+/// cheap bounds decide when the threshold is outside them (the lower bound is returned when it
+/// is above, which is what a stretch needs: a guess that never overshoots), else the exact
+/// value.
+double stretchAgainst(const CubicSegment& x, const CubicSegment& y, double h,
+                      const TrajectoryLimits& limits, double threshold, bool* is_exact = nullptr)
+{
+  StretchBounds bounds = stretchBounds(x, y, h, limits);
+  if (bounds.upper > threshold && bounds.lower <= threshold)
+    bounds = stretchBounds(x, y, h, limits, kFinePieces);  // 16x tighter, still no roots
+  if (is_exact)
+    *is_exact = false;
+  if (bounds.upper <= threshold)
+    return bounds.upper;
+  if (bounds.lower > threshold)
+    return bounds.lower;
+  if (is_exact)
+    *is_exact = true;
+  return exactStretch(x, y, h, limits);
+}
+
+/// The largest limit ratio at kRoundSamples + 1 points of a segment: at most its exact
+/// requiredStretch(), and close to it but for a narrow peak between the points. The stretching
+/// rounds steer by it; the checks of the whole spline between them (stretchAgainst) are exact.
+double sampledStretch(const CubicSegment& x, const CubicSegment& y, double h,
+                      const TrajectoryLimits& limits)
+{
+  // N(s) = cross(v, a) (see peakYawRate).
+  const double n2 = -6.0 * cross(x.a, y.a, x.b, y.b), n1 = 6.0 * cross(x.c, y.c, x.a, y.a),
+               n0 = 2.0 * cross(x.c, y.c, x.b, y.b);
+  double speed = 0.0, yaw = 0.0, acceleration = 0.0;
+  for (int k = 0; k <= kRoundSamples; ++k)
+  {
+    const double s = h * k / kRoundSamples;
+    const double vx = x.firstDerivative(s), vy = y.firstDerivative(s);
+    const double squared = vx * vx + vy * vy;
+    speed = std::max(speed, squared);
+    if (squared >= kRestSpeed * kRestSpeed)
+      yaw = std::max(yaw, std::abs((n2 * s + n1) * s + n0) / squared);
+  }
+  for (double s : {0.0, h})
+  {
+    const double ax = x.secondDerivative(s), ay = y.secondDerivative(s);
+    acceleration = std::max(acceleration, ax * ax + ay * ay);
+  }
+  return std::max({std::sqrt(speed) / limits.max_linear_speed, yaw / limits.max_angular_speed,
+                   std::sqrt(std::sqrt(acceleration) / limits.max_acceleration)});
+}
+
+/// The exact requiredStretch() of a whole trajectory whenever it is above 1, else a value <= 1
+/// (every segment's upper bound is then <= 1). Exact roots only for the segments whose upper
+/// bound is above both 1 and the largest lower bound: the others cannot hold the maximum.
 double trajectoryStretch(const SplineTrajectory& trajectory, const TrajectoryLimits& limits)
 {
-  double stretch = 0.0;
-  for (std::size_t i = 0; i < trajectory.segmentCount(); ++i)
-    stretch = std::max(stretch, requiredStretch(peaksWithin(trajectory, i, limits), limits));
+  const std::vector<CubicSegment>& xs = trajectory.x().segments();
+  const std::vector<CubicSegment>& ys = trajectory.y().segments();
+  const std::vector<double>& knots = trajectory.knotTimes();
+  std::vector<StretchBounds> bounds(xs.size());
+  double stretch = 0.0, upper = 0.0;
+  for (std::size_t i = 0; i < xs.size(); ++i)
+  {
+    bounds[i] = stretchBounds(xs[i], ys[i], knots[i + 1] - knots[i], limits);
+    stretch = std::max(stretch, bounds[i].lower);
+    upper = std::max(upper, bounds[i].upper);
+  }
+  if (upper <= 1.0)
+    return upper;
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    if (bounds[i].upper > std::max(1.0, stretch))
+      stretch = std::max(stretch, exactStretch(xs[i], ys[i], knots[i + 1] - knots[i], limits));
   return stretch;
 }
 
-/// Marks the segments whose peaks a change of segment i's duration can move noticeably.
-void markNeighbourhood(std::size_t i, std::vector<bool>& changed)
+/// A spline under construction: the segment durations and each axis' cubics, refitted in
+/// windows. A change of one segment's duration reaches the knot slopes k knots away attenuated
+/// by about (2 - sqrt(3))^k, so a window of kInfluenceRadius knots either side, with the slopes
+/// at its ends kept, is the global spline to ~1e-7 of the change: the stretching rounds refit
+/// only the windows around stretched segments, O(changed segments) each instead of O(n). The
+/// result is always refitted globally (fitWithDurations) and checked whole.
+class WorkingSpline
 {
-  const std::size_t first = i > kInfluenceRadius ? i - kInfluenceRadius : 0;
-  const std::size_t last = std::min(changed.size() - 1, i + kInfluenceRadius);
-  std::fill(changed.begin() + static_cast<std::ptrdiff_t>(first),
-            changed.begin() + static_cast<std::ptrdiff_t>(last) + 1, true);
-}
+public:
+  WorkingSpline(const std::vector<Eigen::Vector2d>& waypoints, std::vector<double> durations,
+                const Eigen::Vector2d& start_velocity)
+      : waypoints_(waypoints), durations_(std::move(durations)), start_velocity_(start_velocity)
+  {
+    x_.resize(durations_.size());
+    y_.resize(durations_.size());
+    refit(0, durations_.size());
+  }
+  /// The same state from a global fit with these durations (no refit).
+  WorkingSpline(const std::vector<Eigen::Vector2d>& waypoints, std::vector<double> durations,
+                const Eigen::Vector2d& start_velocity, const SplineTrajectory& fitted)
+      : waypoints_(waypoints),
+        durations_(std::move(durations)),
+        start_velocity_(start_velocity),
+        x_(fitted.x().segments()),
+        y_(fitted.y().segments())
+  {
+  }
+  std::size_t size() const { return durations_.size(); }
+  std::vector<double>& durations() { return durations_; }
+  double stretchAgainst(std::size_t i, const TrajectoryLimits& limits, double threshold) const
+  {
+    return diff_drive_nav::stretchAgainst(x_[i], y_[i], durations_[i], limits, threshold);
+  }
+  double sampledStretch(std::size_t i, const TrajectoryLimits& limits) const
+  {
+    return diff_drive_nav::sampledStretch(x_[i], y_[i], durations_[i], limits);
+  }
+  /// Refits knots first..last (segments first..last - 1), keeping the slopes at both ends
+  /// (the start velocity at knot 0, rest at the last knot).
+  void refit(std::size_t first, std::size_t last)
+  {
+    const std::size_t count = last - first;
+    times_.assign(count + 1, 0.0);
+    xs_.resize(count + 1);
+    ys_.resize(count + 1);
+    for (std::size_t k = 0; k <= count; ++k)
+    {
+      if (k > 0)
+        times_[k] = times_[k - 1] + durations_[first + k - 1];
+      xs_[k] = waypoints_[first + k].x();
+      ys_[k] = waypoints_[first + k].y();
+    }
+    const bool at_start = first == 0, at_end = last == durations_.size();
+    const PiecewiseCubic x = fitClampedCubicSpline(
+        times_, xs_, at_start ? start_velocity_.x() : x_[first].c, at_end ? 0.0 : x_[last].c);
+    const PiecewiseCubic y = fitClampedCubicSpline(
+        times_, ys_, at_start ? start_velocity_.y() : y_[first].c, at_end ? 0.0 : y_[last].c);
+    std::copy(x.segments().begin(), x.segments().end(),
+              x_.begin() + static_cast<std::ptrdiff_t>(first));
+    std::copy(y.segments().begin(), y.segments().end(),
+              y_.begin() + static_cast<std::ptrdiff_t>(first));
+  }
+
+private:
+  const std::vector<Eigen::Vector2d>& waypoints_;
+  std::vector<double> durations_;
+  Eigen::Vector2d start_velocity_;
+  std::vector<CubicSegment> x_, y_;
+  std::vector<double> times_, xs_, ys_;  // scratch of refit()
+};
 
 /// The spline through the waypoints with these segment durations, starting with start_velocity
 /// and ending at rest.
@@ -392,58 +563,131 @@ std::vector<double> profileDurations(const std::vector<Eigen::Vector2d>& waypoin
 
 /// Step 2 of the method: stretches the segments that break a limit.
 SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
-                                  std::vector<double> durations, double final_heading,
-                                  const Eigen::Vector2d& start_velocity,
-                                  const TrajectoryLimits& limits)
+                                  const std::vector<double>& initial_durations,
+                                  double final_heading, const Eigen::Vector2d& start_velocity,
+                                  const TrajectoryLimits& limits, double& stretch)
 {
-  SplineTrajectory trajectory =
-      fitWithDurations(waypoints, durations, final_heading, start_velocity);
-  std::vector<MotionPeaks> peaks(durations.size());
-  std::vector<bool> changed(durations.size(), true);  // peaks to (re)measure
-  std::vector<std::size_t> stretched;
-  for (std::size_t round = 0; round < kMaxStretchRounds; ++round)
+  const double threshold = 1.0 + kStretchTolerance;
+  std::vector<double> durations = initial_durations;
+  const std::size_t n = durations.size();
+  std::vector<double> ratios(n), factors(n, 1.0);
+  std::vector<int> times_stretched(n, 0);
+  // Segments whose peak the samples of sampledStretch() missed once: measured exactly (where the
+  // bounds leave it open) from then on.
+  std::vector<bool> exact(n, false);
+  std::vector<std::size_t> stretched, changed;
+  SplineTrajectory trajectory;
+  std::size_t round = 0;
+  for (std::size_t check = 0; check < kMaxStretchChecks; ++check)
   {
-    stretched.clear();
-    for (std::size_t i = 0; i < durations.size(); ++i)
+    WorkingSpline spline = check == 0
+                               ? WorkingSpline(waypoints, durations, start_velocity)
+                               : WorkingSpline(waypoints, durations, start_velocity, trajectory);
+    auto measure = [&](std::size_t i)
     {
-      if (changed[i])
-        peaks[i] = peaksWithin(trajectory, i, limits);
-      if (requiredStretch(peaks[i], limits) > 1.0 + kStretchTolerance)
-        stretched.push_back(i);
-    }
-    if (stretched.empty())
-      break;
-    // Each offending segment is slowed down by its ratio and its neighbours by the square root
-    // of it: scaled (nearly) together, the segments around it keep the shape of the curve
-    // there, as a uniform scaling would, so the ratio is about what they need, while slowing
-    // the neighbours less keeps a ramp's overshoot from spreading.
-    std::vector<double> factors(durations.size(), 1.0);
-    for (std::size_t i : stretched)
+      ratios[i] =
+          exact[i] ? spline.stretchAgainst(i, limits, threshold) : spline.sampledStretch(i, limits);
+    };
+    if (check == 0)
+      for (std::size_t i = 0; i < n; ++i)
+        measure(i);
+    for (; round < kMaxStretchRounds; ++round)
     {
-      const double stretch = requiredStretch(peaks[i], limits);
-      const std::size_t first = i > kStretchRadius ? i - kStretchRadius : 0;
-      const std::size_t last = std::min(durations.size() - 1, i + kStretchRadius);
-      for (std::size_t j = first; j <= last; ++j)
-        factors[j] = std::max(factors[j], j == i ? stretch : std::sqrt(stretch));
+      stretched.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        if (ratios[i] > threshold)
+          stretched.push_back(i);
+      if (stretched.empty())
+        break;
+      // Each offending segment is slowed down by its ratio and its neighbours by the square
+      // root of it: scaled (nearly) together, the segments around it keep the shape of the
+      // curve there, as a uniform scaling would, so the ratio is about what they need, while
+      // slowing the neighbours less keeps a ramp's overshoot from spreading. A segment still
+      // offending after kEscalateAfter rounds (its neighbours push it) slows a wider
+      // neighbourhood by its full ratio: locally the uniform scaling that always works.
+      changed.clear();
+      for (std::size_t i : stretched)
+      {
+        const double stretch = std::min(ratios[i], kMaxRoundStretch);
+        const int times = ++times_stretched[i];
+        const bool escalate = times > kEscalateAfter;
+        const std::size_t radius =
+            escalate ? kStretchRadius << std::min(times - kEscalateAfter, kMaxEscalation)
+                     : kStretchRadius;
+        const std::size_t first = i > radius ? i - radius : 0;
+        const std::size_t last = std::min(n - 1, i + radius);
+        for (std::size_t j = first; j <= last; ++j)
+        {
+          if (factors[j] == 1.0)
+            changed.push_back(j);
+          factors[j] = std::max(factors[j], j == i || escalate ? stretch : std::sqrt(stretch));
+        }
+      }
+      std::sort(changed.begin(), changed.end());
+      for (std::size_t j : changed)
+      {
+        spline.durations()[j] *= factors[j];
+        factors[j] = 1.0;
+      }
+      // Refit the windows around the changed segments (merged where they meet) and re-measure
+      // the segments near the changed ones.
+      std::size_t k = 0;
+      while (k < changed.size())
+      {
+        const std::size_t low = changed[k];
+        std::size_t high = changed[k];
+        while (++k < changed.size() && changed[k] <= high + 2 * kInfluenceRadius + 1)
+          high = changed[k];
+        spline.refit(low > kInfluenceRadius ? low - kInfluenceRadius : 0,
+                     std::min(n, high + 1 + kInfluenceRadius));
+        for (std::size_t i = low > kMeasureRadius ? low - kMeasureRadius : 0;
+             i < std::min(n, high + 1 + kMeasureRadius); ++i)
+          measure(i);
+      }
     }
-    for (std::size_t i = 0; i < durations.size(); ++i)
-      durations[i] *= factors[i];
-    std::fill(changed.begin(), changed.end(), false);
-    for (std::size_t i = 0; i < durations.size(); ++i)
-      if (factors[i] > 1.0)
-        markNeighbourhood(i, changed);
+    durations = spline.durations();
+    // The check: the global spline, each segment exactly where its bounds leave it open.
     trajectory = fitWithDurations(waypoints, durations, final_heading, start_velocity);
+    const std::vector<CubicSegment>& xs = trajectory.x().segments();
+    const std::vector<CubicSegment>& ys = trajectory.y().segments();
+    bool within = true;
+    std::vector<bool> is_exact(n, false);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      bool exact_value = false;
+      ratios[i] = stretchAgainst(xs[i], ys[i], durations[i], limits, threshold, &exact_value);
+      is_exact[i] = exact_value;
+      if (ratios[i] > threshold)
+      {
+        within = false;
+        exact[i] = true;
+      }
+    }
+    if (within)
+    {
+      // Every ratio is within threshold: the exact largest one, for the final scaling. An
+      // upper bound below the largest value so far cannot hold the maximum.
+      stretch = 0.0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (is_exact[i])
+          stretch = std::max(stretch, ratios[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        if (!is_exact[i] && ratios[i] > std::max(1.0, stretch))
+          stretch = std::max(stretch, exactStretch(xs[i], ys[i], durations[i], limits));
+      return trajectory;
+    }
+    if (round >= kMaxStretchRounds)
+      break;
   }
+  stretch = trajectoryStretch(trajectory, limits);
   return trajectory;
 }
 
 /// Step 3 of the method: the same rest-to-rest spline slowed down uniformly until every limit
 /// holds (unchanged when they already do).
 SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory,
-                                const std::vector<Eigen::Vector2d>& waypoints,
-                                const TrajectoryLimits& limits)
+                                const std::vector<Eigen::Vector2d>& waypoints, double stretch)
 {
-  const double stretch = trajectoryStretch(trajectory, limits);
   if (stretch <= 1.0)
     return trajectory;
   std::vector<double> knot_times = trajectory.knotTimes();
@@ -568,25 +812,36 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
     strict.max_linear_speed /= 1.0 + kStretchTolerance;
     strict.max_angular_speed /= 1.0 + kStretchTolerance;
     strict.max_acceleration /= (1.0 + kStretchTolerance) * (1.0 + kStretchTolerance);
+    // Every ratio against the strict limits is (1 + kStretchTolerance) x the one against the
+    // limits: the trajectory meets them when its exact strict stretch is within the tolerance.
+    double stretch = 0.0;
     const SplineTrajectory moving =
-        stretchedLocally(waypoints, durations, final_heading, start_velocity, strict);
-    if (trajectoryStretch(moving, limits) <= 1.0)
+        stretchedLocally(waypoints, durations, final_heading, start_velocity, strict, stretch);
+    if (stretch <= 1.0 + kStretchTolerance)
       return moving;
     return fitTimedTrajectory(waypoints, final_heading, limits, Eigen::Vector2d::Zero());
   }
+  double stretch = 0.0;
   const SplineTrajectory stretched =
-      stretchedLocally(waypoints, durations, final_heading, start_velocity, limits);
-  const SplineTrajectory profiled = scaledToLimits(stretched, waypoints, limits);
+      stretchedLocally(waypoints, durations, final_heading, start_velocity, limits, stretch);
+  const SplineTrajectory profiled = scaledToLimits(stretched, waypoints, stretch);
   std::vector<double> lower_bounds(waypoints.size() - 1);
   for (std::size_t i = 0; i < lower_bounds.size(); ++i)
     lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
   const SplineTrajectory unscaled =
       fitWithDurations(waypoints, lower_bounds, final_heading, start_velocity);
-  // Step 4 scales by at least the worst ratio at the knots (speed and acceleration there cost
-  // O(1) each): when even that cannot beat the profiled trajectory, its peak search is skipped.
-  if (unscaled.duration() * std::max(1.0, knotStretch(unscaled, limits)) >= profiled.duration())
+  // Step 4 scales by at least the worst sampled ratio (sampledStretch() is at most the exact
+  // one): when even that cannot beat the profiled trajectory, its exact check is skipped.
+  double sampled = 1.0;
+  const std::vector<double>& knots = unscaled.knotTimes();
+  for (std::size_t i = 0; i < unscaled.segmentCount(); ++i)
+    sampled =
+        std::max(sampled, sampledStretch(unscaled.x().segments()[i], unscaled.y().segments()[i],
+                                         knots[i + 1] - knots[i], limits));
+  if (unscaled.duration() * sampled >= profiled.duration())
     return profiled;
-  const SplineTrajectory uniform = scaledToLimits(unscaled, waypoints, limits);
+  const SplineTrajectory uniform =
+      scaledToLimits(unscaled, waypoints, trajectoryStretch(unscaled, limits));
   return profiled.duration() <= uniform.duration() ? profiled : uniform;
 }
 

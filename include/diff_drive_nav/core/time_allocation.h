@@ -14,19 +14,26 @@
 ///     max_linear_speed and braking between its end speeds (never less than its length over
 ///     max_linear_speed). With waypoints every densifyWaypoints() spacing along long edges, a
 ///     straight plan of length L so takes about L / v_max + v_max / a_max.
-///  2. Fit the spline and measure each segment's exact peaks (segmentPeaks): the speed (|v|^2 is
-///     a quartic in local time: its maxima are at the ends or at the sign changes of its
-///     derivative), the acceleration (affine in local time, so |a| peaks at an end) and the yaw
-///     rate (omega_r = cross(v, a) / |v|^2, a quadratic over a quartic: its extrema are at the
-///     ends or at the sign changes of a quintic). Each sign change is isolated by the roots of the
-///     polynomial's derivatives, found the same way down to a quadratic, and refined by
-///     safeguarded Newton steps: no sampling, so no peak is missed. Stretch every segment that
-///     breaks a limit and repeat, until every segment is within 1 + kStretchTolerance of its
-///     limits or after kMaxStretchRounds rounds. The stretch a segment needs is its worst ratio,
-///     requiredStretch() (speed and yaw rate scale as 1 / h, acceleration as 1 / h^2); it gets
-///     the square root of that, because through the C2 coupling a segment often breaks a limit
-///     because of its neighbours and the full ratio overshoots. Only the segments near a
-///     stretched one are re-measured: the coupling decays by ~0.27 per knot.
+///  2. Fit the spline and stretch every segment that breaks a limit, in rounds, until every
+///     segment is within 1 + kStretchTolerance of its limits. The stretch a segment needs is its
+///     worst ratio, requiredStretch() (speed and yaw rate scale as 1 / h, acceleration as
+///     1 / h^2); its neighbours get the square root of it (through the C2 coupling a segment
+///     often breaks a limit because of them), one round stretches by at most 1.3 (a segment
+///     much slower than its neighbours bends the spline into a loop), and a segment that offends
+///     again after two rounds slows its neighbourhood by its full ratio. O(n) with a small
+///     constant: a round refits only windows of the spline around the stretched segments (a
+///     change reaches ~0.27^k of itself k knots away) and steers by the ratios at 9 points per
+///     segment; between rounds the whole spline is refitted and checked. The check is exact
+///     without searching most segments: the velocity is a quadratic Bezier curve in local
+///     time, in the triangles of its control points over 2 (then 8) pieces, which bound |v|
+///     above and below and |omega_r| = |cross(v, a)| / |v|^2 above; only a segment whose bounds
+///     straddle the tolerance gets the exact peaks of segmentPeaks(): the speed (|v|^2 is a
+///     quartic: its maxima are at the ends or at the sign changes of its derivative), the
+///     acceleration (affine in local time, so |a| peaks at an end) and the yaw rate (a quadratic
+///     over a quartic: its extrema are at the ends or at the sign changes of a quintic), each
+///     sign change isolated by the roots of the polynomial's derivatives and refined by
+///     safeguarded Newton steps: no sampling, so no peak is missed. A segment the 9 points
+///     missed is measured that way in the later rounds too.
 ///  3. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest
 ///     spline through uniformly scaled times is the same curve slowed down uniformly (the
 ///     clamped spline is unique), so this last step enforces every limit exactly, whatever the
@@ -87,7 +94,7 @@ constexpr double kDefaultCornerLength = 1.0;
 /// while stretching (step 3); the final scaling (step 4) removes the rest exactly.
 constexpr double kStretchTolerance = 0.01;
 /// Stretch rounds before the final uniform scaling.
-constexpr std::size_t kMaxStretchRounds = 20;
+constexpr std::size_t kMaxStretchRounds = 100;
 /// Consecutive waypoints closer than this [m] are rejected: a zero-length segment has no
 /// direction and would need zero time.
 constexpr double kMinWaypointSpacing = 1e-6;
