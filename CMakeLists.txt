@@ -103,6 +103,7 @@ add_library(${PROJECT_NAME}_core
   src/core/kinematics.cpp
   src/core/laser_scanner.cpp
   src/core/localizer.cpp
+  src/core/lockstep_gate.cpp
   src/core/log_odds_map.cpp
   src/core/message_age.cpp
   src/core/motion_controller.cpp
@@ -335,6 +336,7 @@ if(CATKIN_ENABLE_TESTING)
     test/gtest_main.cpp
     test/test_dc_motor.cpp
     test/test_diff_drive_simulation.cpp
+    test/test_lockstep_gate.cpp
     test/test_motion_limits.cpp
     test/test_pi_controller.cpp
     test/test_serial_protocol.cpp

@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include "expect_rejected.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <utility>
+
+#include "diff_drive_nav/core/lockstep_gate.h"
+#include "diff_drive_nav/core/step_pacer.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kDt = 0.0025;            // the simulator's 400 Hz
+constexpr double kDriverPeriod = 0.01;    // config/motor_driver.yaml: 100 Hz
+constexpr double kWheelCmdTimeout = 0.5;  // config/simulator.yaml
+
+LockstepGateParams gateParams()
+{
+  LockstepGateParams p;
+  p.max_lead = 0.03;
+  p.wall_timeout = 0.25;
+  return p;
+}
+
+TEST(LockstepGate, RejectsNonPositiveParameters)
+{
+  LockstepGateParams p = gateParams();
+  p.max_lead = 0.0;
+  expectRejected(p, "max_lead");
+  p = gateParams();
+  p.wall_timeout = -1.0;
+  expectRejected(p, "wall_timeout");
+  p.wall_timeout = std::nan("");
+  expectInvalidArgumentNaming([&] { LockstepGate gate(p); }, "wall_timeout");
+}
+
+TEST(LockstepGate, IsOpenBeforeTheFirstCommand)
+{
+  LockstepGate gate(gateParams());
+  EXPECT_TRUE(gate.waitingForCommands());
+  EXPECT_TRUE(gate.allows(100.0, 0.0));
+}
+
+TEST(LockstepGate, HoldsTheClockAtTheLastCommandPlusTheLead)
+{
+  LockstepGate gate(gateParams());
+  gate.onCommand(1.0);
+  EXPECT_FALSE(gate.waitingForCommands());
+  EXPECT_TRUE(gate.allows(1.03, 0.0));
+  EXPECT_FALSE(gate.allows(1.0325, 0.0));
+  EXPECT_FALSE(gate.allows(1.0325, 0.2));  // within wall_timeout: still held
+  gate.onCommand(1.01);                    // the driver caught up by one period
+  EXPECT_TRUE(gate.allows(1.0325, 0.21));
+  EXPECT_TRUE(gate.allows(1.04, 0.21));
+  EXPECT_FALSE(gate.allows(1.0425, 0.21));
+  EXPECT_EQ(gate.timeouts(), 0);
+}
+
+TEST(LockstepGate, IgnoresStampsOlderThanTheNewest)
+{
+  LockstepGate gate(gateParams());
+  gate.onCommand(2.0);
+  gate.onCommand(1.0);  // out of order
+  gate.onCommand(std::nan(""));
+  EXPECT_TRUE(gate.allows(2.03, 0.0));
+  EXPECT_FALSE(gate.allows(2.0325, 0.0));
+}
+
+TEST(LockstepGate, OpensAfterTheWallTimeoutAndReengagesOnTheNextCommand)
+{
+  LockstepGate gate(gateParams());
+  gate.onCommand(1.0);
+  EXPECT_FALSE(gate.allows(1.05, 10.0));
+  EXPECT_FALSE(gate.allows(1.05, 10.249));
+  EXPECT_TRUE(gate.allows(1.05, 10.25));  // a dead driver: the clock runs on
+  EXPECT_TRUE(gate.waitingForCommands());
+  EXPECT_EQ(gate.timeouts(), 1);
+  EXPECT_TRUE(gate.allows(5.0, 10.3));
+  gate.onCommand(1.0);  // the dead driver's old stamp again: still open
+  EXPECT_TRUE(gate.allows(5.0, 10.3));
+  gate.onCommand(5.0);  // it is back
+  EXPECT_FALSE(gate.waitingForCommands());
+  EXPECT_FALSE(gate.allows(5.05, 10.4));
+  // A new hold gets a full wall_timeout of its own.
+  EXPECT_FALSE(gate.allows(5.05, 10.6));
+  EXPECT_TRUE(gate.allows(5.05, 10.65));
+  EXPECT_EQ(gate.timeouts(), 2);
+}
+
+/// The simulator's loop (StepPacer at a real_time_factor the machine cannot sustain, the gate
+/// before each step) with a motor driver on its clock: a command every driver period of
+/// simulated time, stamped with the simulated time it was computed at, reaching the simulator
+/// `latency` of wall time later (the commands in flight pipeline, as on a topic).
+struct LockstepLoop
+{
+  StepPacer pacer;
+  LockstepGate gate;
+  double wall = 0.0;
+  double latency;  ///< Wall time from a command's computation to its arrival [s]
+  bool driver_alive = true;
+  double next_command_due = 0.0;  ///< Simulated time of the driver's next period [s]
+  std::deque<std::pair<double, double>> in_flight;  ///< (stamp, wall arrival) [s]
+  double newest_command = -1.0;                     ///< Newest stamp the simulator received [s]
+  double largest_lead = 0.0;  ///< Largest clock - newest_command after a step [s]
+
+  LockstepLoop(double real_time_factor, double latency_wall)
+      : pacer(pacerParams(real_time_factor), 0.0), gate(gateParams()), latency(latency_wall)
+  {
+  }
+  static StepPacerParams pacerParams(double real_time_factor)
+  {
+    StepPacerParams p;
+    p.dt = kDt;
+    p.real_time_factor = real_time_factor;
+    p.max_steps_per_tick = 20;
+    p.max_backlog = 0.0;  // own /clock, as the node does it
+    p.follow_wall_clock = false;
+    return p;
+  }
+  void tickAt(double wall_now)
+  {
+    wall = wall_now;
+    while (!in_flight.empty() && in_flight.front().second <= wall)
+    {
+      gate.onCommand(in_flight.front().first);
+      newest_command = in_flight.front().first;
+      in_flight.pop_front();
+    }
+    if (driver_alive && pacer.time() >= next_command_due)
+    {
+      in_flight.emplace_back(pacer.time(), wall + latency);
+      next_command_due = pacer.time() + kDriverPeriod;  // a late timer fires once
+    }
+    const PacerTick tick = pacer.tick(wall);
+    for (int i = 0; i < tick.steps; ++i)
+    {
+      if (!gate.allows(pacer.time() + kDt, wall))
+        break;
+      pacer.advance();
+      if (newest_command >= 0.0)
+        largest_lead = std::max(largest_lead, pacer.time() - newest_command);
+    }
+  }
+  void runFor(double duration, double period)
+  {
+    const double end = wall + duration;
+    while (wall + period <= end + 1e-12)
+      tickAt(wall + period);
+  }
+};
+
+TEST(LockstepGate, ASlowDriverSlowsTheClockInsteadOfFallingBehind)
+{
+  // Factor 10 asked for, a driver whose command reaches the simulator 10 ms of wall time after
+  // it read the clock: the clock may run max_lead ahead of each, 3x at most.
+  LockstepLoop loop(10.0, 0.01);
+  loop.runFor(20.0, kDt / 10.0);
+  EXPECT_EQ(loop.gate.timeouts(), 0);
+  EXPECT_LE(loop.largest_lead, gateParams().max_lead + 1e-9);
+  // The driver never sees its commands time out in the simulator.
+  EXPECT_LT(loop.largest_lead, kWheelCmdTimeout);
+  const double factor = loop.pacer.time() / loop.wall;
+  EXPECT_GT(factor, 2.5);   // it runs, as fast as the driver allows
+  EXPECT_LT(factor, 3.05);  // but no faster than the driver keeps up
+}
+
+TEST(LockstepGate, AFastDriverDoesNotSlowTheClock)
+{
+  LockstepLoop loop(5.0, 0.0005);  // 0.5 ms per 10 ms command: 20x possible
+  loop.runFor(10.0, kDt / 5.0);
+  EXPECT_EQ(loop.gate.timeouts(), 0);
+  EXPECT_NEAR(loop.pacer.time() / loop.wall, 5.0, 0.05);
+}
+
+TEST(LockstepGate, ADeadDriverLeavesTheClockRunningAfterTheWallTimeout)
+{
+  LockstepLoop loop(1.0, 0.001);
+  loop.runFor(2.0, kDt);
+  loop.driver_alive = false;  // the driver dies: no command any more
+  const double died = loop.pacer.time();
+  loop.runFor(3.0, kDt);
+  EXPECT_EQ(loop.gate.timeouts(), 1);
+  // Held for wall_timeout, then on at the factor: the simulator's wheel_cmd_timeout (simulated
+  // time) is reached and stops the motors.
+  EXPECT_GT(loop.pacer.time() - died, kWheelCmdTimeout + 1.0);
+  EXPECT_LT(loop.pacer.time() - died, 3.0 - gateParams().wall_timeout + 0.05);
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
