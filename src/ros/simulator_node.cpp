@@ -30,6 +30,8 @@ constexpr double kHistorySeconds = 2.0;
 constexpr int kMaxStepsPerTick = 20;
 /// Simulated time caught up after a stall; beyond it the backlog is dropped (StepPacer) [s].
 constexpr double kMaxBacklog = 0.1;
+/// Lockstep: wall time the clock waits for a wheel_cmd before it runs on without one [s].
+constexpr double kLockstepWallTimeout = 0.25;
 
 tf2::Transform toTf(const Pose2D& pose)
 {
@@ -94,6 +96,7 @@ void SimulatorParams::validate() const
   requirePositive("real_time_factor", real_time_factor);
   requirePositive("wheel_cmd_timeout", wheel_cmd_timeout);
   requirePositive("cmd_timeout", cmd_timeout);
+  requireNonNegative("lockstep_lead", lockstep_lead);
   simulation.validate();
   laser.validate();
   if (laser.rate > physics_rate)
@@ -129,6 +132,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   p.real_time_factor = private_nh.param("real_time_factor", defaults.real_time_factor);
   p.wheel_cmd_timeout = private_nh.param("wheel_cmd_timeout", defaults.wheel_cmd_timeout);
   p.cmd_timeout = private_nh.param("cmd_timeout", defaults.cmd_timeout);
+  p.lockstep_lead = private_nh.param("lockstep_lead", defaults.lockstep_lead);
   p.map_frame = private_nh.param("map_frame", defaults.map_frame);
   p.odom_frame = private_nh.param("odom_frame", defaults.odom_frame);
   p.base_frame = private_nh.param("base_frame", defaults.base_frame);
@@ -229,6 +233,17 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   pacing.max_backlog = use_sim_time_ ? 0.0 : kMaxBacklog;
   pacing.follow_wall_clock = !use_sim_time_;
   pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
+  // Own /clock driving the motor driver: the clock waits for its commands (issue 14), so a
+  // factor the machine cannot sustain runs slower with the same outcome.
+  if (use_sim_time_ && !p.ideal() && !p.wheels() && p.lockstep_lead > 0.0)
+  {
+    LockstepGateParams lockstep;
+    lockstep.max_lead = p.lockstep_lead;
+    lockstep.wall_timeout = kLockstepWallTimeout;
+    lockstep_ = std::make_unique<LockstepGate>(lockstep);
+    ROS_INFO("%s: /clock in lockstep with wheel_cmd: at most %g s ahead of its stamp",
+             ros::this_node::getName().c_str(), p.lockstep_lead);
+  }
   history_.push_back({time_, simulation_->pose()});
   if (simulation_->collides(p.initial_pose))
     ROS_WARN("%s: the initial pose touches a wall", ros::this_node::getName().c_str());
@@ -248,8 +263,19 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
     ROS_WARN_THROTTLE(5.0,
                       "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
                       ros::this_node::getName().c_str(), tick.skipped);
+  const double wall_now = ros::WallTime::now().toSec();
   for (int i = 0; i < tick.steps; ++i)
+  {
+    if (lockstep_ && !lockstep_->allows(pacer_->time() + dt_, wall_now))
+      break;  // the steps stay due; beyond one tick's worth the pacer drops them (runs slower)
     step();
+  }
+  if (lockstep_ && lockstep_->timeouts() > lockstep_timeouts_)
+  {
+    lockstep_timeouts_ = lockstep_->timeouts();
+    ROS_WARN_THROTTLE(5.0, "%s: no wheel_cmd for %g s of wall time: the clock runs on without it",
+                      ros::this_node::getName().c_str(), kLockstepWallTimeout);
+  }
 }
 
 void SimulatorNode::step()
@@ -433,6 +459,8 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
   }
   voltages_ = {msg->right, msg->left};
   last_wheel_cmd_ = time_;
+  if (lockstep_)
+    lockstep_->onCommand(msg->header.stamp.toSec());
   wheel_cmd_timed_out_ = false;
 }
 

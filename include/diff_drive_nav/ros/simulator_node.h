@@ -19,6 +19,7 @@
 #include "diff_drive_nav/WheelCmd.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/lockstep_gate.h"
 #include "diff_drive_nav/core/step_pacer.h"
 
 namespace diff_drive_nav
@@ -41,6 +42,9 @@ struct SimulatorParams
   double wheel_cmd_timeout =
       0.5;                   ///< No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
   double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
+  /// Motors mode with use_sim_time: the clock runs at most this far ahead of the last
+  /// /wheel_cmd's stamp (core/lockstep_gate.h) [s], >= 0; 0: no lockstep.
+  double lockstep_lead = 0.03;
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
@@ -99,6 +103,11 @@ private:
   ros::Time time_;                    ///< Simulated time of the current state
   ros::Time time_start_;              ///< Simulated time of step 0
   std::unique_ptr<StepPacer> pacer_;  ///< Steps due against the wall clock
+
+  /// Own /clock in motors mode: the clock waits for wheel_cmd (null: no lockstep).
+  std::unique_ptr<LockstepGate> lockstep_;
+  int lockstep_timeouts_ = 0;  ///< Wall-clock fallbacks reported so far
+
   long long total_steps_ = 0;
   int wheel_state_every_ = 1;
   int ground_truth_every_ = 1;
