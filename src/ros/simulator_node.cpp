@@ -31,6 +31,8 @@ constexpr double kHistorySeconds = 2.0;
 constexpr int kMaxStepsPerTick = 20;
 /// Simulated time caught up after a stall; beyond it the backlog is dropped (StepPacer) [s].
 constexpr double kMaxBacklog = 0.1;
+/// Lockstep: wall time the clock waits for a wheel_cmd before it runs on without one [s].
+constexpr double kLockstepWallTimeout = 0.25;
 
 tf2::Transform toTf(const Pose2D& pose)
 {
@@ -67,6 +69,7 @@ SimulatorParams readSimulatorParams(ParameterReader& reader, const ros::NodeHand
   reader.read("real_time_factor", p.real_time_factor);
   reader.read("wheel_cmd_timeout", p.wheel_cmd_timeout, "s");
   reader.read("cmd_timeout", p.cmd_timeout, "s");
+  reader.read("lockstep_lead", p.lockstep_lead, "s");
   reader.read("map_frame", p.map_frame);
   reader.read("odom_frame", p.odom_frame);
   reader.read("base_frame", p.base_frame);
@@ -182,6 +185,18 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   pacing.max_backlog = use_sim_time_ ? 0.0 : kMaxBacklog;
   pacing.follow_wall_clock = !use_sim_time_;
   pacer_ = std::make_unique<StepPacer>(pacing, ros::WallTime::now().toSec());
+  // Own /clock driving the motor driver: the clock waits for its commands, so a factor the
+  // machine cannot sustain runs slower with the same outcome.
+  if (use_sim_time_ && !p.ideal() && !p.wheels() && p.lockstep_lead > 0.0)
+  {
+    LockstepGateParams lockstep;
+    lockstep.max_lead = p.lockstep_lead;
+    lockstep.wall_timeout = kLockstepWallTimeout;
+    lockstep_ = std::make_unique<LockstepGate>(lockstep);
+    ROS_INFO_NAMED(kLogName,
+                   "%s: /clock in lockstep with wheel_cmd: at most %g s ahead of its stamp",
+                   ros::this_node::getName().c_str(), p.lockstep_lead);
+  }
   history_.add(0.0, simulation_->pose());
   if (simulation_->collides(p.initial_pose))
     ROS_WARN_NAMED(kLogName, "%s: the initial pose touches a wall",
@@ -203,8 +218,20 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
         kSlowWarningPeriod, kLogName,
         "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
         ros::this_node::getName().c_str(), tick.skipped);
+  const double wall_now = ros::WallTime::now().toSec();
   for (int i = 0; i < tick.steps; ++i)
+  {
+    if (lockstep_ && !lockstep_->allows(pacer_->time() + dt_, wall_now))
+      break;  // the steps stay due; beyond one tick's worth the pacer drops them (runs slower)
     step();
+  }
+  if (lockstep_ && lockstep_->timeouts() > lockstep_timeouts_)
+  {
+    lockstep_timeouts_ = lockstep_->timeouts();
+    ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName,
+                            "%s: no wheel_cmd for %g s of wall time: the clock runs on without it",
+                            ros::this_node::getName().c_str(), kLockstepWallTimeout);
+  }
 }
 
 void SimulatorNode::step()
@@ -369,6 +396,8 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
   }
   voltages_ = {msg->right, msg->left};
   wheel_cmd_watchdog_.feed((time_ - time_start_).toSec());
+  if (lockstep_)
+    lockstep_->onCommand(msg->header.stamp.toSec());
 }
 
 void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)

@@ -46,6 +46,9 @@ struct SimulatorParams
   /// No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
   double wheel_cmd_timeout = 0.5;
   double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
+  /// Motors mode with use_sim_time: the clock runs at most this far ahead of the last
+  /// /wheel_cmd's stamp (core/lockstep_gate.h) [s], >= 0; 0: no lockstep.
+  double lockstep_lead = 0.03;
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";

@@ -19,6 +19,7 @@
 #include "diff_drive_nav/core/command_watchdog.h"
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/laser_scanner.h"
+#include "diff_drive_nav/core/lockstep_gate.h"
 #include "diff_drive_nav/core/pose_history.h"
 #include "diff_drive_nav/core/simulator_params.h"
 #include "diff_drive_nav/core/step_pacer.h"
@@ -60,6 +61,11 @@ private:
   ros::Time time_;                    ///< Simulated time of the current state
   ros::Time time_start_;              ///< Simulated time of step 0
   std::unique_ptr<StepPacer> pacer_;  ///< Steps due against the wall clock
+
+  /// Own /clock in motors mode: the clock waits for wheel_cmd (null: no lockstep).
+  std::unique_ptr<LockstepGate> lockstep_;
+  int lockstep_timeouts_ = 0;  ///< Wall-clock fallbacks reported so far
+
   long long total_steps_ = 0;
   int wheel_state_every_ = 1;
   int ground_truth_every_ = 1;
