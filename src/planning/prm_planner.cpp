@@ -29,8 +29,12 @@ namespace
 constexpr int kExitSearchMargin = 2;
 
 /// Simplified paths merge inner waypoints closer than this where the merged corner's segments
-/// are free [cells].
+/// are free [cells] ...
 constexpr double kMinWaypointSpacing = 2.0;
+/// ... or than this [m] on coarse maps: the merge is for the spline through the waypoints, whose
+/// wiggles scale with the robot, not with the cell; on 1 m cells two cells would merge the
+/// corner pairs of every corridor bend and lengthen taut paths by 4-5 % in 1-cell mazes.
+constexpr double kMinWaypointSpacingMetres = 0.1;
 
 /// Start and goal look at this many times max_neighbors nearest nodes (keeping the first
 /// max_neighbors visible ones): a query point in a narrow spot then still reaches the roadmap
@@ -142,6 +146,8 @@ struct PrmPlanner::Impl
         inflated(field.cellMap()),
         params(prm),
         robot_radius_cells(field.requiredClearance()),
+        merge_spacing_cells(
+            std::min(kMinWaypointSpacing, kMinWaypointSpacingMetres / map.resolution())),
         connection_radius_cells(prm.connection_radius / map.resolution()),
         rng(static_cast<std::uint_fast32_t>(prm.seed))
   {
@@ -795,7 +801,8 @@ struct PrmPlanner::Impl
   ClearanceField field;
   const OccupancyGrid& inflated;  ///< field's configuration grid
   PrmParams params;
-  double robot_radius_cells;  ///< The required clearance [cells]
+  double robot_radius_cells;   ///< The required clearance [cells]
+  double merge_spacing_cells;  ///< Waypoints closer than this merge [cells]
   double connection_radius_cells;
   ompl::RNG rng;
   ob::SpaceInformationPtr si;
@@ -928,7 +935,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
   {
     const SegmentCheck is_free = impl.motionCheck();
     path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds),
-                              kMinWaypointSpacing, is_free);
+                              impl.merge_spacing_cells, is_free);
   }
   if (impl.params.simplify_path && from_cell >= 0 && to_cell >= 0 &&
       polylineLength(path) > kDetourCheckRatio * distance(from, goal_grid) &&
@@ -940,7 +947,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
       const SegmentCheck is_free = impl.motionCheck();
       std::vector<Point2D> simplified =
           mergeCloseVertices(simplifyPath(grid_path, is_free, impl.params.max_simplify_rounds),
-                             kMinWaypointSpacing, is_free);
+                             impl.merge_spacing_cells, is_free);
       if (polylineLength(simplified) < (1.0 - kDetourGain) * polylineLength(path))
       {
         impl.keepAsNodes(grid_path);
