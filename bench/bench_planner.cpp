@@ -5,13 +5,15 @@
 // any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run on the same
 // queries, an 8-connected grid A* as the time and length baseline.
 //
-//   bench_planner BENCHMARK_DIR --suite [--quick] [--csv DIR]
+//   bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR] [--maps A,B]
 // every Moving AI map with a fixed subset of its .scen queries (point robot) and the three
 // map_server maps with sampled queries (default robot): the PRM, grid A* and OMPL's stock
 // og::PRM (default settings, a time budget per query) on the same queries; per-query rows in
 // DIR/planner_queries.csv, roadmap build times in DIR/planner_roadmaps.csv (see suite below).
 // The suite also runs the generated narrow-passage maps (narrow_maps.h); --no-ompl leaves og::PRM
-// out (a quick look at the package's planner and A*).
+// out (a quick look at the package's planner and A*); --maps runs only the named maps. On
+// point-robot maps the lengths are also compared with the exact any-angle optimum
+// (any_angle_reference.h).
 //
 // BENCHMARK_DIR is the third-party folder with movingai/ and mapserver/ (see CMake's
 // benchmark_dir).
@@ -202,11 +204,22 @@ int run(int argc, char** argv)
   const bool suite = takeFlag(argc, argv, "--suite");
   const bool quick = takeFlag(argc, argv, "--quick");
   const bool no_ompl = takeFlag(argc, argv, "--no-ompl");
+  std::string maps;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--maps")
+    {
+      maps = argv[i + 1];
+      for (int k = i; k + 2 <= argc; ++k)
+        argv[k] = argv[k + 2];
+      argc -= 2;
+      break;
+    }
   if (argc < 2)
   {
     std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
                  "[max_simplify_rounds]\n"
-                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR]\n";
+                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR] "
+                 "[--maps A,B]\n";
     return 1;
   }
   if (!suite)
@@ -214,6 +227,7 @@ int run(int argc, char** argv)
   SuiteSize size = quick ? SuiteSize::quick() : SuiteSize::full();
   if (no_ompl)
     size.ompl_budget = 0.0;
+  size.maps = maps;
   runSuite(argv[1], size, csv);
   return 0;
 }

@@ -41,6 +41,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "any_angle_reference.h"
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 #include "grid_astar.h"
@@ -72,8 +73,22 @@ struct SuiteQuery
   Pose2D start, goal;  ///< Map frame [m]
   CellIndex start_cell, goal_cell;
   double scen_octile = 0.0;  ///< The .scen's octile optimum [m], 0 for sampled queries
-  double anya = 0.0;         ///< Optimal any-angle length [m], 0 where none is known
+  double anya = 0.0;         ///< Anya's optimal any-angle length [m], 0 where none is known
 };
+
+/// The exact any-angle optimum (any_angle_reference.h) of a point-robot query [m], given a
+/// path length known to be achievable [m] (it bounds the search); 0 when not a point robot.
+double anyAngleOptimum(const AnyAngleReference* reference, const OccupancyGrid& grid,
+                       const SuiteQuery& q, double known_length)
+{
+  if (reference == nullptr || !std::isfinite(known_length))
+    return 0.0;
+  Point2D a, b;
+  grid.worldToGrid(q.start.x, q.start.y, a.x, a.y);
+  grid.worldToGrid(q.goal.x, q.goal.y, b.x, b.y);
+  const double cells = reference->shortest(a, b, known_length / grid.resolution() + 1e-6);
+  return std::isfinite(cells) ? cells * grid.resolution() : 0.0;
+}
 
 struct SuiteMap
 {
@@ -336,13 +351,30 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
                                : sampledQueries(space, size.sampled_queries);
   // (og::PRM is built even when it does not run: it costs nothing before solve().)
   OmplPrm ompl(planner, space);
-  std::vector<double> ratios[3], times[3], octile_ratios;
+  // The exact any-angle optimum of a point robot on the raw grid (the planner's own obstacles).
+  const bool point_robot = map.inflation.robot_radius == 0.0 && map.inflation.safety_margin == 0.0;
+  std::unique_ptr<AnyAngleReference> reference;
+  if (point_robot)
+    reference = std::make_unique<AnyAngleReference>(map.grid, map.inflation.occupied_threshold,
+                                                    map.inflation.allow_unknown);
+  double reference_time = 0.0;
+  std::vector<double> ratios[3], times[3], octile_ratios, optimum_ratios[3], anya_check;
+  int reference_solved = 0;
   int solved[3] = {0, 0, 0};
   for (const SuiteQuery& q : queries)
   {
     Outcome outcomes[3] = {runPrm(planner, q), runAStar(space, q), Outcome{}};
     if (size.ompl_budget > 0.0)
       outcomes[2] = ompl.solve(q.start, q.goal, size.ompl_budget);
+    const auto optimum_begin = std::chrono::steady_clock::now();
+    const double optimum =
+        anyAngleOptimum(reference.get(), map.grid, q,
+                        std::min(outcomes[0].success ? outcomes[0].length : INFINITY,
+                                 outcomes[1].success ? outcomes[1].length : INFINITY));
+    reference_time += secondsSince(optimum_begin);
+    reference_solved += optimum > 0.0;
+    if (optimum > 0.0 && q.anya > 0.0)
+      anya_check.push_back(optimum / q.anya);
     for (int p = 0; p < 3; ++p)
     {
       if (p == 2 && size.ompl_budget <= 0.0)
@@ -350,11 +382,13 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
       const Outcome& o = outcomes[p];
       rows << map.name << ',' << map.source << ',' << q.id << ',' << kPlanners[p] << ','
            << o.success << ',' << o.length << ',' << outcomes[1].length << ',' << q.scen_octile
-           << ',' << q.anya << ',' << o.time << '\n';
+           << ',' << q.anya << ',' << o.time << ',' << optimum << '\n';
       solved[p] += o.success;
       times[p].push_back(o.time);
       if (o.success && outcomes[1].success)
         ratios[p].push_back(o.length / outcomes[1].length);
+      if (o.success && optimum > 0.0)
+        optimum_ratios[p].push_back(o.length / optimum);
     }
     if (outcomes[0].success && q.scen_octile > 0.0)
       octile_ratios.push_back(outcomes[0].length / q.scen_octile);
@@ -378,6 +412,24 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
         "%.3f ms\n",
         kPlanners[p], solved[p], queries.size(), medianOf(ratios[p]), quantileOf(ratios[p], 0.95),
         quantileOf(ratios[p], 1.0), 1e3 * medianOf(times[p]));
+  }
+  if (reference)
+  {
+    std::printf(
+        "  exact any-angle optimum (visibility graph of %zu corners): %d/%zu queries, "
+        "%.1f ms per query\n",
+        reference->cornerCount(), reference_solved, queries.size(),
+        1e3 * reference_time / std::max<std::size_t>(1, queries.size()));
+    for (int p = 0; p < 3; ++p)
+      if (!optimum_ratios[p].empty())
+        std::printf("  %-5s length / optimum median %.4f p95 %.4f worst %.4f\n", kPlanners[p],
+                    medianOf(optimum_ratios[p]), quantileOf(optimum_ratios[p], 0.95),
+                    quantileOf(optimum_ratios[p], 1.0));
+    if (!anya_check.empty())
+      std::printf(
+          "  optimum / Anya (which slips between diagonal cells) min %.4f median %.4f max "
+          "%.4f\n",
+          quantileOf(anya_check, 0.0), medianOf(anya_check), quantileOf(anya_check, 1.0));
   }
   if (!octile_ratios.empty())
     std::printf("  prm   length / .scen octile median %.4f worst %.4f\n", medianOf(octile_ratios),
@@ -441,7 +493,7 @@ void runSuite(const std::string& benchmark_dir, const SuiteSize& size, const Csv
   ompl::RNG::setSeed(kOmplSeed);
   std::ofstream rows = csv.open("planner_queries",
                                 "map,source,query,planner,success,length,astar_length,scen_octile,"
-                                "anya,time");
+                                "anya,time,optimum");
   std::ofstream roadmaps =
       csv.open("planner_roadmaps", "map,planner,build_time,built_nodes,final_nodes");
   std::printf(
@@ -449,6 +501,8 @@ void runSuite(const std::string& benchmark_dir, const SuiteSize& size, const Csv
       "map, og::PRM budget %.2f s per query\n",
       size.scen_queries, size.sampled_queries, size.ompl_budget);
   for (const SuiteMap& map : suiteMaps(benchmark_dir))
-    benchMap(map, size, rows, roadmaps);
+    if (size.maps.empty() ||
+        ("," + size.maps + ",").find("," + map.name + ",") != std::string::npos)
+      benchMap(map, size, rows, roadmaps);
 }
 }  // namespace diff_drive_nav
