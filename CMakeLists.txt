@@ -391,6 +391,7 @@ if(CATKIN_ENABLE_TESTING)
     BENCHMARK_DIR="${benchmark_dir}")
   catkin_add_gtest(test_planning
     test/gtest_main.cpp
+    test/test_any_angle.cpp
     test/test_inflation.cpp
     test/test_path_shortcut.cpp
     test/test_planner_config.cpp
