@@ -1,7 +1,8 @@
 /// \file
 /// Seeded generator of narrow-passage maps for bench_planner --suite: mazes with corridors of a
 /// given width (recursive backtracker on a coarse grid, walls one cell thick) and room maps
-/// whose rooms are joined by doors of a given width. The same seed gives the same map.
+/// whose rooms are joined by doors of a given width, and random obstacle maps. The same seed gives
+/// the same map.
 #pragma once
 
 #include <algorithm>
@@ -101,6 +102,20 @@ inline OccupancyGrid generateRooms(int rooms, int room, int door, double resolut
             map.set({cc, rr}, kOccupiedCell);
       }
     }
+  return map;
+}
+
+/// size x size cells, each blocked with probability `fraction` (Moving AI's random maps).
+inline OccupancyGrid generateRandomObstacles(int size, double fraction, double resolution,
+                                             unsigned seed)
+{
+  OccupancyGrid map(size, size, resolution, Pose2D{}, kFreeCell);
+  std::mt19937 random(seed);
+  std::bernoulli_distribution blocked(fraction);
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c)
+      if (blocked(random))
+        map.set({c, r}, kOccupiedCell);
   return map;
 }
 

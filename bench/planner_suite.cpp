@@ -12,9 +12,9 @@
 // map_server maps: the default robot (robot_radius, safety_margin of config/), start and goal
 // drawn from the free cells of the inflated map with a fixed seed, kept when A* connects them.
 // Generated maps (narrow_maps.h, fixed seeds): mazes with corridors of 1, 2 and 4 cells and
-// rooms with 1-cell doors for a point robot at 1 m cells; robot-sized variants at 0.05 m with
-// the default robot (corridors and doors 1, 2 and 4 cells wider than the robot's clearance
-// diameter); sampled queries as on the map_server maps.
+// rooms with 1-cell doors and random obstacles (20 %, 30 %) for a point robot at 1 m cells;
+// robot-sized variants at 0.05 m with the default robot (corridors and doors 1, 2 and 4 cells wider
+// than the robot's clearance diameter); sampled queries as on the map_server maps.
 #include "planner_suite.h"
 
 #include <algorithm>
@@ -466,6 +466,11 @@ std::vector<SuiteMap> suiteMaps(const std::string& benchmark_dir)
                     generated_prm});
   maps.push_back({"rooms_door1", "generated", "", generateRooms(8, 24, 1, 1.0, 21), point_robot,
                   generated_prm});
+  // Random obstacles, denser than random512-10-0 (the 20 %; 30 % is near percolation).
+  for (int percent : {20, 30})
+    maps.push_back({"random_" + std::to_string(percent), "generated", "",
+                    generateRandomObstacles(256, percent / 100.0, 1.0, 50 + percent), point_robot,
+                    generated_prm});
   // Robot-sized: the default robot at 0.05 m; passages 1, 2, 4 cells wider than 2 x 0.23 m.
   const InflationParams robot;
   const int diameter =

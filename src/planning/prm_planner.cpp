@@ -15,6 +15,7 @@
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/supercover_line.h"
 #include "diff_drive_nav/planning/path_shortcut.h"
 #include "grid_checkers.h"
 #include "roadmap.h"
@@ -119,8 +120,11 @@ constexpr double kBottleneckSpacing = 2.0;
 /// this [cells].
 constexpr double kBottleneckCornerDistance = 1.5;
 
-/// Corner nodes at most: one per this many grid cells, or kMinCornerBudget.
-constexpr std::size_t kFreeCellsPerCorner = 8;
+/// Corner nodes at most: one per this many grid cells, or kMinCornerBudget. Every corner counts
+/// on cluttered maps: thinned to one per 8 cells, paths on 20 % random obstacles came out 2.2 %
+/// (30 %: 3.0 %) longer than the any-angle optimum at the median, in the wrong homotopy class
+/// between obstacles left without a node; only a map with more corners than free cells thins.
+constexpr std::size_t kFreeCellsPerCorner = 1;
 constexpr std::size_t kMinCornerBudget = 1000;
 
 /// Shares of the sampled nodes drawn from the medial axis (ridge cells of the distance
@@ -149,7 +153,8 @@ struct PrmPlanner::Impl
         merge_spacing_cells(
             std::min(kMinWaypointSpacing, kMinWaypointSpacingMetres / map.resolution())),
         connection_radius_cells(prm.connection_radius / map.resolution()),
-        rng(static_cast<std::uint_fast32_t>(prm.seed))
+        rng(static_cast<std::uint_fast32_t>(prm.seed)),
+        roadmap(std::max(1, map.width()), std::max(1, map.height()))
   {
     auto space = std::make_shared<ob::RealVectorStateSpace>(2);
     ob::RealVectorBounds bounds(2);
@@ -199,6 +204,14 @@ struct PrmPlanner::Impl
 
   bool isMotionFree(const Point2D& a, const Point2D& b) const
   {
+    // A necessary condition first, a few integer steps per cell: the segment touches no cell
+    // where no point is admissible (kInflatedCell, obstacles, off the map). Most candidate
+    // edges on cluttered maps end there, before the exact check.
+    if (!visitSupercoverCells(a.x, a.y, b.x, b.y,
+                              [this](const CellIndex& cell) {
+                                return inflated.contains(cell) && inflated.at(cell) < kInflatedCell;
+                              }))
+      return false;
     setState(scratch_from, a);
     setState(scratch_to, b);
     return si->checkMotion(scratch_from, scratch_to);

@@ -15,37 +15,80 @@ namespace
 /// the straight line on maps with walls, so a query expands a fraction of the roadmap.
 constexpr int kLandmarkCount = 16;
 
+/// Side of the nearest-neighbour buckets [cells].
+constexpr double kBucket = 4.0;
+
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }  // namespace
 
-Roadmap::Roadmap()
+Roadmap::Roadmap(double width, double height)
+    : bucket_cols_(std::max(1, static_cast<int>(std::ceil(width / kBucket)))),
+      bucket_rows_(std::max(1, static_cast<int>(std::ceil(height / kBucket)))),
+      buckets_(static_cast<std::size_t>(bucket_cols_) * bucket_rows_)
 {
-  nearest_.setDistanceFunction(
-      [](const NodeRef& a, const NodeRef& b) {
-        return distance({a.x, a.y}, {b.x, b.y});
-      });
 }
 
-std::vector<Roadmap::NodeRef> Roadmap::connectionCandidates(const Point2D& p,
-                                                            const ConnectionRule& rule) const
+int Roadmap::bucketCol(double x) const
 {
-  std::vector<NodeRef> candidates;
-  const NodeRef query{-1, p.x, p.y};
-  if (nearest_.size() == 0)
-    return candidates;
-  if (rule.max_neighbors <= 0)
+  return std::clamp(static_cast<int>(std::floor(x / kBucket)), 0, bucket_cols_ - 1);
+}
+
+int Roadmap::bucketRow(double y) const
+{
+  return std::clamp(static_cast<int>(std::floor(y / kBucket)), 0, bucket_rows_ - 1);
+}
+
+std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const ConnectionRule& rule) const
+{
+  // Rings of buckets around p's bucket, until the k-th nearest seen is no farther than any node
+  // of the next ring can be (nodes beyond the extent sit in border buckets, farther still).
+  const std::size_t wanted =
+      rule.max_neighbors > 0 ? static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors
+                             : nodes_.size();
+  std::vector<std::pair<double, int>> seen;
+  if (wanted == 0)
+    return {};
+  const int pc = bucketCol(p.x), pr = bucketRow(p.y);
+  const int max_ring = std::max(bucket_cols_, bucket_rows_);
+  for (int ring = 0; ring <= max_ring; ++ring)
   {
-    nearest_.nearestR(query, rule.radius, candidates);
-    return candidates;
+    for (int r = pr - ring; r <= pr + ring; ++r)
+    {
+      if (r < 0 || r >= bucket_rows_)
+        continue;
+      const bool edge_row = r == pr - ring || r == pr + ring;
+      for (int c = pc - ring; c <= pc + ring; c += edge_row ? 1 : 2 * ring)
+      {
+        if (c >= 0 && c < bucket_cols_)
+          for (int id : buckets_[static_cast<std::size_t>(r) * bucket_cols_ + c])
+            seen.push_back({distance(p, nodes_[id]), id});
+        if (ring == 0)
+          break;
+      }
+    }
+    // Unseen nodes lie in buckets of ring + 1 or beyond: no nearer than this to p.
+    const double unseen = std::min({p.x - (pc - ring) * kBucket, (pc + ring + 1) * kBucket - p.x,
+                                    p.y - (pr - ring) * kBucket, (pr + ring + 1) * kBucket - p.y});
+    if (rule.radius > 0.0 && unseen > rule.radius)
+      break;
+    if (seen.size() >= wanted)
+    {
+      std::nth_element(seen.begin(), seen.begin() + (wanted - 1), seen.end());
+      if (seen[wanted - 1].first <= unseen)
+        break;
+    }
   }
-  nearest_.nearestK(query, static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors,
-                    candidates);
+  std::sort(seen.begin(), seen.end());
   if (rule.radius > 0.0)
-    candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                    [&](const NodeRef& n) {
-                                      return distance({n.x, n.y}, p) > rule.radius;
-                                    }),
-                     candidates.end());
+    seen.erase(std::find_if(seen.begin(), seen.end(),
+                            [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
+               seen.end());
+  if (seen.size() > wanted)
+    seen.resize(wanted);
+  std::vector<int> candidates;
+  candidates.reserve(seen.size());
+  for (const auto& s : seen)
+    candidates.push_back(s.second);
   return candidates;
 }
 
@@ -53,11 +96,11 @@ std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const Connect
                                                  const SegmentCheck& is_free) const
 {
   std::vector<Edge> edges;
-  for (const NodeRef& candidate : connectionCandidates(p, rule))
+  for (int candidate : connectionCandidates(p, rule))
   {
-    const Point2D q{candidate.x, candidate.y};
+    const Point2D& q = nodes_[candidate];
     if (is_free(p, q))
-      edges.push_back({candidate.id, distance(p, q)});
+      edges.push_back({candidate, distance(p, q)});
     if (rule.max_neighbors > 0 && static_cast<int>(edges.size()) >= rule.max_neighbors)
       break;
   }
@@ -72,7 +115,7 @@ void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges)
   for (const Edge& edge : edges)
     adjacency_[edge.to].push_back({id, edge.length});
   edge_count_ += edges.size();
-  nearest_.add(NodeRef{id, p.x, p.y});
+  buckets_[static_cast<std::size_t>(bucketRow(p.y)) * bucket_cols_ + bucketCol(p.x)].push_back(id);
   // Until placeLandmarks() runs again, the new node has no landmark bounds (the straight line
   // stands in).
   landmark_distance_.resize(landmark_distance_.size() + landmark_count_, kInfinity);

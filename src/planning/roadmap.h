@@ -1,16 +1,13 @@
 /// \file
 /// The roadmap graph of the PRM (internal to the planning library): nodes, undirected edges
-/// weighted by length, OMPL's GNAT for the nearest nodes, and A* with landmark (ALT) lower
-/// bounds. It knows nothing of the map: collision checks come in as a SegmentCheck.
+/// weighted by length, a bucket grid for the nearest nodes (exact k nearest; OMPL's GNAT with its
+/// std::function distance was most of the build on cluttered maps), and A* with landmark (ALT)
+/// lower bounds. It knows nothing of the map: collision checks come in as a SegmentCheck.
 /// Coordinates are grid coordinates [cells].
 #pragma once
 
-// OMPL 1.5's GNAT header uses std::cout without including <iostream>.
-#include <iostream>
-
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
-
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "diff_drive_nav/planning/path_shortcut.h"
@@ -34,7 +31,8 @@ public:
     double length;  ///< [cells]
   };
 
-  Roadmap();
+  /// Nodes lie in [0, width] x [0, height] (others go to the border buckets).
+  Roadmap(double width, double height);
 
   std::size_t size() const { return nodes_.size(); }
   std::size_t edgeCount() const { return edge_count_; }
@@ -59,17 +57,10 @@ public:
                     const std::vector<Edge>& to_edges, std::vector<Point2D>& path) const;
 
 private:
-  /// A node as the nearest-neighbour structure stores it.
-  struct NodeRef
-  {
-    int id;
-    double x;
-    double y;
-    bool operator==(const NodeRef& other) const { return id == other.id; }
-    bool operator!=(const NodeRef& other) const { return id != other.id; }
-  };
-
-  std::vector<NodeRef> connectionCandidates(const Point2D& p, const ConnectionRule& rule) const;
+  /// The nodes the rule lets p try, nearest first (ties by id).
+  std::vector<int> connectionCandidates(const Point2D& p, const ConnectionRule& rule) const;
+  int bucketCol(double x) const;
+  int bucketRow(double y) const;
   std::vector<double> distancesFrom(int source) const;
   double remainingLowerBound(int node, const Point2D& goal,
                              const std::vector<double>& goal_landmark_distance) const;
@@ -77,7 +68,8 @@ private:
   std::vector<Point2D> nodes_;
   std::vector<std::vector<Edge>> adjacency_;
   std::size_t edge_count_ = 0;
-  ompl::NearestNeighborsGNATNoThreadSafety<NodeRef> nearest_;
+  int bucket_cols_ = 1, bucket_rows_ = 1;
+  std::vector<std::vector<int>> buckets_;  ///< [row * bucket_cols_ + col]: node ids
   int landmark_count_ = 0;
   std::vector<double> landmark_distance_;  ///< [node * landmark_count_ + l]: d(L_l, node)
 };
