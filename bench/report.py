@@ -174,6 +174,23 @@ def planner_section(raw, plots):
             anya_rows.append([label, len(ratios), fmt(median(ratios)),
                               fmt(percentile(ratios, 0.9)), fmt(max(ratios))])
     anya = table(["planner", "queries", "median", "90th percentile", "worst"], anya_rows)
+    optimum_rows = []
+    for name, by_planner in figures.rows.items():
+        # The exact any-angle optimum (bench/any_angle_reference.h) of point-robot maps; older
+        # CSVs have no such column.
+        if not any(float(r.get("optimum") or 0.0) > 0.0 for r in by_planner["astar"]):
+            continue
+        cells = [name, sum(float(r.get("optimum") or 0.0) > 0.0 for r in by_planner["astar"])]
+        for planner in PLANNERS:
+            ratios = figures.ratios(by_planner[planner], "optimum") if by_planner[planner] else []
+            cells += [fmt(median(ratios), 4) if ratios else "n/a",
+                      fmt(percentile(ratios, 0.95), 4) if ratios else "n/a",
+                      fmt(max(ratios), 4) if ratios else "n/a"]
+        optimum_rows.append(cells)
+    header = ["map", "queries"]
+    for label in PLANNERS.values():
+        header += [f"{label} median", "p95", "worst"]
+    optimum = table(header, optimum_rows)
     images = [plot_planner_ratios(figures, plots), plot_planner_times(figures, plots)]
     text = f"""## Planner
 
@@ -213,6 +230,13 @@ On AR0500SR the points are Anya's cell corners and the length is also compared w
 optimal any-angle length (`results/anya_AR0500SR_result.csv`, point robot, zero clearance):
 
 {anya}
+
+Against the exact any-angle optimum of every point-robot query (`bench/any_angle_reference.h`:
+the shortest path in the visibility graph of the convex obstacle corners, with the package's
+rule that cells touching only at a corner let no path through; it equals Anya's length on all
+200 AR0500SR queries), length / optimum per map:
+
+{optimum}
 
 {images[0]}
 
