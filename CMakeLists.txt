@@ -396,6 +396,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_path_shortcut.cpp
     test/test_planner_config.cpp
     test/test_prm_planner.cpp
+    test/test_roadmap.cpp
     test/test_supercover_line.cpp
   )
   target_link_libraries(test_planning ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${YAML_CPP_LIBRARIES})

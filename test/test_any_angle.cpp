@@ -3,8 +3,10 @@
 // shorter than it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "../bench/any_angle_reference.h"
 #include "../bench/narrow_maps.h"
@@ -86,8 +88,10 @@ TEST(AnyAngleReference, EnclosedGoalsHaveNoPath)
 }
 
 /// Plans between random free cell centres of the map (point robot, 1 m cells) and checks every
-/// path against the exact optimum: never shorter, at most max_ratio longer.
-void expectTautPaths(const OccupancyGrid& map, int queries, double max_ratio, unsigned seed)
+/// path against the exact optimum: never shorter, at most max_ratio longer, and the median at
+/// most max_median longer.
+void expectTautPaths(const OccupancyGrid& map, int queries, double max_ratio, unsigned seed,
+                     double max_median = 1.01)
 {
   const InflationParams point_robot{0.0, false, 65, 0.0, false};
   PrmParams params;
@@ -97,6 +101,7 @@ void expectTautPaths(const OccupancyGrid& map, int queries, double max_ratio, un
   std::mt19937 random(seed);
   std::uniform_int_distribution<int> col(0, map.width() - 1), row(0, map.height() - 1);
   int planned = 0;
+  std::vector<double> ratios;
   while (planned < queries)
   {
     const CellIndex a{col(random), row(random)}, b{col(random), row(random)};
@@ -109,10 +114,13 @@ void expectTautPaths(const OccupancyGrid& map, int queries, double max_ratio, un
     if (!result.success)
       continue;
     ++planned;
+    ratios.push_back(result.length / optimum);
     EXPECT_GE(result.length, optimum - 1e-9) << "query " << planned;
     EXPECT_LE(result.length, max_ratio * optimum)
         << "query " << planned << ": " << result.length << " vs the optimum " << optimum;
   }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_LE(ratios[ratios.size() / 2], max_median);
 }
 
 TEST(PrmPlannerTaut, MazePathsOfOneCellCorridorsAreWithinOnePercentOfTheOptimum)
@@ -128,6 +136,13 @@ TEST(PrmPlannerTaut, MazePathsOfTwoCellCorridorsAreWithinOnePercentOfTheOptimum)
 TEST(PrmPlannerTaut, RoomPathsThroughOneCellDoorsAreWithinOnePercentOfTheOptimum)
 {
   expectTautPaths(generateRooms(3, 14, 1, 1.0, 9), 15, 1.01, 3);
+}
+
+TEST(PrmPlannerTaut, RandomObstaclePathsAreWithinOnePercentOfTheOptimumAtTheMedian)
+{
+  // 25 % random obstacles: a convex corner at nearly every obstacle cell (some 4000 here). With
+  // them thinned to a budget the paths took wrong ways between obstacles (2-3 % at the median).
+  expectTautPaths(generateRandomObstacles(80, 0.25, 1.0, 11), 15, 1.15, 4);
 }
 
 }  // namespace
