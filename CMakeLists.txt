@@ -414,10 +414,12 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_maps PRIVATE BENCHMARK_DIR="${benchmark_dir}")
   add_unit_test(test_planning
     SOURCES
+      test/test_any_angle.cpp
       test/test_inflation.cpp
       test/test_path_shortcut.cpp
       test/test_planner_config.cpp
       test/test_prm_planner.cpp
+      test/test_roadmap.cpp
       test/test_supercover_line.cpp
     LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io)
   add_node_test(test_planner_node test/planner.test

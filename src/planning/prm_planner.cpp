@@ -15,6 +15,7 @@
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/supercover_line.h"
 #include "diff_drive_nav/planning/path_shortcut.h"
 #include "grid_checkers.h"
 #include "roadmap.h"
@@ -29,8 +30,12 @@ namespace
 constexpr int kExitSearchMargin = 2;
 
 /// Simplified paths merge inner waypoints closer than this where the merged corner's segments
-/// are free [cells].
+/// are free [cells] ...
 constexpr double kMinWaypointSpacing = 2.0;
+/// ... or than this [m] on coarse maps: the merge is for the spline through the waypoints, whose
+/// wiggles scale with the robot, not with the cell; on 1 m cells two cells would merge the
+/// corner pairs of every corridor bend and lengthen taut paths by 4-5 % in 1-cell mazes.
+constexpr double kMinWaypointSpacingMetres = 0.1;
 
 /// Start and goal look at this many times max_neighbors nearest nodes (keeping the first
 /// max_neighbors visible ones): a query point in a narrow spot then still reaches the roadmap
@@ -115,8 +120,11 @@ constexpr double kBottleneckSpacing = 2.0;
 /// this [cells].
 constexpr double kBottleneckCornerDistance = 1.5;
 
-/// Corner nodes at most: one per this many grid cells, or kMinCornerBudget.
-constexpr std::size_t kFreeCellsPerCorner = 8;
+/// Corner nodes at most: one per this many grid cells, or kMinCornerBudget. Every corner counts
+/// on cluttered maps: thinned to one per 8 cells, paths on 20 % random obstacles came out 2.2 %
+/// (30 %: 3.0 %) longer than the any-angle optimum at the median, in the wrong homotopy class
+/// between obstacles left without a node; only a map with more corners than free cells thins.
+constexpr std::size_t kFreeCellsPerCorner = 1;
 constexpr std::size_t kMinCornerBudget = 1000;
 
 /// Shares of the sampled nodes drawn from the medial axis (ridge cells of the distance
@@ -142,8 +150,11 @@ struct PrmPlanner::Impl
         inflated(field.cellMap()),
         params(prm),
         robot_radius_cells(field.requiredClearance()),
+        merge_spacing_cells(
+            std::min(kMinWaypointSpacing, kMinWaypointSpacingMetres / map.resolution())),
         connection_radius_cells(prm.connection_radius / map.resolution()),
-        rng(static_cast<std::uint_fast32_t>(prm.seed))
+        rng(static_cast<std::uint_fast32_t>(prm.seed)),
+        roadmap(std::max(1, map.width()), std::max(1, map.height()))
   {
     auto space = std::make_shared<ob::RealVectorStateSpace>(2);
     ob::RealVectorBounds bounds(2);
@@ -193,6 +204,14 @@ struct PrmPlanner::Impl
 
   bool isMotionFree(const Point2D& a, const Point2D& b) const
   {
+    // A necessary condition first, a few integer steps per cell: the segment touches no cell
+    // where no point is admissible (kInflatedCell, obstacles, off the map). Most candidate
+    // edges on cluttered maps end there, before the exact check.
+    if (!visitSupercoverCells(a.x, a.y, b.x, b.y,
+                              [this](const CellIndex& cell) {
+                                return inflated.contains(cell) && inflated.at(cell) < kInflatedCell;
+                              }))
+      return false;
     setState(scratch_from, a);
     setState(scratch_to, b);
     return si->checkMotion(scratch_from, scratch_to);
@@ -795,7 +814,8 @@ struct PrmPlanner::Impl
   ClearanceField field;
   const OccupancyGrid& inflated;  ///< field's configuration grid
   PrmParams params;
-  double robot_radius_cells;  ///< The required clearance [cells]
+  double robot_radius_cells;   ///< The required clearance [cells]
+  double merge_spacing_cells;  ///< Waypoints closer than this merge [cells]
   double connection_radius_cells;
   ompl::RNG rng;
   ob::SpaceInformationPtr si;
@@ -928,7 +948,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
   {
     const SegmentCheck is_free = impl.motionCheck();
     path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds),
-                              kMinWaypointSpacing, is_free);
+                              impl.merge_spacing_cells, is_free);
   }
   if (impl.params.simplify_path && from_cell >= 0 && to_cell >= 0 &&
       polylineLength(path) > kDetourCheckRatio * distance(from, goal_grid) &&
@@ -940,7 +960,7 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
       const SegmentCheck is_free = impl.motionCheck();
       std::vector<Point2D> simplified =
           mergeCloseVertices(simplifyPath(grid_path, is_free, impl.params.max_simplify_rounds),
-                             kMinWaypointSpacing, is_free);
+                             impl.merge_spacing_cells, is_free);
       if (polylineLength(simplified) < (1.0 - kDetourGain) * polylineLength(path))
       {
         impl.keepAsNodes(grid_path);

@@ -1,5 +1,5 @@
 /// \file
-/// Lockstep of a simulator that publishes its own /clock with the nodes it feeds (issue 14):
+/// Lockstep of a simulator that publishes its own /clock with the nodes it feeds:
 /// the simulated clock advances only as far as the command chain keeps up, so a
 /// real_time_factor the machine cannot sustain runs slower with the same outcome instead of the
 /// simulator running ahead of its driver (which would see stale commands, late poses and
