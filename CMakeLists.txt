@@ -95,6 +95,7 @@ add_library(${PROJECT_NAME}_core
   src/core/corner_check.cpp
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
+  src/core/exploration.cpp
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
   src/core/driver_health.cpp
@@ -258,6 +259,8 @@ add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
 target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
 add_node(save_map src/tools/save_map.cpp)
 target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
+# explorer: frontier exploration through the move_base action (issue 17).
+add_node(explorer src/nodes/explorer_main.cpp src/ros/explorer_node.cpp)
 # bench_scan_matcher: the matcher's time and accuracy per scan (bench/; not installed).
 add_executable(${PROJECT_NAME}_bench_scan_matcher bench/bench_scan_matcher.cpp)
 set_target_properties(${PROJECT_NAME}_bench_scan_matcher PROPERTIES OUTPUT_NAME bench_scan_matcher
@@ -514,6 +517,16 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
+
+  # Motion through unknown terrain and exploration (issue 17): the ROS-free parts.
+  catkin_add_gtest(test_exploration
+    test/gtest_main.cpp
+    test/test_exploration.cpp
+  )
+  target_include_directories(test_exploration SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_exploration ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_compile_definitions(test_exploration PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})

@@ -12,3 +12,5 @@ max_blocked_time: 20.0     # stopped for obstacles this long in all: clear and r
                            # next time: abort [s]
 brake_timeout: 5.0         # a cancel waits this long for the controller to report rest [s]
 waypoint_tolerance: 0.25   # follow_waypoints: an intermediate waypoint is passed within [m]
+replan_on_map_update: true # a new map (the growing map of mapping mode) that blocks the rest of
+                           # the trajectory replans the goal (issue 17)

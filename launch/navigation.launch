@@ -50,6 +50,9 @@
 
   <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
     <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+    <!-- mapping (issue 17): the map grows; unknown cells are admissible (optimistic), else
+         the edge of what the laser has seen reads as a wall. -->
+    <param if="$(eval localization == 'mapping')" name="allow_unknown" value="true"/>
     <param name="robot_frame" value="$(arg base_frame)"/>
     <!-- /move_base_simple/goal is the move_base server's (as in sim.launch). -->
     <remap from="move_base_simple/goal" to="prm_planner/goal"/>

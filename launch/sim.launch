@@ -42,6 +42,11 @@
   <arg name="wheel_separation_error" default="0.0"
        doc="the true wheel separation is robot.yaml's times (1 + this)"/>
   <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <!-- Exploration (issue 17). -->
+  <arg name="explore" default="false"
+       doc="with localization:=mapping: the explorer drives to frontiers until none is left, returns to the start and saves the map (localizer/save_map)"/>
+  <arg name="explore_map_file" default=""
+       doc="with explore: the map's file name without extension (empty: the localizer's map_file_base)"/>
   <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -92,6 +97,10 @@
   <group if="$(arg autonomy)">
     <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+      <!-- mapping, external (issue 17): the map grows; unknown cells are admissible
+           (optimistic), else the edge of what the laser has seen reads as a wall. -->
+      <param if="$(eval localization in ('mapping', 'external'))" name="allow_unknown"
+             value="true"/>
       <!-- With the move_base server, /move_base_simple/goal is its goal: the planner listens
            on prm_planner/goal instead, so no goal is planned twice. -->
       <remap if="$(arg move_base)" from="move_base_simple/goal" to="prm_planner/goal"/>
@@ -124,6 +133,13 @@
       <rosparam command="load" file="$(find diff_drive_nav)/config/teleop_keyboard.yaml"/>
     </node>
   </group>
+
+  <!-- explore:=true (issue 17): frontier exploration through the move_base action. -->
+  <node if="$(eval explore and autonomy and move_base)" pkg="diff_drive_nav" type="explorer"
+        name="explorer" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/explorer.yaml"/>
+    <param name="map_file" value="$(arg explore_map_file)"/>
+  </node>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
   <!-- bag:=true: the navigation topics and the simulator's truth to a bag (scripts/replay). -->

@@ -68,7 +68,7 @@ TEST(NavigationServerParams, YamlHoldsTheStructDefaults)
   const NavigationServerParams defaults;
   const YAML::Node yaml =
       YAML::LoadFile(std::string(PACKAGE_SOURCE_DIR) + "/config/move_base.yaml");
-  EXPECT_EQ(yaml.size(), 10u) << "config/move_base.yaml: keys differ from the struct's";
+  EXPECT_EQ(yaml.size(), 11u) << "config/move_base.yaml: keys differ from the struct's";
   EXPECT_EQ(yaml["global_frame"].as<std::string>(), defaults.global_frame);
   EXPECT_EQ(yaml["robot_frame"].as<std::string>(), defaults.robot_frame);
   EXPECT_DOUBLE_EQ(yaml["feedback_rate"].as<double>(), defaults.feedback_rate);
@@ -79,6 +79,7 @@ TEST(NavigationServerParams, YamlHoldsTheStructDefaults)
   EXPECT_DOUBLE_EQ(yaml["max_blocked_time"].as<double>(), defaults.max_blocked_time);
   EXPECT_DOUBLE_EQ(yaml["brake_timeout"].as<double>(), defaults.brake_timeout);
   EXPECT_DOUBLE_EQ(yaml["waypoint_tolerance"].as<double>(), defaults.waypoint_tolerance);
+  EXPECT_EQ(yaml["replan_on_map_update"].as<bool>(), defaults.replan_on_map_update);
   EXPECT_NO_THROW(defaults.validate());
 }
 

@@ -10,6 +10,7 @@
 
 #include "diff_drive_nav/NavigationProgress.h"
 #include "diff_drive_nav/PlanPath.h"
+#include "diff_drive_nav/core/exploration.h"
 #include "diff_drive_nav/ros/conversions.h"
 
 namespace diff_drive_nav
@@ -63,6 +64,7 @@ NavigationServerParams loadNavigationServerParams(const ros::NodeHandle& private
   private_nh.param("max_blocked_time", p.max_blocked_time, p.max_blocked_time);
   private_nh.param("brake_timeout", p.brake_timeout, p.brake_timeout);
   private_nh.param("waypoint_tolerance", p.waypoint_tolerance, p.waypoint_tolerance);
+  private_nh.param("replan_on_map_update", p.replan_on_map_update, p.replan_on_map_update);
   p.validate();
   return p;
 }
@@ -102,6 +104,21 @@ MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   obstacle_map_subscriber_ = nh.subscribe("obstacle_map", 1, &MoveBaseNode::onObstacleMap, this);
   clear_costmaps_service_ =
       private_nh.advertiseService("clear_costmaps", &MoveBaseNode::onClearCostmaps, this);
+
+  if (params_.replan_on_map_update)
+  {
+    std::string inflated_map_topic = "prm_planner/inflated_map";
+    std::string trajectory_path_topic = "trajectory_generator/path";
+    private_nh.param("inflated_map_topic", inflated_map_topic, inflated_map_topic);
+    private_nh.param("trajectory_path_topic", trajectory_path_topic, trajectory_path_topic);
+    inflated_map_subscriber_ =
+        nh.subscribe(inflated_map_topic, 1, &MoveBaseNode::onInflatedMap, this);
+    trajectory_path_subscriber_ =
+        nh.subscribe(trajectory_path_topic, 1, &MoveBaseNode::onTrajectoryPath, this);
+    ROS_INFO("move_base: replans when a new map on %s blocks the rest of the trajectory (%s)",
+             inflated_map_subscriber_.getTopic().c_str(),
+             trajectory_path_subscriber_.getTopic().c_str());
+  }
 
   move_base_server_.registerGoalCallback([this] { onMoveBaseGoal(); });
   move_base_server_.registerPreemptCallback([this] { onMoveBasePreempt(); });
@@ -251,7 +268,7 @@ void MoveBaseNode::startPlanning(std::size_t first, const std::string& context)
   phase_ = Phase::kPlanning;
   publishProgress("planning", "");
   std::thread(&MoveBaseNode::planLegs, job_, planner_service_, start, goals_global_, first,
-              obstacle_map_stamp_, params_.plan_timeout)
+              std::max(obstacle_map_stamp_, map_update_stamp_), params_.plan_timeout)
       .detach();
 }
 
@@ -630,6 +647,66 @@ bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request& /*request*/,
 {
   ROS_INFO("move_base: clear_costmaps: clearing the marked obstacles");
   return clearObstacles();
+}
+
+// --- map updates (issue 17) -------------------------------------------------------------------
+
+void MoveBaseNode::onInflatedMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
+{
+  if (!map->header.frame_id.empty() && map->header.frame_id != params_.global_frame)
+  {
+    ROS_WARN_THROTTLE(2.0, "move_base: inflated map in frame '%s', not '%s': ignored",
+                      map->header.frame_id.c_str(), params_.global_frame.c_str());
+    return;
+  }
+  try
+  {
+    inflated_map_ = fromMsg(*map);
+    inflated_map_stamp_ = map->header.stamp;
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_WARN("move_base: inflated map ignored: %s", error.what());
+    return;
+  }
+  checkMapUpdate();
+}
+
+void MoveBaseNode::onTrajectoryPath(const nav_msgs::Path& path)
+{
+  trajectory_path_.clear();
+  trajectory_path_.reserve(path.poses.size());
+  for (const auto& pose : path.poses)
+    trajectory_path_.emplace_back(pose.pose.position.x, pose.pose.position.y);
+  trajectory_path_received_ = ros::Time::now();
+}
+
+void MoveBaseNode::checkMapUpdate()
+{
+  // Only while driving a trajectory of this goal that the controller has taken up (its ~path
+  // is then the generator's for our plan), and not while a replan is on its way already.
+  if (phase_ != Phase::kDriving || point_goal_ || replan_pending_ || job_ || !inflated_map_ ||
+      !state_ || state_->trajectory_stamp.isZero() || state_->trajectory_stamp < plan_stamp_ ||
+      trajectory_path_received_ < plan_stamp_)
+    return;
+  // From the reference robot while tracking (where a new plan is handed over), else the robot.
+  Eigen::Vector2d from(state_->reference_x, state_->reference_y);
+  geometry_msgs::PoseStamped robot;
+  if (state_->phase != "tracking")
+  {
+    if (!robotPose(params_.global_frame, robot))
+      return;
+    from = Eigen::Vector2d(robot.pose.position.x, robot.pose.position.y);
+  }
+  const PathBlockage blockage = findPathBlockage(trajectory_path_, from, *inflated_map_);
+  if (!blockage.blocked)
+    return;
+  ROS_INFO("move_base: the new map blocks the trajectory at (%.2f, %.2f): replanning",
+           blockage.point.x(), blockage.point.y());
+  map_update_stamp_ = inflated_map_stamp_;
+  startPlanning(counter_ ? counter_->passed() : 0,
+                "replan on a map update (blocked at " +
+                    formatXY(blockage.point.x(), blockage.point.y()) + ")");
 }
 
 // --- the periodic part ------------------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/exploration.h"
 #include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -19,6 +20,11 @@ namespace
 constexpr double kNodeMarkerSize = 0.04;
 constexpr double kEdgeMarkerWidth = 0.008;
 constexpr double kPathMarkerWidth = 0.04;
+/// A start or goal beyond the map (allow_unknown) grows the grid to contain it this far inside:
+/// more than the inflation radius, so the grid's border (a wall to the planner) leaves room [m].
+constexpr double kUnknownMargin = 1.0;
+/// Points the grid is grown for, at most (the oldest are forgotten).
+constexpr std::size_t kMaxExtentPoints = 64;
 
 PrmParams loadPrmParams(const ros::NodeHandle& private_nh)
 {
@@ -177,14 +183,25 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   {
     // Built aside and swapped in only when it succeeded: a refused map keeps the last good one.
     const auto begin = std::chrono::steady_clock::now();
-    auto planner = std::make_unique<PrmPlanner>(fromMsg(*map), inflation_params_, prm_params_);
+    OccupancyGrid grid = fromMsg(*map);
+    std::string grown;
+    if (inflation_params_.allow_unknown && !extent_points_.empty() && grid.origin().theta == 0.0)
+    {
+      grid = extendToContain(grid, extent_points_, kUnknownMargin, kMaxGridCells);
+      if (grid.width() != static_cast<int>(map->info.width) ||
+          grid.height() != static_cast<int>(map->info.height))
+        grown = " (grown to " + std::to_string(grid.width()) + " x " +
+                std::to_string(grid.height()) +
+                " with unknown cells for a start or goal beyond it)";
+    }
+    auto planner = std::make_unique<PrmPlanner>(grid, inflation_params_, prm_params_);
     planner->buildRoadmap();
     planner_ = std::move(planner);
     map_stamp_ = map->header.stamp;
     last_map_ = map;
     map_refused_.clear();
-    ROS_INFO("prm_planner: new map %u x %u at %.3f m: roadmap of %zu nodes built in %.3f s",
-             map->info.width, map->info.height, map->info.resolution,
+    ROS_INFO("prm_planner: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s",
+             map->info.width, map->info.height, map->info.resolution, grown.c_str(),
              planner_->roadmapNodes().size(), secondsSince(begin));
   }
   catch (const std::invalid_argument& error)
@@ -309,6 +326,7 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
       *reason = "the start or goal orientation is no valid quaternion";
     return empty;
   }
+  extendForQuery(start_pose, goal_pose);
   const auto begin = std::chrono::steady_clock::now();
   const PlanResult result = planner_->plan(start_pose, goal_pose, goal_tolerance);
   const double seconds = secondsSince(begin);
@@ -324,6 +342,32 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
            result.waypoints.size(), result.length, seconds, result.roadmap_nodes,
            result.roadmap_edges, result.left_inflated_zone ? ", start near an obstacle" : "");
   return toPathMsg(result);
+}
+
+void PrmPlannerNode::extendForQuery(const Pose2D& start, const Pose2D& goal)
+{
+  if (!inflation_params_.allow_unknown || !last_map_ || !planner_)
+    return;
+  const OccupancyGrid& grid = planner_->inflatedMap();
+  const auto inside = [&grid](const Pose2D& p)
+  {
+    CellIndex cell;
+    return grid.worldToCell(p.x - kUnknownMargin, p.y - kUnknownMargin, cell) &&
+           grid.worldToCell(p.x + kUnknownMargin, p.y + kUnknownMargin, cell);
+  };
+  if ((inside(start) && inside(goal)) || !std::isfinite(start.x) || !std::isfinite(start.y) ||
+      !std::isfinite(goal.x) || !std::isfinite(goal.y))
+    return;
+  for (const Pose2D* p : {&start, &goal})
+    if (!inside(*p))
+      extent_points_.emplace_back(p->x, p->y);
+  if (extent_points_.size() > kMaxExtentPoints)
+    extent_points_.erase(extent_points_.begin(),
+                         extent_points_.end() - static_cast<std::ptrdiff_t>(kMaxExtentPoints));
+  ROS_INFO(
+      "prm_planner: allow_unknown: the start or goal lies beyond the map: growing it with "
+      "unknown cells to contain it");
+  onMap(last_map_);
 }
 
 nav_msgs::Path PrmPlannerNode::toPathMsg(const PlanResult& result) const

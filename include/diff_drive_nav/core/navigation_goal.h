@@ -54,6 +54,10 @@ struct NavigationServerParams
   double brake_timeout = 5.0;
   /// ~waypoint_tolerance: an intermediate waypoint counts as passed within this [m], > 0.
   double waypoint_tolerance = 0.25;
+  /// ~replan_on_map_update (issue 17): on each new inflated map of the planner (a growing map
+  /// in mapping mode), the rest of the trajectory driven is checked against it, and the goal
+  /// is replanned when the map blocks it (core/exploration.h, findPathBlockage).
+  bool replan_on_map_update = true;
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;

@@ -26,6 +26,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <Eigen/Core>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -35,6 +36,7 @@
 #include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/FollowWaypointsAction.h"
 #include "diff_drive_nav/core/navigation_goal.h"
+#include "diff_drive_nav/core/occupancy_grid.h"
 
 namespace diff_drive_nav
 {
@@ -162,6 +164,19 @@ private:
   ros::Time replan_requested_;
   unsigned obstacle_map_count_ = 0;
   ros::Time obstacle_map_stamp_;
+
+  // Replanning on map updates (issue 17): the planner's inflated map and the trajectory the
+  // generator laid (its ~path), checked against each other on every new map.
+  void onInflatedMap(const nav_msgs::OccupancyGrid::ConstPtr& map);
+  void onTrajectoryPath(const nav_msgs::Path& path);
+  /// Replans the goal when the newest inflated map blocks the rest of the trajectory.
+  void checkMapUpdate();
+  ros::Subscriber inflated_map_subscriber_, trajectory_path_subscriber_;
+  std::optional<OccupancyGrid> inflated_map_;
+  ros::Time inflated_map_stamp_;  ///< The map it was made of (the planner's map_stamp)
+  std::vector<Eigen::Vector2d> trajectory_path_;  ///< The generator's latest ~path [m]
+  ros::Time trajectory_path_received_;
+  ros::Time map_update_stamp_;  ///< A replan for a map update must be planned on this map
 };
 
 }  // namespace diff_drive_nav

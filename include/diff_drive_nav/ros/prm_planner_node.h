@@ -14,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
@@ -97,6 +98,13 @@ private:
   std::string query_failure_;
   double query_length_ = 0.0;  ///< [m]
   ros::Time query_time_;
+
+  // Unknown terrain (issue 17): with allow_unknown, a start or goal beyond the map (the growing
+  // map of mapping mode) grows the planner's grid with unknown cells to contain it.
+  /// Rebuilds on last_map_ grown to contain the points when they are not inside it yet.
+  void extendForQuery(const Pose2D& start, const Pose2D& goal);
+  std::vector<Eigen::Vector2d>
+      extent_points_;  ///< Starts and goals the grid is grown to contain [m]
 };
 
 }  // namespace diff_drive_nav

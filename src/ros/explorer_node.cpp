@@ -1,0 +1,367 @@
+#include "diff_drive_nav/ros/explorer_node.h"
+
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "diff_drive_nav/SaveMap.h"
+#include "diff_drive_nav/core/inflation.h"
+#include "diff_drive_nav/ros/conversions.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// How long the explorer waits for the move_base action server per timer tick [s].
+constexpr double kServerWait = 0.05;
+/// Marker sizes in rviz [m].
+constexpr double kCellMarkerSize = 0.05;
+constexpr double kTargetMarkerSize = 0.25;
+
+std_msgs::ColorRGBA color(float r, float g, float b, float a)
+{
+  std_msgs::ColorRGBA c;
+  c.r = r;
+  c.g = g;
+  c.b = b;
+  c.a = a;
+  return c;
+}
+
+geometry_msgs::Point point(double x, double y)
+{
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  return p;
+}
+}  // namespace
+
+ExplorerParams loadExplorerParams(const ros::NodeHandle& private_nh)
+{
+  ExplorerParams p;
+  private_nh.param("occupied_threshold", p.frontier.occupied_threshold,
+                   p.frontier.occupied_threshold);
+  private_nh.param("min_frontier_size", p.frontier.min_frontier_size, p.frontier.min_frontier_size);
+  private_nh.param("blacklist_radius", p.frontier.blacklist_radius, p.frontier.blacklist_radius);
+  private_nh.param("global_frame", p.global_frame, p.global_frame);
+  private_nh.param("robot_frame", p.robot_frame, p.robot_frame);
+  private_nh.param("target_clearance", p.target_clearance, p.target_clearance);
+  private_nh.param("escape_radius", p.escape_radius, p.escape_radius);
+  private_nh.param("target_reach", p.target_reach, p.target_reach);
+  private_nh.param("goal_timeout", p.goal_timeout, p.goal_timeout);
+  private_nh.param("update_period", p.update_period, p.update_period);
+  private_nh.param("return_to_start", p.return_to_start, p.return_to_start);
+  private_nh.param("save_map", p.save_map, p.save_map);
+  private_nh.param("save_map_service", p.save_map_service, p.save_map_service);
+  private_nh.param("map_file", p.map_file, p.map_file);
+  p.validate();
+  ROS_INFO(
+      "explorer: occupied_threshold %d, min_frontier_size %d cells, blacklist_radius %g m, "
+      "frames %s -> %s, target_clearance %g m, escape_radius %g m, target_reach %g m, "
+      "goal_timeout %g s, update_period %g s, return_to_start %d, save_map %d (%s, '%s')",
+      p.frontier.occupied_threshold, p.frontier.min_frontier_size, p.frontier.blacklist_radius,
+      p.global_frame.c_str(), p.robot_frame.c_str(), p.target_clearance, p.escape_radius,
+      p.target_reach, p.goal_timeout, p.update_period, p.return_to_start, p.save_map,
+      p.save_map_service.c_str(), p.map_file.c_str());
+  return p;
+}
+
+ExplorerNode::ExplorerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : params_(loadExplorerParams(private_nh)),
+      tf_listener_(tf_buffer_),
+      client_(nh, "move_base", true)
+{
+  params_.save_map_service = nh.resolveName(params_.save_map_service);
+  markers_publisher_ = private_nh.advertise<visualization_msgs::MarkerArray>("frontiers", 1, true);
+  state_publisher_ = private_nh.advertise<std_msgs::String>("state", 1, true);
+  map_subscriber_ = nh.subscribe("map", 1, &ExplorerNode::onMap, this);
+  publishState("waiting");
+  timer_ = nh.createTimer(ros::Duration(params_.update_period), &ExplorerNode::onTimer, this);
+}
+
+void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
+{
+  try
+  {
+    OccupancyGrid grid = fromMsg(*map);
+    InflationParams inflation;
+    inflation.robot_radius = params_.target_clearance;
+    inflation.safety_margin = 0.0;
+    inflation.allow_unknown = true;  // frontier cells border unknown ones
+    inflation.occupied_threshold = params_.frontier.occupied_threshold;
+    inflated_ = inflate(grid, inflation);
+    map_ = std::move(grid);
+    frontiers_stale_ = true;
+  }
+  catch (const std::invalid_argument& error)
+  {
+    ROS_WARN_THROTTLE(2.0, "explorer: map on %s refused, %s: %s",
+                      map_subscriber_.getTopic().c_str(),
+                      map_ ? "keeping the previous one" : "still no map", error.what());
+  }
+}
+
+bool ExplorerNode::robotPose(Pose2D& pose) const
+{
+  try
+  {
+    pose =
+        toPose2D(tf_buffer_.lookupTransform(params_.global_frame, params_.robot_frame, ros::Time(0))
+                     .transform);
+    return true;
+  }
+  catch (const tf2::TransformException& error)
+  {
+    ROS_WARN_THROTTLE(5.0, "explorer: no pose of %s in %s yet: %s", params_.robot_frame.c_str(),
+                      params_.global_frame.c_str(), error.what());
+    return false;
+  }
+}
+
+void ExplorerNode::publishState(const std::string& state)
+{
+  if (state == state_text_)
+    return;
+  state_text_ = state;
+  ROS_INFO("explorer: %s", state.c_str());
+  std_msgs::String msg;
+  msg.data = state;
+  state_publisher_.publish(msg);
+}
+
+void ExplorerNode::onTimer(const ros::TimerEvent& /*event*/)
+{
+  if (stage_ == Stage::kDone)
+    return;
+  if (!map_)
+  {
+    publishState("waiting: no map on " + map_subscriber_.getTopic() + " yet");
+    return;
+  }
+  Pose2D robot;
+  if (!robotPose(robot))
+  {
+    publishState("waiting: no pose of " + params_.robot_frame + " in " + params_.global_frame);
+    return;
+  }
+  if (!client_.waitForServer(ros::Duration(kServerWait)))
+  {
+    publishState("waiting: no move_base action server");
+    return;
+  }
+  if (!start_)
+  {
+    start_ = robot;
+    started_ = ros::Time::now();
+    ROS_INFO("explorer: start at (%.2f, %.2f, %.2f)", robot.x, robot.y, robot.theta);
+  }
+  if (stage_ == Stage::kWaiting)
+    stage_ = Stage::kExploring;
+  if (frontiers_stale_)
+  {
+    frontiers_ = findFrontiers(*map_, params_.frontier);
+    frontiers_stale_ = false;
+    publishMarkers();
+  }
+  switch (stage_)
+  {
+    case Stage::kExploring:
+      explore(robot);
+      break;
+    case Stage::kSaving:
+      saveMap();
+      break;
+    default:
+      break;
+  }
+}
+
+void ExplorerNode::explore(const Pose2D& robot)
+{
+  if (goal_active_)
+  {
+    if ((ros::Time::now() - goal_sent_).toSec() > params_.goal_timeout)
+    {
+      ROS_WARN(
+          "explorer: frontier (%.2f, %.2f) not reached within goal_timeout = %g s: "
+          "blacklisted",
+          target_.x(), target_.y(), params_.goal_timeout);
+      client_.cancelGoal();
+      goal_active_ = false;
+      blacklist_.push_back(target_);
+      ++failed_;
+    }
+    else if (frontierNear(frontiers_, *map_, target_, params_.target_reach))
+      return;  // still open: drive on
+    else
+      ROS_INFO("explorer: frontier (%.2f, %.2f) seen: on to the next one", target_.x(),
+               target_.y());
+  }
+  const Eigen::Vector2d from(robot.x, robot.y);
+  const std::vector<double> distances =
+      reachableDistances(*inflated_, from, params_.escape_radius, &*map_);
+  const std::optional<FrontierTarget> target =
+      chooseFrontier(frontiers_, *inflated_, distances, blacklist_, params_.frontier);
+  if (target)
+  {
+    std::ostringstream text;
+    text << "exploring: " << frontiers_.size() << " frontiers, " << reached_ << " reached, "
+         << blacklist_.size() << " blacklisted";
+    publishState(text.str());
+    ROS_INFO("explorer: to the frontier at (%.2f, %.2f), %.2f m away (%zu cells)",
+             target->point.x(), target->point.y(), target->distance,
+             frontiers_[target->frontier].cells.size());
+    const Eigen::Vector2d heading = target->point - from;
+    sendGoal(target->point,
+             heading.norm() > 1e-6 ? std::atan2(heading.y(), heading.x()) : robot.theta);
+    publishMarkers();
+    return;
+  }
+  // Nothing left to explore (a goal still driving towards a closed frontier is replaced).
+  ROS_INFO("explorer: no reachable frontier left (%zu found, %zu blacklisted) after %.1f s",
+           frontiers_.size(), blacklist_.size(), (ros::Time::now() - started_).toSec());
+  publishMarkers();
+  if (params_.return_to_start)
+  {
+    stage_ = Stage::kReturning;
+    publishState("returning");
+    sendGoal(Eigen::Vector2d(start_->x, start_->y), start_->theta);
+    return;
+  }
+  if (goal_active_)
+    client_.cancelGoal();
+  goal_active_ = false;
+  stage_ = Stage::kSaving;
+}
+
+void ExplorerNode::sendGoal(const Eigen::Vector2d& target, double yaw)
+{
+  move_base_msgs::MoveBaseGoal goal;
+  goal.target_pose.header.frame_id = params_.global_frame;
+  goal.target_pose.header.stamp = ros::Time::now();
+  goal.target_pose.pose.position.x = target.x();
+  goal.target_pose.pose.position.y = target.y();
+  goal.target_pose.pose.orientation = quaternionFromYaw(yaw);
+  target_ = target;
+  goal_sent_ = ros::Time::now();
+  goal_active_ = true;
+  const unsigned id = ++goal_id_;
+  client_.sendGoal(
+      goal, [this, id](const actionlib::SimpleClientGoalState& state,
+                       const move_base_msgs::MoveBaseResultConstPtr&) { onGoalDone(id, state); });
+}
+
+void ExplorerNode::onGoalDone(unsigned goal_id, const actionlib::SimpleClientGoalState& state)
+{
+  if (goal_id != goal_id_)
+    return;  // a goal replaced by a newer one
+  goal_active_ = false;
+  const bool reached = state == actionlib::SimpleClientGoalState::SUCCEEDED;
+  if (stage_ == Stage::kReturning)
+  {
+    return_result_ = reached ? "returned to the start"
+                             : "the return to the start failed (" + state.toString() + ": " +
+                                   state.getText() + ")";
+    ROS_INFO("explorer: %s", return_result_.c_str());
+    stage_ = Stage::kSaving;
+    return;
+  }
+  if (stage_ != Stage::kExploring)
+    return;
+  // Reached or not, the target is not tried again: what is left of its frontier (a shadow
+  // the laser cannot see into from there) would be driven to forever.
+  blacklist_.push_back(target_);
+  if (reached)
+    ++reached_;
+  else
+  {
+    ++failed_;
+    ROS_WARN("explorer: frontier (%.2f, %.2f) not reached (%s: %s): blacklisted", target_.x(),
+             target_.y(), state.toString().c_str(), state.getText().c_str());
+  }
+}
+
+void ExplorerNode::saveMap()
+{
+  std::ostringstream text;
+  text << "done: " << reached_ << " frontiers reached, " << failed_ << " failed, "
+       << (ros::Time::now() - started_).toSec() << " s";
+  if (!return_result_.empty())
+    text << ", " << return_result_;
+  if (params_.save_map)
+  {
+    SaveMap srv;
+    srv.request.name = params_.map_file;
+    publishState("saving");
+    if (!ros::service::waitForService(params_.save_map_service, ros::Duration(5.0)) ||
+        !ros::service::call(params_.save_map_service, srv))
+    {
+      stage_ = Stage::kDone;
+      publishState("failed: " + params_.save_map_service + " not available: map not saved (" +
+                   text.str() + ")");
+      return;
+    }
+    if (!srv.response.success)
+    {
+      stage_ = Stage::kDone;
+      publishState("failed: the map was not saved: " + srv.response.message + " (" + text.str() +
+                   ")");
+      return;
+    }
+    text << ", map saved: " << srv.response.yaml_file;
+  }
+  stage_ = Stage::kDone;
+  publishState(text.str());
+}
+
+void ExplorerNode::publishMarkers()
+{
+  if (!map_)
+    return;
+  visualization_msgs::Marker cells;
+  cells.header.frame_id = params_.global_frame;
+  cells.header.stamp = ros::Time::now();
+  cells.ns = "frontiers";
+  cells.type = visualization_msgs::Marker::POINTS;
+  cells.pose.orientation.w = 1.0;
+  cells.scale.x = cells.scale.y = kCellMarkerSize;
+  cells.color = color(0.1f, 0.8f, 0.2f, 0.9f);
+  for (const Frontier& frontier : frontiers_)
+    for (const CellIndex& cell : frontier.cells)
+    {
+      double x = 0.0, y = 0.0;
+      map_->cellCenter(cell, x, y);
+      cells.points.push_back(point(x, y));
+    }
+  cells.action =
+      cells.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
+
+  visualization_msgs::Marker blacklist = cells;
+  blacklist.ns = "blacklist";
+  blacklist.scale.x = blacklist.scale.y = 2.0 * kCellMarkerSize;
+  blacklist.color = color(0.9f, 0.1f, 0.1f, 0.9f);
+  blacklist.points.clear();
+  for (const Eigen::Vector2d& p : blacklist_)
+    blacklist.points.push_back(point(p.x(), p.y()));
+  blacklist.action = blacklist.points.empty() ? visualization_msgs::Marker::DELETE
+                                              : visualization_msgs::Marker::ADD;
+
+  visualization_msgs::Marker target = cells;
+  target.ns = "target";
+  target.type = visualization_msgs::Marker::SPHERE;
+  target.points.clear();
+  target.scale.x = target.scale.y = target.scale.z = kTargetMarkerSize;
+  target.color = color(1.0f, 0.8f, 0.0f, 0.8f);
+  target.pose.position = point(target_.x(), target_.y());
+  target.action = goal_active_ && stage_ == Stage::kExploring ? visualization_msgs::Marker::ADD
+                                                              : visualization_msgs::Marker::DELETE;
+
+  visualization_msgs::MarkerArray markers;
+  markers.markers = {cells, blacklist, target};
+  markers_publisher_.publish(markers);
+}
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Rostest of a goal through unknown terrain (issue 17): sim.launch localization:=mapping, no
+map given to the navigation; the goal lies beyond what the laser sees from the start (off the
+localizer's first map), and the way to it crosses an obstacle the start cannot see (the crate
+in the south-east room, hidden behind the wall of the door). The planner plans on the growing
+map with unknown cells admissible; a map update that blocks the rest of the trajectory makes
+the move_base server replan while the robot drives on.
+
+Asserted: the goal is reached within the controller's tolerances plus the localisation's error
+bound, without collision; the server planned more than once for it, and none of its plans came
+from the obstacle stop (the controller's obstacle state never "blocked"): the replans are the
+map updates'; while the replacing trajectory is handed over, the robot does not stop (its true
+speed stays above UNDER_WAY_SPEED around each replan). Every wait is bounded.
+"""
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import Odometry, Path
+from std_msgs.msg import String
+
+from diff_drive_nav.mission import Mission
+
+WORST_POSITION = 0.05  # the localizer's error bound (issue 16) [m]
+WORST_HEADING = math.radians(1.0)
+# Around a replan (from its /plan to HANDOVER_WINDOW after it) the robot drives on [m/s, s].
+UNDER_WAY_SPEED = 0.05
+HANDOVER_WINDOW = 1.0
+
+
+class Recorder:
+    """/plan stamps, the true speed history and the controller's obstacle states."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.plans = []  # ROS time of each non-empty /plan
+        self.speeds = []  # (ROS time, true forward speed)
+        self.obstacle_states = []
+        rospy.Subscriber("/plan", Path, self._on_plan)
+        rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
+        rospy.Subscriber("/controller/obstacle_state", String, self._on_obstacle_state)
+
+    def _on_plan(self, msg):
+        if msg.poses:
+            with self.lock:
+                self.plans.append(msg.header.stamp.to_sec())
+
+    def _on_truth(self, msg):
+        with self.lock:
+            self.speeds.append((msg.header.stamp.to_sec(), abs(msg.twist.twist.linear.x)))
+
+    def _on_obstacle_state(self, msg):
+        with self.lock:
+            self.obstacle_states.append(msg.data)
+
+    def min_speed(self, begin, end):
+        with self.lock:
+            window = [v for t, v in self.speeds if begin <= t <= end]
+        return min(window) if window else float("nan")
+
+
+class UnknownTerrain(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("unknown_terrain_test")
+        cls.mission = Mission(
+            max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+            xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + WORST_POSITION,
+            yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + WORST_HEADING)
+        cls.recorder = Recorder()
+        assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
+
+    def test_goal_behind_an_unseen_obstacle(self):
+        self.assertTrue(rospy.get_param("/prm_planner/allow_unknown"),
+                        "mapping mode must let the planner cross unknown cells")
+        goal = rospy.get_param("~goal")
+        sent = rospy.get_rostime().to_sec()
+        result = self.mission.go_to(*goal)
+        rospy.loginfo(result.summary())
+        self.assertTrue(result.reached, result.summary())
+        self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+        with self.recorder.lock:
+            plans = [t for t in self.recorder.plans if t >= sent]
+            states = list(self.recorder.obstacle_states)
+        rospy.loginfo(f"{len(plans)} plans for the goal at {[round(t - sent, 1) for t in plans]} s;"
+                      f" obstacle states {states}")
+        self.assertNotIn("blocked", states, "the obstacle stop replanned, not the map update")
+        self.assertGreaterEqual(len(plans), 2, "no replan: the unseen crate never blocked the way")
+        for t in plans[1:]:
+            speed = self.recorder.min_speed(t, t + HANDOVER_WINDOW)
+            rospy.loginfo(f"replan at {t - sent:.1f} s: true speed >= {speed:.3f} m/s over the "
+                          f"next {HANDOVER_WINDOW} s")
+            self.assertGreater(speed, UNDER_WAY_SPEED,
+                               f"the robot stopped at the replan {t - sent:.1f} s after the goal")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("diff_drive_nav", "unknown_terrain", UnknownTerrain)
