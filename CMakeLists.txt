@@ -527,6 +527,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_exploration ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_exploration PRIVATE PACKAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/exploration.test DEPENDENCIES ${NODE_TARGETS})
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
