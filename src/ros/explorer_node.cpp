@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "diff_drive_nav/SaveMap.h"
+#include "diff_drive_nav/core/corner_check.h"
 #include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/ros/conversions.h"
 
@@ -101,6 +102,17 @@ void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     ROS_WARN_THROTTLE(2.0, "explorer: map on %s refused, %s: %s",
                       map_subscriber_.getTopic().c_str(),
                       map_ ? "keeping the previous one" : "still no map", error.what());
+    return;
+  }
+  // At once, not at the next tick: a map that closes the target (seen, or now next to a wall)
+  // gets the next goal out before the server gives up on this one and brakes.
+  Pose2D robot;
+  if (stage_ == Stage::kExploring && goal_active_ && robotPose(robot))
+  {
+    frontiers_ = findFrontiers(*map_, params_.frontier);
+    frontiers_stale_ = false;
+    publishMarkers();
+    explore(robot);
   }
 }
 
@@ -194,11 +206,23 @@ void ExplorerNode::explore(const Pose2D& robot)
       blacklist_.push_back(target_);
       ++failed_;
     }
+    else if (!isFree(*inflated_, target_))
+    {
+      ROS_INFO(
+          "explorer: frontier (%.2f, %.2f) is too near a wall now: blacklisted, on to the "
+          "next one",
+          target_.x(), target_.y());
+      blacklist_.push_back(target_);
+      ++closed_;
+    }
     else if (frontierNear(frontiers_, *map_, target_, params_.target_reach))
       return;  // still open: drive on
     else
+    {
       ROS_INFO("explorer: frontier (%.2f, %.2f) seen: on to the next one", target_.x(),
                target_.y());
+      ++closed_;
+    }
   }
   const Eigen::Vector2d from(robot.x, robot.y);
   const std::vector<double> distances =
@@ -209,7 +233,7 @@ void ExplorerNode::explore(const Pose2D& robot)
   {
     std::ostringstream text;
     text << "exploring: " << frontiers_.size() << " frontiers, " << reached_ << " reached, "
-         << blacklist_.size() << " blacklisted";
+         << closed_ << " seen on the way, " << failed_ << " failed";
     publishState(text.str());
     ROS_INFO("explorer: to the frontier at (%.2f, %.2f), %.2f m away (%zu cells)",
              target->point.x(), target->point.y(), target->distance,
@@ -287,8 +311,8 @@ void ExplorerNode::onGoalDone(unsigned goal_id, const actionlib::SimpleClientGoa
 void ExplorerNode::saveMap()
 {
   std::ostringstream text;
-  text << "done: " << reached_ << " frontiers reached, " << failed_ << " failed, "
-       << (ros::Time::now() - started_).toSec() << " s";
+  text << "done: " << reached_ << " frontiers reached, " << closed_ << " seen on the way, "
+       << failed_ << " failed, " << (ros::Time::now() - started_).toSec() << " s";
   if (!return_result_.empty())
     text << ", " << return_result_;
   if (params_.save_map)

@@ -81,7 +81,7 @@ private:
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
   ros::Time goal_sent_;
   std::vector<Eigen::Vector2d> blacklist_;
-  unsigned reached_ = 0, failed_ = 0;
+  unsigned reached_ = 0, closed_ = 0, failed_ = 0;
   std::string return_result_;
   ros::Time started_;
 };
