@@ -95,10 +95,10 @@ add_library(${PROJECT_NAME}_core
   src/core/corner_check.cpp
   src/core/cubic_spline.cpp
   src/core/dc_motor.cpp
-  src/core/exploration.cpp
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
   src/core/driver_health.cpp
+  src/core/exploration.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp

@@ -700,12 +700,101 @@ cast by the simulator's scanner):
     return text, headline
 
 
+# ------------------------------------------------------------------- unknown terrain (issue 17)
+
+def exploration_section(raw, _plots):
+    goals = read_csv(raw, "exploration_goals")
+    explored = read_csv(raw, "exploration")
+    rebuilds = read_csv(raw, "exploration_rebuilds")
+    if not goals and not explored:
+        return "## Unknown terrain and exploration\n\n(not run)\n", []
+    headline, goal_rows = [], []
+    maps = list(dict.fromkeys(r["map"] for r in goals))
+    all_ratios = []
+    for name in maps:
+        known = {r["goal"]: r for r in goals if r["map"] == name and r["mode"] == "truth"}
+        unknown = {r["goal"]: r for r in goals if r["map"] == name and r["mode"] == "mapping"}
+        ratios = [float(unknown[g]["time_to_goal"]) / float(known[g]["time_to_goal"])
+                  for g in unknown if g in known and unknown[g]["reached"] == "True"
+                  and known[g]["reached"] == "True"]
+        all_ratios += ratios
+
+        def reached(rows):
+            return f"{sum(r['reached'] == 'True' for r in rows.values())} / {len(rows)}"
+
+        def collisions(rows):
+            return max((int(r["collisions"]) for r in rows.values()), default=0)
+
+        goal_rows.append([name, reached(known), reached(unknown), collisions(known),
+                          collisions(unknown), fmt(median(ratios), 2) if ratios else "-",
+                          fmt(max(ratios), 2) if ratios else "-"])
+    if all_ratios:
+        unknown_rows = [r for r in goals if r["mode"] == "mapping"]
+        headline.append(["Unknown terrain: time to goal against the known-map run, median "
+                         f"over {len(all_ratios)} goals on {len(maps)} maps",
+                         f"{fmt(median(all_ratios), 2)} x",
+                         f"{sum(r['reached'] == 'True' for r in unknown_rows)} / "
+                         f"{len(unknown_rows)} reached through unknown terrain"])
+    explore_rows = []
+    for r in explored:
+        f = {k: float(v) for k, v in r.items() if k in (
+            "time", "path_length", "mapped_share", "agreement", "saved_agreement",
+            "return_distance", "collisions") and v not in ("", "nan")}
+        explore_rows.append([r["map"], "yes" if r["finished"] == "True" else "no",
+                             fmt(f.get("time", math.nan), 0), fmt(f.get("path_length", math.nan), 1),
+                             fmt(100 * f.get("mapped_share", math.nan), 2),
+                             fmt(100 * f.get("agreement", math.nan), 2),
+                             fmt(100 * f.get("saved_agreement", math.nan), 2),
+                             fmt(f.get("return_distance", math.nan), 3),
+                             int(f.get("collisions", 0))])
+        if r["map"] == "default":
+            headline.append(["Exploration of the default map: reachable free area mapped",
+                             f"{fmt(100 * f.get('mapped_share', math.nan), 2)} %",
+                             f"in {fmt(f.get('time', math.nan), 0)} s, "
+                             f"{fmt(f.get('path_length', math.nan), 1)} m driven"])
+    rebuild_rows = [[r["map"], r["run"], r["rebuilds"], fmt(1e3 * float(r["median"]), 1),
+                     fmt(1e3 * float(r["p95"]), 1), fmt(1e3 * float(r["max"]), 1),
+                     fmt(100 * float(r["p95"]) / float(r["period"]), 2)]
+                    for r in rebuilds if r["rebuilds"] not in ("", "0")]
+    text = f"""## Unknown terrain and exploration
+
+Command: `bench/bench_exploration.py` (launch/sim.launch with use_sim_time and
+real_time_factor 2). Goals: the end-to-end benchmark's goals on each map, once on the known
+map (`localization:=truth`, the baseline) and once through unknown terrain
+(`localization:=mapping`: no map given, the localizer builds it while the robot drives; the
+planner crosses unknown cells and the move_base server replans when a map update blocks the
+rest of the trajectory). Time ratio: unknown-terrain time to goal / known-map time of the same
+goal. See docs/exploration.md.
+
+{table(["map", "known map: reached", "unknown terrain: reached", "collisions known",
+        "collisions unknown", "time ratio median", "time ratio worst"], goal_rows)}
+
+Exploration (`explore:=true`): simulated seconds until the explorer reports done (back at the
+start, map saved), path driven (true trail), share of the true free area reachable from the
+start that the built map knows as free, agreement (occupied or not) of the built map and of the
+saved file loaded back by map_publisher with the true map on the cells they know, distance
+from the start at the end:
+
+{table(["map", "finished", "time [s]", "path [m]", "mapped [%]", "agreement [%]",
+        "saved file agreement [%]", "end from start [m]", "collisions"], explore_rows)}
+
+Roadmap rebuilds: prm_planner rebuilds its roadmap on every map update (no incremental
+update); each rebuild's time as the node logs it (wall clock), against the 2 s between map
+updates:
+
+{table(["map", "run", "rebuilds", "median [ms]", "p95 [ms]", "max [ms]",
+        "p95 / update period [%]"], rebuild_rows)}
+"""
+    return text, headline
+
+
 # -------------------------------------------------------------------------------- document
 
 def header(raw, quick, commit, total):
     times = {name: wall_time(raw, name) for name in
              ("planner_anya", "planner_suite", "trajectory", "controller", "driver",
-              "obstacles", "end_to_end", "node_cpu", "fuzz", "scan_matcher", "localization")}
+              "obstacles", "end_to_end", "node_cpu", "fuzz", "scan_matcher", "localization",
+              "exploration")}
     timing = ", ".join(f"{name} {t} s" for name, t in times.items() if t is not None)
     if total is not None:
         timing = f"{total} s in all, build included ({timing})"
@@ -745,7 +834,7 @@ def main():
     sections, headline = [], []
     for section in (planner_section, trajectory_section, controller_section, driver_section,
                     obstacles_section, end_to_end_section, node_cpu_section, fuzz_section,
-                    localization_section):
+                    localization_section, exploration_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
         headline += rows
