@@ -15,9 +15,9 @@ own on a free port (bench_end_to_end's helpers):
   reports done, path driven (the true trail), share of the true free area reachable from the
   start that the built map knows as free, agreement of the saved map with the true map, back at
   the start or not -> OUT_DIR/exploration.csv.
-- In every mapping run, each roadmap rebuild of prm_planner on a map update (its log line
-  "roadmap of N nodes built in T s" on /rosout_agg) against the period of the map updates ->
-  OUT_DIR/exploration_rebuilds.csv.
+- In every run, each roadmap build of prm_planner (its log line "roadmap of N nodes built in
+  T s" on /rosout_agg): on a growing map one per map update, against the period of the map
+  updates and against the known map's builds -> OUT_DIR/exploration_rebuilds.csv.
 Measures; asserts nothing. --quick: the default map only. Needs the workspace's setup.bash
 sourced (scripts/bench does it).
 """
@@ -27,6 +27,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -146,9 +147,11 @@ def goals_mission(spec, out_dir):
             result.planned, result.reached, result.plan_length, result.time_to_goal,
             runner.collisions, result.reason])
     append(out_dir, "exploration_goals", GOAL_COLUMNS, rows)
-    if mapping:
-        append(out_dir, "exploration_rebuilds", REBUILD_COLUMNS,
-               [watch.rebuild_row(spec["map"], "goals")])
+    # The known map's builds (the first one, and those on the controller's obstacle layers) are
+    # the baseline of the rebuilds on a growing map.
+    append(out_dir, "exploration_rebuilds", REBUILD_COLUMNS,
+           [watch.rebuild_row(spec["map"], "goals, unknown terrain" if mapping
+                              else "goals, known map")])
 
 
 def explore_mission(spec, out_dir):
@@ -256,6 +259,7 @@ def main():
                 ["localization:=mapping", "explore:=true", f"explore_map_file:={base}"],
                 {"map": name, "mode": "explore", "start": start[:2], "map_file": base}, args.csv)
             print(f"{name} explore: {time.monotonic() - begin:.0f} s wall", flush=True)
+    shutil.rmtree(folder, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -779,8 +779,9 @@ from the start at the end:
         "saved file agreement [%]", "end from start [m]", "collisions"], explore_rows)}
 
 Roadmap rebuilds: prm_planner rebuilds its roadmap on every map update (no incremental
-update); each rebuild's time as the node logs it (wall clock), against the 2 s between map
-updates:
+update); each build's time as the node logs it (wall clock, so a loaded machine shows in the
+tail), against the 2 s between map updates and against the builds on the known map (its
+first one and those on the controller's obstacle layers) in the same run:
 
 {table(["map", "run", "rebuilds", "median [ms]", "p95 [ms]", "max [ms]",
         "p95 / update period [%]"], rebuild_rows)}
