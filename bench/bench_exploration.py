@@ -2,8 +2,9 @@
 """Unknown terrain and exploration benchmark (issue 17).
 
     bench/bench_exploration.py --benchmark-dir DIR [--csv OUT_DIR] [--quick] [--maps NAME...]
+                               [--real-time-factor F] [--no-goals] [--no-explore]
 
-Each run starts launch/sim.launch (use_sim_time, real_time_factor 2) with a ROS master of its
+Each run starts launch/sim.launch (use_sim_time, real_time_factor F, default 2) with a ROS master of its
 own on a free port (bench_end_to_end's helpers):
 - goals: on the package's default map and the three map_server maps of the benchmark folder,
   the end-to-end benchmark's goals (bench_end_to_end.SCENARIOS, without its preemptions), once
@@ -50,12 +51,12 @@ MAP_UPDATE_PERIOD = 2.0  # the localizer's map_publish_period (config/localizer.
 BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s")
 
 
-def run(name, map_file, start, arguments, spec, out_dir):
+def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
     port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
     launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                "launch", "sim.launch")
-    arguments = [f"map:={map_file}", "use_sim_time:=true", "real_time_factor:=2.0",
+    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
                  f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"] + arguments
     log = open(os.path.join(out_dir, f"exploration_{name}.log"), "w")
     launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
@@ -225,6 +226,8 @@ def main():
     parser.add_argument("--csv", default=".")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
+    parser.add_argument("--real-time-factor", type=float, default=2.0,
+                        help="simulated seconds per wall second (1 on a loaded machine)")
     parser.add_argument("--no-explore", action="store_true")
     parser.add_argument("--no-goals", action="store_true")
     parser.add_argument("--mission", help=argparse.SUPPRESS)
@@ -250,14 +253,15 @@ def main():
             for mode in ("truth", "mapping"):
                 begin = time.monotonic()
                 run(f"{name}_{mode}", map_file, start, [f"localization:={mode}"],
-                    {"map": name, "mode": mode, "goals": plain}, args.csv)
+                    {"map": name, "mode": mode, "goals": plain}, args.csv, args.real_time_factor)
                 print(f"{name} {mode}: {time.monotonic() - begin:.0f} s wall", flush=True)
         if not args.no_explore and name in EXPLORE_MAPS:
             begin = time.monotonic()
             base = os.path.join(folder, name)
             run(f"{name}_explore", map_file, start,
                 ["localization:=mapping", "explore:=true", f"explore_map_file:={base}"],
-                {"map": name, "mode": "explore", "start": start[:2], "map_file": base}, args.csv)
+                {"map": name, "mode": "explore", "start": start[:2], "map_file": base}, args.csv,
+                args.real_time_factor)
             print(f"{name} explore: {time.monotonic() - begin:.0f} s wall", flush=True)
     shutil.rmtree(folder, ignore_errors=True)
 

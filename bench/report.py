@@ -710,7 +710,7 @@ def exploration_section(raw, _plots):
         return "## Unknown terrain and exploration\n\n(not run)\n", []
     headline, goal_rows = [], []
     maps = list(dict.fromkeys(r["map"] for r in goals))
-    all_ratios = []
+    all_ratios, compared = [], 0
     for name in maps:
         known = {r["goal"]: r for r in goals if r["map"] == name and r["mode"] == "truth"}
         unknown = {r["goal"]: r for r in goals if r["map"] == name and r["mode"] == "mapping"}
@@ -718,6 +718,7 @@ def exploration_section(raw, _plots):
                   for g in unknown if g in known and unknown[g]["reached"] == "True"
                   and known[g]["reached"] == "True"]
         all_ratios += ratios
+        compared += bool(ratios)
 
         def reached(rows):
             return f"{sum(r['reached'] == 'True' for r in rows.values())} / {len(rows)}"
@@ -731,7 +732,7 @@ def exploration_section(raw, _plots):
     if all_ratios:
         unknown_rows = [r for r in goals if r["mode"] == "mapping"]
         headline.append(["Unknown terrain: time to goal against the known-map run, median "
-                         f"over {len(all_ratios)} goals on {len(maps)} maps",
+                         f"over {len(all_ratios)} goals on {compared} maps",
                          f"{fmt(median(all_ratios), 2)} x",
                          f"{sum(r['reached'] == 'True' for r in unknown_rows)} / "
                          f"{len(unknown_rows)} reached through unknown terrain"])
