@@ -684,9 +684,12 @@ void MoveBaseNode::onTrajectoryPath(const nav_msgs::Path& path)
 void MoveBaseNode::checkMapUpdate()
 {
   // Only while driving a trajectory of this goal that the controller has taken up (its ~path
-  // is then the generator's for our plan), and not while a replan is on its way already.
+  // is then the generator's for our plan), and not while a replan is on its way already, nor
+  // while the robot stands for an obstacle: the detour and the recovery are in charge then
+  // (their /obstacle_map comes back as an inflated map too).
   if (phase_ != Phase::kDriving || point_goal_ || replan_pending_ || job_ || !inflated_map_ ||
-      !state_ || state_->trajectory_stamp.isZero() || state_->trajectory_stamp < plan_stamp_ ||
+      obstacle_state_ == "stopped" || obstacle_state_ == "blocked" || !state_ ||
+      state_->trajectory_stamp.isZero() || state_->trajectory_stamp < plan_stamp_ ||
       trajectory_path_received_ < plan_stamp_)
     return;
   // From the reference robot while tracking (where a new plan is handed over), else the robot.
