@@ -98,6 +98,7 @@ add_library(${PROJECT_NAME}_core
   src/core/diff_drive_simulation.cpp
   src/core/distance_field.cpp
   src/core/driver_health.cpp
+  src/core/exploration.cpp
   src/core/footprint.cpp
   src/core/inflation.cpp
   src/core/kinematics.cpp
@@ -267,6 +268,8 @@ add_node(localizer src/nodes/localizer_main.cpp src/ros/localizer_node.cpp)
 target_link_libraries(${PROJECT_NAME}_localizer ${PROJECT_NAME}_io)
 add_node(save_map src/tools/save_map.cpp)
 target_link_libraries(${PROJECT_NAME}_save_map ${PROJECT_NAME}_io)
+# explorer: frontier exploration through the move_base action.
+add_node(explorer src/nodes/explorer_main.cpp src/ros/explorer_node.cpp)
 # bench_scan_matcher: the matcher's time and accuracy per scan.
 add_tool(bench_scan_matcher SOURCES bench/bench_scan_matcher.cpp LIBRARIES ${PROJECT_NAME}_io)
 
@@ -530,6 +533,14 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
+
+  # Motion through unknown terrain and exploration: the ROS-free parts.
+  add_unit_test(test_exploration
+    SOURCES
+      test/test_exploration.cpp
+    LIBRARIES ${PROJECT_NAME}_core)
+  add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
+  add_rostest(test/exploration.test DEPENDENCIES ${NODE_TARGETS})
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})

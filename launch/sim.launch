@@ -42,6 +42,11 @@
   <arg name="wheel_separation_error" default="0.0"
        doc="the true wheel separation is robot.yaml's times (1 + this)"/>
   <arg name="bag" default="false" doc="record the navigation topics with rosbag (launch/bag.launch)"/>
+  <!-- Exploration. -->
+  <arg name="explore" default="false"
+       doc="with localization:=mapping: the explorer drives to frontiers until none is left, returns to the start and saves the map (localizer/save_map)"/>
+  <arg name="explore_map_file" default=""
+       doc="with explore: the map's file name without extension (empty: the localizer's map_file_base)"/>
   <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
   <!-- Issue 19: a node that dies is started again (1 s later); each one gets back what it
        needs from latched topics and parameters. Not the simulator (it is the world: a restart
@@ -99,6 +104,10 @@
   <group if="$(arg autonomy)">
     <node pkg="diff_drive_nav" type="prm_planner" name="prm_planner" respawn="$(arg respawn)" respawn_delay="1.0" output="screen">
       <rosparam command="load" file="$(find diff_drive_nav)/config/prm_planner.yaml"/>
+      <!-- mapping, external: the map grows; unknown cells are admissible
+           (optimistic), else the edge of what the laser has seen reads as a wall. -->
+      <param if="$(eval localization in ('mapping', 'external'))" name="allow_unknown"
+             value="true"/>
       <!-- With the move_base server, /move_base_simple/goal is its goal: the planner listens
            on prm_planner/goal instead, so no goal is planned twice. -->
       <remap if="$(arg move_base)" from="move_base_simple/goal" to="prm_planner/goal"/>
@@ -131,6 +140,13 @@
       <rosparam command="load" file="$(find diff_drive_nav)/config/teleop_keyboard.yaml"/>
     </node>
   </group>
+
+  <!-- explore:=true: frontier exploration through the move_base action. -->
+  <node if="$(eval explore and autonomy and move_base)" pkg="diff_drive_nav" type="explorer"
+        name="explorer" output="screen">
+    <rosparam command="load" file="$(find diff_drive_nav)/config/explorer.yaml"/>
+    <param name="map_file" value="$(arg explore_map_file)"/>
+  </node>
 
   <include if="$(arg rviz)" file="$(find diff_drive_nav)/launch/rviz.launch"/>
   <!-- bag:=true: the navigation topics and the simulator's truth to a bag (scripts/replay). -->
