@@ -14,8 +14,8 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/angles.h"
-#include "diff_drive_nav/core/robot_params.h"
 #include "diff_drive_nav/core/supercover_line.h"
+#include "diff_drive_nav/core/validation.h"
 #include "diff_drive_nav/planning/path_shortcut.h"
 #include "grid_checkers.h"
 #include "roadmap.h"
@@ -54,9 +54,7 @@ std::string formatPoint(const Pose2D& pose)
 void PrmParams::validate() const
 {
   requirePositive("num_samples", num_samples);
-  if (max_samples < num_samples)
-    throw std::invalid_argument("max_samples = " + std::to_string(max_samples) +
-                                ": must be >= num_samples = " + std::to_string(num_samples));
+  requireAtLeast("max_samples", max_samples, num_samples, "num_samples");
   requireNonNegative("max_neighbors", max_neighbors);
   requireNonNegative("connection_radius", connection_radius);
   if (max_neighbors == 0 && connection_radius == 0.0)
@@ -67,10 +65,8 @@ void PrmParams::validate() const
 
 void PrmPlannerNodeParams::validate() const
 {
-  if (global_frame.empty())
-    throw std::invalid_argument("global_frame: must not be empty");
-  if (robot_frame.empty())
-    throw std::invalid_argument("robot_frame: must not be empty");
+  requireNonEmpty("global_frame", global_frame, "a frame");
+  requireNonEmpty("robot_frame", robot_frame, "a frame");
   requirePositive("transform_timeout", transform_timeout);
 }
 

@@ -39,10 +39,4 @@ void ParameterReader::log(const std::string& log_name) const
   ROS_INFO_NAMED(log_name, "%s: parameters: %s", log_name.c_str(), summary().c_str());
 }
 
-RobotParams loadRobotParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
-{
-  ParameterReader reader(nh, private_nh);
-  return reader.robot();
-}
-
 }  // namespace diff_drive_nav

@@ -133,9 +133,4 @@ private:
   std::vector<std::string> entries_;
 };
 
-/// Reads the robot parameters (config/robot.yaml, CONTRACT.md) and validates them; for code
-/// that reads nothing else (a node reads them through its ParameterReader::robot()).
-/// \throws std::invalid_argument naming the parameter that breaks its rule
-RobotParams loadRobotParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
-
 }  // namespace diff_drive_nav
