@@ -48,7 +48,7 @@
   <arg name="explore_map_file" default=""
        doc="with explore: the map's file name without extension (empty: the localizer's map_file_base)"/>
   <arg name="bag_file" default="" doc="with bag: the bag file (default: ~/.ros/diff_drive_nav_DATE.bag)"/>
-  <!-- Issue 19: a node that dies is started again (1 s later); each one gets back what it
+  <!-- A node that dies is started again (1 s later); each one gets back what it
        needs from latched topics and parameters. Not the simulator (it is the world: a restart
        would move the robot back to its start) nor the localizer (its pose estimate is lost). -->
   <arg name="respawn" default="true"

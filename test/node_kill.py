@@ -52,6 +52,7 @@ UNDER_WAY_SPEED = 0.25
 # After the stop the robot counts as moving again above this speed [m/s].
 MOVING_AGAIN_SPEED = 0.02
 MOVING_TIMEOUT = 40.0  # goal sent -> under way [s simulated]
+TF_TIMEOUT = 60.0  # start -> map -> odom published [s wall]
 RESPAWN_TIMEOUT = 40.0  # kill -> the master knows a new process under the name [s simulated]
 RECOVERY_TIMEOUT = 40.0  # respawn -> the latched topics of the new process [s simulated]
 STILL_WINDOW = 3.0  # a node that is not respawned: the robot stays put this long [s simulated]
@@ -93,6 +94,18 @@ class NodeKill(unittest.TestCase):
                               xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
                               yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
         assert cls.mission.wait_until_ready(), "no ground truth, planner map or move_base server"
+        # A goal sent before map -> odom exists is aborted at once ("no transform"): with the
+        # localizer that transform comes only after its first match.
+        map_to_odom = threading.Event()
+
+        def on_tf(msg):
+            if any(t.header.frame_id.lstrip("/") == "map" and t.child_frame_id.lstrip("/") == "odom"
+                   for t in msg.transforms):
+                map_to_odom.set()
+
+        tf_subscriber = rospy.Subscriber("/tf", TFMessage, on_tf, queue_size=50)
+        assert map_to_odom.wait(TF_TIMEOUT), f"no map -> odom on /tf within {TF_TIMEOUT} s"
+        tf_subscriber.unregister()
         cls.lock = threading.Lock()
         cls.watch = None
         rospy.Subscriber("/simulator/ground_truth", Odometry, cls.on_truth, queue_size=50)

@@ -27,7 +27,7 @@ namespace
 {
 constexpr char kLogName[] = "controller";
 
-/// Issue 19: a robot this far behind its reference robot, along its heading [m], has not been
+/// A robot this far behind its reference robot, along its heading [m], has not been
 /// following the commands (a cmd_mux or motor_driver restart, a stall that outlasted
 /// cmd_timeout, a pose lost for a while): the reference drove on, and catching up would cut the
 /// trajectory's corners into walls. Tracking errors are a few centimetres otherwise

@@ -520,7 +520,7 @@ void MoveBaseNode::checkDriving()
   }
   if (state.phase == "idle")
   {
-    // Issue 19: the controller drops a trajectory it could not follow (a restarted cmd_mux or
+    // The controller drops a trajectory it could not follow (a restarted cmd_mux or
     // driver, a machine too loaded to keep the pose fresh): plan again from where the robot is,
     // a bounded number of times.
     if (replan_pending_)

@@ -105,7 +105,7 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   // Latched: a controller started later still gets the trajectory in force.
   trajectory_publisher_ = nh.advertise<Trajectory>("trajectory", 1, true);
   path_publisher_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
-  // Issue 19: the latched /plan a restarted generator is handed again may still be within
+  // The latched /plan a restarted generator is handed again may still be within
   // max_plan_age (a restart within a second of the plan); a plan made before this node
   // subscribed is such a replay. With /use_sim_time, now() reads 0 until the first /clock
   // (roscpp's own thread takes it): wait for it, bounded, so the start time is a real one.
