@@ -20,12 +20,11 @@ import argparse
 import csv
 import json
 import os
-import signal
-import socket
-import subprocess
 import sys
 import time
-import xmlrpc.client
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_run import run_in_simulation, start_arguments  # noqa: E402
 
 # Start pose and goals [x, y, yaw] per map: the end-to-end tests' goals, then back to the start.
 # The depot's points keep 0.8 m from every wall (chosen from the map's distance transform).
@@ -51,70 +50,14 @@ COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", 
 UNDER_WAY_SPEED = 0.3
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
 MISSION_TIMEOUT = 900.0
-SHUTDOWN_TIMEOUT = 20.0
-# How long the launch may take to bring up its master and parameters [s].
-LAUNCH_TIMEOUT = 60.0
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def run_map(name, map_file, start, goals, out_dir, real_time_factor=2.0):
     """Starts the simulation for one map, runs its mission in a child process, stops both."""
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
-    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
-    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "launch", "sim.launch")
-    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
-                 f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
-    log = open(os.path.join(out_dir, f"end_to_end_{name}.log"), "w")
-    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        # rospy reads /use_sim_time once, in init_node: the mission must not start before the
-        # launch has set it, or it would measure in wall-clock time.
-        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
-            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
-            return
-        mission = [sys.executable, os.path.abspath(__file__), "--mission",
-                   json.dumps({"map": name, "goals": goals, "real_time_factor": real_time_factor}),
-                   "--csv", out_dir]
-        subprocess.run(mission, env=env, timeout=MISSION_TIMEOUT, check=False)
-    except subprocess.TimeoutExpired:
-        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
-    finally:
-        stop(launch)
-        log.close()
-
-
-def wait_for_parameter(master_uri, name, timeout):
-    """True once the master at master_uri holds the parameter; False after timeout [s]."""
-    master = xmlrpc.client.ServerProxy(master_uri)
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            code, _, _ = master.getParam("/bench_end_to_end", name)
-            if code == 1:
-                return True
-        except (ConnectionError, OSError):
-            pass  # the master is not up yet
-        time.sleep(0.5)
-    return False
-
-
-def stop(process):
-    """SIGINT to roslaunch (it stops its nodes and master), SIGKILL to its group if it hangs."""
-    if process.poll() is not None:
-        return
-    process.send_signal(signal.SIGINT)
-    try:
-        process.wait(SHUTDOWN_TIMEOUT)
-    except subprocess.TimeoutExpired:
-        os.killpg(process.pid, signal.SIGKILL)
-        process.wait()
+    spec = {"map": name, "goals": goals, "real_time_factor": real_time_factor}
+    run_in_simulation(name, __file__, spec, out_dir, f"end_to_end_{name}.log",
+                      [f"map:={map_file}"] + start_arguments(start, real_time_factor),
+                      MISSION_TIMEOUT)
 
 
 def mission(spec, out_dir):

@@ -5,7 +5,7 @@
                                [--real-time-factor F] [--no-goals] [--no-explore]
 
 Each run starts launch/sim.launch (use_sim_time, real_time_factor F, default 2) with a ROS master of its
-own on a free port (bench_end_to_end's helpers):
+own on a free port (bench/sim_run.py):
 - goals: on the package's default map and the three map_server maps of the benchmark folder,
   the end-to-end benchmark's goals (bench_end_to_end.SCENARIOS, without its preemptions), once
   on the known map (`localization:=truth`: the baseline) and once through unknown terrain
@@ -35,7 +35,8 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_end_to_end import SCENARIOS, free_port, stop, wait_for_parameter  # noqa: E402
+from bench_end_to_end import SCENARIOS  # noqa: E402
+from sim_run import run_in_simulation, start_arguments  # noqa: E402
 
 GOAL_COLUMNS = ["map", "mode", "goal", "x", "y", "yaw", "planned", "reached", "plan_length",
                 "time_to_goal", "collisions", "reason"]
@@ -46,32 +47,14 @@ REBUILD_COLUMNS = ["map", "run", "rebuilds", "median", "p95", "max", "period"]
 EXPLORE_MAPS = ["default", "turtlebot3_world"]
 EXPLORATION_TIMEOUT = 1200.0  # [s of simulated time]
 MISSION_TIMEOUT = 1500.0  # [s wall]
-LAUNCH_TIMEOUT = 60.0
 MAP_UPDATE_PERIOD = 2.0  # the localizer's map_publish_period (config/localizer.yaml) [s]
 BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s")
 
 
 def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
-    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
-    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "launch", "sim.launch")
-    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
-                 f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"] + arguments
-    log = open(os.path.join(out_dir, f"exploration_{name}.log"), "w")
-    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
-            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
-            return
-        subprocess.run([sys.executable, os.path.abspath(__file__), "--mission", json.dumps(spec),
-                        "--csv", out_dir], env=env, timeout=MISSION_TIMEOUT, check=False)
-    except subprocess.TimeoutExpired:
-        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
-    finally:
-        stop(launch)
-        log.close()
+    run_in_simulation(name, __file__, spec, out_dir, f"exploration_{name}.log",
+                      [f"map:={map_file}"] + start_arguments(start, real_time_factor) + arguments,
+                      MISSION_TIMEOUT)
 
 
 def append(out_dir, name, columns, rows):

@@ -20,12 +20,11 @@ import argparse
 import csv
 import json
 import os
-import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_end_to_end import free_port, stop, wait_for_parameter  # noqa: E402
+from sim_run import run_in_simulation, start_arguments  # noqa: E402
 
 # The simulator's default encoder noise (config/simulator.yaml) [rad per sqrt(rad)].
 DEFAULT_ENCODER_NOISE = 0.005
@@ -48,38 +47,20 @@ COLUMNS = ["scenario", "mode", "encoder_noise", "wheel_radius_error", "goals", "
            "lost", "map_known", "map_seen", "map_agreement"]
 START = [1.0, 1.0, 0.0]
 MISSION_TIMEOUT = 900.0
-LAUNCH_TIMEOUT = 60.0
 OCCUPIED = 65
 
 
 def run_scenario(name, mode, noise, goals, out_dir):
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}")
-    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
-    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "launch", "sim.launch")
-    arguments = ["use_sim_time:=true", "real_time_factor:=2.0", f"localization:={mode}",
-                 f"x:={START[0]}", f"y:={START[1]}", f"theta:={START[2]}"]
+    arguments = [f"localization:={mode}"] + start_arguments(START, 2.0)
     arguments += [f"{key}:={value}" for key, value in noise.items()]
     if mode == "mapping":
         arguments.append("params_overlay:=" + os.path.join(os.path.dirname(
             os.path.abspath(__file__)), "localization_mapping_params.yaml"))
-    log = open(os.path.join(out_dir, f"localization_{name}.log"), "w")
-    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
-            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
-            return
-        spec = {"scenario": name, "mode": mode, "goals": goals,
-                "encoder_noise": noise.get("encoder_noise", DEFAULT_ENCODER_NOISE),
-                "wheel_radius_error": noise.get("wheel_radius_error", 0.0)}
-        subprocess.run([sys.executable, os.path.abspath(__file__), "--mission", json.dumps(spec),
-                        "--csv", out_dir], env=env, timeout=MISSION_TIMEOUT, check=False)
-    except subprocess.TimeoutExpired:
-        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
-    finally:
-        stop(launch)
-        log.close()
+    spec = {"scenario": name, "mode": mode, "goals": goals,
+            "encoder_noise": noise.get("encoder_noise", DEFAULT_ENCODER_NOISE),
+            "wheel_radius_error": noise.get("wheel_radius_error", 0.0)}
+    run_in_simulation(name, __file__, spec, out_dir, f"localization_{name}.log", arguments,
+                      MISSION_TIMEOUT)
 
 
 def percentile(values, fraction):

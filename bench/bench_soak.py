@@ -24,13 +24,12 @@ import json
 import math
 import os
 import random
-import subprocess
 import sys
 import time
 import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_end_to_end import free_port, stop, wait_for_parameter  # noqa: E402
+from sim_run import run_in_simulation, start_arguments  # noqa: E402
 
 # name, map_server YAML under mapserver/, start [x, y, yaw] (those of bench_end_to_end.py)
 MAPS = [
@@ -50,32 +49,14 @@ MIN_HOP = 1.5  # [m] from the previous goal
 MAX_HOP = 10.0  # [m]
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
 MISSION_TIMEOUT = 7200.0
-LAUNCH_TIMEOUT = 60.0
 
 
 def run_map(name, map_file, start, goals, seed, out_dir, real_time_factor):
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_IP="127.0.0.1")
-    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
-    launch_file = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                               "launch", "sim.launch")
-    arguments = [f"map:={map_file}", "use_sim_time:=true", f"real_time_factor:={real_time_factor}",
-                 f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
-    log = open(os.path.join(out_dir, f"soak_{name}.log"), "w")
-    launch = subprocess.Popen(["roslaunch", "-p", port, launch_file] + arguments, env=env,
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
-            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
-            return
-        spec = {"map": name, "goals": goals, "seed": seed, "start": start,
-                "real_time_factor": real_time_factor}
-        subprocess.run([sys.executable, os.path.abspath(__file__), "--mission", json.dumps(spec),
-                        "--csv", out_dir], env=env, timeout=MISSION_TIMEOUT, check=False)
-    except subprocess.TimeoutExpired:
-        print(f"{name}: mission timed out after {MISSION_TIMEOUT:.0f} s", flush=True)
-    finally:
-        stop(launch)
-        log.close()
+    spec = {"map": name, "goals": goals, "seed": seed, "start": start,
+            "real_time_factor": real_time_factor}
+    run_in_simulation(name, __file__, spec, out_dir, f"soak_{name}.log",
+                      [f"map:={map_file}"] + start_arguments(start, real_time_factor),
+                      MISSION_TIMEOUT, extra_env={"ROS_IP": "127.0.0.1"})
 
 
 def node_pids(caller):

@@ -1,0 +1,85 @@
+"""The simulation around one benchmark mission, shared by the bench/ scripts that drive it.
+
+run_in_simulation() starts launch/sim.launch (use_sim_time) with a ROS master of its own on a
+free port, so it never meets another roscore on the machine, waits until the launch has set
+/use_sim_time, runs the mission (`SCRIPT --mission SPEC --csv OUT_DIR`) in a child process
+against that master, then stops the launch.
+"""
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+import xmlrpc.client
+
+# How long the launch may take to bring up its master and parameters [s].
+LAUNCH_TIMEOUT = 60.0
+SHUTDOWN_TIMEOUT = 20.0
+SIM_LAUNCH = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                          "launch", "sim.launch")
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def start_arguments(start, real_time_factor):
+    """sim.launch's arguments for simulated time at real_time_factor from start [x, y, yaw]."""
+    return ["use_sim_time:=true", f"real_time_factor:={real_time_factor}",
+            f"x:={start[0]}", f"y:={start[1]}", f"theta:={start[2]}"]
+
+
+def run_in_simulation(name, script, spec, out_dir, log_name, arguments, mission_timeout,
+                      extra_env=None):
+    """Runs `script --mission json(spec) --csv out_dir` against sim.launch started with
+    arguments (its output in out_dir/log_name); gives up, saying why, when the launch sets no
+    /use_sim_time within LAUNCH_TIMEOUT or the mission takes more than mission_timeout [s]."""
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", **(extra_env or {}))
+    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+    log = open(os.path.join(out_dir, log_name), "w")
+    launch = subprocess.Popen(["roslaunch", "-p", port, SIM_LAUNCH] + arguments, env=env,
+                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        # rospy reads /use_sim_time once, in init_node: the mission must not start before the
+        # launch has set it, or it would measure in wall-clock time.
+        if not wait_for_parameter(env["ROS_MASTER_URI"], "/use_sim_time", LAUNCH_TIMEOUT):
+            print(f"{name}: no /use_sim_time within {LAUNCH_TIMEOUT:.0f} s", flush=True)
+            return
+        subprocess.run([sys.executable, os.path.abspath(script), "--mission", json.dumps(spec),
+                        "--csv", out_dir], env=env, timeout=mission_timeout, check=False)
+    except subprocess.TimeoutExpired:
+        print(f"{name}: mission timed out after {mission_timeout:.0f} s", flush=True)
+    finally:
+        stop(launch)
+        log.close()
+
+
+def wait_for_parameter(master_uri, name, timeout):
+    """True once the master at master_uri holds the parameter; False after timeout [s]."""
+    master = xmlrpc.client.ServerProxy(master_uri)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            code, _, _ = master.getParam("/bench_end_to_end", name)
+            if code == 1:
+                return True
+        except (ConnectionError, OSError):
+            pass  # the master is not up yet
+        time.sleep(0.5)
+    return False
+
+
+def stop(process):
+    """SIGINT to roslaunch (it stops its nodes and master), SIGKILL to its group if it hangs."""
+    if process.poll() is not None:
+        return
+    process.send_signal(signal.SIGINT)
+    try:
+        process.wait(SHUTDOWN_TIMEOUT)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
