@@ -93,5 +93,18 @@ TEST(Conversions, ValidGridIsCopied)
   EXPECT_EQ(grid.at({1, 1}), 100);
 }
 
+TEST(Conversions, MarkerPointAndColour)
+{
+  const geometry_msgs::Point p = toPointMsg(-1.5, 2.25);
+  EXPECT_EQ(p.x, -1.5);
+  EXPECT_EQ(p.y, 2.25);
+  EXPECT_EQ(p.z, 0.0);
+  const std_msgs::ColorRGBA c = colorMsg(0.1f, 0.3f, 0.9f, 0.8f);
+  EXPECT_EQ(c.r, 0.1f);
+  EXPECT_EQ(c.g, 0.3f);
+  EXPECT_EQ(c.b, 0.9f);
+  EXPECT_EQ(c.a, 0.8f);
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

@@ -117,4 +117,22 @@ bool isFinite(const geometry_msgs::Twist& twist)
          std::isfinite(twist.angular.y) && std::isfinite(twist.angular.z);
 }
 
+geometry_msgs::Point toPointMsg(double x, double y)
+{
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  return p;
+}
+
+std_msgs::ColorRGBA colorMsg(float r, float g, float b, float a)
+{
+  std_msgs::ColorRGBA c;
+  c.r = r;
+  c.g = g;
+  c.b = b;
+  c.a = a;
+  return c;
+}
+
 }  // namespace diff_drive_nav

@@ -23,23 +23,6 @@ constexpr double kServerWait = 0.05;
 constexpr double kCellMarkerSize = 0.05;
 constexpr double kTargetMarkerSize = 0.25;
 
-std_msgs::ColorRGBA color(float r, float g, float b, float a)
-{
-  std_msgs::ColorRGBA c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  c.a = a;
-  return c;
-}
-
-geometry_msgs::Point point(double x, double y)
-{
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  return p;
-}
 }  // namespace
 
 ExplorerParams loadExplorerParams(ParameterReader& reader)
@@ -359,13 +342,13 @@ void ExplorerNode::publishMarkers()
   cells.type = visualization_msgs::Marker::POINTS;
   cells.pose.orientation.w = 1.0;
   cells.scale.x = cells.scale.y = kCellMarkerSize;
-  cells.color = color(0.1f, 0.8f, 0.2f, 0.9f);
+  cells.color = colorMsg(0.1f, 0.8f, 0.2f, 0.9f);
   for (const Frontier& frontier : frontiers_)
     for (const CellIndex& cell : frontier.cells)
     {
       double x = 0.0, y = 0.0;
       map_->cellCenter(cell, x, y);
-      cells.points.push_back(point(x, y));
+      cells.points.push_back(toPointMsg(x, y));
     }
   cells.action =
       cells.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
@@ -373,10 +356,10 @@ void ExplorerNode::publishMarkers()
   visualization_msgs::Marker blacklist = cells;
   blacklist.ns = "blacklist";
   blacklist.scale.x = blacklist.scale.y = 2.0 * kCellMarkerSize;
-  blacklist.color = color(0.9f, 0.1f, 0.1f, 0.9f);
+  blacklist.color = colorMsg(0.9f, 0.1f, 0.1f, 0.9f);
   blacklist.points.clear();
   for (const Eigen::Vector2d& p : blacklist_)
-    blacklist.points.push_back(point(p.x(), p.y()));
+    blacklist.points.push_back(toPointMsg(p.x(), p.y()));
   blacklist.action = blacklist.points.empty() ? visualization_msgs::Marker::DELETE
                                               : visualization_msgs::Marker::ADD;
 
@@ -385,8 +368,8 @@ void ExplorerNode::publishMarkers()
   target.type = visualization_msgs::Marker::SPHERE;
   target.points.clear();
   target.scale.x = target.scale.y = target.scale.z = kTargetMarkerSize;
-  target.color = color(1.0f, 0.8f, 0.0f, 0.8f);
-  target.pose.position = point(target_.x(), target_.y());
+  target.color = colorMsg(1.0f, 0.8f, 0.0f, 0.8f);
+  target.pose.position = toPointMsg(target_.x(), target_.y());
   target.action = goal_active_ && stage_ == Stage::kExploring ? visualization_msgs::Marker::ADD
                                                               : visualization_msgs::Marker::DELETE;
 

@@ -29,24 +29,6 @@ constexpr std::size_t kMaxExtentPoints = 64;
 
 constexpr char kLogName[] = "prm_planner";
 
-std_msgs::ColorRGBA color(float r, float g, float b, float a)
-{
-  std_msgs::ColorRGBA c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  c.a = a;
-  return c;
-}
-
-geometry_msgs::Point point(double x, double y)
-{
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  return p;
-}
-
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -392,32 +374,32 @@ void PrmPlannerNode::publishRoadmap(const PlanResult* result)
   nodes.type = visualization_msgs::Marker::POINTS;
   nodes.pose.orientation.w = 1.0;
   nodes.scale.x = nodes.scale.y = kNodeMarkerSize;
-  nodes.color = color(0.1f, 0.3f, 0.9f, 0.8f);
+  nodes.color = colorMsg(0.1f, 0.3f, 0.9f, 0.8f);
   const std::vector<Point2D> positions = planner_->roadmapNodes();
   for (const Point2D& p : positions)
-    nodes.points.push_back(point(p.x, p.y));
+    nodes.points.push_back(toPointMsg(p.x, p.y));
 
   visualization_msgs::Marker edges = nodes;
   edges.ns = "edges";
   edges.type = visualization_msgs::Marker::LINE_LIST;
   edges.scale.x = kEdgeMarkerWidth;
-  edges.color = color(0.5f, 0.5f, 0.8f, 0.4f);
+  edges.color = colorMsg(0.5f, 0.5f, 0.8f, 0.4f);
   edges.points.clear();
   for (const auto& edge : planner_->roadmapEdges())
   {
-    edges.points.push_back(point(positions[edge.first].x, positions[edge.first].y));
-    edges.points.push_back(point(positions[edge.second].x, positions[edge.second].y));
+    edges.points.push_back(toPointMsg(positions[edge.first].x, positions[edge.first].y));
+    edges.points.push_back(toPointMsg(positions[edge.second].x, positions[edge.second].y));
   }
 
   visualization_msgs::Marker path = nodes;
   path.ns = "path";
   path.type = visualization_msgs::Marker::LINE_STRIP;
   path.scale.x = kPathMarkerWidth;
-  path.color = color(0.9f, 0.2f, 0.1f, 1.0f);
+  path.color = colorMsg(0.9f, 0.2f, 0.1f, 1.0f);
   path.points.clear();
   if (result && result->success)
     for (const Pose2D& waypoint : result->waypoints)
-      path.points.push_back(point(waypoint.x, waypoint.y));
+      path.points.push_back(toPointMsg(waypoint.x, waypoint.y));
   // An empty LINE_STRIP is invalid in rviz: delete the old path instead.
   path.action = path.points.size() >= 2 ? visualization_msgs::Marker::ADD
                                         : visualization_msgs::Marker::DELETE;

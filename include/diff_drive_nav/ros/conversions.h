@@ -2,10 +2,12 @@
 /// The one place where core types meet ROS messages.
 #pragma once
 
+#include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <std_msgs/ColorRGBA.h>
 
 #include <string>
 
@@ -50,5 +52,11 @@ nav_msgs::OccupancyGrid toMsg(const OccupancyGrid& grid, const std::string& fram
 
 /// True when every component of the message is finite (a NaN or inf command is dropped).
 bool isFinite(const geometry_msgs::Twist& twist);
+
+/// Point message (x, y, 0), as rviz markers take their vertices.
+geometry_msgs::Point toPointMsg(double x, double y);
+
+/// Colour message of a marker (components in [0, 1]; a is the opacity).
+std_msgs::ColorRGBA colorMsg(float r, float g, float b, float a);
 
 }  // namespace diff_drive_nav
