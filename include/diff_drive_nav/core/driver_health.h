@@ -22,6 +22,13 @@ struct HealthReport
   std::string message;
 };
 
+/// Adds a reason to the report: its level becomes the worse of both, the reason is joined to
+/// the message by "; " (the assessments of every node build their reports this way).
+void addReason(HealthReport& report, HealthLevel level, const std::string& reason);
+
+/// The text of a reason: a printf pattern with up to two figures (%f and the like).
+std::string formatReason(const char* pattern, double a, double b = 0.0);
+
 /// What the driver saw over the last diagnostics period.
 struct DriverHealth
 {
