@@ -462,13 +462,7 @@ void MoveBaseNode::onState(const ControllerState& state)
   if (state.phase == "idle" && awaiting_idle_)
   {
     // Braked to rest: the latched /plan (and so /trajectory) must not drive it again.
-    awaiting_idle_ = false;
-    nav_msgs::Path empty;
-    empty.header.frame_id = params_.global_frame;
-    empty.header.stamp = ros::Time::now();
-    plan_publisher_.publish(empty);
-    if (phase_ == Phase::kBraking)
-      finishPreempted("cancelled: the robot braked to rest");
+    emptyPlan("cancelled: the robot braked to rest");
   }
   if (phase_ == Phase::kDriving)
     checkDriving();
@@ -699,13 +693,18 @@ void MoveBaseNode::stopRobot()
   // No controller to brake: an empty /plan cancels whatever trajectory is left.
   ROS_WARN_NAMED(kLogName, "move_base: %s not available: /plan emptied instead",
                  brake_service_.c_str());
+  emptyPlan("cancelled; the controller's brake was not available, /plan emptied");
+}
+
+void MoveBaseNode::emptyPlan(const std::string& braking_text)
+{
   awaiting_idle_ = false;
   nav_msgs::Path empty;
   empty.header.frame_id = params_.global_frame;
   empty.header.stamp = ros::Time::now();
   plan_publisher_.publish(empty);
   if (phase_ == Phase::kBraking)
-    finishPreempted("cancelled; the controller's brake was not available, /plan emptied");
+    finishPreempted(braking_text);
 }
 
 bool MoveBaseNode::clearObstacles()

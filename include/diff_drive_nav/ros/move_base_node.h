@@ -119,6 +119,9 @@ private:
   void cancel();
   /// Asks the controller to brake to rest; /plan is emptied once it reports idle.
   void stopRobot();
+  /// Publishes an empty /plan (nothing left to drive; no longer waiting for idle) and ends a
+  /// braking goal PREEMPTED with braking_text.
+  void emptyPlan(const std::string& braking_text);
   bool clearObstacles();
   void publishPlan(const nav_msgs::Path& path);
   void publishFeedback();
