@@ -106,5 +106,21 @@ TEST(Conversions, MarkerPointAndColour)
   EXPECT_EQ(c.a, 0.8f);
 }
 
+TEST(Conversions, PointsMarker)
+{
+  const visualization_msgs::Marker m =
+      pointsMarker("map", ros::Time(12.5), "nodes", 0.04, colorMsg(0.1f, 0.3f, 0.9f, 0.8f));
+  EXPECT_EQ(m.header.frame_id, "map");
+  EXPECT_EQ(m.header.stamp, ros::Time(12.5));
+  EXPECT_EQ(m.ns, "nodes");
+  EXPECT_EQ(m.type, visualization_msgs::Marker::POINTS);
+  EXPECT_EQ(m.action, visualization_msgs::Marker::ADD);
+  EXPECT_EQ(m.pose.orientation.w, 1.0);
+  EXPECT_EQ(m.scale.x, 0.04);
+  EXPECT_EQ(m.scale.y, 0.04);
+  EXPECT_EQ(m.color.b, 0.9f);
+  EXPECT_TRUE(m.points.empty());
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

@@ -135,4 +135,20 @@ std_msgs::ColorRGBA colorMsg(float r, float g, float b, float a)
   return c;
 }
 
+visualization_msgs::Marker pointsMarker(const std::string& frame_id, const ros::Time& stamp,
+                                        const std::string& ns, double size,
+                                        const std_msgs::ColorRGBA& color)
+{
+  visualization_msgs::Marker marker;
+  marker.header.frame_id = frame_id;
+  marker.header.stamp = stamp;
+  marker.ns = ns;
+  marker.type = visualization_msgs::Marker::POINTS;
+  marker.action = visualization_msgs::Marker::ADD;
+  marker.pose.orientation.w = 1.0;
+  marker.scale.x = marker.scale.y = size;
+  marker.color = color;
+  return marker;
+}
+
 }  // namespace diff_drive_nav

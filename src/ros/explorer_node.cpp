@@ -335,14 +335,9 @@ void ExplorerNode::publishMarkers()
 {
   if (!map_)
     return;
-  visualization_msgs::Marker cells;
-  cells.header.frame_id = params_.global_frame;
-  cells.header.stamp = ros::Time::now();
-  cells.ns = "frontiers";
-  cells.type = visualization_msgs::Marker::POINTS;
-  cells.pose.orientation.w = 1.0;
-  cells.scale.x = cells.scale.y = kCellMarkerSize;
-  cells.color = colorMsg(0.1f, 0.8f, 0.2f, 0.9f);
+  visualization_msgs::Marker cells =
+      pointsMarker(params_.global_frame, ros::Time::now(), "frontiers", kCellMarkerSize,
+                   colorMsg(0.1f, 0.8f, 0.2f, 0.9f));
   for (const Frontier& frontier : frontiers_)
     for (const CellIndex& cell : frontier.cells)
     {

@@ -367,14 +367,9 @@ nav_msgs::Path PrmPlannerNode::toPathMsg(const PlanResult& result) const
 
 void PrmPlannerNode::publishRoadmap(const PlanResult* result)
 {
-  visualization_msgs::Marker nodes;
-  nodes.header.frame_id = params_.global_frame;
-  nodes.header.stamp = ros::Time::now();
-  nodes.ns = "nodes";
-  nodes.type = visualization_msgs::Marker::POINTS;
-  nodes.pose.orientation.w = 1.0;
-  nodes.scale.x = nodes.scale.y = kNodeMarkerSize;
-  nodes.color = colorMsg(0.1f, 0.3f, 0.9f, 0.8f);
+  visualization_msgs::Marker nodes =
+      pointsMarker(params_.global_frame, ros::Time::now(), "nodes", kNodeMarkerSize,
+                   colorMsg(0.1f, 0.3f, 0.9f, 0.8f));
   const std::vector<Point2D> positions = planner_->roadmapNodes();
   for (const Point2D& p : positions)
     nodes.points.push_back(toPointMsg(p.x, p.y));

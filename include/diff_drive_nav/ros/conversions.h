@@ -8,6 +8,7 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <std_msgs/ColorRGBA.h>
+#include <visualization_msgs/Marker.h>
 
 #include <string>
 
@@ -58,5 +59,11 @@ geometry_msgs::Point toPointMsg(double x, double y);
 
 /// Colour message of a marker (components in [0, 1]; a is the opacity).
 std_msgs::ColorRGBA colorMsg(float r, float g, float b, float a);
+
+/// An rviz POINTS marker (action ADD, identity pose, no points yet) of square points size
+/// wide [m] in the given colour, frame and namespace.
+visualization_msgs::Marker pointsMarker(const std::string& frame_id, const ros::Time& stamp,
+                                        const std::string& ns, double size,
+                                        const std_msgs::ColorRGBA& color);
 
 }  // namespace diff_drive_nav
