@@ -540,8 +540,8 @@ if(CATKIN_ENABLE_TESTING)
       test/test_exploration.cpp
     LIBRARIES ${PROJECT_NAME}_core)
   # test/unknown_terrain.test and test/exploration.test are not in the suite: on a loaded
-  # machine the first one stopped at its replan in 1 run of 6, the second touched a wall in 3 of
-  # 6. Run them by hand (rostest diff_drive_nav unknown_terrain.test, exploration.test);
+  # machine the first one stopped at its replan in 2 runs of 7, the second touched a wall in 3 of
+  # 7. Run them by hand (rostest diff_drive_nav unknown_terrain.test, exploration.test);
   # bench/bench_exploration.py measures the same.
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
