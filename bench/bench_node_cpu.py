@@ -13,21 +13,17 @@ sourced. Default: the package's map and the demo's tour.
 import argparse
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_run import free_port  # noqa: E402
 
 NODES = ["map_publisher", "prm_planner", "trajectory_generator", "controller", "motor_driver",
          "simulator", "robot_state_publisher"]
 DEFAULT_GOALS = [[8.5, 6.5, 1.5708], [2.5, 7.0, 3.1416], [1.0, 1.0, 0.0]]
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
-
-
-def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def node_pids():
