@@ -28,6 +28,9 @@ class Bag(unittest.TestCase):
                           xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
                           yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
         self.assertTrue(mission.wait_until_ready(), "no ground truth or planner map in 60 s")
+        # The one goal is sent once: it is in the bag only if the recorder is connected by then.
+        self.assertTrue(mission.wait_for_goal_listeners(2),
+                        "move_base and /bag_recorder not both connected to /move_base/goal in 30 s")
         result = mission.go_to(*rospy.get_param("~goal"))
         self.assertTrue(result.reached, result.summary())
         time.sleep(0.5)  # the last states reach the recorder

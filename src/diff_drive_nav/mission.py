@@ -194,6 +194,12 @@ class Mission:
         return (self._wait_for(lambda: self._truth is not None and self._planner_has_map, timeout)
                 and self._client.wait_for_server(rospy.Duration(timeout)))
 
+    def wait_for_goal_listeners(self, count, timeout=30.0):
+        """Waits until count subscribers (move_base and, say, a bag recorder) are connected to the
+        action's goal topic: a goal sent before a subscriber's connection is up never reaches it."""
+        publisher = self._client.action_client.pub_goal
+        return self._wait_for(lambda: publisher.get_num_connections() >= count, timeout)
+
     def pose(self):
         """True pose (x, y, yaw) from the simulator."""
         with self._lock:
