@@ -259,6 +259,146 @@ TEST(PointToPoint, PassesIntermediateWaypointsInOrder)
   EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, M_PI)), 0.03);
 }
 
+// --- Arrival at rest -----------------------------------------------------------------------------
+
+/// A robot that follows the command with a first-order lag of time constant tau [s] (the wheels'
+/// loops), seen through a pose that is delay_cycles control periods old (a loaded machine's tf).
+struct LaggingRobot
+{
+  double tau = 0.1;
+  int delay_cycles = 0;
+  Pose2D pose;                  ///< True pose
+  Twist2D twist;                ///< True twist
+  std::vector<Pose2D> history;  ///< True pose at the start of each cycle
+
+  void step(const Twist2D& command)
+  {
+    history.push_back(pose);
+    const double a = 1.0 - std::exp(-kControlPeriod / tau);
+    twist.v += a * (command.v - twist.v);
+    twist.omega += a * (command.omega - twist.omega);
+    pose = integrateUnicycle(pose, twist, kControlPeriod);
+  }
+  /// The measured pose at cycle i and its stamp: the true pose delay_cycles earlier.
+  Pose2D measured(int i) const
+  {
+    const int seen = std::max(0, i - delay_cycles);
+    return seen < static_cast<int>(history.size()) ? history[seen] : pose;
+  }
+};
+
+TEST(Arrival, TheGoalIsReachedOnlyOnceTheLaggingRobotIsAtRestInsideTheTolerances)
+{
+  // The turn stops at half the yaw tolerance of the measured pose; the true robot still turns
+  // (wheel lag) and the pose is 0.1 s old: "reached" must wait until the robot has stopped.
+  const ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  for (const double goal_heading : {M_PI / 2.0, -2.5, M_PI})
+  {
+    MotionController controller(params);
+    const Pose2D goal{0.0, 0.0, goal_heading};
+    controller.setGoal(goal);
+    LaggingRobot robot;
+    robot.delay_cycles = 5;
+    robot.pose = {-1.0, 0.2, 0.0};
+    int reached_at = -1;
+    int i = 0;
+    for (; i < 3000 && reached_at < 0; ++i)
+    {
+      const double stamp = std::max(0, i - robot.delay_cycles) * kControlPeriod;
+      const ControllerOutput output =
+          controller.update(robot.measured(i), i * kControlPeriod, stamp);
+      if (output.goal_reached)
+        reached_at = i;
+      robot.step(output.command);
+    }
+    ASSERT_GE(reached_at, 0) << "never reached the heading " << goal_heading;
+    // At the moment it says "reached", the true robot is at rest ...
+    EXPECT_LT(std::abs(robot.twist.v), 0.005) << goal_heading;
+    EXPECT_LT(std::abs(robot.twist.omega), 0.01) << goal_heading;
+    // ... inside the tolerances, and stays there (zero commands from here on).
+    for (; i < reached_at + 100; ++i)
+    {
+      const double stamp = std::max(0, i - robot.delay_cycles) * kControlPeriod;
+      const ControllerOutput output =
+          controller.update(robot.measured(i), i * kControlPeriod, stamp);
+      EXPECT_EQ(output.command.omega, 0.0);
+      robot.step(output.command);
+    }
+    EXPECT_LT(distance(robot.pose, goal), params.xy_tolerance) << goal_heading;
+    EXPECT_LT(std::abs(angleDifference(robot.pose.theta, goal.theta)), params.yaw_tolerance)
+        << goal_heading;
+  }
+}
+
+TEST(Arrival, APoseThatStopsUpdatingDoesNotPassForARobotAtRest)
+{
+  MotionController controller(pointParams(ControlMode::kPointToPoint, 0.02, 0.03));
+  const Pose2D goal{0.0, 0.0, 0.0};
+  controller.setGoal(goal);
+  // At the goal, inside half the tolerances: the turn stops at once.
+  const Pose2D at_goal{0.001, 0.0, 0.005};
+  ControllerOutput output = controller.update(at_goal, 0.0, 0.0);
+  EXPECT_EQ(output.phase, ControlPhase::kAlign);
+  EXPECT_EQ(output.command.omega, 0.0);
+  // Two seconds of control cycles, but the pose keeps its stamp: not known to be at rest.
+  for (double t = kControlPeriod; t < 2.0; t += kControlPeriod)
+  {
+    output = controller.update(at_goal, t, 0.0);
+    ASSERT_FALSE(output.goal_reached) << "t = " << t;
+    EXPECT_EQ(output.command.v, 0.0);
+    EXPECT_EQ(output.command.omega, 0.0);
+  }
+  // The poses' stamps go on (a late pose stamped 0.1 s, then every cycle), the robot does not
+  // move: reached with the first pose stamped the settle time after the turn stopped.
+  double stamp = 0.1;
+  double time = 2.0;
+  while (!output.goal_reached && stamp < 1.0)
+  {
+    output = controller.update(at_goal, time, stamp);
+    stamp += kControlPeriod;
+    time += kControlPeriod;
+  }
+  EXPECT_TRUE(output.goal_reached);
+  EXPECT_EQ(output.phase, ControlPhase::kReached);
+  EXPECT_NEAR(stamp - kControlPeriod, MotionController::kSettleTime, kControlPeriod);
+}
+
+TEST(Arrival, ComingToRestOutsideTheHeadingToleranceTurnsAgain)
+{
+  const ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  MotionController controller(params);
+  const Pose2D goal{0.0, 0.0, 0.0};
+  controller.setGoal(goal);
+  ControllerOutput output = controller.update({0.0, 0.0, 0.01}, 0.0);
+  ASSERT_EQ(output.command.omega, 0.0);  // the turn stopped inside half the tolerance
+  // The robot coasted on and stopped 0.05 rad past the goal heading (more than yaw_tolerance).
+  const Pose2D coasted{0.0, 0.0, -0.05};
+  double t = kControlPeriod;
+  for (; t < 1.0 && output.command.omega == 0.0; t += kControlPeriod)
+  {
+    output = controller.update(coasted, t);
+    ASSERT_FALSE(output.goal_reached) << "t = " << t;
+  }
+  EXPECT_EQ(output.phase, ControlPhase::kAlign);
+  EXPECT_GT(output.command.omega, 0.0) << "no turn back towards the goal heading";
+  // Closing the loop from there, it reaches the goal inside the tolerance.
+  const ClosedLoopRun run = simulate(controller, coasted, 5.0, t);
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, goal.theta)), params.yaw_tolerance);
+
+  // At rest between half the tolerance and the tolerance: reached, no turn.
+  MotionController inside(params);
+  inside.setGoal(goal);
+  inside.update({0.0, 0.0, 0.01}, 0.0);
+  output = ControllerOutput{};
+  for (t = kControlPeriod; t < 1.0 && !output.goal_reached; t += kControlPeriod)
+  {
+    output = inside.update({0.0, 0.0, 0.02}, t);
+    EXPECT_EQ(output.command.omega, 0.0) << "t = " << t;
+  }
+  EXPECT_TRUE(output.goal_reached);
+}
+
 // --- Lyapunov (SPEC §4.2) ----------------------------------------------------------------------
 
 TEST(Lyapunov, VNeverIncreasesAlongTheClosedLoop)

@@ -127,6 +127,7 @@ void MotionController::setWaypoints(const std::vector<Pose2D>& waypoints)
   phase_ = ControlPhase::kApproach;
   direction_chosen_ = false;
   goal_reached_ = false;
+  settling_ = false;
 }
 
 void MotionController::setTrajectory(std::shared_ptr<const ReferenceTrajectory> trajectory,
@@ -157,6 +158,7 @@ void MotionController::setTrajectory(std::shared_ptr<const ReferenceTrajectory> 
   active_law_ = ControlMode::kTracking;
   phase_ = ControlPhase::kTracking;
   goal_reached_ = false;
+  settling_ = false;
 }
 
 void MotionController::stop()
@@ -166,6 +168,7 @@ void MotionController::stop()
   pending_.reset();
   waypoints_.clear();
   goal_reached_ = false;
+  settling_ = false;
 }
 
 void MotionController::setReferenceSpeedCap(double max_speed, double acceleration)
@@ -205,6 +208,7 @@ void MotionController::startApproach(const Pose2D& pose)
 {
   phase_ = ControlPhase::kApproach;
   direction_chosen_ = false;
+  settling_ = false;
   updateDirection(pose);
 }
 
@@ -313,18 +317,49 @@ Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output
     startApproach(pose);
     return approachStep(pose, output);
   }
+  if (settling_)
+    return settleStep(pose);
   const double heading_error = angleDifference(goal.theta, pose.theta);
   if (std::abs(heading_error) < kAimFraction * params_.yaw_tolerance)
   {
-    phase_ = ControlPhase::kReached;
-    goal_reached_ = true;
+    // The turn stops here, but the robot is not there yet: the wheels spin down after the zero
+    // command, and the pose may lag the robot (a loaded machine). The goal is reached only
+    // where the robot comes to rest.
+    settling_ = true;
+    settle_pose_ = pose;
+    settle_since_ = pose_time_;
     return {};
   }
   return {0.0, alignGain() * heading_error};
 }
 
-ControllerOutput MotionController::update(const Pose2D& pose, double time)
+Twist2D MotionController::settleStep(const Pose2D& pose)
 {
+  const Pose2D& goal = waypoints_.back();
+  const bool moved =
+      std::hypot(pose.x - settle_pose_.x, pose.y - settle_pose_.y) > kSettleDistance ||
+      std::abs(angleDifference(pose.theta, settle_pose_.theta)) > kSettleYaw;
+  if (moved || pose_time_ < settle_since_)
+  {
+    settle_pose_ = pose;  // still moving: the still window starts again here
+    settle_since_ = pose_time_;
+  }
+  if (pose_time_ - settle_since_ < kSettleTime)
+    return {};
+  // At rest. Outside a tolerance (it coasted, or the pose was late when the turn stopped): turn
+  // (or approach) again, from close by and so slowly; inside: reached.
+  settling_ = false;
+  const double heading_error = angleDifference(goal.theta, pose.theta);
+  if (std::abs(heading_error) > params_.yaw_tolerance)
+    return {0.0, alignGain() * heading_error};
+  phase_ = ControlPhase::kReached;
+  goal_reached_ = true;
+  return {};
+}
+
+ControllerOutput MotionController::update(const Pose2D& pose, double time, double pose_time)
+{
+  pose_time_ = pose_time;
   const double dt = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
   last_time_ = time;
   has_last_time_ = true;
@@ -367,7 +402,8 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time)
       break;
   }
 
-  const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached;
+  const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached ||
+                       (phase_ == ControlPhase::kAlign && settling_);
   // Stopping is never ramped: at the goal the command is already small, and a cancel must stop.
   // A late cycle ramps over at most two control periods (setControlPeriod).
   const double ramp_dt = control_period_ > 0.0 ? std::min(dt, 2.0 * control_period_) : dt;

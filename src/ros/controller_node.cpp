@@ -293,7 +293,7 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
       task_mode_ == ControlMode::kTracking ? " (a goal has no reference: point_to_point law)" : "");
 }
 
-bool ControllerNode::lookUpPose(Pose2D& pose)
+bool ControllerNode::lookUpPose(Pose2D& pose, ros::Time& stamp)
 {
   geometry_msgs::TransformStamped transform;
   try
@@ -320,6 +320,7 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
     return false;
   }
   pose = toPose2D(transform.transform);
+  stamp = transform.header.stamp;
   return true;
 }
 
@@ -337,7 +338,8 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
     return;
   }
   Pose2D pose;
-  if (!lookUpPose(pose))
+  ros::Time pose_stamp;
+  if (!lookUpPose(pose, pose_stamp))
   {
     // Hold the task but do not drive blind; ramp up from rest when the pose returns.
     controller_.resetCommand();
@@ -346,7 +348,8 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
     return;
   }
   checkObstacles();
-  const ControllerOutput output = controller_.update(pose, ros::Time::now().toSec());
+  const ControllerOutput output =
+      controller_.update(pose, ros::Time::now().toSec(), pose_stamp.toSec());
   if (output.phase == ControlPhase::kTracking && -output.tracking.e1 > kMaxTrackingLag)
   {
     ROS_ERROR_NAMED(

@@ -40,8 +40,9 @@ enum class ControlPhase
   kTurnToStart,  ///< Turning in place to the trajectory's start heading; its clock waits
   kTracking,     ///< Following the reference robot
   kApproach,     ///< Driving to a point goal (or the trajectory's end, after the hand-off)
-  kAlign,        ///< At the goal position, turning in place to the goal heading
-  kReached       ///< Goal reached: zero command until the next task
+  kAlign,        ///< At the goal position, turning in place to the goal heading, then waiting
+                 ///< (zero command) for the robot to come to rest inside the tolerances
+  kReached       ///< Goal reached at rest: zero command until the next task
 };
 
 /// "idle", "turn_to_start", "tracking", "approach", "align" or "reached".
@@ -76,7 +77,8 @@ struct ControllerParams
   /// and drives again only when pushed outside it.
   double xy_tolerance = 0.02;
   /// Goal heading tolerance [rad], > 0. The final turn stops at half of it, so the robot comes
-  /// to rest inside it.
+  /// to rest inside it; the goal counts as reached only once the measured pose is at rest
+  /// inside both tolerances (else the turn starts again).
   double yaw_tolerance = 0.03;
   /// Half width of the band around |alpha| = pi/2 in which the driving direction is kept
   /// (no chattering between forward and backward) [rad], in [0, pi/2).
@@ -186,13 +188,29 @@ public:
   /// One control cycle.
   /// \param pose  Measured pose in the goal's frame (x [m], y [m], theta [rad])
   /// \param time  Absolute time [s], non-decreasing between calls
-  ControllerOutput update(const Pose2D& pose, double time);
+  ControllerOutput update(const Pose2D& pose, double time) { return update(pose, time, time); }
+
+  /// One control cycle with the time the pose was measured at (its stamp) [s]: whether the
+  /// robot is at rest at the goal is judged over the poses' own stamps, so a pose that stops
+  /// updating (a late estimate) does not pass for a robot at rest.
+  ControllerOutput update(const Pose2D& pose, double time, double pose_time);
+
+  /// How long the measured pose must hold still (by its stamps) at the goal before the goal
+  /// counts as reached [s]: the wheels' loops (time constant ~0.05 s) have spun down by then.
+  static constexpr double kSettleTime = 0.25;
+  /// "Still": the pose stays within this distance [m] and angle [rad] of where the wait began
+  /// (over kSettleTime: below 4 mm/s and 0.008 rad/s on average).
+  static constexpr double kSettleDistance = 1e-3;
+  static constexpr double kSettleYaw = 2e-3;
 
 private:
   void startApproach(const Pose2D& pose);
   Twist2D trackingStep(const Pose2D& pose, double time, ControllerOutput& output);
   Twist2D approachStep(const Pose2D& pose, ControllerOutput& output);
   Twist2D alignStep(const Pose2D& pose, ControllerOutput& output);
+  /// The zero command after the final turn, until the pose is still; then reached, or the turn
+  /// (or the approach) again when the robot came to rest outside a tolerance.
+  Twist2D settleStep(const Pose2D& pose);
   void updateDirection(const Pose2D& pose);
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
@@ -208,6 +226,10 @@ private:
   std::size_t waypoint_index_ = 0;
   DriveDirection direction_ = DriveDirection::kForward;
   bool direction_chosen_ = false;
+  bool settling_ = false;      ///< kAlign: the turn has stopped, waiting for the robot to be still
+  Pose2D settle_pose_;         ///< Where the still window began
+  double settle_since_ = 0.0;  ///< Its pose stamp [s]
+  double pose_time_ = 0.0;     ///< Stamp of the pose of this update [s]
 
   std::shared_ptr<const ReferenceTrajectory> trajectory_;
   /// A hand-over waiting for its start time (see setTrajectory()).

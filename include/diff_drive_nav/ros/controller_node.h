@@ -83,7 +83,7 @@ private:
   /// Re-reads ~mode so it can be switched at run time between tasks; a bad name keeps the old.
   void refreshMode();
   /// The map -> base_link pose, if tf has one no older than pose_timeout.
-  bool lookUpPose(Pose2D& pose);
+  bool lookUpPose(Pose2D& pose, ros::Time& stamp);
   /// Cancels the task and sends one zero command.
   void stopRobot();
   void publishCommand(const Twist2D& command);
