@@ -74,7 +74,10 @@ class BadMaps(unittest.TestCase):
         cls.collision = False
         rospy.Subscriber("/rosout", Log, cls.on_log, queue_size=100)
         rospy.Subscriber("simulator/collision", Bool, cls.on_collision)
-        cls.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        # A queue for every map of the test: a map still queued for a slow reader is not dropped
+        # for the next one (each reader gets the good map, then each bad one, in order).
+        cls.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=len(bad_maps()) + 1,
+                                      latch=True)
         cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         rospy.wait_for_service("prm_planner/make_plan", WAIT)
         cls.make_plan = rospy.ServiceProxy("prm_planner/make_plan", GetPlan)
@@ -108,6 +111,12 @@ class BadMaps(unittest.TestCase):
         return None
 
     def test_bad_maps_are_refused_and_the_last_good_map_kept(self):
+        # Every reader connected first: one that connects later would get only the latched bad
+        # map of the moment and never have had the good one to keep.
+        self.assertTrue(
+            self.wait_for(lambda: self.map_pub.get_num_connections() >= len(READERS)),
+            "not all of %s subscribe to /map within %.0f s (%d connected)"
+            % (READERS, WAIT, self.map_pub.get_num_connections()))
         self.map_pub.publish(good_map())
         deadline = time.monotonic() + WAIT
         while not self.plan_to(2.0, 2.0):
