@@ -363,6 +363,30 @@ TEST(Arrival, APoseThatStopsUpdatingDoesNotPassForARobotAtRest)
   EXPECT_NEAR(stamp - kControlPeriod, MotionController::kSettleTime, kControlPeriod);
 }
 
+TEST(Arrival, AJitteringPoseAtRestIsReachedAfterTheLongestSettleTime)
+{
+  // A localizer's corrections move the pose of a robot at rest by a few millimetres and
+  // milliradians: it never holds still within kSettleDistance / kSettleYaw, but after
+  // kMaxSettleTime of zero command the wheels have stopped and the goal (inside the
+  // tolerances) is reached.
+  MotionController controller(pointParams(ControlMode::kPointToPoint, 0.02, 0.03));
+  controller.setGoal({0.0, 0.0, 0.0});
+  ControllerOutput output = controller.update({0.0, 0.0, 0.005}, 0.0);
+  ASSERT_EQ(output.command.omega, 0.0);
+  double t = 0.0;
+  int cycle = 0;
+  while (!output.goal_reached && t < 3.0)
+  {
+    ++cycle;
+    t = cycle * kControlPeriod;
+    const double sign = cycle % 2 == 0 ? 1.0 : -1.0;
+    output = controller.update({0.003 * sign, 0.0, 0.005 + 0.004 * sign}, t);
+    EXPECT_EQ(output.command.omega, 0.0) << "t = " << t;
+  }
+  EXPECT_TRUE(output.goal_reached);
+  EXPECT_NEAR(t, MotionController::kMaxSettleTime, kControlPeriod);
+}
+
 TEST(Arrival, ComingToRestOutsideTheHeadingToleranceTurnsAgain)
 {
   const ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);

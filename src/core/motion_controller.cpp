@@ -328,6 +328,7 @@ Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output
     settling_ = true;
     settle_pose_ = pose;
     settle_since_ = pose_time_;
+    stopped_since_ = pose_time_;
     return {};
   }
   return {0.0, alignGain() * heading_error};
@@ -339,12 +340,14 @@ Twist2D MotionController::settleStep(const Pose2D& pose)
   const bool moved =
       std::hypot(pose.x - settle_pose_.x, pose.y - settle_pose_.y) > kSettleDistance ||
       std::abs(angleDifference(pose.theta, settle_pose_.theta)) > kSettleYaw;
+  if (pose_time_ < stopped_since_)
+    stopped_since_ = pose_time_;  // the clock went back (a restarted simulator)
   if (moved || pose_time_ < settle_since_)
   {
     settle_pose_ = pose;  // still moving: the still window starts again here
     settle_since_ = pose_time_;
   }
-  if (pose_time_ - settle_since_ < kSettleTime)
+  if (pose_time_ - settle_since_ < kSettleTime && pose_time_ - stopped_since_ < kMaxSettleTime)
     return {};
   // At rest. Outside a tolerance (it coasted, or the pose was late when the turn stopped): turn
   // (or approach) again, from close by and so slowly; inside: reached.

@@ -202,6 +202,10 @@ public:
   /// (over kSettleTime: below 4 mm/s and 0.008 rad/s on average).
   static constexpr double kSettleDistance = 1e-3;
   static constexpr double kSettleYaw = 2e-3;
+  /// After this long of zero command (by the poses' stamps) the robot counts as at rest even if
+  /// its pose never held still that well (the jitter of a localizer's corrections) [s]: the
+  /// wheels have long stopped.
+  static constexpr double kMaxSettleTime = 1.0;
 
 private:
   void startApproach(const Pose2D& pose);
@@ -226,10 +230,11 @@ private:
   std::size_t waypoint_index_ = 0;
   DriveDirection direction_ = DriveDirection::kForward;
   bool direction_chosen_ = false;
-  bool settling_ = false;      ///< kAlign: the turn has stopped, waiting for the robot to be still
-  Pose2D settle_pose_;         ///< Where the still window began
-  double settle_since_ = 0.0;  ///< Its pose stamp [s]
-  double pose_time_ = 0.0;     ///< Stamp of the pose of this update [s]
+  bool settling_ = false;       ///< kAlign: the turn has stopped, waiting for the robot to be still
+  Pose2D settle_pose_;          ///< Where the still window began
+  double settle_since_ = 0.0;   ///< Its pose stamp [s]
+  double stopped_since_ = 0.0;  ///< Pose stamp when the turn stopped [s]
+  double pose_time_ = 0.0;      ///< Stamp of the pose of this update [s]
 
   std::shared_ptr<const ReferenceTrajectory> trajectory_;
   /// A hand-over waiting for its start time (see setTrajectory()).
