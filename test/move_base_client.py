@@ -236,13 +236,19 @@ class MoveBaseClients(unittest.TestCase):
         goal = ("{header: {frame_id: map}, goal_id: {id: rostopic-goal-1}, goal: {target_pose: "
                 "{header: {frame_id: map}, pose: {position: {x: 2.5, y: 1.0}, "
                 "orientation: {w: 1.0}}}}}")
-        subprocess.run(["rostopic", "pub", "-1", "/move_base/goal",
-                        "move_base_msgs/MoveBaseActionGoal", goal], check=True, timeout=30.0)
+        # Latched and kept up until the result (not -1, which gives up after 3 s of wall time:
+        # on a loaded machine the server's connection may come up later and the goal is lost).
+        publisher = subprocess.Popen(["rostopic", "pub", "--latch", "/move_base/goal",
+                                      "move_base_msgs/MoveBaseActionGoal", goal])
 
         def done():
             return any(r.status.goal_id.id == "rostopic-goal-1" for r in self.results)
 
-        self.assertTrue(self.wait_until(done, DRIVE_TIMEOUT), "no result for the rostopic goal")
+        try:
+            self.assertTrue(self.wait_until(done, DRIVE_TIMEOUT), "no result for the rostopic goal")
+        finally:
+            publisher.terminate()
+            publisher.wait(timeout=30.0)
         with self.lock:
             result = [r for r in self.results if r.status.goal_id.id == "rostopic-goal-1"][0]
         self.assertEqual(result.status.status, GoalStatus.SUCCEEDED, result.status.text)
