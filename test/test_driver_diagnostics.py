@@ -19,6 +19,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
 from std_msgs.msg import String
 
+from diff_drive_nav.rostest_fixture import wait_until
+
 NAME = "motor_driver: motors and link"
 WAIT = 20.0  # bound of every wait [s]
 
@@ -79,6 +81,9 @@ class DriverDiagnostics(unittest.TestCase):
 
     def test_diagnostics_follow_the_link(self):
         self.expect(DiagnosticStatus.OK, "idle")
+        # Each fault is sent once: the fake board must be connected to hear it.
+        self.assertTrue(wait_until(lambda: self.fault_pub.get_num_connections() > 0, WAIT),
+                        "the fake motor board does not subscribe to its fault topic")
         self.command(0.1)  # 2 rad/s: 4 V on the weak motors
         self.expect(DiagnosticStatus.OK, "driving")
         self.command(None)  # cmd_vel stops while moving
