@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <utility>
 
@@ -188,6 +189,150 @@ TEST(LockstepGate, ADeadDriverLeavesTheClockRunningAfterTheWallTimeout)
   // time) is reached and stops the motors.
   EXPECT_GT(loop.pacer.time() - died, kWheelCmdTimeout + 1.0);
   EXPECT_LT(loop.pacer.time() - died, 3.0 - gateParams().wall_timeout + 0.05);
+}
+
+TEST(LockstepGate, AFollowerHoldsTheClockOnItsOwnLead)
+{
+  LockstepGateParams p = gateParams();
+  p.max_lead = 0.01;  // the driver's period
+  LockstepGate gate(p);
+  const int controller = gate.addFollower(0.02);  // the controller's period
+  EXPECT_FALSE(gate.waitsFor(controller));        // open until its first answer
+  gate.onCommand(1.0);
+  gate.onAnswer(controller, 1.0);
+  EXPECT_TRUE(gate.waitsFor(controller));
+  EXPECT_TRUE(gate.allows(1.01, 0.0));  // exactly at the driver's next tick
+  EXPECT_FALSE(gate.allows(1.0125, 0.0));
+  gate.onCommand(1.01);
+  EXPECT_TRUE(gate.allows(1.02, 0.0));
+  gate.onCommand(1.02);
+  EXPECT_FALSE(gate.allows(1.0225, 0.0));  // the controller has not answered its tick at 1.02
+  gate.onAnswer(controller, 0.99);         // older than its newest: ignored
+  gate.onAnswer(controller, std::nan(""));
+  EXPECT_FALSE(gate.allows(1.0225, 0.0));
+  gate.onAnswer(controller, 1.02);
+  EXPECT_TRUE(gate.allows(1.0225, 0.0));
+  EXPECT_EQ(gate.timeouts(), 0);
+  EXPECT_FALSE(gate.waitsFor(7));
+  gate.onAnswer(7, 100.0);  // unknown: ignored
+  gate.onAnswer(-1, 100.0);
+  EXPECT_FALSE(gate.allows(1.0325, 0.0));
+}
+
+TEST(LockstepGate, TheWallTimeoutOpensOnlyTheFollowersThatHold)
+{
+  LockstepGate gate(gateParams());
+  const int controller = gate.addFollower(0.02);
+  gate.onCommand(1.0);
+  gate.onAnswer(controller, 1.0);
+  gate.onCommand(1.01);
+  EXPECT_FALSE(gate.allows(1.025, 10.0));  // the controller holds, the driver does not
+  EXPECT_TRUE(gate.allows(1.025, 10.25));  // the controller is dead: it is not waited for
+  EXPECT_FALSE(gate.waitsFor(controller));
+  EXPECT_FALSE(gate.waitingForCommands());  // the driver still is
+  EXPECT_EQ(gate.timeouts(), 1);
+  EXPECT_FALSE(gate.allows(1.0425, 10.3));
+}
+
+TEST(LockstepGate, RejectsAFollowerWithoutAPositiveLead)
+{
+  LockstepGate gate(gateParams());
+  expectInvalidArgumentNaming([&] { gate.addFollower(0.0); }, "max_lead");
+  expectInvalidArgumentNaming([&] { gate.addFollower(std::nan("")); }, "max_lead");
+}
+
+/// The simulator with a driver (100 Hz) and a controller (50 Hz, its ticks 5 ms after the
+/// driver's) on its clock, each answering with random wall latencies: with each lead equal to
+/// its follower's period, every tick is computed at exactly its own simulated time, whatever
+/// the latencies and the factor, and both followers see every tick.
+TEST(LockstepGate, WithLeadsEqualToThePeriodsEveryTickIsComputedAtItsOwnTime)
+{
+  for (const double factor : {1.0, 5.0, 10.0})
+  {
+    LockstepGateParams p = gateParams();
+    p.max_lead = kDriverPeriod;
+    LockstepGate gate(p);
+    constexpr double kControllerPeriod = 0.02;
+    constexpr double kControllerPhase = 0.005;
+    const int controller = gate.addFollower(kControllerPeriod);
+    StepPacer pacer(LockstepLoop::pacerParams(factor), 0.0);
+    struct Answer
+    {
+      int follower;
+      double stamp;
+      double arrival;
+    };
+    std::deque<Answer> in_flight;
+    double next_driver = 0.0, next_controller = kControllerPhase;
+    int driver_ticks = 0, controller_ticks = 0, late_ticks = 0;
+    unsigned state = 12345u;
+    const auto latency = [&state]
+    {
+      state = state * 1664525u + 1013904223u;  // 0.1 .. 3 ms of wall time
+      return 0.0001 + 0.0029 * static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
+    };
+    double wall = 0.0;
+    while (pacer.time() < 5.0 && wall < 60.0)
+    {
+      wall += kDt / factor;
+      while (!in_flight.empty() && in_flight.front().arrival <= wall)
+      {
+        gate.onAnswer(in_flight.front().follower, in_flight.front().stamp);
+        in_flight.pop_front();
+      }
+      // A timer fires once the clock has reached its tick; it reads the clock as it is then.
+      if (pacer.time() >= next_driver - 1e-9)
+      {
+        late_ticks += pacer.time() > next_driver + 1e-9;
+        in_flight.push_back({0, pacer.time(), wall + latency()});
+        next_driver += kDriverPeriod;
+        ++driver_ticks;
+      }
+      if (pacer.time() >= next_controller - 1e-9)
+      {
+        late_ticks += pacer.time() > next_controller + 1e-9;
+        in_flight.push_back({controller, pacer.time(), wall + latency()});
+        next_controller += kControllerPeriod;
+        ++controller_ticks;
+      }
+      std::stable_sort(in_flight.begin(), in_flight.end(),
+                       [](const Answer& a, const Answer& b) { return a.arrival < b.arrival; });
+      const PacerTick tick = pacer.tick(wall);
+      for (int i = 0; i < tick.steps; ++i)
+      {
+        if (!gate.allows(pacer.time() + kDt, wall))
+          break;
+        pacer.advance();
+      }
+    }
+    EXPECT_GE(pacer.time(), 5.0) << "factor " << factor;
+    EXPECT_EQ(late_ticks, 0) << "factor " << factor;
+    EXPECT_EQ(gate.timeouts(), 0) << "factor " << factor;
+    EXPECT_NEAR(driver_ticks, 500, 1) << "factor " << factor;
+    EXPECT_NEAR(controller_ticks, 250, 1) << "factor " << factor;
+  }
+}
+
+TEST(NextGridTick, IsTheFirstGridTimeStrictlyAfterNow)
+{
+  constexpr std::int64_t kMs = 1000000;
+  EXPECT_EQ(nextGridTick(0, 10 * kMs, 0), 10 * kMs);
+  EXPECT_EQ(nextGridTick(0, 20 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(5 * kMs, 20 * kMs, 5 * kMs), 25 * kMs);  // on a tick: the next one
+  EXPECT_EQ(nextGridTick(5 * kMs - 1, 20 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(1234567 * kMs + 1, 10 * kMs, 0), 1234570 * kMs);
+  EXPECT_EQ(nextGridTick(-3 * kMs, 10 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(-7 * kMs, 10 * kMs, 5 * kMs), -5 * kMs);
+  // A wall clock's nanoseconds since 1970.
+  const std::int64_t wall = 1765800000123456789;
+  EXPECT_EQ(nextGridTick(wall, 20 * kMs, 5 * kMs), 1765800000125000000);
+}
+
+TEST(NextGridTick, RejectsABadPeriodOrOffsetByName)
+{
+  expectInvalidArgumentNaming([] { nextGridTick(0, 0, 0); }, "period");
+  expectInvalidArgumentNaming([] { nextGridTick(0, 10, -1); }, "offset");
+  expectInvalidArgumentNaming([] { nextGridTick(0, 10, 10); }, "offset");
 }
 
 }  // namespace
