@@ -22,6 +22,7 @@ start_turn_threshold: 0.5   # turn in place before tracking when the heading is 
 waypoint_tolerance: 0.1     # point modes on a /trajectory: its waypoints count as passed within [m]
 max_linear_acceleration: 1.0   # [m/s^2], 0 = unlimited
 max_angular_acceleration: 4.0  # [rad/s^2], 0 = unlimited
+tick_offset: 0.005          # ticks at k / rate + this [s]: between the driver's 100 Hz ticks (same order in every run)
 pose_timeout: 0.5           # a map -> base_link pose older than this stops the robot [s]
 max_trajectory_age: 1.0     # a /trajectory starting further from now (or a repeat) is refused: a latched one never replays [s]
 map_frame: map

@@ -18,9 +18,12 @@ trail_max_poses: 20000  # the oldest poses are dropped beyond this
 real_time_factor: 1.0   # simulated seconds per wall second; needs /use_sim_time (then /clock)
 wheel_cmd_timeout: 0.5  # no /wheel_cmd for this long -> 0 V, as a motor board's watchdog [s]
 cmd_timeout: 0.5        # ideal mode: no /cmd_vel for this long -> stop [s]
-lockstep_lead: 0.03     # motors mode with /use_sim_time: the clock runs at most this far ahead
+lockstep_lead: 0.01     # motors mode with /use_sim_time: the clock runs at most this far ahead
                         # of the last /wheel_cmd's stamp, so a real_time_factor the machine
-                        # cannot sustain runs slower with the same result [s], >= 0; 0: off
+                        # cannot sustain runs slower with the same result [s], >= 0; 0: off.
+                        # The driver's period: the clock stops at each of its ticks until answered
+controller_lockstep_lead: 0.02  # the same for the controller's ~tick (its period, 50 Hz) [s],
+                                # >= 0; 0: the clock does not wait for it
 # DC motor of each wheel: tau * w_dot = K * u - w, |u| <= max_voltage.
 motor_gain: 1.5          # K [rad/s per V]: 18 rad/s no-load speed at 12 V
 motor_time_constant: 0.1 # tau [s]

@@ -39,6 +39,7 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
       {"scan_timeout", guard.scan_timeout},
       {"rate", node.rate},
       {"pose_timeout", node.pose_timeout},
+      {"tick_offset", node.tick_offset},
       {"max_trajectory_age", node.max_trajectory_age},
       {"k_rho", params.point_to_point.k_rho},
       {"k_alpha", params.point_to_point.k_alpha},
@@ -82,6 +83,11 @@ TEST(ControllerNodeParams, RejectsBadRateTimeoutAndFrames)
   params = ControllerNodeParams();
   params.pose_timeout = -1.0;
   expectRejected(params, "pose_timeout");
+  params = ControllerNodeParams();
+  params.tick_offset = 0.02;  // one period at 50 Hz
+  expectRejected(params, "tick_offset");
+  params.tick_offset = -0.001;
+  expectRejected(params, "tick_offset");
   params = ControllerNodeParams();
   params.max_trajectory_age = 0.0;
   expectRejected(params, "max_trajectory_age");

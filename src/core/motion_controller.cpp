@@ -90,6 +90,7 @@ void ControllerNodeParams::validate() const
 {
   requirePositive("rate", rate);
   requirePositive("pose_timeout", pose_timeout);
+  requireInRange("tick_offset", tick_offset, 0.0, 1.0 / rate, Bound::kClosed, Bound::kOpen);
   requirePositive("max_trajectory_age", max_trajectory_age);
   requireNonEmpty("map_frame", map_frame, "a frame");
   requireNonEmpty("base_frame", base_frame, "a frame");

@@ -48,6 +48,7 @@ void SimulatorParams::validate() const
   requirePositive("wheel_cmd_timeout", wheel_cmd_timeout);
   requirePositive("cmd_timeout", cmd_timeout);
   requireNonNegative("lockstep_lead", lockstep_lead);
+  requireNonNegative("controller_lockstep_lead", controller_lockstep_lead);
   requireNonEmpty("map_frame", map_frame, "a frame");
   requireNonEmpty("odom_frame", odom_frame, "a frame");
   requireNonEmpty("base_frame", base_frame, "a frame");

@@ -56,6 +56,7 @@ ControllerSettings loadControllerSettings(const ros::NodeHandle& nh,
   ControllerNodeParams& node = settings.node;
   reader.read("rate", node.rate, "Hz");
   reader.read("pose_timeout", node.pose_timeout, "s");
+  reader.read("tick_offset", node.tick_offset, "s");
   reader.read("max_trajectory_age", node.max_trajectory_age, "s");
   reader.read("map_frame", node.map_frame);
   reader.read("base_frame", node.base_frame);
@@ -113,7 +114,8 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
       node_params_(settings.node),
       controller_(settings.control),
       task_mode_(controller_.params().mode),
-      tf_listener_(tf_buffer_),
+      // No Nagle delay on /tf: on the simulated clock a pose held back would be a pose late.
+      tf_listener_(tf_buffer_, true, ros::TransportHints().tcpNoDelay()),
       guard_(settings.guard, controller_.params().limits.acceleration.max_linear),
       robot_radius_(settings.robot_radius),
       scene_(guard_.params(), robot_radius_)
@@ -135,7 +137,17 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
   state_publisher_ = private_nh.advertise<ControllerState>("state", 1, true);
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
   goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
-  timer_ = nh.createTimer(ros::Duration(1.0 / node_params_.rate), &ControllerNode::onTimer, this);
+  // ~tick: the stamp of every tick once its command is out, task or not (the simulator's lockstep
+  // gate waits for it on the simulated clock).
+  tick_publisher_ = private_nh.advertise<std_msgs::Header>("tick", 10);
+  timer_ = std::make_unique<GridTimer>(nh, 1.0 / node_params_.rate, node_params_.tick_offset,
+                                       [this](const ros::TimerEvent& event)
+                                       {
+                                         onTimer(event);
+                                         std_msgs::Header tick;
+                                         tick.stamp = event.current_expected;  // on the grid
+                                         tick_publisher_.publish(tick);
+                                       });
   brake_service_ = private_nh.advertiseService("brake", &ControllerNode::onBrake, this);
   clear_obstacles_service_ =
       private_nh.advertiseService("clear_obstacles", &ControllerNode::onClearObstacles, this);

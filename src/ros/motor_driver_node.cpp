@@ -97,7 +97,9 @@ MotorDriverNode::MotorDriverNode(ros::NodeHandle& nh, ros::NodeHandle& /*private
   joint_states_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
   cmd_vel_sub_ = nh.subscribe("cmd_vel", 10, &MotorDriverNode::onCmdVel, this,
                               ros::TransportHints().tcpNoDelay());
-  timer_ = nh.createTimer(ros::Duration(1.0 / p.rate), &MotorDriverNode::onTimer, this);
+  // On multiples of the period (the controller's ticks fall between them): ros/grid_timer.h.
+  timer_ = std::make_unique<GridTimer>(nh, 1.0 / p.rate, 0.0,
+                                       [this](const ros::TimerEvent& event) { onTimer(event); });
 
   diagnostics_.setHardwareID(p.serial() ? p.port : "simulated motors");
   diagnostics_.add("motors and link", this, &MotorDriverNode::diagnose);

@@ -70,6 +70,7 @@ SimulatorParams readSimulatorParams(ParameterReader& reader, const ros::NodeHand
   reader.read("wheel_cmd_timeout", p.wheel_cmd_timeout, "s");
   reader.read("cmd_timeout", p.cmd_timeout, "s");
   reader.read("lockstep_lead", p.lockstep_lead, "s");
+  reader.read("controller_lockstep_lead", p.controller_lockstep_lead, "s");
   reader.read("map_frame", p.map_frame);
   reader.read("odom_frame", p.odom_frame);
   reader.read("base_frame", p.base_frame);
@@ -165,8 +166,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     if (p.wheels())
       true_wheels_sub_ = nh.subscribe("true_wheel_states", 50, &SimulatorNode::onTrueWheels, this);
     else
-      wheel_cmd_sub_ = nh.subscribe("wheel_cmd", 10, &SimulatorNode::onWheelCmd, this);
-    odom_sub_ = nh.subscribe("odom", 10, &SimulatorNode::onOdom, this);
+      wheel_cmd_sub_ = nh.subscribe("wheel_cmd", 10, &SimulatorNode::onWheelCmd, this,
+                                    ros::TransportHints().tcpNoDelay());  // lockstep's answer
+    odom_sub_ = nh.subscribe("odom", 10, &SimulatorNode::onOdom, this,
+                             ros::TransportHints().tcpNoDelay());  // map -> odom follows at once
   }
   PoseTrailParams trail;
   trail.spacing = p.trail_spacing;
@@ -196,6 +199,16 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     ROS_INFO_NAMED(kLogName,
                    "%s: /clock in lockstep with wheel_cmd: at most %g s ahead of its stamp",
                    ros::this_node::getName().c_str(), p.lockstep_lead);
+    if (p.controller_lockstep_lead > 0.0)
+    {
+      // The controller's commands reach the wheels through the driver, which answers at once:
+      // the clock must also wait for each control tick, or a busy controller falls behind it.
+      controller_follower_ = lockstep_->addFollower(p.controller_lockstep_lead);
+      controller_tick_sub_ = nh.subscribe("controller/tick", 10, &SimulatorNode::onControllerTick,
+                                          this, ros::TransportHints().tcpNoDelay());
+      ROS_INFO_NAMED(kLogName, "%s: and with controller/tick: at most %g s ahead of its stamp",
+                     ros::this_node::getName().c_str(), p.controller_lockstep_lead);
+    }
   }
   history_.add(0.0, simulation_->pose());
   if (simulation_->collides(p.initial_pose))
@@ -264,12 +277,6 @@ void SimulatorNode::step()
     simulation_->stepMotors(voltages_, dt_);
   }
 
-  if (use_sim_time_)
-  {
-    rosgraph_msgs::Clock clock;
-    clock.clock = time_;
-    clock_pub_.publish(clock);
-  }
   history_.add((time_ - time_start_).toSec(), simulation_->pose());
 
   if (simulation_->inCollision() && !collision_reported_)
@@ -296,6 +303,14 @@ void SimulatorNode::step()
     publishScan();
   if (!params_.ideal() && !odom_received_ && total_steps_ % ground_truth_every_ == 0)
     publishMapToOdom(time_, Pose2D());  // until the driver's odometry arrives, odom = start
+  // The clock last: a node's timer that fires at this time finds the state of this time (the
+  // encoders above) already sent, in every run (lockstep).
+  if (use_sim_time_)
+  {
+    rosgraph_msgs::Clock clock;
+    clock.clock = time_;
+    clock_pub_.publish(clock);
+  }
 }
 
 void SimulatorNode::publishWheelStates()
@@ -398,6 +413,11 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
   wheel_cmd_watchdog_.feed((time_ - time_start_).toSec());
   if (lockstep_)
     lockstep_->onCommand(msg->header.stamp.toSec());
+}
+
+void SimulatorNode::onControllerTick(const std_msgs::Header::ConstPtr& msg)
+{
+  lockstep_->onAnswer(controller_follower_, msg->stamp.toSec());
 }
 
 void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)

@@ -97,6 +97,11 @@ struct ControllerNodeParams
 {
   double rate = 50.0;         ///< Control rate [Hz], > 0
   double pose_timeout = 0.5;  ///< A pose older than this stops the robot [s], > 0
+  /// The ticks fall at k / rate + tick_offset of ROS time [s], in [0, 1 / rate): 5 ms puts them
+  /// between the motor driver's (100 Hz, on multiples of 10 ms), so that on the simulated clock
+  /// each tick sees the driver's last odometry and its command reaches the driver's next tick,
+  /// in the same order in every run (ros/grid_timer.h).
+  double tick_offset = 0.005;
   /// A /trajectory whose start_time is further than this from now (or unset), or not newer
   /// than the last one accepted, is refused: a latched one replayed after a restart never moves
   /// the robot again (core/message_age.h) [s], > 0

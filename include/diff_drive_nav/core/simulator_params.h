@@ -48,7 +48,13 @@ struct SimulatorParams
   double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
   /// Motors mode with use_sim_time: the clock runs at most this far ahead of the last
   /// /wheel_cmd's stamp (core/lockstep_gate.h) [s], >= 0; 0: no lockstep.
-  double lockstep_lead = 0.03;
+  /// 0.01: the motor driver's period (100 Hz), so that the clock stops at each of its ticks
+  /// until it has answered it.
+  double lockstep_lead = 0.01;
+  /// The same for the controller's ~tick (the stamp of each of its ticks): at most this far
+  /// ahead of its last stamp [s], >= 0; 0: the clock does not wait for it.
+  /// 0.02: its period (50 Hz).
+  double controller_lockstep_lead = 0.02;
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";

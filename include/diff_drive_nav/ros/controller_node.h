@@ -24,6 +24,7 @@
 #include "diff_drive_nav/core/obstacle_guard.h"
 #include "diff_drive_nav/core/obstacle_scene.h"
 #include "diff_drive_nav/ros/controller_reconfigure.h"
+#include "diff_drive_nav/ros/grid_timer.h"
 
 namespace diff_drive_nav
 {
@@ -98,11 +99,12 @@ private:
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher cmd_vel_publisher_;
   ros::Publisher state_publisher_;
+  ros::Publisher tick_publisher_;  ///< ~tick: each tick's stamp (std_msgs/Header), for lockstep
   ros::Subscriber trajectory_subscriber_;
   ros::Subscriber goal_subscriber_;
   ros::Subscriber scan_subscriber_, map_subscriber_;
   ros::Publisher obstacle_state_publisher_, obstacle_map_publisher_;
-  ros::Timer timer_;
+  std::unique_ptr<GridTimer> timer_;  ///< The control loop, on its grid of ROS time
   bool active_ = false;        ///< Publishing commands (a task runs); a zero is sent when it ends
   ros::Time last_start_time_;  ///< start_time of the last /trajectory accepted (zero: none)
 

@@ -18,6 +18,7 @@
 #include "diff_drive_nav/core/motor_driver_params.h"
 #include "diff_drive_nav/core/wheel_odometry.h"
 #include "diff_drive_nav/core/wheel_speed_controller.h"
+#include "diff_drive_nav/ros/grid_timer.h"
 #include "diff_drive_nav/ros/parameters.h"
 
 namespace diff_drive_nav
@@ -59,7 +60,7 @@ private:
   ros::Subscriber cmd_vel_sub_;
   ros::Publisher odom_pub_, joint_states_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  ros::Timer timer_;
+  std::unique_ptr<GridTimer> timer_;  ///< The PI loop, on multiples of its period
 
   // /diagnostics: what happened since the last report.
   diagnostic_updater::Updater diagnostics_;

@@ -8,6 +8,7 @@
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -44,6 +45,8 @@ private:
   /// ~trail: the poses kept so far as a nav_msgs/Path in the map frame.
   void publishTrail();
   void onWheelCmd(const WheelCmd::ConstPtr& msg);
+  /// Lockstep: the controller's ~tick, the stamp of each of its ticks.
+  void onControllerTick(const std_msgs::Header::ConstPtr& msg);
   void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
@@ -64,7 +67,9 @@ private:
 
   /// Own /clock in motors mode: the clock waits for wheel_cmd (null: no lockstep).
   std::unique_ptr<LockstepGate> lockstep_;
-  int lockstep_timeouts_ = 0;  ///< Wall-clock fallbacks reported so far
+  int lockstep_timeouts_ = 0;
+  int controller_follower_ = -1;         ///< The controller's index in lockstep_
+  ros::Subscriber controller_tick_sub_;  ///< Wall-clock fallbacks reported so far
 
   long long total_steps_ = 0;
   int wheel_state_every_ = 1;
