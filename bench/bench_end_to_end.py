@@ -10,7 +10,8 @@ of its own on a free port, so it never meets another roscore on the machine, the
 fixed list of goals as move_base action goals through diff_drive_nav.mission (the module the
 demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
 goal (simulated), final errors, collisions, the peak |dv/dt| of the true speed (over 0.25 s of
-simulated time) and the largest distance of the true pose from the trajectory. A goal written
+simulated time), the largest distance of the true pose from the trajectory and the wall time
+the goal took (time to goal over it: the real_time_factor the machine delivered). A goal written
 [x1, y1, yaw1, x2, y2, yaw2] is a preemption: the first is sent, and once the robot is under
 way the second replaces it (the row is the second's). Rows go to OUT_DIR/end_to_end.csv.
 Measures; asserts nothing. --quick sends only each map's first goal. Needs the workspace's
@@ -45,7 +46,7 @@ SCENARIOS = [
 ]
 COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", "bound",
            "time_to_goal", "position_error", "heading_error", "collisions", "reason",
-           "real_time_factor", "preempted", "peak_acceleration", "trail_deviation"]
+           "real_time_factor", "preempted", "peak_acceleration", "trail_deviation", "wall_time"]
 # Speed at which the robot counts as under way before a preempting goal is sent [m/s].
 UNDER_WAY_SPEED = 0.3
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
@@ -86,7 +87,9 @@ def mission(spec, out_dir):
                 if not runner.wait_until_moving(UNDER_WAY_SPEED, 60.0):
                     print(f"{spec['map']}: not under way to {goal[:3]}", flush=True)
                 goal = goal[3:]
+            begin = time.monotonic()
             result = runner.go_to(*goal)
+            wall = time.monotonic() - begin  # simulated / wall: the factor delivered
             print(f"{spec['map']}: {result.summary()}, peak |dv/dt| "
                   f"{result.max_acceleration:.2f} m/s^2", flush=True)
             writer.writerow([spec["map"], index] + list(goal) + [
@@ -94,7 +97,7 @@ def mission(spec, out_dir):
                 result.plan_length / speed, result.time_to_goal, result.position_error,
                 result.heading_error, runner.collisions, result.reason,
                 spec.get("real_time_factor", 2.0), preempted, result.max_acceleration,
-                result.max_trail_deviation])
+                result.max_trail_deviation, wall])
             stream.flush()
 
 

@@ -577,6 +577,7 @@ def end_to_end_section(raw, plots):
         extra += "\nThe same goals at several real_time_factor values:\n\n" + table(
             ["real_time_factor", "reached / sent", "time / (L / v_max), median",
              "final errors [mm]", "plan lengths [m]"], by_factor) + "\n"
+        extra += rtf_agreement(every, factors)
     text = f"""## End to end
 
 Command: `bench/bench_end_to_end.py` (launch/sim.launch with use_sim_time and
@@ -594,6 +595,33 @@ reporting it reached, over the lower bound plan length / max_linear_speed.
 {code_block(read_text(raw, "end_to_end"))}
 """
     return text, headline
+
+
+def rtf_agreement(every, factors):
+    """Per goal, how far the outcomes at the several factors lie apart, and the factor the
+    machine delivered (simulated time to goal over its wall time; older CSVs lack it)."""
+    keys = list(dict.fromkeys((r["map"], r["goal"]) for r in every))
+    rows = []
+    for key in keys:
+        runs = {r.get("real_time_factor"): r for r in every if (r["map"], r["goal"]) == key}
+        if len(runs) < len(factors):
+            continue
+        done = [runs[f] for f in factors]
+        errors = [1e3 * float(r["position_error"]) for r in done]
+        plans = [float(r["plan_length"]) for r in done]
+        delivered = [f"{float(r['time_to_goal']) / float(r['wall_time']):.1f}"
+                     if r.get("wall_time") else "-" for r in done]
+        rows.append([key[0], f"({float(done[0]['x']):.2f}, {float(done[0]['y']):.2f})",
+                     " ".join(r["reached"][0] for r in done),
+                     fmt(max(errors) - min(errors), 2), fmt(1e3 * (max(plans) - min(plans)), 1),
+                     " ".join(delivered)])
+    if not rows:
+        return ""
+    return ("\nPer goal across the factors (" + ", ".join(factors) + "): final position errors "
+            "apart, plan lengths apart, and the factor the machine delivered (simulated time to "
+            "goal / its wall time):\n\n" + table(
+                ["map", "goal", "reached", "final errors apart [mm]", "plans apart [mm]",
+                 "delivered factor"], rows) + "\n")
 
 
 def plot_end_to_end(rows, plots):
