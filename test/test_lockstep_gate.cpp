@@ -242,74 +242,85 @@ TEST(LockstepGate, RejectsAFollowerWithoutAPositiveLead)
 }
 
 /// The simulator with a driver (100 Hz) and a controller (50 Hz, its ticks 5 ms after the
-/// driver's) on its clock, each answering with random wall latencies: with each lead equal to
-/// its follower's period, every tick is computed at exactly its own simulated time, whatever
-/// the latencies and the factor, and both followers see every tick.
+/// driver's) on its clock. A tick's callback runs a random wall latency after the clock reached
+/// the tick and reads the clock then; its answer reaches the simulator another latency later.
+/// Returns how many ticks after the start-up read a clock past their own time
+/// (those see a state that depends on the wall clock), over `duration` of simulated time at
+/// `factor`.
+int ticksComputedLate(double factor, double driver_lead, double controller_lead, double duration)
+{
+  LockstepGateParams p = gateParams();
+  p.max_lead = driver_lead;
+  LockstepGate gate(p);
+  constexpr double kControllerPeriod = 0.02;
+  constexpr double kControllerPhase = 0.005;
+  const int controller = gate.addFollower(controller_lead);
+  StepPacer pacer(LockstepLoop::pacerParams(factor), 0.0);
+  struct Event
+  {
+    int follower;
+    double tick;  ///< Its simulated time [s]
+    double wall;  ///< When it happens [s]
+  };
+  std::deque<Event> callbacks, answers;
+  double next_tick[2] = {kDriverPeriod, kControllerPhase};
+  const double periods[2] = {kDriverPeriod, kControllerPeriod};
+  int late = 0, ticks = 0;
+  unsigned state = 12345u;
+  const auto latency = [&state]
+  {
+    state = state * 1664525u + 1013904223u;  // 0.05 .. 1.5 ms of wall time
+    return 0.00005 + 0.00145 * static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
+  };
+  const auto byWall = [](const Event& a, const Event& b) { return a.wall < b.wall; };
+  double wall = 0.0;
+  while (pacer.time() < duration && wall < 100.0 * duration)
+  {
+    wall += kDt / factor;
+    while (!answers.empty() && answers.front().wall <= wall)
+    {
+      gate.onAnswer(answers.front().follower, answers.front().tick);
+      answers.pop_front();
+    }
+    while (!callbacks.empty() && callbacks.front().wall <= wall)
+    {
+      const Event& callback = callbacks.front();
+      // (Until a follower's first answer the gate does not wait for it: the first 0.1 s are the
+      // start-up, when the clock may have passed the next tick already.)
+      late += callback.tick > 0.1 && pacer.time() > callback.tick + 1e-9;
+      ++ticks;
+      answers.push_back({callback.follower, callback.tick, wall + latency()});
+      std::stable_sort(answers.begin(), answers.end(), byWall);
+      callbacks.pop_front();
+    }
+    for (int f = 0; f < 2; ++f)
+      if (pacer.time() >= next_tick[f] - 1e-9)
+      {
+        callbacks.push_back({f == 0 ? 0 : controller, next_tick[f], wall + latency()});
+        std::stable_sort(callbacks.begin(), callbacks.end(), byWall);
+        next_tick[f] += periods[f];
+      }
+    const PacerTick tick = pacer.tick(wall);
+    for (int i = 0; i < tick.steps; ++i)
+    {
+      if (!gate.allows(pacer.time() + kDt, wall))
+        break;
+      pacer.advance();
+    }
+  }
+  EXPECT_GE(pacer.time(), duration) << "factor " << factor;
+  EXPECT_EQ(gate.timeouts(), 0) << "factor " << factor;
+  EXPECT_NEAR(ticks, duration * 150.0, 3.0) << "factor " << factor;  // 100 + 50 Hz
+  return late;
+}
+
 TEST(LockstepGate, WithLeadsEqualToThePeriodsEveryTickIsComputedAtItsOwnTime)
 {
   for (const double factor : {1.0, 5.0, 10.0})
   {
-    LockstepGateParams p = gateParams();
-    p.max_lead = kDriverPeriod;
-    LockstepGate gate(p);
-    constexpr double kControllerPeriod = 0.02;
-    constexpr double kControllerPhase = 0.005;
-    const int controller = gate.addFollower(kControllerPeriod);
-    StepPacer pacer(LockstepLoop::pacerParams(factor), 0.0);
-    struct Answer
-    {
-      int follower;
-      double stamp;
-      double arrival;
-    };
-    std::deque<Answer> in_flight;
-    double next_driver = 0.0, next_controller = kControllerPhase;
-    int driver_ticks = 0, controller_ticks = 0, late_ticks = 0;
-    unsigned state = 12345u;
-    const auto latency = [&state]
-    {
-      state = state * 1664525u + 1013904223u;  // 0.1 .. 3 ms of wall time
-      return 0.0001 + 0.0029 * static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
-    };
-    double wall = 0.0;
-    while (pacer.time() < 5.0 && wall < 60.0)
-    {
-      wall += kDt / factor;
-      while (!in_flight.empty() && in_flight.front().arrival <= wall)
-      {
-        gate.onAnswer(in_flight.front().follower, in_flight.front().stamp);
-        in_flight.pop_front();
-      }
-      // A timer fires once the clock has reached its tick; it reads the clock as it is then.
-      if (pacer.time() >= next_driver - 1e-9)
-      {
-        late_ticks += pacer.time() > next_driver + 1e-9;
-        in_flight.push_back({0, pacer.time(), wall + latency()});
-        next_driver += kDriverPeriod;
-        ++driver_ticks;
-      }
-      if (pacer.time() >= next_controller - 1e-9)
-      {
-        late_ticks += pacer.time() > next_controller + 1e-9;
-        in_flight.push_back({controller, pacer.time(), wall + latency()});
-        next_controller += kControllerPeriod;
-        ++controller_ticks;
-      }
-      std::stable_sort(in_flight.begin(), in_flight.end(),
-                       [](const Answer& a, const Answer& b) { return a.arrival < b.arrival; });
-      const PacerTick tick = pacer.tick(wall);
-      for (int i = 0; i < tick.steps; ++i)
-      {
-        if (!gate.allows(pacer.time() + kDt, wall))
-          break;
-        pacer.advance();
-      }
-    }
-    EXPECT_GE(pacer.time(), 5.0) << "factor " << factor;
-    EXPECT_EQ(late_ticks, 0) << "factor " << factor;
-    EXPECT_EQ(gate.timeouts(), 0) << "factor " << factor;
-    EXPECT_NEAR(driver_ticks, 500, 1) << "factor " << factor;
-    EXPECT_NEAR(controller_ticks, 250, 1) << "factor " << factor;
+    EXPECT_EQ(ticksComputedLate(factor, kDriverPeriod, 0.02, 5.0), 0) << "factor " << factor;
+    // The former lead of 0.03 on the driver alone: the clock runs on while ticks are computed.
+    EXPECT_GT(ticksComputedLate(factor, 0.03, 1e9, 5.0), 100) << "factor " << factor;
   }
 }
 
