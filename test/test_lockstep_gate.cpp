@@ -231,6 +231,8 @@ TEST(LockstepGate, TheWallTimeoutOpensOnlyTheFollowersThatHold)
   EXPECT_FALSE(gate.waitsFor(controller));
   EXPECT_FALSE(gate.waitingForCommands());  // the driver still is
   EXPECT_EQ(gate.timeouts(), 1);
+  EXPECT_TRUE(gate.timedOutLast(controller));
+  EXPECT_FALSE(gate.timedOutLast(0));
   EXPECT_FALSE(gate.allows(1.0425, 10.3));
 }
 

@@ -58,6 +58,12 @@ bool LockstepGate::waitsFor(int follower) const
          followers_[static_cast<std::size_t>(follower)].engaged;
 }
 
+bool LockstepGate::timedOutLast(int follower) const
+{
+  return follower >= 0 && follower < static_cast<int>(followers_.size()) &&
+         followers_[static_cast<std::size_t>(follower)].timed_out;
+}
+
 bool LockstepGate::lets(const Follower& f, double next_time)
 {
   return !f.engaged || next_time <= f.last + f.max_lead + kStampTolerance;
@@ -83,8 +89,11 @@ bool LockstepGate::allows(double next_time, double wall_now)
     return false;
   // Nobody answers: run on without the followers that hold (their timeouts take over).
   for (Follower& f : followers_)
-    if (!lets(f, next_time))
+  {
+    f.timed_out = !lets(f, next_time);
+    if (f.timed_out)
       f.engaged = false;
+  }
   holding_ = false;
   ++timeouts_;
   return true;

@@ -241,9 +241,13 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
   if (lockstep_ && lockstep_->timeouts() > lockstep_timeouts_)
   {
     lockstep_timeouts_ = lockstep_->timeouts();
+    const bool driver = lockstep_->timedOutLast(0);
+    const bool controller = lockstep_->timedOutLast(controller_follower_);
     ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName,
-                            "%s: no wheel_cmd for %g s of wall time: the clock runs on without it",
-                            ros::this_node::getName().c_str(), kLockstepWallTimeout);
+                            "%s: no %s%s%s for %g s of wall time: the clock runs on without it",
+                            ros::this_node::getName().c_str(), driver ? "wheel_cmd" : "",
+                            driver && controller ? " and no " : "",
+                            controller ? "controller/tick" : "", kLockstepWallTimeout);
   }
 }
 

@@ -69,6 +69,8 @@ public:
   bool waitsFor(int follower) const;
   /// Wall-clock fallbacks so far (the gate held for wall_timeout and opened).
   int timeouts() const { return timeouts_; }
+  /// Whether the last wall-clock fallback opened follower `follower` (it was the one late).
+  bool timedOutLast(int follower) const;
   const LockstepGateParams& params() const { return params_; }
 
 private:
@@ -76,8 +78,10 @@ private:
   {
     double max_lead = 0.0;  ///< [s]
     bool has_answer = false;
-    bool engaged = false;  ///< Answered, and not timed out since
-    double last = 0.0;     ///< Newest answer's stamp [s, simulated]
+    bool engaged = false;
+    bool timed_out =
+        false;  ///< Opened by the last wall-clock fallback  ///< Answered, and not timed out since
+    double last = 0.0;  ///< Newest answer's stamp [s, simulated]
   };
   /// Whether follower f lets the clock reach next_time.
   static bool lets(const Follower& f, double next_time);
