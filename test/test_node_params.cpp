@@ -88,6 +88,9 @@ TEST(SimulatorParams, RejectsEachBadParameterByName)
   rejects([](SimulatorParams& p) { p.wheel_state_rate = 500.0; },
           "wheel_state_rate = 500: must be <= physics_rate = 400");
   rejects([](SimulatorParams& p) { p.ground_truth_rate = -1.0; }, "ground_truth_rate");
+  rejects([](SimulatorParams& p) { p.lockstep_lead = -0.01; }, "lockstep_lead");
+  rejects([](SimulatorParams& p) { p.controller_lockstep_lead = -0.02; },
+          "controller_lockstep_lead");
   rejects([](SimulatorParams& p) { p.trail_rate = 0.0; }, "trail_rate");
   rejects([](SimulatorParams& p) { p.trail_spacing = 0.0; }, "trail_spacing");
   rejects([](SimulatorParams& p) { p.trail_max_poses = 1; }, "trail_max_poses = 1: must be >= 2");
@@ -138,6 +141,8 @@ TEST(SimulatorParams, YamlHoldsTheStructDefaults)
                        {"real_time_factor", p.real_time_factor},
                        {"wheel_cmd_timeout", p.wheel_cmd_timeout},
                        {"cmd_timeout", p.cmd_timeout},
+                       {"lockstep_lead", p.lockstep_lead},
+                       {"controller_lockstep_lead", p.controller_lockstep_lead},
                        {"motor_gain", s.motor.gain},
                        {"motor_time_constant", s.motor.time_constant},
                        {"max_voltage", s.motor.max_voltage},
