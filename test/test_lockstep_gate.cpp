@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <utility>
 
@@ -188,6 +189,163 @@ TEST(LockstepGate, ADeadDriverLeavesTheClockRunningAfterTheWallTimeout)
   // time) is reached and stops the motors.
   EXPECT_GT(loop.pacer.time() - died, kWheelCmdTimeout + 1.0);
   EXPECT_LT(loop.pacer.time() - died, 3.0 - gateParams().wall_timeout + 0.05);
+}
+
+TEST(LockstepGate, AFollowerHoldsTheClockOnItsOwnLead)
+{
+  LockstepGateParams p = gateParams();
+  p.max_lead = 0.01;  // the driver's period
+  LockstepGate gate(p);
+  const int controller = gate.addFollower(0.02);  // the controller's period
+  EXPECT_FALSE(gate.waitsFor(controller));        // open until its first answer
+  gate.onCommand(1.0);
+  gate.onAnswer(controller, 1.0);
+  EXPECT_TRUE(gate.waitsFor(controller));
+  EXPECT_TRUE(gate.allows(1.01, 0.0));  // exactly at the driver's next tick
+  EXPECT_FALSE(gate.allows(1.0125, 0.0));
+  gate.onCommand(1.01);
+  EXPECT_TRUE(gate.allows(1.02, 0.0));
+  gate.onCommand(1.02);
+  EXPECT_FALSE(gate.allows(1.0225, 0.0));  // the controller has not answered its tick at 1.02
+  gate.onAnswer(controller, 0.99);         // older than its newest: ignored
+  gate.onAnswer(controller, std::nan(""));
+  EXPECT_FALSE(gate.allows(1.0225, 0.0));
+  gate.onAnswer(controller, 1.02);
+  EXPECT_TRUE(gate.allows(1.0225, 0.0));
+  EXPECT_EQ(gate.timeouts(), 0);
+  EXPECT_FALSE(gate.waitsFor(7));
+  gate.onAnswer(7, 100.0);  // unknown: ignored
+  gate.onAnswer(-1, 100.0);
+  EXPECT_FALSE(gate.allows(1.0325, 0.0));
+}
+
+TEST(LockstepGate, TheWallTimeoutOpensOnlyTheFollowersThatHold)
+{
+  LockstepGate gate(gateParams());
+  const int controller = gate.addFollower(0.02);
+  gate.onCommand(1.0);
+  gate.onAnswer(controller, 1.0);
+  gate.onCommand(1.01);
+  EXPECT_FALSE(gate.allows(1.025, 10.0));  // the controller holds, the driver does not
+  EXPECT_TRUE(gate.allows(1.025, 10.25));  // the controller is dead: it is not waited for
+  EXPECT_FALSE(gate.waitsFor(controller));
+  EXPECT_FALSE(gate.waitingForCommands());  // the driver still is
+  EXPECT_EQ(gate.timeouts(), 1);
+  EXPECT_TRUE(gate.timedOutLast(controller));
+  EXPECT_FALSE(gate.timedOutLast(0));
+  EXPECT_FALSE(gate.allows(1.0425, 10.3));
+}
+
+TEST(LockstepGate, RejectsAFollowerWithoutAPositiveLead)
+{
+  LockstepGate gate(gateParams());
+  expectInvalidArgumentNaming([&] { gate.addFollower(0.0); }, "max_lead");
+  expectInvalidArgumentNaming([&] { gate.addFollower(std::nan("")); }, "max_lead");
+}
+
+/// The simulator with a driver (100 Hz) and a controller (50 Hz, its ticks 5 ms after the
+/// driver's) on its clock. A tick's callback runs a random wall latency after the clock reached
+/// the tick and reads the clock then; its answer reaches the simulator another latency later.
+/// Returns how many ticks after the start-up read a clock past their own time
+/// (those see a state that depends on the wall clock), over `duration` of simulated time at
+/// `factor`.
+int ticksComputedLate(double factor, double driver_lead, double controller_lead, double duration)
+{
+  LockstepGateParams p = gateParams();
+  p.max_lead = driver_lead;
+  LockstepGate gate(p);
+  constexpr double kControllerPeriod = 0.02;
+  constexpr double kControllerPhase = 0.005;
+  const int controller = gate.addFollower(controller_lead);
+  StepPacer pacer(LockstepLoop::pacerParams(factor), 0.0);
+  struct Event
+  {
+    int follower;
+    double tick;  ///< Its simulated time [s]
+    double wall;  ///< When it happens [s]
+  };
+  std::deque<Event> callbacks, answers;
+  double next_tick[2] = {kDriverPeriod, kControllerPhase};
+  const double periods[2] = {kDriverPeriod, kControllerPeriod};
+  int late = 0, ticks = 0;
+  unsigned state = 12345u;
+  const auto latency = [&state]
+  {
+    state = state * 1664525u + 1013904223u;  // 0.05 .. 1.5 ms of wall time
+    return 0.00005 + 0.00145 * static_cast<double>(state >> 8) / static_cast<double>(1u << 24);
+  };
+  const auto byWall = [](const Event& a, const Event& b) { return a.wall < b.wall; };
+  double wall = 0.0;
+  while (pacer.time() < duration && wall < 100.0 * duration)
+  {
+    wall += kDt / factor;
+    while (!answers.empty() && answers.front().wall <= wall)
+    {
+      gate.onAnswer(answers.front().follower, answers.front().tick);
+      answers.pop_front();
+    }
+    while (!callbacks.empty() && callbacks.front().wall <= wall)
+    {
+      const Event& callback = callbacks.front();
+      // (Until a follower's first answer the gate does not wait for it: the first 0.1 s are the
+      // start-up, when the clock may have passed the next tick already.)
+      late += callback.tick > 0.1 && pacer.time() > callback.tick + 1e-9;
+      ++ticks;
+      answers.push_back({callback.follower, callback.tick, wall + latency()});
+      std::stable_sort(answers.begin(), answers.end(), byWall);
+      callbacks.pop_front();
+    }
+    for (int f = 0; f < 2; ++f)
+      if (pacer.time() >= next_tick[f] - 1e-9)
+      {
+        callbacks.push_back({f == 0 ? 0 : controller, next_tick[f], wall + latency()});
+        std::stable_sort(callbacks.begin(), callbacks.end(), byWall);
+        next_tick[f] += periods[f];
+      }
+    const PacerTick tick = pacer.tick(wall);
+    for (int i = 0; i < tick.steps; ++i)
+    {
+      if (!gate.allows(pacer.time() + kDt, wall))
+        break;
+      pacer.advance();
+    }
+  }
+  EXPECT_GE(pacer.time(), duration) << "factor " << factor;
+  EXPECT_EQ(gate.timeouts(), 0) << "factor " << factor;
+  EXPECT_NEAR(ticks, duration * 150.0, 3.0) << "factor " << factor;  // 100 + 50 Hz
+  return late;
+}
+
+TEST(LockstepGate, WithLeadsEqualToThePeriodsEveryTickIsComputedAtItsOwnTime)
+{
+  for (const double factor : {1.0, 5.0, 10.0})
+  {
+    EXPECT_EQ(ticksComputedLate(factor, kDriverPeriod, 0.02, 5.0), 0) << "factor " << factor;
+    // The former lead of 0.03 on the driver alone: the clock runs on while ticks are computed.
+    EXPECT_GT(ticksComputedLate(factor, 0.03, 1e9, 5.0), 100) << "factor " << factor;
+  }
+}
+
+TEST(NextGridTick, IsTheFirstGridTimeStrictlyAfterNow)
+{
+  constexpr std::int64_t kMs = 1000000;
+  EXPECT_EQ(nextGridTick(0, 10 * kMs, 0), 10 * kMs);
+  EXPECT_EQ(nextGridTick(0, 20 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(5 * kMs, 20 * kMs, 5 * kMs), 25 * kMs);  // on a tick: the next one
+  EXPECT_EQ(nextGridTick(5 * kMs - 1, 20 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(1234567 * kMs + 1, 10 * kMs, 0), 1234570 * kMs);
+  EXPECT_EQ(nextGridTick(-3 * kMs, 10 * kMs, 5 * kMs), 5 * kMs);
+  EXPECT_EQ(nextGridTick(-7 * kMs, 10 * kMs, 5 * kMs), -5 * kMs);
+  // A wall clock's nanoseconds since 1970.
+  const std::int64_t wall = 1765800000123456789;
+  EXPECT_EQ(nextGridTick(wall, 20 * kMs, 5 * kMs), 1765800000125000000);
+}
+
+TEST(NextGridTick, RejectsABadPeriodOrOffsetByName)
+{
+  expectInvalidArgumentNaming([] { nextGridTick(0, 0, 0); }, "period");
+  expectInvalidArgumentNaming([] { nextGridTick(0, 10, -1); }, "offset");
+  expectInvalidArgumentNaming([] { nextGridTick(0, 10, 10); }, "offset");
 }
 
 }  // namespace
