@@ -14,7 +14,8 @@ wheel_state_rate: 200.0 # /wheel_states (encoders) [Hz]
 ground_truth_rate: 50.0 # ~ground_truth and ~collision [Hz]
 trail_rate: 2.0         # ~trail (nav_msgs/Path of the true poses) [Hz]
 trail_spacing: 0.02     # distance between trail poses [m]
-trail_max_poses: 20000  # the oldest poses are dropped beyond this
+trail_max_poses: 4000   # beyond this the older half is decimated (every second pose goes):
+                        # the trail and each ~trail message stay bounded (about 300 kB)
 real_time_factor: 1.0   # simulated seconds per wall second; needs /use_sim_time (then /clock)
 wheel_cmd_timeout: 0.5  # no /wheel_cmd for this long -> 0 V, as a motor board's watchdog [s]
 cmd_timeout: 0.5        # ideal mode: no /cmd_vel for this long -> stop [s]

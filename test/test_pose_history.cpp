@@ -68,7 +68,7 @@ TEST(PoseTrail, KeepsAPoseEverySpacingAndTheFirst)
   EXPECT_NEAR(trail.poses()[1].pose.theta, 1.0, kExact);
 }
 
-TEST(PoseTrail, DropsTheOldestTenthBeyondItsLength)
+TEST(PoseTrail, DecimatesTheOlderHalfBeyondItsLength)
 {
   PoseTrailParams params;
   params.spacing = 0.01;
@@ -77,10 +77,36 @@ TEST(PoseTrail, DropsTheOldestTenthBeyondItsLength)
   for (int i = 0; i < 100; ++i)
     ASSERT_TRUE(trail.add(i, {0.02 * i, 0.0, 0.0}));
   EXPECT_EQ(trail.poses().size(), 100u);
-  trail.add(100.0, {2.0, 0.0, 0.0});  // the 101st: 10 go
-  ASSERT_EQ(trail.poses().size(), 91u);
-  EXPECT_NEAR(trail.poses().front().time, 10.0, kExact);
+  trail.add(100.0, {2.0, 0.0, 0.0});  // the 101st: every second one of the oldest 50 goes
+  ASSERT_EQ(trail.poses().size(), 76u);
+  EXPECT_NEAR(trail.poses()[0].time, 0.0, kExact);
+  EXPECT_NEAR(trail.poses()[1].time, 2.0, kExact);
+  EXPECT_NEAR(trail.poses()[24].time, 48.0, kExact);
+  EXPECT_NEAR(trail.poses()[25].time, 50.0, kExact);  // the newer half as it was
+  EXPECT_NEAR(trail.poses()[26].time, 51.0, kExact);
   EXPECT_NEAR(trail.poses().back().time, 100.0, kExact);
+}
+
+TEST(PoseTrail, ALongDriveStaysWithinMaxPosesAndKeepsItsStartAndRecentWay)
+{
+  PoseTrailParams params;
+  params.spacing = 0.01;
+  params.max_poses = 200;
+  PoseTrail trail(params);
+  for (int i = 0; i <= 100000; ++i)  // 2 km
+  {
+    trail.add(i, {0.02 * i, 0.0, 0.0});
+    ASSERT_LE(trail.poses().size(), 200u) << "pose " << i;
+  }
+  EXPECT_GE(trail.poses().size(), 150u);
+  EXPECT_NEAR(trail.poses().front().time, 0.0, kExact);
+  EXPECT_NEAR(trail.poses().back().time, 100000.0, kExact);
+  // Oldest first, and the most recent 75 at full spacing.
+  for (std::size_t k = 1; k < trail.poses().size(); ++k)
+    ASSERT_GT(trail.poses()[k].time, trail.poses()[k - 1].time);
+  const std::size_t n = trail.poses().size();
+  for (std::size_t k = n - 75; k < n; ++k)
+    ASSERT_NEAR(trail.poses()[k].time - trail.poses()[k - 1].time, 1.0, kExact) << k;
 }
 
 TEST(PoseTrailParams, BadValuesAreNamed)

@@ -59,8 +59,19 @@ bool PoseTrail::add(double time, const Pose2D& pose)
       return false;
   }
   poses_.push_back({time, pose});
-  if (static_cast<int>(poses_.size()) > params_.max_poses)  // amortised: a tenth at once
-    poses_.erase(poses_.begin(), poses_.begin() + params_.max_poses / 10);
+  if (static_cast<int>(poses_.size()) > params_.max_poses)
+  {
+    // Every second pose of the older half goes (amortised: a quarter at once): the trail keeps
+    // the whole way, the recent half at `spacing`, older parts coarser the older they are, and
+    // never more than max_poses (bytes in memory and in each ~trail message bounded).
+    const std::size_t older = poses_.size() / 2;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < older; i += 2)
+      poses_[kept++] = poses_[i];
+    const auto recent = poses_.begin() + static_cast<std::ptrdiff_t>(older);
+    std::move(recent, poses_.end(), poses_.begin() + static_cast<std::ptrdiff_t>(kept));
+    poses_.resize(kept + (poses_.size() - older));
+  }
   return true;
 }
 

@@ -47,13 +47,15 @@ private:
 struct PoseTrailParams
 {
   double spacing = 0.02;  ///< Distance between trail poses [m], > 0
-  int max_poses = 20000;  ///< Beyond this, the oldest tenth is dropped at once, >= 2
+  /// Beyond this many, every second pose of the older half is dropped at once, >= 2
+  int max_poses = 4000;
 
   /// Throws std::invalid_argument naming the first field that breaks its rule.
   void validate() const;
 };
 
-/// Where the robot went: a pose each time it has moved `spacing` from the last one kept.
+/// Where the robot went: a pose each time it has moved `spacing` from the last one kept; at most
+/// max_poses, the older ones decimated (the first is always kept).
 class PoseTrail
 {
 public:

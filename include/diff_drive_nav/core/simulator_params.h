@@ -41,7 +41,7 @@ struct SimulatorParams
   double ground_truth_rate = 50.0;              ///< ~ground_truth and ~collision rate [Hz]
   double trail_rate = 2.0;                      ///< ~trail publishing rate [Hz]
   double trail_spacing = 0.02;                  ///< Distance between trail poses [m]
-  int trail_max_poses = 20000;    ///< Oldest trail poses are dropped beyond this, >= 2
+  int trail_max_poses = 4000;                   ///< Beyond this the older trail is decimated, >= 2
   double real_time_factor = 1.0;  ///< Simulated seconds per wall second (use_sim_time only)
   /// No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
   double wheel_cmd_timeout = 0.5;
