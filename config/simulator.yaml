@@ -17,7 +17,8 @@ trail_spacing: 0.02     # distance between trail poses [m]
 trail_max_poses: 4000   # beyond this the older half is decimated (every second pose goes):
                         # the trail and each ~trail message stay bounded (about 300 kB)
 real_time_factor: 1.0   # simulated seconds per wall second; needs /use_sim_time (then /clock)
-wheel_cmd_timeout: 0.5  # no /wheel_cmd for this long -> 0 V, as a motor board's watchdog [s]
+wheel_cmd_timeout: 0.25 # no /wheel_cmd for this long -> 0 V, as a motor board's watchdog [s]
+                        # (the driver sends at its rate, 100 Hz; as its encoder_timeout)
 cmd_timeout: 0.5        # ideal mode: no /cmd_vel for this long -> stop [s]
 lockstep_lead: 0.03     # motors mode with /use_sim_time: the clock runs at most this far ahead
                         # of the last /wheel_cmd's stamp, so a real_time_factor the machine

@@ -16,9 +16,11 @@ Parameters (from the .test file):
 For each node: a goal is sent (the farther of ~goals) and, once the robot drives at speed, the
 node is killed. Where the
 node is on the command path, the robot (the simulator's ground truth) must come to rest within
-the timeout of whoever watches that command (the motor driver's cmd_timeout for the
-controller's and cmd_mux's cmd_vel, the simulator's wheel_cmd_timeout for the motor driver's
-wheel_cmd) + STOP_SLACK, measured on the ground truth's (simulated) stamps, and stay at rest
+the issue's bound, the motor driver's cmd_timeout + STOP_SLACK (never less than the timeout of
+whoever watches that command + STOP_SLACK: the motor driver's cmd_timeout for the controller's
+and cmd_mux's cmd_vel, the simulator's wheel_cmd_timeout for the motor driver's wheel_cmd, the
+controller's pose_timeout for the localizer's map -> odom), measured on the ground truth's
+(simulated) stamps, and stay at rest
 until the launch file has respawned the node; after that it may move again only on a
 trajectory made after the kill (no stale command is replayed). Every node, once respawned,
 must have recovered what it publishes latched (`recovered` below: a new subscriber gets it from
@@ -158,6 +160,11 @@ class NodeKill(unittest.TestCase):
             return rospy.get_param("/controller/pose_timeout")
         return rospy.get_param("/motor_driver/cmd_timeout")
 
+    def stop_bound(self, name):
+        """How soon after the kill of `name` the robot must be at rest [s simulated]."""
+        return max(self.watch_timeout(name), rospy.get_param("/motor_driver/cmd_timeout")) + \
+            STOP_SLACK
+
     def latched_from_new_process(self, topic, msg_type, new_uri):
         """True when a fresh subscriber gets `topic` (latched) from the process at new_uri."""
         got = threading.Event()
@@ -219,7 +226,7 @@ class NodeKill(unittest.TestCase):
             return uri is not None and new_pid is not None and new_pid != pid
 
         if on_command_path:
-            bound = self.watch_timeout(name) + STOP_SLACK
+            bound = self.stop_bound(name)
             self.assertTrue(self.wait(lambda: self.watch.stop_time is not None, bound + 10.0),
                             f"the robot did not stop after {name} was killed")
             stopped_after = (self.watch.stop_time - self.watch.kill_time).to_sec()

@@ -14,9 +14,9 @@ namespace diff_drive_nav
 {
 namespace
 {
-constexpr double kDt = 0.0025;            // the simulator's 400 Hz
-constexpr double kDriverPeriod = 0.01;    // config/motor_driver.yaml: 100 Hz
-constexpr double kWheelCmdTimeout = 0.5;  // config/simulator.yaml
+constexpr double kDt = 0.0025;             // the simulator's 400 Hz
+constexpr double kDriverPeriod = 0.01;     // config/motor_driver.yaml: 100 Hz
+constexpr double kWheelCmdTimeout = 0.25;  // config/simulator.yaml
 
 LockstepGateParams gateParams()
 {

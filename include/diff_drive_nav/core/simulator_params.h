@@ -43,8 +43,10 @@ struct SimulatorParams
   double trail_spacing = 0.02;                  ///< Distance between trail poses [m]
   int trail_max_poses = 4000;                   ///< Beyond this the older trail is decimated, >= 2
   double real_time_factor = 1.0;  ///< Simulated seconds per wall second (use_sim_time only)
-  /// No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]
-  double wheel_cmd_timeout = 0.5;
+  /// No /wheel_cmd for this long -> 0 V (the board's watchdog) [s]; the driver's encoder_timeout:
+  /// with 0 V the motors coast to rest in about 0.45 s (motor_time_constant 0.1 s), so a dead
+  /// driver's robot is at rest about 0.7 s after its last command, well within cmd_timeout + 0.5 s
+  double wheel_cmd_timeout = 0.25;
   double cmd_timeout = 0.5;  ///< Ideal mode: no /cmd_vel for this long -> stop [s]
   /// Motors mode with use_sim_time: the clock runs at most this far ahead of the last
   /// /wheel_cmd's stamp (core/lockstep_gate.h) [s], >= 0; 0: no lockstep.
