@@ -4,6 +4,8 @@
 max_acceleration: 0.5        # peak |acceleration| of the reference [m/s^2]
 max_corner_rounds: 10        # corner check: refit rounds at most
 min_split_length: 0.02       # corner check: an edge shorter than this is not split again [m]
+corner_clearance_margin: 0.02  # corner check: the trajectory keeps robot_radius + this from the
+                             # walls wherever the plan's edges do, exactly (not by cells) [m]
 path_sample_period: 0.05     # time between the poses of ~path [s]
 knot_spacing: 0.25           # knots at most this far apart along a plan's long edges, so the
                              # spline can accelerate, cruise at max_linear_speed and brake [m]

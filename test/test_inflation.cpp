@@ -337,6 +337,68 @@ TEST(ClearanceField, AdmitsExactlyWhatTheSimulatorAndTheCornerCheckAccept)
   }
 }
 
+/// Property (issue 13 point 3, found by the soak): with the defaults (robot_radius 0.2 m,
+/// safety_margin 0.03 m at 0.05 m/cell) the corner check accepts every point the planner admits,
+/// and every point it accepts is clear of the simulator's contact (robot_radius); on the cell
+/// values alone it is not: a partly free cell holds points a cell diagonal nearer the wall than
+/// the required clearance, inside the contact (the soak's contacts at x = 1.500, 0.200 m from a
+/// wall face, the edge of such a cell).
+TEST(ClearanceField, TheCornerCheckAcceptsWhatThePlannerAdmitsAndNothingTheSimulatorTouches)
+{
+  const InflationParams params;  // robot_radius 0.2, safety_margin 0.03
+  const double corner_clearance = params.robot_radius + 0.02;  // corner_clearance_margin
+  for (unsigned seed = 1; seed <= 3; ++seed)
+  {
+    OccupancyGrid map(100, 80, 0.05, {0.3, -0.2, 0.0});
+    std::mt19937 generator(seed);
+    std::bernoulli_distribution is_obstacle(0.004);
+    for (int row = 0; row < map.height(); ++row)
+      for (int col = 0; col < map.width(); ++col)
+        if (is_obstacle(generator))
+          map.set({col, row}, kOccupiedCell);
+    const ClearanceField field(map, params);
+    std::uniform_real_distribution<double> x(0.0, map.width()), y(0.0, map.height());
+    int admitted = 0, accepted = 0, accepted_by_cells_in_contact = 0;
+    for (int sample = 0; sample < 20000; ++sample)
+    {
+      const double gx = x(generator), gy = y(generator);
+      const Eigen::Vector2d world(0.3 + gx * map.resolution(), -0.2 + gy * map.resolution());
+      const bool contact = discHitsObstacle(map, world.x(), world.y(), params.robot_radius, 65);
+      const bool clear = isClear(field.cellMap(), world, corner_clearance);
+      if (field.isAdmissible(gx, gy))
+      {
+        ++admitted;
+        ASSERT_TRUE(clear) << gx << ", " << gy << " seed " << seed;
+      }
+      if (clear)
+      {
+        ++accepted;
+        ASSERT_FALSE(discHitsObstacle(map, world.x(), world.y(), corner_clearance - 1e-9, 65))
+            << gx << ", " << gy << " seed " << seed;
+      }
+      if (isFree(field.cellMap(), world) && contact)
+        ++accepted_by_cells_in_contact;
+    }
+    EXPECT_GT(admitted, 1000) << "seed " << seed;
+    EXPECT_GT(accepted, admitted) << "seed " << seed;
+    EXPECT_GT(accepted_by_cells_in_contact, 0) << "seed " << seed;
+  }
+}
+
+TEST(ClearanceField, ObstacleDistanceIsTheExactDistanceToTheCellSquaresAndTheBorder)
+{
+  OccupancyGrid cells(20, 10, 0.05, {1.0, 2.0, 0.0}, kFreeCell);
+  cells.set({10, 5}, kOccupiedCell);  // the square [1.5, 1.55] x [2.25, 2.3]
+  cells.set({12, 5}, kInflatedCell);  // not an obstacle: only kOccupiedCell counts
+  EXPECT_NEAR(obstacleDistance(cells, {1.3, 2.27}, 1.0), 0.2, 1e-12);  // left of the square
+  EXPECT_NEAR(obstacleDistance(cells, {1.55 + 0.03, 2.3 + 0.04}, 1.0), 0.05, 1e-12);  // corner
+  EXPECT_NEAR(obstacleDistance(cells, {1.3, 2.27}, 0.1), 0.1, 1e-12);    // nothing within reach
+  EXPECT_NEAR(obstacleDistance(cells, {1.02, 2.27}, 1.0), 0.02, 1e-12);  // the grid's border
+  EXPECT_FALSE(isClear(cells, {1.3, 2.27}, 0.2 + 1e-9));
+  EXPECT_TRUE(isClear(cells, {1.3, 2.27}, 0.2 - 1e-9));
+  EXPECT_FALSE(isClear(cells, {1.62, 2.27}, 0.0));  // in the inflated cell: not free
+}
+
 /// Property: a segment the field admits has every densely sampled point clear of the obstacles
 /// by the radius; and the sphere tracing refuses a segment through the zone.
 TEST(ClearanceField, AdmittedSegmentsKeepTheClearanceEverywhere)

@@ -106,6 +106,8 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   EXPECT_NEAR(value, defaults.limits.max_acceleration, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/min_split_length", value));
   EXPECT_NEAR(value, defaults.corner_check.min_split_length, kSameLiteral);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/corner_clearance_margin", value));
+  EXPECT_NEAR(value, defaults.corner_clearance_margin, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/path_sample_period", value));
   EXPECT_NEAR(value, defaults.path_sample_period, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));

@@ -32,6 +32,12 @@ TEST(TrajectoryGeneratorParams, RejectsEachBadParameterByName)
   params.corner_check.min_split_length = 0.0;
   expectRejected(params, "min_split_length");
   params = TrajectoryGeneratorParams();
+  params.corner_clearance_margin = -0.01;
+  expectRejected(params, "corner_clearance_margin");
+  params = TrajectoryGeneratorParams();
+  params.corner_check.clearance = -0.01;
+  expectRejected(params, "corner_clearance");
+  params = TrajectoryGeneratorParams();
   params.path_sample_period = -0.05;
   expectRejected(params, "path_sample_period");
   params = TrajectoryGeneratorParams();

@@ -48,6 +48,7 @@ void CornerCheckParams::validate() const
 {
   requireAtLeast("max_corner_rounds", max_corner_rounds, 1);
   requirePositive("min_split_length", min_split_length);
+  requireNonNegative("corner_clearance", clearance);
 }
 
 bool isFree(const OccupancyGrid& grid, const Eigen::Vector2d& point)
@@ -59,9 +60,42 @@ bool isFree(const OccupancyGrid& grid, const Eigen::Vector2d& point)
   return value >= kFreeCell && value <= kMaxFreeCellValue;
 }
 
+double obstacleDistance(const OccupancyGrid& grid, const Eigen::Vector2d& point, double reach)
+{
+  double gx = 0.0, gy = 0.0;
+  grid.worldToGrid(point.x(), point.y(), gx, gy);
+  if (!std::isfinite(gx) || !std::isfinite(gy))
+    return 0.0;
+  const double r = reach / grid.resolution();
+  // The outside of the grid is a wall (as in the planner's ClearanceField).
+  double best = std::max(0.0, std::min({gx, gy, grid.width() - gx, grid.height() - gy, r}));
+  const int col_begin = std::max(0, static_cast<int>(std::floor(gx - r)));
+  const int col_end = std::min(grid.width() - 1, static_cast<int>(std::floor(gx + r)));
+  const int row_begin = std::max(0, static_cast<int>(std::floor(gy - r)));
+  const int row_end = std::min(grid.height() - 1, static_cast<int>(std::floor(gy + r)));
+  for (int row = row_begin; row <= row_end; ++row)
+    for (int col = col_begin; col <= col_end; ++col)
+    {
+      if (grid.at({col, row}) != kOccupiedCell)
+        continue;
+      // Distance from the point to the nearest point of the cell square.
+      const double dx = std::max({col - gx, 0.0, gx - (col + 1)});
+      const double dy = std::max({row - gy, 0.0, gy - (row + 1)});
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  return best * grid.resolution();
+}
+
+bool isClear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double clearance)
+{
+  return isFree(grid, point) &&
+         (clearance <= 0.0 || obstacleDistance(grid, point, clearance) >= clearance);
+}
+
 std::vector<Deviation> findDeviations(const SplineTrajectory& trajectory,
                                       const std::vector<Eigen::Vector2d>& waypoints,
-                                      const OccupancyGrid& grid, double max_linear_speed)
+                                      const OccupancyGrid& grid, double max_linear_speed,
+                                      double clearance)
 {
   requirePositive("max_linear_speed", max_linear_speed);
   if (waypoints.size() != trajectory.segmentCount() + 1)
@@ -80,8 +114,8 @@ std::vector<Deviation> findDeviations(const SplineTrajectory& trajectory,
     {
       const double s = std::min(duration, step * static_cast<double>(k));
       const Eigen::Vector2d point(x.value(s), y.value(s));
-      if (!isFree(grid, point) &&
-          isFree(grid, closestPointOnEdge(point, waypoints[i], waypoints[i + 1])))
+      if (!isClear(grid, point, clearance) &&
+          isClear(grid, closestPointOnEdge(point, waypoints[i], waypoints[i + 1]), clearance))
       {
         deviations.push_back({i, point});
         break;
@@ -101,7 +135,8 @@ CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& 
   CollisionFreeFit fit;
   fit.waypoints = waypoints;
   fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits, start_velocity);
-  fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
+  fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed,
+                                 params.clearance);
   while (!fit.remaining.empty() && fit.rounds < params.max_corner_rounds)
   {
     const std::size_t inserted =
@@ -111,7 +146,8 @@ CollisionFreeFit fitCollisionFreeTrajectory(const std::vector<Eigen::Vector2d>& 
     fit.inserted_waypoints += inserted;
     ++fit.rounds;
     fit.trajectory = fitTimedTrajectory(fit.waypoints, final_heading, limits, start_velocity);
-    fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed);
+    fit.remaining = findDeviations(fit.trajectory, fit.waypoints, grid, limits.max_linear_speed,
+                                   params.clearance);
   }
   return fit;
 }

@@ -8,6 +8,7 @@ void TrajectoryGeneratorParams::validate() const
 {
   limits.validate();
   corner_check.validate();
+  requireNonNegative("corner_clearance_margin", corner_clearance_margin);
   requirePositive("path_sample_period", path_sample_period);
   requirePositive("knot_spacing", knot_spacing);
   requireNonNegative("corner_length", corner_length);

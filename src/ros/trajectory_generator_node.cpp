@@ -85,6 +85,8 @@ TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& n
   reader.read("max_acceleration", params.limits.max_acceleration, "m/s^2");
   reader.read("max_corner_rounds", params.corner_check.max_corner_rounds);
   reader.read("min_split_length", params.corner_check.min_split_length, "m");
+  reader.read("corner_clearance_margin", params.corner_clearance_margin, "m");
+  params.corner_check.clearance = reader.robot().robot_radius + params.corner_clearance_margin;
   reader.read("path_sample_period", params.path_sample_period, "s");
   reader.read("knot_spacing", params.knot_spacing, "m");
   reader.read("corner_length", params.corner_length, "m");

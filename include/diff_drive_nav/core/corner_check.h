@@ -29,6 +29,13 @@ struct CornerCheckParams
 {
   int max_corner_rounds = 10;      ///< Refit rounds at most, >= 1
   double min_split_length = 0.02;  ///< A segment shorter than this is not split again [m], > 0
+  /// Exact clearance every sample keeps from the grid's obstacle cells (kOccupiedCell, the
+  /// area outside the grid counts as one) on top of the cell values [m], >= 0; 0: the cell
+  /// values alone. The node uses robot_radius + corner_clearance_margin: a cell of the
+  /// planner's grid counts as free (<= kMaxFreeCellValue) when some point of it is admissible,
+  /// so its points may lie up to a cell diagonal nearer the wall than robot_radius +
+  /// safety_margin, inside the simulator's contact (robot_radius) at 0.05 m/cell.
+  double clearance = 0.0;
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
@@ -36,6 +43,13 @@ struct CornerCheckParams
 
 /// True when (x, y) [m] lies on the grid in a cell whose value is in [0, kMaxFreeCellValue].
 bool isFree(const OccupancyGrid& grid, const Eigen::Vector2d& point);
+
+/// Distance from (x, y) [m] to the nearest obstacle cell's square (kOccupiedCell) or to the
+/// outside of the grid [m], searched up to `reach` [m]: reach when nothing is nearer.
+double obstacleDistance(const OccupancyGrid& grid, const Eigen::Vector2d& point, double reach);
+
+/// isFree() and, when clearance > 0, obstacleDistance() >= clearance [m].
+bool isClear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double clearance);
 
 /// Where a trajectory leaves free space although its plan does not.
 struct Deviation
@@ -45,16 +59,18 @@ struct Deviation
 };
 
 /// Samples the trajectory every half cell of travel at max_linear_speed and returns, for each
-/// segment, its first sample in a cell that is not free while the closest point of that
-/// segment's straight edge (waypoint i to i + 1) is free. Samples whose edge is blocked too are
+/// segment, its first sample that is not clear (isClear) while the closest point of that
+/// segment's straight edge (waypoint i to i + 1) is. Samples whose edge is blocked too are
 /// the plan's own problem (e.g. a start inside the inflation) and are not reported.
 /// \param trajectory        Trajectory through waypoints, knot i at waypoint i
 /// \param waypoints         The points it was fitted through [m]
 /// \param grid              The inflated map
 /// \param max_linear_speed  Speed bound of the trajectory [m/s], > 0 (sets the sampling step)
+/// \param clearance         As CornerCheckParams::clearance [m]
 std::vector<Deviation> findDeviations(const SplineTrajectory& trajectory,
                                       const std::vector<Eigen::Vector2d>& waypoints,
-                                      const OccupancyGrid& grid, double max_linear_speed);
+                                      const OccupancyGrid& grid, double max_linear_speed,
+                                      double clearance = 0.0);
 
 /// The result of the corner check.
 struct CollisionFreeFit

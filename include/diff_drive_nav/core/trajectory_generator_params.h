@@ -14,8 +14,14 @@ namespace diff_drive_nav
 /// config/robot.yaml)).
 struct TrajectoryGeneratorParams
 {
-  TrajectoryLimits limits;           ///< max_linear_speed, max_angular_speed, ~max_acceleration
-  CornerCheckParams corner_check;    ///< ~max_corner_rounds, ~min_split_length
+  TrajectoryLimits limits;  ///< max_linear_speed, max_angular_speed, ~max_acceleration
+  /// ~max_corner_rounds, ~min_split_length; clearance = robot_radius (robot.yaml) +
+  /// corner_clearance_margin
+  CornerCheckParams corner_check;
+  /// ~corner_clearance_margin: the trajectory keeps robot_radius + this from the walls wherever
+  /// its plan's edges do [m], >= 0. Below prm_planner's safety_margin (0.03), which the plan's
+  /// corner nodes keep exactly: the spline smoothing such a node dips a little nearer.
+  double corner_clearance_margin = 0.02;
   double path_sample_period = 0.05;  ///< ~path_sample_period: time between ~path poses [s], > 0
   /// ~knot_spacing: longest piece of a plan's edge between knots (densifyWaypoints) [m], > 0
   double knot_spacing = kDefaultKnotSpacing;
