@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
 #include "diff_drive_nav/ros/trajectory_generator_node.h"
@@ -215,9 +216,11 @@ TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
 }
 
 /// The corridor map of the corner check's unit test: free only within 0.06 m of the L plan.
+/// The rest is inflated zone, as in the planner's map (kOccupiedCell only on the walls
+/// themselves, from which the node's check also keeps robot_radius + corner_clearance_margin).
 nav_msgs::OccupancyGrid lCorridorMap()
 {
-  OccupancyGrid grid(250, 250, 0.02, Pose2D{0.0, 0.0, 0.0}, kOccupiedCell);
+  OccupancyGrid grid(250, 250, 0.02, Pose2D{0.0, 0.0, 0.0}, kInflatedCell);
   for (int row = 0; row < grid.height(); ++row)
     for (int col = 0; col < grid.width(); ++col)
     {
