@@ -68,7 +68,7 @@ double obstacleDistance(const OccupancyGrid& grid, const Eigen::Vector2d& point,
     return 0.0;
   const double r = reach / grid.resolution();
   // The outside of the grid is a wall (as in the planner's ClearanceField).
-  double best = std::max(0.0, std::min({gx, gy, grid.width() - gx, grid.height() - gy, r}));
+  double best = std::max(0.0, std::min({gx, gy, grid.width() - gx, grid.height() - gy}));
   const int col_begin = std::max(0, static_cast<int>(std::floor(gx - r)));
   const int col_end = std::min(grid.width() - 1, static_cast<int>(std::floor(gx + r)));
   const int row_begin = std::max(0, static_cast<int>(std::floor(gy - r)));
@@ -83,7 +83,7 @@ double obstacleDistance(const OccupancyGrid& grid, const Eigen::Vector2d& point,
       const double dy = std::max({row - gy, 0.0, gy - (row + 1)});
       best = std::min(best, std::hypot(dx, dy));
     }
-  return best * grid.resolution();
+  return std::min(best * grid.resolution(), reach);  // reach exactly when nothing is nearer
 }
 
 bool isClear(const OccupancyGrid& grid, const Eigen::Vector2d& point, double clearance)
