@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/trajectory_conversions.h"
 #include "diff_drive_nav/ros/trajectory_generator_node.h"
@@ -106,6 +107,8 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   EXPECT_NEAR(value, defaults.limits.max_acceleration, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/min_split_length", value));
   EXPECT_NEAR(value, defaults.corner_check.min_split_length, kSameLiteral);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/corner_clearance_margin", value));
+  EXPECT_NEAR(value, defaults.corner_clearance_margin, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/path_sample_period", value));
   EXPECT_NEAR(value, defaults.path_sample_period, kSameLiteral);
   ASSERT_TRUE(ros::param::get("trajectory_generator/transform_timeout", value));
@@ -213,9 +216,11 @@ TEST_F(Generator, BadPlansCancelTheTrajectoryAndTheNodeKeepsRunning)
 }
 
 /// The corridor map of the corner check's unit test: free only within 0.06 m of the L plan.
+/// The rest is inflated zone, as in the planner's map (kOccupiedCell only on the walls
+/// themselves, from which the node's check also keeps robot_radius + corner_clearance_margin).
 nav_msgs::OccupancyGrid lCorridorMap()
 {
-  OccupancyGrid grid(250, 250, 0.02, Pose2D{0.0, 0.0, 0.0}, kOccupiedCell);
+  OccupancyGrid grid(250, 250, 0.02, Pose2D{0.0, 0.0, 0.0}, kInflatedCell);
   for (int row = 0; row < grid.height(); ++row)
     for (int col = 0; col < grid.width(); ++col)
     {
