@@ -8,14 +8,15 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED COMPONENTS
+# The ROS packages the package builds on and runs with: found here, exported as CATKIN_DEPENDS by
+# catkin_package() below (with message_generation / message_runtime).
+set(ROS_DEPENDS
   actionlib
   actionlib_msgs
   diagnostic_msgs
   diagnostic_updater
   dynamic_reconfigure
   geometry_msgs
-  message_generation
   move_base_msgs
   nav_msgs
   roscpp
@@ -28,6 +29,9 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
   visualization_msgs
 )
+# (ROS_DEPENDS is sorted; message_generation / message_runtime stand after it.)
+#catkin_lint: ignore_once unsorted_list
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPENDS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -57,28 +61,11 @@ generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
 # Live tuning: the controller's gains, tolerances and speed limits.
 generate_dynamic_reconfigure_options(cfg/Controller.cfg cfg/Planner.cfg)
 
+#catkin_lint: ignore_once unsorted_list
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_planning ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS
-    actionlib
-    actionlib_msgs
-    diagnostic_msgs
-    diagnostic_updater
-    dynamic_reconfigure
-    geometry_msgs
-    message_runtime
-    move_base_msgs
-    nav_msgs
-    roscpp
-    rosgraph_msgs
-    sensor_msgs
-    std_msgs
-    std_srvs
-    tf2
-    tf2_geometry_msgs
-    tf2_ros
-    visualization_msgs
+  CATKIN_DEPENDS ${ROS_DEPENDS} message_runtime
   DEPENDS EIGEN3
 )
 
@@ -339,6 +326,15 @@ if(CATKIN_ENABLE_TESTING)
     endif()
   endfunction()
 
+  # add_graph_rostest(LAUNCH... [ARGS arguments...]): rostests of the whole graph (sim.launch and
+  # the like), each built after every node (NODE_TARGETS); ARGS are passed to every LAUNCH.
+  function(add_graph_rostest)
+    cmake_parse_arguments(test "" "" "ARGS" ${ARGN})
+    foreach(launch ${test_UNPARSED_ARGUMENTS})
+      add_rostest(${launch} ARGS ${test_ARGS} DEPENDENCIES ${NODE_TARGETS})
+    endforeach()
+  endfunction()
+
   # Unit tests of the ROS-free libraries: no roscore.
   add_unit_test(test_core
     SOURCES
@@ -494,34 +490,29 @@ if(CATKIN_ENABLE_TESTING)
       test/test_navigation_goal.cpp
       test/test_obstacle_layer.cpp
     LIBRARIES ${PROJECT_NAME}_core)
-  add_rostest(test/move_base.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/move_base_recovery.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/move_base_forget.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/move_base_faults.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/move_base.test test/move_base_recovery.test test/move_base_forget.test
+    test/move_base_faults.test)
   add_node_test(test_move_base_actions test/move_base_actions.test
     SOURCES test/test_move_base_actions.cpp
     DEPENDS ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
   # End-to-end tests: the whole sim.launch driven through /move_base_simple/goal
   # (test/end_to_end.py on the Python module diff_drive_nav.mission).
-  add_rostest(test/end_to_end_default.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/end_to_end_turtlebot3.test ARGS benchmark_dir:=${benchmark_dir}
-    DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/end_to_end_willow.test ARGS benchmark_dir:=${benchmark_dir}
-    DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/end_to_end_default.test)
+  add_graph_rostest(test/end_to_end_turtlebot3.test test/end_to_end_willow.test
+    ARGS benchmark_dir:=${benchmark_dir})
 
   # Hardening: hostile /map messages against every node that reads /map.
-  add_rostest(test/bad_maps.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/bad_maps.test)
   # Hardening: each node killed mid-goal, respawned by sim.launch.
-  add_rostest(test/node_kill_command_path.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/node_kill_others.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/node_kill_localizer.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/node_kill_command_path.test test/node_kill_others.test
+    test/node_kill_localizer.test)
   # Hardening: 10^4 goals per second on both goal inputs of move_base.
   add_node_test(test_goal_flood test/goal_flood.test
     SOURCES test/test_goal_flood.cpp
     DEPENDS ${NODE_TARGETS})
   # Deployment: navigation.launch on a stand-in base under other names.
-  add_rostest(test/navigation.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/navigation.test)
   # Tests of localisation and mapping: the scan matcher, the localiser's states, the
   # log-odds map and the map files on synthetic scans.
   add_unit_test(test_localization
@@ -530,8 +521,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_localizer_config.cpp
       test/test_scan_matcher.cpp
     LIBRARIES ${PROJECT_NAME}_io)
-  add_rostest(test/localization_localize.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/localization_mapping.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/localization_localize.test test/localization_mapping.test)
   add_rostest(test/localizer_inputs.test DEPENDENCIES ${PROJECT_NAME}_localizer)
 
   # Motion through unknown terrain and exploration: the ROS-free parts.
@@ -544,8 +534,7 @@ if(CATKIN_ENABLE_TESTING)
   # 7. Run them by hand (rostest diff_drive_nav unknown_terrain.test, exploration.test);
   # bench/bench_exploration.py measures the same.
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
-  add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
-  add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
   # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
   add_unit_test(test_health
     SOURCES
@@ -557,7 +546,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/diagnostics_nodes.test DEPENDENCIES ${PROJECT_NAME}_controller
     ${PROJECT_NAME}_prm_planner ${PROJECT_NAME}_map_publisher ${PROJECT_NAME}_generate_messages_py)
   # Live tuning of the controller (dynamic_reconfigure).
-  add_rostest(test/controller_reconfigure.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/controller_reconfigure.test)
   add_rostest(test/planner_reconfigure.test DEPENDENCIES ${PROJECT_NAME}_prm_planner
     ${PROJECT_NAME}_map_publisher)
   # The simulator's mode wheels (the world behind a motor board in test/two_machines.sh).
