@@ -101,6 +101,24 @@ def fmt(value, digits=3):
         else f"{value:.{digits}f}"
 
 
+def label_axes(axis, title, xlabel=None, ylabel=None, legend=None):
+    """The title, the axis labels given and, when legend is a dict (of Axes.legend's keyword
+    arguments, {} for its defaults), the legend."""
+    if xlabel is not None:
+        axis.set_xlabel(xlabel)
+    if ylabel is not None:
+        axis.set_ylabel(ylabel)
+    if legend is not None:
+        axis.legend(**legend)
+    axis.set_title(title)
+
+
+def plot_bound(axis, rows):
+    """The line T = L / v_max over the rows' "bound" column (L / v_max [s])."""
+    top = max(float(r["bound"]) for r in rows)
+    axis.plot([0, top], [0, top], ":", color="black", label="T = L / v_max")
+
+
 def save(figure, plots, name):
     figure.tight_layout()
     figure.savefig(os.path.join(plots, name), dpi=100)
@@ -259,8 +277,8 @@ def plot_planner_ratios(figures, plots):
     data = [figures.ratios(figures.queries(p), "astar_length") for p in PLANNERS]
     axis.boxplot(data, labels=list(PLANNERS.values()), whis=(5, 95), showfliers=True)
     axis.axhline(1.0, color="grey", linestyle=":")
-    axis.set_ylabel("path length / octile optimum (grid A*)")
-    axis.set_title("Length ratio per planner, all maps, solved queries (whiskers 5-95 %)")
+    label_axes(axis, "Length ratio per planner, all maps, solved queries (whiskers 5-95 %)",
+               ylabel="path length / octile optimum (grid A*)")
     return save(figure, plots, "planner_length_ratio.png")
 
 
@@ -269,8 +287,8 @@ def plot_planner_times(figures, plots):
     data = [[1e3 * t for t in figures.times(figures.queries(p))] for p in PLANNERS]
     axis.boxplot(data, labels=list(PLANNERS.values()), whis=(5, 95))
     axis.set_yscale("log")
-    axis.set_ylabel("time per query [ms]")
-    axis.set_title("Time per query per planner, all maps (PRM: on the built roadmap)")
+    label_axes(axis, "Time per query per planner, all maps (PRM: on the built roadmap)",
+               ylabel="time per query [ms]")
     return save(figure, plots, "planner_query_time.png")
 
 
@@ -338,10 +356,8 @@ def plot_trajectory_solve(solve, plots):
         axis.loglog(counts, [float(r[key]) for r in solve], "o-", label=label)
     linear = [float(solve[0]["allocation_time"]) * c / counts[0] for c in counts]
     axis.loglog(counts, linear, ":", color="grey", label="linear in n (from n = 10)")
-    axis.set_xlabel("waypoints")
-    axis.set_ylabel("solve time [s]")
-    axis.legend()
-    axis.set_title("Trajectory solve time against the number of waypoints")
+    label_axes(axis, "Trajectory solve time against the number of waypoints", "waypoints",
+               "solve time [s]", legend={})
     return save(figure, plots, "trajectory_solve_time.png")
 
 
@@ -354,12 +370,9 @@ def plot_trajectory_totals(totals, plots):
         axis.scatter([float(r["bound"]) for r in rows], [float(r["uniform"]) for r in rows],
                      marker=marker, facecolors="none", edgecolors="grey",
                      label=f"{source}: uniform time scaling")
-    top = max(float(r["bound"]) for r in totals)
-    axis.plot([0, top], [0, top], ":", color="black", label="T = L / v_max")
-    axis.set_xlabel("path_length / v_max [s]")
-    axis.set_ylabel("trajectory total time [s]")
-    axis.legend(fontsize=8)
-    axis.set_title("Total time against the bound L / v_max")
+    plot_bound(axis, totals)
+    label_axes(axis, "Total time against the bound L / v_max", "path_length / v_max [s]",
+               "trajectory total time [s]", legend={"fontsize": 8})
     return save(figure, plots, "trajectory_total_time.png")
 
 
@@ -418,10 +431,8 @@ def plot_figure_eight(track, plots):
         axis.plot([float(r["x"]) for r in rows], [float(r["y"]) for r in rows],
                   label=f"tracked, {plant}", linewidth=0.8)
     axis.set_aspect("equal")
-    axis.set_xlabel("x [m]")
-    axis.set_ylabel("y [m]")
-    axis.legend(fontsize=8)
-    axis.set_title("Figure-8: tracked path over the reference")
+    label_axes(axis, "Figure-8: tracked path over the reference", "x [m]", "y [m]",
+               legend={"fontsize": 8})
     first = save(path, plots, "controller_figure8_path.png")
     errors, axis = plt.subplots(figsize=(8, 4))
     for plant in ("ideal", "motors"):
@@ -429,10 +440,8 @@ def plot_figure_eight(track, plots):
         axis.semilogy([float(r["t"]) for r in rows], [1e3 * float(r["error"]) for r in rows],
                       label=plant)
     axis.set_ylim(bottom=1e-2)  # the first samples start on the reference, error ~0
-    axis.set_xlabel("t [s]")
-    axis.set_ylabel("position error [mm]")
-    axis.legend()
-    axis.set_title("Figure-8: tracking error against time (start from rest)")
+    label_axes(axis, "Figure-8: tracking error against time (start from rest)", "t [s]",
+               "position error [mm]", legend={})
     return [first, save(errors, plots, "controller_figure8_error.png")]
 
 
@@ -445,8 +454,7 @@ def plot_goal_errors(goals, plots):
             data.append([1e3 * float(r["position_error"]) for r in goals
                          if r["mode"] == mode and r["plant"] == plant])
     axis.boxplot(data, labels=labels)
-    axis.set_ylabel("final position error [mm]")
-    axis.set_title("Final error over 100 random start poses")
+    label_axes(axis, "Final error over 100 random start poses", ylabel="final position error [mm]")
     return save(figure, plots, "controller_goal_error.png")
 
 
@@ -501,10 +509,8 @@ def plot_step(step, plots):
                       linewidth=0.9)
     axis.axhline(1.0, color="grey", linestyle=":")
     axis.set_xlim(0, 0.5)
-    axis.set_xlabel("t [s]")
-    axis.set_ylabel("wheel speed / set-point")
-    axis.legend(fontsize=7, ncol=2)
-    axis.set_title("Wheel-speed step response (PI 100 Hz, default motor model)")
+    label_axes(axis, "Wheel-speed step response (PI 100 Hz, default motor model)", "t [s]",
+               "wheel speed / set-point", legend={"fontsize": 7, "ncol": 2})
     return save(figure, plots, "driver_step_response.png")
 
 
@@ -519,10 +525,8 @@ def plot_drift(drift, plots):
         if len(by_metre[metres[0]]) > 1:
             axis.fill_between(metres, [percentile(by_metre[m], 0.1) for m in metres],
                               [percentile(by_metre[m], 0.9) for m in metres], alpha=0.2)
-    axis.set_xlabel("distance driven [m]")
-    axis.set_ylabel("odometry position error [m]")
-    axis.legend(fontsize=8)
-    axis.set_title("Odometry drift against distance (band: 10-90 % of 50 seeds)")
+    label_axes(axis, "Odometry drift against distance (band: 10-90 % of 50 seeds)",
+               "distance driven [m]", "odometry position error [m]", legend={"fontsize": 8})
     return save(figure, plots, "driver_odometry_drift.png")
 
 
@@ -602,12 +606,10 @@ def plot_end_to_end(rows, plots):
         reached = [r for r in rows if r["map"] == name and r["reached"] == "True"]
         axis.scatter([float(r["bound"]) for r in reached],
                      [float(r["time_to_goal"]) for r in reached], label=name)
-    top = max(float(r["bound"]) for r in rows)
-    axis.plot([0, top], [0, top], ":", color="black", label="T = L / v_max")
-    axis.set_xlabel("plan length / max_linear_speed [s]")
-    axis.set_ylabel("time to goal [s, simulated]")
-    axis.legend(fontsize=8)
-    axis.set_title("End to end: time to goal against the bound")
+    plot_bound(axis, rows)
+    label_axes(axis, "End to end: time to goal against the bound",
+               "plan length / max_linear_speed [s]", "time to goal [s, simulated]",
+               legend={"fontsize": 8})
     return save(figure, plots, "end_to_end_time.png")
 
 
