@@ -5,7 +5,7 @@
 #   cmake -S test/fuzz -B BUILD -DCMAKE_CXX_COMPILER=clang++ -DMESSAGE_INCLUDE_DIR=<devel>/include
 # MESSAGE_INCLUDE_DIR holds the generated diff_drive_nav/Trajectory.h (the devel space of a
 # normal build).
-cmake_minimum_required(VERSION 3.10)
+cmake_minimum_required(VERSION 3.12)  # list(TRANSFORM)
 project(diff_drive_nav_fuzz CXX)
 
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -37,20 +37,22 @@ find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_compile_options(${sanitizers} -g -Wall -Wextra)
 
-add_library(code_under_test STATIC
-  ${package_dir}/src/core/angles.cpp
-  ${package_dir}/src/core/cubic_spline.cpp
-  ${package_dir}/src/core/occupancy_grid.cpp
-  ${package_dir}/src/core/robot_params.cpp
-  ${package_dir}/src/core/serial_protocol.cpp
-  ${package_dir}/src/core/spline_trajectory.cpp
-  ${package_dir}/src/core/validation.cpp
-  ${package_dir}/src/io/map_loader.cpp
-  ${package_dir}/src/io/robot_description.cpp
-  ${package_dir}/src/io/serial_motor_backend.cpp
-  ${package_dir}/src/io/serial_port.cpp
-  ${package_dir}/src/ros/trajectory_conversions.cpp
+set(sources_under_test
+  src/core/angles.cpp
+  src/core/cubic_spline.cpp
+  src/core/occupancy_grid.cpp
+  src/core/robot_params.cpp
+  src/core/serial_protocol.cpp
+  src/core/spline_trajectory.cpp
+  src/core/validation.cpp
+  src/io/map_loader.cpp
+  src/io/robot_description.cpp
+  src/io/serial_motor_backend.cpp
+  src/io/serial_port.cpp
+  src/ros/trajectory_conversions.cpp
 )
+list(TRANSFORM sources_under_test PREPEND "${package_dir}/")
+add_library(code_under_test STATIC ${sources_under_test})
 target_compile_options(code_under_test PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(code_under_test PUBLIC ${package_dir}/include)
 target_include_directories(code_under_test SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${MESSAGE_INCLUDE_DIR}
