@@ -8,6 +8,7 @@ ranges is used without them (their count on ~state) and localises in a square ro
 a start 0.1 m off; /diagnostics says so; an /initialpose in the map frame restarts the search
 (one in another frame is refused). Every wait is bounded.
 """
+import contextlib
 import math
 import threading
 import unittest
@@ -35,6 +36,20 @@ BEAMS = 360
 
 def wait_until(condition, timeout=TIMEOUT):
     return rostest_fixture.wait_until(condition, timeout, period=0.02)
+
+
+def repeating(condition, repeat, period):
+    """condition, which first calls repeat() (when given) if period [s] has passed since it last
+    did: for a wait that sends something again until its answer comes."""
+    last = [None]
+
+    def check():
+        now = rospy.get_rostime()
+        if repeat is not None and (last[0] is None or (now - last[0]).to_sec() > period):
+            repeat()
+            last[0] = now
+        return condition()
+    return check
 
 
 def room(walls=True):
@@ -88,15 +103,14 @@ class LocalizerInputs(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("localizer_inputs_test")
         cls.lock = threading.Lock()
-        cls.logs = []
-        cls.states = []
         cls.diagnostics = []
         cls.pose = None
         rospy.Subscriber("/localizer/pose", PoseWithCovarianceStamped,
                          lambda msg: setattr(cls, "pose", msg.pose.pose))
-        rospy.Subscriber("/rosout", Log, cls.on_log)
+        cls.logs = rostest_fixture.TopicRecorder("/rosout", Log, cls.lock)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
-        rospy.Subscriber("/localizer/state", LocalizationState, cls.on_state)
+        cls.states = rostest_fixture.TopicRecorder("/localizer/state", LocalizationState,
+                                                   cls.lock)
         cls.map_pub = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
         cls.scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
         cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
@@ -109,12 +123,6 @@ class LocalizerInputs(unittest.TestCase):
                           cls.scan_pub.get_num_connections() > 0, 30.0), "no localizer"
 
     @classmethod
-    def on_log(cls, msg):
-        if msg.name == "/localizer":
-            with cls.lock:
-                cls.logs.append(msg)
-
-    @classmethod
     def on_diagnostics(cls, msg):
         with cls.lock:
             cls.diagnostics += [s for s in msg.status if "localization" in s.name]
@@ -124,36 +132,38 @@ class LocalizerInputs(unittest.TestCase):
         after this call (bounded wait); repeat() is called every 0.1 s meanwhile."""
         with self.lock:
             seen = len(self.diagnostics)
-        last = [None]
 
         def found():
-            now = rospy.get_rostime()
-            if repeat is not None and (last[0] is None or (now - last[0]).to_sec() > 0.1):
-                repeat()
-                last[0] = now
             with self.lock:
                 return any(s.level == level and text in s.message for s in self.diagnostics[seen:])
-        return wait_until(found)
-
-    @classmethod
-    def on_state(cls, msg):
-        with cls.lock:
-            cls.states.append(msg)
+        return wait_until(repeating(found, repeat, 0.1))
 
     def warned(self, *words, repeat=None):
         """A warning of the localizer holding every word arrives (bounded wait); repeat() is
         called every 0.2 s meanwhile (e.g. a scan again, until tf has the laser's mount)."""
-        last = [None]
-
         def found():
-            now = rospy.get_rostime()
-            if repeat is not None and (last[0] is None or (now - last[0]).to_sec() > 0.2):
-                repeat()
-                last[0] = now
             with self.lock:
-                return any(m.level >= Log.WARN and all(w in m.msg for w in words)
-                           for m in self.logs)
-        return wait_until(found)
+                return any(m.name == "/localizer" and m.level >= Log.WARN
+                           and all(w in m.msg for w in words) for m in self.logs.messages)
+        return wait_until(repeating(found, repeat, 0.2))
+
+    @contextlib.contextmanager
+    def odometry(self):
+        """odom -> base_link (the robot still) on /tf every 0.02 s, while in the block."""
+        stop = threading.Event()
+
+        def publish():
+            while not stop.is_set() and not rospy.is_shutdown():
+                self.tf_pub.publish(TFMessage([transform("odom", "base_link", 0.0,
+                                                         rospy.Time.now())]))
+                rospy.sleep(0.02)
+        thread = threading.Thread(target=publish)
+        thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            thread.join()
 
     def scan(self, frame, ranges, stamp):
         msg = LaserScan()
@@ -166,6 +176,11 @@ class LocalizerInputs(unittest.TestCase):
         msg.range_max = 6.0
         msg.ranges = ranges
         return msg
+
+    def publish_scan(self, ranges):
+        """A scan of laser_link stamped 0.05 s ago (within the odometry already on /tf)."""
+        self.scan_pub.publish(self.scan("laser_link", ranges,
+                                        rospy.Time.now() - rospy.Duration(0.05)))
 
     def test_1_empty_map_and_map_without_walls_are_refused(self):
         self.assertTrue(self.diagnosed(DiagnosticStatus.ERROR, "no scan processed yet"))
@@ -183,27 +198,22 @@ class LocalizerInputs(unittest.TestCase):
         self.assertTrue(self.warned("map on", "ignored", "no wall",
                                     repeat=lambda: self.map_pub.publish(no_walls)))
 
+    def assert_scan_dropped(self, frame, *words):
+        """Scans of frame stamped now, sent again (the first ones may come before tf has the
+        laser's static mount) until the localizer warns with every word, make no state."""
+        with self.lock:
+            before = len(self.states.messages)
+        self.assertTrue(self.warned(*words, repeat=lambda: self.scan_pub.publish(
+            self.scan(frame, room_ranges(), rospy.Time.now()))))
+        with self.lock:
+            self.assertEqual(len(self.states.messages), before, "a state for a dropped scan")
+
     def test_2_scan_in_an_unknown_frame_is_dropped(self):
         self.map_pub.publish(room())
-        with self.lock:
-            before = len(self.states)
-        self.assertTrue(self.warned(
-            "mystery_frame", "no transform to base_link",
-            repeat=lambda: self.scan_pub.publish(
-                self.scan("mystery_frame", room_ranges(), rospy.Time.now()))))
-        with self.lock:
-            self.assertEqual(len(self.states), before, "a state for a dropped scan")
+        self.assert_scan_dropped("mystery_frame", "mystery_frame", "no transform to base_link")
 
     def test_3_scan_without_odometry_is_dropped(self):
-        with self.lock:
-            before = len(self.states)
-        # Repeated: the first scans may come before tf has the laser's (static) mount.
-        self.assertTrue(self.warned(
-            "no odometry", "odom -> base_link",
-            repeat=lambda: self.scan_pub.publish(
-                self.scan("laser_link", room_ranges(), rospy.Time.now()))))
-        with self.lock:
-            self.assertEqual(len(self.states), before, "a state for a dropped scan")
+        self.assert_scan_dropped("laser_link", "no odometry", "odom -> base_link")
 
     def test_4_nan_and_inf_ranges_are_dropped_and_the_rest_localises(self):
         ranges = room_ranges()
@@ -214,50 +224,25 @@ class LocalizerInputs(unittest.TestCase):
         for i in range(2, BEAMS, 41):
             ranges[i] = float("inf")  # no return: not a fault
         bad = sum(1 for r in ranges if math.isnan(r) or r == float("-inf"))
-        stop = threading.Event()
-
-        def odometry():
-            while not stop.is_set() and not rospy.is_shutdown():
-                self.tf_pub.publish(TFMessage([transform("odom", "base_link", 0.0,
-                                                         rospy.Time.now())]))
-                rospy.sleep(0.02)
-        thread = threading.Thread(target=odometry)
-        thread.start()
-        try:
+        with self.odometry():
             def tracking():
                 rospy.sleep(0.05)
-                self.scan_pub.publish(self.scan("laser_link", ranges,
-                                                rospy.Time.now() - rospy.Duration(0.05)))
+                self.publish_scan(ranges)
                 with self.lock:
-                    return bool(self.states) and self.states[-1].state == "tracking"
+                    return bool(self.states.messages) and self.states.latest.state == "tracking"
             self.assertTrue(wait_until(tracking), "not tracking")
             self.assertTrue(
-                self.diagnosed(DiagnosticStatus.OK, "tracking", repeat=lambda: self.scan_pub.publish(
-                    self.scan("laser_link", ranges, rospy.Time.now() - rospy.Duration(0.05)))),
+                self.diagnosed(DiagnosticStatus.OK, "tracking",
+                               repeat=lambda: self.publish_scan(ranges)),
                 "no OK on /diagnostics while tracking")
-        finally:
-            stop.set()
-            thread.join()
         with self.lock:
-            state = self.states[-1]
+            state = self.states.latest
         self.assertEqual(state.invalid_ranges, bad)
         self.assertTrue(state.good)
         self.assertGreater(state.quality, 0.95)
         self.assertTrue(self.warned(f"{bad} of {BEAMS} ranges dropped"))
 
     def test_5_initial_pose_restarts_the_search_and_one_in_another_frame_is_refused(self):
-        stop = threading.Event()
-
-        def odometry():
-            while not stop.is_set() and not rospy.is_shutdown():
-                self.tf_pub.publish(TFMessage([transform("odom", "base_link", 0.0,
-                                                         rospy.Time.now())]))
-                rospy.sleep(0.02)
-
-        def publish_scan():
-            self.scan_pub.publish(self.scan("laser_link", room_ranges(),
-                                            rospy.Time.now() - rospy.Duration(0.05)))
-
         def initial_pose(frame, x, y, yaw):
             msg = PoseWithCovarianceStamped()
             msg.header.frame_id = frame
@@ -267,23 +252,21 @@ class LocalizerInputs(unittest.TestCase):
             msg.pose.pose.orientation.z = math.sin(yaw / 2)
             msg.pose.pose.orientation.w = math.cos(yaw / 2)
             return msg
-        thread = threading.Thread(target=odometry)
-        thread.start()
-        try:
+        with self.odometry():
             self.assertTrue(wait_until(lambda: self.initial_pose_pub.get_num_connections() > 0))
             self.initial_pose_pub.publish(initial_pose("odom", 1.0, 1.0, 0.0))
             self.assertTrue(self.warned("initial pose ignored", "'odom'"))
             with self.lock:
-                seen = len(self.states)
+                seen = len(self.states.messages)
             # 0.25 m and 0.15 rad off the truth: the next scan searches and finds it.
             self.initial_pose_pub.publish(initial_pose("map", ROBOT[0] + 0.2, ROBOT[1] - 0.15,
                                                        0.15))
 
             def searched_and_tracking():
-                publish_scan()
+                self.publish_scan(room_ranges())
                 rospy.sleep(0.05)
                 with self.lock:
-                    fresh = self.states[seen:]
+                    fresh = self.states.messages[seen:]
                     return (any(s.searched for s in fresh) and fresh[-1].state == "tracking"
                             and not fresh[-1].searched)
             self.assertTrue(wait_until(searched_and_tracking), "no search after /initialpose")
@@ -291,9 +274,6 @@ class LocalizerInputs(unittest.TestCase):
                 self.pose.position.x - ROBOT[0], self.pose.position.y - ROBOT[1]) < 0.01))
             self.assertLess(abs(2 * math.atan2(self.pose.orientation.z, self.pose.orientation.w)),
                             math.radians(0.5))
-        finally:
-            stop.set()
-            thread.join()
 
 
 if __name__ == "__main__":
