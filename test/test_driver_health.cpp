@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "diff_drive_nav/core/driver_health.h"
+#include "expect_health.h"
 
 namespace diff_drive_nav
 {
@@ -22,30 +23,24 @@ TEST(DriverHealth, DrivingAndIdleAreOk)
   DriverHealth h = healthy();
   h.commanded = true;
   h.saturated_share = 0.3;  // accelerating
-  EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
-  EXPECT_EQ(assessDriver(h, {}).message, "driving");
+  EXPECT_TRUE(reportIs(assessDriver(h, {}), HealthLevel::kOk, "driving"));
   h.commanded = false;  // zero commands arrive
-  EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
-  EXPECT_EQ(assessDriver(h, {}).message, "stopped");
+  EXPECT_TRUE(reportIs(assessDriver(h, {}), HealthLevel::kOk, "stopped"));
   h.watchdog_expired = true;  // idle: no cmd_vel, the watchdog holds zero
-  EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
-  EXPECT_EQ(assessDriver(h, {}).message, "idle");
+  EXPECT_TRUE(reportIs(assessDriver(h, {}), HealthLevel::kOk, "idle"));
 }
 
 TEST(DriverHealth, MissingOrStaleEncoderDataIsAnErrorNamingTheLink)
 {
   DriverHealth h = healthy();
   h.has_encoder = false;
-  HealthReport report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_NE(report.message.find("no encoder data yet"), std::string::npos) << report.message;
-  EXPECT_NE(report.message.find("/dev/ttyUSB0"), std::string::npos) << report.message;
+  const HealthReport report = assessDriver(h, {});
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "no encoder data yet"));
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "/dev/ttyUSB0"));
 
   h = healthy();
   h.encoder_age = 0.26;  // just past encoder_timeout 0.25 s
-  report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_NE(report.message.find("no encoder data for 0.26 s"), std::string::npos) << report.message;
+  EXPECT_TRUE(reportSays(assessDriver(h, {}), HealthLevel::kError, "no encoder data for 0.26 s"));
   h.encoder_age = 0.24;
   EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
 }
@@ -54,9 +49,7 @@ TEST(DriverHealth, SlowEncoderDataIsAWarning)
 {
   DriverHealth h = healthy();
   h.encoder_rate = 19.0;
-  const HealthReport report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_NE(report.message.find("19.0 Hz, below 20.0 Hz"), std::string::npos) << report.message;
+  EXPECT_TRUE(reportSays(assessDriver(h, {}), HealthLevel::kWarn, "19.0 Hz, below 20.0 Hz"));
   h.encoder_rate = 21.0;
   EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
 }
@@ -67,13 +60,10 @@ TEST(DriverHealth, WatchdogStopWhileMovingIsAWarning)
   h.watchdog_expired = true;
   h.stopped_while_moving = true;
   h.command_age = 0.7;
-  const HealthReport report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_NE(report.message.find("no cmd_vel for 0.70 s while moving"), std::string::npos)
-      << report.message;
+  EXPECT_TRUE(
+      reportSays(assessDriver(h, {}), HealthLevel::kWarn, "no cmd_vel for 0.70 s while moving"));
   h.command_age = 10.1;  // long ago: idle
-  EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);
-  EXPECT_EQ(assessDriver(h, {}).message, "idle");
+  EXPECT_TRUE(reportIs(assessDriver(h, {}), HealthLevel::kOk, "idle"));
 }
 
 TEST(DriverHealth, LastingSaturationIsAWarningOnlyWithASetPoint)
@@ -82,9 +72,7 @@ TEST(DriverHealth, LastingSaturationIsAWarningOnlyWithASetPoint)
   h.saturated_share = 0.95;
   EXPECT_EQ(assessDriver(h, {}).level, HealthLevel::kOk);  // nothing commanded
   h.commanded = true;
-  const HealthReport report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_NE(report.message.find("95 %"), std::string::npos) << report.message;
+  EXPECT_TRUE(reportSays(assessDriver(h, {}), HealthLevel::kWarn, "95 %"));
 }
 
 TEST(DriverHealth, EveryProblemIsNamedAndTheWorstLevelWins)
@@ -95,9 +83,8 @@ TEST(DriverHealth, EveryProblemIsNamedAndTheWorstLevelWins)
   h.stopped_while_moving = true;
   h.command_age = 2.0;
   const HealthReport report = assessDriver(h, {});
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_NE(report.message.find("no encoder data for 1.00 s"), std::string::npos);
-  EXPECT_NE(report.message.find("; no cmd_vel for 2.00 s"), std::string::npos) << report.message;
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "no encoder data for 1.00 s"));
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "; no cmd_vel for 2.00 s"));
 }
 
 }  // namespace

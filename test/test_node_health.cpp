@@ -1,19 +1,13 @@
 // The controller's and the planner's /diagnostics verdicts (core/node_health.h).
 #include <gtest/gtest.h>
 
-#include <string>
-
 #include "diff_drive_nav/core/node_health.h"
+#include "expect_health.h"
 
 namespace diff_drive_nav
 {
 namespace
 {
-bool contains(const std::string& text, const std::string& part)
-{
-  return text.find(part) != std::string::npos;
-}
-
 ControllerHealth tracking()
 {
   ControllerHealth h;
@@ -29,13 +23,9 @@ ControllerHealth tracking()
 TEST(ControllerHealth, TaskStatesAreOkWithTheGoal)
 {
   ControllerHealth h = tracking();
-  HealthReport report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kOk);
-  EXPECT_EQ(report.message, "tracking to (8.50, 6.50, 1.57)");
+  EXPECT_TRUE(reportIs(assessController(h), HealthLevel::kOk, "tracking to (8.50, 6.50, 1.57)"));
   h.obstacle = "slowing";
-  report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kOk);
-  EXPECT_TRUE(contains(report.message, "slowing for an obstacle")) << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kOk, "slowing for an obstacle"));
   h.task = false;
   h.phase = "reached";
   EXPECT_EQ(assessController(h).message, "reached");
@@ -43,38 +33,29 @@ TEST(ControllerHealth, TaskStatesAreOkWithTheGoal)
   EXPECT_EQ(assessController(h).message, "idle");
   h = tracking();
   h.phase = "braking";
-  EXPECT_EQ(assessController(h).level, HealthLevel::kOk);
-  EXPECT_TRUE(contains(assessController(h).message, "braking"));
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kOk, "braking"));
 }
 
 TEST(ControllerHealth, StalePoseHoldingATaskIsAnError)
 {
   ControllerHealth h = tracking();
   h.pose_age = 0.8;
-  HealthReport report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_TRUE(contains(report.message, "pose 0.80 s old (> pose_timeout 0.50 s): robot held"))
-      << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kError,
+                         "pose 0.80 s old (> pose_timeout 0.50 s): robot held"));
   h.has_pose = false;
   h.pose_problem = "frame map does not exist";
-  report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_TRUE(contains(report.message, "no pose (frame map does not exist): robot held"))
-      << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kError,
+                         "no pose (frame map does not exist): robot held"));
   // Without a task nothing is held yet: a warning.
   h.task = false;
-  report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "a task would be held")) << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kWarn, "a task would be held"));
 }
 
 TEST(ControllerHealth, PoseNearTheTimeoutIsAWarning)
 {
   ControllerHealth h = tracking();
   h.pose_age = 0.3;  // > half of pose_timeout
-  HealthReport report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "near pose_timeout")) << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kWarn, "near pose_timeout"));
   h.pose_age = 0.2;
   EXPECT_EQ(assessController(h).level, HealthLevel::kOk);
 }
@@ -83,56 +64,42 @@ TEST(ControllerHealth, StoppedOrBlockedForAnObstacleIsAWarning)
 {
   ControllerHealth h = tracking();
   h.obstacle = "stopped";
-  HealthReport report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "stopped for an obstacle")) << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kWarn, "stopped for an obstacle"));
   h.obstacle = "blocked";
-  report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "blocked by an obstacle")) << report.message;
+  EXPECT_TRUE(reportSays(assessController(h), HealthLevel::kWarn, "blocked by an obstacle"));
   // Both reasons, the worst level.
   h.pose_age = 1.0;
-  report = assessController(h);
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_TRUE(contains(report.message, "robot held")) << report.message;
-  EXPECT_TRUE(contains(report.message, "blocked by an obstacle")) << report.message;
+  const HealthReport report = assessController(h);
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "robot held"));
+  EXPECT_TRUE(reportSays(report, HealthLevel::kError, "blocked by an obstacle"));
 }
 
 TEST(PlannerHealth, NoMapIsAnError)
 {
   PlannerHealth h;
-  HealthReport report = assessPlanner(h);
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_EQ(report.message, "no map received yet on map");
+  EXPECT_TRUE(reportIs(assessPlanner(h), HealthLevel::kError, "no map received yet on map"));
   h.map_refused = "resolution must be > 0";
-  report = assessPlanner(h);
-  EXPECT_EQ(report.level, HealthLevel::kError);
-  EXPECT_TRUE(contains(report.message, "refused: resolution must be > 0")) << report.message;
+  EXPECT_TRUE(reportSays(assessPlanner(h), HealthLevel::kError, "refused: resolution must be > 0"));
 }
 
 TEST(PlannerHealth, RefusedMapAndFailedQueryAreWarningsWithTheReason)
 {
   PlannerHealth h;
   h.has_map = true;
-  EXPECT_EQ(assessPlanner(h).level, HealthLevel::kOk);
-  EXPECT_EQ(assessPlanner(h).message, "ready, no query yet");
+  EXPECT_TRUE(reportIs(assessPlanner(h), HealthLevel::kOk, "ready, no query yet"));
   h.has_query = true;
   h.query_ok = true;
   h.query_length = 12.345;
   h.query_age = 3.0;
-  EXPECT_EQ(assessPlanner(h).level, HealthLevel::kOk);
-  EXPECT_EQ(assessPlanner(h).message, "ready, last plan 12.35 m, 3 s ago");
+  EXPECT_TRUE(reportIs(assessPlanner(h), HealthLevel::kOk, "ready, last plan 12.35 m, 3 s ago"));
   h.query_ok = false;
   h.query_failure = "the goal is inside an obstacle";
-  HealthReport report = assessPlanner(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "last query failed 3 s ago: the goal is inside an obstacle"))
-      << report.message;
+  EXPECT_TRUE(reportSays(assessPlanner(h), HealthLevel::kWarn,
+                         "last query failed 3 s ago: the goal is inside an obstacle"));
   h.query_ok = true;
   h.map_refused = "width must be > 0";
-  report = assessPlanner(h);
-  EXPECT_EQ(report.level, HealthLevel::kWarn);
-  EXPECT_TRUE(contains(report.message, "previous one kept: width must be > 0")) << report.message;
+  EXPECT_TRUE(
+      reportSays(assessPlanner(h), HealthLevel::kWarn, "previous one kept: width must be > 0"));
 }
 
 }  // namespace
