@@ -64,6 +64,18 @@ double positionError(const Pose2D& a, const Pose2D& b)
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 
+/// Whether update is good and within kWorstPosition and kWorstHeading of truth.
+::testing::AssertionResult localisedAt(const LocalizerUpdate& update, const Pose2D& truth)
+{
+  if (!update.good)
+    return ::testing::AssertionFailure() << "not good: " << update.problem;
+  const double position = positionError(update.pose, truth);
+  const double heading = std::abs(angleDifference(update.pose.theta, truth.theta));
+  if (position < kWorstPosition && heading < kWorstHeading)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "off by " << position << " m, " << heading << " rad";
+}
+
 TEST(Localizer, WaitsForAMapThenRecoversAnInitialErrorAndTracksDriftingOdometry)
 {
   const OccupancyGrid grid = test_world::world();
@@ -84,11 +96,9 @@ TEST(Localizer, WaitsForAMapThenRecoversAnInitialErrorAndTracksDriftingOdometry)
   {
     update = localizer.process(test_world::scanAt(grid, truth[i], 10 + i), odom[i], 0.1 * i);
     EXPECT_EQ(update.searched, i == 0) << i;
-    ASSERT_TRUE(update.good) << i << ": " << update.problem;
+    ASSERT_TRUE(localisedAt(update, truth[i])) << i;
     EXPECT_EQ(update.state, LocalizerState::kTracking);
     EXPECT_TRUE(update.publish);
-    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
-    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
     const Pose2D dead_reckoned = composePoses(truth[0], odom[i]);
     odom_worst = std::max(odom_worst, positionError(dead_reckoned, truth[i]));
   }
@@ -122,9 +132,7 @@ TEST(Localizer, TracksThroughOdometryGlitchesBeyondTheGaussNewtonBasin)
   {
     const LocalizerUpdate update =
         localizer.process(test_world::scanAt(grid, truth[i], 40 + i), odom[i], 0.1 * i);
-    ASSERT_TRUE(update.good) << i << ": " << update.problem;
-    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
-    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
+    ASSERT_TRUE(localisedAt(update, truth[i])) << i;
     searches += update.searched ? 1 : 0;
     // Undisturbed scans track with the small window alone.
     if (i > 0 && disturbed.count(i) == 0)
@@ -303,9 +311,7 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   {
     const LocalizerUpdate update =
         localizer.process(test_world::scanAt(grid, truth[i], 20 + i), odom[i], 0.1 * i);
-    ASSERT_TRUE(update.good) << i << ": " << update.problem;
-    EXPECT_LT(positionError(update.pose, truth[i]), kWorstPosition) << i;
-    EXPECT_LT(std::abs(angleDifference(update.pose.theta, truth[i].theta)), kWorstHeading) << i;
+    ASSERT_TRUE(localisedAt(update, truth[i])) << i;
   }
   EXPECT_GT(localizer.mapScans(), 20);
   double agreement = 0.0, seen = 0.0;
