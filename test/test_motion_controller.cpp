@@ -391,13 +391,20 @@ private:
   double offset_;
 };
 
-TEST(Tracking, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutAJump)
+/// A controller tracking a 4 m line along +x over 16 s from the robot's pose at the origin: the
+/// start of the tests of a new trajectory arriving while it tracks.
+class TrackingALine : public ::testing::Test
 {
-  ControllerParams params;
-  MotionController controller(params);
-  auto line = std::make_shared<StraightReference>(4.0, 16.0);
-  controller.setTrajectory(line, 0.0, 0.0);
+protected:
+  TrackingALine() { controller.setTrajectory(line, 0.0, 0.0); }
+
+  MotionController controller{ControllerParams()};
+  std::shared_ptr<StraightReference> line = std::make_shared<StraightReference>(4.0, 16.0);
   Pose2D pose{0.0, 0.0, 0.0};
+};
+
+TEST_F(TrackingALine, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutAJump)
+{
   const double handover = 4.1;  // the new trajectory arrives at 4.0 and starts at 4.1
   double previous_x = 0.0;
   for (int cycle = 0; cycle < 400; ++cycle)
@@ -418,15 +425,10 @@ TEST(Tracking, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutAJump)
   }
 }
 
-TEST(Tracking, ANewTrajectoryFromRestWhileTrackingStartsWithATurnInPlace)
+TEST_F(TrackingALine, ANewTrajectoryFromRestWhileTrackingStartsWithATurnInPlace)
 {
   // The plan turns back: the generator starts it from rest, behind the robot; the controller
   // turns in place first instead of tracking a reference that points the other way.
-  ControllerParams params;
-  MotionController controller(params);
-  auto line = std::make_shared<StraightReference>(4.0, 16.0);
-  controller.setTrajectory(line, 0.0, 0.0);
-  Pose2D pose{0.0, 0.0, 0.0};
   for (int cycle = 0; cycle < 200; ++cycle)
     pose = integrateUnicycle(pose, controller.update(pose, cycle * kControlPeriod).command,
                              kControlPeriod);
