@@ -2,6 +2,7 @@
 
 #include "expect_rejected.h"
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -87,12 +88,31 @@ KeyboardTeleop defaultTeleop()
   return KeyboardTeleop(TeleopKeyboardParams(), RobotParams());
 }
 
+/// defaultTeleop() after forward and left: driving an arc.
+KeyboardTeleop drivingLeft()
+{
+  KeyboardTeleop teleop = defaultTeleop();
+  teleop.press(TeleopKey::kForward, 0.0);
+  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  return teleop;
+}
+
+/// Whether teleop commands v [m/s] and omega [rad/s] (within kTolerance).
+::testing::AssertionResult commands(const KeyboardTeleop& teleop, double v, double omega)
+{
+  const double actual_v = teleop.command().v;
+  const double actual_omega = teleop.command().omega;
+  if (std::abs(actual_v - v) <= kTolerance && std::abs(actual_omega - omega) <= kTolerance)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "commands v " << actual_v << ", omega " << actual_omega
+                                       << "; expected v " << v << ", omega " << omega;
+}
+
 TEST(KeyboardTeleop, StandsStillAtStart)
 {
   const KeyboardTeleop teleop = defaultTeleop();
   EXPECT_FALSE(teleop.moving());
-  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.0, 0.0));
   EXPECT_FALSE(teleop.quitRequested());
 }
 
@@ -100,8 +120,7 @@ TEST(KeyboardTeleop, ForwardAndBackwardDriveStraightAtTheSpeedLevel)
 {
   KeyboardTeleop teleop = defaultTeleop();
   EXPECT_TRUE(teleop.press(TeleopKey::kForward, 0.0));
-  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.2, 0.0));
   EXPECT_TRUE(teleop.moving());
   EXPECT_FALSE(teleop.press(TeleopKey::kForward, 0.0));  // held key: the same command
   EXPECT_TRUE(teleop.press(TeleopKey::kBackward, 0.0));
@@ -112,8 +131,7 @@ TEST(KeyboardTeleop, TurningWhileStandingTurnsOnTheSpot)
 {
   KeyboardTeleop teleop = defaultTeleop();
   teleop.press(TeleopKey::kTurnLeft, 0.0);
-  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 1.0, kTolerance);  // counter-clockwise positive
+  EXPECT_TRUE(commands(teleop, 0.0, 1.0));  // counter-clockwise positive
   teleop.press(TeleopKey::kTurnRight, 0.0);
   EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
 }
@@ -123,38 +141,29 @@ TEST(KeyboardTeleop, TurningWhileDrivingIsAnArcAndForwardStraightensIt)
   KeyboardTeleop teleop = defaultTeleop();
   teleop.press(TeleopKey::kForward, 0.0);
   teleop.press(TeleopKey::kTurnRight, 0.0);
-  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, -1.0, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.2, -1.0));
   teleop.press(TeleopKey::kForward, 0.0);
-  EXPECT_NEAR(teleop.command().v, 0.2, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.2, 0.0));
 }
 
 TEST(KeyboardTeleop, StopZeroesTheCommandButKeepsTheSpeedLevels)
 {
-  KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward, 0.0);
-  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  KeyboardTeleop teleop = drivingLeft();
   EXPECT_TRUE(teleop.press(TeleopKey::kStop, 0.0));
   EXPECT_FALSE(teleop.moving());
-  EXPECT_NEAR(teleop.command().v, 0.0, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 0.0, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.0, 0.0));
   EXPECT_NEAR(teleop.linearSpeed(), 0.2, kTolerance);
   EXPECT_FALSE(teleop.press(TeleopKey::kStop, 0.0));  // already standing
 }
 
 TEST(KeyboardTeleop, SpeedStepsChangeBothLevelsAndTheCommand)
 {
-  KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward, 0.0);
-  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  KeyboardTeleop teleop = drivingLeft();
   EXPECT_TRUE(teleop.press(TeleopKey::kFaster, 0.0));
-  EXPECT_NEAR(teleop.command().v, 0.25, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 1.25, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.25, 1.25));
   teleop.press(TeleopKey::kSlower, 0.0);
   teleop.press(TeleopKey::kSlower, 0.0);
-  EXPECT_NEAR(teleop.command().v, 0.15, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, 0.75, kTolerance);
+  EXPECT_TRUE(commands(teleop, 0.15, 0.75));
 }
 
 TEST(KeyboardTeleop, ASpeedStepWhileStandingChangesOnlyTheLevel)
@@ -168,28 +177,22 @@ TEST(KeyboardTeleop, ASpeedStepWhileStandingChangesOnlyTheLevel)
 
 TEST(KeyboardTeleop, SpeedLevelsStopAtTheRobotLimits)
 {
-  KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward, 0.0);
-  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  KeyboardTeleop teleop = drivingLeft();
   for (int i = 0; i < 100; ++i)
     teleop.press(TeleopKey::kFaster, 0.0);
-  EXPECT_NEAR(teleop.command().v, RobotParams().max_linear_speed, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, RobotParams().max_angular_speed, kTolerance);
+  EXPECT_TRUE(commands(teleop, RobotParams().max_linear_speed, RobotParams().max_angular_speed));
   teleop.press(TeleopKey::kBackward, 0.0);
   teleop.press(TeleopKey::kTurnRight, 0.0);
-  EXPECT_NEAR(teleop.command().v, -RobotParams().max_linear_speed, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, -RobotParams().max_angular_speed, kTolerance);
+  EXPECT_TRUE(commands(teleop, -RobotParams().max_linear_speed, -RobotParams().max_angular_speed));
 }
 
 TEST(KeyboardTeleop, SlowerNeverStopsOrReverses)
 {
-  KeyboardTeleop teleop = defaultTeleop();
-  teleop.press(TeleopKey::kForward, 0.0);
-  teleop.press(TeleopKey::kTurnLeft, 0.0);
+  KeyboardTeleop teleop = drivingLeft();
   for (int i = 0; i < 100; ++i)
     teleop.press(TeleopKey::kSlower, 0.0);
-  EXPECT_NEAR(teleop.command().v, TeleopKeyboardParams().linear_step, kTolerance);
-  EXPECT_NEAR(teleop.command().omega, TeleopKeyboardParams().angular_step, kTolerance);
+  EXPECT_TRUE(
+      commands(teleop, TeleopKeyboardParams().linear_step, TeleopKeyboardParams().angular_step));
 }
 
 TEST(KeyboardTeleop, AStartSpeedAboveTheLimitStartsAtTheLimit)
