@@ -16,8 +16,9 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Twist
 from std_msgs.msg import String
+
+from diff_drive_nav.rostest_fixture import TwistStream
 
 NAME = "motor_driver: motors and link"
 WAIT = 20.0  # bound of every wait [s]
@@ -29,11 +30,9 @@ class DriverDiagnostics(unittest.TestCase):
         rospy.init_node("test_driver_diagnostics")
         cls.lock = threading.Condition()
         cls.status = None
-        cls.speed = None
-        cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
+        cls.cmd_vel = TwistStream()  # nothing until a test commands
         cls.fault_pub = rospy.Publisher("fake_motor_board/fault", String, queue_size=10)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
-        threading.Thread(target=cls.stream, daemon=True).start()
 
     @classmethod
     def on_diagnostics(cls, msg):
@@ -42,18 +41,6 @@ class DriverDiagnostics(unittest.TestCase):
                 with cls.lock:
                     cls.status = status
                     cls.lock.notify_all()
-
-    @classmethod
-    def stream(cls):
-        rate = rospy.Rate(20)
-        while not rospy.is_shutdown():
-            with cls.lock:
-                speed = cls.speed
-            if speed is not None:
-                msg = Twist()
-                msg.linear.x = speed
-                cls.cmd_pub.publish(msg)
-            rate.sleep()
 
     def wait_for(self, level, text):
         """Waits for a status of the level whose message contains text; returns the last one."""
@@ -74,8 +61,7 @@ class DriverDiagnostics(unittest.TestCase):
 
     def command(self, speed):
         """What the streaming thread sends from now on (None: nothing)."""
-        with self.lock:
-            type(self).speed = speed
+        self.cmd_vel.command(speed)
 
     def test_diagnostics_follow_the_link(self):
         self.expect(DiagnosticStatus.OK, "idle")

@@ -11,13 +11,12 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, String, UInt32
 
 from diff_drive_nav.msg import WheelCmd
-from diff_drive_nav.rostest_fixture import wait_until
+from diff_drive_nav.rostest_fixture import TwistStream, wait_until
 
 WHEEL_RADIUS = 0.05     # config/robot.yaml
 ENCODER_TIMEOUT = 0.25  # config/motor_driver.yaml
@@ -38,18 +37,14 @@ class SerialBackend(unittest.TestCase):
         cls.command_stamps = []
         cls.expired = 0
         cls.link_up = False
-        cls.twist = Twist()
-        cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=10)
         cls.fault_pub = rospy.Publisher("fake_motor_board/fault", String, queue_size=10)
         rospy.Subscriber("odom", Odometry, cls.on_odom)
         rospy.Subscriber("fake_motor_board/wheels", JointState, cls.on_wheels)
         rospy.Subscriber("fake_motor_board/command", WheelCmd, cls.on_command)
         rospy.Subscriber("fake_motor_board/link_up", Bool, cls.on_link)
         rospy.Subscriber("fake_motor_board/expired", UInt32, cls.on_expired)
-        # cmd_vel at 20 Hz from a thread, so the tests only set what is commanded.
-        cls.streaming = True
-        cls.thread = threading.Thread(target=cls.stream, daemon=True)
-        cls.thread.start()
+        # cmd_vel at 20 Hz (zero at first) from a thread, so the tests only set what is commanded.
+        cls.cmd_vel = TwistStream(v=0.0)
         assert cls.wait_for(lambda: cls.odom is not None and cls.wheels is not None), \
             "no /odom or fake board within %g s" % WAIT
         # The publisher may still be connecting: wait until the fault topic has a subscriber.
@@ -57,17 +52,7 @@ class SerialBackend(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls):
-        cls.streaming = False
-
-    @classmethod
-    def stream(cls):
-        rate = rospy.Rate(20)
-        while cls.streaming and not rospy.is_shutdown():
-            with cls.lock:
-                twist = cls.twist
-            if twist is not None:
-                cls.cmd_pub.publish(twist)
-            rate.sleep()
+        cls.cmd_vel.stop()
 
     @classmethod
     def on_odom(cls, msg):
@@ -101,10 +86,7 @@ class SerialBackend(unittest.TestCase):
         return wait_until(condition, timeout, cls.lock, period=0.01, wall_clock=True)
 
     def command_speed(self, v, omega=0.0):
-        twist = Twist()
-        twist.linear.x, twist.angular.z = v, omega
-        with self.lock:
-            SerialBackend.twist = twist
+        self.cmd_vel.command(v, omega)
 
     def wheel_speeds(self):
         return self.wheels.velocity  # left, right
@@ -250,11 +232,9 @@ class SerialBackend(unittest.TestCase):
     def test_5_stream_stopping_stops_the_wheels(self):
         self.command_speed(SPEED)
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)))
-        with self.lock:
-            SerialBackend.twist = None  # silence, no zero command
+        self.cmd_vel.command(None)  # silence, no zero command
         self.assertTrue(self.wait_for(self.stopped, timeout=0.5 + 1.0))
-        with self.lock:
-            SerialBackend.twist = Twist()
+        self.cmd_vel.command(0.0)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
 """What the Python rostests (test/*.py) and the benchmarks share: bounded waits, topic
-recorders, move_base goals and obstacle markers for the simulator.
+recorders, a cmd_vel stream, move_base goals and obstacle markers for the simulator.
 
 Every wait is bounded: it polls its condition until it holds or the timeout passes, never a
 fixed sleep that hopes. The timeout is in ROS time (the simulator's /clock under use_sim_time,
@@ -10,6 +10,7 @@ import threading
 import time
 
 import rospy
+from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Path
 from visualization_msgs.msg import Marker, MarkerArray
@@ -66,6 +67,42 @@ class TopicRecorder:
         """Forgets the messages recorded so far (the count goes on)."""
         with self.lock:
             self.messages.clear()
+
+
+class TwistStream:
+    """Streams cmd_vel from a thread of its own at rate [Hz], as a teleop or a controller would,
+    so that a test only sets what is commanded: command(v, omega) or silence (None)."""
+
+    def __init__(self, topic="cmd_vel", rate=20.0, v=None, omega=0.0):
+        self._lock = threading.Lock()
+        self._twist = None
+        self._running = True
+        self._rate = rate
+        self.publisher = rospy.Publisher(topic, Twist, queue_size=10)
+        self.command(v, omega)
+        threading.Thread(target=self._stream, daemon=True).start()
+
+    def command(self, v, omega=0.0):
+        """Sends v [m/s] and omega [rad/s] from now on; v None: nothing at all."""
+        twist = None
+        if v is not None:
+            twist = Twist()
+            twist.linear.x, twist.angular.z = v, omega
+        with self._lock:
+            self._twist = twist
+
+    def stop(self):
+        """Ends the stream for good."""
+        self._running = False
+
+    def _stream(self):
+        rate = rospy.Rate(self._rate)
+        while self._running and not rospy.is_shutdown():
+            with self._lock:
+                twist = self._twist
+            if twist is not None:
+                self.publisher.publish(twist)
+            rate.sleep()
 
 
 def move_base_goal(x, y, frame_id="map"):
