@@ -17,14 +17,12 @@ Measures; asserts nothing. --quick sends only each map's first goal. Needs the w
 setup.bash sourced (scripts/bench does it).
 """
 import argparse
-import csv
-import json
 import os
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_run import run_in_simulation, start_arguments  # noqa: E402
+from sim_run import CsvFile, parse_arguments, run_in_simulation, start_arguments  # noqa: E402
 
 # Start pose and goals [x, y, yaw] per map: the end-to-end tests' goals, then back to the start.
 # The depot's points keep 0.8 m from every wall (chosen from the map's distance transform).
@@ -60,22 +58,24 @@ def run_map(name, map_file, start, goals, out_dir, real_time_factor=2.0):
                       MISSION_TIMEOUT)
 
 
+def scenario_map_file(benchmark_dir, map_path):
+    """The file of a scenario's map: a path without a directory is under the package's maps/,
+    one with a directory under the benchmark folder's mapserver/."""
+    if os.path.dirname(map_path):
+        return os.path.join(os.path.abspath(benchmark_dir), "mapserver", map_path)
+    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "maps",
+                        map_path)
+
+
 def mission(spec, out_dir):
     """In the child process: one map's goals through diff_drive_nav.mission."""
     import rospy
-    from diff_drive_nav.mission import Mission
+    from diff_drive_nav.rostest_fixture import controller_mission
 
     rospy.init_node("bench_end_to_end")
-    speed = rospy.get_param("max_linear_speed", 0.5)
-    runner = Mission(max_linear_speed=speed,
-                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
-                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
-    path = os.path.join(out_dir, "end_to_end.csv")
-    new_file = not os.path.exists(path)
-    with open(path, "a", newline="") as stream:
-        writer = csv.writer(stream)
-        if new_file:
-            writer.writerow(COLUMNS)
+    runner = controller_mission()
+    speed = runner.max_linear_speed
+    with CsvFile(os.path.join(out_dir, "end_to_end.csv"), COLUMNS) as out:
         if not runner.wait_until_ready():
             print(f"{spec['map']}: the system did not come up", flush=True)
             return
@@ -89,41 +89,27 @@ def mission(spec, out_dir):
             result = runner.go_to(*goal)
             print(f"{spec['map']}: {result.summary()}, peak |dv/dt| "
                   f"{result.max_acceleration:.2f} m/s^2", flush=True)
-            writer.writerow([spec["map"], index] + list(goal) + [
+            out.write([spec["map"], index] + list(goal) + [
                 result.planned, result.reached, result.plan_length,
                 result.plan_length / speed, result.time_to_goal, result.position_error,
                 result.heading_error, runner.collisions, result.reason,
                 spec.get("real_time_factor", 2.0), preempted, result.max_acceleration,
                 result.max_trail_deviation])
-            stream.flush()
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--benchmark-dir")
-    parser.add_argument("--csv", default=".")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--real-time-factor", type=float, nargs="+", default=[2.0])
     parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
-    parser.add_argument("--mission", help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.mission:
-        mission(json.loads(args.mission), args.csv)
-        return
-    if not args.benchmark_dir:
-        parser.error("--benchmark-dir is required")
-    package_maps = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                                "maps")
+    args = parse_arguments(parser, mission, benchmark_dir=True)
     for factor in args.real_time_factor:
         for name, map_path, start, goals in SCENARIOS:
             if args.maps and name not in args.maps:
                 continue
             begin = time.monotonic()
-            if os.path.dirname(map_path):
-                map_file = os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path)
-            else:
-                map_file = os.path.join(package_maps, map_path)
-            run_map(name, map_file, start, goals[:1] if args.quick else goals, args.csv, factor)
+            run_map(name, scenario_map_file(args.benchmark_dir, map_path), start,
+                    goals[:1] if args.quick else goals, args.csv, factor)
             print(f"{name} at real_time_factor {factor:g}: {time.monotonic() - begin:.0f} s wall",
                   flush=True)
 

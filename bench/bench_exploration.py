@@ -23,8 +23,6 @@ Measures; asserts nothing. --quick: the default map only. Needs the workspace's 
 sourced (scripts/bench does it).
 """
 import argparse
-import csv
-import json
 import math
 import os
 import re
@@ -35,8 +33,9 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_end_to_end import SCENARIOS  # noqa: E402
-from sim_run import run_in_simulation, start_arguments  # noqa: E402
+from bench_end_to_end import SCENARIOS, scenario_map_file  # noqa: E402
+from sim_run import (append_rows, parse_arguments, percentile, run_in_simulation,  # noqa: E402
+                     start_arguments, wait_for_maps)
 
 GOAL_COLUMNS = ["map", "mode", "goal", "x", "y", "yaw", "planned", "reached", "plan_length",
                 "time_to_goal", "collisions", "reason"]
@@ -58,20 +57,7 @@ def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):
 
 
 def append(out_dir, name, columns, rows):
-    path = os.path.join(out_dir, name + ".csv")
-    new_file = not os.path.exists(path)
-    with open(path, "a", newline="") as stream:
-        writer = csv.writer(stream)
-        if new_file:
-            writer.writerow(columns)
-        writer.writerows(rows)
-
-
-def percentile(values, fraction):
-    if not values:
-        return float("nan")
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, int(round(fraction * (len(ordered) - 1))))]
+    append_rows(os.path.join(out_dir, name + ".csv"), columns, rows)
 
 
 class Watch:
@@ -109,16 +95,12 @@ class Watch:
 def goals_mission(spec, out_dir):
     import rospy
 
-    from diff_drive_nav.mission import Mission
+    from diff_drive_nav.rostest_fixture import controller_mission, localisation_mission
 
     rospy.init_node("bench_exploration")
     mapping = spec["mode"] == "mapping"
     # With the localizer, the truth is within the controller's tolerance plus its error (5 cm).
-    slack = 0.05 if mapping else 0.0
-    runner = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + slack,
-                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03)
-                     + (0.02 if mapping else 0.0))
+    runner = localisation_mission(0.05, 0.02) if mapping else controller_mission()
     watch = Watch()
     if not runner.wait_until_ready():
         print(f"{spec['map']} {spec['mode']}: the system did not come up", flush=True)
@@ -163,12 +145,7 @@ def explore_mission(spec, out_dir):
     finished = state["text"].startswith("done")
     start = spec["start"]
     x, y, _ = runner.pose()
-    maps = {}
-    for topic in ("/map", "/sim_world"):
-        try:
-            maps[topic] = rospy.wait_for_message(topic, OccupancyGrid, 30.0)
-        except rospy.ROSException:
-            print(f"{spec['map']} explore: no {topic}", flush=True)
+    maps = wait_for_maps(f"{spec['map']} explore")
     share = reachable = agree = known = saved_agree = float("nan")
     if len(maps) == 2:
         share, reachable = mapped_share(maps["/map"], maps["/sim_world"], start)
@@ -203,34 +180,25 @@ def explore_mission(spec, out_dir):
           f"start, {runner.collisions} collisions", flush=True)
 
 
+def mission(spec, out_dir):
+    """In the child process: the exploration or the goals, as spec's mode says."""
+    (explore_mission if spec["mode"] == "explore" else goals_mission)(spec, out_dir)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--benchmark-dir")
-    parser.add_argument("--csv", default=".")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
     parser.add_argument("--real-time-factor", type=float, default=2.0,
                         help="simulated seconds per wall second (1 on a loaded machine)")
     parser.add_argument("--no-explore", action="store_true")
     parser.add_argument("--no-goals", action="store_true")
-    parser.add_argument("--mission", help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.mission:
-        spec = json.loads(args.mission)
-        (explore_mission if spec["mode"] == "explore" else goals_mission)(spec, args.csv)
-        return
-    if not args.benchmark_dir:
-        parser.error("--benchmark-dir is required")
-    package_maps = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                                "maps")
+    args = parse_arguments(parser, mission, benchmark_dir=True)
     folder = tempfile.mkdtemp(prefix="bench_exploration_")
     for name, map_path, start, goals in SCENARIOS:
         if (args.maps and name not in args.maps) or (args.quick and name != "default"):
             continue
-        if os.path.dirname(map_path):
-            map_file = os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path)
-        else:
-            map_file = os.path.join(package_maps, map_path)
+        map_file = scenario_map_file(args.benchmark_dir, map_path)
         plain = [goal for goal in goals if len(goal) == 3]  # no preemptions
         if not args.no_goals:
             for mode in ("truth", "mapping"):

@@ -17,14 +17,13 @@ OUT_DIR/localization.csv, a summary to stdout. Measures; asserts nothing. --quic
 default-noise scenarios only. Needs the workspace's setup.bash sourced (scripts/bench does it).
 """
 import argparse
-import csv
-import json
 import os
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_run import run_in_simulation, start_arguments  # noqa: E402
+from sim_run import (append_rows, parse_arguments, percentile, run_in_simulation,  # noqa: E402
+                     start_arguments, wait_for_maps)
 
 # The simulator's default encoder noise (config/simulator.yaml) [rad per sqrt(rad)].
 DEFAULT_ENCODER_NOISE = 0.005
@@ -63,27 +62,17 @@ def run_scenario(name, mode, noise, goals, out_dir):
                       MISSION_TIMEOUT)
 
 
-def percentile(values, fraction):
-    if not values:
-        return float("nan")
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, int(round(fraction * (len(ordered) - 1))))]
-
-
 def mission(spec, out_dir):
     """In the child process: the tour, the watch, the map comparison; one CSV row."""
     import rospy
-    from nav_msgs.msg import OccupancyGrid
 
     from diff_drive_nav.localization_watch import LocalizationWatch, compare_maps
-    from diff_drive_nav.mission import Mission
+    from diff_drive_nav.rostest_fixture import localisation_mission
 
     rospy.init_node("bench_localization")
     # The controller stops on its own pose: the truth is within its tolerance plus the
     # localisation error, which is what is measured here (5 cm: the required worst bound).
-    runner = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + 0.05,
-                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + 0.02)
+    runner = localisation_mission(0.05, 0.02)
     watch = LocalizationWatch()
     name = spec["scenario"]
     if not runner.wait_until_ready() or not watch.wait_for_state("tracking", 60.0):
@@ -97,12 +86,7 @@ def mission(spec, out_dir):
         reached += result.reached
     known = seen = agreement = float("nan")
     if spec["mode"] == "mapping":
-        maps = {}
-        for topic in ("/map", "/sim_world"):
-            try:
-                maps[topic] = rospy.wait_for_message(topic, OccupancyGrid, 30.0)
-            except rospy.ROSException:
-                print(f"{name}: no {topic}", flush=True)
+        maps = wait_for_maps(name)
         if len(maps) == 2:
             known, seen, agreement = compare_maps(maps["/map"], maps["/sim_world"], OCCUPIED)
     times = watch.match_times
@@ -112,13 +96,7 @@ def mission(spec, out_dir):
            loc.worst_heading(), odom.rms(), odom.worst(), odom.worst_heading(), len(times),
            percentile(times, 0.5), percentile(times, 0.95), max(times, default=float("nan")),
            watch.searches, int("lost" in watch.states_seen), known, seen, agreement]
-    path = os.path.join(out_dir, "localization.csv")
-    new_file = not os.path.exists(path)
-    with open(path, "a", newline="") as stream:
-        writer = csv.writer(stream)
-        if new_file:
-            writer.writerow(COLUMNS)
-        writer.writerow(row)
+    append_rows(os.path.join(out_dir, "localization.csv"), COLUMNS, [row])
     print(f"{name}: {loc.summary('localizer')}; {odom.summary('odometry')}; processing per "
           f"scan median {1000 * percentile(times, 0.5):.2f} ms, p95 "
           f"{1000 * percentile(times, 0.95):.2f} ms"
@@ -128,14 +106,9 @@ def mission(spec, out_dir):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--csv", default=".")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--only", help="run this scenario only")
-    parser.add_argument("--mission", help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.mission:
-        mission(json.loads(args.mission), args.csv)
-        return
+    args = parse_arguments(parser, mission)
     for name, mode, noise, goals in SCENARIOS:
         if (args.quick and noise) or (args.only and name != args.only):
             continue

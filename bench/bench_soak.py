@@ -19,8 +19,6 @@ other masters on the machine are never counted). Measures; asserts nothing. Need
 workspace's setup.bash sourced.
 """
 import argparse
-import csv
-import json
 import math
 import os
 import random
@@ -29,7 +27,8 @@ import time
 import xmlrpc.client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_run import run_in_simulation, start_arguments  # noqa: E402
+from sim_run import (CsvFile, append_rows, parse_arguments, run_in_simulation,  # noqa: E402
+                     start_arguments)
 
 # name, map_server YAML under mapserver/, start [x, y, yaw] (those of bench_end_to_end.py)
 MAPS = [
@@ -134,14 +133,11 @@ def mission(spec, out_dir):
     import rospy
     from nav_msgs.msg import OccupancyGrid
 
-    from diff_drive_nav.mission import Mission
+    from diff_drive_nav.rostest_fixture import controller_mission
 
     rospy.init_node("bench_soak")
     caller = rospy.get_name()
-    speed = rospy.get_param("max_linear_speed", 0.5)
-    runner = Mission(max_linear_speed=speed,
-                     xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
-                     yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+    runner = controller_mission()
     if not runner.wait_until_ready(120.0):
         print(f"{spec['map']}: the system did not come up", flush=True)
         return
@@ -154,22 +150,16 @@ def mission(spec, out_dir):
     pids = node_pids(caller)
     warm, peak, end = {}, {}, {}
     done = 0
-    goals_path = os.path.join(out_dir, "soak_goals.csv")
-    new_file = not os.path.exists(goals_path)
-    with open(goals_path, "a", newline="") as stream:
-        writer = csv.writer(stream)
-        if new_file:
-            writer.writerow(GOAL_COLUMNS)
+    with CsvFile(os.path.join(out_dir, "soak_goals.csv"), GOAL_COLUMNS) as out:
         for index, goal in enumerate(goals):
             wall, sim = time.monotonic(), rospy.get_rostime().to_sec()
             result = runner.go_to(*goal)
             wall, sim = time.monotonic() - wall, rospy.get_rostime().to_sec() - sim
             print(f"{spec['map']} {index}: {result.summary()}", flush=True)
-            writer.writerow([spec["map"], index] + [f"{v:.3f}" for v in goal] + [
+            out.write([spec["map"], index] + [f"{v:.3f}" for v in goal] + [
                 result.planned, result.reached, result.plan_length, result.time_to_goal,
                 result.position_error, result.heading_error, runner.collisions, f"{wall:.2f}",
                 f"{sim:.2f}", f"{sim / wall:.3f}" if wall > 0 else "", result.reason])
-            stream.flush()
             done = index + 1
             for node, pid in pids.items():
                 rss = rss_kb(pid)
@@ -182,33 +172,18 @@ def mission(spec, out_dir):
                 end[node] = rss
             if rospy.is_shutdown():
                 break
-    memory_path = os.path.join(out_dir, "soak_memory.csv")
-    new_file = not os.path.exists(memory_path)
-    with open(memory_path, "a", newline="") as stream:
-        writer = csv.writer(stream)
-        if new_file:
-            writer.writerow(MEMORY_COLUMNS)
-        for node in NODES:
-            if node in warm:
-                writer.writerow([spec["map"], node, done, WARM_UP_GOALS, warm[node],
-                                 end[node], peak[node], end[node] - warm[node]])
+    append_rows(os.path.join(out_dir, "soak_memory.csv"), MEMORY_COLUMNS,
+                [[spec["map"], node, done, WARM_UP_GOALS, warm[node], end[node], peak[node],
+                  end[node] - warm[node]] for node in NODES if node in warm])
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--benchmark-dir")
-    parser.add_argument("--csv", default=".")
     parser.add_argument("--goals", type=int, default=200, help="in all, split over the maps")
     parser.add_argument("--real-time-factor", type=float, default=5.0)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--maps", nargs="+", help="run only these maps (by name)")
-    parser.add_argument("--mission", help=argparse.SUPPRESS)
-    args = parser.parse_args()
-    if args.mission:
-        mission(json.loads(args.mission), args.csv)
-        return
-    if not args.benchmark_dir:
-        parser.error("--benchmark-dir is required")
+    args = parse_arguments(parser, mission, benchmark_dir=True)
     maps = [m for m in MAPS if not args.maps or m[0] in args.maps]
     for index, (name, map_path, start) in enumerate(maps):
         # 200 over 3 maps: 67, 67, 66

@@ -3,8 +3,12 @@
 run_in_simulation() starts launch/sim.launch (use_sim_time) with a ROS master of its own on a
 free port, so it never meets another roscore on the machine, waits until the launch has set
 /use_sim_time, runs the mission (`SCRIPT --mission SPEC --csv OUT_DIR`) in a child process
-against that master, then stops the launch.
+against that master, then stops the launch. parse_arguments() is the other end: the script's
+command line, which in the child process runs the mission. CsvFile and percentile() are what the
+missions record with.
 """
+import argparse
+import csv
 import json
 import os
 import signal
@@ -83,3 +87,73 @@ def stop(process):
     except subprocess.TimeoutExpired:
         os.killpg(process.pid, signal.SIGKILL)
         process.wait()
+
+
+def parse_arguments(parser, mission, benchmark_dir=False):
+    """Adds --csv OUT_DIR, the hidden --mission SPEC (of run_in_simulation's child process) and,
+    with benchmark_dir, a required --benchmark-dir DIR to parser and parses the command line. In
+    the child process, runs mission(spec, out_dir) and exits; otherwise returns the arguments."""
+    parser.add_argument("--csv", default=".")
+    parser.add_argument("--mission", help=argparse.SUPPRESS)
+    if benchmark_dir:
+        parser.add_argument("--benchmark-dir", help="the shared/benchmark folder")
+    args = parser.parse_args()
+    if args.mission:
+        mission(json.loads(args.mission), args.csv)
+        sys.exit(0)
+    if benchmark_dir and not args.benchmark_dir:
+        parser.error("--benchmark-dir is required")
+    return args
+
+
+class CsvFile:
+    """Rows appended to a benchmark's CSV file, so that its runs add up in one file: the header
+    (columns) first when the file is new; each row is on disk at once, so a run cut short keeps
+    what it measured."""
+
+    def __init__(self, path, columns):
+        new_file = not os.path.exists(path)
+        self._stream = open(path, "a", newline="")
+        self._writer = csv.writer(self._stream)
+        if new_file:
+            self.write(columns)
+
+    def write(self, row):
+        self._writer.writerow(row)
+        self._stream.flush()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *_):
+        self._stream.close()
+
+
+def append_rows(path, columns, rows):
+    """Appends rows to the CSV file at path (CsvFile)."""
+    with CsvFile(path, columns) as out:
+        for row in rows:
+            out.write(row)
+
+
+def percentile(values, fraction):
+    """The value at fraction (0..1) of the sorted values (the nearest rank); nan for none."""
+    if not values:
+        return float("nan")
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(round(fraction * (len(ordered) - 1))))]
+
+
+def wait_for_maps(label, topics=("/map", "/sim_world"), timeout=30.0):
+    """In a mission: the next OccupancyGrid of each topic (by default the mapped /map and the
+    simulator's true /sim_world), those that came within timeout [s]; says which did not."""
+    import rospy
+    from nav_msgs.msg import OccupancyGrid
+
+    maps = {}
+    for topic in topics:
+        try:
+            maps[topic] = rospy.wait_for_message(topic, OccupancyGrid, timeout)
+        except rospy.ROSException:
+            print(f"{label}: no {topic}", flush=True)
+    return maps

@@ -125,14 +125,20 @@ def box_marker(name, x, y, size_x, size_y, size_z, frame_id="map", action=Marker
     return box
 
 
+def controller_mission(extra_position=0.0, extra_heading=0.0):
+    """A Mission on the launch's speed limit and the controller's goal tolerances, widened by
+    extra_position [m] and extra_heading [rad] (0: a robot that drives on the true pose)."""
+    return Mission(
+        max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+        xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + extra_position,
+        yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + extra_heading)
+
+
 def localisation_mission(worst_position, worst_heading):
     """A Mission for a robot that drives on the localizer's pose: the controller stops when ITS
     pose is within its tolerance, so the true pose is within that plus the localisation error
     (worst_position [m], worst_heading [rad])."""
-    return Mission(
-        max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-        xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + worst_position,
-        yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + worst_heading)
+    return controller_mission(worst_position, worst_heading)
 
 
 def drive_to_goals(test, mission, goals):
