@@ -4,7 +4,6 @@ by every node that reads /map, each with a logged reason, and each node must kee
 last valid map: the planner still plans on it, the simulator's walls still stop the robot.
 Every wait is bounded.
 """
-import math
 import threading
 import time
 import unittest
@@ -18,7 +17,7 @@ from nav_msgs.srv import GetPlan
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import Bool
 
-from diff_drive_nav.rostest_fixture import wait_until
+from diff_drive_nav.rostest_fixture import TopicRecorder, wait_until
 
 WAIT = 30.0          # bound of every wait [s of wall time]
 WALL_X = 3.0         # the good map's wall: every cell with x >= WALL_X is occupied [m]
@@ -70,19 +69,13 @@ class BadMaps(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("test_bad_maps")
         cls.lock = threading.Lock()
-        cls.logs = []
+        cls.logs = TopicRecorder("/rosout", Log, cls.lock)
         cls.collision = False
-        rospy.Subscriber("/rosout", Log, cls.on_log, queue_size=100)
         rospy.Subscriber("simulator/collision", Bool, cls.on_collision)
         cls.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         cls.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         rospy.wait_for_service("prm_planner/make_plan", WAIT)
         cls.make_plan = rospy.ServiceProxy("prm_planner/make_plan", GetPlan)
-
-    @classmethod
-    def on_log(cls, msg):
-        with cls.lock:
-            cls.logs.append(msg)
 
     @classmethod
     def on_collision(cls, msg):
@@ -101,7 +94,7 @@ class BadMaps(unittest.TestCase):
         return self.make_plan(start, goal, 0.0).plan.poses
 
     def refusal_from(self, node, words, since):
-        for msg in self.logs[since:]:
+        for msg in self.logs.messages[since:]:
             if msg.name == node and msg.level >= Log.ERROR and "refused" in msg.msg \
                     and words in msg.msg:
                 return msg.msg
@@ -117,7 +110,7 @@ class BadMaps(unittest.TestCase):
 
         for name, msg, words in bad_maps():
             with self.lock:
-                since = len(self.logs)
+                since = len(self.logs.messages)
             self.map_pub.publish(msg)
             for node in READERS:
                 self.assertTrue(
