@@ -17,7 +17,7 @@ import rosgraph
 import rospy
 import rostest
 
-from diff_drive_nav.mission import Mission
+from diff_drive_nav.rostest_fixture import controller_mission, drive_to_goals
 
 
 def system_state():
@@ -34,9 +34,7 @@ class NavigationLaunch(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_navigation_launch")
-        cls.mission = Mission(max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-                              xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02),
-                              yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03))
+        cls.mission = controller_mission()
         assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
 
     def test_1_wired_to_the_base_names(self):
@@ -61,12 +59,7 @@ class NavigationLaunch(unittest.TestCase):
         self.assertEqual(rospy.get_param("/move_base/robot_frame"), "base_footprint")
 
     def test_2_goals_reached(self):
-        for goal in rospy.get_param("~goals"):
-            result = self.mission.go_to(*goal)
-            rospy.loginfo(result.summary())
-            self.assertTrue(result.reached, result.summary())
-            self.assertTrue(result.at_rest, result.summary())
-            self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
+        drive_to_goals(self, self.mission, rospy.get_param("~goals"), at_rest=True)
 
 
 if __name__ == "__main__":

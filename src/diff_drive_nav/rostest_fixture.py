@@ -141,13 +141,16 @@ def localisation_mission(worst_position, worst_heading):
     return controller_mission(worst_position, worst_heading)
 
 
-def drive_to_goals(test, mission, goals):
+def drive_to_goals(test, mission, goals, at_rest=False):
     """Drives to each goal (x [m], y [m], yaw [rad]) in turn; asserts (on the unittest.TestCase
-    test) that each is reached and that the simulator saw no collision."""
+    test) that each is reached (with at_rest: and the robot at rest there) and that the simulator
+    saw no collision."""
     for goal in goals:
         result = mission.go_to(*goal)
         rospy.loginfo(result.summary())
         test.assertTrue(result.reached, result.summary())
+        if at_rest:
+            test.assertTrue(result.at_rest, result.summary())
         test.assertEqual(mission.collisions, 0, "the simulator reported a collision")
 
 
