@@ -1,5 +1,5 @@
 """What the Python rostests (test/*.py) and the benchmarks share: bounded waits, topic
-recorders, move_base goals and obstacle markers for the simulator.
+recorders, a cmd_vel stream, move_base goals and obstacle markers for the simulator.
 
 Every wait is bounded: it polls its condition until it holds or the timeout passes, never a
 fixed sleep that hopes. The timeout is in ROS time (the simulator's /clock under use_sim_time,
@@ -10,6 +10,7 @@ import threading
 import time
 
 import rospy
+from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Path
 from visualization_msgs.msg import Marker, MarkerArray
@@ -68,6 +69,42 @@ class TopicRecorder:
             self.messages.clear()
 
 
+class TwistStream:
+    """Streams cmd_vel from a thread of its own at rate [Hz], as a teleop or a controller would,
+    so that a test only sets what is commanded: command(v, omega) or silence (None)."""
+
+    def __init__(self, topic="cmd_vel", rate=20.0, v=None, omega=0.0):
+        self._lock = threading.Lock()
+        self._twist = None
+        self._running = True
+        self._rate = rate
+        self.publisher = rospy.Publisher(topic, Twist, queue_size=10)
+        self.command(v, omega)
+        threading.Thread(target=self._stream, daemon=True).start()
+
+    def command(self, v, omega=0.0):
+        """Sends v [m/s] and omega [rad/s] from now on; v None: nothing at all."""
+        twist = None
+        if v is not None:
+            twist = Twist()
+            twist.linear.x, twist.angular.z = v, omega
+        with self._lock:
+            self._twist = twist
+
+    def stop(self):
+        """Ends the stream for good."""
+        self._running = False
+
+    def _stream(self):
+        rate = rospy.Rate(self._rate)
+        while self._running and not rospy.is_shutdown():
+            with self._lock:
+                twist = self._twist
+            if twist is not None:
+                self.publisher.publish(twist)
+            rate.sleep()
+
+
 def move_base_goal(x, y, frame_id="map"):
     """A move_base goal at (x, y) [m] facing +x in frame_id."""
     goal = MoveBaseGoal()
@@ -88,23 +125,32 @@ def box_marker(name, x, y, size_x, size_y, size_z, frame_id="map", action=Marker
     return box
 
 
+def controller_mission(extra_position=0.0, extra_heading=0.0):
+    """A Mission on the launch's speed limit and the controller's goal tolerances, widened by
+    extra_position [m] and extra_heading [rad] (0: a robot that drives on the true pose)."""
+    return Mission(
+        max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
+        xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + extra_position,
+        yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + extra_heading)
+
+
 def localisation_mission(worst_position, worst_heading):
     """A Mission for a robot that drives on the localizer's pose: the controller stops when ITS
     pose is within its tolerance, so the true pose is within that plus the localisation error
     (worst_position [m], worst_heading [rad])."""
-    return Mission(
-        max_linear_speed=rospy.get_param("max_linear_speed", 0.5),
-        xy_tolerance=rospy.get_param("/controller/xy_tolerance", 0.02) + worst_position,
-        yaw_tolerance=rospy.get_param("/controller/yaw_tolerance", 0.03) + worst_heading)
+    return controller_mission(worst_position, worst_heading)
 
 
-def drive_to_goals(test, mission, goals):
+def drive_to_goals(test, mission, goals, at_rest=False):
     """Drives to each goal (x [m], y [m], yaw [rad]) in turn; asserts (on the unittest.TestCase
-    test) that each is reached and that the simulator saw no collision."""
+    test) that each is reached (with at_rest: and the robot at rest there) and that the simulator
+    saw no collision."""
     for goal in goals:
         result = mission.go_to(*goal)
         rospy.loginfo(result.summary())
         test.assertTrue(result.reached, result.summary())
+        if at_rest:
+            test.assertTrue(result.at_rest, result.summary())
         test.assertEqual(mission.collisions, 0, "the simulator reported a collision")
 
 
