@@ -1,6 +1,7 @@
 // Path shortcutting against the analytic shortest path around a wall tip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "diff_drive_nav/planning/path_shortcut.h"
@@ -60,6 +61,37 @@ TEST(PathShortcut, TightensAroundTheWallTipTowardsTheShortestPath)
   EXPECT_GT(polylineLength(greedy), optimum * (1.0 + kRefinedGap));
   EXPECT_LT(polylineLength(refined), optimum * (1.0 + kRefinedGap));
   EXPECT_GE(polylineLength(refined), optimum - kExact);
+}
+
+TEST(PathShortcut, TightVerticesAreKeptWithoutAnyCheck)
+{
+  // A path over the wall tip at (1, 2.001): taut there. Declared tight, the tip stays and no
+  // check is spent on cutting it; the loose vertex (0, 1) is still cut (checks are spent).
+  const std::vector<Point2D> path = {{0, 0}, {0, 1}, {1, 2.001}, {2, 0}};
+  int checks = 0;
+  const SegmentCheck counting = [&](const Point2D& a, const Point2D& b)
+  {
+    ++checks;
+    return avoidsWall(a, b);
+  };
+  const auto tip_is_tight = [](const Point2D&, const Point2D& v, const Point2D&)
+  { return v.x == 1.0 && v.y == 2.001; };
+  const std::vector<Point2D> result = simplifyPath(path, counting, 8, 0.0, tip_is_tight);
+  EXPECT_GT(checks, 0);
+  ASSERT_GE(result.size(), 3u);
+  EXPECT_EQ(std::count_if(result.begin(), result.end(),
+                          [](const Point2D& p) { return p.x == 1.0 && p.y == 2.001; }),
+            1);
+  EXPECT_LE(polylineLength(result), polylineLength(path));
+  // Every vertex tight and no shortcut possible: the only checks are those of the plain pass.
+  const std::vector<Point2D> taut = {{0, 0}, {1, 2.001}, {2, 0}};
+  checks = 0;
+  const auto all_tight = [](const Point2D&, const Point2D&, const Point2D&) { return true; };
+  EXPECT_EQ(simplifyPath(taut, counting, 8, 0.0, all_tight).size(), 3u);
+  const int plain_checks = checks;
+  checks = 0;
+  simplifyPath(taut, counting, 8, 0.0);
+  EXPECT_GT(checks, plain_checks);  // without the predicate the tip's cuts are tried
 }
 
 TEST(PathShortcut, LengthNeverGrows)

@@ -55,5 +55,58 @@ TEST(Roadmap, VisibleEdgesAreTheKNearestNodesNearestFirst)
     EXPECT_GE(nodes[edge.to].x, 21.0);
 }
 
+TEST(Roadmap, TautEdgesLeaveTheCornersObstacleOnOneSide)
+{
+  // A node at the corner (0, 0) of an obstacle cell in the lower-left quadrant (bisector
+  // (+1, +1) away from it: bend +1). Lines of negative slope and the axes touch the cell only
+  // at the corner; lines of positive slope run through the cell.
+  const Point2D corner{0.0, 0.0};
+  EXPECT_TRUE(Roadmap::isTaut(corner, 1, {3.0, -1.0}, 0));
+  EXPECT_TRUE(Roadmap::isTaut(corner, 1, {-2.0, 5.0}, 0));
+  EXPECT_TRUE(Roadmap::isTaut(corner, 1, {4.0, 0.0}, 0));
+  EXPECT_TRUE(Roadmap::isTaut(corner, 1, {0.0, 4.0}, 0));
+  EXPECT_FALSE(Roadmap::isTaut(corner, 1, {3.0, 1.0}, 0));
+  EXPECT_FALSE(Roadmap::isTaut({-1.0, -2.0}, 0, corner, 1));  // the same from the other end
+  // Bend -1 (obstacle cell lower-right or upper-left): the mirror image.
+  EXPECT_TRUE(Roadmap::isTaut(corner, -1, {3.0, 1.0}, 0));
+  EXPECT_FALSE(Roadmap::isTaut(corner, -1, {3.0, -1.0}, 0));
+  // Both ends corners: taut at both or not kept.
+  EXPECT_TRUE(Roadmap::isTaut(corner, 1, {3.0, -1.0}, 1));
+  EXPECT_FALSE(Roadmap::isTaut(corner, 1, {3.0, -1.0}, -1));
+  EXPECT_TRUE(Roadmap::isTaut(corner, 0, {3.0, 1.0}, 0));  // no corner: any edge
+}
+
+TEST(Roadmap, VisibleEdgesSkipEdgesThatAreNotTautWithoutCheckingThem)
+{
+  Roadmap roadmap(20.0, 20.0);
+  roadmap.addNode({10.0, 10.0}, {}, 1);  // a corner node, bend +1
+  roadmap.addNode({12.0, 9.0}, {}, 0);   // below-right of it: taut line
+  roadmap.addNode({12.0, 11.0}, {}, 0);  // above-right: through the corner's obstacle cell
+  roadmap.addNode({8.0, 12.0}, {}, 1);   // a corner up-left: taut at both
+  int checks = 0;
+  const SegmentCheck counting = [&](const Point2D&, const Point2D&)
+  {
+    ++checks;
+    return true;
+  };
+  // A plain point connects to every node along a line taut at that node: from (11, 8) the
+  // corners (10, 10) and (8, 12) lie up-left, on lines of negative slope.
+  EXPECT_EQ(roadmap.visibleEdges({11.0, 8.0}, {10, 0.0, 1}, counting).size(), 4u);
+  EXPECT_EQ(checks, 4);
+  checks = 0;
+  const std::vector<Roadmap::Edge> edges =
+      roadmap.visibleEdges({10.5, 10.5}, {10, 0.0, 1}, counting, 1);
+  std::vector<int> ids;
+  for (const Roadmap::Edge& edge : edges)
+    ids.push_back(edge.to);
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(ids, (std::vector<int>{1, 3}));
+  EXPECT_EQ(checks, 2);  // the others were not checked
+  // From a plain point the line to (10, 10) up-right of it runs through that corner's cell.
+  checks = 0;
+  EXPECT_EQ(roadmap.visibleEdges({9.0, 9.0}, {1, 0.0, 4}, counting).front().to, 1);
+  EXPECT_EQ(checks, 1);
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

@@ -91,11 +91,18 @@ Point2D towards(const Point2D& from, const Point2D& to, double fraction)
 /// v + t (b - v) for the largest t = 1/2, 1/4, ... whose chord is free. t <= 1/2 keeps the
 /// cuts of neighbouring corners apart, so every new segment is either a checked chord or a
 /// piece of an old segment.
-std::vector<Point2D> cutCorners(const std::vector<Point2D>& path, const SegmentCheck& is_free)
+std::vector<Point2D> cutCorners(
+    const std::vector<Point2D>& path, const SegmentCheck& is_free,
+    const std::function<bool(const Point2D&, const Point2D&, const Point2D&)>& is_tight)
 {
   std::vector<Point2D> cut{path.front()};
   for (std::size_t i = 1; i + 1 < path.size(); ++i)
   {
+    if (is_tight && is_tight(path[i - 1], path[i], path[i + 1]))
+    {
+      cut.push_back(path[i]);
+      continue;
+    }
     bool was_cut = false;
     double fraction = kLargestCornerCut;
     for (int halving = 0; halving < kCornerCutHalvings && !was_cut; ++halving, fraction *= 0.5)
@@ -117,14 +124,17 @@ std::vector<Point2D> cutCorners(const std::vector<Point2D>& path, const SegmentC
 }
 }  // namespace
 
-std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
-                                  int max_rounds, double relative_tolerance)
+std::vector<Point2D> simplifyPath(
+    const std::vector<Point2D>& path, const SegmentCheck& is_free, int max_rounds,
+    double relative_tolerance,
+    const std::function<bool(const Point2D&, const Point2D&, const Point2D&)>& is_tight)
 {
   std::vector<Point2D> current = shortcutPath(extendWhileVisible(path, is_free), is_free);
   double length = polylineLength(current);
   for (int round = 0; round < max_rounds && current.size() > 2; ++round)
   {
-    std::vector<Point2D> candidate = extendWhileVisible(cutCorners(current, is_free), is_free);
+    std::vector<Point2D> candidate =
+        extendWhileVisible(cutCorners(current, is_free, is_tight), is_free);
     const double candidate_length = polylineLength(candidate);
     const bool gained_enough = length - candidate_length > relative_tolerance * length;
     current = std::move(candidate);

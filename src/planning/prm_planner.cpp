@@ -83,9 +83,18 @@ double pathLength(const std::vector<Pose2D>& waypoints)
 constexpr int kMoveCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kMoveRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 
+/// simplifyPath stops when a round gains less than this fraction of the length.
+constexpr double kSimplifyTolerance = 1e-3;
+
 /// Corner nodes sit on the bisector of a convex obstacle corner, this far beyond the required
 /// clearance, so that edges tangent to the grown corner pass its check [cells].
 constexpr double kCornerNodeOffset = 0.05;
+/// ... but no farther than this times the required clearance, nor nearer than
+/// kMinCornerNodeOffset: around a point robot's square corner every taut line through the node
+/// keeps the node's distance, so the node hugs the corner (at 0.05 cells the paths of a 1-cell
+/// maze came out 0.5 % long before the corner cuts, which then took 40 checks per vertex).
+constexpr double kCornerNodeOffsetPerClearance = 0.05;
+constexpr double kMinCornerNodeOffset = 0.002;
 
 /// The landmarks are placed again once repairs have grown the roadmap by this factor.
 constexpr double kLandmarkRefresh = 1.1;
@@ -466,9 +475,63 @@ struct PrmPlanner::Impl
     return true;
   }
 
-  void addConnected(const Point2D& p, int candidate_factor = 1)
+  /// The bend of corner node i for Roadmap::addNode: a point robot's corners are exact square
+  /// corners, where only taut edges can lie on a shortest path; a robot's grown corners are
+  /// arcs the roadmap wraps with several edges through the node (0: no filter).
+  int cornerBend(std::size_t i) const
   {
-    roadmap.addNode(p, roadmap.visibleEdges(p, connectionRule(candidate_factor), motionCheck()));
+    return robot_radius_cells < kMinCornerNodeOffset ? corner_bends[i] : 0;
+  }
+
+  /// The corner nodes' distance beyond the required clearance [cells].
+  double cornerNodeOffset() const
+  {
+    return std::clamp(kCornerNodeOffsetPerClearance * robot_radius_cells, kMinCornerNodeOffset,
+                      kCornerNodeOffset);
+  }
+
+  /// For simplifyPath: true when v is a point robot's corner node that the path wraps taut
+  /// (tangent along both segments, turning around the corner's obstacle cell): the node lies
+  /// kMinCornerNodeOffset from the exact corner, so no cut can gain more than about that.
+  bool isTightCorner(const Point2D& previous, const Point2D& v, const Point2D& next) const
+  {
+    if (robot_radius_cells >= kMinCornerNodeOffset)
+      return false;  // rounded grown corners: the cuts pull the path around the arc
+    const double offset = (robot_radius_cells + cornerNodeOffset()) / std::sqrt(2.0);
+    for (int sx : {-1, 1})
+    {
+      for (int sy : {-1, 1})
+      {
+        const double cx = v.x - sx * offset, cy = v.y - sy * offset;
+        const double col = std::round(cx), row = std::round(cy);
+        if (std::abs(cx - col) > 1e-9 || std::abs(cy - row) > 1e-9)
+          continue;
+        const CellIndex obstacle{static_cast<int>(col) - (sx > 0 ? 1 : 0),
+                                 static_cast<int>(row) - (sy > 0 ? 1 : 0)};
+        if (!inflated.contains(obstacle) || inflated.at(obstacle) != kOccupiedCell)
+          continue;
+        const int bend = sx * sy;
+        if (!Roadmap::isTaut(previous, bend, v, 0) || !Roadmap::isTaut(v, bend, next, 0))
+          return false;
+        const double in_x = v.x - previous.x, in_y = v.y - previous.y;
+        const double turn = in_x * (next.y - v.y) - in_y * (next.x - v.x);
+        const double obstacle_side = in_x * (-sy) - in_y * (-sx);
+        return turn * obstacle_side >= 0.0;
+      }
+    }
+    return false;
+  }
+
+  std::function<bool(const Point2D&, const Point2D&, const Point2D&)> tightCheck() const
+  {
+    return [this](const Point2D& a, const Point2D& v, const Point2D& b)
+    { return isTightCorner(a, v, b); };
+  }
+
+  void addConnected(const Point2D& p, int candidate_factor = 1, int bend = 0)
+  {
+    roadmap.addNode(
+        p, roadmap.visibleEdges(p, connectionRule(candidate_factor), motionCheck(), bend), bend);
   }
 
   /// The convex corners of the grown obstacles: where a cell corner has exactly one obstacle
@@ -483,7 +546,7 @@ struct PrmPlanner::Impl
     const auto open = [&](int c, int r) {
       return inflated.contains({c, r}) && inflated.at({c, r}) != kOccupiedCell;
     };
-    const double offset = (robot_radius_cells + kCornerNodeOffset) / std::sqrt(2.0);
+    const double offset = (robot_radius_cells + cornerNodeOffset()) / std::sqrt(2.0);
     for (int row = 0; row <= height; ++row)
     {
       for (int col = 0; col <= width; ++col)
@@ -509,7 +572,10 @@ struct PrmPlanner::Impl
         const double dy = (which < 2) ? 1.0 : -1.0;
         const Point2D p{col + dx * offset, row + dy * offset};
         if (isFree(p))
+        {
           corner_nodes.push_back(p);
+          corner_bends.push_back(dx * dy > 0.0 ? 1 : -1);
+        }
       }
     }
     // Cluttered maps (random obstacles) have a convex corner at nearly every obstacle cell: past
@@ -527,17 +593,21 @@ struct PrmPlanner::Impl
           0);
       const int blocks_per_row = static_cast<int>(std::ceil((width + 1) / block)) + 1;
       std::vector<Point2D> kept;
-      for (const Point2D& p : corner_nodes)
+      std::vector<int> kept_bends;
+      for (std::size_t i = 0; i < corner_nodes.size(); ++i)
       {
+        const Point2D& p = corner_nodes[i];
         const int bucket =
             static_cast<int>(p.y / block) * blocks_per_row + static_cast<int>(p.x / block);
         if (!taken[bucket])
         {
           taken[bucket] = 1;
           kept.push_back(p);
+          kept_bends.push_back(corner_bends[i]);
         }
       }
       corner_nodes = std::move(kept);
+      corner_bends = std::move(kept_bends);
     }
   }
 
@@ -621,8 +691,8 @@ struct PrmPlanner::Impl
       structure_added = true;
       addCornerNodes();
       addBottleneckNodes();
-      for (const Point2D& p : corner_nodes)
-        addConnected(p, kSampleCandidateFactor);
+      for (std::size_t i = 0; i < corner_nodes.size(); ++i)
+        addConnected(corner_nodes[i], kSampleCandidateFactor, cornerBend(i));
       for (const Point2D& p : bottleneck_nodes)
         addConnected(p, kSampleCandidateFactor);
     }
@@ -824,6 +894,7 @@ struct PrmPlanner::Impl
   std::vector<std::vector<float>> grid_landmarks;  ///< Octile distances from grid landmarks
   std::vector<int> component;             ///< Per cell: connected component, -1 off the grid
   std::vector<Point2D> corner_nodes;      ///< Roadmap nodes at convex corners
+  std::vector<int> corner_bends;          ///< Their Roadmap::addNode bends
   std::vector<Point2D> bottleneck_nodes;  ///< Roadmap nodes at bottlenecks of the medial axis
   bool structure_added = false;           ///< Corner nodes are in the roadmap
   int samples = 0;                        ///< Sampled roadmap nodes (uniform and medial)
@@ -943,7 +1014,8 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
   if (impl.params.simplify_path)
   {
     const SegmentCheck is_free = impl.motionCheck();
-    path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds),
+    path = mergeCloseVertices(simplifyPath(path, is_free, impl.params.max_simplify_rounds,
+                                           kSimplifyTolerance, impl.tightCheck()),
                               impl.merge_spacing_cells, is_free);
   }
   if (impl.params.simplify_path && from_cell >= 0 && to_cell >= 0 &&
@@ -955,7 +1027,8 @@ PlanResult PrmPlanner::plan(const Pose2D& start, const Pose2D& goal, double goal
     {
       const SegmentCheck is_free = impl.motionCheck();
       std::vector<Point2D> simplified =
-          mergeCloseVertices(simplifyPath(grid_path, is_free, impl.params.max_simplify_rounds),
+          mergeCloseVertices(simplifyPath(grid_path, is_free, impl.params.max_simplify_rounds,
+                                          kSimplifyTolerance, impl.tightCheck()),
                              impl.merge_spacing_cells, is_free);
       if (polylineLength(simplified) < (1.0 - kDetourGain) * polylineLength(path))
       {

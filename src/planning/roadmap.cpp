@@ -92,14 +92,20 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
   return candidates;
 }
 
+bool Roadmap::isTaut(const Point2D& a, int a_bend, const Point2D& b, int b_bend)
+{
+  const double slope_sign = (b.x - a.x) * (b.y - a.y);
+  return slope_sign * a_bend <= 0.0 && slope_sign * b_bend <= 0.0;
+}
+
 std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const ConnectionRule& rule,
-                                                 const SegmentCheck& is_free) const
+                                                 const SegmentCheck& is_free, int bend) const
 {
   std::vector<Edge> edges;
   for (int candidate : connectionCandidates(p, rule))
   {
     const Point2D& q = nodes_[candidate];
-    if (is_free(p, q))
+    if (isTaut(p, bend, q, bend_[candidate]) && is_free(p, q))
       edges.push_back({candidate, distance(p, q)});
     if (rule.max_neighbors > 0 && static_cast<int>(edges.size()) >= rule.max_neighbors)
       break;
@@ -107,10 +113,11 @@ std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const Connect
   return edges;
 }
 
-void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges)
+void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges, int bend)
 {
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back(p);
+  bend_.push_back(static_cast<signed char>(bend > 0 ? 1 : (bend < 0 ? -1 : 0)));
   adjacency_.emplace_back(edges);
   for (const Edge& edge : edges)
     adjacency_[edge.to].push_back({id, edge.length});

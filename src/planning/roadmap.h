@@ -39,12 +39,23 @@ public:
   const std::vector<Point2D>& nodes() const { return nodes_; }
   const std::vector<std::vector<Edge>>& adjacency() const { return adjacency_; }
 
-  /// The collision-free edges from p to its nearest nodes under the rule, nearest first.
+  /// The collision-free edges from p to its nearest nodes under the rule, nearest first. With
+  /// a bend (p is a corner node, see isTaut) and for candidates that are corner nodes, only taut
+  /// edges are tried: the others never lie on a shortest path, and skipping them before the
+  /// collision check keeps the roadmap sparse and its build cheap.
   std::vector<Edge> visibleEdges(const Point2D& p, const ConnectionRule& rule,
-                                 const SegmentCheck& is_free) const;
+                                 const SegmentCheck& is_free, int bend = 0) const;
 
-  /// Adds a node with the edges visibleEdges() found for it.
-  void addNode(const Point2D& p, const std::vector<Edge>& edges);
+  /// Adds a node with the edges visibleEdges() found for it; bend: 0, or the node is at
+  /// a convex obstacle corner whose bisector (away from the obstacle) has sign(x * y) = bend.
+  void addNode(const Point2D& p, const std::vector<Edge>& edges, int bend = 0);
+
+  /// True when the line from a to b is tangent at both ends to the obstacle corners they sit
+  /// at (bend 0: no corner): at a convex corner whose obstacle cell lies along -d (d the
+  /// bisector away from it), the line leaves both of the corner's obstacle edges on one side
+  /// exactly when (b - a).x * (b - a).y * d.x * d.y <= 0. A shortest path bends only at corners
+  /// it wraps, along edges tangent there (the reduced visibility graph).
+  static bool isTaut(const Point2D& a, int a_bend, const Point2D& b, int b_bend);
 
   /// Chooses the landmarks and stores the roadmap distances from them; call after adding nodes
   /// (the A* heuristic uses them; nodes added later have none, and edges added later may make
@@ -67,6 +78,7 @@ private:
 
   std::vector<Point2D> nodes_;
   std::vector<std::vector<Edge>> adjacency_;
+  std::vector<signed char> bend_;  ///< Per node: its addNode bend
   std::size_t edge_count_ = 0;
   int bucket_cols_ = 1, bucket_rows_ = 1;
   std::vector<std::vector<int>> buckets_;  ///< [row * bucket_cols_ + col]: node ids

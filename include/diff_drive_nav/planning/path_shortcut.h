@@ -31,8 +31,15 @@ std::vector<Point2D> extendWhileVisible(const std::vector<Point2D>& path,
 /// and pull it taut around obstacle corners, towards the shortest path in the homotopy class.
 /// \param max_rounds          Rounds, >= 0 (0: one plain shortcutPath)
 /// \param relative_tolerance  Stop when a round gains less than this fraction of the length
-std::vector<Point2D> simplifyPath(const std::vector<Point2D>& path, const SegmentCheck& is_free,
-                                  int max_rounds, double relative_tolerance = 1e-3);
+/// \param is_tight            Optional: true for an inner vertex (its neighbours given) that no
+///                            corner cut can shorten by more than a negligible amount (a path
+///                            taut around an exact obstacle corner); such vertices are kept
+///                            without spending checks on them
+std::vector<Point2D> simplifyPath(
+    const std::vector<Point2D>& path, const SegmentCheck& is_free, int max_rounds,
+    double relative_tolerance = 1e-3,
+    const std::function<bool(const Point2D& previous, const Point2D& vertex, const Point2D& next)>&
+        is_tight = nullptr);
 
 /// Replaces each pair of inner vertices closer than min_spacing by the corner where the lines
 /// of their outer segments meet (within min_spacing of both), when the two new segments pass
