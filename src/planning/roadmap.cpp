@@ -45,9 +45,10 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
   const std::size_t wanted =
       rule.max_neighbors > 0 ? static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors
                              : nodes_.size();
-  std::vector<std::pair<double, int>> seen;
   if (wanted == 0)
     return {};
+  std::vector<std::pair<double, int>> seen;
+  seen.reserve(std::min<std::size_t>(nodes_.size(), 8 * wanted));
   const int pc = bucketCol(p.x), pr = bucketRow(p.y);
   const int max_ring = std::max(bucket_cols_, bucket_rows_);
   for (int ring = 0; ring <= max_ring; ++ring)
@@ -71,20 +72,24 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
                                     p.y - (pr - ring) * kBucket, (pr + ring + 1) * kBucket - p.y});
     if (rule.radius > 0.0 && unseen > rule.radius)
       break;
-    if (seen.size() >= wanted)
-    {
-      std::nth_element(seen.begin(), seen.begin() + (wanted - 1), seen.end());
-      if (seen[wanted - 1].first <= unseen)
-        break;
-    }
+    if (seen.size() >= wanted &&
+        static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(),
+                                               [&](const std::pair<double, int>& s)
+                                               { return s.first <= unseen; })) >= wanted)
+      break;
+  }
+  if (rule.radius > 0.0)
+    seen.erase(
+        std::remove_if(seen.begin(), seen.end(),
+                       [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
+        seen.end());
+  // Only the wanted nearest are ordered (the rings hold several times more on dense maps).
+  if (seen.size() > wanted)
+  {
+    std::nth_element(seen.begin(), seen.begin() + (wanted - 1), seen.end());
+    seen.resize(wanted);
   }
   std::sort(seen.begin(), seen.end());
-  if (rule.radius > 0.0)
-    seen.erase(std::find_if(seen.begin(), seen.end(),
-                            [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
-               seen.end());
-  if (seen.size() > wanted)
-    seen.resize(wanted);
   std::vector<int> candidates;
   candidates.reserve(seen.size());
   for (const auto& s : seen)
@@ -213,11 +218,16 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
                    landmark_distance_[edge.to * landmark_count_ + l] + edge.length);
 
   auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes_[id]); };
+  // Each node's bound once per query: on dense roadmaps a node is reached over many edges
+  // before it is expanded, and the bound (every landmark) is most of a relaxation's cost.
+  std::vector<double> bound(n + 2, -1.0);
   auto heuristic = [&](int id)
   {
     if (id >= n)  // the start (straight line) or the goal itself
       return id == goal_id ? 0.0 : distance(from, to);
-    return remainingLowerBound(id, to, goal_landmark_distance);
+    if (bound[id] < 0.0)
+      bound[id] = remainingLowerBound(id, to, goal_landmark_distance);
+    return bound[id];
   };
   std::vector<double> cost(n + 2, kInfinity);
   std::vector<int> parent(n + 2, -1);
