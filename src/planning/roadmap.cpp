@@ -15,7 +15,7 @@ namespace
 /// the straight line on maps with walls, so a query expands a fraction of the roadmap. Eight,
 /// not 16: the query's A* took fewer instructions with 8 on a 1-cell maze (14.6M against 17.9M
 /// for 20 queries, callgrind) and on 30 % random obstacles (44.6M against 47.7M), where each
-/// bound's cost outweighs its tightness, and the landmark Dijkstras are half of the build's.
+/// bound's cost outweighs its tightness; and the build runs half as many landmark Dijkstras.
 constexpr int kLandmarkCount = 8;
 
 /// Side of the nearest-neighbour buckets [cells].
