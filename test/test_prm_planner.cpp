@@ -156,6 +156,46 @@ TEST(PrmPlanner, NarrowCorridorsOfOneCellArePlannedForAPointRobot)
   EXPECT_LT(result.length, 20 * 38.0 + 19 * 2.0);
 }
 
+TEST(PrmPlanner, APointRobotWrapsABlockWithinAHundredthOfACellOfTheOptimum)
+{
+  // A 10 x 10 block in a 40 x 40 m room at 1 m cells, a point robot, start and goal on either
+  // side of it: the any-angle optimum runs over two of its corners, 2 sqrt(3^2 + 5^2) + 10 m.
+  // The corner nodes sit 0.002 cells off the corners and are not cut: the path is within
+  // 0.01 m of it.
+  OccupancyGrid map(40, 40, 1.0, {});
+  for (int row = 15; row < 25; ++row)
+    for (int col = 15; col < 25; ++col)
+      map.set({col, row}, kOccupiedCell);
+  PrmPlanner planner(map, {0.0, false, 65, 0.0, false}, testParams());
+  const PlanResult result = planner.plan({12.0, 20.0, 0.0}, {28.0, 20.0, 0.0});
+  ASSERT_TRUE(result.success) << result.failure_reason;
+  expectCollisionFree(map, 0.0, result);
+  const double optimum = 2.0 * std::hypot(3.0, 5.0) + 10.0;
+  EXPECT_GE(result.length, optimum - kExact);
+  EXPECT_LT(result.length, optimum + 0.01);
+  // Every roadmap edge at a corner node of the block is taut there: none runs into the block
+  // diagonally from its corner (the reduced visibility graph).
+  const std::vector<Point2D> nodes = planner.roadmapNodes();
+  for (const auto& [a, b] : planner.roadmapEdges())
+  {
+    for (const auto& [corner, other] :
+         {std::make_pair(nodes[a], nodes[b]), std::make_pair(nodes[b], nodes[a])})
+    {
+      for (const Point2D& block_corner :
+           {Point2D{15.0, 15.0}, Point2D{25.0, 15.0}, Point2D{15.0, 25.0}, Point2D{25.0, 25.0}})
+      {
+        if (std::hypot(corner.x - block_corner.x, corner.y - block_corner.y) > 0.01)
+          continue;
+        // Bisector away from the block: from the block's centre (20, 20) to the corner.
+        const double dx = block_corner.x - 20.0, dy = block_corner.y - 20.0;
+        EXPECT_LE((other.x - corner.x) * (other.y - corner.y) * dx * dy, 0.0)
+            << "edge (" << corner.x << ", " << corner.y << ") - (" << other.x << ", " << other.y
+            << ")";
+      }
+    }
+  }
+}
+
 TEST(PrmPlanner, TheRoadmapIsReusedAcrossQueries)
 {
   PrmPlanner planner(twoRooms(true), kRobot, testParams());
