@@ -12,8 +12,11 @@ namespace
 {
 /// Landmarks of the ALT heuristic (A*, landmarks, triangle inequality): graph distances from a
 /// few roadmap nodes, computed once per roadmap, bound the remaining path far more tightly than
-/// the straight line on maps with walls, so a query expands a fraction of the roadmap.
-constexpr int kLandmarkCount = 16;
+/// the straight line on maps with walls, so a query expands a fraction of the roadmap. Eight,
+/// not 16: the query's A* took fewer instructions with 8 on a 1-cell maze (14.6M against 17.9M
+/// for 20 queries, callgrind) and on 30 % random obstacles (44.6M against 47.7M), where each
+/// bound's cost outweighs its tightness; and the build runs half as many landmark Dijkstras.
+constexpr int kLandmarkCount = 8;
 
 /// Side of the nearest-neighbour buckets [cells].
 constexpr double kBucket = 4.0;
@@ -45,9 +48,10 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
   const std::size_t wanted =
       rule.max_neighbors > 0 ? static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors
                              : nodes_.size();
-  std::vector<std::pair<double, int>> seen;
   if (wanted == 0)
     return {};
+  std::vector<std::pair<double, int>> seen;
+  seen.reserve(std::min<std::size_t>(nodes_.size(), 8 * wanted));
   const int pc = bucketCol(p.x), pr = bucketRow(p.y);
   const int max_ring = std::max(bucket_cols_, bucket_rows_);
   for (int ring = 0; ring <= max_ring; ++ring)
@@ -71,20 +75,24 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
                                     p.y - (pr - ring) * kBucket, (pr + ring + 1) * kBucket - p.y});
     if (rule.radius > 0.0 && unseen > rule.radius)
       break;
-    if (seen.size() >= wanted)
-    {
-      std::nth_element(seen.begin(), seen.begin() + (wanted - 1), seen.end());
-      if (seen[wanted - 1].first <= unseen)
-        break;
-    }
+    if (seen.size() >= wanted &&
+        static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(),
+                                               [&](const std::pair<double, int>& s)
+                                               { return s.first <= unseen; })) >= wanted)
+      break;
+  }
+  if (rule.radius > 0.0)
+    seen.erase(
+        std::remove_if(seen.begin(), seen.end(),
+                       [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
+        seen.end());
+  // Only the wanted nearest are ordered (the rings hold several times more on dense maps).
+  if (seen.size() > wanted)
+  {
+    std::nth_element(seen.begin(), seen.begin() + (wanted - 1), seen.end());
+    seen.resize(wanted);
   }
   std::sort(seen.begin(), seen.end());
-  if (rule.radius > 0.0)
-    seen.erase(std::find_if(seen.begin(), seen.end(),
-                            [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
-               seen.end());
-  if (seen.size() > wanted)
-    seen.resize(wanted);
   std::vector<int> candidates;
   candidates.reserve(seen.size());
   for (const auto& s : seen)
@@ -92,14 +100,20 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
   return candidates;
 }
 
+bool Roadmap::isTaut(const Point2D& a, int a_bend, const Point2D& b, int b_bend)
+{
+  const double slope_sign = (b.x - a.x) * (b.y - a.y);
+  return slope_sign * a_bend <= 0.0 && slope_sign * b_bend <= 0.0;
+}
+
 std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const ConnectionRule& rule,
-                                                 const SegmentCheck& is_free) const
+                                                 const SegmentCheck& is_free, int bend) const
 {
   std::vector<Edge> edges;
   for (int candidate : connectionCandidates(p, rule))
   {
     const Point2D& q = nodes_[candidate];
-    if (is_free(p, q))
+    if (isTaut(p, bend, q, bend_[candidate]) && is_free(p, q))
       edges.push_back({candidate, distance(p, q)});
     if (rule.max_neighbors > 0 && static_cast<int>(edges.size()) >= rule.max_neighbors)
       break;
@@ -107,10 +121,11 @@ std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const Connect
   return edges;
 }
 
-void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges)
+void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges, int bend)
 {
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back(p);
+  bend_.push_back(static_cast<signed char>(bend > 0 ? 1 : (bend < 0 ? -1 : 0)));
   adjacency_.emplace_back(edges);
   for (const Edge& edge : edges)
     adjacency_[edge.to].push_back({id, edge.length});
@@ -206,11 +221,16 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
                    landmark_distance_[edge.to * landmark_count_ + l] + edge.length);
 
   auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes_[id]); };
+  // Each node's bound once per query: on dense roadmaps a node is reached over many edges
+  // before it is expanded, and the bound (every landmark) is most of a relaxation's cost.
+  std::vector<double> bound(n + 2, -1.0);
   auto heuristic = [&](int id)
   {
     if (id >= n)  // the start (straight line) or the goal itself
       return id == goal_id ? 0.0 : distance(from, to);
-    return remainingLowerBound(id, to, goal_landmark_distance);
+    if (bound[id] < 0.0)
+      bound[id] = remainingLowerBound(id, to, goal_landmark_distance);
+    return bound[id];
   };
   std::vector<double> cost(n + 2, kInfinity);
   std::vector<int> parent(n + 2, -1);
