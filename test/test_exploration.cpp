@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/corner_check.h"
 #include "diff_drive_nav/core/exploration.h"
 #include "diff_drive_nav/core/inflation.h"
 
@@ -282,6 +283,66 @@ TEST(ChooseFrontier, NearestReachableNotBlacklisted)
   EXPECT_NEAR(t->point.x(), 3.85, 1e-9);
   EXPECT_THROW(chooseFrontier(frontiers, inflated, {1.0}, {}, FrontierParams()),
                std::invalid_argument);
+}
+
+TEST(ChooseFrontier, WithAClearMapTheTargetKeepsTheClearanceFromUnknownCells)
+{
+  // Unknown on the left (x < 0.6) and the right (x > 3.4) of a free grid, the robot at
+  // (1.55, 1.05). The frontier cells (x = 0.65, x = 3.35) border the unknown: the target is the
+  // reachable cell nearest the robot that is farther than the clearance from every unknown
+  // cell's centre (x >= 0.95) and within the approach radius of a frontier cell (x <= 1.1):
+  // straight left of the robot, at x = 1.05.
+  constexpr double kClearance = 0.3;
+  OccupancyGrid map = grid(kFreeCell);
+  for (int row = 0; row < 20; ++row)
+    for (int col = 0; col < 6; ++col)
+    {
+      map.set({col, row}, kUnknownCell);
+      map.set({39 - col, row}, kUnknownCell);
+    }
+  const std::vector<Frontier> frontiers = findFrontiers(map, FrontierParams());
+  ASSERT_EQ(frontiers.size(), 2u);
+  InflationParams inflation;
+  inflation.robot_radius = kClearance;
+  inflation.safety_margin = 0.0;
+  inflation.allow_unknown = true;
+  const OccupancyGrid inflated = inflate(map, inflation);
+  inflation.allow_unknown = false;
+  const OccupancyGrid clear = inflate(map, inflation);
+  const std::vector<double> d = reachableDistances(inflated, {1.55, 1.05}, 0.3, &map);
+  const double approach = approachRadius(kClearance, kResolution);
+  EXPECT_NEAR(approach, 0.45, 1e-12);
+  const FrontierParams params;
+  std::optional<FrontierTarget> t = chooseFrontier(frontiers, inflated, d, {}, params);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(t->point.x(), 0.65, 1e-9);  // without the clear map: the frontier cell itself
+  EXPECT_EQ(t->frontier_point, t->point);
+  t = chooseFrontier(frontiers, inflated, d, {}, params, &clear, approach);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->frontier, 0u) << "the left frontier (the nearer one)";
+  EXPECT_NEAR(t->frontier_point.x(), 0.65, 1e-9);
+  EXPECT_NEAR(t->point.x(), 1.05, 1e-9);
+  EXPECT_LE((t->point - t->frontier_point).norm(), approach + 1e-9);
+  EXPECT_NEAR(t->point.y(), 1.05, 1e-9);
+  EXPECT_NEAR(t->distance, 0.5, 1e-9);
+  EXPECT_FALSE(isFree(clear, {0.85, 1.05})) << "within the clearance of the unknown cells";
+  EXPECT_TRUE(isFree(clear, t->point));
+  // The left frontier blacklisted: the right one's target, as far from its unknown cells.
+  const std::optional<FrontierTarget> right = chooseFrontier(
+      frontiers, inflated, d, {{0.65, 1.05}}, FrontierParams{65, 8, 2.0}, &clear, approach);
+  ASSERT_TRUE(right);
+  EXPECT_NEAR(right->frontier_point.x(), 3.35, 1e-9);
+  EXPECT_NEAR(right->point.x(), 2.95, 1e-9);
+  EXPECT_NEAR(right->distance, 1.4, 1e-9);
+  // No clear cell within the approach radius of a frontier: no target (an approach of 0 finds
+  // none, since every frontier cell borders an unknown one).
+  EXPECT_FALSE(chooseFrontier(frontiers, inflated, d, {}, params, &clear, 0.0));
+  EXPECT_THROW(chooseFrontier(frontiers, inflated, d, {}, params, &clear, -0.1),
+               std::invalid_argument);
+  const OccupancyGrid small(3, 3, 0.1, Pose2D{});
+  EXPECT_THROW(chooseFrontier(frontiers, inflated, d, {}, params, &small, approach),
+               std::invalid_argument);
+  EXPECT_THROW(approachRadius(0.3, 0.0), std::invalid_argument);
 }
 
 TEST(ChooseFrontier, FrontierNearTellsWhetherATargetIsStillOpen)

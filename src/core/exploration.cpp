@@ -299,30 +299,66 @@ std::optional<FrontierTarget> chooseFrontier(const std::vector<Frontier>& fronti
                                              const OccupancyGrid& inflated,
                                              const std::vector<double>& distances,
                                              const std::vector<Eigen::Vector2d>& blacklist,
-                                             const FrontierParams& params)
+                                             const FrontierParams& params,
+                                             const OccupancyGrid* clear, double approach)
 {
   if (distances.size() != inflated.data().size())
     throw std::invalid_argument("chooseFrontier: " + std::to_string(distances.size()) +
                                 " distances for a grid of " +
                                 std::to_string(inflated.data().size()) + " cells");
+  if (clear && clear->data().size() != inflated.data().size())
+    throw std::invalid_argument("chooseFrontier: the clear map has " +
+                                std::to_string(clear->data().size()) + " cells, the inflated " +
+                                std::to_string(inflated.data().size()));
+  requireNonNegative("approach", approach);
   std::optional<FrontierTarget> best;
   const double r2 = params.blacklist_radius * params.blacklist_radius;
+  const int reach = clear ? static_cast<int>(std::ceil(approach / inflated.resolution())) : 0;
+  const double approach2 = approach * approach;
   for (std::size_t f = 0; f < frontiers.size(); ++f)
     for (const CellIndex& cell : frontiers[f].cells)
     {
       if (!inflated.contains(cell))
         continue;
-      const double d = distances[inflated.index(cell)];
-      if (d < 0.0 || (best && d >= best->distance))
-        continue;
       const Eigen::Vector2d p = centre(inflated, cell);
+      if (!clear)
+      {
+        const double d = distances[inflated.index(cell)];
+        if (d < 0.0 || (best && d >= best->distance))
+          continue;
+        const bool banned = std::any_of(blacklist.begin(), blacklist.end(),
+                                        [&](const auto& b) { return (b - p).squaredNorm() <= r2; });
+        if (!banned)
+          best = FrontierTarget{f, p, d, p};
+        continue;
+      }
       const bool banned = std::any_of(blacklist.begin(), blacklist.end(),
                                       [&](const auto& b) { return (b - p).squaredNorm() <= r2; });
       if (banned)
         continue;
-      best = FrontierTarget{f, p, d};
+      for (int row = cell.row - reach; row <= cell.row + reach; ++row)
+        for (int col = cell.col - reach; col <= cell.col + reach; ++col)
+        {
+          const CellIndex near{col, row};
+          if (!inflated.contains(near))
+            continue;
+          const int i = inflated.index(near);
+          const double d = distances[i];
+          if (d < 0.0 || (best && d >= best->distance))
+            continue;
+          const Eigen::Vector2d q = centre(inflated, near);
+          if ((q - p).squaredNorm() <= approach2 && isFree(*clear, q))
+            best = FrontierTarget{f, q, d, p};
+        }
     }
   return best;
+}
+
+double approachRadius(double clearance, double resolution)
+{
+  requireNonNegative("clearance", clearance);
+  requirePositive("resolution", resolution);
+  return clearance + 1.5 * resolution;
 }
 
 bool frontierNear(const std::vector<Frontier>& frontiers, const OccupancyGrid& map,

@@ -80,6 +80,10 @@ void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     inflation.allow_unknown = true;  // frontier cells border unknown ones
     inflation.occupied_threshold = params_.frontier.occupied_threshold;
     inflated_ = inflate(grid, inflation);
+    // Targets keep the clearance from unknown cells too: they may be walls once seen, and a
+    // goal next to one puts the robot into its inflation (its next trajectory starts there).
+    inflation.allow_unknown = false;
+    clear_ = inflate(grid, inflation);
     map_ = std::move(grid);
     frontiers_stale_ = true;
   }
@@ -191,25 +195,24 @@ void ExplorerNode::explore(const Pose2D& robot)
                      target_.x(), target_.y(), params_.goal_timeout);
       client_.cancelGoal();
       goal_active_ = false;
-      blacklist_.push_back(target_);
+      blacklist_.push_back(target_frontier_);
       ++failed_;
     }
-    else if (!isFree(*inflated_, target_))
+    else if (!isFree(*clear_, target_))
     {
-      ROS_INFO_NAMED(
-          kLogName,
-          "explorer: frontier (%.2f, %.2f) is too near a wall now: blacklisted, on to the "
-          "next one",
-          target_.x(), target_.y());
-      blacklist_.push_back(target_);
+      ROS_INFO_NAMED(kLogName,
+                     "explorer: the target (%.2f, %.2f) of the frontier (%.2f, %.2f) is too near "
+                     "a wall now: blacklisted, on to the next one",
+                     target_.x(), target_.y(), target_frontier_.x(), target_frontier_.y());
+      blacklist_.push_back(target_frontier_);
       ++closed_;
     }
-    else if (frontierNear(frontiers_, *map_, target_, params_.target_reach))
+    else if (frontierNear(frontiers_, *map_, target_frontier_, params_.target_reach))
       return;  // still open: drive on
     else
     {
       ROS_INFO_NAMED(kLogName, "explorer: frontier (%.2f, %.2f) seen: on to the next one",
-                     target_.x(), target_.y());
+                     target_frontier_.x(), target_frontier_.y());
       ++closed_;
     }
   }
@@ -217,16 +220,21 @@ void ExplorerNode::explore(const Pose2D& robot)
   const std::vector<double> distances =
       reachableDistances(*inflated_, from, params_.escape_radius, &*map_);
   const std::optional<FrontierTarget> target =
-      chooseFrontier(frontiers_, *inflated_, distances, blacklist_, params_.frontier);
+      chooseFrontier(frontiers_, *inflated_, distances, blacklist_, params_.frontier, &*clear_,
+                     approachRadius(params_.target_clearance, map_->resolution()));
   if (target)
   {
     std::ostringstream text;
     text << "exploring: " << frontiers_.size() << " frontiers, " << reached_ << " reached, "
          << closed_ << " seen on the way, " << failed_ << " failed";
     publishState(text.str());
-    ROS_INFO_NAMED(kLogName, "explorer: to the frontier at (%.2f, %.2f), %.2f m away (%zu cells)",
+    ROS_INFO_NAMED(kLogName,
+                   "explorer: to (%.2f, %.2f), %.2f m away, for the frontier at (%.2f, %.2f) "
+                   "(%zu cells)",
                    target->point.x(), target->point.y(), target->distance,
+                   target->frontier_point.x(), target->frontier_point.y(),
                    frontiers_[target->frontier].cells.size());
+    target_frontier_ = target->frontier_point;
     const Eigen::Vector2d heading = target->point - from;
     sendGoal(target->point,
              heading.norm() > 1e-6 ? std::atan2(heading.y(), heading.x()) : robot.theta);
@@ -287,7 +295,7 @@ void ExplorerNode::onGoalDone(unsigned goal_id, const actionlib::SimpleClientGoa
     return;
   // Reached or not, the target is not tried again: what is left of its frontier (a shadow
   // the laser cannot see into from there) would be driven to forever.
-  blacklist_.push_back(target_);
+  blacklist_.push_back(target_frontier_);
   if (reached)
     ++reached_;
   else

@@ -88,16 +88,29 @@ struct FrontierTarget
   std::size_t frontier = 0;                         ///< Index in the frontiers given
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  ///< A reachable free cell's centre [m]
   double distance = 0.0;                            ///< Its path distance [m]
+  /// The frontier cell's centre the target approaches [m]: point itself without a clear map
+  Eigen::Vector2d frontier_point = Eigen::Vector2d::Zero();
 };
 
 /// The nearest (by path distance, reachableDistances) frontier cell that is free on inflated,
 /// not within blacklist_radius of a blacklisted point; none when no frontier has such a cell.
 /// inflated must have the size and origin of the map the frontiers come from.
-std::optional<FrontierTarget> chooseFrontier(const std::vector<Frontier>& frontiers,
-                                             const OccupancyGrid& inflated,
-                                             const std::vector<double>& distances,
-                                             const std::vector<Eigen::Vector2d>& blacklist,
-                                             const FrontierParams& params);
+///
+/// With clear given (the map inflated with unknown cells as obstacles, same size), the target is
+/// not the frontier cell itself but the reachable cell free on clear, within approach [m] of a
+/// non-blacklisted frontier cell, of least path distance: a point that keeps the clearance from
+/// the unknown cells as well, which may turn out to be walls once seen (a frontier cell borders
+/// unknown ones by definition). frontier_point is then that frontier cell.
+std::optional<FrontierTarget> chooseFrontier(
+    const std::vector<Frontier>& frontiers, const OccupancyGrid& inflated,
+    const std::vector<double>& distances, const std::vector<Eigen::Vector2d>& blacklist,
+    const FrontierParams& params, const OccupancyGrid* clear = nullptr, double approach = 0.0);
+
+/// The approach radius the explorer gives chooseFrontier [m]: clearance [m] and one and a half
+/// cells [m/cell] more, since the inflation measures from cell centre to cell centre and a
+/// frontier cell's centre lies half a cell from the unknown cell it borders; the diagonal
+/// neighbours of the first clear cells are within it too.
+double approachRadius(double clearance, double resolution);
 
 /// True when some cell of some frontier lies within radius of point: the target of a goal is
 /// still worth driving to.

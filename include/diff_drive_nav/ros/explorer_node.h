@@ -71,6 +71,8 @@ private:
 
   std::optional<OccupancyGrid> map_;
   std::optional<OccupancyGrid> inflated_;  ///< map_ inflated by target_clearance
+  /// map_ inflated by target_clearance with unknown cells as obstacles: where targets lie
+  std::optional<OccupancyGrid> clear_;
   std::vector<Frontier> frontiers_;
   bool frontiers_stale_ = true;
 
@@ -79,7 +81,9 @@ private:
   std::optional<Pose2D> start_;
   bool goal_active_ = false;
   unsigned goal_id_ = 0;
-  Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d target_ = Eigen::Vector2d::Zero();  ///< The goal's position [m]
+  /// The frontier cell the goal approaches (what is blacklisted, what must stay open) [m]
+  Eigen::Vector2d target_frontier_ = Eigen::Vector2d::Zero();
   ros::Time goal_sent_;
   std::vector<Eigen::Vector2d> blacklist_;
   unsigned reached_ = 0, closed_ = 0, failed_ = 0;
