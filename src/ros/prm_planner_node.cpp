@@ -166,6 +166,12 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
                 " with unknown cells for a start or goal beyond it)";
     }
     auto planner = std::make_unique<PrmPlanner>(grid, inflation_params_, prm_params_);
+    // The inflated map before the roadmap: building it may take seconds on a loaded machine,
+    // and move_base checks the trajectory being driven against this map (a wall the update
+    // shows gets its replan requested at once; the plan itself waits for this build, which
+    // the map_stamp of the answer tells).
+    inflated_map_publisher_.publish(
+        toMsg(planner->inflatedMap(), params_.global_frame, map->header.stamp));
     planner->buildRoadmap();
     planner_ = std::move(planner);
     map_stamp_ = map->header.stamp;
@@ -184,8 +190,6 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     map_refused_ = error.what();
     return;
   }
-  inflated_map_publisher_.publish(
-      toMsg(planner_->inflatedMap(), params_.global_frame, map->header.stamp));
   publishRoadmap(nullptr);
 }
 
