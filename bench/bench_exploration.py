@@ -3,6 +3,7 @@
 
     bench/bench_exploration.py --benchmark-dir DIR [--csv OUT_DIR] [--quick] [--maps NAME...]
                                [--real-time-factor F] [--no-goals] [--no-explore]
+                               [--explore-maps NAME...] [--exploration-timeout S]
 
 Each run starts launch/sim.launch (use_sim_time, real_time_factor F, default 2) with a ROS master of its
 own on a free port (bench/sim_run.py):
@@ -12,7 +13,8 @@ own on a free port (bench/sim_run.py):
   (`localization:=mapping`: no map given to the navigation, the localizer builds it while the
   robot drives). Per goal: reached, collisions, time to goal; the ratio of the unknown-terrain
   time to the known-map time of the same goal -> OUT_DIR/exploration_goals.csv.
-- explore: `explore:=true` on the default map (and turtlebot3_world): time until the explorer
+- explore: `explore:=true` on the default map and turtlebot3_world (--explore-maps: others;
+  an exploration not done within --exploration-timeout S is measured as it stands): time until the explorer
   reports done, path driven (the true trail), share of the true free area reachable from the
   start that the built map knows as free, agreement of the saved map with the true map, back at
   the start or not -> OUT_DIR/exploration.csv.
@@ -155,7 +157,7 @@ def explore_mission(spec, out_dir):
         print(f"{spec['map']} explore: the system did not come up", flush=True)
         return
     begin = rospy.get_rostime()
-    deadline = begin + rospy.Duration(EXPLORATION_TIMEOUT)
+    deadline = begin + rospy.Duration(spec.get("timeout", EXPLORATION_TIMEOUT))
     while (not rospy.is_shutdown() and rospy.get_rostime() < deadline
            and not state["text"].startswith(("done", "failed"))):
         rospy.sleep(0.5)
@@ -213,6 +215,11 @@ def main():
                         help="simulated seconds per wall second (1 on a loaded machine)")
     parser.add_argument("--no-explore", action="store_true")
     parser.add_argument("--no-goals", action="store_true")
+    parser.add_argument("--explore-maps", nargs="+", default=EXPLORE_MAPS,
+                        help=f"explore these maps (default {' '.join(EXPLORE_MAPS)})")
+    parser.add_argument("--exploration-timeout", type=float, default=EXPLORATION_TIMEOUT,
+                        help="simulated seconds an exploration may take before it is measured "
+                             "as it stands (not finished)")
     parser.add_argument("--mission", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.mission:
@@ -238,12 +245,13 @@ def main():
                 run(f"{name}_{mode}", map_file, start, [f"localization:={mode}"],
                     {"map": name, "mode": mode, "goals": plain}, args.csv, args.real_time_factor)
                 print(f"{name} {mode}: {time.monotonic() - begin:.0f} s wall", flush=True)
-        if not args.no_explore and name in EXPLORE_MAPS:
+        if not args.no_explore and name in args.explore_maps:
             begin = time.monotonic()
             base = os.path.join(folder, name)
             run(f"{name}_explore", map_file, start,
                 ["localization:=mapping", "explore:=true", f"explore_map_file:={base}"],
-                {"map": name, "mode": "explore", "start": start[:2], "map_file": base}, args.csv,
+                {"map": name, "mode": "explore", "start": start[:2], "map_file": base,
+                 "timeout": args.exploration_timeout}, args.csv,
                 args.real_time_factor)
             print(f"{name} explore: {time.monotonic() - begin:.0f} s wall", flush=True)
     shutil.rmtree(folder, ignore_errors=True)
