@@ -35,9 +35,12 @@ WORST_HEADING = math.radians(1.0)
 UNDER_WAY_SPEED = 0.05
 HANDOVER_WINDOW = 1.0
 # A trajectory starting at this speed or more was handed over from the moving reference (the
-# generator's kMinHandoverSpeed) [m/s]; the one that follows a replan arrives within this [s].
+# generator's kMinHandoverSpeed) [m/s]. The one that follows a replan is the first stamped from
+# TRAJECTORY_SLACK before the plan's stamp (two nodes' clocks may differ by a few /clock
+# messages under load) to TRAJECTORY_WAIT after it [s].
 HANDED_OVER_SPEED = 0.01
-TRAJECTORY_WAIT = 2.0
+TRAJECTORY_SLACK = 0.5
+TRAJECTORY_WAIT = 5.0
 
 
 class Recorder:
@@ -48,7 +51,7 @@ class Recorder:
         self.plans = []  # ROS time of each non-empty /plan
         self.speeds = []  # (ROS time, true forward speed)
         self.obstacle_states = []
-        self.trajectories = []  # (ROS time received, start speed) of each non-empty /trajectory
+        self.trajectories = []  # (stamp, start speed) of each non-empty /trajectory
         rospy.Subscriber("/plan", Path, self._on_plan)
         rospy.Subscriber("/trajectory", Trajectory, self._on_trajectory)
         rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
@@ -64,14 +67,14 @@ class Recorder:
             # Segment 0's linear coefficients: the velocity at its start.
             speed = math.hypot(msg.x_coefficients[2], msg.y_coefficients[2])
             with self.lock:
-                self.trajectories.append((rospy.get_rostime().to_sec(), speed))
+                self.trajectories.append((msg.header.stamp.to_sec(), speed))
 
     def handed_over(self, plan_time):
         """Start speed of the first trajectory after the plan at plan_time (None: none came)."""
         with self.lock:
-            after = [v for t, v in self.trajectories
-                     if plan_time <= t <= plan_time + TRAJECTORY_WAIT]
-        return after[0] if after else None
+            after = sorted((t, v) for t, v in self.trajectories
+                           if plan_time - TRAJECTORY_SLACK <= t <= plan_time + TRAJECTORY_WAIT)
+        return after[0][1] if after else None
 
     def _on_truth(self, msg):
         with self.lock:
