@@ -539,10 +539,12 @@ if(CATKIN_ENABLE_TESTING)
     SOURCES
       test/test_exploration.cpp
     LIBRARIES ${PROJECT_NAME}_core)
-  # test/unknown_terrain.test and test/exploration.test are not in the suite: on a loaded
-  # machine the first one stopped at its replan in 2 runs of 7, the second touched a wall in 3 of
-  # 7. Run them by hand (rostest diff_drive_nav unknown_terrain.test, exploration.test);
-  # bench/bench_exploration.py measures the same.
+  # A goal through unknown terrain (localization:=mapping).
+  add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
+  # test/exploration.test is not in the suite yet: on a loaded machine (load average 35-50) it
+  # touched crate corners in 2 of 8 runs, a trajectory cutting a corner and a new trajectory from
+  # rest while the robot still moved (docs/exploration.md). Run it by hand (rostest
+  # diff_drive_nav exploration.test); bench/bench_exploration.py measures the same.
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
