@@ -541,10 +541,11 @@ if(CATKIN_ENABLE_TESTING)
     LIBRARIES ${PROJECT_NAME}_core)
   # A goal through unknown terrain (localization:=mapping).
   add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
-  # test/exploration.test is not in the suite yet: on a loaded machine (load average 35-50) it
-  # touched crate corners in 2 of 8 runs, a trajectory cutting a corner and a new trajectory from
-  # rest while the robot still moved (docs/exploration.md). Run it by hand (rostest
-  # diff_drive_nav exploration.test); bench/bench_exploration.py measures the same.
+  # test/exploration.test is not in the suite yet: on a loaded machine (load average 30-50) it
+  # failed 3 of 10 runs: crate corners touched twice (a trajectory cutting a corner, a new
+  # trajectory from rest while the robot still moved), the mapping localizer 0.16 m off once
+  # (docs/exploration.md). Run it by hand (rostest diff_drive_nav exploration.test);
+  # bench/bench_exploration.py measures the same.
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_rostest(test/bag_sim.test DEPENDENCIES ${NODE_TARGETS})
   add_rostest(test/bag_navigation.test DEPENDENCIES ${NODE_TARGETS})
