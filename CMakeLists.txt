@@ -529,9 +529,12 @@ if(CATKIN_ENABLE_TESTING)
     SOURCES
       test/test_exploration.cpp
     LIBRARIES ${PROJECT_NAME}_core)
-  # test/unknown_terrain.test and test/exploration.test are not in the suite: on a loaded
-  # machine the first one stopped at its replan in 2 runs of 7, the second touched a wall in 3 of
-  # 7. Run them by hand (rostest diff_drive_nav unknown_terrain.test, exploration.test);
+  # A goal through unknown terrain (localization:=mapping).
+  add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
+  # test/exploration.test is not in the suite yet: on a loaded machine (load average 30-50) it
+  # failed 3 of 10 runs: crate corners touched twice (a trajectory cutting a corner, a new
+  # trajectory from rest while the robot still moved), the mapping localizer 0.16 m off once
+  # (docs/exploration.md). Run it by hand (rostest diff_drive_nav exploration.test);
   # bench/bench_exploration.py measures the same.
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
