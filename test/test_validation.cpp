@@ -63,6 +63,43 @@ TEST(Validation, AtLeastAndAtMostNameTheirBound)
                               "laser_rate = inf: must be <= 200");
 }
 
+TEST(Validation, AboveAndBelowRejectTheirBoundItself)
+{
+  EXPECT_NO_THROW(requireBelow("k_beta", -1e-9, 0.0));
+  expectInvalidArgumentNaming([] { requireBelow("k_beta", 0.0, 0.0); }, "k_beta = 0: must be < 0");
+  expectInvalidArgumentNaming([] { requireBelow("k_beta", kNan, 0.0); },
+                              "k_beta = nan: must be < 0");
+  expectInvalidArgumentNaming([] { requireBelow("free_thresh", 0.7, 0.65, "occupied_thresh"); },
+                              "free_thresh = 0.7: must be < occupied_thresh = 0.65");
+  EXPECT_NO_THROW(requireAbove("k_alpha", 3.0, 1.0, "k_rho"));
+  expectInvalidArgumentNaming([] { requireAbove("k_alpha", 1.0, 1.0, "k_rho"); },
+                              "k_alpha = 1: must be > k_rho = 1");
+  expectInvalidArgumentNaming([] { requireAbove("k_alpha", kInf, 1.0); },
+                              "k_alpha = inf: must be > 1");
+}
+
+TEST(Validation, PosesMustBeFiniteInEveryCoordinate)
+{
+  EXPECT_NO_THROW(requireFinite("x, y, theta", Pose2D{1.0, -2.0, 0.5}));
+  expectInvalidArgumentNaming(
+      [] {
+        requireFinite("x, y, theta", Pose2D{1.0, kNan, 0.0});
+      },
+      "x, y, theta = (1, nan, 0): must be finite");
+  expectInvalidArgumentNaming(
+      [] {
+        requireFinite("origin", Pose2D{0.0, 0.0, kInf});
+      },
+      "origin = (0, 0, inf): must be finite");
+}
+
+TEST(Validation, DifferentStringsNameBothParameters)
+{
+  EXPECT_NO_THROW(requireDifferent("odom_frame", "odom", "map_frame", "map"));
+  expectInvalidArgumentNaming([] { requireDifferent("odom_frame", "map", "map_frame", "map"); },
+                              "odom_frame = 'map': must differ from map_frame");
+}
+
 TEST(Validation, RangesShowWhichBoundsBelongToThem)
 {
   EXPECT_NO_THROW(requireInRange("alpha", 0.0, 0.0, 1.0));

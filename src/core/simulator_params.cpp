@@ -12,14 +12,6 @@ namespace
 constexpr double kMinPhysicsRate = 200.0;
 /// The calibration errors are relative: |error| below this.
 constexpr double kMaxCalibrationError = 0.5;
-
-void requireFinite(const std::string& names, const Pose2D& pose)
-{
-  if (!isFinite(pose))
-    throw std::invalid_argument(names + " = (" + formatNumber(pose.x) + ", " +
-                                formatNumber(pose.y) + ", " + formatNumber(pose.theta) +
-                                "): must be finite");
-}
 }  // namespace
 
 std::string toString(SimulatorMode mode)

@@ -52,6 +52,35 @@ void requireAtMost(const std::string& name, double value, double maximum,
     throwRuleBroken(name, value, "<= " + boundText(maximum, maximum_name));
 }
 
+void requireAbove(const std::string& name, double value, double minimum,
+                  const std::string& minimum_name)
+{
+  if (!std::isfinite(value) || value <= minimum)
+    throwRuleBroken(name, value, "> " + boundText(minimum, minimum_name));
+}
+
+void requireBelow(const std::string& name, double value, double maximum,
+                  const std::string& maximum_name)
+{
+  if (!std::isfinite(value) || value >= maximum)
+    throwRuleBroken(name, value, "< " + boundText(maximum, maximum_name));
+}
+
+void requireFinite(const std::string& names, const Pose2D& pose)
+{
+  if (!isFinite(pose))
+    throw std::invalid_argument(names + " = (" + formatNumber(pose.x) + ", " +
+                                formatNumber(pose.y) + ", " + formatNumber(pose.theta) +
+                                "): must be finite");
+}
+
+void requireDifferent(const std::string& name, const std::string& value,
+                      const std::string& other_name, const std::string& other_value)
+{
+  if (value == other_value)
+    throw std::invalid_argument(name + " = '" + value + "': must differ from " + other_name);
+}
+
 void requireInRange(const std::string& name, double value, double lower, double upper,
                     Bound lower_bound, Bound upper_bound)
 {

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "diff_drive_nav/core/types.h"
+
 namespace diff_drive_nav
 {
 /// A number as the messages print it: 6 significant digits like printf's %g, no trailing zeros
@@ -32,6 +34,25 @@ void requireAtLeast(const std::string& name, double value, double minimum,
 /// value <= maximum and finite: "<name> = <value>: must be <= <maximum>" (or the named bound).
 void requireAtMost(const std::string& name, double value, double maximum,
                    const std::string& maximum_name = "");
+
+/// value > minimum and finite: "<name> = <value>: must be > <minimum>" (or the named bound,
+/// "must be > k_rho = 3"), for a rule whose bound itself is not allowed.
+void requireAbove(const std::string& name, double value, double minimum,
+                  const std::string& minimum_name = "");
+
+/// value < maximum and finite: "<name> = <value>: must be < <maximum>" (or the named bound,
+/// "k_beta = 0.5: must be < 0").
+void requireBelow(const std::string& name, double value, double maximum,
+                  const std::string& maximum_name = "");
+
+/// Every coordinate of pose finite: "<names> = (<x>, <y>, <theta>): must be finite", names the
+/// parameters of the pose ("x, y, theta").
+void requireFinite(const std::string& names, const Pose2D& pose);
+
+/// Two string parameters that must differ (e.g. two frames of one transform chain):
+/// "<name> = '<value>': must differ from <other_name>".
+void requireDifferent(const std::string& name, const std::string& value,
+                      const std::string& other_name, const std::string& other_value);
 
 /// Whether a bound of a range belongs to it.
 enum class Bound
