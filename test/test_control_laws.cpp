@@ -35,14 +35,14 @@ TEST(PointToPointGains, RejectsEachBrokenStabilityCondition)
   expectRejected(gains, "k_rho");
   gains = PointToPointGains();
   gains.k_beta = 0.5;
-  expectRejected(gains, "k_beta must be < 0");
+  expectRejected(gains, "k_beta = 0.5: must be < 0");
   gains.k_beta = 0.0;
-  expectRejected(gains, "k_beta must be < 0");
+  expectRejected(gains, "k_beta = 0: must be < 0");
   gains = PointToPointGains();
   gains.k_alpha = gains.k_rho;  // k_alpha - k_rho = 0: on the stability boundary
-  expectRejected(gains, "k_alpha - k_rho must be > 0");
+  expectRejected(gains, "k_alpha = 1: must be > k_rho = 1");
   gains.k_alpha = std::numeric_limits<double>::quiet_NaN();
-  expectRejected(gains, "k_alpha - k_rho must be > 0");
+  expectRejected(gains, "k_alpha = nan: must be > k_rho = 1");
 }
 
 TEST(LyapunovGains, RejectsNonPositiveGains)

@@ -227,7 +227,7 @@ TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
   const int status = pclose(process);
   ASSERT_TRUE(WIFEXITED(status)) << output;
   EXPECT_EQ(WEXITSTATUS(status), 1) << output;
-  EXPECT_NE(output.find("k_beta must be < 0"), std::string::npos) << output;
+  EXPECT_NE(output.find("k_beta = 0.5: must be < 0"), std::string::npos) << output;
 }
 
 // Last in this file: it replaces the launch file's controller by one it starts itself.

@@ -1,12 +1,10 @@
 #include "diff_drive_nav/core/control_laws.h"
 
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
-#include <string>
 
 #include "diff_drive_nav/core/angles.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -15,23 +13,14 @@ namespace
 /// Below this |x| sinc(x) uses 1 - x^2/6 + x^4/120: its error there is below x^6/5040, far
 /// under double precision, while sin(x)/x would lose digits to cancellation.
 constexpr double kSincSeriesThreshold = 1e-4;
-
-[[noreturn]] void throwUnstable(const std::string& condition, double value)
-{
-  std::ostringstream message;
-  message << condition << " (value " << value
-          << "): the point-to-point closed loop is unstable otherwise (SPEC 4.1)";
-  throw std::invalid_argument(message.str());
-}
 }  // namespace
 
 void PointToPointGains::validate() const
 {
+  // The stability conditions of SPEC 4.1: the point-to-point closed loop is unstable otherwise.
   requirePositive("k_rho", k_rho);
-  if (!std::isfinite(k_beta) || k_beta >= 0.0)
-    throwUnstable("k_beta must be < 0", k_beta);
-  if (!std::isfinite(k_alpha) || k_alpha - k_rho <= 0.0)
-    throwUnstable("k_alpha - k_rho must be > 0", k_alpha - k_rho);
+  requireBelow("k_beta", k_beta, 0.0);
+  requireAbove("k_alpha", k_alpha, k_rho, "k_rho");
 }
 
 double forwardBearing(const Pose2D& pose, const Pose2D& goal)

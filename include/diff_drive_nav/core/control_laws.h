@@ -19,8 +19,8 @@ struct PointToPointGains
   double k_beta = -1.0;  ///< Final-heading gain [1/s], < 0
 
   /// Throws std::invalid_argument naming the condition of SPEC §4.1 that is broken:
-  /// k_rho > 0, k_beta < 0, k_alpha - k_rho > 0 (the linearised closed loop is stable iff all
-  /// three hold).
+  /// k_rho > 0, k_beta < 0, k_alpha > k_rho (the linearised closed loop is stable iff all
+  /// three hold), e.g. "k_beta = 0.5: must be < 0".
   void validate() const;
 };
 
