@@ -201,8 +201,17 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   rejects([](LocalizerParams& p) { p.occupied_threshold = 101; }, "occupied_threshold");
   rejects([](LocalizerParams& p) { p.initial_pose.x = std::nan(""); }, "x, y, theta");
   rejects([](LocalizerParams& p) { p.map.resolution = 0.0; }, "map_resolution");
-  rejects([](LocalizerParams& p) { p.map.miss_log_odds = 0.5; }, "map_miss_log_odds");
+  rejects([](LocalizerParams& p) { p.map.miss_log_odds = 0.5; },
+          "map_miss_log_odds = 0.5: must be < 0");
+  rejects([](LocalizerParams& p) { p.map.min_log_odds = 0.0; },
+          "map_min_log_odds = 0: must be < 0");
   rejects([](LocalizerParams& p) { p.map.max_size = 1.0; }, "map_max_size");
+  rejects([](LocalizerParams& p) { p.map.resolution = 0.005; },
+          "map_max_size / map_resolution = 40000: must be <= 20000");
+  rejects([](LocalizerParams& p) { p.map.occupied_log_odds = 4.0; },
+          "map_occupied_log_odds = 4: must be < map_max_log_odds = 4");
+  rejects([](LocalizerParams& p) { p.map.min_log_odds = -0.5; },
+          "map_occupied_log_odds = 0.5: must be < -map_min_log_odds = 0.5");
   EXPECT_NO_THROW(LocalizerParams().validate());
 }
 

@@ -92,7 +92,12 @@ TEST(LocalizerConfig, NodeParamsRejectBadValuesNamingThem)
   };
   rejects([](LocalizerNodeParams& p) { p.scan_topic = ""; }, "scan_topic");
   rejects([](LocalizerNodeParams& p) { p.odom_frame = ""; }, "odom_frame");
-  rejects([](LocalizerNodeParams& p) { p.odom_frame = "map"; }, "odom_frame");
+  rejects([](LocalizerNodeParams& p) { p.odom_frame = "map"; },
+          "odom_frame = 'map': must differ from map_frame");
+  rejects([](LocalizerNodeParams& p) { p.base_frame = "map"; },
+          "base_frame = 'map': must differ from map_frame");
+  rejects([](LocalizerNodeParams& p) { p.base_frame = p.odom_frame; },
+          "base_frame = 'odom': must differ from odom_frame");
   rejects([](LocalizerNodeParams& p) { p.transform_tolerance = -0.1; }, "transform_tolerance");
   rejects([](LocalizerNodeParams& p) { p.odom_timeout = 0.0; }, "odom_timeout");
   rejects([](LocalizerNodeParams& p) { p.map_publish_period = 0.0; }, "map_publish_period");

@@ -199,7 +199,10 @@ TEST_F(MapLoaderTest, ErrorsNameTheFileAndTheField)
       {without("free_thresh"), "free_thresh"},
       {yamlText("small.pgm", "mode: fancy\n"), "mode"},
       {yamlText("missing.pgm"), "missing.pgm"},
-      {yamlText("small.pgm", "", "occupied_thresh: 0.3\nfree_thresh: 0.5\n"), "free_thresh"},
+      {yamlText("small.pgm", "", "occupied_thresh: 0.3\nfree_thresh: 0.5\n"),
+       "free_thresh = 0.5: must be < occupied_thresh = 0.3"},
+      {yamlText("small.pgm", "", "occupied_thresh: 0.3\nfree_thresh: -0.1\n"),
+       "free_thresh = -0.1: must be >= 0"},
       {yamlText("small.pgm", "", "occupied_thresh: 1.5\nfree_thresh: 0.5\n"), "occupied_thresh"},
       {"image: small.pgm\nresolution: 0\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
        "free_thresh: 0.196\n",

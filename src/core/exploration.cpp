@@ -8,6 +8,7 @@
 
 #include "diff_drive_nav/core/corner_check.h"
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -133,29 +134,23 @@ OccupancyGrid extendToContain(const OccupancyGrid& grid, const std::vector<Eigen
 
 void FrontierParams::validate() const
 {
-  if (occupied_threshold < 1 || occupied_threshold > 100)
-    throw std::invalid_argument("occupied_threshold = " + std::to_string(occupied_threshold) +
-                                ": must be in [1, 100]");
-  if (min_frontier_size < 1)
-    throw std::invalid_argument("min_frontier_size = " + std::to_string(min_frontier_size) +
-                                ": must be >= 1");
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
+  requireAtLeast("min_frontier_size", min_frontier_size, 1);
   requireNonNegative("blacklist_radius", blacklist_radius);
 }
 
 void ExplorerParams::validate() const
 {
   frontier.validate();
-  if (global_frame.empty())
-    throw std::invalid_argument("global_frame = '': must name a frame");
-  if (robot_frame.empty())
-    throw std::invalid_argument("robot_frame = '': must name a frame");
+  requireNonEmpty("global_frame", global_frame, "a frame");
+  requireNonEmpty("robot_frame", robot_frame, "a frame");
   requirePositive("target_clearance", target_clearance);
   requireNonNegative("escape_radius", escape_radius);
   requirePositive("target_reach", target_reach);
   requirePositive("goal_timeout", goal_timeout);
   requirePositive("update_period", update_period);
-  if (save_map && save_map_service.empty())
-    throw std::invalid_argument("save_map_service = '': must name a service when save_map is true");
+  if (save_map)
+    requireNonEmpty("save_map_service", save_map_service, "a service when save_map is true");
 }
 
 std::vector<Frontier> findFrontiers(const OccupancyGrid& map, const FrontierParams& params)

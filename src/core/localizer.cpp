@@ -26,8 +26,7 @@ void LocalizerParams::validate() const
 {
   if (mode != "localize" && mode != "mapping")
     throw std::invalid_argument("mode = " + mode + ": must be localize or mapping");
-  if (!isFinite(initial_pose))
-    throw std::invalid_argument("x, y, theta: must be finite");
+  requireFinite("x, y, theta", initial_pose);
   requireInRange("min_quality", min_quality, 0.0, 1.0, Bound::kOpen, Bound::kClosed);
   requireAtLeast("lost_after", lost_after, 1);
   requireNonNegative("tracking_linear_window", tracking_linear_window);
@@ -52,8 +51,10 @@ void LocalizerNodeParams::validate() const
   requireNonEmpty("scan_topic", scan_topic, "a topic");
   requireNonEmpty("map_topic", map_topic, "a topic");
   requireNonEmpty("map_file_base", map_file_base, "a file");
-  if (map_frame == odom_frame || odom_frame == base_frame || map_frame == base_frame)
-    throw std::invalid_argument("map_frame, odom_frame, base_frame: must be three frames");
+  // map -> odom -> base_frame: three frames, or the transform would be one of a frame to itself.
+  requireDifferent("odom_frame", odom_frame, "map_frame", map_frame);
+  requireDifferent("base_frame", base_frame, "map_frame", map_frame);
+  requireDifferent("base_frame", base_frame, "odom_frame", odom_frame);
   requireNonNegative("transform_tolerance", transform_tolerance);
   requirePositive("odom_timeout", odom_timeout);
   requirePositive("map_publish_period", map_publish_period);

@@ -27,16 +27,15 @@ void LogOddsMapParams::validate() const
   requirePositive("map_grow_margin", grow_margin);
   requirePositive("map_max_size", max_size);
   requireAtLeast("map_max_size", max_size, initial_size, "map_initial_size");
-  if (max_size / resolution > 20000.0)
-    throw std::invalid_argument("map_max_size / map_resolution: must be <= 20000 cells");
+  requireAtMost("map_max_size / map_resolution", max_size / resolution, 20000.0);  // cells
   requirePositive("map_hit_log_odds", hit_log_odds);
-  requirePositive("map_miss_log_odds (negated)", -miss_log_odds);
-  requirePositive("map_min_log_odds (negated)", -min_log_odds);
+  requireBelow("map_miss_log_odds", miss_log_odds, 0.0);
+  requireBelow("map_min_log_odds", min_log_odds, 0.0);
   requirePositive("map_max_log_odds", max_log_odds);
   requirePositive("map_occupied_log_odds", occupied_log_odds);
-  if (occupied_log_odds >= max_log_odds || -occupied_log_odds <= min_log_odds)
-    throw std::invalid_argument(
-        "map_occupied_log_odds: must be inside (-map_min_log_odds, map_max_log_odds)");
+  // Both ends of the clamp must lie beyond the threshold: a cell can then be marked and cleared.
+  requireBelow("map_occupied_log_odds", occupied_log_odds, max_log_odds, "map_max_log_odds");
+  requireBelow("map_occupied_log_odds", occupied_log_odds, -min_log_odds, "-map_min_log_odds");
 }
 
 LogOddsMap::LogOddsMap(const LogOddsMapParams& params) : params_(params)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -92,8 +93,7 @@ Obstacle Obstacle::box(const std::string& id, const Pose2D& pose, double length,
 void Obstacle::validate() const
 {
   const std::string name = "obstacle '" + id + "': ";
-  if (!isFinite(pose))
-    throw std::invalid_argument(name + "x, y, yaw must be finite");
+  requireFinite(name + "x, y, yaw", pose);
   if (shape == Shape::kCircle)
     requirePositive(name + "radius", radius);
   else

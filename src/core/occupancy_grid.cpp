@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -13,8 +14,8 @@ OccupancyGrid::OccupancyGrid(int width, int height, double resolution, const Pos
                              std::int8_t fill)
     : width_(width), height_(height), resolution_(resolution), origin_(origin)
 {
-  if (width < 0 || height < 0)
-    throw std::invalid_argument("OccupancyGrid: width and height must be >= 0");
+  requireNonNegative("width", width);
+  requireNonNegative("height", height);
   requirePositive("resolution", resolution);
   data_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
 }

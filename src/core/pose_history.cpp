@@ -7,6 +7,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -40,9 +41,7 @@ Pose2D PoseHistory::at(double time) const
 void PoseTrailParams::validate() const
 {
   requirePositive("trail_spacing", spacing);
-  if (max_poses < 2)
-    throw std::invalid_argument("trail_max_poses = " + std::to_string(max_poses) +
-                                ": must be >= 2");
+  requireAtLeast("trail_max_poses", max_poses, 2);
 }
 
 PoseTrail::PoseTrail(const PoseTrailParams& params) : params_(params)

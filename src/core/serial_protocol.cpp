@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/validation.h"
+
 namespace diff_drive_nav
 {
 namespace serial_protocol
@@ -186,8 +188,7 @@ std::string encode(const CommandFrame& frame)
 EncoderPlausibility::EncoderPlausibility(double max_ticks_per_second)
     : max_ticks_per_second_(max_ticks_per_second)
 {
-  if (!(max_ticks_per_second > 0.0) || !std::isfinite(max_ticks_per_second))
-    throw std::invalid_argument("EncoderPlausibility: max_ticks_per_second must be > 0");
+  requirePositive("max_ticks_per_second", max_ticks_per_second);
 }
 
 EncoderPlausibility::Verdict EncoderPlausibility::check(const EncoderFrame& frame, std::string& why)

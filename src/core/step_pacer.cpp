@@ -6,6 +6,7 @@
 #include <string>
 
 #include "diff_drive_nav/core/robot_params.h"
+#include "diff_drive_nav/core/validation.h"
 
 namespace diff_drive_nav
 {
@@ -13,9 +14,7 @@ void StepPacerParams::validate() const
 {
   requirePositive("dt", dt);
   requirePositive("real_time_factor", real_time_factor);
-  if (max_steps_per_tick < 1)
-    throw std::invalid_argument("max_steps_per_tick = " + std::to_string(max_steps_per_tick) +
-                                ": must be >= 1");
+  requireAtLeast("max_steps_per_tick", max_steps_per_tick, 1);
   requireNonNegative("max_backlog", max_backlog);
 }
 

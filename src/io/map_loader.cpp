@@ -226,13 +226,10 @@ void MapMetadataFile::validate() const
 {
   requireNonEmpty("image", image, "an image file");
   requirePositive("resolution", resolution);
-  if (!isFinite(origin))
-    throw std::invalid_argument("origin: must be three finite numbers [x, y, yaw]");
+  requireFinite("origin", origin);
   requireInRange("occupied_thresh", occupied_thresh, 0.0, 1.0);
-  if (!(free_thresh >= 0.0 && free_thresh < occupied_thresh))
-    throw std::invalid_argument(
-        "free_thresh = " + std::to_string(free_thresh) +
-        ": must be in [0, occupied_thresh = " + std::to_string(occupied_thresh) + ")");
+  requireNonNegative("free_thresh", free_thresh);
+  requireBelow("free_thresh", free_thresh, occupied_thresh, "occupied_thresh");
 }
 
 MapMetadataFile loadMapMetadataFile(const std::string& yaml_path)
