@@ -184,6 +184,20 @@ TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
                std::invalid_argument);
 }
 
+TEST(LocalizerParams, ModeIsParsedByNameAndListedWhenUnknown)
+{
+  EXPECT_EQ(parseLocalizerMode("localize"), LocalizerMode::kLocalize);
+  EXPECT_EQ(parseLocalizerMode("mapping"), LocalizerMode::kMapping);
+  EXPECT_EQ(toString(LocalizerMode::kMapping), "mapping");
+  EXPECT_EQ(parseLocalizerMode(toString(LocalizerMode::kLocalize)), LocalizerMode::kLocalize);
+  expectInvalidArgumentNaming([] { parseLocalizerMode("slam"); },
+                              "mode = 'slam': must be one of localize, mapping");
+  LocalizerParams params;
+  EXPECT_FALSE(params.mapping());
+  params.mode = LocalizerMode::kMapping;
+  EXPECT_TRUE(params.mapping());
+}
+
 TEST(LocalizerParams, RejectsBadValuesNamingThem)
 {
   auto rejects = [](void (*change)(LocalizerParams&), const std::string& name)
@@ -192,7 +206,6 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
     change(params);
     expectRejected(params, name);
   };
-  rejects([](LocalizerParams& p) { p.mode = "slam"; }, "mode");
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
   rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
   rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
@@ -303,7 +316,7 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   const std::vector<Pose2D> truth = tour();
   const std::vector<Pose2D> odom = driftingOdometry(truth);
   LocalizerParams params;
-  params.mode = "mapping";
+  params.mode = LocalizerMode::kMapping;
   params.initial_pose = truth[0];
   params.field_update_interval = 0.0;
   Localizer localizer(params);

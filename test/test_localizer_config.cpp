@@ -62,13 +62,10 @@ TEST(LocalizerConfig, YamlHoldsTheStructDefaults)
       {"map_update_angle", p.map_update_angle},
       {"field_update_interval", p.field_update_interval},
       {"map_publish_period", n.map_publish_period}};
-  const std::map<std::string, std::string> strings{{"mode", p.mode},
-                                                   {"map_frame", n.map_frame},
-                                                   {"odom_frame", n.odom_frame},
-                                                   {"base_frame", n.base_frame},
-                                                   {"scan_topic", n.scan_topic},
-                                                   {"map_topic", n.map_topic},
-                                                   {"map_file_base", n.map_file_base}};
+  const std::map<std::string, std::string> strings{
+      {"mode", toString(p.mode)},        {"map_frame", n.map_frame},   {"odom_frame", n.odom_frame},
+      {"base_frame", n.base_frame},      {"scan_topic", n.scan_topic}, {"map_topic", n.map_topic},
+      {"map_file_base", n.map_file_base}};
   EXPECT_EQ(yaml.size(), numbers.size() + strings.size()) << "keys differ from the structs'";
   for (const auto& [key, value] : numbers)
   {

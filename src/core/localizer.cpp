@@ -22,10 +22,18 @@ Pose2D relativePose(const Pose2D& a, const Pose2D& b)
 }
 }  // namespace
 
+std::string toString(LocalizerMode mode)
+{
+  return mode == LocalizerMode::kMapping ? "mapping" : "localize";
+}
+
+LocalizerMode parseLocalizerMode(const std::string& name)
+{
+  return parseChoice("mode", name, {LocalizerMode::kLocalize, LocalizerMode::kMapping});
+}
+
 void LocalizerParams::validate() const
 {
-  if (mode != "localize" && mode != "mapping")
-    throw std::invalid_argument("mode = " + mode + ": must be localize or mapping");
   requireFinite("x, y, theta", initial_pose);
   requireInRange("min_quality", min_quality, 0.0, 1.0, Bound::kOpen, Bound::kClosed);
   requireAtLeast("lost_after", lost_after, 1);

@@ -34,7 +34,7 @@ Pose2D inversePose(const Pose2D& a)
 LocalizerParams loadLocalizerParams(ParameterReader& reader)
 {
   LocalizerParams p;
-  reader.read("mode", p.mode);
+  reader.readChoice("mode", p.mode, parseLocalizerMode);
   reader.read("x", p.initial_pose.x);
   reader.read("y", p.initial_pose.y);
   reader.read("theta", p.initial_pose.theta);
@@ -141,7 +141,7 @@ void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   else
     status.summary(DiagnosticStatus::OK, "tracking");
   status.add("state", toString(state));
-  status.add("mode", localizer_.params().mode);
+  status.add("mode", toString(localizer_.params().mode));
   status.add("quality", last_update_.match.quality);
   status.add("rms_residual [m]", last_update_.match.rms_residual);
   status.add("returns used", last_update_.match.points);

@@ -18,11 +18,25 @@
 
 namespace diff_drive_nav
 {
+/// What the localiser localises on (~mode).
+enum class LocalizerMode
+{
+  kLocalize,  ///< "localize": on the given /map
+  kMapping    ///< "mapping": on the map it builds from the scans (and publishes as /map)
+};
+
+/// "localize" or "mapping".
+std::string toString(LocalizerMode mode);
+
+/// The inverse of toString(LocalizerMode).
+/// \throws std::invalid_argument("mode = '<name>': must be one of localize, mapping")
+LocalizerMode parseLocalizerMode(const std::string& name);
+
 /// The localisation node's ROS-free parameters (config/localizer.yaml).
 struct LocalizerParams
 {
-  std::string mode = "localize";  ///< "localize" (on /map) or "mapping" (builds /map)
-  Pose2D initial_pose;            ///< ~x [m], ~y [m], ~theta [rad]: the start in the map
+  LocalizerMode mode = LocalizerMode::kLocalize;  ///< ~mode
+  Pose2D initial_pose;  ///< ~x [m], ~y [m], ~theta [rad]: the start in the map
   /// A match explaining fewer returns than this share is bad (the pose is dead-reckoned from
   /// odometry for that scan), in (0, 1].
   double min_quality = 0.5;
@@ -47,7 +61,7 @@ struct LocalizerParams
   ScanMatcherParams matcher;
   LogOddsMapParams map;
 
-  bool mapping() const { return mode == "mapping"; }
+  bool mapping() const { return mode == LocalizerMode::kMapping; }
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
 };
