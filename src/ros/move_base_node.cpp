@@ -92,6 +92,14 @@ MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Par
   std::string controller = "controller";
   reader.read("controller", controller);
   requireNonEmpty("controller", controller, "the controller node");
+  // The replanning inputs (read whether or not replan_on_map_update uses them, so that the one
+  // log line shows every parameter).
+  std::string inflated_map_topic = "prm_planner/inflated_map";
+  std::string trajectory_path_topic = "trajectory_generator/path";
+  reader.read("inflated_map_topic", inflated_map_topic);
+  reader.read("trajectory_path_topic", trajectory_path_topic);
+  requireNonEmpty("inflated_map_topic", inflated_map_topic, "a topic");
+  requireNonEmpty("trajectory_path_topic", trajectory_path_topic, "a topic");
   brake_service_ = nh.resolveName(controller + "/brake");
   clear_service_ = nh.resolveName(controller + "/clear_obstacles");
   planner_service_ = nh.resolveName(planner_service_);
@@ -114,10 +122,6 @@ MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Par
 
   if (params_.replan_on_map_update)
   {
-    std::string inflated_map_topic = "prm_planner/inflated_map";
-    std::string trajectory_path_topic = "trajectory_generator/path";
-    private_nh.param("inflated_map_topic", inflated_map_topic, inflated_map_topic);
-    private_nh.param("trajectory_path_topic", trajectory_path_topic, trajectory_path_topic);
     inflated_map_subscriber_ =
         nh.subscribe(inflated_map_topic, 1, &MoveBaseNode::onInflatedMap, this);
     trajectory_path_subscriber_ =
