@@ -55,7 +55,7 @@ void CmdMuxNode::onCommand(CommandSource source, const geometry_msgs::Twist::Con
   if (!isFinite(*command))
   {
     ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
-                            "cmd_mux: dropped a non-finite command from %s",
+                            "%s: dropped a non-finite command from %s", nodeName(),
                             toString(source).c_str());
     return;
   }
@@ -75,7 +75,7 @@ void CmdMuxNode::apply(const MuxDecision& decision)
   if (decision.source_changed)
   {
     publishActiveSource();
-    ROS_INFO_NAMED(kLogName, "cmd_mux: %s in charge", toString(mux_.activeSource()).c_str());
+    ROS_INFO_NAMED(kLogName, "%s: %s in charge", nodeName(), toString(mux_.activeSource()).c_str());
   }
   if (decision.send_stop)
     command_publisher_.publish(geometry_msgs::Twist());

@@ -187,7 +187,7 @@ void ControllerNode::refreshMode()
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "controller: %s; keeping mode %s", error.what(),
+    ROS_ERROR_NAMED(kLogName, "%s: %s; keeping mode %s", nodeName(), error.what(),
                     toString(controller_.params().mode).c_str());
   }
   task_mode_ = controller_.params().mode;
@@ -205,13 +205,14 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "controller: /trajectory rejected, robot stopped: %s", error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: /trajectory rejected, robot stopped: %s", nodeName(),
+                    error.what());
     stopRobot();
     return;
   }
   if (trajectory.empty())
   {
-    ROS_INFO_NAMED(kLogName, "controller: empty /trajectory: robot stopped");
+    ROS_INFO_NAMED(kLogName, "%s: empty /trajectory: robot stopped", nodeName());
     stopRobot();
     return;
   }
@@ -223,8 +224,8 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     stale = "it does not start after the last trajectory accepted: a repeat";
   if (!stale.empty())
   {
-    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "controller: /trajectory refused, %s",
-                             stale.c_str());
+    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: /trajectory refused, %s",
+                             nodeName(), stale.c_str());
     return;
   }
   last_start_time_ = msg.start_time;
@@ -251,7 +252,7 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
     controller_.setWaypoints(waypointPoses(trajectory));
   }
   active_ = true;
-  ROS_INFO_NAMED(kLogName, "controller: new trajectory, %zu segments, %.2f s, mode %s",
+  ROS_INFO_NAMED(kLogName, "%s: new trajectory, %zu segments, %.2f s, mode %s", nodeName(),
                  msg.knot_times.size() - 1, msg.knot_times.back(), toString(task_mode_).c_str());
 }
 
@@ -268,13 +269,14 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_ERROR_NAMED(kLogName, "controller: goal in frame '%s' ignored, no transform to '%s': %s",
-                    msg.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: goal in frame '%s' ignored, no transform to '%s': %s",
+                    nodeName(), msg.header.frame_id.c_str(), node_params_.map_frame.c_str(),
+                    error.what());
     return;
   }
   if (!isFinite(goal))
   {
-    ROS_ERROR_NAMED(kLogName, "controller: goal ignored, it is not finite");
+    ROS_ERROR_NAMED(kLogName, "%s: goal ignored, it is not finite", nodeName());
     return;
   }
   refreshMode();
@@ -288,8 +290,8 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
     goal_text_ = text;
   }
   ROS_INFO_NAMED(
-      kLogName, "controller: new goal (%.3f, %.3f, %.3f), mode %s%s", goal.x, goal.y, goal.theta,
-      toString(task_mode_).c_str(),
+      kLogName, "%s: new goal (%.3f, %.3f, %.3f), mode %s%s", nodeName(), goal.x, goal.y,
+      goal.theta, toString(task_mode_).c_str(),
       task_mode_ == ControlMode::kTracking ? " (a goal has no reference: point_to_point law)" : "");
 }
 
@@ -303,20 +305,19 @@ bool ControllerNode::lookUpPose(Pose2D& pose)
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE_NAMED(
-        kWarningPeriod, kLogName, "controller: no pose %s -> %s (%s): robot stopped",
-        node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), error.what());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: no pose %s -> %s (%s): robot stopped",
+                            nodeName(), node_params_.map_frame.c_str(),
+                            node_params_.base_frame.c_str(), error.what());
     return false;
   }
   const double age = (ros::Time::now() - transform.header.stamp).toSec();
   if (age > node_params_.pose_timeout)
   {
-    ROS_WARN_THROTTLE_NAMED(
-        kWarningPeriod, kLogName,
-        "controller: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
-        "stopped",
-        node_params_.map_frame.c_str(), node_params_.base_frame.c_str(), age,
-        node_params_.pose_timeout);
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
+                            "stopped",
+                            nodeName(), node_params_.map_frame.c_str(),
+                            node_params_.base_frame.c_str(), age, node_params_.pose_timeout);
     return false;
   }
   pose = toPose2D(transform.transform);
@@ -351,10 +352,10 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   {
     ROS_ERROR_NAMED(
         kLogName,
-        "controller: the robot is %.2f m behind its reference robot (> %.2f m): the "
+        "%s: the robot is %.2f m behind its reference robot (> %.2f m): the "
         "commands were not followed (cmd_vel not reaching the wheels, a stall, the pose "
         "lost); trajectory dropped, robot stopped",
-        -output.tracking.e1, kMaxTrackingLag);
+        nodeName(), -output.tracking.e1, kMaxTrackingLag);
     stopRobot();
     return;
   }
@@ -364,7 +365,7 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   {
     active_ = false;  // the zero just sent stops the robot; stay silent until the next task
     if (output.goal_reached)
-      ROS_INFO_NAMED(kLogName, "controller: goal reached at (%.3f, %.3f, %.3f)", pose.x, pose.y,
+      ROS_INFO_NAMED(kLogName, "%s: goal reached at (%.3f, %.3f, %.3f)", nodeName(), pose.x, pose.y,
                      pose.theta);
   }
 }
@@ -379,9 +380,8 @@ void ControllerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
       !tf_buffer_.canTransform(node_params_.map_frame, msg->header.frame_id, ros::Time(0), &error))
   {
     ROS_WARN_THROTTLE_NAMED(
-        kWarningPeriod, kLogName,
-        "controller: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
-        scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
+        kWarningPeriod, kLogName, "%s: scan on %s dropped: frame '%s' has no transform to '%s'%s%s",
+        nodeName(), scan_subscriber_.getTopic().c_str(), msg->header.frame_id.c_str(),
         node_params_.map_frame.c_str(), error.empty() ? "" : ": ", error.c_str());
     return;
   }
@@ -412,7 +412,7 @@ void ControllerNode::placePendingScan()
   catch (const tf2::TransformException& error)
   {
     ROS_WARN_THROTTLE_NAMED(
-        kWarningPeriod, kLogName, "controller: scan in '%s' dropped, no transform to '%s': %s",
+        kWarningPeriod, kLogName, "%s: scan in '%s' dropped, no transform to '%s': %s", nodeName(),
         scan.header.frame_id.c_str(), node_params_.map_frame.c_str(), error.what());
     pending_scan_.reset();
     return;
@@ -428,7 +428,8 @@ void ControllerNode::placePendingScan()
   if (cleared > 0)
   {
     ROS_INFO_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "controller: %zu marked obstacle cells seen through: cleared", cleared);
+                            "%s: %zu marked obstacle cells seen through: cleared", nodeName(),
+                            cleared);
     layer_dirty_ = true;  // published at most once per kLayerPublishPeriod
   }
   scan_stamp_ = scan.header.stamp;
@@ -444,7 +445,7 @@ void ControllerNode::onMap(const nav_msgs::OccupancyGrid& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "controller: /map refused, %s: %s",
+    ROS_ERROR_NAMED(kLogName, "%s: /map refused, %s: %s", nodeName(),
                     scene_.map() ? "keeping the previous map" : "still no map", error.what());
   }
 }
@@ -459,7 +460,8 @@ void ControllerNode::checkObstacles()
   const double age = (ros::Time::now() - scan_stamp_).toSec();
   if (age > guard_.params().scan_timeout)
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "controller: latest scan %.2f s old (> scan_timeout): waiting", age);
+                            "%s: latest scan %.2f s old (> scan_timeout): waiting", nodeName(),
+                            age);
   else
     cap = guard_.update(scene_.freeLength(*trajectory, controller_.trajectoryClock(),
                                           controller_.params().limits.max_linear_speed),
@@ -473,7 +475,7 @@ void ControllerNode::reportGuardState()
   if (guard_.state() == reported_guard_state_)
     return;
   reported_guard_state_ = guard_.state();
-  ROS_INFO_NAMED(kLogName, "controller: obstacle check: %s",
+  ROS_INFO_NAMED(kLogName, "%s: obstacle check: %s", nodeName(),
                  toString(reported_guard_state_).c_str());
   std_msgs::String state;
   state.data = toString(reported_guard_state_);
@@ -488,14 +490,15 @@ void ControllerNode::requestDetour()
   // there); a new /map starts it afresh.
   if (!scene_.markUnexplained())
   {
-    ROS_WARN_NAMED(kLogName, "controller: blocked, but no /map to mark the obstacle in: waiting");
+    ROS_WARN_NAMED(kLogName, "%s: blocked, but no /map to mark the obstacle in: waiting",
+                   nodeName());
     return;
   }
   publishObstacleLayer();
-  ROS_INFO_NAMED(
-      kLogName,
-      "controller: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
-      ros::Time::now().toSec() - guard_.stoppedSince(), scene_.unexplainedPoints().size());
+  ROS_INFO_NAMED(kLogName,
+                 "%s: blocked for %.1f s: %zu scan points marked on /obstacle_map for a detour",
+                 nodeName(), ros::Time::now().toSec() - guard_.stoppedSince(),
+                 scene_.unexplainedPoints().size());
 }
 
 void ControllerNode::publishObstacleLayer()
@@ -512,14 +515,13 @@ bool ControllerNode::onClearObstacles(std_srvs::Empty::Request& /*request*/,
 {
   if (!scene_.map())
   {
-    ROS_INFO_NAMED(kLogName, "controller: clear_obstacles: no /map yet, nothing marked");
+    ROS_INFO_NAMED(kLogName, "%s: clear_obstacles: no /map yet, nothing marked", nodeName());
     return true;
   }
   const std::size_t marked = scene_.clearLayer();
   publishObstacleLayer();
-  ROS_INFO_NAMED(kLogName,
-                 "controller: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map",
-                 marked);
+  ROS_INFO_NAMED(kLogName, "%s: clear_obstacles: %zu marked cells cleared, /obstacle_map = /map",
+                 nodeName(), marked);
   return true;
 }
 
@@ -532,7 +534,7 @@ bool ControllerNode::onBrake(std_srvs::Empty::Request& /*request*/,
     stopRobot();
     return true;
   }
-  ROS_INFO_NAMED(kLogName, "controller: brake: from v %.3f m/s, omega %.3f rad/s to rest",
+  ROS_INFO_NAMED(kLogName, "%s: brake: from v %.3f m/s, omega %.3f rad/s to rest", nodeName(),
                  last_command_.v, last_command_.omega);
   braking_ = true;
   return true;
@@ -546,7 +548,7 @@ void ControllerNode::brakeStep()
   if (std::abs(command.v) < kBrakeRestLinear && std::abs(command.omega) < kBrakeRestAngular)
   {
     stopRobot();
-    ROS_INFO_NAMED(kLogName, "controller: braked to rest");
+    ROS_INFO_NAMED(kLogName, "%s: braked to rest", nodeName());
     return;
   }
   publishCommand(command);
@@ -569,8 +571,8 @@ void ControllerNode::publishCommand(const Twist2D& command)
   geometry_msgs::Twist msg = toTwistMsg(command);
   if (!diff_drive_nav::isFinite(msg))
   {
-    ROS_ERROR_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                             "controller: non-finite command replaced by zero");
+    ROS_ERROR_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: non-finite command replaced by zero",
+                             nodeName());
     msg = geometry_msgs::Twist();
   }
   cmd_vel_publisher_.publish(msg);

@@ -64,18 +64,17 @@ void ControllerReconfigure::onReconfigure(ControllerConfig& config, uint32_t)
   try
   {
     controller_.setParams(candidate);
-    ROS_INFO_NAMED(
-        kLogName,
-        "controller: reconfigured: k_rho=%g k_alpha=%g k_beta=%g k_v=%g k_omega=%g k1=%g "
-        "k3=%g k4=%g xy_tolerance=%g m yaw_tolerance=%g rad max_linear_speed=%g m/s "
-        "max_angular_speed=%g rad/s",
-        config.k_rho, config.k_alpha, config.k_beta, config.k_v, config.k_omega, config.k1,
-        config.k3, config.k4, config.xy_tolerance, config.yaw_tolerance, config.max_linear_speed,
-        config.max_angular_speed);
+    ROS_INFO_NAMED(kLogName,
+                   "%s: reconfigured: k_rho=%g k_alpha=%g k_beta=%g k_v=%g k_omega=%g k1=%g "
+                   "k3=%g k4=%g xy_tolerance=%g m yaw_tolerance=%g rad max_linear_speed=%g m/s "
+                   "max_angular_speed=%g rad/s",
+                   nodeName(), config.k_rho, config.k_alpha, config.k_beta, config.k_v,
+                   config.k_omega, config.k1, config.k3, config.k4, config.xy_tolerance,
+                   config.yaw_tolerance, config.max_linear_speed, config.max_angular_speed);
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "controller: reconfigure refused: %s; the old values are kept",
+    ROS_ERROR_NAMED(kLogName, "%s: reconfigure refused: %s; the old values are kept", nodeName(),
                     error.what());
     config = toConfig(controller_.params(), config);  // reported back as the current values
   }

@@ -85,7 +85,7 @@ void ExplorerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "explorer: map on %s refused, %s: %s",
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: map on %s refused, %s: %s", nodeName(),
                             map_subscriber_.getTopic().c_str(),
                             map_ ? "keeping the previous one" : "still no map", error.what());
     return;
@@ -113,8 +113,8 @@ bool ExplorerNode::robotPose(Pose2D& pose) const
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "explorer: no pose of %s in %s yet: %s",
-                            params_.robot_frame.c_str(), params_.global_frame.c_str(),
+    ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "%s: no pose of %s in %s yet: %s",
+                            nodeName(), params_.robot_frame.c_str(), params_.global_frame.c_str(),
                             error.what());
     return false;
   }
@@ -125,7 +125,7 @@ void ExplorerNode::publishState(const std::string& state)
   if (state == state_text_)
     return;
   state_text_ = state;
-  ROS_INFO_NAMED(kLogName, "explorer: %s", state.c_str());
+  ROS_INFO_NAMED(kLogName, "%s: %s", nodeName(), state.c_str());
   std_msgs::String msg;
   msg.data = state;
   state_publisher_.publish(msg);
@@ -155,7 +155,7 @@ void ExplorerNode::onTimer(const ros::TimerEvent& /*event*/)
   {
     start_ = robot;
     started_ = ros::Time::now();
-    ROS_INFO_NAMED(kLogName, "explorer: start at (%.2f, %.2f, %.2f)", robot.x, robot.y,
+    ROS_INFO_NAMED(kLogName, "%s: start at (%.2f, %.2f, %.2f)", nodeName(), robot.x, robot.y,
                    robot.theta);
   }
   if (stage_ == Stage::kWaiting)
@@ -186,9 +186,9 @@ void ExplorerNode::explore(const Pose2D& robot)
     if ((ros::Time::now() - goal_sent_).toSec() > params_.goal_timeout)
     {
       ROS_WARN_NAMED(kLogName,
-                     "explorer: frontier (%.2f, %.2f) not reached within goal_timeout = %g s: "
+                     "%s: frontier (%.2f, %.2f) not reached within goal_timeout = %g s: "
                      "blacklisted",
-                     target_.x(), target_.y(), params_.goal_timeout);
+                     nodeName(), target_.x(), target_.y(), params_.goal_timeout);
       client_.cancelGoal();
       goal_active_ = false;
       blacklist_.push_back(target_);
@@ -196,11 +196,10 @@ void ExplorerNode::explore(const Pose2D& robot)
     }
     else if (!isFree(*inflated_, target_))
     {
-      ROS_INFO_NAMED(
-          kLogName,
-          "explorer: frontier (%.2f, %.2f) is too near a wall now: blacklisted, on to the "
-          "next one",
-          target_.x(), target_.y());
+      ROS_INFO_NAMED(kLogName,
+                     "%s: frontier (%.2f, %.2f) is too near a wall now: blacklisted, on to the "
+                     "next one",
+                     nodeName(), target_.x(), target_.y());
       blacklist_.push_back(target_);
       ++closed_;
     }
@@ -208,7 +207,7 @@ void ExplorerNode::explore(const Pose2D& robot)
       return;  // still open: drive on
     else
     {
-      ROS_INFO_NAMED(kLogName, "explorer: frontier (%.2f, %.2f) seen: on to the next one",
+      ROS_INFO_NAMED(kLogName, "%s: frontier (%.2f, %.2f) seen: on to the next one", nodeName(),
                      target_.x(), target_.y());
       ++closed_;
     }
@@ -224,8 +223,8 @@ void ExplorerNode::explore(const Pose2D& robot)
     text << "exploring: " << frontiers_.size() << " frontiers, " << reached_ << " reached, "
          << closed_ << " seen on the way, " << failed_ << " failed";
     publishState(text.str());
-    ROS_INFO_NAMED(kLogName, "explorer: to the frontier at (%.2f, %.2f), %.2f m away (%zu cells)",
-                   target->point.x(), target->point.y(), target->distance,
+    ROS_INFO_NAMED(kLogName, "%s: to the frontier at (%.2f, %.2f), %.2f m away (%zu cells)",
+                   nodeName(), target->point.x(), target->point.y(), target->distance,
                    frontiers_[target->frontier].cells.size());
     const Eigen::Vector2d heading = target->point - from;
     sendGoal(target->point,
@@ -234,9 +233,9 @@ void ExplorerNode::explore(const Pose2D& robot)
     return;
   }
   // Nothing left to explore (a goal still driving towards a closed frontier is replaced).
-  ROS_INFO_NAMED(kLogName,
-                 "explorer: no reachable frontier left (%zu found, %zu blacklisted) after %.1f s",
-                 frontiers_.size(), blacklist_.size(), (ros::Time::now() - started_).toSec());
+  ROS_INFO_NAMED(
+      kLogName, "%s: no reachable frontier left (%zu found, %zu blacklisted) after %.1f s",
+      nodeName(), frontiers_.size(), blacklist_.size(), (ros::Time::now() - started_).toSec());
   publishMarkers();
   if (params_.return_to_start)
   {
@@ -279,7 +278,7 @@ void ExplorerNode::onGoalDone(unsigned goal_id, const actionlib::SimpleClientGoa
     return_result_ = reached ? "returned to the start"
                              : "the return to the start failed (" + state.toString() + ": " +
                                    state.getText() + ")";
-    ROS_INFO_NAMED(kLogName, "explorer: %s", return_result_.c_str());
+    ROS_INFO_NAMED(kLogName, "%s: %s", nodeName(), return_result_.c_str());
     stage_ = Stage::kSaving;
     return;
   }
@@ -293,8 +292,9 @@ void ExplorerNode::onGoalDone(unsigned goal_id, const actionlib::SimpleClientGoa
   else
   {
     ++failed_;
-    ROS_WARN_NAMED(kLogName, "explorer: frontier (%.2f, %.2f) not reached (%s: %s): blacklisted",
-                   target_.x(), target_.y(), state.toString().c_str(), state.getText().c_str());
+    ROS_WARN_NAMED(kLogName, "%s: frontier (%.2f, %.2f) not reached (%s: %s): blacklisted",
+                   nodeName(), target_.x(), target_.y(), state.toString().c_str(),
+                   state.getText().c_str());
   }
 }
 

@@ -169,9 +169,8 @@ bool LocalizerNode::laserMount(const std::string& frame, Pose2D& mount)
   catch (const tf2::TransformException& error)
   {
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "%s: scan in frame '%s' ignored: no transform to %s (%s)",
-                            ros::this_node::getName().c_str(), frame.c_str(),
-                            node_params_.base_frame.c_str(), error.what());
+                            "%s: scan in frame '%s' ignored: no transform to %s (%s)", nodeName(),
+                            frame.c_str(), node_params_.base_frame.c_str(), error.what());
     return false;
   }
   mounts_[frame] = mount;
@@ -180,12 +179,11 @@ bool LocalizerNode::laserMount(const std::string& frame, Pose2D& mount)
 
 void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
-  const std::string& name = ros::this_node::getName();
   Pose2D mount;
   if (msg->header.frame_id.empty())
   {
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: scan ignored: empty frame_id",
-                            name.c_str());
+                            nodeName());
     return;
   }
   if (!laserMount(msg->header.frame_id, mount))
@@ -209,7 +207,7 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
         kWarningPeriod, kLogName,
         "%s: scan ignored: no odometry %s -> %s at its stamp %.3f within %.2f s "
         "(%s)",
-        name.c_str(), node_params_.odom_frame.c_str(), node_params_.base_frame.c_str(),
+        nodeName(), node_params_.odom_frame.c_str(), node_params_.base_frame.c_str(),
         msg->header.stamp.toSec(), node_params_.odom_timeout, error.what());
     return;
   }
@@ -225,7 +223,7 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
                             "%s: %d of %zu ranges dropped (NaN, -inf, outside [%g, %g] m or bad "
                             "angles)",
-                            name.c_str(), points.invalid, msg->ranges.size(), msg->range_min,
+                            nodeName(), points.invalid, msg->ranges.size(), msg->range_min,
                             msg->range_max);
 
   const LocalizerState before = localizer_.state();
@@ -237,7 +235,7 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: scan ignored: %s", name.c_str(),
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: scan ignored: %s", nodeName(),
                             error.what());
     return;
   }
@@ -293,29 +291,28 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
 
 void LocalizerNode::report(const LocalizerUpdate& update, LocalizerState before)
 {
-  const std::string& name = ros::this_node::getName();
   const Pose2D& pose = update.pose;
   if (update.state == LocalizerState::kWaitingForMap)
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: no usable map on %s yet: not localising",
-                            name.c_str(), node_params_.map_topic.c_str());
+                            nodeName(), node_params_.map_topic.c_str());
   else if (update.state == LocalizerState::kLost && before != LocalizerState::kLost)
     ROS_WARN_NAMED(kLogName,
                    "%s: LOST: %d bad matches in a row (%s); map -> odom is no longer published "
                    "(the controller stops on the stale pose); searching around (%.2f, %.2f, %.2f), "
                    "or give a pose on /initialpose",
-                   name.c_str(), localizer_.params().lost_after, update.problem.c_str(), pose.x,
+                   nodeName(), localizer_.params().lost_after, update.problem.c_str(), pose.x,
                    pose.y, pose.theta);
   else if (update.state == LocalizerState::kTracking && before != LocalizerState::kTracking)
-    ROS_INFO_NAMED(kLogName, "%s: localised at (%.3f, %.3f, %.3f), quality %.2f", name.c_str(),
+    ROS_INFO_NAMED(kLogName, "%s: localised at (%.3f, %.3f, %.3f), quality %.2f", nodeName(),
                    pose.x, pose.y, pose.theta, update.match.quality);
   else if (!update.good && update.state == LocalizerState::kInitializing)
     ROS_WARN_THROTTLE_NAMED(
         kWarningPeriod, kLogName,
-        "%s: no match around the initial pose (%s): give a pose on /initialpose", name.c_str(),
+        "%s: no match around the initial pose (%s): give a pose on /initialpose", nodeName(),
         update.problem.c_str());
   else if (!update.good)
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "%s: bad match (%s): dead-reckoning on odometry", name.c_str(),
+                            "%s: bad match (%s): dead-reckoning on odometry", nodeName(),
                             update.problem.c_str());
 }
 
@@ -324,23 +321,21 @@ void LocalizerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   try
   {
     localizer_.setMap(fromMsg(*msg));
-    ROS_INFO_NAMED(kLogName, "%s: localising on a %u x %u map at %g m/cell",
-                   ros::this_node::getName().c_str(), msg->info.width, msg->info.height,
-                   msg->info.resolution);
+    ROS_INFO_NAMED(kLogName, "%s: localising on a %u x %u map at %g m/cell", nodeName(),
+                   msg->info.width, msg->info.height, msg->info.resolution);
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_NAMED(kLogName, "%s: map on %s ignored: %s", ros::this_node::getName().c_str(),
+    ROS_WARN_NAMED(kLogName, "%s: map on %s ignored: %s", nodeName(),
                    node_params_.map_topic.c_str(), error.what());
   }
 }
 
 void LocalizerNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
 {
-  const std::string& name = ros::this_node::getName();
   if (!msg->header.frame_id.empty() && msg->header.frame_id != node_params_.map_frame)
   {
-    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: in frame '%s', not %s", name.c_str(),
+    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: in frame '%s', not %s", nodeName(),
                    msg->header.frame_id.c_str(), node_params_.map_frame.c_str());
     return;
   }
@@ -348,12 +343,12 @@ void LocalizerNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped
   {
     const Pose2D pose = toPose2D(msg->pose.pose);
     localizer_.setPose(pose);
-    ROS_INFO_NAMED(kLogName, "%s: initial pose (%.3f, %.3f, %.3f): searching around it",
-                   name.c_str(), pose.x, pose.y, pose.theta);
+    ROS_INFO_NAMED(kLogName, "%s: initial pose (%.3f, %.3f, %.3f): searching around it", nodeName(),
+                   pose.x, pose.y, pose.theta);
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: %s", name.c_str(), error.what());
+    ROS_WARN_NAMED(kLogName, "%s: initial pose ignored: %s", nodeName(), error.what());
   }
 }
 
@@ -385,13 +380,13 @@ bool LocalizerNode::onSaveMap(SaveMap::Request& request, SaveMap::Response& resp
     response.success = true;
     response.message = "saved " + response.yaml_file + " (" + std::to_string(grid.width()) + " x " +
                        std::to_string(grid.height()) + " cells)";
-    ROS_INFO_NAMED(kLogName, "%s: %s", ros::this_node::getName().c_str(), response.message.c_str());
+    ROS_INFO_NAMED(kLogName, "%s: %s", nodeName(), response.message.c_str());
   }
   catch (const std::exception& error)
   {
     response.success = false;
     response.message = error.what();
-    ROS_WARN_NAMED(kLogName, "%s: save_map: %s", ros::this_node::getName().c_str(), error.what());
+    ROS_WARN_NAMED(kLogName, "%s: save_map: %s", nodeName(), error.what());
   }
   return true;
 }

@@ -26,13 +26,12 @@ MapPublisherNode::MapPublisherNode(ros::NodeHandle& nh, ros::NodeHandle& private
   const OccupancyGrid grid = loadAnyMap(params.map_file);
   map_.map = toMsg(grid, params.frame_id, ros::Time::now());
   ROS_INFO_NAMED(
-      kLogName,
-      "map_publisher: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame %s",
-      params.map_file.c_str(), grid.width(), grid.height(), grid.resolution(), grid.origin().x,
-      grid.origin().y, grid.origin().theta, params.frame_id.c_str());
+      kLogName, "%s: %s: %d x %d cells at %.3f m/cell, origin (%.3f, %.3f, %.3f), frame %s",
+      nodeName(), params.map_file.c_str(), grid.width(), grid.height(), grid.resolution(),
+      grid.origin().x, grid.origin().y, grid.origin().theta, params.frame_id.c_str());
   const std::string problem = mapContentProblem(grid);
   if (!problem.empty())
-    ROS_WARN_NAMED(kLogName, "map_publisher: %s: %s", params.map_file.c_str(), problem.c_str());
+    ROS_WARN_NAMED(kLogName, "%s: %s: %s", nodeName(), params.map_file.c_str(), problem.c_str());
 
   map_publisher_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   metadata_publisher_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);

@@ -115,7 +115,7 @@ void MotorDriverNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
   if (!isFinite(*msg))
   {
     ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite cmd_vel dropped",
-                            ros::this_node::getName().c_str());
+                            nodeName());
     return;
   }
   command_ = toTwist2D(*msg);
@@ -138,24 +138,23 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
     if (!has_sample_)
     {
       ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "%s: waiting for encoder data (%s)",
-                              ros::this_node::getName().c_str(), backend_->status().c_str());
+                              nodeName(), backend_->status().c_str());
     }
     else
     {
       if (!encoder_lost_)
         ROS_ERROR_NAMED(kLogName, "%s: no encoder data for %g s: motors commanded to zero (%s)",
-                        ros::this_node::getName().c_str(), params_.encoder_timeout,
-                        backend_->status().c_str());
+                        nodeName(), params_.encoder_timeout, backend_->status().c_str());
       encoder_lost_ = true;
       ROS_ERROR_THROTTLE_NAMED(kSlowWarningPeriod, kLogName, "%s: still no encoder data (%s)",
-                               ros::this_node::getName().c_str(), backend_->status().c_str());
+                               nodeName(), backend_->status().c_str());
     }
     stopMotors();
     return;
   }
   if (encoder_lost_)
   {
-    ROS_INFO_NAMED(kLogName, "%s: encoder data is back", ros::this_node::getName().c_str());
+    ROS_INFO_NAMED(kLogName, "%s: encoder data is back", nodeName());
     encoder_lost_ = false;
   }
 
@@ -165,7 +164,7 @@ void MotorDriverNode::onTimer(const ros::TimerEvent&)
     if (watchdog_.justExpired(now))
     {
       ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: no cmd_vel for %g s: stopping",
-                              ros::this_node::getName().c_str(), params_.cmd_timeout);
+                              nodeName(), params_.cmd_timeout);
       controller_->reset();  // set-points to zero at once, integrators cleared
       stopped_while_moving_ = command_.v != 0.0 || command_.omega != 0.0;
     }

@@ -127,8 +127,8 @@ MoveBaseNode::MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Par
     trajectory_path_subscriber_ =
         nh.subscribe(trajectory_path_topic, 1, &MoveBaseNode::onTrajectoryPath, this);
     ROS_INFO_NAMED(kLogName,
-                   "move_base: replans when a new map on %s blocks the rest of the trajectory (%s)",
-                   inflated_map_subscriber_.getTopic().c_str(),
+                   "%s: replans when a new map on %s blocks the rest of the trajectory (%s)",
+                   nodeName(), inflated_map_subscriber_.getTopic().c_str(),
                    trajectory_path_subscriber_.getTopic().c_str());
   }
 
@@ -163,7 +163,7 @@ void MoveBaseNode::onMoveBaseGoal()
     waypoint_server_.setPreempted(result, "preempted by a new move_base goal");
   }
   if (noteGoal(ros::names::resolve("move_base/goal"), action_goal_window_, action_goals_in_window_))
-    ROS_INFO_NAMED(kLogName, "move_base: new goal (%.3f, %.3f) in '%s'",
+    ROS_INFO_NAMED(kLogName, "%s: new goal (%.3f, %.3f) in '%s'", nodeName(),
                    goal->target_pose.pose.position.x, goal->target_pose.pose.position.y,
                    goal->target_pose.header.frame_id.c_str());
   startTask(Kind::kMoveBase, {goal->target_pose});
@@ -175,7 +175,7 @@ void MoveBaseNode::onWaypointsGoal()
   if (move_base_server_.isActive())
     move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(),
                                    "preempted by a new follow_waypoints goal");
-  ROS_INFO_NAMED(kLogName, "move_base: new follow_waypoints goal of %zu waypoints",
+  ROS_INFO_NAMED(kLogName, "%s: new follow_waypoints goal of %zu waypoints", nodeName(),
                  goal->waypoints.size());
   startTask(Kind::kWaypoints, goal->waypoints);
 }
@@ -207,9 +207,9 @@ bool MoveBaseNode::noteGoal(const std::string& topic, ros::WallTime& window_star
     return true;
   ROS_WARN_THROTTLE_NAMED(
       kBadInputLogPeriod, kLogName,
-      "move_base: goal flood on %s: more than %d goals within a second; each one "
+      "%s: goal flood on %s: more than %d goals within a second; each one "
       "preempts the last and only the latest is planned (one planning at a time)",
-      topic.c_str(), kMaxGoalRate);
+      nodeName(), topic.c_str(), kMaxGoalRate);
   return false;
 }
 
@@ -397,9 +397,8 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   if (!job.success && replan_is_detour_ && budget_ && budget_->recoverNow(ros::Time::now().toSec()))
   {
     // No way around the marked obstacle: the recovery (forget the marks, replan once).
-    ROS_WARN_NAMED(kLogName,
-                   "move_base: no detour (%s): clearing the obstacles and replanning once",
-                   job.reason.c_str());
+    ROS_WARN_NAMED(kLogName, "%s: no detour (%s): clearing the obstacles and replanning once",
+                   nodeName(), job.reason.c_str());
     clearObstacles();
     requestReplan("recovery (obstacles cleared) after a detour found no path: " + job.reason,
                   false);
@@ -436,12 +435,13 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   phase_ = Phase::kDriving;
   no_pose_since_ = ros::Time();
   if (point_goal_)
-    ROS_INFO_NAMED(
-        kLogName,
-        "move_base: the robot stands on the goal: sent to the controller as a point goal");
+    ROS_INFO_NAMED(kLogName,
+                   "%s: the robot stands on the goal: sent to the controller as a point goal",
+                   nodeName());
   else
-    ROS_INFO_NAMED(kLogName, "move_base: plan of %zu poses published%s%s", job.path.poses.size(),
-                   plan_context_.empty() ? "" : " for ", plan_context_.c_str());
+    ROS_INFO_NAMED(kLogName, "%s: plan of %zu poses published%s%s", nodeName(),
+                   job.path.poses.size(), plan_context_.empty() ? "" : " for ",
+                   plan_context_.c_str());
 }
 
 void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
@@ -489,11 +489,10 @@ void MoveBaseNode::checkDriving()
     {
       // Seen once in a test: the controller never received the trajectory of a plan. The plan
       // goes out once more, freshly stamped, before the goal is given up as a controller fault.
-      ROS_WARN_NAMED(
-          kLogName,
-          "move_base: the controller has not taken up the plan's trajectory after %.1f s: "
-          "the plan is published once more",
-          waited);
+      ROS_WARN_NAMED(kLogName,
+                     "%s: the controller has not taken up the plan's trajectory after %.1f s: "
+                     "the plan is published once more",
+                     nodeName(), waited);
       plan_resent_ = true;
       publishPlan(published_plan_);
       return;
@@ -526,11 +525,10 @@ void MoveBaseNode::checkDriving()
     if (controller_replans_ < kMaxControllerReplans)
     {
       ++controller_replans_;
-      ROS_WARN_NAMED(
-          kLogName,
-          "move_base: the controller stopped the task short of the goal: replanning from "
-          "the robot's pose (%d of %d)",
-          controller_replans_, kMaxControllerReplans);
+      ROS_WARN_NAMED(kLogName,
+                     "%s: the controller stopped the task short of the goal: replanning from "
+                     "the robot's pose (%d of %d)",
+                     nodeName(), controller_replans_, kMaxControllerReplans);
       requestReplan("replanning after the controller stopped the task", false);
       return;
     }
@@ -557,7 +555,7 @@ void MoveBaseNode::checkDriving()
     const std::size_t before = counter_->passed();
     if (counter_->update(robot.pose.position.x, robot.pose.position.y) != before)
     {
-      ROS_INFO_NAMED(kLogName, "move_base: waypoint %zu passed", counter_->passed() - 1);
+      ROS_INFO_NAMED(kLogName, "%s: waypoint %zu passed", nodeName(), counter_->passed() - 1);
       publishCurrentGoal();
     }
   }
@@ -572,7 +570,7 @@ void MoveBaseNode::onObstacleState(const std_msgs::String& state)
     return;
   // The controller marks the obstacle on /obstacle_map as it turns blocked: replan around it
   // once the planner has that map (what prm_planner does for its own goals).
-  ROS_INFO_NAMED(kLogName, "move_base: blocked by an obstacle: replanning around it");
+  ROS_INFO_NAMED(kLogName, "%s: blocked by an obstacle: replanning around it", nodeName());
   requestReplan("detour around an obstacle", true);
 }
 
@@ -608,10 +606,9 @@ void MoveBaseNode::checkObstacles(const ros::Time& now)
   }
   if (budget_->recover(now.toSec()))
   {
-    ROS_WARN_NAMED(
-        kLogName,
-        "move_base: stopped by obstacles for more than %.1f s: clearing them and replanning",
-        params_.max_blocked_time);
+    ROS_WARN_NAMED(kLogName,
+                   "%s: stopped by obstacles for more than %.1f s: clearing them and replanning",
+                   nodeName(), params_.max_blocked_time);
     clearObstacles();
     requestReplan("recovery (obstacles cleared) after max_blocked_time", false);
   }
@@ -621,7 +618,7 @@ void MoveBaseNode::succeed()
 {
   if (counter_)
     counter_->reachedAll();
-  ROS_INFO_NAMED(kLogName, "move_base: goal reached");
+  ROS_INFO_NAMED(kLogName, "%s: goal reached", nodeName());
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setSucceeded(move_base_msgs::MoveBaseResult(), "goal reached");
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -639,7 +636,7 @@ void MoveBaseNode::succeed()
 
 void MoveBaseNode::abort(const std::string& text, int failed_waypoint)
 {
-  ROS_WARN_NAMED(kLogName, "move_base: goal aborted: %s", text.c_str());
+  ROS_WARN_NAMED(kLogName, "%s: goal aborted: %s", nodeName(), text.c_str());
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setAborted(move_base_msgs::MoveBaseResult(), text);
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -660,7 +657,7 @@ void MoveBaseNode::abort(const std::string& text, int failed_waypoint)
 
 void MoveBaseNode::cancel()
 {
-  ROS_INFO_NAMED(kLogName, "move_base: goal cancelled: braking to rest");
+  ROS_INFO_NAMED(kLogName, "%s: goal cancelled: braking to rest", nodeName());
   job_.reset();
   replan_pending_ = false;
   phase_ = Phase::kBraking;
@@ -671,7 +668,7 @@ void MoveBaseNode::cancel()
 
 void MoveBaseNode::finishPreempted(const std::string& text)
 {
-  ROS_INFO_NAMED(kLogName, "move_base: goal preempted: %s", text.c_str());
+  ROS_INFO_NAMED(kLogName, "%s: goal preempted: %s", nodeName(), text.c_str());
   if (kind_ == Kind::kMoveBase && move_base_server_.isActive())
     move_base_server_.setPreempted(move_base_msgs::MoveBaseResult(), text);
   if (kind_ == Kind::kWaypoints && waypoint_server_.isActive())
@@ -695,7 +692,7 @@ void MoveBaseNode::stopRobot()
     return;
   }
   // No controller to brake: an empty /plan cancels whatever trajectory is left.
-  ROS_WARN_NAMED(kLogName, "move_base: %s not available: /plan emptied instead",
+  ROS_WARN_NAMED(kLogName, "%s: %s not available: /plan emptied instead", nodeName(),
                  brake_service_.c_str());
   emptyPlan("cancelled; the controller's brake was not available, /plan emptied");
 }
@@ -716,7 +713,7 @@ bool MoveBaseNode::clearObstacles()
   std_srvs::Empty srv;
   if (ros::service::call(clear_service_, srv))
     return true;
-  ROS_WARN_NAMED(kLogName, "move_base: %s not available: no obstacles cleared",
+  ROS_WARN_NAMED(kLogName, "%s: %s not available: no obstacles cleared", nodeName(),
                  clear_service_.c_str());
   return false;
 }
@@ -724,7 +721,7 @@ bool MoveBaseNode::clearObstacles()
 bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request& /*request*/,
                                    std_srvs::Empty::Response& /*response*/)
 {
-  ROS_INFO_NAMED(kLogName, "move_base: clear_costmaps: clearing the marked obstacles");
+  ROS_INFO_NAMED(kLogName, "%s: clear_costmaps: clearing the marked obstacles", nodeName());
   return clearObstacles();
 }
 
@@ -735,7 +732,7 @@ void MoveBaseNode::onInflatedMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   if (!map->header.frame_id.empty() && map->header.frame_id != params_.global_frame)
   {
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "move_base: inflated map in frame '%s', not '%s': ignored",
+                            "%s: inflated map in frame '%s', not '%s': ignored", nodeName(),
                             map->header.frame_id.c_str(), params_.global_frame.c_str());
     return;
   }
@@ -746,7 +743,7 @@ void MoveBaseNode::onInflatedMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_WARN_NAMED(kLogName, "move_base: inflated map ignored: %s", error.what());
+    ROS_WARN_NAMED(kLogName, "%s: inflated map ignored: %s", nodeName(), error.what());
     return;
   }
   checkMapUpdate();
@@ -784,9 +781,8 @@ void MoveBaseNode::checkMapUpdate()
   const PathBlockage blockage = findPathBlockage(trajectory_path_, from, *inflated_map_);
   if (!blockage.blocked)
     return;
-  ROS_INFO_NAMED(kLogName,
-                 "move_base: the new map blocks the trajectory at (%.2f, %.2f): replanning",
-                 blockage.point.x(), blockage.point.y());
+  ROS_INFO_NAMED(kLogName, "%s: the new map blocks the trajectory at (%.2f, %.2f): replanning",
+                 nodeName(), blockage.point.x(), blockage.point.y());
   map_update_stamp_ = inflated_map_stamp_;
   startPlanning(counter_ ? counter_->passed() : 0,
                 "replan on a map update (blocked at " +
@@ -859,7 +855,7 @@ bool MoveBaseNode::robotPose(const std::string& frame, geometry_msgs::PoseStampe
   }
   catch (const tf2::TransformException& error)
   {
-    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "move_base: no pose of %s in '%s': %s",
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: no pose of %s in '%s': %s", nodeName(),
                             params_.robot_frame.c_str(), frame.c_str(), error.what());
     return false;
   }

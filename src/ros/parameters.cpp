@@ -2,6 +2,8 @@
 
 #include <ros/console.h>
 
+#include "diff_drive_nav/ros/logging.h"
+
 namespace diff_drive_nav
 {
 ParameterReader::ParameterReader(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
@@ -36,7 +38,7 @@ std::string ParameterReader::summary() const
 
 void ParameterReader::log(const std::string& log_name) const
 {
-  ROS_INFO_NAMED(log_name, "%s: parameters: %s", log_name.c_str(), summary().c_str());
+  ROS_INFO_NAMED(log_name, "%s: parameters: %s", nodeName(), summary().c_str());
 }
 
 }  // namespace diff_drive_nav

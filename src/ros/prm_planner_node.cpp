@@ -135,13 +135,13 @@ void PrmPlannerNode::onReconfigure(PlannerConfig& config, uint32_t)
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "prm_planner: reconfigure refused: %s; keeping safety_margin=%.3f m",
-                    error.what(), inflation_params_.safety_margin);
+    ROS_ERROR_NAMED(kLogName, "%s: reconfigure refused: %s; keeping safety_margin=%.3f m",
+                    nodeName(), error.what(), inflation_params_.safety_margin);
     config.safety_margin = inflation_params_.safety_margin;  // reported back as current
     return;
   }
   inflation_params_ = candidate;
-  ROS_INFO_NAMED(kLogName, "prm_planner: reconfigured: safety_margin=%.3f m%s",
+  ROS_INFO_NAMED(kLogName, "%s: reconfigured: safety_margin=%.3f m%s", nodeName(),
                  inflation_params_.safety_margin,
                  last_map_ ? ": re-inflating the map, rebuilding the roadmap" : "");
   if (last_map_)
@@ -172,13 +172,13 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     last_map_ = map;
     map_refused_.clear();
     ROS_INFO_NAMED(kLogName,
-                   "prm_planner: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s",
-                   map->info.width, map->info.height, map->info.resolution, grown.c_str(),
-                   planner_->roadmapNodes().size(), secondsSince(begin));
+                   "%s: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s",
+                   nodeName(), map->info.width, map->info.height, map->info.resolution,
+                   grown.c_str(), planner_->roadmapNodes().size(), secondsSince(begin));
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "prm_planner: map on %s refused, %s: %s",
+    ROS_ERROR_NAMED(kLogName, "%s: map on %s refused, %s: %s", nodeName(),
                     map_subscriber_.getTopic().c_str(),
                     planner_ ? "keeping the previous map" : "still no map", error.what());
     map_refused_ = error.what();
@@ -201,8 +201,8 @@ void PrmPlannerNode::onObstacleMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   obstacle_map_data_ = map->data;
   if (!last_goal_ || !grew)
     return;
-  ROS_INFO_NAMED(kLogName,
-                 "prm_planner: an obstacle blocks the path: replanning the last goal around it");
+  ROS_INFO_NAMED(kLogName, "%s: an obstacle blocks the path: replanning the last goal around it",
+                 nodeName());
   onGoal(last_goal_);
 }
 
@@ -269,7 +269,7 @@ bool PrmPlannerNode::toGlobalFrame(const geometry_msgs::PoseStamped& pose, Pose2
   {
     const std::string text = "no transform " + pose.header.frame_id + " -> " +
                              params_.global_frame + ": " + error.what();
-    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: %s", text.c_str());
+    ROS_WARN_NAMED(kLogName, "%s: no plan: %s", nodeName(), text.c_str());
     if (reason)
       *reason = text;
     return false;
@@ -285,7 +285,7 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   empty.header.stamp = ros::Time::now();
   if (!planner_)
   {
-    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: no map received yet on %s",
+    ROS_WARN_NAMED(kLogName, "%s: no plan: no map received yet on %s", nodeName(),
                    map_subscriber_.getTopic().c_str());
     if (reason)
       *reason = "the planner has no map yet (" + map_subscriber_.getTopic() + ")";
@@ -296,8 +296,8 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
     return empty;
   if (!std::isfinite(start_pose.theta) || !std::isfinite(goal_pose.theta))
   {
-    ROS_WARN_NAMED(kLogName,
-                   "prm_planner: no plan: the start or goal orientation is no valid quaternion");
+    ROS_WARN_NAMED(kLogName, "%s: no plan: the start or goal orientation is no valid quaternion",
+                   nodeName());
     if (reason)
       *reason = "the start or goal orientation is no valid quaternion";
     return empty;
@@ -309,17 +309,16 @@ nav_msgs::Path PrmPlannerNode::planPath(const geometry_msgs::PoseStamped& start,
   publishRoadmap(&result);
   if (!result.success)
   {
-    ROS_WARN_NAMED(kLogName, "prm_planner: no plan: %s (%.3f s)", result.failure_reason.c_str(),
+    ROS_WARN_NAMED(kLogName, "%s: no plan: %s (%.3f s)", nodeName(), result.failure_reason.c_str(),
                    seconds);
     if (reason)
       *reason = result.failure_reason;
     return empty;
   }
-  ROS_INFO_NAMED(
-      kLogName,
-      "prm_planner: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",
-      result.waypoints.size(), result.length, seconds, result.roadmap_nodes, result.roadmap_edges,
-      result.left_inflated_zone ? ", start near an obstacle" : "");
+  ROS_INFO_NAMED(kLogName,
+                 "%s: plan of %zu poses, %.3f m, in %.3f s (roadmap %zu nodes, %zu edges%s)",
+                 nodeName(), result.waypoints.size(), result.length, seconds, result.roadmap_nodes,
+                 result.roadmap_edges, result.left_inflated_zone ? ", start near an obstacle" : "");
   return toPathMsg(result);
 }
 
@@ -343,10 +342,10 @@ void PrmPlannerNode::extendForQuery(const Pose2D& start, const Pose2D& goal)
   if (extent_points_.size() > kMaxExtentPoints)
     extent_points_.erase(extent_points_.begin(),
                          extent_points_.end() - static_cast<std::ptrdiff_t>(kMaxExtentPoints));
-  ROS_INFO_NAMED(
-      kLogName,
-      "prm_planner: allow_unknown: the start or goal lies beyond the map: growing it with "
-      "unknown cells to contain it");
+  ROS_INFO_NAMED(kLogName,
+                 "%s: allow_unknown: the start or goal lies beyond the map: growing it with "
+                 "unknown cells to contain it",
+                 nodeName());
   onMap(last_map_);
 }
 

@@ -27,21 +27,20 @@ std::unique_ptr<MotorBackend> makeSerialMotorBackend(const MotorDriverParams& pa
   serial.ticks_per_revolution = params.ticks_per_revolution;
   serial.reconnect_period = params.reconnect_period;
   serial.max_wheel_speed = max_wheel_speed;
-  const std::string node = ros::this_node::getName();
   return std::make_unique<SerialMotorBackend>(
       serial, [] { return ros::Time::now().toSec(); },
-      [node](LogLevel level, const std::string& text)
+      [](LogLevel level, const std::string& text)
       {
         switch (level)
         {
           case LogLevel::kInfo:
-            ROS_INFO_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
+            ROS_INFO_NAMED(kLogName, "%s: %s", nodeName(), text.c_str());
             break;
           case LogLevel::kWarn:
-            ROS_WARN_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
+            ROS_WARN_NAMED(kLogName, "%s: %s", nodeName(), text.c_str());
             break;
           case LogLevel::kError:
-            ROS_ERROR_NAMED(kLogName, "%s: %s", node.c_str(), text.c_str());
+            ROS_ERROR_NAMED(kLogName, "%s: %s", nodeName(), text.c_str());
             break;
         }
       });

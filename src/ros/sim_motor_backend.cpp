@@ -64,9 +64,9 @@ void SimMotorBackend::onWheelStates(const sensor_msgs::JointState::ConstPtr& msg
   if (right < 0 || left < 0 || msg->position.size() < needed)
   {
     ++rejected_;
-    ROS_WARN_THROTTLE_NAMED(
-        kWarningPeriod, kLogName, "%s: wheel_states without %s and %s positions dropped",
-        ros::this_node::getName().c_str(), right_joint_.c_str(), left_joint_.c_str());
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: wheel_states without %s and %s positions dropped", nodeName(),
+                            right_joint_.c_str(), left_joint_.c_str());
     return;
   }
   EncoderSample sample;
@@ -88,7 +88,7 @@ void SimMotorBackend::onWheelStates(const sensor_msgs::JointState::ConstPtr& msg
   {
     ++rejected_;
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: non-finite wheel_states dropped",
-                            ros::this_node::getName().c_str());
+                            nodeName());
     return;
   }
   ++received_;

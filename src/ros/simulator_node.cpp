@@ -119,7 +119,7 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   if (!use_sim_time_ && p.real_time_factor != 1.0)
   {
     ROS_WARN_NAMED(kLogName, "%s: real_time_factor = %g needs use_sim_time; running in real time",
-                   ros::this_node::getName().c_str(), p.real_time_factor);
+                   nodeName(), p.real_time_factor);
     p.real_time_factor = 1.0;
   }
   simulation_ = std::make_unique<DiffDriveSimulation>(p.simulation, p.initial_pose);
@@ -195,12 +195,11 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     lockstep_ = std::make_unique<LockstepGate>(lockstep);
     ROS_INFO_NAMED(kLogName,
                    "%s: /clock in lockstep with wheel_cmd: at most %g s ahead of its stamp",
-                   ros::this_node::getName().c_str(), p.lockstep_lead);
+                   nodeName(), p.lockstep_lead);
   }
   history_.add(0.0, simulation_->pose());
   if (simulation_->collides(p.initial_pose))
-    ROS_WARN_NAMED(kLogName, "%s: the initial pose touches a wall",
-                   ros::this_node::getName().c_str());
+    ROS_WARN_NAMED(kLogName, "%s: the initial pose touches a wall", nodeName());
   std_msgs::Bool collision;
   collision_pub_.publish(collision);
   publishObstacles();
@@ -216,8 +215,8 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
   if (tick.skipped > 0.0)
     ROS_WARN_THROTTLE_NAMED(
         kSlowWarningPeriod, kLogName,
-        "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock",
-        ros::this_node::getName().c_str(), tick.skipped);
+        "%s: stalled: skipped %.3f s of simulated time to stay on the wall clock", nodeName(),
+        tick.skipped);
   const double wall_now = ros::WallTime::now().toSec();
   for (int i = 0; i < tick.steps; ++i)
   {
@@ -230,7 +229,7 @@ void SimulatorNode::onWallTick(const ros::WallTimerEvent&)
     lockstep_timeouts_ = lockstep_->timeouts();
     ROS_WARN_THROTTLE_NAMED(kSlowWarningPeriod, kLogName,
                             "%s: no wheel_cmd for %g s of wall time: the clock runs on without it",
-                            ros::this_node::getName().c_str(), kLockstepWallTimeout);
+                            nodeName(), kLockstepWallTimeout);
   }
 }
 
@@ -258,8 +257,8 @@ void SimulatorNode::step()
     if (wheel_cmd_watchdog_.justExpired((time_ - time_start_).toSec()))
     {
       voltages_ = WheelVoltages();
-      ROS_WARN_NAMED(kLogName, "%s: no wheel_cmd for %g s, motors off",
-                     ros::this_node::getName().c_str(), params_.wheel_cmd_timeout);
+      ROS_WARN_NAMED(kLogName, "%s: no wheel_cmd for %g s, motors off", nodeName(),
+                     params_.wheel_cmd_timeout);
     }
     simulation_->stepMotors(voltages_, dt_);
   }
@@ -275,9 +274,8 @@ void SimulatorNode::step()
   if (simulation_->inCollision() && !collision_reported_)
   {
     const Pose2D& pose = simulation_->pose();
-    ROS_WARN_NAMED(kLogName, "%s: collision at (%.3f, %.3f, %.3f), contact %d",
-                   ros::this_node::getName().c_str(), pose.x, pose.y, pose.theta,
-                   simulation_->contacts());
+    ROS_WARN_NAMED(kLogName, "%s: collision at (%.3f, %.3f, %.3f), contact %d", nodeName(), pose.x,
+                   pose.y, pose.theta, simulation_->contacts());
   }
   collision_reported_ = simulation_->inCollision();
 
@@ -391,7 +389,7 @@ void SimulatorNode::onWheelCmd(const WheelCmd::ConstPtr& msg)
   if (!std::isfinite(msg->right) || !std::isfinite(msg->left))
   {
     ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite wheel_cmd dropped",
-                            ros::this_node::getName().c_str());
+                            nodeName());
     return;
   }
   voltages_ = {msg->right, msg->left};
@@ -417,7 +415,7 @@ void SimulatorNode::onTrueWheels(const sensor_msgs::JointState::ConstPtr& msg)
   {
     ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
                             "%s: true_wheel_states without finite %s and %s positions dropped",
-                            ros::this_node::getName().c_str(), kLeftWheelJoint, kRightWheelJoint);
+                            nodeName(), kLeftWheelJoint, kRightWheelJoint);
     return;
   }
   wheel_turns_->report(angles, (msg->header.stamp - time_start_).toSec());
@@ -428,7 +426,7 @@ void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
   if (!isFinite(*msg))
   {
     ROS_WARN_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: non-finite cmd_vel dropped",
-                            ros::this_node::getName().c_str());
+                            nodeName());
     return;
   }
   cmd_vel_ = toTwist2D(*msg);
@@ -440,19 +438,16 @@ void SimulatorNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   try
   {
     simulation_->setMap(fromMsg(*msg));
-    ROS_INFO_NAMED(kLogName, "%s: map %u x %u at %g m/cell: collisions are checked",
-                   ros::this_node::getName().c_str(), msg->info.width, msg->info.height,
-                   msg->info.resolution);
+    ROS_INFO_NAMED(kLogName, "%s: map %u x %u at %g m/cell: collisions are checked", nodeName(),
+                   msg->info.width, msg->info.height, msg->info.resolution);
     if (simulation_->collides(simulation_->pose()))
-      ROS_WARN_NAMED(kLogName, "%s: the robot touches a wall of the new map",
-                     ros::this_node::getName().c_str());
+      ROS_WARN_NAMED(kLogName, "%s: the robot touches a wall of the new map", nodeName());
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "%s: map on %s refused, %s: %s", ros::this_node::getName().c_str(),
-                    map_sub_.getTopic().c_str(),
-                    simulation_->hasMap() ? "keeping the previous world" : "still no walls",
-                    error.what());
+    ROS_ERROR_NAMED(
+        kLogName, "%s: map on %s refused, %s: %s", nodeName(), map_sub_.getTopic().c_str(),
+        simulation_->hasMap() ? "keeping the previous world" : "still no walls", error.what());
   }
 }
 
@@ -489,14 +484,12 @@ void SimulatorNode::onObstacleUpdates(const visualization_msgs::MarkerArray::Con
   }
   catch (const std::invalid_argument& error)
   {
-    ROS_ERROR_NAMED(kLogName, "%s: obstacle update: %s", ros::this_node::getName().c_str(),
-                    error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: obstacle update: %s", nodeName(), error.what());
   }
-  ROS_INFO_NAMED(kLogName, "%s: %zu unplanned obstacles", ros::this_node::getName().c_str(),
+  ROS_INFO_NAMED(kLogName, "%s: %zu unplanned obstacles", nodeName(),
                  simulation_->obstacles().all().size());
   if (simulation_->collides(simulation_->pose()))
-    ROS_WARN_NAMED(kLogName, "%s: an obstacle was put onto the robot",
-                   ros::this_node::getName().c_str());
+    ROS_WARN_NAMED(kLogName, "%s: an obstacle was put onto the robot", nodeName());
   publishObstacles();
 }
 

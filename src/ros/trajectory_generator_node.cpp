@@ -110,9 +110,8 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   // subscribed is such a replay. With /use_sim_time, now() reads 0 until the first /clock
   // (roscpp's own thread takes it): wait for it, bounded, so the start time is a real one.
   if (!ros::Time::waitForValid(ros::WallDuration(kClockWait)))
-    ROS_WARN_NAMED(kLogName,
-                   "trajectory_generator: no /clock within %.0f s: plans are checked for age only",
-                   kClockWait);
+    ROS_WARN_NAMED(kLogName, "%s: no /clock within %.0f s: plans are checked for age only",
+                   nodeName(), kClockWait);
   started_ = ros::Time::now();
   map_subscriber_ =
       nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);
@@ -149,21 +148,20 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
 {
   if (!map.header.frame_id.empty() && map.header.frame_id != params_.map_frame)
   {
-    ROS_ERROR_NAMED(kLogName, "trajectory_generator: inflated map in frame '%s', not '%s': ignored",
+    ROS_ERROR_NAMED(kLogName, "%s: inflated map in frame '%s', not '%s': ignored", nodeName(),
                     map.header.frame_id.c_str(), params_.map_frame.c_str());
     return;
   }
   try
   {
     inflated_map_ = fromMsg(map);
-    ROS_INFO_NAMED(
-        kLogName,
-        "trajectory_generator: inflated map %d x %d cells at %.3f m/cell for the corner check",
-        inflated_map_->width(), inflated_map_->height(), inflated_map_->resolution());
+    ROS_INFO_NAMED(kLogName, "%s: inflated map %d x %d cells at %.3f m/cell for the corner check",
+                   nodeName(), inflated_map_->width(), inflated_map_->height(),
+                   inflated_map_->resolution());
   }
   catch (const std::exception& error)
   {
-    ROS_ERROR_NAMED(kLogName, "trajectory_generator: inflated map ignored: %s", error.what());
+    ROS_ERROR_NAMED(kLogName, "%s: inflated map ignored: %s", nodeName(), error.what());
   }
 }
 
@@ -174,7 +172,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   if (plan.poses.empty())
   {
     // A cancel is always safe, however old: it can only stop the robot.
-    ROS_INFO_NAMED(kLogName, "trajectory_generator: empty plan: trajectory cancelled");
+    ROS_INFO_NAMED(kLogName, "%s: empty plan: trajectory cancelled", nodeName());
     publish(SplineTrajectory(), start_time, now);
     return;
   }
@@ -183,16 +181,14 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
   if (!stale.empty())
   {
     // Not cancelled either: the trajectory in force (if any) came from a newer plan.
-    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
-                             "trajectory_generator: plan on %s refused, %s",
+    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: plan on %s refused, %s", nodeName(),
                              plan_subscriber_.getTopic().c_str(), stale.c_str());
     return;
   }
   const std::string replay = predatesError(plan.header.stamp.toSec(), started_.toSec());
   if (!replay.empty())
   {
-    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName,
-                             "trajectory_generator: plan on %s refused, %s",
+    ROS_ERROR_THROTTLE_NAMED(kBadInputLogPeriod, kLogName, "%s: plan on %s refused, %s", nodeName(),
                              plan_subscriber_.getTopic().c_str(), replay.c_str());
     return;
   }
@@ -240,10 +236,10 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
           start_time = handover_time;
         }
         else
-          ROS_WARN_NAMED(
-              kLogName,
-              "trajectory_generator: no trajectory from the moving reference stays in free "
-              "space within the limits: the robot brakes and starts the plan from rest");
+          ROS_WARN_NAMED(kLogName,
+                         "%s: no trajectory from the moving reference stays in free "
+                         "space within the limits: the robot brakes and starts the plan from rest",
+                         nodeName());
       }
     }
     if (!handed_over)
@@ -252,17 +248,16 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
                    final_heading, Eigen::Vector2d::Zero(), nullptr);
     const MotionPeaks peaks = trajectoryPeaks(trajectory);
     ROS_INFO_NAMED(kLogName,
-                   "trajectory_generator: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
+                   "%s: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
                    "%.3f rad/s, %.3f m/s^2%s",
-                   waypoints.size(), trajectory.segmentCount(), trajectory.duration(),
+                   nodeName(), waypoints.size(), trajectory.segmentCount(), trajectory.duration(),
                    peaks.linear_speed, peaks.angular_speed, peaks.acceleration,
                    handed_over ? ", handed over from the moving reference" : "");
     publish(trajectory, start_time, now);
   }
   catch (const std::exception& error)  // whatever the plan holds, the node keeps running
   {
-    ROS_ERROR_NAMED(kLogName,
-                    "trajectory_generator: plan rejected, previous trajectory cancelled: %s",
+    ROS_ERROR_NAMED(kLogName, "%s: plan rejected, previous trajectory cancelled: %s", nodeName(),
                     error.what());
     publish(SplineTrajectory(), start_time, now);
   }
@@ -317,11 +312,10 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
   if (!inflated_map_)
   {
     if (!warned_without_map_)
-      ROS_WARN_NAMED(
-          kLogName,
-          "trajectory_generator: no inflated map on %s yet: publishing without the corner "
-          "check",
-          params_.inflated_map_topic.c_str());
+      ROS_WARN_NAMED(kLogName,
+                     "%s: no inflated map on %s yet: publishing without the corner "
+                     "check",
+                     nodeName(), params_.inflated_map_topic.c_str());
     warned_without_map_ = true;
     trajectory = fitTimedTrajectory(waypoints, heading, params_.limits, start_velocity);
   }
@@ -330,18 +324,18 @@ SplineTrajectory TrajectoryGeneratorNode::generate(const std::vector<Eigen::Vect
     const CollisionFreeFit fit = fitCollisionFreeTrajectory(
         waypoints, heading, params_.limits, *inflated_map_, params_.corner_check, start_velocity);
     if (fit.inserted_waypoints > 0)
-      ROS_INFO_NAMED(kLogName,
-                     "trajectory_generator: corner check inserted %zu waypoints in %d rounds",
+      ROS_INFO_NAMED(kLogName, "%s: corner check inserted %zu waypoints in %d rounds", nodeName(),
                      fit.inserted_waypoints, fit.rounds);
     if (clean)
       *clean = fit.remaining.empty();
     if (!fit.remaining.empty() && !clean)
       ROS_WARN_NAMED(
           kLogName,
-          "trajectory_generator: trajectory still leaves free space in %zu segments (first "
+          "%s: trajectory still leaves free space in %zu segments (first "
           "at (%.2f, %.2f)) after the corner check; published anyway, it stays within one "
           "split of the plan's free edges",
-          fit.remaining.size(), fit.remaining.front().point.x(), fit.remaining.front().point.y());
+          nodeName(), fit.remaining.size(), fit.remaining.front().point.x(),
+          fit.remaining.front().point.y());
     trajectory = fit.trajectory;
   }
   if (has_goal_yaw)

@@ -9,6 +9,8 @@
 #include <exception>
 #include <string>
 
+#include "diff_drive_nav/ros/logging.h"
+
 namespace diff_drive_nav
 {
 /// Runs Node(nh, private_nh) until shutdown.
@@ -26,7 +28,7 @@ int runNode(int argc, char** argv, const std::string& default_name)
   }
   catch (const std::exception& error)
   {
-    ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), error.what());
+    ROS_FATAL("%s: %s", nodeName(), error.what());
     return 1;
   }
   return 0;

@@ -10,7 +10,7 @@
 ///     reader.readChoice("mode", params.mode, parseControlMode);
 ///     params.limits = TwistLimits::fromRobot(reader.robot());
 ///     params.validate();        // core: requirePositive, requireInRange, ... (core/validation.h)
-///     reader.log(kLogName);     // "controller: parameters: rate=50 Hz, mode=tracking, ..."
+///     reader.log(kLogName);     // "/controller: parameters: rate=50 Hz, mode=tracking, ..."
 #pragma once
 
 #include <ros/node_handle.h>
@@ -109,7 +109,7 @@ public:
   /// "name=value unit, ..." of every value read, in the order read.
   std::string summary() const;
 
-  /// Logs the summary once: "<log_name>: parameters: ..." (ROS_INFO_NAMED(log_name)).
+  /// Logs the summary once: "<node name>: parameters: ..." (ROS_INFO_NAMED(log_name)).
   void log(const std::string& log_name) const;
 
 private:
