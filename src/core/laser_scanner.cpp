@@ -62,8 +62,7 @@ void LaserScanParams::validate() const
   requireAtLeast("laser_num_beams", num_beams, 2);
   requireNonNegative("laser_range_min", range_min);
   requirePositive("laser_range_max", range_max);
-  if (range_max <= range_min)
-    throwRuleBroken("laser_range_max", range_max, "> laser_range_min = " + formatNumber(range_min));
+  requireAbove("laser_range_max", range_max, range_min, "laser_range_min");
   requireNonNegative("laser_range_noise", range_noise);
   requirePositive("laser_rate", rate);
 }

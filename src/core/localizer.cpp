@@ -45,9 +45,7 @@ void LocalizerParams::validate() const
   requireNonNegative("map_update_angle", map_update_angle);
   requireNonNegative("field_update_interval", field_update_interval);
   matcher.validate();
-  if (field_max_distance <= matcher.max_residual)
-    throwRuleBroken("field_max_distance", field_max_distance,
-                    "> max_residual = " + formatNumber(matcher.max_residual));
+  requireAbove("field_max_distance", field_max_distance, matcher.max_residual, "max_residual");
   map.validate();
 }
 
