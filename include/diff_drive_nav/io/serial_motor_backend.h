@@ -71,6 +71,8 @@ public:
   /// owner of a backend made by withoutPort().
   void receive(const char* data, std::size_t size);
 
+  /// Whether the port is open now (never for a backend made by withoutPort()): the state that
+  /// status() prints for the diagnostics, as a value a caller can test without parsing text.
   bool connected() const { return connected_; }
   std::uint64_t badFrames() const { return bad_frames_; }
   std::uint64_t goodFrames() const { return good_frames_; }
