@@ -192,6 +192,20 @@ TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
                std::invalid_argument);
 }
 
+TEST(LocalizerParams, ModeIsParsedByNameAndListedWhenUnknown)
+{
+  EXPECT_EQ(parseLocalizerMode("localize"), LocalizerMode::kLocalize);
+  EXPECT_EQ(parseLocalizerMode("mapping"), LocalizerMode::kMapping);
+  EXPECT_EQ(toString(LocalizerMode::kMapping), "mapping");
+  EXPECT_EQ(parseLocalizerMode(toString(LocalizerMode::kLocalize)), LocalizerMode::kLocalize);
+  expectInvalidArgumentNaming([] { parseLocalizerMode("slam"); },
+                              "mode = 'slam': must be one of localize, mapping");
+  LocalizerParams params;
+  EXPECT_FALSE(params.mapping());
+  params.mode = LocalizerMode::kMapping;
+  EXPECT_TRUE(params.mapping());
+}
+
 TEST(LocalizerParams, RejectsBadValuesNamingThem)
 {
   auto rejects = [](void (*change)(LocalizerParams&), const std::string& name)
@@ -200,7 +214,6 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
     change(params);
     expectRejected(params, name);
   };
-  rejects([](LocalizerParams& p) { p.mode = "slam"; }, "mode");
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
   rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
   rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
@@ -209,8 +222,17 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   rejects([](LocalizerParams& p) { p.occupied_threshold = 101; }, "occupied_threshold");
   rejects([](LocalizerParams& p) { p.initial_pose.x = std::nan(""); }, "x, y, theta");
   rejects([](LocalizerParams& p) { p.map.resolution = 0.0; }, "map_resolution");
-  rejects([](LocalizerParams& p) { p.map.miss_log_odds = 0.5; }, "map_miss_log_odds");
+  rejects([](LocalizerParams& p) { p.map.miss_log_odds = 0.5; },
+          "map_miss_log_odds = 0.5: must be < 0");
+  rejects([](LocalizerParams& p) { p.map.min_log_odds = 0.0; },
+          "map_min_log_odds = 0: must be < 0");
   rejects([](LocalizerParams& p) { p.map.max_size = 1.0; }, "map_max_size");
+  rejects([](LocalizerParams& p) { p.map.resolution = 0.005; },
+          "map_max_size / map_resolution = 40000: must be <= 20000");
+  rejects([](LocalizerParams& p) { p.map.occupied_log_odds = 4.0; },
+          "map_occupied_log_odds = 4: must be < map_max_log_odds = 4");
+  rejects([](LocalizerParams& p) { p.map.min_log_odds = -0.5; },
+          "map_occupied_log_odds = 0.5: must be < -map_min_log_odds = 0.5");
   EXPECT_NO_THROW(LocalizerParams().validate());
 }
 
@@ -302,7 +324,7 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   const std::vector<Pose2D> truth = tour();
   const std::vector<Pose2D> odom = driftingOdometry(truth);
   LocalizerParams params;
-  params.mode = "mapping";
+  params.mode = LocalizerMode::kMapping;
   params.initial_pose = truth[0];
   params.field_update_interval = 0.0;
   Localizer localizer(params);

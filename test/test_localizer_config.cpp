@@ -62,13 +62,10 @@ TEST(LocalizerConfig, YamlHoldsTheStructDefaults)
       {"map_update_angle", p.map_update_angle},
       {"field_update_interval", p.field_update_interval},
       {"map_publish_period", n.map_publish_period}};
-  const std::map<std::string, std::string> strings{{"mode", p.mode},
-                                                   {"map_frame", n.map_frame},
-                                                   {"odom_frame", n.odom_frame},
-                                                   {"base_frame", n.base_frame},
-                                                   {"scan_topic", n.scan_topic},
-                                                   {"map_topic", n.map_topic},
-                                                   {"map_file_base", n.map_file_base}};
+  const std::map<std::string, std::string> strings{
+      {"mode", toString(p.mode)},        {"map_frame", n.map_frame},   {"odom_frame", n.odom_frame},
+      {"base_frame", n.base_frame},      {"scan_topic", n.scan_topic}, {"map_topic", n.map_topic},
+      {"map_file_base", n.map_file_base}};
   EXPECT_EQ(yaml.size(), numbers.size() + strings.size()) << "keys differ from the structs'";
   for (const auto& [key, value] : numbers)
   {
@@ -92,7 +89,12 @@ TEST(LocalizerConfig, NodeParamsRejectBadValuesNamingThem)
   };
   rejects([](LocalizerNodeParams& p) { p.scan_topic = ""; }, "scan_topic");
   rejects([](LocalizerNodeParams& p) { p.odom_frame = ""; }, "odom_frame");
-  rejects([](LocalizerNodeParams& p) { p.odom_frame = "map"; }, "odom_frame");
+  rejects([](LocalizerNodeParams& p) { p.odom_frame = "map"; },
+          "odom_frame = 'map': must differ from map_frame");
+  rejects([](LocalizerNodeParams& p) { p.base_frame = "map"; },
+          "base_frame = 'map': must differ from map_frame");
+  rejects([](LocalizerNodeParams& p) { p.base_frame = p.odom_frame; },
+          "base_frame = 'odom': must differ from odom_frame");
   rejects([](LocalizerNodeParams& p) { p.transform_tolerance = -0.1; }, "transform_tolerance");
   rejects([](LocalizerNodeParams& p) { p.odom_timeout = 0.0; }, "odom_timeout");
   rejects([](LocalizerNodeParams& p) { p.map_publish_period = 0.0; }, "map_publish_period");
