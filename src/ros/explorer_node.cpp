@@ -201,7 +201,6 @@ void ExplorerNode::explore(const Pose2D& robot)
     else if (!isFree(*clear_, target_))
     {
       ROS_INFO_NAMED(kLogName,
-      ROS_INFO_NAMED(kLogName,
                      "%s: the target (%.2f, %.2f) of the frontier (%.2f, %.2f) is too near "
                      "a wall now: blacklisted, on to the next one",
                      nodeName(), target_.x(), target_.y(), target_frontier_.x(),
