@@ -530,7 +530,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_exploration.cpp
     LIBRARIES ${PROJECT_NAME}_core)
   # A goal through unknown terrain (localization:=mapping).
-  add_rostest(test/unknown_terrain.test DEPENDENCIES ${NODE_TARGETS})
+  add_graph_rostest(test/unknown_terrain.test)
   # test/exploration.test is not in the suite yet: on a loaded machine (load average 30-50) it
   # failed 3 of 10 runs: crate corners touched twice (a trajectory cutting a corner, a new
   # trajectory from rest while the robot still moved), the mapping localizer 0.16 m off once
