@@ -57,6 +57,21 @@ struct Generator : testing::Test
     return spinUntil(condition, timeout);
   }
 
+  /// Every test starts with the node connected both ways: a plan is stamped when it is made,
+  /// and one made while the node was still starting (slow on a loaded machine) could be older
+  /// than max_plan_age by the time it reaches the node, and refused as stale.
+  void SetUp() override
+  {
+    ASSERT_TRUE(waitFor(
+        [&]
+        {
+          return plan_publisher.getNumSubscribers() > 0 &&
+                 trajectory_subscriber.getNumPublishers() > 0 &&
+                 path_subscriber.getNumPublishers() > 0;
+        }))
+        << "trajectory_generator not connected to /plan, /trajectory and ~path";
+  }
+
   /// Publishes a plan and waits for the trajectory and path it produces.
   bool send(const nav_msgs::Path& plan)
   {
