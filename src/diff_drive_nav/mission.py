@@ -17,6 +17,7 @@ from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Bool
+from tf2_msgs.msg import TFMessage
 
 from diff_drive_nav.msg import ControllerState
 
@@ -117,7 +118,12 @@ class Mission:
         self._speeds = collections.deque()  # (stamp [s], true forward speed [m/s])
         self.collisions = 0
         self.collided = False
+        self._tf_parents = {}  # child frame -> parent frame, as /tf and /tf_static link them
+        self._global_frame = rospy.get_param("/move_base/global_frame", "map")
+        self._robot_frame = rospy.get_param("/move_base/robot_frame", "base_link")
         self._client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        rospy.Subscriber("/tf", TFMessage, self._on_tf, queue_size=50)
+        rospy.Subscriber("/tf_static", TFMessage, self._on_tf, queue_size=10)
         rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
         rospy.Subscriber("/plan", Path, self._on_plan)
         rospy.Subscriber("/controller/state", ControllerState, self._on_state)
@@ -126,6 +132,22 @@ class Mission:
         rospy.Subscriber("/trajectory_generator/path", Path, self._on_trajectory_path)
 
     # --- callbacks -------------------------------------------------------------------------
+    def _on_tf(self, msg):
+        with self._lock:
+            for link in msg.transforms:
+                self._tf_parents[link.child_frame_id.lstrip("/")] = link.header.frame_id.lstrip("/")
+            self._lock.notify_all()
+
+    def _robot_in_global_frame(self):
+        """Whether tf links move_base's robot frame to its global frame (under the lock)."""
+        frame, seen = self._robot_frame, set()
+        while frame != self._global_frame:
+            if frame in seen or frame not in self._tf_parents:
+                return False
+            seen.add(frame)
+            frame = self._tf_parents[frame]
+        return True
+
     def _on_truth(self, msg):
         with self._lock:
             self._track_acceleration(msg.header.stamp.to_sec(), msg.twist.twist.linear.x)
@@ -190,8 +212,12 @@ class Mission:
             return True
 
     def wait_until_ready(self, timeout=60.0):
-        """Waits for the simulator's ground truth, the planner's map and the move_base server."""
-        return (self._wait_for(lambda: self._truth is not None and self._planner_has_map, timeout)
+        """Waits for the simulator's ground truth, the planner's map, the move_base server and tf
+        from the robot's frame to the map: a goal sent before the robot has a pose in the map is
+        aborted at once ("no transform"), and with the clock in lockstep the first simulated
+        seconds can pass before the odometry's first transform."""
+        return (self._wait_for(lambda: self._truth is not None and self._planner_has_map
+                               and self._robot_in_global_frame(), timeout)
                 and self._client.wait_for_server(rospy.Duration(timeout)))
 
     def wait_for_goal_listeners(self, count, timeout=30.0):
