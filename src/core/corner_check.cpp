@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/robot_params.h"
 #include "diff_drive_nav/core/validation.h"
 
@@ -67,22 +69,18 @@ double obstacleDistance(const OccupancyGrid& grid, const Eigen::Vector2d& point,
   if (!std::isfinite(gx) || !std::isfinite(gy))
     return 0.0;
   const double r = reach / grid.resolution();
+  // [cells^2]: the nearest obstacle cell's square in the window (none: infinite, so that the
+  // result is reach itself, not reach through a rounded square root).
+  double nearest_squared = std::numeric_limits<double>::infinity();
+  visitObstacleCellsNear(grid, gx, gy, r, kOccupiedCell,
+                         [&](double distance_squared)
+                         {
+                           nearest_squared = std::min(nearest_squared, distance_squared);
+                           return false;
+                         });
   // The outside of the grid is a wall (as in the planner's ClearanceField).
-  double best = std::max(0.0, std::min({gx, gy, grid.width() - gx, grid.height() - gy}));
-  const int col_begin = std::max(0, static_cast<int>(std::floor(gx - r)));
-  const int col_end = std::min(grid.width() - 1, static_cast<int>(std::floor(gx + r)));
-  const int row_begin = std::max(0, static_cast<int>(std::floor(gy - r)));
-  const int row_end = std::min(grid.height() - 1, static_cast<int>(std::floor(gy + r)));
-  for (int row = row_begin; row <= row_end; ++row)
-    for (int col = col_begin; col <= col_end; ++col)
-    {
-      if (grid.at({col, row}) != kOccupiedCell)
-        continue;
-      // Distance from the point to the nearest point of the cell square.
-      const double dx = std::max({col - gx, 0.0, gx - (col + 1)});
-      const double dy = std::max({row - gy, 0.0, gy - (row + 1)});
-      best = std::min(best, std::hypot(dx, dy));
-    }
+  const double border = std::max(0.0, std::min({gx, gy, grid.width() - gx, grid.height() - gy}));
+  const double best = std::min(border, std::sqrt(nearest_squared));
   return std::min(best * grid.resolution(), reach);  // reach exactly when nothing is nearer
 }
 

@@ -1,6 +1,5 @@
 #include "diff_drive_nav/core/footprint.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace diff_drive_nav
@@ -16,25 +15,9 @@ bool discHitsObstacle(const OccupancyGrid& grid, double x, double y, double radi
   const double r = radius / grid.resolution();
   if (!std::isfinite(gx) || !std::isfinite(gy))
     return false;
-  const int col_begin = std::max(0, static_cast<int>(std::floor(gx - r)));
-  const int col_end = std::min(grid.width() - 1, static_cast<int>(std::floor(gx + r)));
-  const int row_begin = std::max(0, static_cast<int>(std::floor(gy - r)));
-  const int row_end = std::min(grid.height() - 1, static_cast<int>(std::floor(gy + r)));
-  for (int row = row_begin; row <= row_end; ++row)
-  {
-    for (int col = col_begin; col <= col_end; ++col)
-    {
-      if (grid.at({col, row}) < occupied_threshold)
-        continue;
-      // Distance from the centre to the nearest point of the cell square.
-      const double dx = std::max({col - gx, 0.0, gx - (col + 1)});
-      const double dy = std::max({row - gy, 0.0, gy - (row + 1)});
-      const double distance_squared = dx * dx + dy * dy;
-      if (distance_squared < r * r || distance_squared == 0.0)
-        return true;
-    }
-  }
-  return false;
+  return visitObstacleCellsNear(grid, gx, gy, r, occupied_threshold,
+                                [&](double distance_squared)
+                                { return distance_squared < r * r || distance_squared == 0.0; });
 }
 
 }  // namespace diff_drive_nav
