@@ -22,6 +22,7 @@ from diff_drive_nav.rostest_fixture import TwistStream, wait_until
 
 NAME = "motor_driver: motors and link"
 WAIT = 20.0  # bound of every wait [s]
+TOOL_TIMEOUT = 90.0  # bound of the diagnostics_status run [s]
 
 
 class DriverDiagnostics(unittest.TestCase):
@@ -75,8 +76,10 @@ class DriverDiagnostics(unittest.TestCase):
 
         self.fault_pub.publish(String("unplug"))
         self.expect(DiagnosticStatus.ERROR, "no encoder data")
+        # The timeout only catches a hung tool: on a loaded machine its start (python, rospy,
+        # the master) alone took over 30 s once.
         tool = subprocess.run(["rosrun", "diff_drive_nav", "diagnostics_status", "--wait", "2.5"],
-                              capture_output=True, text=True, timeout=30)
+                              capture_output=True, text=True, timeout=TOOL_TIMEOUT)
         self.assertEqual(tool.returncode, 2, tool.stdout + tool.stderr)
         self.assertIn(f"ERROR  {NAME}: no encoder data", tool.stdout)
         self.fault_pub.publish(String("replug"))

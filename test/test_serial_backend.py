@@ -22,6 +22,7 @@ WHEEL_RADIUS = 0.05     # config/robot.yaml
 ENCODER_TIMEOUT = 0.25  # config/motor_driver.yaml
 RECONNECT_PERIOD = 1.0  # config/motor_driver.yaml
 SPEED = 0.2             # commanded v [m/s]
+SPEED_BOUND = 1.5 * SPEED  # faster than the robot drives at SPEED, PI overshoot included [m/s]
 WAIT = 20.0             # bound of every wait [s]
 
 
@@ -32,6 +33,8 @@ class SerialBackend(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.odom = None
         cls.odom_times = []
+        cls.odom_positions = []  # (stamp, x, y) of every /odom message
+        cls.commands = []  # every ~command of the board
         cls.wheels = None
         cls.command = None
         cls.command_stamps = []
@@ -58,7 +61,9 @@ class SerialBackend(unittest.TestCase):
     def on_odom(cls, msg):
         with cls.lock:
             cls.odom = msg
-            cls.odom_times.append(time.monotonic())
+            cls.odom_times.append(msg.header.stamp.to_sec())
+            cls.odom_positions.append((msg.header.stamp.to_sec(), msg.pose.pose.position.x,
+                                       msg.pose.pose.position.y))
 
     @classmethod
     def on_wheels(cls, msg):
@@ -69,6 +74,7 @@ class SerialBackend(unittest.TestCase):
     def on_command(cls, msg):
         with cls.lock:
             cls.command = msg
+            cls.commands.append(msg)
             cls.command_stamps.append(msg.header.stamp.to_sec())
 
     @classmethod
@@ -110,10 +116,13 @@ class SerialBackend(unittest.TestCase):
         self.command_speed(SPEED)
         self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED)),
                         "wheels %s, odom v %s" % (self.wheel_speeds(), self.odom_speed()))
-        time.sleep(1.0)  # a metre of the board's own wheels to compare with
+        # A stretch of the board's own wheels to compare with (0.25 m: over a second at speed).
+        self.assertTrue(self.wait_for(
+            lambda: WHEEL_RADIUS * (sum(self.wheels.position) / 2.0 - start_wheels) > 0.25))
         self.command_speed(0.0)
-        self.assertTrue(self.wait_for(self.stopped))
-        time.sleep(0.2)
+        # At rest, and the odometry has seen it (its speed is zero): its pose is the final one.
+        self.assertTrue(self.wait_for(lambda: self.stopped() and abs(self.odom_speed()) < 1e-3),
+                        "wheels %s, odom v %s" % (self.wheel_speeds(), self.odom_speed()))
         with self.lock:
             travel_odom = self.odom.pose.pose.position.x - start_odom
             travel_wheels = WHEEL_RADIUS * (sum(self.wheels.position) / 2.0 - start_wheels)
@@ -128,12 +137,16 @@ class SerialBackend(unittest.TestCase):
             SerialBackend.odom_times = []
         for _ in range(10):
             self.fault_pub.publish(String("garbage"))
-            time.sleep(0.1)
-        time.sleep(0.5)
+            time.sleep(0.1)  # the pace of the bursts, not a wait
+        # Half a second of odometry after the last burst (at its 100 Hz): the driver's stamps,
+        # which its own scheduling sets, not when this test happens to receive them.
+        with self.lock:
+            after_bursts = len(self.odom_times)
+        self.assertTrue(self.wait_for(lambda: len(self.odom_times) >= after_bursts + 50),
+                        "odometry stopped")
         with self.lock:
             times = list(self.odom_times)
             running = self.at_speed(SPEED)
-        self.assertGreater(len(times), 50, "odometry stopped")
         gaps = [b - a for a, b in zip(times, times[1:])]
         self.assertLess(max(gaps), ENCODER_TIMEOUT, "an encoder timeout during the garbage")
         self.assertTrue(running, "the wheels lost their speed")
@@ -164,20 +177,25 @@ class SerialBackend(unittest.TestCase):
                                       timeout=RECONNECT_PERIOD + 5.0),
                         "no reconnection: wheels %s" % (self.wheel_speeds(),))
 
-    def watch_during_fault(self, fault, seconds):
-        """Largest |voltage| the board was given and largest odometry step while `fault` acts."""
-        largest_voltage, largest_step = 0.0, 0.0
+    def watch_during_fault(self, fault, messages):
+        """Largest |voltage| the board was given and largest odometry jump while `fault` acts,
+        over the next `messages` odometry messages. A jump: how far the pose moved between two
+        consecutive messages of the driver beyond what the wheels at SPEED_BOUND cover in the
+        time between their stamps, so that neither this test's scheduling on a loaded machine
+        (a late look spans several messages) nor the board's or the driver's (a late encoder
+        frame holds more motion) counts as one."""
         with self.lock:
-            last = self.odom.pose.pose.position
+            first_odom = len(self.odom_positions)
+            first_command = len(self.commands)
         self.fault_pub.publish(String(fault))
-        deadline = time.monotonic() + seconds
-        while time.monotonic() < deadline:
-            with self.lock:
-                command, position = self.command, self.odom.pose.pose.position
-            largest_voltage = max(largest_voltage, abs(command.right), abs(command.left))
-            largest_step = max(largest_step, math.hypot(position.x - last.x, position.y - last.y))
-            last = position
-            time.sleep(0.005)
+        self.assertTrue(self.wait_for(lambda: len(self.odom_positions) >= first_odom + messages),
+                        "%s: the odometry stopped" % fault)
+        with self.lock:
+            track = self.odom_positions[max(0, first_odom - 1):]
+            commands = self.commands[first_command:]
+        largest_voltage = max((max(abs(c.right), abs(c.left)) for c in commands), default=0.0)
+        largest_step = max(math.hypot(b[1] - a[1], b[2] - a[2]) - SPEED_BOUND * abs(b[0] - a[0])
+                           for a, b in zip(track, track[1:]))
         return largest_voltage, largest_step
 
     def test_6_implausible_encoder_frames_are_refused(self):
@@ -188,8 +206,8 @@ class SerialBackend(unittest.TestCase):
         with self.lock:
             steady = max(abs(self.command.right), abs(self.command.left))
         for fault in ("jump", "clockback"):
-            voltage, step = self.watch_during_fault(fault, 1.0)
-            # At 0.2 m/s a wheel needs ~2.7 V; a step of 1 cm is 2.5 control periods at 0.2 m/s.
+            voltage, step = self.watch_during_fault(fault, 100)  # a second at 100 Hz
+            # At 0.2 m/s a wheel needs ~2.7 V; 1 cm beyond the motion: 76.7 km was the bug.
             self.assertLess(voltage, steady + 2.0, "%s: the motors were driven hard" % fault)
             self.assertLess(step, 0.01, "%s: the odometry jumped %.3f m" % (fault, step))
             self.assertTrue(self.wait_for(lambda: self.at_speed(SPEED), timeout=2.0), fault)
