@@ -56,4 +56,6 @@
   <test_depend>tf2_msgs</test_depend>
   <!-- move_base_faults.py kills the controller; test_bag.py stops the recorder. -->
   <test_depend>rosnode</test_depend>
+  <!-- test_bag.py reads the recorder's bus statistics (the ROS slave API) before it stops it. -->
+  <test_depend>rosgraph</test_depend>
 </package>

@@ -7,15 +7,55 @@ goal reached). The bag is removed when all of it holds. Every wait is bounded.
 import os
 import time
 import unittest
+import xmlrpc.client
 
 import rosbag
+import rosgraph
 import rosnode
 import rospy
 import rostest
 
 from diff_drive_nav.mission import Mission
+from diff_drive_nav.rostest_fixture import wait_until
 
 CLOSE_WAIT = 30.0  # bound on the recorder closing the bag after its shutdown [s of wall time]
+DELIVERY_WAIT = 30.0  # bound on the recorder receiving what was sent to it [s of wall time]
+
+
+def connection_counts(node, topic, peer, outbound):
+    """Messages the roscpp node has sent to (outbound) or received from peer on topic, on their
+    connection, from node's bus statistics (the getBusInfo / getBusStats calls of the ROS slave
+    API); None while there is no such connection. peer: a node name (outbound) or its API URI
+    (inbound)."""
+    master = rosgraph.Master("/test_bag")
+    api = xmlrpc.client.ServerProxy(rosnode.get_api_uri(master, node, skip_cache=True))
+    _, _, info = api.getBusInfo("/test_bag")
+    ids = [c[0] for c in info
+           if c[4] == topic and c[2] == ("o" if outbound else "i") and c[1] == peer]
+    if not ids:
+        return None
+    # roscpp (the controller, rosbag record) answers [publications, subscriptions] without the
+    # status code: a publication [topic, [[id, bytes, data bytes, messages, 0], ...]], a
+    # subscription [topic, [[id, bytes, messages, drops, 0], ...]].
+    stats = api.getBusStats("/test_bag")
+    for name, connections in stats[0 if outbound else 1]:
+        if name == topic:
+            for connection in connections:
+                if connection[0] == ids[0]:
+                    return connection[3] if outbound else connection[2]
+    return None
+
+
+def wait_for_delivery(publisher, subscriber, topic, timeout):
+    """Waits until subscriber has received every message publisher had sent it on topic when
+    called: what is in flight or still in the subscriber's socket reaches it. Whether it did."""
+    sent = connection_counts(publisher, topic, subscriber, outbound=True)
+    if sent is None:
+        return False
+    master = rosgraph.Master("/test_bag")
+    publisher_uri = rosnode.get_api_uri(master, publisher, skip_cache=True)
+    return wait_until(lambda: (connection_counts(subscriber, topic, publisher_uri, outbound=False)
+                               or 0) >= sent, timeout, period=0.1, wall_clock=True)
 
 
 class Bag(unittest.TestCase):
@@ -33,7 +73,11 @@ class Bag(unittest.TestCase):
                         "move_base and /bag_recorder not both connected to /move_base/goal in 30 s")
         result = mission.go_to(*rospy.get_param("~goal"))
         self.assertTrue(result.reached, result.summary())
-        time.sleep(0.5)  # the last states reach the recorder
+        # The last states (the arrival) reach the recorder before it is shut down.
+        self.assertTrue(
+            wait_for_delivery("/controller", "/bag_recorder", "/controller/state", DELIVERY_WAIT),
+            "/bag_recorder did not receive the states /controller sent it in "
+            f"{DELIVERY_WAIT:.0f} s")
 
         _, failed = rosnode.kill_nodes(["/bag_recorder"])
         self.assertEqual(failed, [], "the recorder /bag_recorder is not running (could it not "
