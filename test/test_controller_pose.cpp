@@ -1,15 +1,22 @@
 // rostest: the controller node alone, the test playing localisation (tf map -> base_link) and
 // watching /cmd_vel and ~state: no pose or a stale pose -> zero command; a fresh pose -> it
 // drives; a malformed /trajectory stops the robot and the node keeps working. Bounded waits.
+// The test drives /clock (use_sim_time) in lockstep with the controller's ~tick and publishes
+// the pose on that clock's thread, so that the pose's age at each control tick, which decides
+// between "fresh" and "stale", does not depend on how the machine schedules the test.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include "lockstep_clock.h"
 #include "wait_for.h"
 
+#include <atomic>
+#include <cmath>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "diff_drive_nav/ControllerState.h"
@@ -20,8 +27,8 @@ namespace diff_drive_nav
 {
 namespace
 {
-constexpr double kWaitSeconds = 10.0;
-constexpr double kPosePeriod = 0.02;  // the test's localisation rate [s]
+constexpr double kWaitSeconds = 10.0;  // [s] wall time
+constexpr int kPoseSteps = 4;          // the test's localisation: every 4 clock steps of 5 ms
 
 class ControllerPose : public ::testing::Test
 {
@@ -32,12 +39,14 @@ protected:
     state_subscriber_ = nh_.subscribe("controller/state", 10, &ControllerPose::onState, this);
     goal_publisher_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/goal", 1);
     trajectory_publisher_ = nh_.advertise<Trajectory>("trajectory", 1);
-    pose_timer_ = nh_.createTimer(ros::Duration(kPosePeriod),
-                                  [this](const ros::TimerEvent&)
-                                  {
-                                    if (publish_pose_)
-                                      broadcastPose();
-                                  });
+    LockstepClockParams clock;
+    clock.start = clock_time_;
+    clock_ = std::make_unique<LockstepClock>(clock,
+                                             [this](const ros::Time& now)
+                                             {
+                                               if (publish_pose_ && ++steps_ % kPoseSteps == 0)
+                                                 broadcastPose(now);
+                                             });
     ASSERT_TRUE(waitFor(
         [this]
         {
@@ -49,15 +58,17 @@ protected:
         << "the controller is not up";
   }
 
+  void TearDown() override { clock_time_ = clock_->time(); }
+
   bool waitFor(const std::function<bool()>& condition, double timeout)
   {
     return spinUntil(condition, timeout);
   }
 
-  void broadcastPose()
+  void broadcastPose(const ros::Time& stamp)
   {
     geometry_msgs::TransformStamped transform;
-    transform.header.stamp = ros::Time::now();
+    transform.header.stamp = stamp;
     transform.header.frame_id = "map";
     transform.child_frame_id = "base_link";
     transform.transform = toTransformMsg({0.0, 0.0, 0.0});
@@ -97,12 +108,16 @@ protected:
   ros::Subscriber state_subscriber_;
   ros::Publisher goal_publisher_;
   ros::Publisher trajectory_publisher_;
-  ros::Timer pose_timer_;
-  bool publish_pose_ = false;
+  std::atomic<bool> publish_pose_{false};  ///< Read on the clock's thread
+  int steps_ = 0;                          ///< Clock steps (the clock's thread only)
+  std::unique_ptr<LockstepClock> clock_;   ///< Last: its thread stops before the rest goes
+  static double clock_time_;               ///< Where the next test's clock starts [s]
   geometry_msgs::Twist command_;
   int command_count_ = 0;
   ControllerState state_;
 };
+
+double ControllerPose::clock_time_ = 1.0;
 
 TEST_F(ControllerPose, MissingStaleAndFreshPose)
 {
