@@ -5,12 +5,15 @@
 /// folder is ambiguous when build trees sit inside it.
 #pragma once
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -22,15 +25,27 @@ namespace diff_drive_nav
 class NodeProcess
 {
 public:
-  /// Starts argv[0] with the arguments (ROS remappings such as __name:=x included).
-  explicit NodeProcess(const std::vector<std::string>& argv)
+  /// Starts argv[0] with the arguments (ROS remappings such as __name:=x included). With an
+  /// output_file, the node's stdout and stderr go to that file (created or emptied), so that a
+  /// test can read what it logged from its very first line: a /rosout subscription connects
+  /// only after the node has advertised, and misses what it logs before.
+  explicit NodeProcess(const std::vector<std::string>& argv, const std::string& output_file = "")
   {
     std::vector<char*> args;
     for (const std::string& arg : argv)
       args.push_back(const_cast<char*>(arg.c_str()));
     args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) != 0)
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!output_file.empty())
+    {
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output_file.c_str(),
+                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    }
+    if (posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ) != 0)
       pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
   }
   /// SIGINT (a clean ROS shutdown), SIGKILL after a bounded wait.
   ~NodeProcess()
@@ -54,6 +69,13 @@ public:
   NodeProcess& operator=(const NodeProcess&) = delete;
 
   bool started() const { return pid_ > 0; }
+
+  /// What is in `path` so far (empty when it does not exist yet), e.g. a node's output_file.
+  static std::string readFile(const std::string& path)
+  {
+    std::ifstream file(path);
+    return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
 
 private:
   pid_t pid_ = -1;

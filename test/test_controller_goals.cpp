@@ -7,13 +7,13 @@
 
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Log.h>
 #include "node_process.h"
 #include "wait_for.h"
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -245,23 +245,27 @@ TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
   driveToGoal({1.5, 1.2, M_PI / 2.0}, "point_to_point");
   setMode("tracking");
 
-  std::vector<std::string> refusals;
-  ros::Subscriber rosout = nh_.subscribe<rosgraph_msgs::Log>(
-      "/rosout", 100,
-      [&](const rosgraph_msgs::Log::ConstPtr& log)
-      {
-        if (log->name == "/controller" && log->msg.find("/trajectory refused") != std::string::npos)
-          refusals.push_back(log->msg);
-      });
-  ASSERT_TRUE(waitFor([&] { return rosout.getNumPublishers() > 0; }, kStartupTimeout));
+  // The restarted node's own output, read from its first line: a /rosout subscription connects
+  // to the new node only after it has advertised, and it may refuse the latched trajectory (and
+  // log it) before that connection is up.
+  const std::string output_file = (std::filesystem::temp_directory_path() /
+                                   ("restarted_controller_" + std::to_string(::getpid()) + ".log"))
+                                      .string();
+  const auto refusal = [&]
+  {
+    const std::string output = NodeProcess::readFile(output_file);
+    const std::size_t at = output.find("/controller: /trajectory refused");
+    return at == std::string::npos ? std::string() : output.substr(at, output.find('\n', at) - at);
+  };
   const Pose2D rest = truth_;
-  NodeProcess restarted({CONTROLLER_EXECUTABLE, "__name:=controller"});
+  NodeProcess restarted({CONTROLLER_EXECUTABLE, "__name:=controller"}, output_file);
   ASSERT_TRUE(restarted.started());
   const auto moved = [&] { return std::hypot(truth_.x - rest.x, truth_.y - rest.y) > 0.05; };
-  ASSERT_TRUE(waitFor([&] { return !refusals.empty() || moved(); }, kGoalTimeout))
-      << "the restarted controller neither refused the latched trajectory nor drove";
-  ASSERT_FALSE(refusals.empty()) << "the restarted controller replayed the latched trajectory";
-  EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+  ASSERT_TRUE(waitFor([&] { return !refusal().empty() || moved(); }, kGoalTimeout))
+      << "the restarted controller neither refused the latched trajectory nor drove; its output:\n"
+      << NodeProcess::readFile(output_file);
+  ASSERT_FALSE(refusal().empty()) << "the restarted controller replayed the latched trajectory";
+  EXPECT_NE(refusal().find("stale"), std::string::npos) << refusal();
   // And the robot stays where it is, over the next second of ground truth.
   const int first = truth_count_;
   ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
@@ -271,6 +275,7 @@ TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
   // The restarted controller takes the next task.
   ASSERT_TRUE(waitFor([&] { return goal_publisher_.getNumSubscribers() > 0; }, kStartupTimeout));
   driveToGoal({2.0, 1.0, 0.0}, "point_to_point");
+  std::remove(output_file.c_str());
 }
 
 }  // namespace
