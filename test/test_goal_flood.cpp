@@ -42,7 +42,8 @@ constexpr int kMaxExtraThreads = 4;
 // Growth of move_base's peak resident memory in the second round over the first's [kB].
 constexpr double kMaxRssGrowthKb = 8.0 * 1024.0;
 // actionlib's status_list_timeout (5 s): a goal's status stays listed this long after it ended;
-// slept (wall) between the rounds, a fixed time of actionlib's, not a wait for a result [s].
+// waited between the rounds on the ROS clock, as actionlib counts it: a fixed time of
+// actionlib's, not a wait for a result [s of ROS time].
 constexpr double kStatusListSeconds = 6.0;
 constexpr double kReachTimeout = 120.0;      // [s wall] flood over -> the last goal reached
 constexpr double kWarningTimeout = 10.0;     // [s wall]
@@ -214,7 +215,14 @@ protected:
                sent - before, topic.c_str(), elapsed, (sent - before) / elapsed, peak_rss.load());
       if (round == 0)
       {
-        ros::WallDuration(kStatusListSeconds).sleep();
+        // On the simulated clock (the status list keeps goals for 5 s of ROS time): on a loaded
+        // machine the lockstep clock runs slower than the wall clock.
+        const ros::Time first_round_end = ros::Time::now();
+        const bool pruned = waitUntil(
+            [&] { return ros::Time::now() >= first_round_end + ros::Duration(kStatusListSeconds); },
+            kReachTimeout);
+        EXPECT_TRUE(pruned) << "the clock did not run " << kStatusListSeconds << " s in "
+                            << kReachTimeout << " s of wall time";
         peak_after_first = peak_rss.load();
       }
     }
