@@ -88,7 +88,12 @@ protected:
     ++truth_count_;
   }
   void onCollision(const std_msgs::Bool& msg) { collided_ = collided_ || msg.data; }
-  void onState(const ControllerState& msg) { state_ = msg; }
+  void onState(const ControllerState& msg)
+  {
+    state_ = msg;
+    if (!msg.goal_reached)
+      unreached_stamp_ = msg.header.stamp;
+  }
   void onGuard(const std_msgs::String& msg)
   {
     guard_state_ = msg.data;
@@ -145,10 +150,17 @@ protected:
     }
   }
 
+  /// The controller says "reached" for a task sent at `since`: after a state that did not (the
+  /// controller goes on saying "reached" for the last task until it takes the new one, and this
+  /// test's clock may lag behind its own by a few of its cycles).
+  bool reachedSince(const ros::Time& since) const
+  {
+    return state_.goal_reached && state_.header.stamp >= since && unreached_stamp_ >= since;
+  }
+
   bool waitReached(const ros::Time& since)
   {
-    return waitFor([&] { return state_.goal_reached && state_.header.stamp >= since; },
-                   kTaskTimeout);
+    return waitFor([&] { return reachedSince(since); }, kTaskTimeout);
   }
 
   ros::NodeHandle nh_;
@@ -160,6 +172,7 @@ protected:
   double travelled_ = 0.0;  ///< Path length of the true pose since the start [m]
   bool collided_ = false;
   ControllerState state_;
+  ros::Time unreached_stamp_;  ///< Of the last ~state that did not say goal_reached
   std::string guard_state_;
   bool stopped_ever_ = false;
   bool blocked_ever_ = false;
@@ -288,8 +301,7 @@ TEST_F(ObstacleDetour, AnObstacleLeftOnThePathIsPlannedAround)
   ASSERT_TRUE(waitFor([&] { return blocked_ever_; }, kTaskTimeout))
       << "never blocked by the post; robot at x = " << truth_.x;
   EXPECT_LT(truth_.x, post_x - kPostRadius - kRobotRadius) << "stopped beyond contact";
-  ASSERT_TRUE(waitFor([&] { return state_.goal_reached && state_.header.stamp >= sent; },
-                      2.0 * kTaskTimeout))
+  ASSERT_TRUE(waitFor([&] { return reachedSince(sent); }, 2.0 * kTaskTimeout))
       << "no detour to the goal; at (" << truth_.x << ", " << truth_.y << "), obstacle state "
       << guard_state_;
   EXPECT_NEAR(truth_.x, 3.5, kXyTolerance);
