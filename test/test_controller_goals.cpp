@@ -78,6 +78,8 @@ protected:
   {
     state_ = msg;
     ++state_count_;
+    if (!msg.goal_reached)
+      unreached_stamp_ = msg.header.stamp;
     if (state_.phase == "tracking")
     {
       max_tracking_error_ = std::max(max_tracking_error_, std::hypot(msg.e1, msg.e2));
@@ -88,10 +90,15 @@ protected:
   void setMode(const std::string& mode) { ros::param::set("controller/mode", mode); }
 
   /// Waits for a "reached" state of a task started at `since`, then for the robot to be still.
+  /// After a state that did not say reached: the controller goes on saying "reached" for the last
+  /// task until it takes the new one (and this test's clock may lag behind its own).
   void expectReached(const Pose2D& goal, const ros::Time& since, const std::string& mode)
   {
-    const bool reached =
-        waitFor([&] { return state_.goal_reached && state_.header.stamp >= since; }, kGoalTimeout);
+    const bool reached = waitFor(
+        [&] {
+          return state_.goal_reached && state_.header.stamp >= since && unreached_stamp_ >= since;
+        },
+        kGoalTimeout);
     ASSERT_TRUE(reached) << mode << ": goal (" << goal.x << ", " << goal.y << ", " << goal.theta
                          << ") not reached; last phase " << state_.phase << ", at (" << truth_.x
                          << ", " << truth_.y << ", " << truth_.theta << ")";
@@ -142,6 +149,7 @@ protected:
   Pose2D truth_;
   int truth_count_ = 0;
   ControllerState state_;
+  ros::Time unreached_stamp_;  ///< Of the last ~state that did not say goal_reached
   int state_count_ = 0;
   double max_tracking_error_ = 0.0;
 };
