@@ -15,14 +15,18 @@ errors, collisions so far, the wall time and the simulated time elapsed (their r
 real-time factor the machine held). Per node (soak_memory.csv): resident memory (VmRSS) after
 the warm-up goals and after the last goal, and its peak in between (sampled after each goal),
 from /proc of the pid the node reports itself (getPid over its XML-RPC API, so the nodes of
-other masters on the machine are never counted). Measures; asserts nothing. Needs the
-workspace's setup.bash sourced.
+other masters on the machine are never counted); the growth after warm-up is also given for the
+anonymous part (RssAnon: heap, stacks; VmRSS adds the file-backed pages of the binary and its
+libraries, which come and go with the page cache). Per node over time (soak_memory_samples.csv):
+VmRSS and RssAnon every SAMPLE_PERIOD of wall time, with the simulated time and the goal under
+way. Measures; asserts nothing. Needs the workspace's setup.bash sourced.
 """
 import argparse
 import math
 import os
 import random
 import sys
+import threading
 import time
 import xmlrpc.client
 
@@ -42,7 +46,9 @@ GOAL_COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_leng
                 "time_to_goal", "position_error", "heading_error", "collisions", "wall_seconds",
                 "sim_seconds", "real_time_factor", "reason"]
 MEMORY_COLUMNS = ["map", "node", "goals", "warm_up_goals", "rss_warm_kb", "rss_end_kb",
-                  "rss_peak_kb", "growth_kb"]
+                  "rss_peak_kb", "growth_kb", "anon_warm_kb", "anon_end_kb", "anon_growth_kb"]
+SAMPLE_COLUMNS = ["map", "wall_seconds", "sim_seconds", "goal", "node", "rss_kb", "anon_kb"]
+SAMPLE_PERIOD = 5.0  # [s] of wall time between two samples of soak_memory_samples.csv
 WARM_UP_GOALS = 5  # memory is measured from after these goals on
 MIN_HOP = 1.5  # [m] from the previous goal
 MAX_HOP = 10.0  # [m]
@@ -76,16 +82,49 @@ def node_pids(caller):
     return pids
 
 
-def rss_kb(pid):
-    """Resident memory of a process [kB], None when it is gone."""
+def memory_kb(pid):
+    """(VmRSS, RssAnon) of a process [kB], None when it is gone."""
+    values = {}
     try:
         with open(f"/proc/{pid}/status") as status:
             for line in status:
-                if line.startswith("VmRSS:"):
-                    return int(line.split()[1])
+                key = line.split(":", 1)[0]
+                if key in ("VmRSS", "RssAnon"):
+                    values[key] = int(line.split()[1])
     except OSError:
         return None
-    return None
+    if len(values) < 2:
+        return None
+    return values["VmRSS"], values["RssAnon"]
+
+
+class MemorySampler(threading.Thread):
+    """Every SAMPLE_PERIOD of wall time, each node's memory_kb into soak_memory_samples.csv."""
+
+    def __init__(self, map_name, pids, out_dir):
+        super().__init__(daemon=True)
+        self._map, self._pids, self._out_dir = map_name, pids, out_dir
+        self._begin = time.monotonic()
+        self._done = threading.Event()
+        self.goal = 0  # the goal under way (set by the mission)
+
+    def run(self):
+        import rospy
+
+        path = os.path.join(self._out_dir, "soak_memory_samples.csv")
+        with CsvFile(path, SAMPLE_COLUMNS) as out:
+            while not self._done.is_set():
+                wall, sim = time.monotonic() - self._begin, rospy.get_rostime().to_sec()
+                for node, pid in self._pids.items():
+                    memory = memory_kb(pid)
+                    if memory is not None:
+                        out.write([self._map, f"{wall:.1f}", f"{sim:.1f}", self.goal, node,
+                                   memory[0], memory[1]])
+                self._done.wait(SAMPLE_PERIOD)
+
+    def stop(self):
+        self._done.set()
+        self.join()
 
 
 def reachable_cells(grid, start):
@@ -150,8 +189,11 @@ def mission(spec, out_dir):
     pids = node_pids(caller)
     warm, peak, end = {}, {}, {}
     done = 0
+    sampler = MemorySampler(spec["map"], pids, out_dir)
+    sampler.start()
     with CsvFile(os.path.join(out_dir, "soak_goals.csv"), GOAL_COLUMNS) as out:
         for index, goal in enumerate(goals):
+            sampler.goal = index
             wall, sim = time.monotonic(), rospy.get_rostime().to_sec()
             result = runner.go_to(*goal)
             wall, sim = time.monotonic() - wall, rospy.get_rostime().to_sec() - sim
@@ -162,19 +204,21 @@ def mission(spec, out_dir):
                 f"{sim:.2f}", f"{sim / wall:.3f}" if wall > 0 else "", result.reason])
             done = index + 1
             for node, pid in pids.items():
-                rss = rss_kb(pid)
-                if rss is None:
+                memory = memory_kb(pid)
+                if memory is None:
                     continue
                 if index + 1 == WARM_UP_GOALS:
-                    warm[node] = rss
+                    warm[node] = memory
                 if index + 1 >= WARM_UP_GOALS:
-                    peak[node] = max(peak.get(node, 0), rss)
-                end[node] = rss
+                    peak[node] = max(peak.get(node, 0), memory[0])
+                end[node] = memory
             if rospy.is_shutdown():
                 break
+    sampler.stop()
     append_rows(os.path.join(out_dir, "soak_memory.csv"), MEMORY_COLUMNS,
-                [[spec["map"], node, done, WARM_UP_GOALS, warm[node], end[node], peak[node],
-                  end[node] - warm[node]] for node in NODES if node in warm])
+                [[spec["map"], node, done, WARM_UP_GOALS, warm[node][0], end[node][0],
+                  peak[node], end[node][0] - warm[node][0], warm[node][1], end[node][1],
+                  end[node][1] - warm[node][1]] for node in NODES if node in warm])
 
 
 def main():
@@ -190,7 +234,10 @@ def main():
         count = args.goals // len(maps) + (1 if index < args.goals % len(maps) else 0)
         begin = time.monotonic()
         map_file = os.path.join(os.path.abspath(args.benchmark_dir), "mapserver", map_path)
-        run_map(name, map_file, start, count, args.seed + index, args.csv, args.real_time_factor)
+        # The seed by the map's place in MAPS: a run of some maps (--maps) draws their goals
+        # as the run of all does.
+        seed = args.seed + [m[0] for m in MAPS].index(name)
+        run_map(name, map_file, start, count, seed, args.csv, args.real_time_factor)
         print(f"{name}: {count} goals at real_time_factor {args.real_time_factor:g}: "
               f"{time.monotonic() - begin:.0f} s wall", flush=True)
 

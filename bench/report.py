@@ -897,9 +897,11 @@ def soak_section(raw, _plots):
     body = table(["map", "goals", "reached", "collisions", "sim s / wall s", "not reached: why"],
                  rows)
     growth = table(["map", "node", "goals", "RSS after warm-up [kB]", "at the end [kB]",
-                    "peak [kB]", "growth [kB]"],
+                    "peak [kB]", "growth [kB]", "RssAnon after warm-up [kB]",
+                    "RssAnon growth [kB]"],
                    [[r["map"], r["node"], r["goals"], r["rss_warm_kb"], r["rss_end_kb"],
-                     r["rss_peak_kb"], r["growth_kb"]] for r in memory])
+                     r["rss_peak_kb"], r["growth_kb"], r.get("anon_warm_kb", ""),
+                     r.get("anon_growth_kb", "")] for r in memory])
     total = len(goals)
     reached = sum(1 for r in goals if r["reached"] == "True")
     worst = max((int(r["growth_kb"]) for r in memory), default=0)
@@ -911,8 +913,10 @@ Command: `bench/bench_soak.py --benchmark-dir DIR --goals 200 --real-time-factor
 by scripts/bench unless `--soak`): random goals over the three map_server maps (free and
 connected in the planner's inflated map, 1.5-10 m apart, random heading, fixed seed), one
 sim.launch per map, each goal through the move_base action; memory is each node's VmRSS after
-the first 5 goals (warm-up) and after the last. "sim s / wall s" is the real-time factor the
-machine held over the map's goals.
+the first 5 goals (warm-up) and after the last, and its anonymous part (RssAnon: heap and
+stacks, without the pages of the binary and its libraries); every node's memory over the whole
+run is in `soak_memory_samples.csv` (every 5 s of wall time). "sim s / wall s" is the
+real-time factor the machine held over the map's goals.
 
 {body}
 

@@ -11,6 +11,7 @@ import argparse
 import csv
 import json
 import os
+import random
 import signal
 import socket
 import subprocess
@@ -26,9 +27,25 @@ SIM_LAUNCH = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file
 
 
 def free_port():
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
+    """A free TCP port for a ROS master, below the kernel's ephemeral range: a port the kernel
+    hands out itself (port 0) may go, before the master binds it, to the XML-RPC server of some
+    other node on the machine (every ROS node binds one that way), and the launch would then
+    talk to that node as its master ("getParam: unknown method name")."""
+    try:
+        with open("/proc/sys/net/ipv4/ip_local_port_range") as ports:
+            ephemeral = int(ports.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        ephemeral = 32768
+    low = 10000
+    for _ in range(100):
+        port = random.randrange(low, max(low + 1, ephemeral))
+        with socket.socket() as probe:
+            try:
+                probe.bind(("127.0.0.1", port))
+            except OSError:
+                continue  # taken
+            return port
+    raise RuntimeError(f"no free port in [{low}, {ephemeral}) after 100 tries")
 
 
 def start_arguments(start, real_time_factor):
@@ -73,6 +90,9 @@ def wait_for_parameter(master_uri, name, timeout):
                 return True
         except (ConnectionError, OSError):
             pass  # the master is not up yet
+        except xmlrpc.client.Fault as fault:
+            print(f"{master_uri} is not a ROS master: {fault.faultString}", flush=True)
+            return False
         time.sleep(0.5)
     return False
 
