@@ -3,8 +3,11 @@
 #include "expect_rejected.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include "diff_drive_nav/ros/conversions.h"
+#include "diff_drive_nav/ros/node_main.h"
 
 namespace diff_drive_nav
 {
@@ -121,6 +124,29 @@ TEST(Conversions, PointsMarker)
   EXPECT_EQ(m.color.b, 0.9f);
   EXPECT_TRUE(m.points.empty());
 }
+
+#if defined(__GLIBC__)
+/// Every node (runNode): a block of a message's size freed at every publication gets pages of its
+/// own each time. Without keepLargeBlocksOutOfTheHeap glibc moves its mmap threshold above the
+/// first such block once it is freed, and from the second on they come from the heap (the
+/// simulator's memory grew by steps of its ~trail message and stayed).
+TEST(NodeMain, ABlockOfAMessagesSizeFreedAgainAndAgainIsNeverTakenFromTheHeap)
+{
+  keepLargeBlocksOutOfTheHeap();
+  constexpr std::size_t kMessage = 400 * 1024;  // a ~trail message of 4000 poses, unserialized
+  for (int i = 0; i < 3; ++i)
+  {
+    const struct mallinfo2 before = mallinfo2();
+    char* block = static_cast<char*>(std::malloc(kMessage));
+    ASSERT_NE(block, nullptr);
+    std::memset(block, 1, kMessage);
+    asm volatile("" : : "g"(block) : "memory");  // the block is used: not optimised away
+    const struct mallinfo2 during = mallinfo2();
+    EXPECT_GE(during.hblkhd - before.hblkhd, kMessage) << "block " << i << " is in the heap";
+    std::free(block);
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace diff_drive_nav
