@@ -28,6 +28,20 @@ namespace diff_drive_nav
 {
 namespace
 {
+/// The controller's log lines on /rosout, collected from the start of the test program (a
+/// subscriber made within a test may connect only after the line it waits for was sent).
+std::vector<std::string>& controllerLog()
+{
+  static std::vector<std::string> lines;
+  return lines;
+}
+
+void onRosout(const rosgraph_msgs::Log::ConstPtr& log)
+{
+  if (log->name == "/controller")
+    controllerLog().push_back(log->msg);
+}
+
 // The controller's default tolerances (config/controller.yaml), the acceptance criterion.
 constexpr double kXyTolerance = 0.02;   // [m]
 constexpr double kYawTolerance = 0.03;  // [rad]
@@ -230,6 +244,41 @@ TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
   EXPECT_NE(output.find("k_beta = 0.5: must be < 0"), std::string::npos) << output;
 }
 
+TEST_F(ControllerGoals, TheSameTrajectoryAgainIsRefusedAsARepeatAndTheTaskGoesOn)
+{
+  // A /trajectory whose start is not after the last one accepted is a replay even while it is
+  // still recent (within ~max_trajectory_age, 1 s): refused by name, the task under way goes on.
+  setMode("tracking");
+  Trajectory first = trajectoryThrough({{2.0, 1.5}}, 0.3, 0.0);
+  // Starting 0.9 s from now: the repeat below is within the age limit for 1.9 s, so that it is
+  // refused as a repeat, not as stale, on a loaded machine too.
+  first.start_time += ros::Duration(0.9);
+  const ros::Time sent = ros::Time::now();
+  trajectory_publisher_.publish(first);
+  ASSERT_TRUE(
+      waitFor([&] { return state_.trajectory_stamp == first.header.stamp; }, kStartupTimeout))
+      << "the trajectory was not taken";
+  // The same trajectory sent again (a new header stamp, by which the state would show it taken).
+  Trajectory again = first;
+  again.header.stamp += ros::Duration(0.001);
+  const std::size_t logged = controllerLog().size();
+  trajectory_publisher_.publish(again);
+  const auto refusal = [&]
+  {
+    for (std::size_t i = logged; i < controllerLog().size(); ++i)
+      if (controllerLog()[i].find("/trajectory refused") != std::string::npos)
+        return controllerLog()[i];
+    return std::string();
+  };
+  ASSERT_TRUE(
+      waitFor([&] { return !refusal().empty() || state_.trajectory_stamp == again.header.stamp; },
+              kStartupTimeout))
+      << "the repeat was neither refused nor taken";
+  EXPECT_NE(refusal().find("a repeat"), std::string::npos) << refusal();
+  expectReached({2.0, 1.5, 0.0}, sent, "tracking");
+  EXPECT_EQ(state_.trajectory_stamp, first.header.stamp) << "the repeat was taken";
+}
+
 // Last in this file: it replaces the launch file's controller by one it starts itself.
 TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
 {
@@ -281,5 +330,6 @@ int main(int argc, char** argv)
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_controller_goals");
   ros::NodeHandle nh;  // keeps the node alive across the tests
+  const ros::Subscriber rosout = nh.subscribe("/rosout", 100, diff_drive_nav::onRosout);
   return RUN_ALL_TESTS();
 }

@@ -31,6 +31,7 @@ constexpr double kRelativeTolerance = 0.05;  // the required +-5 % on travel, tu
 constexpr double kOdometryTolerance = 0.03;  // odometry within 3 % of the true travel
 constexpr double kCmdTimeout = 0.5;          // config/motor_driver.yaml
 constexpr double kRobotRadius = 0.2;         // config/robot.yaml
+constexpr double kMaxLinearSpeed = 0.5;      // config/robot.yaml [m/s]
 constexpr double kWallX = 5.0;               // the test map's wall: x >= 5 m
 constexpr double kWaitWall = 60.0;           // bounded waits [s of wall time]
 
@@ -103,6 +104,8 @@ protected:
       still_since_ = ros::Time();
     else if (still_since_.isZero())
       still_since_ = msg->header.stamp;
+    peak_speed_ = std::max(peak_speed_, std::abs(msg->twist.twist.linear.x));
+    peak_turn_rate_ = std::max(peak_turn_rate_, std::abs(msg->twist.twist.angular.z));
     ++truth_count_;
   }
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg)
@@ -138,6 +141,13 @@ protected:
   std::mutex mutex_;
   Pose2D truth_, odom_;
   ros::Time truth_stamp_, still_since_;
+  /// Largest |v| [m/s] and |omega| [rad/s] of the truth since the last resetPeaks().
+  double peak_speed_ = 0.0, peak_turn_rate_ = 0.0;
+  void resetPeaks()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    peak_speed_ = peak_turn_rate_ = 0.0;
+  }
   int truth_count_ = 0, odom_count_ = 0;
   bool collision_ = false;
 };
@@ -211,6 +221,35 @@ TEST_F(SimulatorDriverTest, NonFiniteCommandsDoNotMoveTheRobot)
   EXPECT_NEAR(angleDifference(end.theta, start.theta), 0.0, 1e-3);
   std::lock_guard<std::mutex> lock(mutex_);
   EXPECT_GT(stoppedFor(), 1.0);
+}
+
+TEST_F(SimulatorDriverTest, HugeFiniteCommandsDriveAsTheSpeedLimits)
+{
+  // 1e308 is finite: not dropped like NaN, but scaled down to max_linear_speed /
+  // max_angular_speed (robot.yaml), keeping the curvature, before the wheels are computed: (1e308,
+  // 1e308) is (0.5 m/s, 0.5 rad/s), and nothing overflows to inf or NaN on the way. The robot
+  // must move as it does on that command itself (forward first, then back along the same arc).
+  const auto peaks = [this]
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::make_pair(peak_speed_, peak_turn_rate_);
+  };
+  const Pose2D start = truth();
+  resetPeaks();
+  drive(kMaxLinearSpeed, kMaxLinearSpeed, 1.0);
+  ASSERT_TRUE(waitForStop());
+  const auto limit = peaks();
+  resetPeaks();
+  drive(-1e308, -1e308, 1.0);
+  ASSERT_TRUE(waitForStop());
+  const auto huge = peaks();
+  const Pose2D end = truth();
+  EXPECT_TRUE(isFinite(end));
+  EXPECT_GT(limit.first, 0.8 * kMaxLinearSpeed) << "the command at the limits did not drive";
+  EXPECT_NEAR(huge.first, limit.first, 0.02) << "peak |v| [m/s]: on 1e308 vs at the limit";
+  EXPECT_NEAR(huge.second, limit.second, 0.02) << "peak |omega| [rad/s]: on 1e308 vs at the limit";
+  // Back along the arc it came: near the start again.
+  EXPECT_LT(std::hypot(end.x - start.x, end.y - start.y), 0.1);
 }
 
 TEST_F(SimulatorDriverTest, TheRobotStopsAtAWall)
