@@ -2,8 +2,12 @@
 /// A node started by a test as a child process, e.g. to restart a node of the launch file: a
 /// node registering under the same __name makes the master shut the running one down. The
 /// executable's path comes from CMake ($<TARGET_FILE:...>): rosrun's search of the package
-/// folder is ambiguous when build trees sit inside it.
+/// folder is ambiguous when build trees sit inside it. And nodePid(), the process of a node of
+/// the launch file (to stop or kill it).
 #pragma once
+
+#include <ros/ros.h>
+#include <xmlrpcpp/XmlRpc.h>
 
 #include <signal.h>
 #include <spawn.h>
@@ -58,5 +62,27 @@ public:
 private:
   pid_t pid_ = -1;
 };
+
+/// The pid a node reports over its XML-RPC API (getPid), -1 when unknown.
+inline int nodePid(const std::string& name)
+{
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = name;
+  if (!ros::master::execute("lookupNode", args, result, payload, false))
+    return -1;
+  std::string uri = static_cast<std::string>(payload);
+  const std::size_t scheme = uri.find("://");
+  const std::size_t colon = uri.rfind(':');
+  const std::size_t slash = uri.find('/', colon);
+  const std::string host = uri.substr(scheme + 3, colon - scheme - 3);
+  const int port = std::stoi(uri.substr(colon + 1, slash - colon - 1));
+  XmlRpc::XmlRpcClient client(host.c_str(), port, "/");
+  XmlRpc::XmlRpcValue request, response;
+  request[0] = ros::this_node::getName();
+  if (!client.execute("getPid", request, response) || response.size() < 3)
+    return -1;
+  return static_cast<int>(response[2]);
+}
 
 }  // namespace diff_drive_nav

@@ -12,10 +12,12 @@
 #include "wait_for.h"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "diff_drive_nav/ControllerState.h"
@@ -85,6 +87,7 @@ protected:
   void onTruth(const nav_msgs::Odometry& msg)
   {
     truth_ = toPose2D(msg.pose.pose);
+    truth_age_ = (ros::Time::now() - msg.header.stamp).toSec();
     ++truth_count_;
   }
 
@@ -154,6 +157,8 @@ protected:
   ros::Publisher goal_publisher_;
   ros::Publisher trajectory_publisher_;
   Pose2D truth_;
+  /// How old the last ~ground_truth was when it came, by this node's clock (wall time here) [s].
+  double truth_age_ = 0.0;
   int truth_count_ = 0;
   ControllerState state_;
   int state_count_ = 0;
@@ -277,6 +282,28 @@ TEST_F(ControllerGoals, TheSameTrajectoryAgainIsRefusedAsARepeatAndTheTaskGoesOn
   EXPECT_NE(refusal().find("a repeat"), std::string::npos) << refusal();
   expectReached({2.0, 1.5, 0.0}, sent, "tracking");
   EXPECT_EQ(state_.trajectory_stamp, first.header.stamp) << "the repeat was taken";
+}
+
+TEST_F(ControllerGoals, AfterAStallTheSimulatorsClockCatchesUpAndTheNextGoalIsReached)
+{
+  // The simulator stopped for 0.6 s (SIGSTOP; a large map's load stalls it as long) ran its
+  // clock behind the wall clock for good: every pose came 0.57 s old, the controller held the
+  // robot ("robot stopped"), and no later goal was reached. On wall time (this launch) it now
+  // skips the stall: its stamps are fresh again (younger than half the controller's pose_timeout
+  // of 0.5 s) and the next goal is reached.
+  constexpr double kFresh = 0.25;  // [s]
+  const int simulator = nodePid("/simulator");
+  ASSERT_GT(simulator, 0) << "no pid for /simulator";
+  ASSERT_TRUE(waitFor([&] { return truth_age_ < kFresh; }, kStartupTimeout))
+      << "ground truth " << truth_age_ << " s old before the stall";
+  ASSERT_EQ(::kill(simulator, SIGSTOP), 0);
+  // The stall itself (the input, not a wait for a condition): 0.6 s of wall time.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(::kill(simulator, SIGCONT), 0);
+  const int after = truth_count_;
+  EXPECT_TRUE(waitFor([&] { return truth_count_ > after + 10 && truth_age_ < kFresh; }, 10.0))
+      << "ground truth still " << truth_age_ << " s old after the stall";
+  driveToGoal({1.5, 1.5, 0.0}, "point_to_point");
 }
 
 // Last in this file: it replaces the launch file's controller by one it starts itself.

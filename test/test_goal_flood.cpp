@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "node_process.h"
 #include "wait_for.h"
 
 namespace diff_drive_nav
@@ -73,28 +74,6 @@ void processStatus(int pid, int& threads, long& rss_kb)
     else if (key == "VmRSS:")
       fields >> rss_kb;
   }
-}
-
-/// The pid a node reports over its XML-RPC API (getPid), -1 when unknown.
-int nodePid(const std::string& name)
-{
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = name;
-  if (!ros::master::execute("lookupNode", args, result, payload, false))
-    return -1;
-  std::string uri = static_cast<std::string>(payload);
-  const std::size_t scheme = uri.find("://");
-  const std::size_t colon = uri.rfind(':');
-  const std::size_t slash = uri.find('/', colon);
-  const std::string host = uri.substr(scheme + 3, colon - scheme - 3);
-  const int port = std::stoi(uri.substr(colon + 1, slash - colon - 1));
-  XmlRpc::XmlRpcClient client(host.c_str(), port, "/");
-  XmlRpc::XmlRpcValue request, response;
-  request[0] = ros::this_node::getName();
-  if (!client.execute("getPid", request, response) || response.size() < 3)
-    return -1;
-  return static_cast<int>(response[2]);
 }
 
 geometry_msgs::PoseStamped pose(const Point& p)
