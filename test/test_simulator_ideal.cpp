@@ -10,8 +10,10 @@
 #include "drive_for.h"
 #include "wait_for.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <mutex>
 
 #include "diff_drive_nav/core/angles.h"
@@ -118,6 +120,43 @@ TEST_F(SimulatorIdealTest, OdomAndTfAgreeWithTheTruth)
   const double c = std::cos(0.5), s = std::sin(0.5);
   EXPECT_NEAR(2.0 + c * odom.x - s * odom.y, true_pose.x, 1e-6);
   EXPECT_NEAR(-1.0 + s * odom.x + c * odom.y, true_pose.y, 1e-6);
+}
+
+TEST_F(SimulatorIdealTest, NonFiniteCommandsAreDroppedAndHugeOnesHeldToTheSpeedLimits)
+{
+  ASSERT_TRUE(waitFor([this] { return still(); }, 10.0));
+  const Pose2D start = truth();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  drive(nan, 0.0, 0.5);
+  drive(0.0, inf, 0.5);
+  const Pose2D after_nan = truth();
+  EXPECT_EQ(after_nan.x, start.x);
+  EXPECT_EQ(after_nan.y, start.y);
+  EXPECT_EQ(after_nan.theta, start.theta);
+  // 1e308 in this mode moved the body by 1e308 / physics_rate a step, until its pose overflowed
+  // to inf; held to the limits, keeping the curvature, it is (0.5 m/s, 0.5 rad/s)
+  // (config/robot.yaml: max_linear_speed 0.5, max_angular_speed 2).
+  double v = 0.0, omega = 0.0;
+  const ros::Time end = ros::Time::now() + ros::Duration(0.5);
+  geometry_msgs::Twist huge;
+  huge.linear.x = 1e308;
+  huge.angular.z = 1e308;
+  ros::Rate rate(20.0);
+  while (ros::ok() && ros::Time::now() < end)
+  {
+    cmd_pub_.publish(huge);
+    rate.sleep();
+    std::lock_guard<std::mutex> lock(mutex_);
+    v = std::max(v, std::abs(truth_.twist.twist.linear.x));
+    omega = std::max(omega, std::abs(truth_.twist.twist.angular.z));
+  }
+  ASSERT_TRUE(waitFor([this] { return still(); }, 10.0));
+  EXPECT_NEAR(v, 0.5, 1e-9);
+  EXPECT_NEAR(omega, 0.5, 1e-9);
+  const Pose2D moved = truth();
+  EXPECT_TRUE(isFinite(moved));
+  EXPECT_LT(std::hypot(moved.x - start.x, moved.y - start.y), 0.5 * (0.5 + 0.5) + 1e-3);
 }
 
 }  // namespace

@@ -453,7 +453,10 @@ void SimulatorNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg)
                             nodeName());
     return;
   }
-  cmd_vel_ = toTwist2D(*msg);
+  // Held to the robot's speed limits, keeping the curvature, as the motor driver does: the body
+  // would otherwise jump by v / physics_rate a step (1e308: 2.5e305 m, then the pose overflows).
+  const RobotParams& robot = params_.simulation.robot;
+  cmd_vel_ = saturateTwist(toTwist2D(*msg), robot.max_linear_speed, robot.max_angular_speed);
   cmd_vel_watchdog_.feed((time_ - time_start_).toSec());
 }
 
