@@ -1,8 +1,9 @@
 # simulator: the simulated robot (motors, encoders, unicycle, collisions) and its clock.
 # The robot's geometry comes from config/robot.yaml. Units: SI, angles in radians.
 mode: motors            # motors: /wheel_cmd drives the DC motor models (motor_driver needed);
-                        # ideal: /cmd_vel is integrated directly (no motors, no driver; the
-                        # simulator then also publishes /odom, odom -> base_link, /joint_states)
+                        # ideal: /cmd_vel is integrated directly, held to robot.yaml's speed
+                        # limits (no motors, no driver; the simulator then also publishes
+                        # /odom, odom -> base_link, /joint_states)
                         # wheels: the wheels turn elsewhere (a motor board, the robot's own
                         # driver); their true angles on true_wheel_states move the robot, and the
                         # simulator is the rest of the world (pose, map -> odom, /scan, collisions)
