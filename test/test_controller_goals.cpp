@@ -11,11 +11,13 @@
 #include "wait_for.h"
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "diff_drive_nav/ControllerState.h"
@@ -28,6 +30,20 @@ namespace diff_drive_nav
 {
 namespace
 {
+/// The controller's log lines on /rosout, collected from the start of the test program (a
+/// subscriber made within a test may connect only after the line it waits for was sent).
+std::vector<std::string>& controllerLog()
+{
+  static std::vector<std::string> lines;
+  return lines;
+}
+
+void onRosout(const rosgraph_msgs::Log::ConstPtr& log)
+{
+  if (log->name == "/controller")
+    controllerLog().push_back(log->msg);
+}
+
 // The controller's default tolerances (config/controller.yaml), the acceptance criterion.
 constexpr double kXyTolerance = 0.02;   // [m]
 constexpr double kYawTolerance = 0.03;  // [rad]
@@ -71,6 +87,7 @@ protected:
   void onTruth(const nav_msgs::Odometry& msg)
   {
     truth_ = toPose2D(msg.pose.pose);
+    truth_age_ = (ros::Time::now() - msg.header.stamp).toSec();
     ++truth_count_;
   }
 
@@ -147,6 +164,8 @@ protected:
   ros::Publisher goal_publisher_;
   ros::Publisher trajectory_publisher_;
   Pose2D truth_;
+  /// How old the last ~ground_truth was when it came, by this node's clock (wall time here) [s].
+  double truth_age_ = 0.0;
   int truth_count_ = 0;
   ControllerState state_;
   ros::Time unreached_stamp_;  ///< Of the last ~state that did not say goal_reached
@@ -238,6 +257,63 @@ TEST(ControllerStartup, RefusesUnstableGainsAndNamesTheCondition)
   EXPECT_NE(output.find("k_beta = 0.5: must be < 0"), std::string::npos) << output;
 }
 
+TEST_F(ControllerGoals, TheSameTrajectoryAgainIsRefusedAsARepeatAndTheTaskGoesOn)
+{
+  // A /trajectory whose start is not after the last one accepted is a replay even while it is
+  // still recent (within ~max_trajectory_age, 1 s): refused by name, the task under way goes on.
+  setMode("tracking");
+  Trajectory first = trajectoryThrough({{2.0, 1.5}}, 0.3, 0.0);
+  // Starting 0.9 s from now: the repeat below is within the age limit for 1.9 s, so that it is
+  // refused as a repeat, not as stale, on a loaded machine too.
+  first.start_time += ros::Duration(0.9);
+  const ros::Time sent = ros::Time::now();
+  trajectory_publisher_.publish(first);
+  ASSERT_TRUE(
+      waitFor([&] { return state_.trajectory_stamp == first.header.stamp; }, kStartupTimeout))
+      << "the trajectory was not taken";
+  // The same trajectory sent again (a new header stamp, by which the state would show it taken).
+  Trajectory again = first;
+  again.header.stamp += ros::Duration(0.001);
+  const std::size_t logged = controllerLog().size();
+  trajectory_publisher_.publish(again);
+  const auto refusal = [&]
+  {
+    for (std::size_t i = logged; i < controllerLog().size(); ++i)
+      if (controllerLog()[i].find("/trajectory refused") != std::string::npos)
+        return controllerLog()[i];
+    return std::string();
+  };
+  ASSERT_TRUE(
+      waitFor([&] { return !refusal().empty() || state_.trajectory_stamp == again.header.stamp; },
+              kStartupTimeout))
+      << "the repeat was neither refused nor taken";
+  EXPECT_NE(refusal().find("a repeat"), std::string::npos) << refusal();
+  expectReached({2.0, 1.5, 0.0}, sent, "tracking");
+  EXPECT_EQ(state_.trajectory_stamp, first.header.stamp) << "the repeat was taken";
+}
+
+TEST_F(ControllerGoals, AfterAStallTheSimulatorsClockCatchesUpAndTheNextGoalIsReached)
+{
+  // The simulator stopped for 0.6 s (SIGSTOP; a large map's load stalls it as long) ran its
+  // clock behind the wall clock for good: every pose came 0.57 s old, the controller held the
+  // robot ("robot stopped"), and no later goal was reached. On wall time (this launch) it now
+  // skips the stall: its stamps are fresh again (younger than half the controller's pose_timeout
+  // of 0.5 s) and the next goal is reached.
+  constexpr double kFresh = 0.25;  // [s]
+  const int simulator = nodePid("/simulator");
+  ASSERT_GT(simulator, 0) << "no pid for /simulator";
+  ASSERT_TRUE(waitFor([&] { return truth_age_ < kFresh; }, kStartupTimeout))
+      << "ground truth " << truth_age_ << " s old before the stall";
+  ASSERT_EQ(::kill(simulator, SIGSTOP), 0);
+  // The stall itself (the input, not a wait for a condition): 0.6 s of wall time.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(::kill(simulator, SIGCONT), 0);
+  const int after = truth_count_;
+  EXPECT_TRUE(waitFor([&] { return truth_count_ > after + 10 && truth_age_ < kFresh; }, 10.0))
+      << "ground truth still " << truth_age_ << " s old after the stall";
+  driveToGoal({1.5, 1.5, 0.0}, "point_to_point");
+}
+
 // Last in this file: it replaces the launch file's controller by one it starts itself.
 TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
 {
@@ -294,5 +370,6 @@ int main(int argc, char** argv)
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_controller_goals");
   ros::NodeHandle nh;  // keeps the node alive across the tests
+  const ros::Subscriber rosout = nh.subscribe("/rosout", 100, diff_drive_nav::onRosout);
   return RUN_ALL_TESTS();
 }
