@@ -471,6 +471,15 @@ std::vector<SuiteMap> suiteMaps(const std::string& benchmark_dir)
     maps.push_back({"random_" + std::to_string(percent), "generated", "",
                     generateRandomObstacles(256, percent / 100.0, 1.0, 50 + percent), point_robot,
                     generated_prm});
+  // 1024 x 1024 maps of the kinds (the build criterion: <= 0.3 s on 1024^2), point
+  // robot at 1 m cells: a maze with 4-cell corridors (1021^2), 32 x 32 rooms with 2-cell
+  // doors (1025^2), 10 % random obstacles.
+  maps.push_back(
+      {"maze1024_w4", "generated", "", generateMaze(204, 4, 1.0, 104), point_robot, generated_prm});
+  maps.push_back({"rooms1024", "generated", "", generateRooms(32, 31, 2, 1.0, 124), point_robot,
+                  generated_prm});
+  maps.push_back({"random1024_10", "generated", "", generateRandomObstacles(1024, 0.1, 1.0, 110),
+                  point_robot, generated_prm});
   // Robot-sized: the default robot at 0.05 m; passages 1, 2, 4 cells wider than 2 x 0.23 m.
   const InflationParams robot;
   const int diameter =

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
 #include <utility>
 #include <vector>
@@ -106,6 +109,66 @@ TEST(Roadmap, VisibleEdgesSkipEdgesThatAreNotTautWithoutCheckingThem)
   checks = 0;
   EXPECT_EQ(roadmap.visibleEdges({9.0, 9.0}, {1, 0.0, 4}, counting).front().to, 1);
   EXPECT_EQ(checks, 1);
+}
+
+TEST(Roadmap, ShortestPathWithLandmarksIsTheGraphOptimum)
+{
+  // Random geometric graphs with several components, and a check that hides some edges: the
+  // A* with the landmark bounds (computed on the compact edge arrays) finds the length of a
+  // plain Dijkstra over the same edges, and no path between components.
+  for (unsigned seed : {1u, 2u, 3u})
+  {
+    Roadmap roadmap(60.0, 40.0);
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> x(0.0, 60.0), y(0.0, 40.0);
+    const auto hidden = [](const Point2D& a, const Point2D& b)
+    { return (a.x < 30.0) == (b.x < 30.0) || std::abs(a.y - 20.0) < 4.0; };
+    std::vector<Point2D> nodes;
+    for (int i = 0; i < 600; ++i)
+    {
+      Point2D p{x(random), y(random)};
+      if (i % 7 == 0)
+        p.x += 100.0;  // beyond the extent: a border bucket, its own component
+      roadmap.addNode(p, roadmap.visibleEdges(p, {6, 0.0, 2}, hidden));
+      nodes.push_back(p);
+    }
+    roadmap.placeLandmarks();
+    const auto& adjacency = roadmap.adjacency();
+    for (int query = 0; query < 20; ++query)
+    {
+      const int a = std::uniform_int_distribution<int>(0, 599)(random);
+      const int b = std::uniform_int_distribution<int>(0, 599)(random);
+      // Plain Dijkstra from a over the roadmap's edges.
+      std::vector<double> best(nodes.size(), std::numeric_limits<double>::infinity());
+      std::vector<std::pair<double, int>> open{{0.0, a}};
+      best[a] = 0.0;
+      while (!open.empty())
+      {
+        std::pop_heap(open.begin(), open.end(), std::greater<>());
+        const auto [d, v] = open.back();
+        open.pop_back();
+        if (d > best[v])
+          continue;
+        for (const Roadmap::Edge& e : adjacency[v])
+          if (d + e.length < best[e.to])
+          {
+            best[e.to] = d + e.length;
+            open.push_back({best[e.to], e.to});
+            std::push_heap(open.begin(), open.end(), std::greater<>());
+          }
+      }
+      // Query points on the nodes themselves, joined to them by a zero-length edge.
+      std::vector<Point2D> path;
+      const bool found = roadmap.shortestPath(nodes[a], {{a, 0.0}}, nodes[b], {{b, 0.0}}, path);
+      ASSERT_EQ(found, std::isfinite(best[b])) << seed << ": " << a << " -> " << b;
+      if (!found)
+        continue;
+      double length = 0.0;
+      for (std::size_t i = 1; i < path.size(); ++i)
+        length += distance(path[i - 1], path[i]);
+      EXPECT_NEAR(length, best[b], 1e-9) << seed << ": " << a << " -> " << b;
+    }
+  }
 }
 
 }  // namespace

@@ -45,15 +45,20 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
 {
   // Rings of buckets around p's bucket, until the k-th nearest seen is no farther than any node
   // of the next ring can be (nodes beyond the extent sit in border buckets, farther still).
+  // Squared distances throughout (the order is the same; no square root per node seen, which
+  // with the bucket scan was a quarter of a cluttered map's build), and a scratch buffer kept
+  // per thread instead of one allocation per call.
   const std::size_t wanted =
       rule.max_neighbors > 0 ? static_cast<std::size_t>(rule.candidate_factor) * rule.max_neighbors
                              : nodes_.size();
   if (wanted == 0)
     return {};
-  std::vector<std::pair<double, int>> seen;
-  seen.reserve(std::min<std::size_t>(nodes_.size(), 8 * wanted));
+  thread_local std::vector<std::pair<double, int>> seen;
+  seen.clear();
   const int pc = bucketCol(p.x), pr = bucketRow(p.y);
   const int max_ring = std::max(bucket_cols_, bucket_rows_);
+  const double radius_squared = rule.radius * rule.radius;
+  std::size_t counted = 0;  // seen[0, counted) are no farther than the last ring's bound
   for (int ring = 0; ring <= max_ring; ++ring)
   {
     for (int r = pr - ring; r <= pr + ring; ++r)
@@ -65,7 +70,10 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
       {
         if (c >= 0 && c < bucket_cols_)
           for (int id : buckets_[static_cast<std::size_t>(r) * bucket_cols_ + c])
-            seen.push_back({distance(p, nodes_[id]), id});
+          {
+            const double dx = p.x - nodes_[id].x, dy = p.y - nodes_[id].y;
+            seen.push_back({dx * dx + dy * dy, id});
+          }
         if (ring == 0)
           break;
       }
@@ -75,16 +83,23 @@ std::vector<int> Roadmap::connectionCandidates(const Point2D& p, const Connectio
                                     p.y - (pr - ring) * kBucket, (pr + ring + 1) * kBucket - p.y});
     if (rule.radius > 0.0 && unseen > rule.radius)
       break;
-    if (seen.size() >= wanted &&
-        static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(),
-                                               [&](const std::pair<double, int>& s)
-                                               { return s.first <= unseen; })) >= wanted)
-      break;
+    if (seen.size() >= wanted && unseen >= 0.0)
+    {
+      // Move the seen nodes within the bound to the front (the bound only grows, so those
+      // already there stay).
+      const double unseen_squared = unseen * unseen;
+      counted = static_cast<std::size_t>(std::partition(seen.begin() + counted, seen.end(),
+                                                        [&](const std::pair<double, int>& s)
+                                                        { return s.first <= unseen_squared; }) -
+                                         seen.begin());
+      if (counted >= wanted)
+        break;
+    }
   }
   if (rule.radius > 0.0)
     seen.erase(
         std::remove_if(seen.begin(), seen.end(),
-                       [&](const std::pair<double, int>& s) { return s.first > rule.radius; }),
+                       [&](const std::pair<double, int>& s) { return s.first > radius_squared; }),
         seen.end());
   // Only the wanted nearest are ordered (the rings hold several times more on dense maps).
   if (seen.size() > wanted)
@@ -110,6 +125,8 @@ std::vector<Roadmap::Edge> Roadmap::visibleEdges(const Point2D& p, const Connect
                                                  const SegmentCheck& is_free, int bend) const
 {
   std::vector<Edge> edges;
+  if (rule.max_neighbors > 0)
+    edges.reserve(rule.max_neighbors);
   for (int candidate : connectionCandidates(p, rule))
   {
     const Point2D& q = nodes_[candidate];
@@ -136,30 +153,72 @@ void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges, int bend
   landmark_distance_.resize(landmark_distance_.size() + landmark_count_, kInfinity);
 }
 
-std::vector<double> Roadmap::distancesFrom(int source) const
+namespace
 {
-  std::vector<double> distance_to(nodes_.size(), kInfinity);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  distance_to[source] = 0.0;
-  open.push({0.0, source});
-  while (!open.empty())
+/// The roadmap's edges in one contiguous array (compressed sparse rows) for the landmark
+/// Dijkstras: the per-node adjacency vectors scattered over the heap made each relaxation a cache
+/// miss, which was most of a large roadmap's build (random1024_10: 29 % of the CPU samples).
+struct CompactGraph
+{
+  std::vector<int> first;  ///< [node]: index of its first edge; [n]: the edge count
+  std::vector<int> to;
+  std::vector<double> length;
+};
+
+CompactGraph compact(const std::vector<std::vector<Roadmap::Edge>>& adjacency)
+{
+  CompactGraph graph;
+  graph.first.reserve(adjacency.size() + 1);
+  std::size_t edges = 0;
+  for (const auto& list : adjacency)
+    edges += list.size();
+  graph.to.reserve(edges);
+  graph.length.reserve(edges);
+  for (const auto& list : adjacency)
   {
-    const auto [d, id] = open.top();
-    open.pop();
+    graph.first.push_back(static_cast<int>(graph.to.size()));
+    for (const Roadmap::Edge& edge : list)
+    {
+      graph.to.push_back(edge.to);
+      graph.length.push_back(edge.length);
+    }
+  }
+  graph.first.push_back(static_cast<int>(graph.to.size()));
+  return graph;
+}
+
+/// Dijkstra over the compact graph from source into distance_to (sized to the node count,
+/// reset here); the same relaxations in the same order as over the adjacency lists.
+void distancesFrom(const CompactGraph& graph, int source, std::vector<double>& distance_to,
+                   std::vector<std::pair<double, int>>& heap)
+{
+  std::fill(distance_to.begin(), distance_to.end(), kInfinity);
+  using Entry = std::pair<double, int>;
+  const auto later = std::greater<Entry>();
+  heap.clear();
+  distance_to[source] = 0.0;
+  heap.push_back({0.0, source});
+  while (!heap.empty())
+  {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const auto [d, id] = heap.back();
+    heap.pop_back();
     if (d > distance_to[id])
       continue;
-    for (const Edge& edge : adjacency_[id])
+    for (int e = graph.first[id]; e < graph.first[id + 1]; ++e)
     {
-      if (d + edge.length < distance_to[edge.to])
+      const int next = graph.to[e];
+      const double next_distance = d + graph.length[e];
+      if (next_distance < distance_to[next])
       {
-        distance_to[edge.to] = d + edge.length;
-        open.push({distance_to[edge.to], edge.to});
+        distance_to[next] = next_distance;
+        heap.push_back({next_distance, next});
+        std::push_heap(heap.begin(), heap.end(), later);
       }
     }
   }
-  return distance_to;
 }
+}  // namespace
 
 void Roadmap::placeLandmarks()
 {
@@ -169,10 +228,14 @@ void Roadmap::placeLandmarks()
   landmark_count_ = std::min(kLandmarkCount, n);
   landmark_distance_.assign(static_cast<std::size_t>(n) * landmark_count_, kInfinity);
   std::vector<double> to_nearest_landmark(n, kInfinity);
+  const CompactGraph graph = compact(adjacency_);
+  std::vector<double> distance_to(n);
+  std::vector<std::pair<double, int>> heap;
+  heap.reserve(n);
   int next = 0;
   for (int l = 0; l < landmark_count_; ++l)
   {
-    const std::vector<double> distance_to = distancesFrom(next);
+    distancesFrom(graph, next, distance_to, heap);
     double farthest = -1.0;
     for (int v = 0; v < n; ++v)
     {

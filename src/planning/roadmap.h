@@ -72,7 +72,6 @@ private:
   std::vector<int> connectionCandidates(const Point2D& p, const ConnectionRule& rule) const;
   int bucketCol(double x) const;
   int bucketRow(double y) const;
-  std::vector<double> distancesFrom(int source) const;
   double remainingLowerBound(int node, const Point2D& goal,
                              const std::vector<double>& goal_landmark_distance) const;
 
