@@ -332,7 +332,7 @@ bool ClearanceField::isSegmentAdmissible(double x0, double y0, double x1, double
     if (!(px >= 0.0 && py >= 0.0 && px < width_ && py < height_))
       return false;
     const int col = static_cast<int>(px), row = static_cast<int>(py);
-    if (isObstacle(col, row))
+    if (obstacle_[static_cast<std::size_t>(row) * width_ + col])  // on the map: checked above
       return false;
     // The cheap lower bound of the clearance (centre's exact value less the offset from it).
     const double dx = px - (col + 0.5), dy = py - (row + 0.5);
@@ -352,12 +352,13 @@ bool ClearanceField::isSegmentAdmissible(double x0, double y0, double x1, double
     if (std::min({px, py, width_ - px, height_ - py, qx, qy, width_ - qx, height_ - qy}) <= needed)
       return false;
     const double needed2 = needed * needed;
-    const int col_begin = std::max(0, static_cast<int>(std::floor(std::min(px, qx) - needed)));
-    const int col_end =
-        std::min(width_ - 1, static_cast<int>(std::floor(std::max(px, qx) + needed)));
-    const int row_begin = std::max(0, static_cast<int>(std::floor(std::min(py, qy) - needed)));
-    const int row_end =
-        std::min(height_ - 1, static_cast<int>(std::floor(std::max(py, qy) + needed)));
+    // Truncation, not std::floor (a libm call per bound in the hottest loop of a roadmap
+    // build): the same after the clamps, as the lower bounds are clamped at 0 and the upper
+    // ones are not negative (p and q lie on the map).
+    const int col_begin = std::max(0, static_cast<int>(std::min(px, qx) - needed));
+    const int col_end = std::min(width_ - 1, static_cast<int>(std::max(px, qx) + needed));
+    const int row_begin = std::max(0, static_cast<int>(std::min(py, qy) - needed));
+    const int row_end = std::min(height_ - 1, static_cast<int>(std::max(py, qy) + needed));
     for (int r = row_begin; r <= row_end; ++r)
     {
       const std::uint8_t* flags = &obstacle_[static_cast<std::size_t>(r) * width_];
