@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -109,6 +110,15 @@ struct Outcome
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+/// CPU time of this thread [s]: the roadmap build's cost without the other processes' share of
+/// a loaded machine (its wall-clock time there is several times longer, and varies).
+double threadCpuSeconds()
+{
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 std::vector<std::vector<std::string>> readRows(const std::string& path, char separator,
@@ -339,12 +349,16 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
               std::ostream& roadmaps)
 {
   const auto setup_begin = std::chrono::steady_clock::now();
+  const double setup_cpu_begin = threadCpuSeconds();
   PrmPlanner planner(map.grid, map.inflation, map.prm);
   const double setup_time = secondsSince(setup_begin);
+  const double setup_cpu = threadCpuSeconds() - setup_cpu_begin;
   const OccupancyGrid& space = planner.inflatedMap();
   const auto build_begin = std::chrono::steady_clock::now();
+  const double build_cpu_begin = threadCpuSeconds();
   planner.buildRoadmap();
   const double build_time = secondsSince(build_begin);
+  const double build_cpu = threadCpuSeconds() - build_cpu_begin;
   const std::size_t built_nodes = planner.roadmapNodes().size();
   const std::vector<SuiteQuery> queries =
       map.source == "movingai" ? scenQueries(map.folder, map.name, space, size.scen_queries)
@@ -394,14 +408,15 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
       octile_ratios.push_back(outcomes[0].length / q.scen_octile);
   }
   roadmaps << map.name << ",prm," << build_time << ',' << built_nodes << ','
-           << planner.roadmapNodes().size() << '\n';
+           << planner.roadmapNodes().size() << ',' << build_cpu << ',' << setup_time << ','
+           << setup_cpu << '\n';
   if (size.ompl_budget > 0.0)
-    roadmaps << map.name << ",ompl,nan,0," << ompl.milestones() << '\n';
+    roadmaps << map.name << ",ompl,nan,0," << ompl.milestones() << ",nan,nan,nan\n";
   std::printf(
-      "%s (%s, %d x %d, %zu queries): prm roadmap %zu nodes (%zu corners) in %.3f s after "
-      "%.3f s of clearance and grid set-up (%zu after)\n",
+      "%s (%s, %d x %d, %zu queries): prm roadmap %zu nodes (%zu corners) in %.3f s (CPU %.3f "
+      "s) after %.3f s (CPU %.3f s) of clearance and grid set-up (%zu after)\n",
       map.name.c_str(), map.source.c_str(), space.width(), space.height(), queries.size(),
-      built_nodes, planner.cornerNodeCount(), build_time, setup_time,
+      built_nodes, planner.cornerNodeCount(), build_time, build_cpu, setup_time, setup_cpu,
       planner.roadmapNodes().size());
   for (int p = 0; p < 3; ++p)
   {
@@ -508,8 +523,9 @@ void runSuite(const std::string& benchmark_dir, const SuiteSize& size, const Csv
   std::ofstream rows = csv.open("planner_queries",
                                 "map,source,query,planner,success,length,astar_length,scen_octile,"
                                 "anya,time,optimum");
-  std::ofstream roadmaps =
-      csv.open("planner_roadmaps", "map,planner,build_time,built_nodes,final_nodes");
+  std::ofstream roadmaps = csv.open("planner_roadmaps",
+                                    "map,planner,build_time,built_nodes,final_nodes,build_cpu,"
+                                    "setup_time,setup_cpu");
   std::printf(
       "Planner suite: %d .scen queries per Moving AI map, %d sampled per map_server "
       "map, og::PRM budget %.2f s per query\n",

@@ -177,13 +177,16 @@ def planner_section(raw, plots):
             if planner == "prm":
                 cells += [fmt(percentile(prm_ratios, 0.95)),
                           fmt(max(prm_ratios) if prm_ratios else None)]
-        cells += [fmt(1e3 * float(build.get("build_time", "nan")), 1)]
+        cells += [fmt(1e3 * float(build.get("build_time", "nan")), 1),
+                  fmt(1e3 * float(build.get("build_cpu") or "nan"), 1),
+                  fmt(1e3 * float(build.get("setup_cpu") or "nan"), 1)]
         times = {p: median(figures.times(by_planner[p])) for p in PLANNERS}
         cells += [fmt(1e3 * times[p], 2) for p in PLANNERS]
         cells += [fmt(times["astar"] / times["prm"], 1)]
         rows.append(cells)
     per_map = table(["map", "kind", "queries", "PRM solved", "PRM len / A*", "p95", "worst",
-                     "OMPL solved", "OMPL len / A*", "PRM build [ms]", "PRM query [ms]",
+                     "OMPL solved", "OMPL len / A*", "PRM build [ms]", "build CPU [ms]",
+                     "set-up CPU [ms]", "PRM query [ms]",
                      "OMPL query [ms]", "A* query [ms]", "A* / PRM time"], rows)
     anya_rows = []
     for planner, label in PLANNERS.items():
@@ -240,7 +243,10 @@ reference). Lengths are over the octile
 optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
 machine above; a PRM query whose roadmap lacks a path, or whose path is over 1.2 times the
 straight line, also runs the grid search of its repair / detour check (docs/planner.md), and
-that counts in its time.
+that counts in its time. "PRM build" is the roadmap build's wall-clock time, "build CPU"
+the same build in CPU time of its thread and "set-up CPU" the clearance field and free grid
+before it (PrmPlanner's constructor): on a loaded machine the CPU times are what the build
+costs, the wall-clock ones include the other processes' share.
 
 {per_map}
 
