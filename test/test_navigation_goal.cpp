@@ -105,6 +105,24 @@ TEST(NavigationServerParams, ValidateNamesTheBrokenParameter)
   expectNamed(p, "waypoint_tolerance");
 }
 
+TEST(SilenceWatch, SilentOnlyOnceQuietOnBothClocks)
+{
+  SilenceWatch watch;
+  watch.heard(100.0, 50.0);
+  // Real time factor 10: 0.6 s of wall time without the receiver being scheduled is 6 s of
+  // simulated time; the sender is not silent yet.
+  EXPECT_FALSE(watch.silentFor(5.0, 106.0, 50.6));
+  EXPECT_NEAR(watch.simSilence(106.0), 6.0, 1e-12);
+  // Quiet for more than 5 s on both clocks: silent.
+  EXPECT_TRUE(watch.silentFor(5.0, 156.0, 55.1));
+  // A simulated clock slower than the wall clock: the simulated time decides.
+  EXPECT_FALSE(watch.silentFor(5.0, 104.0, 58.0));
+  // Heard again: the silence starts over.
+  watch.heard(156.0, 55.1);
+  EXPECT_FALSE(watch.silentFor(5.0, 160.0, 59.0));
+  EXPECT_TRUE(watch.silentFor(5.0, 161.5, 60.5));
+}
+
 TEST(BlockageBudget, SumsTheStopsThenRecoversOnceThenGivesUp)
 {
   BlockageBudget budget(10.0);

@@ -462,7 +462,7 @@ void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
 void MoveBaseNode::onState(const ControllerState& state)
 {
   state_ = state;
-  state_received_ = ros::Time::now();
+  state_silence_.heard(ros::Time::now().toSec(), ros::WallTime::now().toSec());
   if (state.phase == "idle" && awaiting_idle_)
   {
     // Braked to rest: the latched /plan (and so /trajectory) must not drive it again.
@@ -503,7 +503,11 @@ void MoveBaseNode::checkDriving()
             " of the plan (are trajectory_generator and controller running?)");
     return;
   }
-  if ((now - state_received_).toSec() > params_.controller_timeout)
+  // Silent on both clocks (core/navigation_goal.h): move_base is not in the simulator's
+  // lockstep, so at a high real_time_factor a few tenths of a second without being scheduled
+  // are seconds of simulated time from a controller that is alive.
+  if (state_silence_.silentFor(params_.controller_timeout, now.toSec(),
+                               ros::WallTime::now().toSec()))
   {
     abort("controller fault: no ~state from the controller for more than controller_timeout = " +
           seconds(params_.controller_timeout));

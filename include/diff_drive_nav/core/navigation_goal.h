@@ -92,6 +92,36 @@ private:
   bool recovered_ = false;
 };
 
+/// Whether a periodic sender (the controller's ~state) has fallen silent, on two clocks. On a
+/// simulated clock the silence is measured in simulated time, but the receiver is not part of
+/// the simulator's lockstep: while it (or its sender) is not scheduled on a loaded machine, the
+/// clock runs on at real_time_factor, and at 10 half a second of wall time is 5 s of simulated
+/// silence from a sender that is alive. So a sender counts as silent only once it has been
+/// quiet for the timeout on both clocks: simulated time (what the robot lives by) and wall time
+/// (what a live process needs to be heard). On a wall clock both are the same, and on a
+/// simulated clock slower than the wall clock the simulated time decides.
+class SilenceWatch
+{
+public:
+  /// A message was received at sim_time [s] and wall_time [s] (any origin, always the same).
+  void heard(double sim_time, double wall_time)
+  {
+    sim_heard_ = sim_time;
+    wall_heard_ = wall_time;
+  }
+  /// True when nothing was heard for more than timeout [s] on both clocks.
+  bool silentFor(double timeout, double sim_now, double wall_now) const
+  {
+    return sim_now - sim_heard_ > timeout && wall_now - wall_heard_ > timeout;
+  }
+  /// The silence in simulated time [s].
+  double simSilence(double sim_now) const { return sim_now - sim_heard_; }
+
+private:
+  double sim_heard_ = 0.0;
+  double wall_heard_ = 0.0;
+};
+
 /// Counts the intermediate waypoints passed: waypoint i (i < last) is passed when the robot
 /// comes within tolerance of it, in order; the last one only by the controller's "reached".
 class WaypointCounter

@@ -177,7 +177,7 @@ private:
 
   // The controller.
   std::optional<ControllerState> state_;
-  ros::Time state_received_;
+  SilenceWatch state_silence_;  ///< The controller's ~state, on both clocks
   bool awaiting_idle_ = false;  ///< A brake was asked: the next idle empties /plan
   std::string obstacle_state_ = "clear";
   bool replan_pending_ = false;  ///< A detour or recovery waits for the new /obstacle_map
