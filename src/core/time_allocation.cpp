@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "diff_drive_nav/core/robot_params.h"
 
@@ -179,11 +180,11 @@ void speedRange(const Polynomial& speed_squared, double duration, double& peak, 
 /// s^3, s^2, s), and D = |v|^2, a quartic; between the ends it peaks where
 /// (N / D)' = (N' D - N D') / D^2 changes sign, i.e. at a sign change of a quintic. Where the
 /// speed is below kRestSpeed the value comes from evaluateInSegment (the limit at rest).
-double peakYawRate(const SplineTrajectory& trajectory, std::size_t i, const Polynomial& d,
-                   double duration)
+/// at_rest(s): the yaw rate at local time s where the speed is below kRestSpeed.
+template <typename AtRest>
+double peakYawRate(const CubicSegment& x, const CubicSegment& y, const Polynomial& d,
+                   double duration, const AtRest& at_rest)
 {
-  const CubicSegment& x = trajectory.x().segments()[i];
-  const CubicSegment& y = trajectory.y().segments()[i];
   Polynomial n;
   n.degree = 2;
   n.c[2] = -6.0 * cross(x.a, y.a, x.b, y.b);
@@ -206,7 +207,7 @@ double peakYawRate(const SplineTrajectory& trajectory, std::size_t i, const Poly
     const double speed_squared = d(s);
     if (speed_squared >= kRestSpeed * kRestSpeed)
       return std::abs(n(s) / speed_squared);
-    return std::abs(trajectory.evaluateInSegment(i, s).angular_speed);
+    return std::abs(at_rest(s));
   };
   double peak = std::max(yaw_rate(0.0), yaw_rate(duration));
   Roots roots;
@@ -227,9 +228,10 @@ double profileTime(double length, double u0, double u1, double acceleration, dou
   const double cruise = std::max(0.0, length - ramps) / peak;
   return (std::max(0.0, peak - u0) + std::max(0.0, peak - u1)) / acceleration + cruise;
 }
-/// Distance from the origin to the triangle (p0, p1, p2) [m/s]; 0 when it holds the origin.
-double distanceToTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
-                          const Eigen::Vector2d& p2)
+/// Squared distance from the origin to the triangle (p0, p1, p2) [m^2/s^2]; 0 when it holds
+/// the origin (squared: the yaw-rate bound divides by it, so no square root is needed).
+double squaredDistanceToTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
+                                 const Eigen::Vector2d& p2)
 {
   auto side = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b)
   { return a.x() * b.y() - a.y() * b.x(); };  // > 0: the origin is left of a -> b
@@ -241,7 +243,7 @@ double distanceToTriangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
     const Eigen::Vector2d edge = b - a;
     const double squared = edge.squaredNorm();
     const double along = squared > 0.0 ? std::clamp(-a.dot(edge) / squared, 0.0, 1.0) : 0.0;
-    return (a + along * edge).norm();
+    return (a + along * edge).squaredNorm();
   };
   return std::min({to_edge(p0, p1), to_edge(p1, p2), to_edge(p2, p0)});
 }
@@ -303,10 +305,10 @@ StretchBounds stretchBounds(const CubicSegment& x, const CubicSegment& y, double
     const Eigen::Vector2d end(x.firstDerivative(s1), y.firstDerivative(s1));
     speed_upper =
         std::max({speed_upper, start.squaredNorm(), control.squaredNorm(), end.squaredNorm()});
-    const double lowest = distanceToTriangle(start, control, end);
-    yaw_upper = lowest < kRestSpeed
+    const double lowest_squared = squaredDistanceToTriangle(start, control, end);
+    yaw_upper = lowest_squared < kRestSpeed * kRestSpeed
                     ? std::numeric_limits<double>::infinity()
-                    : std::max(yaw_upper, quadraticPeak(n2, n1, n0, s0, s1) / (lowest * lowest));
+                    : std::max(yaw_upper, quadraticPeak(n2, n1, n0, s0, s1) / lowest_squared);
     sample(0.5 * (s0 + s1), 0.25 * (start + end) + 0.5 * control);
     sample(s1, end);
     start = end;
@@ -321,12 +323,32 @@ StretchBounds stretchBounds(const CubicSegment& x, const CubicSegment& y, double
   return bounds;
 }
 
-/// The exact requiredStretch() of one segment (segmentPeaks on a trajectory of that segment).
+/// The exact peaks of one segment, cubics x, y over [0, h] (see the file comment); at_rest(s)
+/// as in peakYawRate.
+template <typename AtRest>
+MotionPeaks peaksOf(const CubicSegment& x, const CubicSegment& y, double h, const AtRest& at_rest)
+{
+  const Polynomial speed_squared = speedSquared(x, y);
+  MotionPeaks peaks;
+  double lowest_speed = 0.0;
+  speedRange(speed_squared, h, peaks.linear_speed, lowest_speed);
+  peaks.acceleration = std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
+                                std::hypot(x.secondDerivative(h), y.secondDerivative(h)));
+  peaks.angular_speed = peakYawRate(x, y, speed_squared, h, at_rest);
+  return peaks;
+}
+
+/// The exact requiredStretch() of one segment (segmentPeaks on a trajectory of that segment,
+/// built only where a point at rest needs its limit of the yaw rate).
 double exactStretch(const CubicSegment& x, const CubicSegment& y, double h,
                     const TrajectoryLimits& limits)
 {
-  const SplineTrajectory one(PiecewiseCubic({0.0, h}, {x}), PiecewiseCubic({0.0, h}, {y}), 0.0);
-  return requiredStretch(segmentPeaks(one, 0), limits);
+  auto at_rest = [&](double s)
+  {
+    const SplineTrajectory one(PiecewiseCubic({0.0, h}, {x}), PiecewiseCubic({0.0, h}, {y}), 0.0);
+    return one.evaluateInSegment(0, s).angular_speed;
+  };
+  return requiredStretch(peaksOf(x, y, h, at_rest), limits);
 }
 
 /// requiredStretch() of one segment as far as the comparison with threshold needs it: the
@@ -561,6 +583,12 @@ std::vector<double> profileDurations(const std::vector<Eigen::Vector2d>& waypoin
   return durations;
 }
 
+/// Whether two cubics have the same derivatives (the limits do not depend on the offset d).
+bool sameShape(const CubicSegment& p, const CubicSegment& q)
+{
+  return p.a == q.a && p.b == q.b && p.c == q.c;
+}
+
 /// Step 2 of the method: stretches the segments that break a limit.
 SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
                                   const std::vector<double>& initial_durations,
@@ -576,6 +604,10 @@ SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
   // bounds leave it open) from then on.
   std::vector<bool> exact(n, false);
   std::vector<std::size_t> stretched, changed;
+  // The last check's segments and results (see the check below).
+  std::vector<CubicSegment> checked_x(n), checked_y(n);
+  std::vector<double> checked_h(n, 0.0), checked_ratio(n, 0.0);
+  std::vector<bool> is_exact(n, false);
   SplineTrajectory trajectory;
   std::size_t round = 0;
   for (std::size_t check = 0; check < kMaxStretchChecks; ++check)
@@ -651,12 +683,26 @@ SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
     const std::vector<CubicSegment>& xs = trajectory.x().segments();
     const std::vector<CubicSegment>& ys = trajectory.y().segments();
     bool within = true;
-    std::vector<bool> is_exact(n, false);
     for (std::size_t i = 0; i < n; ++i)
     {
-      bool exact_value = false;
-      ratios[i] = stretchAgainst(xs[i], ys[i], durations[i], limits, threshold, &exact_value);
-      is_exact[i] = exact_value;
+      // A segment whose cubics and duration are bit for bit those of the last check has the
+      // same ratio: a change reaches the coefficients only ~30 knots away before it is lost
+      // in the rounding, so after the first check most segments are measured once.
+      if (check > 0 && sameShape(checked_x[i], xs[i]) && sameShape(checked_y[i], ys[i]) &&
+          checked_h[i] == durations[i])
+      {
+        ratios[i] = checked_ratio[i];
+      }
+      else
+      {
+        bool exact_value = false;
+        ratios[i] = stretchAgainst(xs[i], ys[i], durations[i], limits, threshold, &exact_value);
+        is_exact[i] = exact_value;
+        checked_ratio[i] = ratios[i];
+        checked_x[i] = xs[i];
+        checked_y[i] = ys[i];
+        checked_h[i] = durations[i];
+      }
       if (ratios[i] > threshold)
       {
         within = false;
@@ -685,15 +731,30 @@ SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
 
 /// Step 3 of the method: the same rest-to-rest spline slowed down uniformly until every limit
 /// holds (unchanged when they already do).
-SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory,
-                                const std::vector<Eigen::Vector2d>& waypoints, double stretch)
+/// The spline through the scaled knot times is x(t / stretch) (the clamped spline is unique
+/// and its zero end slopes stay zero), so its cubics are the old ones in the slower time:
+/// no refit.
+SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory, double stretch)
 {
   if (stretch <= 1.0)
     return trajectory;
   std::vector<double> knot_times = trajectory.knotTimes();
   for (double& time : knot_times)
     time *= stretch;
-  return fitRestToRestTrajectory(knot_times, waypoints, trajectory.finalHeading());
+  auto slower = [&](const PiecewiseCubic& axis)
+  {
+    std::vector<CubicSegment> segments = axis.segments();
+    const double inverse = 1.0 / stretch;
+    for (CubicSegment& segment : segments)
+    {
+      segment.a *= inverse * inverse * inverse;
+      segment.b *= inverse * inverse;
+      segment.c *= inverse;
+    }
+    return PiecewiseCubic(knot_times, std::move(segments));
+  };
+  return SplineTrajectory(slower(trajectory.x()), slower(trajectory.y()),
+                          trajectory.finalHeading());
 }
 }  // namespace
 
@@ -713,17 +774,9 @@ double requiredStretch(const MotionPeaks& peaks, const TrajectoryLimits& limits)
 
 MotionPeaks segmentPeaks(const SplineTrajectory& trajectory, std::size_t i)
 {
-  const CubicSegment& x = trajectory.x().segments()[i];
-  const CubicSegment& y = trajectory.y().segments()[i];
   const double h = trajectory.knotTimes()[i + 1] - trajectory.knotTimes()[i];
-  const Polynomial speed_squared = speedSquared(x, y);
-  MotionPeaks peaks;
-  double lowest_speed = 0.0;
-  speedRange(speed_squared, h, peaks.linear_speed, lowest_speed);
-  peaks.acceleration = std::max(std::hypot(x.secondDerivative(0.0), y.secondDerivative(0.0)),
-                                std::hypot(x.secondDerivative(h), y.secondDerivative(h)));
-  peaks.angular_speed = peakYawRate(trajectory, i, speed_squared, h);
-  return peaks;
+  return peaksOf(trajectory.x().segments()[i], trajectory.y().segments()[i], h,
+                 [&](double s) { return trajectory.evaluateInSegment(i, s).angular_speed; });
 }
 
 MotionPeaks trajectoryPeaks(const SplineTrajectory& trajectory)
@@ -824,24 +877,26 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
   double stretch = 0.0;
   const SplineTrajectory stretched =
       stretchedLocally(waypoints, durations, final_heading, start_velocity, limits, stretch);
-  const SplineTrajectory profiled = scaledToLimits(stretched, waypoints, stretch);
+  const SplineTrajectory profiled = scaledToLimits(stretched, stretch);
   std::vector<double> lower_bounds(waypoints.size() - 1);
   for (std::size_t i = 0; i < lower_bounds.size(); ++i)
     lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;
   const SplineTrajectory unscaled =
       fitWithDurations(waypoints, lower_bounds, final_heading, start_velocity);
   // Step 4 scales by at least the worst sampled ratio (sampledStretch() is at most the exact
-  // one): when even that cannot beat the profiled trajectory, its exact check is skipped.
+  // one): as soon as that cannot beat the profiled trajectory, the rest of the check is skipped
+  // (on a long plan after a few segments).
   double sampled = 1.0;
   const std::vector<double>& knots = unscaled.knotTimes();
   for (std::size_t i = 0; i < unscaled.segmentCount(); ++i)
+  {
     sampled =
         std::max(sampled, sampledStretch(unscaled.x().segments()[i], unscaled.y().segments()[i],
                                          knots[i + 1] - knots[i], limits));
-  if (unscaled.duration() * sampled >= profiled.duration())
-    return profiled;
-  const SplineTrajectory uniform =
-      scaledToLimits(unscaled, waypoints, trajectoryStretch(unscaled, limits));
+    if (unscaled.duration() * sampled >= profiled.duration())
+      return profiled;
+  }
+  const SplineTrajectory uniform = scaledToLimits(unscaled, trajectoryStretch(unscaled, limits));
   return profiled.duration() <= uniform.duration() ? profiled : uniform;
 }
 
