@@ -77,6 +77,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 # include/diff_drive_nav/core includes a ROS header.
 add_library(${PROJECT_NAME}_core
   src/core/angles.cpp
+  src/core/braking.cpp
   src/core/command_mux.cpp
   src/core/control_laws.cpp
   src/core/corner_check.cpp
@@ -431,6 +432,7 @@ if(CATKIN_ENABLE_TESTING)
   # Tests of the trajectory generator
   add_unit_test(test_trajectory
     SOURCES
+      test/test_braking.cpp
       test/test_corner_check.cpp
       test/test_cubic_spline.cpp
       test/test_spline_trajectory.cpp

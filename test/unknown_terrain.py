@@ -12,9 +12,11 @@ from the obstacle stop (the controller's obstacle state never "blocked"): the re
 map updates'; where the new path allows it, i.e. where the trajectory generator hands the
 replacing trajectory over from the moving reference (the trajectory that follows the replan
 starts at speed), the robot does not stop (its true speed stays above UNDER_WAY_SPEED around the
-replan). A replacing trajectory that starts from rest is the generator's verdict that no
-trajectory from the moving reference stays in free space: the robot brakes by design; such
-replans are counted and logged, not asserted. Every wait is bounded.
+replan). A replacing trajectory that only brakes the moving reference to rest along the
+trajectory in force, followed by one from rest where it stops, is the generator's verdict that
+the new plan cannot be handed over (it turns back, or no trajectory from the moving reference
+stays in free space): the robot brakes by design; such replans are counted and logged, not
+asserted. Every wait is bounded.
 """
 import math
 import threading
@@ -51,7 +53,8 @@ class Recorder:
         self.plans = []  # ROS time of each non-empty /plan
         self.speeds = []  # (ROS time, true forward speed)
         self.obstacle_states = []
-        self.trajectories = []  # (stamp, start speed) of each non-empty /trajectory
+        # (stamp, start speed, start_time, end time) of each non-empty /trajectory
+        self.trajectories = []
         rospy.Subscriber("/plan", Path, self._on_plan)
         rospy.Subscriber("/trajectory", Trajectory, self._on_trajectory)
         rospy.Subscriber("/simulator/ground_truth", Odometry, self._on_truth)
@@ -66,15 +69,24 @@ class Recorder:
         if msg.knot_times:
             # Segment 0's linear coefficients: the velocity at its start.
             speed = math.hypot(msg.x_coefficients[2], msg.y_coefficients[2])
+            start = msg.start_time.to_sec()
             with self.lock:
-                self.trajectories.append((msg.header.stamp.to_sec(), speed))
+                self.trajectories.append((msg.header.stamp.to_sec(), speed, start,
+                                          start + msg.knot_times[-1]))
 
     def handed_over(self, plan_time):
-        """Start speed of the first trajectory after the plan at plan_time (None: none came)."""
+        """Start speed of the first trajectory after the plan at plan_time (None: none came),
+        and whether it only brakes: a trajectory from rest starts where it ends."""
         with self.lock:
-            after = sorted((t, v) for t, v in self.trajectories
-                           if plan_time - TRAJECTORY_SLACK <= t <= plan_time + TRAJECTORY_WAIT)
-        return after[0][1] if after else None
+            after = sorted(entry for entry in self.trajectories
+                           if plan_time - TRAJECTORY_SLACK <= entry[0]
+                           <= plan_time + TRAJECTORY_WAIT)
+        if not after:
+            return None, False
+        _, speed, _, end = after[0]
+        brakes = any(v < HANDED_OVER_SPEED and abs(start - end) <= TRAJECTORY_SLACK
+                     for _, v, start, _ in after[1:])
+        return speed, brakes
 
     def _on_truth(self, msg):
         with self.lock:
@@ -120,19 +132,20 @@ class UnknownTerrain(unittest.TestCase):
         braked = 0
         for t in plans[1:]:
             speed = self.recorder.min_speed(t, t + HANDOVER_WINDOW)
-            start_speed = self.recorder.handed_over(t)
+            start_speed, brakes = self.recorder.handed_over(t)
             rospy.loginfo(f"replan at {t - sent:.1f} s: true speed >= {speed:.3f} m/s over the "
                           f"next {HANDOVER_WINDOW} s; its trajectory starts at "
-                          f"{start_speed if start_speed is not None else float('nan'):.3f} m/s")
+                          f"{start_speed if start_speed is not None else float('nan'):.3f} m/s"
+                          f"{', brakes along the one in force' if brakes else ''}")
             self.assertIsNotNone(start_speed, f"no trajectory followed the replan at "
                                               f"{t - sent:.1f} s")
-            if start_speed < HANDED_OVER_SPEED:
-                braked += 1  # no trajectory from the moving reference: braking is the design
+            if start_speed < HANDED_OVER_SPEED or brakes:
+                braked += 1  # not handed over: braking is the design
                 continue
             self.assertGreater(speed, UNDER_WAY_SPEED,
                                f"the robot stopped at the replan {t - sent:.1f} s after the goal, "
                                "although its trajectory was handed over")
-        rospy.loginfo(f"{len(plans) - 1 - braked} replans handed over, {braked} from rest")
+        rospy.loginfo(f"{len(plans) - 1 - braked} replans handed over, {braked} braked")
 
 
 if __name__ == "__main__":

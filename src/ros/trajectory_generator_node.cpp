@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/Trajectory.h"
+#include "diff_drive_nav/core/braking.h"
 #include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/logging.h"
@@ -38,6 +39,11 @@ constexpr double kSameStartTime = 1e-6;
 constexpr double kMinHandoverSpeed = 0.01;
 constexpr double kMaxHandoverGap = 0.5;
 constexpr double kMinHandoverSpacing = 0.05;
+/// Braking along the trajectory in force (brakeThenPlan): samples of the fit at most this far
+/// apart [s]; the trajectory from rest after it is published this long before the braking ends
+/// [s] (well within the controller's max_trajectory_age of 1 s).
+constexpr double kBrakingSamplePeriod = 0.1;
+constexpr double kDeferredLead = 0.5;
 
 bool isFinite(const geometry_msgs::Pose& pose)
 {
@@ -125,6 +131,77 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
 void TrajectoryGeneratorNode::onControllerState(const ControllerState& state)
 {
   controller_state_ = state;
+  if (deferred_)
+    publishDeferred(ros::Time::now());
+}
+
+void TrajectoryGeneratorNode::publishDeferred(const ros::Time& now)
+{
+  // Not before: the controller refuses a trajectory that starts more than max_trajectory_age
+  // ahead, and takes this one when the braking ends (or at once, if it has ended).
+  if ((deferred_->start_time - now).toSec() > kDeferredLead)
+    return;
+  const Deferred deferred = std::move(*deferred_);
+  deferred_.reset();
+  const ros::Time start_time = std::max(now, deferred.start_time);
+  ROS_INFO_NAMED(kLogName,
+                 "%s: the braking along the trajectory in force ends in %.2f s: the plan from rest "
+                 "there, %.2f s",
+                 nodeName(), (deferred.start_time - now).toSec(), deferred.trajectory.duration());
+  publish(deferred.trajectory, start_time, now);
+}
+
+bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& waypoints,
+                                            double final_heading, const ros::Time& handover_time,
+                                            double clock, const ros::Time& now)
+{
+  const SplineTrajectory braking =
+      brakeAlong(last_trajectory_, clock, params_.limits.max_acceleration, kBrakingSamplePeriod);
+  if (braking.empty())
+    return false;
+  const Eigen::Vector2d rest = braking.evaluate(braking.duration()).position;
+  if (inflated_map_)
+  {
+    if (const auto blocked =
+            firstBlockedPoint(braking, *inflated_map_, params_.limits.max_linear_speed,
+                              params_.corner_check.clearance))
+      ROS_WARN_NAMED(kLogName,
+                     "%s: the braking along the trajectory in force is not clear at (%.2f, "
+                     "%.2f) on the current map: the obstacle stop is the safety net",
+                     nodeName(), blocked->x(), blocked->y());
+  }
+  // From the rest point straight to the plan's second point when that edge is clear (the
+  // planner checked the edges from its first point, where the robot was), else through the
+  // first point, back along the braking path.
+  std::vector<Eigen::Vector2d> from_rest = {rest};
+  std::size_t first = 0;
+  if (waypoints.size() >= 2 && (!inflated_map_ || isSegmentClear(*inflated_map_, rest, waypoints[1],
+                                                                 params_.corner_check.clearance)))
+    first = 1;
+  for (std::size_t i = first; i < waypoints.size(); ++i)
+    if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
+      from_rest.push_back(waypoints[i]);
+  // The goal stays the last point, whatever was dropped near it.
+  if (from_rest.size() >= 2)
+    from_rest.back() = waypoints.back();
+  else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
+    from_rest.push_back(waypoints.back());
+  SplineTrajectory next;
+  if (from_rest.size() >= 2)
+    next = generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
+                    final_heading, Eigen::Vector2d::Zero(), nullptr);
+  const MotionPeaks peaks = trajectoryPeaks(braking);
+  ROS_INFO_NAMED(kLogName,
+                 "%s: the plan cannot be handed over from the moving reference: it brakes along "
+                 "the trajectory in force (%.2f s, %.3f m/s^2 peak, to rest at (%.2f, %.2f)), "
+                 "then %zu waypoints from rest there, %.2f s",
+                 nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y(),
+                 from_rest.size(), next.duration());
+  const ros::Time braking_start = handover_time;
+  publish(braking, braking_start, now);
+  if (!next.empty())
+    deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration())};
+  return true;
 }
 
 bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& time,
@@ -171,6 +248,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
 {
   const ros::Time now = ros::Time::now();
   ros::Time start_time = std::max(now, plan.header.stamp);
+  deferred_.reset();  // any plan (or cancel) replaces a trajectory still waiting for a braking
   if (plan.poses.empty())
   {
     // A cancel is always safe, however old: it can only stop the robot.
@@ -208,8 +286,8 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     TrajectoryPoint handover;
     SplineTrajectory trajectory;
     bool handed_over = false;
-    if (handoverState(now, handover_time, handover) &&
-        (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
+    const bool moving = handoverState(now, handover_time, handover);
+    if (moving && (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
     {
       std::size_t first = 1;  // drop plan points the hand-over point has already passed
       while (first + 1 < waypoints.size() &&
@@ -240,9 +318,18 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
         else
           ROS_WARN_NAMED(kLogName,
                          "%s: no trajectory from the moving reference stays in free "
-                         "space within the limits: the robot brakes and starts the plan from rest",
+                         "space within the limits",
                          nodeName());
       }
+    }
+    // Not handed over while the reference moves: brake along the trajectory in force, never off
+    // it, and start the plan from rest where the reference stops.
+    if (!handed_over && moving)
+    {
+      const ControllerState& state = *controller_state_;
+      const double clock = state.trajectory_clock + (handover_time - state.header.stamp).toSec();
+      if (brakeThenPlan(waypoints, final_heading, handover_time, clock, now))
+        return;
     }
     if (!handed_over)
       trajectory =

@@ -53,6 +53,16 @@ private:
   /// to a hand-over's start_time (from `from`), so it shows where the robot will go.
   void publish(const SplineTrajectory& trajectory, const ros::Time& start_time,
                const ros::Time& from);
+  /// A plan the moving reference cannot be handed over to: the reference brakes to rest along
+  /// the trajectory in force (core/braking.h), published now, and the plan's trajectory from
+  /// rest where it stops follows (deferred_) once the controller tracks the braking.
+  /// \param clock  Time on the trajectory in force at the hand-over time [s]
+  /// \return False when there is nothing to brake (the caller starts the plan from rest)
+  bool brakeThenPlan(const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
+                     const ros::Time& handover_time, double clock, const ros::Time& now);
+  /// Publishes the deferred trajectory once the braking's end is near (on the controller's
+  /// ~state, which comes every control period).
+  void publishDeferred(const ros::Time& now);
 
   TrajectoryGeneratorParams params_;
   tf2_ros::Buffer tf_buffer_;
@@ -66,6 +76,13 @@ private:
   /// Longest wait for a valid ROS time (the first /clock) at start-up [s]
   static constexpr double kClockWait = 10.0;
   std::optional<ControllerState> controller_state_;  ///< The latest ~state of the controller
+  /// The trajectory from rest that follows a braking one (brakeThenPlan).
+  struct Deferred
+  {
+    SplineTrajectory trajectory;
+    ros::Time start_time;  ///< The braking's end
+  };
+  std::optional<Deferred> deferred_;
   ros::Subscriber state_subscriber_;
   ros::Subscriber plan_subscriber_;
   ros::Subscriber map_subscriber_;

@@ -1,0 +1,50 @@
+/// \file
+/// Braking along the trajectory in force. A plan that cannot be handed over from the moving
+/// reference (it turns back, or no trajectory from the moving state stays in free space) used to
+/// start from rest at the plan's first point: the robot, still moving, then braked off any
+/// trajectory, in its old direction, on a path neither the corner check nor the controller's
+/// obstacle stop looked at (a corner touched in exploration.test). Instead the reference brakes
+/// to rest along the path it already follows (a trajectory the stop watches, checked against the
+/// current map), and the new trajectory starts from rest where it stops.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "diff_drive_nav/core/occupancy_grid.h"
+#include "diff_drive_nav/core/spline_trajectory.h"
+
+namespace diff_drive_nav
+{
+/// The reference of `trajectory` from its time `clock` on, braked to rest along the same path:
+/// B(t) = P(clock + s(t)) with s(t) = t - t^2 / (2 T) and T = v0 / deceleration (v0 the
+/// reference's speed at clock), so the path parameter slows linearly to a stop at T (on a
+/// stretch the trajectory cruises, the speed falls linearly from v0 to 0). When the trajectory
+/// ends before clock + T / 2, B is its own rest (it ends at rest there). Fitted per axis as a
+/// clamped cubic spline through B every sample_period or less, its start slope the reference's
+/// velocity, its end slope 0; its final heading is the arriving one.
+/// \param trajectory     The trajectory in force, not empty
+/// \param clock          Time on it where the braking starts [s], in [0, duration)
+/// \param deceleration   Rate the speed falls at [m/s^2], > 0
+/// \param sample_period  Longest time between the fitted samples [s], > 0
+/// \return Empty when the reference is at rest at clock already (speed below kRestSpeed, or
+///         clock at the end)
+/// \throws std::invalid_argument on an empty trajectory, a clock outside it or a
+///         non-positive deceleration or sample period
+SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double deceleration,
+                            double sample_period);
+
+/// The first point of the trajectory, sampled every half cell of travel at max_linear_speed,
+/// that is not clear (isClear of core/corner_check.h with the given clearance); none when every
+/// sample is.
+/// \throws std::invalid_argument when max_linear_speed is not positive
+std::optional<Eigen::Vector2d> firstBlockedPoint(const SplineTrajectory& trajectory,
+                                                 const OccupancyGrid& grid, double max_linear_speed,
+                                                 double clearance);
+
+/// True when every point of the straight segment from `from` to `to` [m], sampled every half
+/// cell, is clear (isClear with the given clearance [m]).
+bool isSegmentClear(const OccupancyGrid& grid, const Eigen::Vector2d& from,
+                    const Eigen::Vector2d& to, double clearance);
+
+}  // namespace diff_drive_nav

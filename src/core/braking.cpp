@@ -1,0 +1,92 @@
+#include "diff_drive_nav/core/braking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "diff_drive_nav/core/corner_check.h"
+#include "diff_drive_nav/core/cubic_spline.h"
+#include "diff_drive_nav/core/validation.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+/// Travel between two samples of a check, in cells: half a cell cannot jump over one.
+constexpr double kSampleSpacingInCells = 0.5;
+/// A rest shorter than this [s] is no braking: the reference is at its end already.
+constexpr double kMinBrakingTime = 1e-3;
+}  // namespace
+
+SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double deceleration,
+                            double sample_period)
+{
+  if (trajectory.empty())
+    throw std::invalid_argument("brakeAlong: the trajectory is empty");
+  requireInRange("clock", clock, 0.0, trajectory.duration());
+  requirePositive("deceleration", deceleration);
+  requirePositive("sample_period", sample_period);
+  const TrajectoryPoint start = trajectory.evaluate(clock);
+  const double left = trajectory.duration() - clock;
+  if (start.linear_speed < kRestSpeed || left < kMinBrakingTime)
+    return {};
+  const double stop_time = start.linear_speed / deceleration;  // T
+  // Braked, the path parameter advances T / 2; a trajectory that ends sooner brakes by itself.
+  const bool own_rest = left <= 0.5 * stop_time;
+  const double duration = own_rest ? left : stop_time;
+  const auto intervals =
+      static_cast<std::size_t>(std::max(2.0, std::ceil(duration / sample_period)));
+  std::vector<double> times;
+  std::vector<double> xs;
+  std::vector<double> ys;
+  for (std::size_t k = 0; k <= intervals; ++k)
+  {
+    const double t = duration * static_cast<double>(k) / static_cast<double>(intervals);
+    const double s = own_rest ? t : t - t * t / (2.0 * stop_time);
+    const Eigen::Vector2d p = trajectory.evaluate(clock + s).position;
+    times.push_back(t);
+    xs.push_back(p.x());
+    ys.push_back(p.y());
+  }
+  PiecewiseCubic x = fitClampedCubicSpline(times, xs, start.velocity.x(), 0.0);
+  PiecewiseCubic y = fitClampedCubicSpline(times, ys, start.velocity.y(), 0.0);
+  const SplineTrajectory braked(x, y, 0.0);
+  return SplineTrajectory(std::move(x), std::move(y), braked.evaluate(duration).heading);
+}
+
+std::optional<Eigen::Vector2d> firstBlockedPoint(const SplineTrajectory& trajectory,
+                                                 const OccupancyGrid& grid, double max_linear_speed,
+                                                 double clearance)
+{
+  requirePositive("max_linear_speed", max_linear_speed);
+  if (trajectory.empty())
+    return std::nullopt;
+  const double step = kSampleSpacingInCells * grid.resolution() / max_linear_speed;
+  const auto samples = static_cast<std::size_t>(std::ceil(trajectory.duration() / step));
+  for (std::size_t k = 0; k <= samples; ++k)
+  {
+    const double t = std::min(trajectory.duration(), step * static_cast<double>(k));
+    const Eigen::Vector2d point = trajectory.evaluate(t).position;
+    if (!isClear(grid, point, clearance))
+      return point;
+  }
+  return std::nullopt;
+}
+
+bool isSegmentClear(const OccupancyGrid& grid, const Eigen::Vector2d& from,
+                    const Eigen::Vector2d& to, double clearance)
+{
+  const double length = (to - from).norm();
+  const auto samples =
+      static_cast<std::size_t>(std::ceil(length / (kSampleSpacingInCells * grid.resolution())));
+  for (std::size_t k = 0; k <= samples; ++k)
+  {
+    const double f = samples == 0 ? 0.0 : static_cast<double>(k) / static_cast<double>(samples);
+    if (!isClear(grid, from + f * (to - from), clearance))
+      return false;
+  }
+  return true;
+}
+
+}  // namespace diff_drive_nav

@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include "expect_rejected.h"
+
+#include <cmath>
+#include <vector>
+
+#include "diff_drive_nav/core/braking.h"
+#include "diff_drive_nav/core/corner_check.h"
+#include "diff_drive_nav/core/time_allocation.h"
+
+namespace diff_drive_nav
+{
+namespace
+{
+constexpr double kDeceleration = 0.5;  ///< [m/s^2]
+constexpr double kSamplePeriod = 0.1;  ///< [s]
+constexpr double kCheckStep = 1e-3;    ///< time step of the checks of the result [s]
+
+/// A straight trajectory along +x from (0, 0) to (6, 0), from rest to rest: it cruises at
+/// max_linear_speed (0.5 m/s) in the middle.
+SplineTrajectory straightTrajectory()
+{
+  return fitTimedTrajectory(densifyWaypoints({{0.0, 0.0}, {6.0, 0.0}}, kDefaultKnotSpacing), 0.0,
+                            TrajectoryLimits{});
+}
+
+/// An L: (0, 0) -> (3, 0) -> (3, 3), rounded at the corner by the spline.
+SplineTrajectory lTrajectory()
+{
+  return fitTimedTrajectory(
+      densifyWaypoints({{0.0, 0.0}, {3.0, 0.0}, {3.0, 3.0}}, kDefaultKnotSpacing), 0.0,
+      TrajectoryLimits{});
+}
+
+/// The time in (0, duration) where the trajectory's speed is highest [s].
+double cruiseTime(const SplineTrajectory& trajectory)
+{
+  double best = 0.0, best_speed = 0.0;
+  for (double t = 0.0; t < trajectory.duration(); t += 0.01)
+    if (trajectory.evaluate(t).linear_speed > best_speed)
+    {
+      best_speed = trajectory.evaluate(t).linear_speed;
+      best = t;
+    }
+  return best;
+}
+
+/// Distance from point to the nearest sample of the trajectory's path after `from` [m].
+double distanceToPath(const SplineTrajectory& trajectory, double from, const Eigen::Vector2d& p)
+{
+  double best = INFINITY;
+  for (double t = from; t <= trajectory.duration(); t += kCheckStep)
+    best = std::min(best, (trajectory.evaluate(t).position - p).norm());
+  return best;
+}
+
+TEST(Braking, StartsAsTheReferenceMovesAndStopsInTheBrakingDistance)
+{
+  const SplineTrajectory in_force = straightTrajectory();
+  const double clock = 0.5 * in_force.duration();  // cruising
+  const TrajectoryPoint reference = in_force.evaluate(clock);
+  const double v0 = reference.linear_speed;
+  ASSERT_GT(v0, 0.45);  // about max_linear_speed
+  const SplineTrajectory braked = brakeAlong(in_force, clock, kDeceleration, kSamplePeriod);
+  ASSERT_FALSE(braked.empty());
+  const TrajectoryPoint first = braked.evaluate(0.0);
+  EXPECT_NEAR((first.position - reference.position).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((first.velocity - reference.velocity).norm(), 0.0, 1e-9);
+  // v0 / a to rest, v0^2 / (2 a) further along +x (the trajectory cruises there).
+  EXPECT_NEAR(braked.duration(), v0 / kDeceleration, 1e-9);
+  const TrajectoryPoint last = braked.evaluate(braked.duration());
+  EXPECT_NEAR(last.linear_speed, 0.0, 1e-9);
+  EXPECT_NEAR(last.position.x() - reference.position.x(), v0 * v0 / (2.0 * kDeceleration), 1e-3);
+  EXPECT_NEAR(last.position.y(), 0.0, 1e-9);
+  // The speed falls monotonically at about the deceleration.
+  double previous = first.linear_speed;
+  for (double t = kCheckStep; t <= braked.duration(); t += kCheckStep)
+  {
+    const TrajectoryPoint p = braked.evaluate(t);
+    EXPECT_LE(p.linear_speed, previous + 1e-9) << "t = " << t;
+    EXPECT_NEAR(p.linear_speed, v0 - kDeceleration * t, 0.01) << "t = " << t;
+    previous = p.linear_speed;
+  }
+}
+
+TEST(Braking, StaysOnThePathThroughACurve)
+{
+  const SplineTrajectory in_force = lTrajectory();
+  // Start braking just before the corner: the braked reference must follow the curve.
+  double clock = 0.0;
+  while (in_force.evaluate(clock).position.x() < 2.8)
+    clock += 0.01;
+  const SplineTrajectory braked = brakeAlong(in_force, clock, kDeceleration, kSamplePeriod);
+  ASSERT_FALSE(braked.empty());
+  for (double t = 0.0; t <= braked.duration(); t += 0.01)
+    EXPECT_LT(distanceToPath(in_force, clock, braked.evaluate(t).position), 1e-3) << "t = " << t;
+  EXPECT_LT(braked.evaluate(braked.duration()).linear_speed, 1e-9);
+}
+
+TEST(Braking, ATrajectoryEndingSoonerBrakesByItself)
+{
+  const SplineTrajectory in_force = straightTrajectory();
+  // 0.3 s from its end the trajectory brakes at up to its 0.5 m/s^2, the speed about 0.15 m/s:
+  // braking at 0.1 m/s^2 would take 1.5 s and advance 0.75 s on it, so its own rest comes first.
+  const double clock = in_force.duration() - 0.3;
+  const SplineTrajectory braked = brakeAlong(in_force, clock, 0.1, kSamplePeriod);
+  ASSERT_FALSE(braked.empty());
+  EXPECT_NEAR(braked.duration(), 0.3, 1e-9);
+  EXPECT_NEAR((braked.evaluate(braked.duration()).position - Eigen::Vector2d(6.0, 0.0)).norm(), 0.0,
+              1e-9);
+  for (double t = 0.0; t <= braked.duration(); t += 0.01)
+    EXPECT_NEAR((braked.evaluate(t).position - in_force.evaluate(clock + t).position).norm(), 0.0,
+                1e-4)
+        << "t = " << t;
+}
+
+TEST(Braking, AtRestThereIsNothingToBrake)
+{
+  const SplineTrajectory in_force = straightTrajectory();
+  EXPECT_TRUE(brakeAlong(in_force, 0.0, kDeceleration, kSamplePeriod).empty());
+  EXPECT_TRUE(brakeAlong(in_force, in_force.duration(), kDeceleration, kSamplePeriod).empty());
+}
+
+TEST(Braking, BadInputIsNamed)
+{
+  const SplineTrajectory in_force = straightTrajectory();
+  expectInvalidArgumentNaming([&] { brakeAlong(SplineTrajectory(), 0.0, 0.5, 0.1); }, "empty");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, -1.0, 0.5, 0.1); }, "clock");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 0.0, 0.1); }, "deceleration");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 0.5, 0.0); }, "sample_period");
+  OccupancyGrid grid(10, 10, 0.1, Pose2D{0.0, 0.0, 0.0}, kFreeCell);
+  expectInvalidArgumentNaming([&] { firstBlockedPoint(in_force, grid, 0.0, 0.0); },
+                              "max_linear_speed");
+}
+
+TEST(Braking, FirstBlockedPointAndSegmentCheck)
+{
+  // Free 8 m x 2 m, a wall cell column at x in [5.0, 5.1).
+  OccupancyGrid grid(80, 20, 0.1, Pose2D{-1.0, -1.0, 0.0}, kFreeCell);
+  for (int row = 0; row < grid.height(); ++row)
+    grid.set({60, row}, kOccupiedCell);
+  const SplineTrajectory in_force = straightTrajectory();
+  const auto blocked = firstBlockedPoint(in_force, grid, 0.5, 0.0);
+  ASSERT_TRUE(blocked.has_value());
+  EXPECT_GE(blocked->x(), 5.0);
+  EXPECT_LT(blocked->x(), 5.0 + 0.05 + 1e-9);  // within half a cell of the wall's face
+  // With a clearance of 0.3 m, the first sample within 0.3 m of the wall cell.
+  const auto near = firstBlockedPoint(in_force, grid, 0.5, 0.3);
+  ASSERT_TRUE(near.has_value());
+  EXPECT_NEAR(near->x(), 4.7, 0.03);
+  const SplineTrajectory braked = brakeAlong(in_force, 2.0, kDeceleration, kSamplePeriod);
+  EXPECT_FALSE(firstBlockedPoint(braked, grid, 0.5, 0.3).has_value());
+
+  EXPECT_TRUE(isSegmentClear(grid, {0.0, 0.0}, {4.0, 0.5}, 0.3));
+  EXPECT_FALSE(isSegmentClear(grid, {0.0, 0.0}, {6.0, 0.5}, 0.0));
+  EXPECT_FALSE(isSegmentClear(grid, {4.0, 0.0}, {4.8, 0.0}, 0.3));
+  EXPECT_TRUE(isSegmentClear(grid, {4.0, 0.0}, {4.0, 0.0}, 0.3));
+}
+
+}  // namespace
+}  // namespace diff_drive_nav
