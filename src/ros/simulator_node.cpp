@@ -33,6 +33,8 @@ constexpr int kMaxStepsPerTick = 20;
 constexpr double kMaxBacklog = 0.1;
 /// Lockstep: wall time the clock waits for a wheel_cmd before it runs on without one [s].
 constexpr double kLockstepWallTimeout = 0.25;
+/// Outgoing queue of ~collision [messages]: seconds of ground truths for a slow subscriber.
+constexpr int kCollisionQueue = 1000;
 
 tf2::Transform toTf(const Pose2D& pose)
 {
@@ -147,7 +149,10 @@ SimulatorNode::SimulatorNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   wheel_states_pub_ = nh.advertise<sensor_msgs::JointState>("wheel_states", 10);
   ground_truth_pub_ = private_nh.advertise<nav_msgs::Odometry>("ground_truth", 10);
-  collision_pub_ = private_nh.advertise<std_msgs::Bool>("collision", 1, true);
+  // One message per ground truth, the contact in a few of them: with a queue of 1 a subscriber
+  // slowed by a loaded machine missed a contact of a few steps, overwritten by the next
+  // message (exploration.test passed twice with contacts the simulator logged).
+  collision_pub_ = private_nh.advertise<std_msgs::Bool>("collision", kCollisionQueue, true);
   trail_pub_ = private_nh.advertise<nav_msgs::Path>("trail", 1, true);
   map_sub_ = nh.subscribe("map", 1, &SimulatorNode::onMap, this);
   scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 1);
@@ -289,6 +294,7 @@ void SimulatorNode::step()
                    pose.y, pose.theta, simulation_->contacts());
   }
   collision_reported_ = simulation_->inCollision();
+  contact_since_published_ = contact_since_published_ || collision_reported_;
 
   if (total_steps_ % wheel_state_every_ == 0 && !params_.wheels())  // wheels: the board's
   {
@@ -339,7 +345,9 @@ void SimulatorNode::publishGroundTruth()
   truth.twist.twist = toTwistMsg(simulation_->twist());
   ground_truth_pub_.publish(truth);
   std_msgs::Bool collision;
-  collision.data = simulation_->inCollision();
+  // A contact between two ground truths counts too (a corner grazed for a few physics steps).
+  collision.data = simulation_->inCollision() || contact_since_published_;
+  contact_since_published_ = false;
   collision_pub_.publish(collision);
 }
 

@@ -87,6 +87,8 @@ private:
   bool odom_received_ = false;
   std::unique_ptr<WheelTurnSpread> wheel_turns_;  ///< wheels mode: the true wheels' turn
   bool collision_reported_ = false;
+  /// In contact at some physics step since the last ~collision message.
+  bool contact_since_published_ = false;
 
   PoseHistory history_;               ///< True poses, for map -> odom at the odometry's stamp
   std::unique_ptr<PoseTrail> trail_;  ///< Where the robot went (~trail)
