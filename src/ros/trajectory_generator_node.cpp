@@ -186,19 +186,20 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
     from_rest.back() = waypoints.back();
   else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
     from_rest.push_back(waypoints.back());
-  SplineTrajectory next;
-  if (from_rest.size() >= 2)
-    next = generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
-                    final_heading, Eigen::Vector2d::Zero(), nullptr);
+  // The braking first: the corner check of the plan from rest may take a while.
   const MotionPeaks peaks = trajectoryPeaks(braking);
   ROS_INFO_NAMED(kLogName,
                  "%s: the plan cannot be handed over from the moving reference: it brakes along "
                  "the trajectory in force (%.2f s, %.3f m/s^2 peak, to rest at (%.2f, %.2f)), "
-                 "then %zu waypoints from rest there, %.2f s",
+                 "then %zu waypoints from rest there",
                  nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y(),
-                 from_rest.size(), next.duration());
+                 from_rest.size());
   const ros::Time braking_start = handover_time;
   publish(braking, braking_start, now);
+  SplineTrajectory next;
+  if (from_rest.size() >= 2)
+    next = generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
+                    final_heading, Eigen::Vector2d::Zero(), nullptr);
   if (!next.empty())
     deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration())};
   return true;
@@ -324,11 +325,13 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     }
     // Not handed over while the reference moves: brake along the trajectory in force, never off
     // it, and start the plan from rest where the reference stops.
-    if (!handed_over && moving)
+    // The state again, at the time now: a slow corner check above may have taken seconds.
+    const ros::Time braking_now = ros::Time::now();
+    if (!handed_over && moving && handoverState(braking_now, handover_time, handover))
     {
       const ControllerState& state = *controller_state_;
       const double clock = state.trajectory_clock + (handover_time - state.header.stamp).toSec();
-      if (brakeThenPlan(waypoints, final_heading, handover_time, clock, now))
+      if (brakeThenPlan(waypoints, final_heading, handover_time, clock, braking_now))
         return;
     }
     if (!handed_over)
