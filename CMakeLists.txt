@@ -533,11 +533,8 @@ if(CATKIN_ENABLE_TESTING)
     LIBRARIES ${PROJECT_NAME}_core)
   # A goal through unknown terrain (localization:=mapping).
   add_graph_rostest(test/unknown_terrain.test)
-  # test/exploration.test is not in the suite yet: on a loaded machine (load average 30-50) it
-  # failed 3 of 10 runs: crate corners touched twice (a trajectory cutting a corner, a new
-  # trajectory from rest while the robot still moved), the mapping localizer 0.16 m off once
-  # (docs/exploration.md). Run it by hand (rostest diff_drive_nav exploration.test);
-  # bench/bench_exploration.py measures the same.
+  # A complete exploration of the default map, then a goal on the saved map.
+  add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
   # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.

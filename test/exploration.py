@@ -97,6 +97,9 @@ class Exploration(unittest.TestCase):
         cls.built = Inbox("/map", OccupancyGrid)
         cls.truth = Inbox("/sim_world", OccupancyGrid)
         cls.processes = []
+        # The mapping localizer against the truth, logged (its drift decides the return).
+        cls.mapping_watch = LocalizationWatch("/localizer")
+        cls.mapping_watch.start()
         assert cls.mission.wait_until_ready(), "no ground truth or planner map within 60 s"
 
     @classmethod
@@ -124,6 +127,10 @@ class Exploration(unittest.TestCase):
                         f"{self.state.latest().data if self.state.latest() else 'no state'}")
         text = self.state.latest().data
         rospy.loginfo(f"explorer after {(rospy.get_rostime() - started).to_sec():.0f} s: {text}")
+        errors = self.mapping_watch.localizer
+        rospy.loginfo(errors.summary("mapping localizer") +
+                      (f", worst at the true pose ({errors.worst_at[0]:.2f}, "
+                       f"{errors.worst_at[1]:.2f})" if errors.worst_at else ""))
         self.assertTrue(text.startswith("done"), text)
         self.assertIn("returned to the start", text)
         self.assertIn("map saved: " + self.map_file + ".yaml", text)

@@ -43,9 +43,14 @@ class ErrorSeries:
     def __init__(self):
         self.position = []
         self.heading = []
+        self.worst_at = None  # the true pose where the position error was largest
+        self._worst = -1.0
 
     def add(self, estimate, truth):
-        self.position.append(math.hypot(estimate[0] - truth[0], estimate[1] - truth[1]))
+        error = math.hypot(estimate[0] - truth[0], estimate[1] - truth[1])
+        if error > self._worst:
+            self._worst, self.worst_at = error, truth
+        self.position.append(error)
         self.heading.append(abs(wrap(estimate[2] - truth[2])))
 
     def count(self):
