@@ -7,6 +7,7 @@
 
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include "node_process.h"
 #include "wait_for.h"
 
