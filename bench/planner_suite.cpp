@@ -98,6 +98,10 @@ struct SuiteMap
   OccupancyGrid grid;
   InflationParams inflation;
   PrmParams prm;
+  /// The exact any-angle optimum for a point robot; off on the 1024 x 1024 maps, where the
+  /// reference's corner A* took minutes per query (maze1024_w4: over 2 min; their lengths are
+  /// against A* only).
+  bool with_reference = true;
 };
 
 struct Outcome
@@ -368,7 +372,7 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
   // The exact any-angle optimum of a point robot on the raw grid (the planner's own obstacles).
   const bool point_robot = map.inflation.robot_radius == 0.0 && map.inflation.safety_margin == 0.0;
   std::unique_ptr<AnyAngleReference> reference;
-  if (point_robot)
+  if (point_robot && map.with_reference)
     reference = std::make_unique<AnyAngleReference>(map.grid, map.inflation.occupied_threshold,
                                                     map.inflation.allow_unknown);
   double reference_time = 0.0;
@@ -489,12 +493,12 @@ std::vector<SuiteMap> suiteMaps(const std::string& benchmark_dir)
   // 1024 x 1024 maps of the kinds (the build criterion: <= 0.3 s on 1024^2), point
   // robot at 1 m cells: a maze with 4-cell corridors (1021^2), 32 x 32 rooms with 2-cell
   // doors (1025^2), 10 % random obstacles.
-  maps.push_back(
-      {"maze1024_w4", "generated", "", generateMaze(204, 4, 1.0, 104), point_robot, generated_prm});
+  maps.push_back({"maze1024_w4", "generated", "", generateMaze(204, 4, 1.0, 104), point_robot,
+                  generated_prm, false});
   maps.push_back({"rooms1024", "generated", "", generateRooms(32, 31, 2, 1.0, 124), point_robot,
-                  generated_prm});
+                  generated_prm, false});
   maps.push_back({"random1024_10", "generated", "", generateRandomObstacles(1024, 0.1, 1.0, 110),
-                  point_robot, generated_prm});
+                  point_robot, generated_prm, false});
   // Robot-sized: the default robot at 0.05 m; passages 1, 2, 4 cells wider than 2 x 0.23 m.
   const InflationParams robot;
   const int diameter =
