@@ -35,6 +35,9 @@ constexpr std::size_t kMaxPlanPoses = 100000;
 /// first point must be within kMaxHandoverGap [m] of the hand-over point (the planner planned
 /// from about there); plan points nearer than kMinHandoverSpacing [m] to it are dropped.
 constexpr double kMaxStateAge = 0.5;
+/// The braking (brakeThenPlan) takes a ~state up to this old [s]: the controller's clock on the
+/// trajectory in force is extrapolated from it.
+constexpr double kMaxBrakingStateAge = 2.0;
 constexpr double kSameStartTime = 1e-6;
 constexpr double kMinHandoverSpeed = 0.01;
 constexpr double kMaxHandoverGap = 0.5;
@@ -206,7 +209,7 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
 }
 
 bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& time,
-                                            TrajectoryPoint& point) const
+                                            TrajectoryPoint& point, double max_state_age) const
 {
   if (last_trajectory_.empty() || !controller_state_)
     return false;
@@ -214,7 +217,7 @@ bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& tim
   // The controller must be tracking this very trajectory, and have said so recently.
   if (state.phase != "tracking" ||
       std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
-      (now - state.header.stamp).toSec() > kMaxStateAge)
+      (now - state.header.stamp).toSec() > max_state_age)
     return false;
   time = now + ros::Duration(params_.handover_lead);
   const double clock = state.trajectory_clock + (time - state.header.stamp).toSec();
@@ -287,7 +290,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     TrajectoryPoint handover;
     SplineTrajectory trajectory;
     bool handed_over = false;
-    const bool moving = handoverState(now, handover_time, handover);
+    const bool moving = handoverState(now, handover_time, handover, kMaxStateAge);
     if (moving && (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
     {
       std::size_t first = 1;  // drop plan points the hand-over point has already passed
@@ -325,9 +328,11 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     }
     // Not handed over while the reference moves: brake along the trajectory in force, never off
     // it, and start the plan from rest where the reference stops.
-    // The state again, at the time now: a slow corner check above may have taken seconds.
+    // The state again, at the time now: a slow corner check above may have taken seconds. An
+    // older ~state than a hand-over accepts still says the robot moves (a loaded machine
+    // delivered the plan 0.56 s after the last state): it brakes along, not off, the trajectory.
     const ros::Time braking_now = ros::Time::now();
-    if (!handed_over && moving && handoverState(braking_now, handover_time, handover))
+    if (!handed_over && handoverState(braking_now, handover_time, handover, kMaxBrakingStateAge))
     {
       const ControllerState& state = *controller_state_;
       const double clock = state.trajectory_clock + (handover_time - state.header.stamp).toSec();

@@ -35,8 +35,10 @@ private:
   void onPlan(const nav_msgs::Path& plan);
   void onControllerState(const ControllerState& state);
   /// Where the reference of the trajectory in force will be at now + handover_lead, from the
-  /// controller's clock on it; false when there is no moving reference to hand over from.
-  bool handoverState(const ros::Time& now, ros::Time& time, TrajectoryPoint& point) const;
+  /// controller's clock on it (its ~state at most max_state_age old [s]); false when there is
+  /// no moving reference to hand over from.
+  bool handoverState(const ros::Time& now, ros::Time& time, TrajectoryPoint& point,
+                     double max_state_age) const;
   void onInflatedMap(const nav_msgs::OccupancyGrid& map);
 
   /// The plan's positions in map_frame and the goal's yaw there.
