@@ -173,36 +173,48 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
                      "%.2f) on the current map: the obstacle stop is the safety net",
                      nodeName(), blocked->x(), blocked->y());
   }
-  // From the rest point straight to the plan's second point when that edge is clear (the
-  // planner checked the edges from its first point, where the robot was), else through the
-  // first point, back along the braking path.
-  std::vector<Eigen::Vector2d> from_rest = {rest};
-  std::size_t first = 0;
-  if (waypoints.size() >= 2 && (!inflated_map_ || isSegmentClear(*inflated_map_, rest, waypoints[1],
-                                                                 params_.corner_check.clearance)))
-    first = 1;
-  for (std::size_t i = first; i < waypoints.size(); ++i)
-    if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
-      from_rest.push_back(waypoints[i]);
-  // The goal stays the last point, whatever was dropped near it.
-  if (from_rest.size() >= 2)
-    from_rest.back() = waypoints.back();
-  else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
-    from_rest.push_back(waypoints.back());
   // The braking first: the corner check of the plan from rest may take a while.
   const MotionPeaks peaks = trajectoryPeaks(braking);
   ROS_INFO_NAMED(kLogName,
                  "%s: the plan cannot be handed over from the moving reference: it brakes along "
                  "the trajectory in force (%.2f s, %.3f m/s^2 peak, to rest at (%.2f, %.2f)), "
-                 "then %zu waypoints from rest there",
-                 nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y(),
-                 from_rest.size());
+                 "then the plan from rest there",
+                 nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y());
   const ros::Time braking_start = handover_time;
   publish(braking, braking_start, now);
+  // From the rest point through the plan's first point (back along the braking path), or
+  // straight to its second point when that edge is clear (the planner checked the edges from
+  // its first point, where the robot was): the faster of the two. Next to a door's jamb one of
+  // them was timed at 4022 s for 2 m (the time allocation's case of a start near a wall).
   SplineTrajectory next;
-  if (from_rest.size() >= 2)
-    next = generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
-                    final_heading, Eigen::Vector2d::Zero(), nullptr);
+  std::size_t next_waypoints = 0;
+  for (std::size_t first = 0; first < std::min<std::size_t>(2, waypoints.size()); ++first)
+  {
+    if (first == 1 && inflated_map_ &&
+        !isSegmentClear(*inflated_map_, rest, waypoints[1], params_.corner_check.clearance))
+      continue;
+    std::vector<Eigen::Vector2d> from_rest = {rest};
+    for (std::size_t i = first; i < waypoints.size(); ++i)
+      if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
+        from_rest.push_back(waypoints[i]);
+    // The goal stays the last point, whatever was dropped near it.
+    if (from_rest.size() >= 2)
+      from_rest.back() = waypoints.back();
+    else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
+      from_rest.push_back(waypoints.back());
+    if (from_rest.size() < 2)
+      continue;
+    SplineTrajectory candidate =
+        generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
+                 final_heading, Eigen::Vector2d::Zero(), nullptr);
+    if (!candidate.empty() && (next.empty() || candidate.duration() < next.duration()))
+    {
+      next = std::move(candidate);
+      next_waypoints = from_rest.size();
+    }
+  }
+  ROS_INFO_NAMED(kLogName, "%s: the plan from rest after the braking: %zu waypoints, %.2f s",
+                 nodeName(), next_waypoints, next.duration());
   if (!next.empty())
     deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration())};
   return true;
