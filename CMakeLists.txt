@@ -534,7 +534,7 @@ if(CATKIN_ENABLE_TESTING)
   # A goal through unknown terrain (localization:=mapping).
   add_graph_rostest(test/unknown_terrain.test)
   # test/exploration.test (a complete exploration of the default map, then a goal on the saved
-  # map) is still not in the suite: at a load average of 20-45, 4 of 6 runs passed with the
+  # map) is still not in the suite: at a load average of 20-45, 5 of 7 runs passed with the
   # generator's braking along the trajectory in force (5 of 5 at a load of about 20 on earlier
   # commits of the same work); one failed on the mapping localizer's drift (7.4 cm from the
   # start, bound 7 cm), one touched the round pillar in the north-east room (docs/exploration.md).
