@@ -35,6 +35,9 @@ constexpr std::size_t kMaxPlanPoses = 100000;
 /// first point must be within kMaxHandoverGap [m] of the hand-over point (the planner planned
 /// from about there); plan points nearer than kMinHandoverSpacing [m] to it are dropped.
 constexpr double kMaxStateAge = 0.5;
+/// The braking (brakeThenPlan) takes a ~state up to this old [s]: the controller's clock on the
+/// trajectory in force is extrapolated from it.
+constexpr double kMaxBrakingStateAge = 2.0;
 constexpr double kSameStartTime = 1e-6;
 constexpr double kMinHandoverSpeed = 0.01;
 constexpr double kMaxHandoverGap = 0.5;
@@ -170,43 +173,55 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
                      "%.2f) on the current map: the obstacle stop is the safety net",
                      nodeName(), blocked->x(), blocked->y());
   }
-  // From the rest point straight to the plan's second point when that edge is clear (the
-  // planner checked the edges from its first point, where the robot was), else through the
-  // first point, back along the braking path.
-  std::vector<Eigen::Vector2d> from_rest = {rest};
-  std::size_t first = 0;
-  if (waypoints.size() >= 2 && (!inflated_map_ || isSegmentClear(*inflated_map_, rest, waypoints[1],
-                                                                 params_.corner_check.clearance)))
-    first = 1;
-  for (std::size_t i = first; i < waypoints.size(); ++i)
-    if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
-      from_rest.push_back(waypoints[i]);
-  // The goal stays the last point, whatever was dropped near it.
-  if (from_rest.size() >= 2)
-    from_rest.back() = waypoints.back();
-  else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
-    from_rest.push_back(waypoints.back());
   // The braking first: the corner check of the plan from rest may take a while.
   const MotionPeaks peaks = trajectoryPeaks(braking);
   ROS_INFO_NAMED(kLogName,
                  "%s: the plan cannot be handed over from the moving reference: it brakes along "
                  "the trajectory in force (%.2f s, %.3f m/s^2 peak, to rest at (%.2f, %.2f)), "
-                 "then %zu waypoints from rest there",
-                 nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y(),
-                 from_rest.size());
+                 "then the plan from rest there",
+                 nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y());
   const ros::Time braking_start = handover_time;
   publish(braking, braking_start, now);
+  // From the rest point through the plan's first point (back along the braking path), or
+  // straight to its second point when that edge is clear (the planner checked the edges from
+  // its first point, where the robot was): the faster of the two. Next to a door's jamb one of
+  // them was timed at 4022 s for 2 m (the time allocation's case of a start near a wall).
   SplineTrajectory next;
-  if (from_rest.size() >= 2)
-    next = generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
-                    final_heading, Eigen::Vector2d::Zero(), nullptr);
+  std::size_t next_waypoints = 0;
+  for (std::size_t first = 0; first < std::min<std::size_t>(2, waypoints.size()); ++first)
+  {
+    if (first == 1 && inflated_map_ &&
+        !isSegmentClear(*inflated_map_, rest, waypoints[1], params_.corner_check.clearance))
+      continue;
+    std::vector<Eigen::Vector2d> from_rest = {rest};
+    for (std::size_t i = first; i < waypoints.size(); ++i)
+      if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
+        from_rest.push_back(waypoints[i]);
+    // The goal stays the last point, whatever was dropped near it.
+    if (from_rest.size() >= 2)
+      from_rest.back() = waypoints.back();
+    else if ((waypoints.back() - rest).norm() >= kMinWaypointSpacing)
+      from_rest.push_back(waypoints.back());
+    if (from_rest.size() < 2)
+      continue;
+    SplineTrajectory candidate =
+        generate(densifyWaypoints(from_rest, params_.knot_spacing, params_.corner_length),
+                 final_heading, Eigen::Vector2d::Zero(), nullptr);
+    if (!candidate.empty() && (next.empty() || candidate.duration() < next.duration()))
+    {
+      next = std::move(candidate);
+      next_waypoints = from_rest.size();
+    }
+  }
+  ROS_INFO_NAMED(kLogName, "%s: the plan from rest after the braking: %zu waypoints, %.2f s",
+                 nodeName(), next_waypoints, next.duration());
   if (!next.empty())
     deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration())};
   return true;
 }
 
 bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& time,
-                                            TrajectoryPoint& point) const
+                                            TrajectoryPoint& point, double max_state_age) const
 {
   if (last_trajectory_.empty() || !controller_state_)
     return false;
@@ -214,7 +229,7 @@ bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& tim
   // The controller must be tracking this very trajectory, and have said so recently.
   if (state.phase != "tracking" ||
       std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
-      (now - state.header.stamp).toSec() > kMaxStateAge)
+      (now - state.header.stamp).toSec() > max_state_age)
     return false;
   time = now + ros::Duration(params_.handover_lead);
   const double clock = state.trajectory_clock + (time - state.header.stamp).toSec();
@@ -287,7 +302,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     TrajectoryPoint handover;
     SplineTrajectory trajectory;
     bool handed_over = false;
-    const bool moving = handoverState(now, handover_time, handover);
+    const bool moving = handoverState(now, handover_time, handover, kMaxStateAge);
     if (moving && (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
     {
       std::size_t first = 1;  // drop plan points the hand-over point has already passed
@@ -325,9 +340,11 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     }
     // Not handed over while the reference moves: brake along the trajectory in force, never off
     // it, and start the plan from rest where the reference stops.
-    // The state again, at the time now: a slow corner check above may have taken seconds.
+    // The state again, at the time now: a slow corner check above may have taken seconds. An
+    // older ~state than a hand-over accepts still says the robot moves (a loaded machine
+    // delivered the plan 0.56 s after the last state): it brakes along, not off, the trajectory.
     const ros::Time braking_now = ros::Time::now();
-    if (!handed_over && moving && handoverState(braking_now, handover_time, handover))
+    if (!handed_over && handoverState(braking_now, handover_time, handover, kMaxBrakingStateAge))
     {
       const ControllerState& state = *controller_state_;
       const double clock = state.trajectory_clock + (handover_time - state.header.stamp).toSec();
