@@ -206,6 +206,68 @@ TEST(TimeAllocation, StartsWithTheGivenVelocityWithinTheLimits)
   EXPECT_THROW(fitTimedTrajectory(plan, 0.0, limits, {std::nan(""), 0.0}), std::invalid_argument);
 }
 
+// The hand-over with a matched acceleration: the new trajectory starts at the reference's
+// position, velocity AND acceleration, passes the same waypoints at the same times, stays C2
+// at every knot (the free one too) and within every limit; an acceleration it cannot meet
+// within the limits is refused (empty), bad input by name.
+TEST(TimeAllocation, MatchesTheStartAccelerationAtTheSameKnots)
+{
+  const TrajectoryLimits limits;
+  const std::vector<Eigen::Vector2d> plan =
+      densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+  const Eigen::Vector2d start_velocity(0.4, 0.1);
+  const SplineTrajectory moving = fitTimedTrajectory(plan, 0.3, limits, start_velocity);
+  // Not what the spline starts with by itself (0.11 m/s^2 apart, about what an old reference
+  // accelerating along its own curve differs by).
+  const Eigen::Vector2d start_acceleration =
+      moving.evaluate(0.0).acceleration + Eigen::Vector2d(-0.08, 0.08);
+  const SplineTrajectory matched = withStartAcceleration(moving, start_acceleration, limits);
+  ASSERT_FALSE(matched.empty());
+  const TrajectoryPoint start = matched.evaluate(0.0);
+  EXPECT_NEAR((start.position - plan.front()).norm(), 0.0, kRoundOff);
+  EXPECT_NEAR((start.velocity - start_velocity).norm(), 0.0, kRoundOff);
+  EXPECT_NEAR((start.acceleration - start_acceleration).norm(), 0.0, kRoundOff);
+  ASSERT_EQ(matched.segmentCount(), moving.segmentCount() + 1);
+  for (std::size_t k = 1; k < plan.size(); ++k)
+  {
+    EXPECT_DOUBLE_EQ(matched.knotTimes()[k + 1], moving.knotTimes()[k]);
+    EXPECT_NEAR((matched.waypoint(k + 1) - plan[k]).norm(), 0.0, kRoundOff) << "waypoint " << k;
+  }
+  for (std::size_t k = 1; k + 1 < matched.knotTimes().size(); ++k)  // C2 at each inner knot
+  {
+    const double h = matched.knotTimes()[k] - matched.knotTimes()[k - 1];
+    for (const PiecewiseCubic* axis : {&matched.x(), &matched.y()})
+    {
+      EXPECT_NEAR(axis->segments()[k - 1].firstDerivative(h), axis->segments()[k].c, kRoundOff);
+      EXPECT_NEAR(axis->segments()[k - 1].secondDerivative(h), 2.0 * axis->segments()[k].b,
+                  kRoundOff);
+    }
+  }
+  EXPECT_DOUBLE_EQ(matched.duration(), moving.duration());
+  EXPECT_NEAR(matched.evaluate(matched.duration()).linear_speed, 0.0, kRoundOff);
+  EXPECT_DOUBLE_EQ(matched.finalHeading(), 0.3);
+  const MotionPeaks peaks = trajectoryPeaks(matched);
+  EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff);
+  EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff);
+  EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff);
+  // The change stays near the start: by the last segments the curves agree.
+  const double late = moving.knotTimes()[moving.segmentCount() - 2];
+  EXPECT_LT((matched.evaluate(late).position - moving.evaluate(late).position).norm(), 1e-4);
+
+  // An acceleration above the limit cannot be matched within it.
+  EXPECT_TRUE(withStartAcceleration(moving, {0.0, 0.8}, limits).empty());
+  expectInvalidArgumentNaming(
+      [&] {
+        withStartAcceleration(moving, {std::nan(""), 0.0}, limits);
+      },
+      "start_acceleration");
+  expectInvalidArgumentNaming(
+      [&] {
+        withStartAcceleration(SplineTrajectory(), {0.0, 0.0}, limits);
+      },
+      "empty");
+}
+
 class RandomPaths : public testing::TestWithParam<unsigned>
 {
 };

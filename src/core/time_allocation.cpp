@@ -900,4 +900,44 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
   return profiled.duration() <= uniform.duration() ? profiled : uniform;
 }
 
+SplineTrajectory withStartAcceleration(const SplineTrajectory& trajectory,
+                                       const Eigen::Vector2d& start_acceleration,
+                                       const TrajectoryLimits& limits)
+{
+  if (trajectory.empty())
+    throw std::invalid_argument("withStartAcceleration: the trajectory is empty");
+  limits.validate();
+  if (!start_acceleration.allFinite())
+    throw std::invalid_argument("start_acceleration is not finite");
+  const std::vector<double>& knots = trajectory.knotTimes();
+  const std::size_t n = trajectory.segmentCount();
+  std::vector<double> times = {0.0, 0.5 * knots[1]};
+  times.insert(times.end(), knots.begin() + 1, knots.end());
+  auto matched = [&](const PiecewiseCubic& axis, double acceleration)
+  {
+    const std::vector<CubicSegment>& segments = axis.segments();
+    std::vector<double> values = {segments[0].d, segments[0].value(0.5 * knots[1])};
+    for (std::size_t k = 1; k < n; ++k)
+      values.push_back(segments[k].d);
+    const double last = knots[n] - knots[n - 1];
+    values.push_back(segments[n - 1].value(last));
+    const double start_slope = segments[0].c, end_slope = segments[n - 1].firstDerivative(last);
+    // The start acceleration 2 b of the first cubic is affine in the free knot's value.
+    const double at_guess =
+        2.0 * fitClampedCubicSpline(times, values, start_slope, end_slope).segments()[0].b;
+    values[1] += 1.0;
+    const double per_unit =
+        2.0 * fitClampedCubicSpline(times, values, start_slope, end_slope).segments()[0].b -
+        at_guess;
+    values[1] += (acceleration - at_guess) / per_unit - 1.0;
+    return fitClampedCubicSpline(times, values, start_slope, end_slope);
+  };
+  SplineTrajectory result(matched(trajectory.x(), start_acceleration.x()),
+                          matched(trajectory.y(), start_acceleration.y()),
+                          trajectory.finalHeading());
+  if (trajectoryStretch(result, limits) > 1.0)
+    return SplineTrajectory();
+  return result;
+}
+
 }  // namespace diff_drive_nav

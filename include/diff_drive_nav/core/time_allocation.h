@@ -140,4 +140,24 @@ SplineTrajectory fitTimedTrajectory(
     const TrajectoryLimits& limits,
     const Eigen::Vector2d& start_velocity = Eigen::Vector2d::Zero());
 
+/// The hand-over with a matched acceleration: the same trajectory (same waypoints, same knot
+/// times, same start velocity, the same end) with one more knot in the middle of the first
+/// segment whose position is left free, chosen so that the spline also starts with
+/// start_acceleration. A clamped spline fixes the start slope only; its start acceleration
+/// follows from the knots, so a replan from a moving reference would jump from the old
+/// reference's acceleration to its own. The free knot is the one extra condition per axis:
+/// the start acceleration of the spline is affine in that knot's value, so two fits give
+/// it exactly. The curve changes mostly in the first segment (the correction decays by
+/// ~0.27 per knot after it).
+/// \param trajectory          A trajectory of at least one segment
+/// \param start_acceleration  The acceleration to start with [m/s^2], finite
+/// \param limits              The limits the result must meet (validated)
+/// \return the matched trajectory, or an empty one when its exact peaks break a limit (the
+///         caller keeps the trajectory it has)
+/// \throws std::invalid_argument on an empty trajectory, invalid limits or a start
+///         acceleration that is not finite
+SplineTrajectory withStartAcceleration(const SplineTrajectory& trajectory,
+                                       const Eigen::Vector2d& start_acceleration,
+                                       const TrajectoryLimits& limits);
+
 }  // namespace diff_drive_nav
