@@ -236,6 +236,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
         {
           waypoints = from_handover;
           start_time = handover_time;
+          trajectory = withMatchedAcceleration(trajectory, handover.acceleration);
         }
         else
           ROS_WARN_NAMED(kLogName,
@@ -263,6 +264,42 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
                     error.what());
     publish(SplineTrajectory(), start_time, now);
   }
+}
+
+SplineTrajectory TrajectoryGeneratorNode::withMatchedAcceleration(
+    const SplineTrajectory& trajectory, const Eigen::Vector2d& acceleration)
+{
+  // The reference's acceleration too (core/time_allocation.h): the spline from the hand-over
+  // then continues the old one in position, velocity and acceleration, so |dv/dt| and the
+  // feed-forward yaw rate do not jump. Kept only within the limits and in free space (its free
+  // knot moves the first segments a little off the checked curve), else the trajectory as it
+  // was (velocity matched).
+  const SplineTrajectory matched = withStartAcceleration(trajectory, acceleration, params_.limits);
+  if (matched.empty())
+  {
+    ROS_INFO_NAMED(kLogName,
+                   "%s: the reference's acceleration (%.3f, %.3f) m/s^2 is not matched at the "
+                   "hand-over: the matched trajectory would break a limit",
+                   nodeName(), acceleration.x(), acceleration.y());
+    return trajectory;
+  }
+  if (inflated_map_)
+  {
+    std::vector<Eigen::Vector2d> knots;
+    for (std::size_t k = 0; k < matched.knotTimes().size(); ++k)
+      knots.push_back(matched.waypoint(k));
+    if (!findDeviations(matched, knots, *inflated_map_, params_.limits.max_linear_speed,
+                        params_.corner_check.clearance)
+             .empty())
+    {
+      ROS_INFO_NAMED(kLogName,
+                     "%s: the reference's acceleration is not matched at the hand-over: the "
+                     "matched trajectory would leave free space",
+                     nodeName());
+      return trajectory;
+    }
+  }
+  return matched;
 }
 
 std::vector<Eigen::Vector2d> TrajectoryGeneratorNode::waypointsInMapFrame(

@@ -49,6 +49,11 @@ private:
   ///               the trajectory outside free space somewhere
   SplineTrajectory generate(const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
                             const Eigen::Vector2d& start_velocity, bool* clean);
+  /// The hand-over trajectory that also starts with the reference's acceleration [m/s^2]
+  /// (withStartAcceleration), when that stays within the limits and in free space; else the
+  /// trajectory unchanged.
+  SplineTrajectory withMatchedAcceleration(const SplineTrajectory& trajectory,
+                                           const Eigen::Vector2d& acceleration);
   /// Publishes /trajectory and ~path; ~path starts with the poses of the trajectory in force up
   /// to a hand-over's start_time (from `from`), so it shows where the robot will go.
   void publish(const SplineTrajectory& trajectory, const ros::Time& start_time,
