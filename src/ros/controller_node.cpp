@@ -16,6 +16,7 @@
 #include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/core/spline_reference.h"
 #include "diff_drive_nav/core/twist_limiter.h"
+#include "diff_drive_nav/ros/clock.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -135,6 +136,9 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
   obstacle_state_publisher_.publish(state);
   cmd_vel_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   state_publisher_ = private_nh.advertise<ControllerState>("state", 1, true);
+  // A latched /trajectory handed to a restarted controller is judged by its age, and refused
+  // with a throttled log line: both need a valid ROS time (ros/clock.h).
+  waitForFirstClock(kLogName, "trajectories are judged against time 0");
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
   goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
   // ~tick: the stamp of every tick once its command is out, task or not (the simulator's lockstep

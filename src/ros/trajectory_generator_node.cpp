@@ -12,6 +12,7 @@
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/braking.h"
 #include "diff_drive_nav/core/message_age.h"
+#include "diff_drive_nav/ros/clock.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -118,11 +119,8 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   path_publisher_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
   // The latched /plan a restarted generator is handed again may still be within
   // max_plan_age (a restart within a second of the plan); a plan made before this node
-  // subscribed is such a replay. With /use_sim_time, now() reads 0 until the first /clock
-  // (roscpp's own thread takes it): wait for it, bounded, so the start time is a real one.
-  if (!ros::Time::waitForValid(ros::WallDuration(kClockWait)))
-    ROS_WARN_NAMED(kLogName, "%s: no /clock within %.0f s: plans are checked for age only",
-                   nodeName(), kClockWait);
+  // subscribed is such a replay; its start time must be a real one (ros/clock.h).
+  waitForFirstClock(kLogName, "plans are checked for age only");
   started_ = ros::Time::now();
   map_subscriber_ =
       nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);

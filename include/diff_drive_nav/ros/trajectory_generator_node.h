@@ -80,8 +80,6 @@ private:
   ros::Time last_start_;              ///< Its start_time
   /// When this node subscribed to /plan: an older plan is a replay (predatesError)
   ros::Time started_;
-  /// Longest wait for a valid ROS time (the first /clock) at start-up [s]
-  static constexpr double kClockWait = 10.0;
   std::optional<ControllerState> controller_state_;  ///< The latest ~state of the controller
   /// The trajectory from rest that follows a braking one (brakeThenPlan).
   struct Deferred
