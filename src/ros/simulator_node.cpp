@@ -31,8 +31,10 @@ constexpr double kHistorySeconds = 2.0;
 constexpr int kMaxStepsPerTick = 20;
 /// Simulated time caught up after a stall; beyond it the backlog is dropped (StepPacer) [s].
 constexpr double kMaxBacklog = 0.1;
-/// Lockstep: wall time the clock waits for a wheel_cmd before it runs on without one [s].
-constexpr double kLockstepWallTimeout = 0.25;
+/// Lockstep: wall time the clock waits for a wheel_cmd or a controller tick before it runs on
+/// without one [s]. A dead node costs it once; a live one that a loaded machine did not schedule
+/// for 0.25 s (seen at load 40) let the clock run on, the motors stop and the tracking fail.
+constexpr double kLockstepWallTimeout = 1.0;
 /// Outgoing queue of ~collision [messages]: seconds of ground truths for a slow subscriber.
 constexpr int kCollisionQueue = 1000;
 
