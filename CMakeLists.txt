@@ -465,6 +465,8 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDS ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
   target_compile_definitions(test_controller_goals PRIVATE
     CONTROLLER_EXECUTABLE="$<TARGET_FILE:${PROJECT_NAME}_controller>")
+  add_rostest(test/controller_stall.test DEPENDENCIES test_controller_goals
+    ${PROJECT_NAME}_controller ${PROJECT_NAME}_simulator ${PROJECT_NAME}_motor_driver)
   add_node_test(test_controller_pose test/controller_pose.test
     SOURCES test/test_controller_pose.cpp
     LIBRARIES ${PROJECT_NAME}_ros

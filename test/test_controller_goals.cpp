@@ -293,13 +293,41 @@ TEST_F(ControllerGoals, TheSameTrajectoryAgainIsRefusedAsARepeatAndTheTaskGoesOn
   EXPECT_EQ(state_.trajectory_stamp, first.header.stamp) << "the repeat was taken";
 }
 
+TEST_F(ControllerGoals, ANonFiniteGoalIsRefusedByNameAndTheRobotStaysPut)
+{
+  setMode("point_to_point");
+  ASSERT_TRUE(waitFor([&] { return state_count_ > 0; }, kStartupTimeout)) << "no ~state";
+  const Pose2D before = truth_;
+  const std::size_t logged = controllerLog().size();
+  geometry_msgs::PoseStamped msg;
+  msg.header.frame_id = "map";
+  msg.header.stamp = ros::Time::now();
+  msg.pose = toPoseMsg({std::nan(""), 1.0, 0.0});
+  goal_publisher_.publish(msg);
+  const auto refused = [&]
+  {
+    for (std::size_t i = logged; i < controllerLog().size(); ++i)
+      if (controllerLog()[i].find("goal ignored, it is not finite") != std::string::npos)
+        return true;
+    return false;
+  };
+  ASSERT_TRUE(waitFor(refused, kStartupTimeout)) << "no refusal of the NaN goal on /rosout";
+  // Over the next second of ground truth the robot does not move.
+  const int first = truth_count_;
+  ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+  EXPECT_LT(std::hypot(truth_.x - before.x, truth_.y - before.y), kStillDistance);
+  EXPECT_LT(std::abs(angleDifference(truth_.theta, before.theta)), kStillYaw);
+  // And the next finite goal is reached.
+  driveToGoal({1.6, 1.4, 0.0}, "point_to_point");
+}
+
 TEST_F(ControllerGoals, AfterAStallTheSimulatorsClockCatchesUpAndTheNextGoalIsReached)
 {
   // The simulator stopped for 0.6 s (SIGSTOP; a large map's load stalls it as long) ran its
   // clock behind the wall clock for good: every pose came 0.57 s old, the controller held the
-  // robot ("robot stopped"), and no later goal was reached. On wall time (this launch) it now
-  // skips the stall: its stamps are fresh again (younger than half the controller's pose_timeout
-  // of 0.5 s) and the next goal is reached.
+  // robot ("robot stopped"), and no later goal was reached. On wall time (controller_stall.test) it
+  // now skips the stall: its stamps are fresh again (younger than half the controller's
+  // pose_timeout of 0.5 s) and the next goal is reached.
   constexpr double kFresh = 0.25;  // [s]
   const int simulator = nodePid("/simulator");
   ASSERT_GT(simulator, 0) << "no pid for /simulator";
