@@ -33,6 +33,7 @@ set(ROS_DEPENDS
 #catkin_lint: ignore_once unsorted_list
 find_package(catkin REQUIRED COMPONENTS ${ROS_DEPENDS} message_generation)
 find_package(Eigen3 REQUIRED)
+find_package(tinyxml2 CONFIG REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ompl REQUIRED)
@@ -137,8 +138,8 @@ add_library(${PROJECT_NAME}_io
 )
 target_include_directories(${PROJECT_NAME}_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR}
   ${SDL_INCLUDE_DIR} ${SDL_IMAGE_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${YAML_CPP_LIBRARIES}
-  ${SDL_IMAGE_LIBRARIES} ${SDL_LIBRARY} ${PNG_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${urdfdom_LIBRARIES} tinyxml2::tinyxml2
+  ${YAML_CPP_LIBRARIES} ${SDL_IMAGE_LIBRARIES} ${SDL_LIBRARY} ${PNG_LIBRARIES})
 
 # Planning: the PRM on OMPL (SPEC §2), ROS-free; OMPL stays out of its public headers.
 add_library(${PROJECT_NAME}_planning

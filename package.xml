@@ -18,6 +18,7 @@
 
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>tinyxml2</depend>
   <depend>urdfdom</depend>
   <depend>ompl</depend>
   <depend>sdl</depend>

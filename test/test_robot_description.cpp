@@ -9,6 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "diff_drive_nav/io/robot_description.h"
 
@@ -137,6 +139,49 @@ TEST(Urdf, MalformedDocumentIsRejected)
 {
   const std::string message = invalidArgumentMessage([] { readUrdfWheelLayout("<robot"); });
   EXPECT_NE(message.find("URDF"), std::string::npos) << message;
+}
+
+/// A robot of the given joints (parent, child) between links a, b and c.
+std::string urdfOfJoints(const std::vector<std::pair<std::string, std::string>>& joints)
+{
+  std::string urdf = "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>";
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    urdf += "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"" +
+            joints[i].first + "\"/><child link=\"" + joints[i].second + "\"/></joint>";
+  return urdf + "</robot>";
+}
+
+// urdfdom links parents and children by shared pointers: a loop of links was never freed
+// (LeakSanitizer, the robot_description fuzz harness). Such joints are refused before it.
+TEST(Urdf, FuzzFoundJointWhoseParentIsItsChildIsRefused)
+{
+  const std::string urdf = urdfOfJoints({{"a", "b"}, {"b", "b"}});
+  const std::string message = invalidArgumentMessage([&] { readUrdfWheelLayout(urdf); });
+  EXPECT_NE(message.find("joint j1 has link b as both its parent and its child"), std::string::npos)
+      << message;
+  EXPECT_NE(invalidArgumentMessage([&] { readUrdfJointPose(urdf, "j0"); }).find("both"),
+            std::string::npos);
+}
+
+TEST(Urdf, JointsInALoopAreRefused)
+{
+  const std::string message = invalidArgumentMessage(
+      [&] {
+        readUrdfJointPose(urdfOfJoints({{"c", "a"}, {"a", "b"}, {"b", "a"}}), "j0");
+      });
+  EXPECT_NE(message.find("is the child of more than one joint"), std::string::npos) << message;
+  const std::string loop = invalidArgumentMessage(
+      [&] {
+        readUrdfJointPose(urdfOfJoints({{"a", "b"}, {"b", "c"}, {"c", "a"}}), "j0");
+      });
+  EXPECT_NE(loop.find("the joints make a loop through link"), std::string::npos) << loop;
+}
+
+TEST(Urdf, ATreeOfJointsStillParses)
+{
+  const Pose2D pose = readUrdfJointPose(urdfOfJoints({{"a", "b"}, {"a", "c"}}), "j1");
+  EXPECT_EQ(pose.x, 0.0);
+  EXPECT_EQ(pose.theta, 0.0);
 }
 
 }  // namespace

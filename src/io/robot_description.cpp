@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -100,13 +102,73 @@ void requireAgreement(const std::string& what, double from_urdf, double from_par
     throw std::invalid_argument(message.str());
   }
 }
+
+/// The joints' parent and child links as urdfdom reads them (the first <parent> and <child> of
+/// each <joint> of <robot>); joints without them are left to urdfdom, which refuses them.
+std::map<std::string, std::string> parentOfEachChildLink(const std::string& urdf_xml)
+{
+  tinyxml2::XMLDocument document;
+  std::map<std::string, std::string> parent_of;
+  if (document.Parse(urdf_xml.c_str(), urdf_xml.size()) != tinyxml2::XML_SUCCESS)
+    return parent_of;
+  const tinyxml2::XMLElement* robot = document.FirstChildElement("robot");
+  for (const tinyxml2::XMLElement* joint = robot ? robot->FirstChildElement("joint") : nullptr;
+       joint; joint = joint->NextSiblingElement("joint"))
+  {
+    const tinyxml2::XMLElement* parent = joint->FirstChildElement("parent");
+    const tinyxml2::XMLElement* child = joint->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (!parent_link || !child_link)
+      continue;
+    const char* name = joint->Attribute("name");
+    const std::string joint_name = name ? name : "(unnamed)";
+    if (std::string(parent_link) == child_link)
+      throw std::invalid_argument("URDF: joint " + joint_name + " has link " + child_link +
+                                  " as both its parent and its child");
+    if (!parent_of.emplace(child_link, parent_link).second)
+      throw std::invalid_argument("URDF: link " + std::string(child_link) +
+                                  " is the child of more than one joint");
+  }
+  return parent_of;
+}
+
+/// Refuses joints that do not form a tree of links before urdfdom sees them: urdfdom links
+/// parents to children by shared pointers, so a loop of links is never freed (found by
+/// fuzzing: a joint whose parent is its child leaked the whole model).
+void requireTreeOfLinks(const std::string& urdf_xml)
+{
+  const std::map<std::string, std::string> parent_of = parentOfEachChildLink(urdf_xml);
+  for (const auto& [link, first_parent] : parent_of)
+  {
+    // With one parent per link, a walk up that is longer than the number of joints is a loop.
+    std::string at = first_parent;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps)
+    {
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end())
+        break;
+      if (steps == parent_of.size() || up->second == link)
+        throw std::invalid_argument("URDF: the joints make a loop through link " + link);
+      at = up->second;
+    }
+  }
+}
+
+/// urdf::parseURDF on a tree of links (requireTreeOfLinks).
+urdf::ModelInterfaceSharedPtr parseUrdfTree(const std::string& urdf_xml)
+{
+  requireTreeOfLinks(urdf_xml);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
+  if (!model)
+    throw std::invalid_argument("URDF: the document does not parse as a URDF robot");
+  return model;
+}
 }  // namespace
 
 UrdfWheelLayout readUrdfWheelLayout(const std::string& urdf_xml)
 {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model)
-    throw std::invalid_argument("URDF: the document does not parse as a URDF robot");
+  const urdf::ModelInterfaceSharedPtr model = parseUrdfTree(urdf_xml);
   UrdfWheelLayout layout;
   readWheel(*model, kLeftWheelJoint, layout.left_wheel_radius, layout.left_wheel_y);
   readWheel(*model, kRightWheelJoint, layout.right_wheel_radius, layout.right_wheel_y);
@@ -115,9 +177,7 @@ UrdfWheelLayout readUrdfWheelLayout(const std::string& urdf_xml)
 
 Pose2D readUrdfJointPose(const std::string& urdf_xml, const std::string& joint_name)
 {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model)
-    throw std::invalid_argument("URDF: the document does not parse as a URDF robot");
+  const urdf::ModelInterfaceSharedPtr model = parseUrdfTree(urdf_xml);
   const urdf::JointConstSharedPtr joint = model->getJoint(joint_name);
   if (!joint)
     throw std::invalid_argument("URDF: joint " + joint_name + " is missing");

@@ -24,6 +24,7 @@ get_filename_component(package_dir "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 CONFIG REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(SDL REQUIRED)
 find_package(SDL_image REQUIRED)
@@ -57,7 +58,7 @@ target_compile_options(code_under_test PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(code_under_test PUBLIC ${package_dir}/include)
 target_include_directories(code_under_test SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR} ${MESSAGE_INCLUDE_DIR}
   ${YAML_CPP_INCLUDE_DIR} ${urdfdom_INCLUDE_DIRS} ${SDL_INCLUDE_DIR} ${SDL_IMAGE_INCLUDE_DIRS})
-target_link_libraries(code_under_test PUBLIC ${YAML_CPP_LIBRARIES} ${urdfdom_LIBRARIES}
+target_link_libraries(code_under_test PUBLIC ${YAML_CPP_LIBRARIES} ${urdfdom_LIBRARIES} tinyxml2::tinyxml2
   ${SDL_IMAGE_LIBRARIES} ${SDL_LIBRARY} ${ROSTIME_LIBRARY} ${ROSCPP_SERIALIZATION_LIBRARY}
   ${CONSOLE_BRIDGE_LIBRARY} Threads::Threads)
 
