@@ -2,6 +2,7 @@
 """Maps at the limit: load and plan on a 10000 x 10000 map, and one over it.
 
     bench/bench_large_map.py --plan-map PLAN_MAP [--csv OUT_DIR] [--work DIR] [--size 10000]
+                             [--only CASE] [--nodes]
 
 Writes map_server maps (PGM + YAML, 0.05 m per cell) of SIZE x SIZE cells into DIR: free space
 with a wall every 1000 cells (50 m), each with a door 2 m wide at alternating ends, so the way
@@ -12,7 +13,10 @@ roadmap, query and drawing plan_map's PNG), the times plan_map prints (roadmap b
 and the peak resident memory. The last case is SIZE + 1 cells
 wide, one column over the limit of 10^8 cells: it must be refused, and its refusal (the
 message, and how fast and how little memory it took) is recorded too. Rows go to
-OUT_DIR/large_map.csv. Measures; asserts nothing.
+OUT_DIR/large_map.csv. With --nodes, the same map also goes through the nodes: sim.launch
+(map:=, simulated time) with a goal inside the first room through move_base; the row records
+when the planner's inflated map came (the roadmap built), the goal's outcome and time, and each
+node's peak resident memory (VmHWM). Measures; asserts nothing.
 """
 import argparse
 import csv
@@ -23,8 +27,16 @@ import time
 
 import numpy
 
+import sim_run
+from bench_node_cpu import NODES
+
 COLUMNS = ["case", "width", "height", "cells", "exit_status", "wall_seconds", "build_seconds",
            "query_seconds", "peak_rss_mb", "path_length", "message"]
+NODES_COLUMNS = ["case", "ready_wall_seconds", "reached", "time_to_goal", "goal_wall_seconds",
+                 "position_error", "peak_rss_mb_per_node", "message"]
+NODES_START = (2.0, 2.0, 0.0)
+NODES_GOAL = (30.0, 20.0, 0.0)  # inside the first room
+NODES_READY_TIMEOUT = 1800.0  # [s] loading, publishing and inflating 10^8 cells, loaded machine
 RESOLUTION = 0.05  # [m per cell]
 ROOM = 1000  # cells between walls
 WALL = 4  # cells
@@ -82,14 +94,79 @@ def run_case(plan_map, yaml, width, height, start, goal):
     }
 
 
+def launch_pids():
+    """pid of each node of NODES under this master, from the node's own XML-RPC API (a search of
+    /proc by name would also find the nodes of other launches on the machine)."""
+    import rosgraph
+    import xmlrpc.client
+
+    master = rosgraph.Master("/bench_large_map")
+    pids = {}
+    for node in NODES:
+        try:
+            _, _, pid = xmlrpc.client.ServerProxy(master.lookupNode("/" + node)).getPid(
+                "/bench_large_map")
+            pids[node] = pid
+        except (rosgraph.MasterError, OSError):
+            pass  # not running
+    return pids
+
+
+def nodes_mission(spec, out_dir):
+    """In run_in_simulation's child process: waits for the system (the planner's inflated map),
+    drives to the goal, records the row (large_map_nodes.csv) with every node's VmHWM."""
+    import rospy
+    from diff_drive_nav.mission import Mission
+
+    begin = time.monotonic()
+    rospy.init_node("bench_large_map", disable_signals=True)
+    mission = Mission()
+    row = {"case": "through_the_nodes", "reached": False}
+    if not mission.wait_until_ready(timeout=spec["ready_timeout"]):
+        row["message"] = f"the system was not ready within {spec['ready_timeout']:.0f} s"
+    else:
+        row["ready_wall_seconds"] = f"{time.monotonic() - begin:.1f}"
+        goal_begin = time.monotonic()
+        result = mission.go_to(*spec["goal"])
+        row.update(reached=result.reached, time_to_goal=f"{result.time_to_goal:.1f}",
+                   goal_wall_seconds=f"{time.monotonic() - goal_begin:.1f}",
+                   position_error=f"{result.position_error:.4f}", message=result.summary())
+    peaks = {}
+    for node, pid in launch_pids().items():
+        with open(f"/proc/{pid}/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    peaks[node] = int(line.split()[1]) // 1024
+    row["peak_rss_mb_per_node"] = " ".join(f"{node}={mb}" for node, mb in sorted(peaks.items()))
+    print(row, flush=True)
+    sim_run.append_rows(os.path.join(out_dir, "large_map_nodes.csv"), NODES_COLUMNS,
+                        [[row.get(column, "") for column in NODES_COLUMNS]])
+
+
+def run_through_the_nodes(yaml, out_dir):
+    """The map through sim.launch (simulated time, lockstep), a goal inside the first room."""
+    path = os.path.join(out_dir, "large_map_nodes.csv")
+    if os.path.exists(path):
+        os.remove(path)
+    spec = {"goal": NODES_GOAL, "ready_timeout": NODES_READY_TIMEOUT}
+    sim_run.run_in_simulation("large_map nodes", __file__, spec, out_dir, "large_map_nodes.log",
+                              sim_run.start_arguments(NODES_START, 1.0) + [f"map:={yaml}",
+                                                                           "respawn:=false"],
+                              NODES_READY_TIMEOUT + 600.0)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--plan-map", required=True, help="the plan_map executable")
-    parser.add_argument("--csv", default=".")
+    parser.add_argument("--plan-map", help="the plan_map executable (required)")
     parser.add_argument("--work", default=".", help="where the map files are written")
     parser.add_argument("--size", type=int, default=10000)
     parser.add_argument("--only", help="run this case alone; its row replaces the one in the CSV")
-    args = parser.parse_args()
+    parser.add_argument("--nodes", action="store_true",
+                        help="also run the map through sim.launch (--only through_the_nodes: "
+                        "that case alone)")
+    args = sim_run.parse_arguments(parser, nodes_mission)
+    if not args.plan_map:
+        parser.error("--plan-map is required")
     os.makedirs(args.work, exist_ok=True)
     size = args.size
     side = size * RESOLUTION
@@ -121,6 +198,9 @@ def main():
         writer = csv.DictWriter(stream, fieldnames=COLUMNS)
         writer.writeheader()
         writer.writerows(rows)
+    if args.nodes:
+        yaml = written.get((size, size)) or write_map(args.work, f"rooms_{size}x{size}", size, size)
+        run_through_the_nodes(yaml, args.csv)
 
 
 if __name__ == "__main__":
