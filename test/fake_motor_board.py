@@ -28,7 +28,6 @@ published on ~command.
 import math
 import os
 import random
-import select
 import subprocess
 import threading
 import time
@@ -41,6 +40,7 @@ from std_msgs.msg import Bool, String, UInt32
 
 from diff_drive_nav.msg import WheelCmd
 
+PHYSICS_PERIOD = 0.0025   # [s]
 ENCODER_PERIOD = 0.01     # ENC frames [s]
 HEARTBEAT_PERIOD = 0.1    # HB frames [s]
 WHEELS_PERIOD = 0.02      # ~wheels topic [s]
@@ -208,37 +208,12 @@ class FakeBoard:
             self.command_pub.publish(msg)
         return buffer
 
-    def wait_for_work(self, until):
-        """Sleeps until the monotonic time `until` or, when the board listens, until a CMD byte
-        arrives: the loop runs only when there is something to do, so that on a loaded machine
-        it needs little CPU and is not starved (polling at the physics rate was, for seconds)."""
-        now = time.monotonic()
-        port = self.port
-        if port is None:  # unplugged
-            time.sleep(max(0.0, until - now))
-            return
-        if now < self.deaf_until:  # deaf: the CMD frames queue up in the link, unread
-            time.sleep(max(0.0, min(until, self.deaf_until) - now))
-            return
-        try:
-            select.select([port.fileno()], [], [], max(0.0, until - now))
-        except (OSError, ValueError, serial.SerialException):
-            time.sleep(max(0.0, until - now))
-
-    @staticmethod
-    def next_due(due, period, now):
-        """The next time of a periodic frame after one sent at `now` that was due at `due`: on
-        the period's grid, but after a late wake-up (a scheduling delay) one frame, not a burst of
-        the missed ones."""
-        due += period
-        return due if due > now else now + period
-
     def run(self):
         buffer = b""
         last = time.monotonic()
         next_encoder = next_heartbeat = next_wheels = last
         while not rospy.is_shutdown():
-            self.wait_for_work(min(next_encoder, next_heartbeat, next_wheels))
+            time.sleep(PHYSICS_PERIOD)
             now = time.monotonic()
             with self.lock:
                 faults, self.pending_faults = self.pending_faults, []
@@ -247,24 +222,23 @@ class FakeBoard:
             buffer = self.read_commands(now, buffer)
             watchdog = self.last_command is None or now - self.last_command > COMMAND_WATCHDOG
             voltages = (0.0, 0.0) if watchdog else self.voltages
-            # Exact for a voltage held since the last step, however long the step.
             self.right.step(voltages[0], now - last)
             self.left.step(voltages[1], now - last)
             last = now
             board_us = int((now - self.start) * 1e6)
             speaking = now >= self.silent_until
             if now >= next_encoder:
-                next_encoder = self.next_due(next_encoder, ENCODER_PERIOD, now)
+                next_encoder += ENCODER_PERIOD
                 if speaking:
                     self.write(frame("ENC,%d,%d,%d" % (
                         board_us, math.floor(self.right.angle * self.ticks_per_radian),
                         math.floor(self.left.angle * self.ticks_per_radian))))
             if now >= next_heartbeat:
-                next_heartbeat = self.next_due(next_heartbeat, HEARTBEAT_PERIOD, now)
+                next_heartbeat += HEARTBEAT_PERIOD
                 if speaking:
                     self.write(frame("HB,%d,%d" % (board_us, 1 if watchdog else 0)))
             if now >= next_wheels:
-                next_wheels = self.next_due(next_wheels, WHEELS_PERIOD, now)
+                next_wheels += WHEELS_PERIOD
                 state = JointState()
                 state.header.stamp = rospy.Time.now()
                 state.name = ["left_wheel_joint", "right_wheel_joint"]
