@@ -188,13 +188,18 @@ TEST(TimeAllocation, PassesIntermediateGoalsWithoutStopping)
   EXPECT_LT(corner_speed, 0.9 * limits.max_linear_speed);
 }
 
+/// The plan of the replan tests: a turn left, then a sharper one, densified as the generator does.
+std::vector<Eigen::Vector2d> replanPlan()
+{
+  return densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+}
+
 // A replan from a moving reference: the trajectory starts with the given velocity and still
 // meets every limit exactly.
 TEST(TimeAllocation, StartsWithTheGivenVelocityWithinTheLimits)
 {
   const TrajectoryLimits limits;
-  const std::vector<Eigen::Vector2d> plan =
-      densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+  const std::vector<Eigen::Vector2d> plan = replanPlan();
   const Eigen::Vector2d start_velocity(0.45, 0.1);
   const SplineTrajectory trajectory = fitTimedTrajectory(plan, 0.0, limits, start_velocity);
   EXPECT_NEAR((trajectory.evaluate(0.0).velocity - start_velocity).norm(), 0.0, kRoundOff);
@@ -213,8 +218,7 @@ TEST(TimeAllocation, StartsWithTheGivenVelocityWithinTheLimits)
 TEST(TimeAllocation, MatchesTheStartAccelerationAtTheSameKnots)
 {
   const TrajectoryLimits limits;
-  const std::vector<Eigen::Vector2d> plan =
-      densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+  const std::vector<Eigen::Vector2d> plan = replanPlan();
   const Eigen::Vector2d start_velocity(0.4, 0.1);
   const SplineTrajectory moving = fitTimedTrajectory(plan, 0.3, limits, start_velocity);
   // Not what the spline starts with by itself (0.11 m/s^2 apart, about what an old reference
