@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -157,6 +158,64 @@ protected:
     for (std::size_t i = 1; i < points.size(); ++i)
       times.push_back(times.back() + (points[i] - points[i - 1]).norm() / speed);
     return toMsg(fitRestToRestTrajectory(times, points, final_heading), "map", ros::Time::now());
+  }
+
+  /// Drives a latched /trajectory (as the generator publishes it), then elsewhere, then starts a
+  /// controller of its own under the same name (the master shuts the running one down) with
+  /// `extra_args`: the new process must refuse the latched trajectory with a reason containing
+  /// `reason`, leave the robot where it is and take the next task. Returns the new process, which
+  /// runs until the caller drops it.
+  std::unique_ptr<NodeProcess> expectRestartRefusesTheLatchedTrajectory(
+      const std::vector<std::string>& extra_args, const std::string& reason)
+  {
+    setMode("tracking");
+    trajectory_publisher_.shutdown();
+    ros::Publisher latched = nh_.advertise<Trajectory>("trajectory", 1, true);
+    EXPECT_TRUE(waitFor([&] { return latched.getNumSubscribers() > 0; }, kStartupTimeout));
+    const ros::Time sent = ros::Time::now();
+    latched.publish(trajectoryThrough({{2.2, 1.6}}, 0.3, 0.0));
+    expectReached({2.2, 1.6, 0.0}, sent, "tracking");
+    // Elsewhere, so that a replay of the trajectory would have to drive.
+    driveToGoal({1.5, 1.2, M_PI / 2.0}, "point_to_point");
+    setMode("tracking");
+
+    // The restarted node's own output, read from its first line: a /rosout subscription connects
+    // to the new node only after it has advertised, and it may refuse the latched trajectory (and
+    // log it) before that connection is up.
+    const std::string output_file =
+        (std::filesystem::temp_directory_path() /
+         ("restarted_controller_" + std::to_string(::getpid()) + ".log"))
+            .string();
+    const auto refusal = [&]
+    {
+      const std::string output = NodeProcess::readFile(output_file);
+      const std::size_t at = output.find("/controller: /trajectory refused");
+      return at == std::string::npos ? std::string()
+                                     : output.substr(at, output.find('\n', at) - at);
+    };
+    const Pose2D rest = truth_;
+    std::vector<std::string> argv{CONTROLLER_EXECUTABLE, "__name:=controller"};
+    argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+    auto restarted = std::make_unique<NodeProcess>(argv, output_file);
+    EXPECT_TRUE(restarted->started());
+    const auto moved = [&] { return std::hypot(truth_.x - rest.x, truth_.y - rest.y) > 0.05; };
+    EXPECT_TRUE(waitFor([&] { return !refusal().empty() || moved(); }, kGoalTimeout))
+        << "the restarted controller neither refused the latched trajectory nor drove; its "
+           "output:\n"
+        << NodeProcess::readFile(output_file);
+    EXPECT_FALSE(refusal().empty()) << "the restarted controller replayed the latched trajectory";
+    EXPECT_NE(refusal().find(reason), std::string::npos) << refusal();
+    // And the robot stays where it is, over the next second of ground truth.
+    const int first = truth_count_;
+    EXPECT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
+    EXPECT_LT(std::hypot(truth_.x - rest.x, truth_.y - rest.y), kStillDistance);
+    EXPECT_LT(std::abs(angleDifference(truth_.theta, rest.theta)), kStillYaw);
+
+    // The restarted controller takes the next task.
+    EXPECT_TRUE(waitFor([&] { return goal_publisher_.getNumSubscribers() > 0; }, kStartupTimeout));
+    driveToGoal({2.0, 1.0, 0.0}, "point_to_point");
+    std::remove(output_file.c_str());
+    return restarted;
   }
 
   ros::NodeHandle nh_;
@@ -343,52 +402,16 @@ TEST_F(ControllerGoals, AfterAStallTheSimulatorsClockCatchesUpAndTheNextGoalIsRe
   driveToGoal({1.5, 1.5, 0.0}, "point_to_point");
 }
 
-// Last in this file: it replaces the launch file's controller by one it starts itself.
+// Last in this file: it replaces the launch file's controller by ones it starts itself.
 TEST_F(ControllerGoals, RestartedControllerDoesNotReplayTheLatchedTrajectory)
 {
   // A restarted controller took the latched /trajectory again and drove off.
-  setMode("tracking");
-  trajectory_publisher_.shutdown();
-  ros::Publisher latched = nh_.advertise<Trajectory>("trajectory", 1, true);  // as the generator
-  ASSERT_TRUE(waitFor([&] { return latched.getNumSubscribers() > 0; }, kStartupTimeout));
-  const ros::Time sent = ros::Time::now();
-  latched.publish(trajectoryThrough({{2.2, 1.6}}, 0.3, 0.0));
-  expectReached({2.2, 1.6, 0.0}, sent, "tracking");
-  // Elsewhere, so that a replay of the trajectory would have to drive.
-  driveToGoal({1.5, 1.2, M_PI / 2.0}, "point_to_point");
-  setMode("tracking");
-
-  // The restarted node's own output, read from its first line: a /rosout subscription connects
-  // to the new node only after it has advertised, and it may refuse the latched trajectory (and
-  // log it) before that connection is up.
-  const std::string output_file = (std::filesystem::temp_directory_path() /
-                                   ("restarted_controller_" + std::to_string(::getpid()) + ".log"))
-                                      .string();
-  const auto refusal = [&]
-  {
-    const std::string output = NodeProcess::readFile(output_file);
-    const std::size_t at = output.find("/controller: /trajectory refused");
-    return at == std::string::npos ? std::string() : output.substr(at, output.find('\n', at) - at);
-  };
-  const Pose2D rest = truth_;
-  NodeProcess restarted({CONTROLLER_EXECUTABLE, "__name:=controller"}, output_file);
-  ASSERT_TRUE(restarted.started());
-  const auto moved = [&] { return std::hypot(truth_.x - rest.x, truth_.y - rest.y) > 0.05; };
-  ASSERT_TRUE(waitFor([&] { return !refusal().empty() || moved(); }, kGoalTimeout))
-      << "the restarted controller neither refused the latched trajectory nor drove; its output:\n"
-      << NodeProcess::readFile(output_file);
-  ASSERT_FALSE(refusal().empty()) << "the restarted controller replayed the latched trajectory";
-  EXPECT_NE(refusal().find("stale"), std::string::npos) << refusal();
-  // And the robot stays where it is, over the next second of ground truth.
-  const int first = truth_count_;
-  ASSERT_TRUE(waitFor([&] { return truth_count_ >= first + kStillMessages; }, 10.0));
-  EXPECT_LT(std::hypot(truth_.x - rest.x, truth_.y - rest.y), kStillDistance);
-  EXPECT_LT(std::abs(angleDifference(truth_.theta, rest.theta)), kStillYaw);
-
-  // The restarted controller takes the next task.
-  ASSERT_TRUE(waitFor([&] { return goal_publisher_.getNumSubscribers() > 0; }, kStartupTimeout));
-  driveToGoal({2.0, 1.0, 0.0}, "point_to_point");
-  std::remove(output_file.c_str());
+  auto restarted = expectRestartRefusesTheLatchedTrajectory({}, "stale");
+  // A restart within max_trajectory_age of the trajectory's start (a respawn while the simulated
+  // clock waited for the dead node) took it too: the age does not tell a replay, the node's
+  // start does.
+  restarted = expectRestartRefusesTheLatchedTrajectory({"_max_trajectory_age:=600"},
+                                                       "before this node started");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // rostest: the controller node alone, the test playing localisation (tf map -> base_link) and
 // watching /cmd_vel and ~state: no pose or a stale pose -> zero command; a fresh pose -> it
-// drives; a malformed /trajectory stops the robot and the node keeps working. Bounded waits.
+// drives; a malformed /trajectory stops the robot and the node keeps working; a task whose
+// command loses its last subscriber ends. Bounded waits.
 // The test drives /clock (use_sim_time) in lockstep with the controller's ~tick and publishes
 // the pose on that clock's thread, so that the pose's age at each control tick, which decides
 // between "fresh" and "stale", does not depend on how the machine schedules the test.
@@ -35,7 +36,7 @@ class ControllerPose : public ::testing::Test
 protected:
   void SetUp() override
   {
-    cmd_subscriber_ = nh_.subscribe("cmd_vel", 10, &ControllerPose::onCommand, this);
+    subscribeCommands();
     state_subscriber_ = nh_.subscribe("controller/state", 10, &ControllerPose::onState, this);
     goal_publisher_ = nh_.advertise<geometry_msgs::PoseStamped>("controller/goal", 1);
     trajectory_publisher_ = nh_.advertise<Trajectory>("trajectory", 1);
@@ -73,6 +74,11 @@ protected:
     transform.child_frame_id = "base_link";
     transform.transform = toTransformMsg({0.0, 0.0, 0.0});
     broadcaster_.sendTransform(transform);
+  }
+
+  void subscribeCommands()
+  {
+    cmd_subscriber_ = nh_.subscribe("cmd_vel", 10, &ControllerPose::onCommand, this);
   }
 
   void onCommand(const geometry_msgs::Twist& msg)
@@ -156,6 +162,31 @@ TEST_F(ControllerPose, MalformedTrajectoryStopsTheRobotAndTheNodeCarriesOn)
   EXPECT_EQ(command_.linear.x, 0.0);
   EXPECT_EQ(command_.angular.z, 0.0);
   // Still alive: a new goal drives again.
+  sendGoal(2.0);
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds));
+}
+
+TEST_F(ControllerPose, ATaskEndsWhenItsCommandLosesItsLastSubscriber)
+{
+  // A restarted cmd_mux or driver would otherwise pass on the command of a task that ran on
+  // while nothing took it.
+  publish_pose_ = true;
+  sendGoal(2.0);
+  ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds));
+  cmd_subscriber_.shutdown();  // the only subscriber of /cmd_vel: the command's taker dies
+  ASSERT_TRUE(waitFor([this] { return state_.phase == "idle"; }, kWaitSeconds))
+      << "phase " << state_.phase << ": the task went on without a taker of its command";
+  // A taker comes back: the dropped task stays dropped, nothing but zeros reaches it.
+  command_ = geometry_msgs::Twist();
+  const int first = command_count_;
+  subscribeCommands();
+  const double resubscribed = clock_->time();
+  ASSERT_TRUE(waitFor([&] { return clock_->time() > resubscribed + 1.0; }, kWaitSeconds));
+  EXPECT_EQ(state_.phase, "idle");
+  EXPECT_EQ(command_count_, first) << "commands of the dropped task after it ended";
+  EXPECT_EQ(command_.linear.x, 0.0);
+  EXPECT_EQ(command_.angular.z, 0.0);
+  // And a new goal drives again.
   sendGoal(2.0);
   ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.05; }, kWaitSeconds));
 }

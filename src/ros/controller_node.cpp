@@ -139,6 +139,7 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
   // A latched /trajectory handed to a restarted controller is judged by its age, and refused
   // with a throttled log line: both need a valid ROS time (ros/clock.h).
   waitForFirstClock(kLogName, "trajectories are judged against time 0");
+  started_ = ros::Time::now();
   trajectory_subscriber_ = nh.subscribe("trajectory", 1, &ControllerNode::onTrajectory, this);
   goal_subscriber_ = private_nh.subscribe("goal", 1, &ControllerNode::onGoal, this);
   // ~tick: the stamp of every tick once its command is out, task or not (the simulator's lockstep
@@ -236,6 +237,10 @@ void ControllerNode::onTrajectory(const Trajectory& msg)
   // must not move the robot: it is ignored, and a task in progress goes on.
   std::string stale = stalenessError(msg.start_time.toSec(), ros::Time::now().toSec(),
                                      node_params_.max_trajectory_age);
+  // The age alone lets a replay through when the controller restarts within
+  // max_trajectory_age of the trajectory's start (a respawn while the simulated clock waited).
+  if (stale.empty())
+    stale = predatesError(msg.start_time.toSec(), started_.toSec());
   if (stale.empty() && !last_start_time_.isZero() && msg.start_time <= last_start_time_)
     stale = "it does not start after the last trajectory accepted: a repeat";
   if (!stale.empty())
@@ -347,8 +352,18 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
     placePendingScan();  // idle too: later scans clear marks of obstacles that have gone
   if (layer_dirty_ && (ros::Time::now() - layer_published_).toSec() >= kLayerPublishPeriod)
     publishObstacleLayer();
+  const bool command_taker_left = commandTakerLeft();
   if (!active_)
     return;
+  if (command_taker_left)
+  {
+    ROS_ERROR_NAMED(kLogName,
+                    "%s: %s lost its last subscriber (the node that takes the command died or "
+                    "left): trajectory dropped, robot stopped",
+                    nodeName(), cmd_vel_publisher_.getTopic().c_str());
+    stopRobot();
+    return;
+  }
   if (braking_)
   {
     brakeStep();
@@ -574,6 +589,18 @@ void ControllerNode::brakeStep()
   ControllerOutput output;
   output.command = command;
   publishState(output, "braking");
+}
+
+// A restarted cmd_mux or motor_driver would pass on the command of a task whose reference drove
+// on while nothing took the command: the robot would lurch after it. kMaxTrackingLag catches that
+// only once the lag has grown, and a respawn on a slow simulated clock can be quicker; the
+// subscriber's connection closes at once when its process dies.
+bool ControllerNode::commandTakerLeft()
+{
+  const bool has_taker = cmd_vel_publisher_.getNumSubscribers() > 0;
+  const bool left = had_command_taker_ && !has_taker;
+  had_command_taker_ = has_taker;
+  return left;
 }
 
 void ControllerNode::stopRobot()

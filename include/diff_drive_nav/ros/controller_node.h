@@ -86,6 +86,8 @@ private:
   /// The map -> base_link pose, if tf has one no older than pose_timeout.
   bool lookUpPose(Pose2D& pose, ros::Time& stamp);
   /// Cancels the task and sends one zero command.
+  /// True at the first tick after the last subscriber of cmd_vel went away (see the .cpp).
+  bool commandTakerLeft();
   void stopRobot();
   void publishCommand(const Twist2D& command);
   void publishState(const ControllerOutput& output, const std::string& phase);
@@ -105,8 +107,13 @@ private:
   ros::Subscriber scan_subscriber_, map_subscriber_;
   ros::Publisher obstacle_state_publisher_, obstacle_map_publisher_;
   std::unique_ptr<GridTimer> timer_;  ///< The control loop, on its grid of ROS time
-  bool active_ = false;        ///< Publishing commands (a task runs); a zero is sent when it ends
+  bool active_ = false;  ///< Publishing commands (a task runs); a zero is sent when it ends
+  /// cmd_vel had a subscriber at the last tick (commandTakerLeft)
+  bool had_command_taker_ = false;
   ros::Time last_start_time_;  ///< start_time of the last /trajectory accepted (zero: none)
+  /// When this node subscribed to /trajectory: an older trajectory was made for an earlier run
+  /// of the controller (predatesError), however recent it is
+  ros::Time started_;
 
   ObstacleGuard guard_;
   double robot_radius_ = 0.0;  ///< [m]
