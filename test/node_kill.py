@@ -84,7 +84,8 @@ class Watch:
         self.stop_time = None  # stamp of the first ground truth at rest after the kill
         self.new_trajectory_time = None  # receipt of the first /trajectory made after the kill
         self.moved_without_new_trajectory = None  # (stamp, speed) of such a motion
-        self.nonzero_cmd_vel = []  # receipt times of non-zero /cmd_vel after the kill
+        # receipt times of non-zero /cmd_vel after the kill, before a new trajectory
+        self.nonzero_cmd_vel = []
         self.respawned_time = None
 
 
@@ -132,7 +133,9 @@ class NodeKill(unittest.TestCase):
     def on_cmd_vel(cls, msg):
         with cls.lock:
             w = cls.watch
-            if w is not None and (msg.linear.x != 0.0 or msg.angular.z != 0.0):
+            # Commands of a trajectory made after the kill are no replay.
+            if (w is not None and w.new_trajectory_time is None
+                    and (msg.linear.x != 0.0 or msg.angular.z != 0.0)):
                 w.nonzero_cmd_vel.append(rospy.get_rostime())
 
     @classmethod
