@@ -483,6 +483,7 @@ if(CATKIN_ENABLE_TESTING)
 
   add_node_test(test_cmd_mux_node test/cmd_mux.test
     SOURCES test/test_cmd_mux_node.cpp
+    LIBRARIES ${PROJECT_NAME}_core
     DEPENDS ${PROJECT_NAME}_cmd_mux)
 
   # teleop_keyboard in a real terminal: needs tmux (scripts/install-deps installs it).

@@ -1,9 +1,11 @@
 #include "diff_drive_nav/ros/cmd_mux_node.h"
 
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 
 #include <boost/bind/bind.hpp>
 
+#include "diff_drive_nav/ros/clock.h"
 #include "diff_drive_nav/ros/conversions.h"
 #include "diff_drive_nav/ros/logging.h"
 #include "diff_drive_nav/ros/parameters.h"
@@ -39,15 +41,21 @@ CmdMuxNode::CmdMuxNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
 {
   command_publisher_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   active_source_publisher_ = private_nh.advertise<std_msgs::String>("active_source", 1, true);
+  tick_publisher_ = private_nh.advertise<std_msgs::Header>("tick", 10);
   publishActiveSource();
 
+  // The timeouts count from ros::Time::now(), 0 until the first /clock with /use_sim_time: a
+  // command taken at 0 would have timed out at the first clock, and the first tick be due at 0
+  // (ros/clock.h).
+  waitForFirstClock(kLogName, "the first command may be taken as timed out at once");
   using boost::placeholders::_1;
   teleop_subscriber_ = nh.subscribe<geometry_msgs::Twist>(
       "teleop/cmd_vel", 1, boost::bind(&CmdMuxNode::onCommand, this, CommandSource::kTeleop, _1));
   autonomy_subscriber_ = nh.subscribe<geometry_msgs::Twist>(
       "controller/cmd_vel", 1,
       boost::bind(&CmdMuxNode::onCommand, this, CommandSource::kAutonomy, _1));
-  tick_timer_ = nh.createTimer(ros::Duration(1.0 / params_.rate), &CmdMuxNode::onTick, this);
+  tick_timer_ = std::make_unique<GridTimer>(
+      nh, 1.0 / params_.rate, 0.0, [this](const ros::TimerEvent& event) { onTick(event); });
 }
 
 void CmdMuxNode::onCommand(CommandSource source, const geometry_msgs::Twist::ConstPtr& command)
@@ -65,9 +73,12 @@ void CmdMuxNode::onCommand(CommandSource source, const geometry_msgs::Twist::Con
     command_publisher_.publish(*command);
 }
 
-void CmdMuxNode::onTick(const ros::TimerEvent& /*event*/)
+void CmdMuxNode::onTick(const ros::TimerEvent& event)
 {
   apply(mux_.tick(nowSeconds()));
+  std_msgs::Header tick;
+  tick.stamp = event.current_expected;  // on the grid
+  tick_publisher_.publish(tick);
 }
 
 void CmdMuxNode::apply(const MuxDecision& decision)

@@ -2,13 +2,18 @@
 /// The cmd_mux node (SPEC §5, teleoperation): sits in front of the motor driver and lets a
 /// person override the autonomy. Inputs teleop/cmd_vel (priority) and controller/cmd_vel, output
 /// cmd_vel (all geometry_msgs/Twist, relative names for <remap>); the source in charge is
-/// published latched on ~active_source ("teleop", "autonomy" or "none").
+/// published latched on ~active_source ("teleop", "autonomy" or "none"). ~tick
+/// (std_msgs/Header) answers each re-evaluation with its stamp, for a clock in lockstep with the
+/// node (test/lockstep_clock.h).
 #pragma once
 
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
 
+#include <memory>
+
 #include "diff_drive_nav/core/command_mux.h"
+#include "diff_drive_nav/ros/grid_timer.h"
 
 namespace diff_drive_nav
 {
@@ -25,7 +30,7 @@ private:
   /// broken source cannot keep control by publishing NaN.
   void onCommand(CommandSource source, const geometry_msgs::Twist::ConstPtr& command);
 
-  /// Periodic re-evaluation: a silent source loses control on time.
+  /// Periodic re-evaluation: a silent source loses control on time; answered on ~tick.
   void onTick(const ros::TimerEvent& event);
 
   /// Publishes the source in charge when it changed, and a zero when nobody took over.
@@ -39,7 +44,8 @@ private:
   ros::Subscriber autonomy_subscriber_;
   ros::Publisher command_publisher_;
   ros::Publisher active_source_publisher_;
-  ros::Timer tick_timer_;
+  ros::Publisher tick_publisher_;
+  std::unique_ptr<GridTimer> tick_timer_;  ///< On multiples of 1 / rate of ROS time
 };
 
 }  // namespace diff_drive_nav
