@@ -5,10 +5,18 @@
 // its goals alternate between two free points and its last one is a third. move_base must warn
 // (throttled, on /rosout) naming the topic and the flood; its threads must stay bounded
 // throughout (at most one planning thread: before the fix every accepted goal started one); the
-// second round must add less than kMaxRssGrowthKb to the peak resident memory of the first (a
-// leak per goal would add as much again); the robot must come to rest without collision, and
-// the last goal, sent once more, be reached. Waits are bounded.
+// second round must add less than kMaxRssGrowthKb to the peak resident memory of the first,
+// beyond what the statuses it held more than the first explain (a leak per goal would add as
+// much again); the robot must come to rest without collision, and the last goal, sent once more,
+// be reached. Waits are bounded.
+//
+// Why the held statuses: actionlib keeps every goal's status for its status_list_timeout (5 s
+// of ROS time) after the goal ended, and a round lasts less than that on the clock (2 s of wall
+// time, at most 4 s of ROS time at sim.launch's real_time_factor 2), so each round holds every
+// goal move_base took in it. How many it takes depends on how much of the 2 cores it gets: on a
+// loaded machine one round can take twice the goals of the other, and hold their memory.
 #include <actionlib/client/simple_action_client.h>
+#include <actionlib_msgs/GoalStatusArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
@@ -42,6 +50,8 @@ constexpr int kBatch = 100;             // goals back to back, then the rate is 
 constexpr int kMaxExtraThreads = 4;
 // Growth of move_base's peak resident memory in the second round over the first's [kB].
 constexpr double kMaxRssGrowthKb = 8.0 * 1024.0;
+// Bound of the wait for move_base's status list after a round [s wall].
+constexpr double kStatusTimeout = 10.0;
 // actionlib's status_list_timeout (5 s): a goal's status stays listed this long after it ended;
 // waited between the rounds on the ROS clock, as actionlib counts it: a fixed time of
 // actionlib's, not a wait for a result [s of ROS time].
@@ -141,6 +151,27 @@ protected:
            std::abs(heading) <= kHeadingTolerance;
   }
 
+  /// The number of goal statuses move_base's action server lists in its first /move_base/status
+  /// stamped at or after `since` (latched, published at 5 Hz on ROS time), or -1 after
+  /// kStatusTimeout. Subscribed only for this: a list of 10^4 statuses is a large message.
+  long heldStatuses(const ros::Time& since)
+  {
+    long held = -1;
+    ros::Subscriber status_sub = nh_.subscribe<actionlib_msgs::GoalStatusArray>(
+        "/move_base/status", 1,
+        [&](const actionlib_msgs::GoalStatusArray::ConstPtr& status)
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (status->header.stamp >= since)
+            held = static_cast<long>(status->status_list.size());
+        });
+    pollUntil(
+        mutex_, [&] { return held >= 0; }, kStatusTimeout);
+    status_sub.shutdown();
+    std::lock_guard<std::mutex> lock(mutex_);
+    return held;
+  }
+
   /// Floods through publish(point, index), then final; checks what the file's header says.
   template <typename Publish>
   void flood(const std::string& topic, const ros::Publisher& publisher, Publish publish,
@@ -177,9 +208,11 @@ protected:
     const long goals = static_cast<long>(kFloodRate * kFloodSeconds);
     long sent = 0;
     long peak_after_first = 0;
+    long held[2] = {-1, -1};  // statuses listed at the end of each round
     for (int round = 0; round < 2; ++round)
     {
       const ros::WallTime begin = ros::WallTime::now();
+      const ros::Time ros_begin = ros::Time::now();
       const long before = sent;
       while (sent - before < goals)
       {
@@ -190,13 +223,19 @@ protected:
           ros::WallDuration(ahead).sleep();
       }
       const double elapsed = (ros::WallTime::now() - begin).toSec();
-      ROS_INFO("goal_flood: %ld goals on %s in %.2f s (%.0f/s); move_base peak RSS %ld kB",
-               sent - before, topic.c_str(), elapsed, (sent - before) / elapsed, peak_rss.load());
+      const ros::Time round_end = ros::Time::now();
+      held[round] = heldStatuses(round_end);
+      ROS_INFO(
+          "goal_flood: %ld goals on %s in %.2f s (%.0f/s), %.2f s of ROS time; move_base "
+          "lists %ld statuses after it, peak RSS %ld kB",
+          sent - before, topic.c_str(), elapsed, (sent - before) / elapsed,
+          (round_end - ros_begin).toSec(), held[round], peak_rss.load());
+      EXPECT_GE(held[round], 0) << "no /move_base/status after round " << round + 1;
       if (round == 0)
       {
         // On the simulated clock (the status list keeps goals for 5 s of ROS time): on a loaded
         // machine the lockstep clock runs slower than the wall clock.
-        const ros::Time first_round_end = ros::Time::now();
+        const ros::Time first_round_end = round_end;
         const bool pruned = waitUntil(
             [&] { return ros::Time::now() >= first_round_end + ros::Duration(kStatusListSeconds); },
             kReachTimeout);
@@ -222,9 +261,17 @@ protected:
     EXPECT_TRUE(reached) << "the last goal was not reached after the flood on " << topic;
     EXPECT_LE(peak_threads - threads_before, kMaxExtraThreads)
         << "move_base ran " << peak_threads - threads_before << " more threads in the flood";
-    EXPECT_LT(peak_rss - peak_after_first, kMaxRssGrowthKb)
+    // The memory of the statuses the second round held beyond the first's, at the first round's
+    // memory per status held (everything its flood took, divided by its statuses).
+    const double kb_per_status =
+        held[0] > 0 ? static_cast<double>(peak_after_first - rss_before) / held[0] : 0.0;
+    const double more_statuses_kb = std::max(0L, held[1] - held[0]) * kb_per_status;
+    ROS_INFO("goal_flood: %.3f kB per status held in the first round; the second held %ld more",
+             kb_per_status, held[1] - held[0]);
+    EXPECT_LT(peak_rss - peak_after_first - more_statuses_kb, kMaxRssGrowthKb)
         << "move_base grew by " << (peak_rss - peak_after_first) << " kB in the second round ("
-        << (peak_after_first - rss_before) << " kB in the first)";
+        << (peak_after_first - rss_before) << " kB in the first, " << held[0] << " then " << held[1]
+        << " statuses held: " << more_statuses_kb << " kB for the extra ones)";
     EXPECT_TRUE(pollUntil(
         mutex_,
         [&]
