@@ -5,7 +5,8 @@
 // any-angle lengths of Anya (results/anya_AR0500SR_result.csv) and, in the same run on the same
 // queries, an 8-connected grid A* as the time and length baseline.
 //
-//   bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR] [--maps A,B]
+//   bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--no-reference] [--csv DIR]
+//                 [--maps A,B]
 // every Moving AI map with a fixed subset of its .scen queries (point robot) and the three
 // map_server maps with sampled queries (default robot): the PRM, grid A* and OMPL's stock
 // og::PRM (default settings, a time budget per query) on the same queries; per-query rows in
@@ -13,7 +14,8 @@
 // The suite also runs the generated narrow-passage maps (narrow_maps.h); --no-ompl leaves og::PRM
 // out (a quick look at the package's planner and A*); --maps runs only the named maps. On
 // point-robot maps the lengths are also compared with the exact any-angle optimum
-// (any_angle_reference.h).
+// (any_angle_reference.h); --no-reference leaves it out (its search is most of a run's time,
+// which hides the queries in a profile).
 //
 // BENCHMARK_DIR is the third-party folder with movingai/ and mapserver/ (see CMake's
 // benchmark_dir).
@@ -204,6 +206,7 @@ int run(int argc, char** argv)
   const bool suite = takeFlag(argc, argv, "--suite");
   const bool quick = takeFlag(argc, argv, "--quick");
   const bool no_ompl = takeFlag(argc, argv, "--no-ompl");
+  const bool no_reference = takeFlag(argc, argv, "--no-reference");
   std::string maps;
   for (int i = 1; i + 1 < argc; ++i)
     if (std::string(argv[i]) == "--maps")
@@ -216,10 +219,11 @@ int run(int argc, char** argv)
     }
   if (argc < 2)
   {
-    std::cerr << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
-                 "[max_simplify_rounds]\n"
-                 "       bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--csv DIR] "
-                 "[--maps A,B]\n";
+    std::cerr
+        << "usage: bench_planner BENCHMARK_DIR [num_samples] [max_neighbors] "
+           "[max_simplify_rounds]\n"
+           "       bench_planner BENCHMARK_DIR --suite [--quick] [--no-ompl] [--no-reference] "
+           "[--csv DIR] [--maps A,B]\n";
     return 1;
   }
   if (!suite)
@@ -228,6 +232,7 @@ int run(int argc, char** argv)
   if (no_ompl)
     size.ompl_budget = 0.0;
   size.maps = maps;
+  size.with_reference = !no_reference;
   runSuite(argv[1], size, csv);
   return 0;
 }

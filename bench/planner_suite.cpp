@@ -107,8 +107,9 @@ struct SuiteMap
 struct Outcome
 {
   bool success = false;
-  double length = 0.0;  ///< [m]
-  double time = 0.0;    ///< [s]
+  double length = 0.0;    ///< [m]
+  double time = 0.0;      ///< wall clock [s]
+  double cpu_time = 0.0;  ///< CPU time of the process [s] (og::PRM's second thread included)
 };
 
 double secondsSince(std::chrono::steady_clock::time_point begin)
@@ -122,6 +123,15 @@ double threadCpuSeconds()
 {
   timespec now{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// CPU time of the process [s]: a query's cost on a loaded machine, where its wall-clock time
+/// includes the other processes' turns (5-30x at load 10-40); all threads, for og::PRM's.
+double processCpuSeconds()
+{
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
@@ -258,8 +268,10 @@ public:
       planner_->setup();
     Outcome outcome;
     const auto begin = std::chrono::steady_clock::now();
+    const double cpu_begin = processCpuSeconds();
     const ob::PlannerStatus status = planner_->solve(ob::timedPlannerTerminationCondition(budget));
     outcome.time = secondsSince(begin);
+    outcome.cpu_time = processCpuSeconds() - cpu_begin;
     outcome.success = status == ob::PlannerStatus::EXACT_SOLUTION;
     if (outcome.success)
       outcome.length = problem->getSolutionPath()->as<og::PathGeometric>()->length();
@@ -316,15 +328,18 @@ private:
 Outcome runPrm(PrmPlanner& planner, const SuiteQuery& q)
 {
   const auto begin = std::chrono::steady_clock::now();
+  const double cpu_begin = processCpuSeconds();
   const PlanResult result = planner.plan(q.start, q.goal);
-  return {result.success, result.length, secondsSince(begin)};
+  return {result.success, result.length, secondsSince(begin), processCpuSeconds() - cpu_begin};
 }
 
 Outcome runAStar(const OccupancyGrid& space, const SuiteQuery& q)
 {
   const auto begin = std::chrono::steady_clock::now();
+  const double cpu_begin = processCpuSeconds();
   const double cells = gridAStar(space, q.start_cell, q.goal_cell);
-  return {!std::isinf(cells), cells * space.resolution(), secondsSince(begin)};
+  return {!std::isinf(cells), cells * space.resolution(), secondsSince(begin),
+          processCpuSeconds() - cpu_begin};
 }
 
 const char* const kPlanners[] = {"prm", "astar", "ompl"};
@@ -372,7 +387,7 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
   // The exact any-angle optimum of a point robot on the raw grid (the planner's own obstacles).
   const bool point_robot = map.inflation.robot_radius == 0.0 && map.inflation.safety_margin == 0.0;
   std::unique_ptr<AnyAngleReference> reference;
-  if (point_robot && map.with_reference)
+  if (point_robot && map.with_reference && size.with_reference)
     reference = std::make_unique<AnyAngleReference>(map.grid, map.inflation.occupied_threshold,
                                                     map.inflation.allow_unknown);
   double reference_time = 0.0;
@@ -400,9 +415,9 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
       const Outcome& o = outcomes[p];
       rows << map.name << ',' << map.source << ',' << q.id << ',' << kPlanners[p] << ','
            << o.success << ',' << o.length << ',' << outcomes[1].length << ',' << q.scen_octile
-           << ',' << q.anya << ',' << o.time << ',' << optimum << '\n';
+           << ',' << q.anya << ',' << o.time << ',' << optimum << ',' << o.cpu_time << '\n';
       solved[p] += o.success;
-      times[p].push_back(o.time);
+      times[p].push_back(o.cpu_time);
       if (o.success && outcomes[1].success)
         ratios[p].push_back(o.length / outcomes[1].length);
       if (o.success && optimum > 0.0)
@@ -427,7 +442,7 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
     if (p == 2 && size.ompl_budget <= 0.0)
       continue;
     std::printf(
-        "  %-5s solved %3d/%zu, length / A* median %.4f p95 %.4f worst %.4f, time median "
+        "  %-5s solved %3d/%zu, length / A* median %.4f p95 %.4f worst %.4f, CPU time median "
         "%.3f ms\n",
         kPlanners[p], solved[p], queries.size(), medianOf(ratios[p]), quantileOf(ratios[p], 0.95),
         quantileOf(ratios[p], 1.0), 1e3 * medianOf(times[p]));
@@ -453,7 +468,7 @@ void benchMap(const SuiteMap& map, const SuiteSize& size, std::ostream& rows,
   if (!octile_ratios.empty())
     std::printf("  prm   length / .scen octile median %.4f worst %.4f\n", medianOf(octile_ratios),
                 quantileOf(octile_ratios, 1.0));
-  std::printf("  median A* query / median prm query %.2f\n",
+  std::printf("  median A* query / median prm query (CPU time) %.2f\n",
               medianOf(times[1]) / medianOf(times[0]));
   std::fflush(stdout);
 }
@@ -526,7 +541,7 @@ void runSuite(const std::string& benchmark_dir, const SuiteSize& size, const Csv
   ompl::RNG::setSeed(kOmplSeed);
   std::ofstream rows = csv.open("planner_queries",
                                 "map,source,query,planner,success,length,astar_length,scen_octile,"
-                                "anya,time,optimum");
+                                "anya,time,optimum,cpu_time");
   std::ofstream roadmaps = csv.open("planner_roadmaps",
                                     "map,planner,build_time,built_nodes,final_nodes,build_cpu,"
                                     "setup_time,setup_cpu");

@@ -12,13 +12,14 @@ namespace diff_drive_nav
 /// How many queries and how much time; the same numbers give the same queries every run.
 struct SuiteSize
 {
-  int scen_queries;     ///< Per Moving AI map: evenly spaced over its solvable .scen lines
-  int sampled_queries;  ///< Per map_server map: random connected pairs, fixed seed
-  double ompl_budget;   ///< og::PRM's time budget per query [s]; 0: og::PRM is not run
-  std::string maps;     ///< Comma-separated map names to run (--maps); empty: every map
+  int scen_queries;            ///< Per Moving AI map: evenly spaced over its solvable .scen lines
+  int sampled_queries;         ///< Per map_server map: random connected pairs, fixed seed
+  double ompl_budget;          ///< og::PRM's time budget per query [s]; 0: og::PRM is not run
+  std::string maps;            ///< Comma-separated map names to run (--maps); empty: every map
+  bool with_reference = true;  ///< The exact any-angle optimum on point-robot maps
 
-  static SuiteSize full() { return {200, 100, 2.0, ""}; }
-  static SuiteSize quick() { return {10, 10, 0.5, ""}; }
+  static SuiteSize full() { return {200, 100, 2.0, "", true}; }
+  static SuiteSize quick() { return {10, 10, 0.5, "", true}; }
 };
 
 /// Runs every map of benchmark_dir (movingai/*.map with their .scen, the three mapserver/

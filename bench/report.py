@@ -157,7 +157,8 @@ class PlannerFigures:
 
     @staticmethod
     def times(rows):
-        return [float(r["time"]) for r in rows]
+        # CPU time where the suite wrote it (the wall clock of a loaded machine is 5-30x more).
+        return [float(r.get("cpu_time") or r["time"]) for r in rows]
 
 
 def planner_section(raw, plots):
