@@ -272,9 +272,39 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
     return false;
   const int n = static_cast<int>(nodes_.size());
   const int start_id = n, goal_id = n + 1;
-  std::vector<double> goal_link(n, kInfinity);  // edge length node -> goal, if any
-  for (const Edge& edge : to_edges)
-    goal_link[edge.to] = edge.length;
+  SearchState& state = search_;
+  const std::size_t slots = static_cast<std::size_t>(n) + 2;
+  if (state.stamp.size() != slots)
+  {
+    state.stamp.assign(slots, 0);
+    state.cost.resize(slots);
+    state.bound.resize(slots);
+    state.goal_link.resize(slots);
+    state.parent.resize(slots);
+    state.query = 0;
+  }
+  if (++state.query == 0)  // the stamps wrapped around: every old one would look current
+  {
+    std::fill(state.stamp.begin(), state.stamp.end(), 0);
+    state.query = 1;
+  }
+  // A node's entries as a fresh search would have them, the first time this query reaches it.
+  const auto touch = [&](int id)
+  {
+    if (state.stamp[id] != state.query)
+    {
+      state.stamp[id] = state.query;
+      state.cost[id] = kInfinity;
+      state.bound[id] = -1.0;
+      state.goal_link[id] = kInfinity;
+      state.parent[id] = -1;
+    }
+  };
+  for (const Edge& edge : to_edges)  // edge length node -> goal
+  {
+    touch(edge.to);
+    state.goal_link[edge.to] = edge.length;
+  }
   // The goal's landmark distances through its edges: the heuristic stays consistent.
   std::vector<double> goal_landmark_distance(landmark_count_, kInfinity);
   for (const Edge& edge : to_edges)
@@ -286,54 +316,52 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
   auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes_[id]); };
   // Each node's bound once per query: on dense roadmaps a node is reached over many edges
   // before it is expanded, and the bound (every landmark) is most of a relaxation's cost.
-  std::vector<double> bound(n + 2, -1.0);
   auto heuristic = [&](int id)
   {
     if (id >= n)  // the start (straight line) or the goal itself
       return id == goal_id ? 0.0 : distance(from, to);
-    if (bound[id] < 0.0)
-      bound[id] = remainingLowerBound(id, to, goal_landmark_distance);
-    return bound[id];
+    if (state.bound[id] < 0.0)
+      state.bound[id] = remainingLowerBound(id, to, goal_landmark_distance);
+    return state.bound[id];
   };
-  std::vector<double> cost(n + 2, kInfinity);
-  std::vector<int> parent(n + 2, -1);
-  struct Entry
-  {
-    double priority;  // cost + heuristic
-    double cost;
-    int id;
-    bool operator>(const Entry& other) const { return priority > other.priority; }
-  };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  using Open = SearchState::Open;
+  const auto later = std::greater<Open>();
+  std::vector<Open>& open = state.open;
+  open.clear();
   auto relax = [&](int from_id, int to_id, double length)
   {
-    if (cost[from_id] + length < cost[to_id])
+    touch(to_id);
+    if (state.cost[from_id] + length < state.cost[to_id])
     {
-      cost[to_id] = cost[from_id] + length;
-      parent[to_id] = from_id;
-      open.push({cost[to_id] + heuristic(to_id), cost[to_id], to_id});
+      state.cost[to_id] = state.cost[from_id] + length;
+      state.parent[to_id] = from_id;
+      open.push_back({state.cost[to_id] + heuristic(to_id), state.cost[to_id], to_id});
+      std::push_heap(open.begin(), open.end(), later);
     }
   };
-  cost[start_id] = 0.0;
+  touch(start_id);
+  touch(goal_id);
+  state.cost[start_id] = 0.0;
   for (const Edge& edge : from_edges)
     relax(start_id, edge.to, edge.length);
   while (!open.empty())
   {
-    const Entry entry = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const Open entry = open.back();
+    open.pop_back();
     if (entry.id == goal_id)
       break;
-    if (entry.cost > cost[entry.id])
+    if (entry.cost > state.cost[entry.id])
       continue;  // a stale entry
     for (const Edge& edge : adjacency_[entry.id])
       relax(entry.id, edge.to, edge.length);
-    if (std::isfinite(goal_link[entry.id]))
-      relax(entry.id, goal_id, goal_link[entry.id]);
+    if (std::isfinite(state.goal_link[entry.id]))
+      relax(entry.id, goal_id, state.goal_link[entry.id]);
   }
-  if (parent[goal_id] < 0)
+  if (state.parent[goal_id] < 0)
     return false;
   path.clear();
-  for (int id = goal_id; id >= 0; id = parent[id])
+  for (int id = goal_id; id >= 0; id = state.parent[id])
     path.push_back(point(id));
   std::reverse(path.begin(), path.end());
   return true;

@@ -83,6 +83,26 @@ private:
   std::vector<std::vector<int>> buckets_;  ///< [row * bucket_cols_ + col]: node ids
   int landmark_count_ = 0;
   std::vector<double> landmark_distance_;  ///< [node * landmark_count_ + l]: d(L_l, node)
+
+  /// shortestPath's per-node state, kept between queries: a query touches a small part of a
+  /// large roadmap, and filling arrays of the roadmap's size for each one cost more than the
+  /// search (a node's entries are valid when its stamp is the query's).
+  struct SearchState
+  {
+    std::vector<unsigned> stamp;
+    std::vector<double> cost, bound, goal_link;
+    std::vector<int> parent;
+    struct Open
+    {
+      double priority;  ///< cost + heuristic
+      double cost;
+      int id;
+      bool operator>(const Open& other) const { return priority > other.priority; }
+    };
+    std::vector<Open> open;  ///< a binary heap (std::push_heap, std::greater)
+    unsigned query = 0;
+  };
+  mutable SearchState search_;
 };
 
 /// Straight-line distance; std::hypot's overflow care is not needed on map coordinates and
