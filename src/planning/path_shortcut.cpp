@@ -13,9 +13,14 @@ constexpr std::size_t kShortcutScan = 32;
 
 double polylineLength(const std::vector<Point2D>& path)
 {
+  // Square roots, not std::hypot: its overflow care is not needed on map coordinates, and it
+  // cost 7 % of a 1-cell maze's query (the simplification measures every candidate path).
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i)
-    length += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+  {
+    const double dx = path[i].x - path[i - 1].x, dy = path[i].y - path[i - 1].y;
+    length += std::sqrt(dx * dx + dy * dy);
+  }
   return length;
 }
 
@@ -168,7 +173,8 @@ bool tangentCorner(const Point2D& a, const Point2D& b, const Point2D& c, const P
 
 double gap(const Point2D& a, const Point2D& b)
 {
-  return std::hypot(a.x - b.x, a.y - b.y);
+  const double dx = a.x - b.x, dy = a.y - b.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 }  // namespace
 

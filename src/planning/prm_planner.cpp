@@ -72,9 +72,12 @@ void PrmPlannerNodeParams::validate() const
 
 double pathLength(const std::vector<Pose2D>& waypoints)
 {
-  double length = 0.0;
+  double length = 0.0;  // square roots: std::hypot's overflow care costs several times more
   for (std::size_t i = 1; i < waypoints.size(); ++i)
-    length += std::hypot(waypoints[i].x - waypoints[i - 1].x, waypoints[i].y - waypoints[i - 1].y);
+  {
+    const double dx = waypoints[i].x - waypoints[i - 1].x, dy = waypoints[i].y - waypoints[i - 1].y;
+    length += std::sqrt(dx * dx + dy * dy);
+  }
   return length;
 }
 
@@ -158,6 +161,8 @@ struct PrmPlanner::Impl
         merge_spacing_cells(
             std::min(kMinWaypointSpacing, kMinWaypointSpacingMetres / map.resolution())),
         connection_radius_cells(prm.connection_radius / map.resolution()),
+        origin_cos(std::cos(inflated.origin().theta)),
+        origin_sin(std::sin(inflated.origin().theta)),
         rng(static_cast<std::uint_fast32_t>(prm.seed)),
         roadmap(std::max(1, map.width()), std::max(1, map.height()))
   {
@@ -196,8 +201,8 @@ struct PrmPlanner::Impl
   {
     const Pose2D& origin = inflated.origin();
     const double res = inflated.resolution();
-    const double c = std::cos(origin.theta), s = std::sin(origin.theta);
-    return {origin.x + res * (c * p.x - s * p.y), origin.y + res * (s * p.x + c * p.y), theta};
+    return {origin.x + res * (origin_cos * p.x - origin_sin * p.y),
+            origin.y + res * (origin_sin * p.x + origin_cos * p.y), theta};
   }
 
   // --- collision checks through OMPL -------------------------------------------------------
@@ -883,6 +888,7 @@ struct PrmPlanner::Impl
   double robot_radius_cells;   ///< The required clearance [cells]
   double merge_spacing_cells;  ///< Waypoints closer than this merge [cells]
   double connection_radius_cells;
+  double origin_cos, origin_sin;  ///< Of the map's yaw, once (toWorld runs per waypoint)
   ompl::RNG rng;
   ob::SpaceInformationPtr si;
   ob::State* scratch_from = nullptr;
