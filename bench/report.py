@@ -213,7 +213,8 @@ def planner_section(raw, plots):
     for label in PLANNERS.values():
         header += [f"{label} median", "p95", "worst"]
     optimum = table(header, optimum_rows)
-    images = [plot_planner_ratios(figures, plots), plot_planner_times(figures, plots)]
+    images = [plot_planner_ratios(figures, plots), plot_planner_times(figures, plots),
+              plot_planner_speedup(figures, plots)]
     text = f"""## Planner
 
 Command: `bench_planner ../shared/benchmark --suite` (scripts/bench adds `--csv`, and `--quick`
@@ -241,8 +242,9 @@ doors for a point robot at 1 m cells; `robot_*` the same kinds at 0.05 m for the
 passages 1, 2, 4 cells wider than its clearance diameter) start/goal pairs drawn from the free
 cells of the inflated map with a fixed seed, kept when A* connects them (A* is the completeness
 reference). Lengths are over the octile
-optimum, so an any-angle path is below 1. Times are wall-clock medians per query on the
-machine above; a PRM query whose roadmap lacks a path, or whose path is over 1.2 times the
+optimum, so an any-angle path is below 1. Query times are medians of the process's CPU time
+per query (the wall clock of a loaded machine adds the other processes' turns, 5-30x at load
+10-40); a PRM query whose roadmap lacks a path, or whose path is over 1.2 times the
 straight line, also runs the grid search of its repair / detour check (docs/planner.md), and
 that counts in its time. "PRM build" is the roadmap build's wall-clock time, "build CPU"
 the same build in CPU time of its thread and "set-up CPU" the clearance field and free grid
@@ -266,6 +268,8 @@ rule that cells touching only at a corner let no path through; it equals Anya's 
 {images[0]}
 
 {images[1]}
+
+{images[2]}
 
 The original AR0500SR figures (`bench_planner ../shared/benchmark`, 2000 samples, all 200
 queries, with and without the shortcut):
@@ -297,6 +301,25 @@ def plot_planner_times(figures, plots):
     label_axes(axis, "Time per query per planner, all maps (PRM: on the built roadmap)",
                ylabel="time per query [ms]")
     return save(figure, plots, "planner_query_time.png")
+
+
+def plot_planner_speedup(figures, plots):
+    names = list(figures.rows)
+    speedups = []
+    for name in names:
+        by_planner = figures.rows[name]
+        speedups.append(median(figures.times(by_planner["astar"])) /
+                        median(figures.times(by_planner["prm"])))
+    figure, axis = plt.subplots(figsize=(9, 4.5))
+    axis.bar(range(len(names)), speedups, color="tab:blue")
+    axis.axhline(10.0, color="tab:red", linestyle="--", label="target: 10x")
+    axis.axhline(1.0, color="grey", linestyle=":")
+    axis.set_yscale("log")
+    axis.set_xticks(range(len(names)))
+    axis.set_xticklabels(names, rotation=60, ha="right", fontsize=8)
+    label_axes(axis, "Median grid A* query / median PRM query per map (CPU time)",
+               ylabel="speed-up over grid A*", legend={})
+    return save(figure, plots, "planner_speedup.png")
 
 
 def headline_planner(figures):
