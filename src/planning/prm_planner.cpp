@@ -111,7 +111,7 @@ constexpr double kDetourCheckRatio = 1.2;
 /// has no detour worth a grid search).
 constexpr double kDetourOverGridBound = 1.03;
 /// Grid landmarks of that bound (octile Dijkstra over the grid once per map each).
-constexpr int kGridLandmarks = 2;
+constexpr int kGridLandmarks = 4;
 
 /// The grid path is kept as roadmap nodes when it is shorter by more than this fraction.
 constexpr double kDetourGain = 0.01;
