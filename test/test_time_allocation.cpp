@@ -188,6 +188,49 @@ TEST(TimeAllocation, PassesIntermediateGoalsWithoutStopping)
   EXPECT_LT(corner_speed, 0.9 * limits.max_linear_speed);
 }
 
+/// A plan from rest that starts next to an obstacle: a first edge of first_edge [m] out of the
+/// inflation, a 90 degree turn, then 1.8 m; with halvings > 0 its second edge also holds the points
+/// the corner check's splits leave on it (each split halves the edge towards the corner).
+std::vector<Eigen::Vector2d> jambPlan(double first_edge, int halvings)
+{
+  const Eigen::Vector2d corner(first_edge, 0.0), along(0.0, 1.0);
+  std::vector<Eigen::Vector2d> plan = {{0.0, 0.0}, corner};
+  for (int k = halvings; k >= 1; --k)
+    plan.push_back(corner + 1.8 / std::pow(2.0, k) * along);
+  plan.push_back(corner + 1.8 * along);
+  return densifyWaypoints(plan, kDefaultKnotSpacing);
+}
+
+// After a braking whose rest point lay in a door next to its jamb, the plan from rest there was
+// timed at 242 to 4022 s for 1.5 to 2 m: the stretching around a sharp corner with knots close
+// to it kept slowing a growing neighbourhood, and only the uniform scaling of the whole plan
+// took it back (this plan with 6 splits: 169, 143 and 94 s for the three first edges, at 0.016 to
+// 0.027 m/s peak). With the splits it takes at most twice the time of the same plan without
+// them, comes within 80 % of the speed limit on its long edge and meets every limit exactly.
+TEST(TimeAllocation, ASharpTurnNextToTheStartWithKnotsNearItIsNotCrawled)
+{
+  TrajectoryLimits limits;
+  for (double first_edge : {0.001, 0.01, 0.05})
+  {
+    const SplineTrajectory unsplit = fitTimedTrajectory(jambPlan(first_edge, 0), 0.0, limits);
+    for (int halvings : {3, 6})
+    {
+      const SplineTrajectory split =
+          fitTimedTrajectory(jambPlan(first_edge, halvings), 0.0, limits);
+      EXPECT_LE(split.duration(), 2.0 * unsplit.duration())
+          << first_edge << " m first edge, " << halvings << " splits";
+      const MotionPeaks peaks = trajectoryPeaks(split);
+      EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff);
+      EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff)
+          << first_edge << " m first edge, " << halvings << " splits";
+      EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff);
+      // The robot does not crawl: it cruises near the speed limit somewhere on the way.
+      EXPECT_GT(peaks.linear_speed, 0.8 * limits.max_linear_speed)
+          << first_edge << " m first edge, " << halvings << " splits, " << split.duration() << " s";
+    }
+  }
+}
+
 /// The plan of the replan tests: a turn left, then a sharper one, densified as the generator does.
 std::vector<Eigen::Vector2d> replanPlan()
 {

@@ -41,6 +41,17 @@ constexpr std::size_t kMaxStretchChecks = 8;
 /// so large ratios are taken in steps.
 constexpr double kMaxRoundStretch = 1.3;
 constexpr int kMaxEscalation = 1;
+/// The escalations of the further tries (a radius of up to 2^2 and 2^3 segments slowed down
+/// together), made when the first try takes more than kRetryAfter times its speed profile: next
+/// to a sharp corner whose edges hold knots close to it (a short first edge from rest, the corner
+/// check's splits, which halve an edge towards its corner), the segments around the corner push
+/// each other, and a neighbourhood of 2 segments kept growing round after round into thousands
+/// of seconds, which only the final uniform scaling of the whole plan took back (a plan of 1.8 m
+/// with a 1 cm first edge, a 90 degree turn and six splits: 143 s, 13 s with these tries). On
+/// other plans the narrow radius is faster, and which of the wider ones is best varies, so the
+/// fastest of the tries is kept.
+constexpr std::array<int, 2> kWideEscalations = {2, 3};
+constexpr double kRetryAfter = 2.0;
 /// Iterations of the safeguarded Newton search for one root (bisection halves the bracket at
 /// least every other step, so this is more than double precision needs).
 constexpr int kMaxRootIterations = 100;
@@ -593,7 +604,8 @@ bool sameShape(const CubicSegment& p, const CubicSegment& q)
 SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
                                   const std::vector<double>& initial_durations,
                                   double final_heading, const Eigen::Vector2d& start_velocity,
-                                  const TrajectoryLimits& limits, double& stretch)
+                                  const TrajectoryLimits& limits, double& stretch,
+                                  int max_escalation = kMaxEscalation)
 {
   const double threshold = 1.0 + kStretchTolerance;
   std::vector<double> durations = initial_durations;
@@ -644,7 +656,7 @@ SplineTrajectory stretchedLocally(const std::vector<Eigen::Vector2d>& waypoints,
         const int times = ++times_stretched[i];
         const bool escalate = times > kEscalateAfter;
         const std::size_t radius =
-            escalate ? kStretchRadius << std::min(times - kEscalateAfter, kMaxEscalation)
+            escalate ? kStretchRadius << std::min(times - kEscalateAfter, max_escalation)
                      : kStretchRadius;
         const std::size_t first = i > radius ? i - radius : 0;
         const std::size_t last = std::min(n - 1, i + radius);
@@ -877,7 +889,22 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
   double stretch = 0.0;
   const SplineTrajectory stretched =
       stretchedLocally(waypoints, durations, final_heading, start_velocity, limits, stretch);
-  const SplineTrajectory profiled = scaledToLimits(stretched, stretch);
+  SplineTrajectory profiled = scaledToLimits(stretched, stretch);
+  double profile_time = 0.0;
+  for (double duration : durations)
+    profile_time += duration;
+  if (profiled.duration() > kRetryAfter * profile_time)
+  {
+    for (int escalation : kWideEscalations)
+    {
+      double wide_stretch = 0.0;
+      const SplineTrajectory wide = stretchedLocally(
+          waypoints, durations, final_heading, start_velocity, limits, wide_stretch, escalation);
+      const SplineTrajectory scaled = scaledToLimits(wide, wide_stretch);
+      if (scaled.duration() < profiled.duration())
+        profiled = scaled;
+    }
+  }
   std::vector<double> lower_bounds(waypoints.size() - 1);
   for (std::size_t i = 0; i < lower_bounds.size(); ++i)
     lower_bounds[i] = (waypoints[i + 1] - waypoints[i]).norm() / limits.max_linear_speed;

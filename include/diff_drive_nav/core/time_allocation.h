@@ -34,6 +34,11 @@
 ///     sign change isolated by the roots of the polynomial's derivatives and refined by
 ///     safeguarded Newton steps: no sampling, so no peak is missed. A segment the 9 points
 ///     missed is measured that way in the later rounds too.
+///     When the result of steps 2 and 3 takes more than twice the speed profile's time, step 2
+///     is tried again with wider escalated neighbourhoods (up to 4 and 8 segments either side)
+///     and the fastest result kept: next to a sharp corner with knots close to it (a short
+///     first edge, the corner check's splits) the narrow one kept slowing a growing
+///     neighbourhood, and the plan crawled.
 ///  3. Scale all knot times by the largest remaining ratio if it exceeds 1. The rest-to-rest
 ///     spline through uniformly scaled times is the same curve slowed down uniformly (the
 ///     clamped spline is unique), so this last step enforces every limit exactly, whatever the
