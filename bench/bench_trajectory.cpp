@@ -7,10 +7,12 @@
 //     against the baseline allocation (times proportional to the segment lengths, all scaled by
 //     one factor until every limit holds);
 //  3. synthetic PRM-like paths, 4. straight plans against L / v_max + v_max / a_max (both with
-//     knots every kDefaultKnotSpacing along long edges, as the trajectory generator places them).
+//     knots every kDefaultKnotSpacing along long edges, as the trajectory generator places them);
+//  5. plans from rest next to an obstacle (a short first edge, a sharp turn, the corner check's
+//     splits near it) against the same plan without the splits and the baseline allocation.
 // Usage: bench_trajectory [map.yaml] [--csv DIR] [--quick]   (default: the package's
 // maps/default.yaml; --csv: also trajectory_solve.csv and trajectory_totals.csv in DIR, see
-// bench_csv.h; --quick: solve times up to 10^4 waypoints)
+// bench_csv.h, and trajectory_jamb.csv; --quick: solve times up to 10^4 waypoints)
 #include <malloc.h>
 #include <algorithm>
 
@@ -183,6 +185,56 @@ void benchStraightPlans(std::ostream& csv)
   }
 }
 
+/// A plan from rest next to an obstacle: a first edge of first_edge [m] out of the inflation, a
+/// turn [rad], then 1.8 m; with splits > 0 the second edge also holds the points the corner
+/// check's splits leave on it (each halves the edge towards the corner).
+std::vector<Eigen::Vector2d> jambPlan(double first_edge, double turn, int splits)
+{
+  const Eigen::Vector2d corner(first_edge, 0.0), along(std::cos(turn), std::sin(turn));
+  std::vector<Eigen::Vector2d> plan = {{0.0, 0.0}, corner};
+  for (int k = splits; k >= 1; --k)
+    plan.push_back(corner + 1.8 / std::pow(2.0, k) * along);
+  plan.push_back(corner + 1.8 * along);
+  return plan;
+}
+
+/// 5. Plans from rest that start next to an obstacle (a braking to rest in a door, next to its
+/// jamb): the total time with the corner check's splits against the same plan without them, and
+/// against the baseline allocation of the same waypoints.
+void benchJambPlans(std::ostream& csv)
+{
+  const TrajectoryLimits limits;
+  std::printf(
+      "\n5. Plans from rest next to an obstacle: a short first edge, a turn, 1.8 m "
+      "(knots every %.2f m)\n",
+      kDefaultKnotSpacing);
+  std::printf("%9s %9s %7s %8s %10s %12s %12s %10s %11s\n", "first[m]", "turn[deg]", "splits",
+              "T [s]", "T/unsplit", "T/(L/v_max)", "uniform [s]", "T/uniform", "peak[m/s]");
+  for (double first_edge : {0.001, 0.01, 0.05})
+    for (double turn_degrees : {45.0, 90.0, 135.0, 170.0})
+    {
+      const double turn = turn_degrees * M_PI / 180.0;
+      double unsplit = 0.0;
+      for (int splits : {0, 3, 6})
+      {
+        const std::vector<Eigen::Vector2d> plan = jambPlan(first_edge, turn, splits);
+        const SplineTrajectory trajectory =
+            fitTimedTrajectory(densifyWaypoints(plan, kDefaultKnotSpacing), 0.0, limits);
+        const double duration = trajectory.duration();
+        if (splits == 0)
+          unsplit = duration;
+        const double bound = polylineLength(plan) / limits.max_linear_speed;
+        const double uniform = uniformlyScaledDuration(plan, limits);
+        const double peak = trajectoryPeaks(trajectory).linear_speed;
+        csv << first_edge << ',' << turn_degrees << ',' << splits << ',' << bound << ',' << duration
+            << ',' << unsplit << ',' << uniform << ',' << peak << '\n';
+        std::printf("%9.3f %9.0f %7d %8.2f %10.2f %12.2f %12.2f %10.2f %11.3f\n", first_edge,
+                    turn_degrees, splits, duration, duration / unsplit, duration / bound, uniform,
+                    duration / uniform, peak);
+      }
+    }
+}
+
 void benchPlannerPaths(const std::string& map_file, std::ostream& csv)
 {
   const OccupancyGrid map = loadAnyMap(map_file);
@@ -263,5 +315,9 @@ int main(int argc, char** argv)
   }
   benchSyntheticPaths(totals_csv);
   benchStraightPlans(totals_csv);
+  std::ofstream jamb_csv =
+      csv.open("trajectory_jamb",
+               "first_edge,turn_degrees,splits,bound,duration,unsplit,uniform,peak_speed");
+  benchJambPlans(jamb_csv);
   return 0;
 }
