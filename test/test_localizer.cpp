@@ -2,6 +2,7 @@
 
 #include "expect_rejected.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -316,6 +317,104 @@ TEST(LogOddsMap, GrowsToTakeInWhatTheLaserSeesKeepingOldCells)
   CellIndex cell;
   EXPECT_TRUE(second.worldToCell(9.95, 7.5, cell));  // reached the far wall
   EXPECT_FALSE(map.insert(ScanPoints(), Pose2D{std::nan(""), 0.0, 0.0}));
+}
+
+/// The map of a drive west of the wall at x = 4.0..4.1 m and along the north of the world west
+/// of x = 4 m, where the laser sees past the wall's end into the east part, but never the wall's
+/// east face (a ray onto it comes from x > 4.1 m).
+LogOddsMap mapSeenFromTheWest(const OccupancyGrid& grid)
+{
+  LogOddsMap map{LogOddsMapParams()};
+  unsigned seed = 1;
+  for (double y = 1.0; y <= 4.0; y += 0.5)
+    for (const double x : {1.5, 3.0})
+    {
+      const Pose2D pose{x, y, 0.0};
+      map.insert(test_world::scanAt(grid, pose, ++seed), pose);
+    }
+  for (double x = 1.0; x <= 4.0; x += 0.5)
+  {
+    const Pose2D pose{x, 7.0, 0.0};
+    map.insert(test_world::scanAt(grid, pose, ++seed), pose);
+  }
+  return map;
+}
+
+/// The worst error across the wall (in x) of scans east of it (x = 4.5 m, facing its east face
+/// 0.3 m away), each refined from the truth shifted by seed_offset. (Along the wall little is
+/// seen there: the east part is mostly unknown.)
+double worstEastOfTheWall(const ScanMatcher& matcher, const OccupancyGrid& grid,
+                          const Pose2D& seed_offset)
+{
+  double worst = 0.0;
+  unsigned seed = 100;
+  for (double y = 1.0; y <= 3.5; y += 0.5)
+  {
+    const Pose2D truth{4.5, y, M_PI};
+    const MatchResult match = matcher.refine(
+        test_world::scanAt(grid, truth, ++seed),
+        Pose2D{truth.x + seed_offset.x, truth.y + seed_offset.y, truth.theta + seed_offset.theta});
+    EXPECT_TRUE(match.valid) << match.error;
+    worst = std::max(worst, std::abs(match.pose.x - truth.x));
+  }
+  return worst;
+}
+
+TEST(LogOddsMap, TheMatchingGridClosesTheFarSideOfAWallSeenFromOneSide)
+{
+  const OccupancyGrid grid = test_world::world();
+  const LogOddsMap map = mapSeenFromTheWest(grid);
+  const OccupancyGrid built = map.toOccupancyGrid();
+  const OccupancyGrid matching = map.toMatchingGrid();
+  ASSERT_EQ(matching.width(), built.width());
+  ASSERT_EQ(matching.height(), built.height());
+  auto at = [](const OccupancyGrid& g, double x, double y)
+  {
+    CellIndex cell;
+    EXPECT_TRUE(g.worldToCell(x, y, cell)) << x << ", " << y;
+    return g.at(cell);
+  };
+  for (double y = 1.0; y <= 3.0; y += 0.05)
+  {
+    // The wall (x = 4.0..4.1 m) seen from the west: its second cell, which no ray reached, is
+    // unknown in the map and a wall to the matcher; what lies behind stays unknown.
+    EXPECT_EQ(at(built, 4.075, y), kUnknownCell) << y;
+    EXPECT_EQ(at(matching, 4.075, y), kOccupiedCell) << y;
+    EXPECT_EQ(at(matching, 4.125, y), kUnknownCell) << y;
+    // Its face column is a wall throughout, also where no return landed in it.
+    EXPECT_EQ(at(matching, 4.025, y), kOccupiedCell) << y;
+  }
+  // Free space is left alone.
+  EXPECT_EQ(at(matching, 3.0, 2.0), kFreeCell);
+  EXPECT_EQ(at(matching, 3.875, 2.0), kFreeCell);
+}
+
+TEST(Localizer, AWallSeenFromOneSideDoesNotPullAScanOfItsOtherSide)
+{
+  // To a field of the built map, whose cells no ray has reached are unknown (no surface), the
+  // wall's east face (x = 4.1 m) is at x = 4.05 m, where its seen cells end: the returns on it pull
+  // the pose by 5 cm.
+  const OccupancyGrid grid = test_world::world();
+  LogOddsMap map = mapSeenFromTheWest(grid);
+  const LocalizerParams params;
+  const auto threshold = static_cast<std::int8_t>(params.occupied_threshold);
+  auto matcherOn = [&](bool matching_grid)
+  {
+    ScanMatcher matcher(params.matcher);
+    matcher.setField(DistanceField(matching_grid ? map.toMatchingGrid() : map.toOccupancyGrid(),
+                                   threshold, params.field_max_distance));
+    return matcher;
+  };
+  const Pose2D at_truth{0.0, 0.0, 0.0};
+  EXPECT_LT(worstEastOfTheWall(matcherOn(true), grid, at_truth), 0.01);
+  EXPECT_GT(worstEastOfTheWall(matcherOn(false), grid, at_truth), 0.04)
+      << "the scenario no longer shows the pull it guards against";
+
+  // Once a scan from the east has reached the face, it is matched against: an offset across
+  // it is corrected.
+  const Pose2D east{4.5, 2.0, M_PI};
+  map.insert(test_world::scanAt(grid, east, 99), east);
+  EXPECT_LT(worstEastOfTheWall(matcherOn(true), grid, Pose2D{0.03, 0.0, 0.0}), 0.01);
 }
 
 TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)

@@ -123,7 +123,8 @@ void Localizer::setPose(const Pose2D& pose)
 
 void Localizer::rebuildField(double stamp)
 {
-  matcher_.setField(DistanceField(map_->toOccupancyGrid(),
+  // The matching grid: the far side of a wall seen from one side is wall, not free.
+  matcher_.setField(DistanceField(map_->toMatchingGrid(),
                                   static_cast<std::int8_t>(params_.occupied_threshold),
                                   params_.field_max_distance));
   field_dirty_ = false;

@@ -96,26 +96,34 @@ void LogOddsMap::cover(const Eigen::Vector2d& min, const Eigen::Vector2d& max)
     limit(r0, r1, height_);
   }
   const int new_width = c1 - c0, new_height = r1 - r0;
-  std::vector<float> grown(static_cast<std::size_t>(new_width) * new_height, 0.0f);
+  const std::size_t new_cells = static_cast<std::size_t>(new_width) * new_height;
+  std::vector<float> grown(new_cells, 0.0f);
+  std::vector<bool> grown_seen(new_cells, false);
   for (int row = 0; row < height_; ++row)
     for (int col = 0; col < width_; ++col)
     {
       const int nc = col - c0, nr = row - r0;
       if (nc >= 0 && nr >= 0 && nc < new_width && nr < new_height)
+      {
         grown[nr * new_width + nc] = log_odds_[row * width_ + col];
+        grown_seen[nr * new_width + nc] = seen_[row * width_ + col];
+      }
     }
   origin_ += Eigen::Vector2d(c0 * r, r0 * r);
   width_ = new_width;
   height_ = new_height;
   log_odds_.swap(grown);
+  seen_.swap(grown_seen);
 }
 
 void LogOddsMap::update(int col, int row, double delta)
 {
   if (col < 0 || row < 0 || col >= width_ || row >= height_)
     return;
-  float& cell = log_odds_[row * width_ + col];
+  const std::size_t index = static_cast<std::size_t>(row) * width_ + col;
+  float& cell = log_odds_[index];
   cell = static_cast<float>(std::clamp(cell + delta, params_.min_log_odds, params_.max_log_odds));
+  seen_[index] = true;
 }
 
 bool LogOddsMap::insert(const ScanPoints& scan, const Pose2D& pose)
@@ -183,6 +191,24 @@ OccupancyGrid LogOddsMap::toOccupancyGrid() const
       grid.data()[i] = kFreeCell;
   }
   return grid;
+}
+
+OccupancyGrid LogOddsMap::toMatchingGrid() const
+{
+  const OccupancyGrid grid = toOccupancyGrid();
+  OccupancyGrid matching = grid;
+  auto occupied = [&](int col, int row)
+  {
+    return col >= 0 && row >= 0 && col < width_ && row < height_ &&
+           grid.at({col, row}) == kOccupiedCell;
+  };
+  for (int row = 0; row < height_; ++row)
+    for (int col = 0; col < width_; ++col)
+      if (!seen_[static_cast<std::size_t>(row) * width_ + col] &&
+          (occupied(col + 1, row) || occupied(col - 1, row) || occupied(col, row + 1) ||
+           occupied(col, row - 1)))
+        matching.set({col, row}, kOccupiedCell);
+  return matching;
 }
 
 double LogOddsMap::logOdds(double x, double y) const

@@ -59,6 +59,14 @@ public:
   /// Log-odds of the cell holding a map-frame point (0 off the grid).
   double logOdds(double x, double y) const;
 
+  /// The grid to match scans against (the localizer's distance field): toOccupancyGrid(), and
+  /// a cell no ray has reached that borders an occupied cell (4-neighbour) occupied too. Such a
+  /// cell is mostly the far side of a wall seen from one side only: as unknown it would end the
+  /// wall, to the field, where its seen cells end, and the returns on its real far face, seen
+  /// later from the other side, would pull the pose by the missing thickness. It also closes a
+  /// seen face where no return happened to land in a cell (the rays reached the one in front).
+  OccupancyGrid toMatchingGrid() const;
+
   /// Number of scans inserted.
   int scans() const { return scans_; }
 
@@ -71,6 +79,7 @@ private:
   int width_ = 0, height_ = 0;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< Lower-left corner of cell (0, 0) [m]
   std::vector<float> log_odds_;
+  std::vector<bool> seen_;  ///< A ray has reached the cell (as log_odds_)
   int scans_ = 0;
 };
 
