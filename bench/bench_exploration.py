@@ -44,12 +44,14 @@ GOAL_COLUMNS = ["map", "mode", "goal", "x", "y", "yaw", "planned", "reached", "p
 EXPLORE_COLUMNS = ["map", "finished", "state", "time", "path_length", "mapped_share",
                    "reachable_cells", "agreement", "known_cells", "saved_agreement",
                    "returned", "return_distance", "collisions"]
-REBUILD_COLUMNS = ["map", "run", "rebuilds", "median", "p95", "max", "period"]
+REBUILD_COLUMNS = ["map", "run", "rebuilds", "median", "p95", "max", "period", "cpu_median",
+                   "cpu_p95", "cpu_max"]
 EXPLORE_MAPS = ["default", "turtlebot3_world"]
 EXPLORATION_TIMEOUT = 1200.0  # [s of simulated time]
 MISSION_TIMEOUT = 1500.0  # [s wall]
 MAP_UPDATE_PERIOD = 2.0  # the localizer's map_publish_period (config/localizer.yaml) [s]
-BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s")
+BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s"
+                        r"(?: \(([0-9.]+) s of CPU\))?")
 
 
 def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):
@@ -71,6 +73,7 @@ class Watch:
         from rosgraph_msgs.msg import Log
 
         self.builds = []  # [s] wall clock, as the node measures
+        self.cpu = []  # [s] the building thread's CPU time (what the load does not stretch)
         self.path_length = 0.0
         self._last = None
         rospy.Subscriber("/rosout_agg", Log, self._on_log)
@@ -81,6 +84,8 @@ class Watch:
             match = BUILD_LINE.search(msg.msg)
             if match:
                 self.builds.append(float(match.group(2)))
+                if match.group(3):
+                    self.cpu.append(float(match.group(3)))
 
     def _on_truth(self, msg):
         p = msg.pose.pose.position
@@ -91,7 +96,8 @@ class Watch:
     def rebuild_row(self, map_name, run_name):
         return [map_name, run_name, len(self.builds), percentile(self.builds, 0.5),
                 percentile(self.builds, 0.95), max(self.builds, default=float("nan")),
-                MAP_UPDATE_PERIOD]
+                MAP_UPDATE_PERIOD, percentile(self.cpu, 0.5), percentile(self.cpu, 0.95),
+                max(self.cpu, default=float("nan"))]
 
 
 def goals_mission(spec, out_dir):

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include "diff_drive_nav/core/exploration.h"
@@ -32,6 +33,15 @@ constexpr char kLogName[] = "prm_planner";
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+/// CPU time of the calling thread [s]: a build's own cost, which the wall clock of a loaded
+/// machine (load 20-45 on 2 cores) multiplies by the wait for a core.
+double threadCpuSeconds()
+{
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 }  // namespace
 
@@ -154,6 +164,7 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
   {
     // Built aside and swapped in only when it succeeded: a refused map keeps the last good one.
     const auto begin = std::chrono::steady_clock::now();
+    const double cpu_begin = threadCpuSeconds();
     OccupancyGrid grid = fromMsg(*map);
     std::string grown;
     if (inflation_params_.allow_unknown && !extent_points_.empty() && grid.origin().theta == 0.0)
@@ -178,9 +189,11 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
     last_map_ = map;
     map_refused_.clear();
     ROS_INFO_NAMED(kLogName,
-                   "%s: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s",
+                   "%s: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s "
+                   "(%.3f s of CPU)",
                    nodeName(), map->info.width, map->info.height, map->info.resolution,
-                   grown.c_str(), planner_->roadmapNodes().size(), secondsSince(begin));
+                   grown.c_str(), planner_->roadmapNodes().size(), secondsSince(begin),
+                   threadCpuSeconds() - cpu_begin);
   }
   catch (const std::invalid_argument& error)
   {
