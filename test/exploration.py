@@ -130,7 +130,8 @@ class Exploration(unittest.TestCase):
         errors = self.mapping_watch.localizer
         rospy.loginfo(errors.summary("mapping localizer") +
                       (f", worst at the true pose ({errors.worst_at[0]:.2f}, "
-                       f"{errors.worst_at[1]:.2f})" if errors.worst_at else ""))
+                       f"{errors.worst_at[1]:.2f}), estimate - truth ({errors.worst_offset[0]:.3f}, "
+                       f"{errors.worst_offset[1]:.3f}) m" if errors.worst_at else ""))
         self.assertTrue(text.startswith("done"), text)
         self.assertIn("returned to the start", text)
         self.assertIn("map saved: " + self.map_file + ".yaml", text)

@@ -381,12 +381,29 @@ TEST(LogOddsMap, TheMatchingGridClosesTheFarSideOfAWallSeenFromOneSide)
     EXPECT_EQ(at(built, 4.075, y), kUnknownCell) << y;
     EXPECT_EQ(at(matching, 4.075, y), kOccupiedCell) << y;
     EXPECT_EQ(at(matching, 4.125, y), kUnknownCell) << y;
-    // Its face column is a wall throughout, also where no return landed in it.
-    EXPECT_EQ(at(matching, 4.025, y), kOccupiedCell) << y;
+    EXPECT_EQ(at(matching, 4.025, y), kOccupiedCell) << y;  // its face column, seen
   }
   // Free space is left alone.
   EXPECT_EQ(at(matching, 3.0, 2.0), kFreeCell);
   EXPECT_EQ(at(matching, 3.875, 2.0), kFreeCell);
+
+  // A wall about 5.4 m away: its returns are about 9 cm apart, and cells in front of its face
+  // lie between the rays. They stay unknown to the matcher (closed, the face would move a cell
+  // towards the robot there), but for the odd one beside a return that landed in front of the
+  // face, with a ray through the next cell along the wall.
+  LogOddsMap far{LogOddsMapParams()};
+  const Pose2D west_of_the_east_wall{4.5, 4.0, 0.0};
+  far.insert(test_world::scanAt(grid, west_of_the_east_wall), west_of_the_east_wall);
+  const OccupancyGrid far_built = far.toOccupancyGrid(), far_matching = far.toMatchingGrid();
+  int unknown_in_front = 0, closed_in_front = 0;
+  for (double y = 2.0; y <= 6.0; y += 0.05)
+    if (at(far_built, 9.875, y) == kUnknownCell)
+    {
+      ++unknown_in_front;
+      closed_in_front += at(far_matching, 9.875, y) == kOccupiedCell ? 1 : 0;
+    }
+  EXPECT_LE(closed_in_front, unknown_in_front / 10);
+  EXPECT_GT(unknown_in_front, 10) << "the rays no longer leave cells in front of the wall";
 }
 
 TEST(Localizer, AWallSeenFromOneSideDoesNotPullAScanOfItsOtherSide)

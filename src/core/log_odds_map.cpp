@@ -197,17 +197,33 @@ OccupancyGrid LogOddsMap::toMatchingGrid() const
 {
   const OccupancyGrid grid = toOccupancyGrid();
   OccupancyGrid matching = grid;
-  auto occupied = [&](int col, int row)
-  {
-    return col >= 0 && row >= 0 && col < width_ && row < height_ &&
-           grid.at({col, row}) == kOccupiedCell;
+  auto inside = [this](int col, int row)
+  { return col >= 0 && row >= 0 && col < width_ && row < height_; };
+  auto occupied = [&](int col, int row) {
+    return inside(col, row) && grid.at({col, row}) == kOccupiedCell;
   };
+  auto seenOpen = [&](int col, int row)
+  {
+    return inside(col, row) && seen_[static_cast<std::size_t>(row) * width_ + col] &&
+           grid.at({col, row}) != kOccupiedCell;
+  };
+  constexpr int kStepCol[4] = {1, 0, -1, 0};
+  constexpr int kStepRow[4] = {0, 1, 0, -1};
   for (int row = 0; row < height_; ++row)
     for (int col = 0; col < width_; ++col)
-      if (!seen_[static_cast<std::size_t>(row) * width_ + col] &&
-          (occupied(col + 1, row) || occupied(col - 1, row) || occupied(col, row + 1) ||
-           occupied(col, row - 1)))
-        matching.set({col, row}, kOccupiedCell);
+    {
+      if (seen_[static_cast<std::size_t>(row) * width_ + col])
+        continue;
+      // Behind a wall cell seen from the opposite side: the rays reached the cell in front of
+      // it. (An unseen cell in front of a far wall, between the diverging rays, is left alone.)
+      for (int k = 0; k < 4; ++k)
+        if (occupied(col + kStepCol[k], row + kStepRow[k]) &&
+            seenOpen(col + 2 * kStepCol[k], row + 2 * kStepRow[k]))
+        {
+          matching.set({col, row}, kOccupiedCell);
+          break;
+        }
+    }
   return matching;
 }
 

@@ -44,12 +44,14 @@ class ErrorSeries:
         self.position = []
         self.heading = []
         self.worst_at = None  # the true pose where the position error was largest
+        self.worst_offset = None  # the estimate minus the truth there (x, y) [m]
         self._worst = -1.0
 
     def add(self, estimate, truth):
         error = math.hypot(estimate[0] - truth[0], estimate[1] - truth[1])
         if error > self._worst:
             self._worst, self.worst_at = error, truth
+            self.worst_offset = (estimate[0] - truth[0], estimate[1] - truth[1])
         self.position.append(error)
         self.heading.append(abs(wrap(estimate[2] - truth[2])))
 

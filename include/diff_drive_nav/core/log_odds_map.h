@@ -60,11 +60,12 @@ public:
   double logOdds(double x, double y) const;
 
   /// The grid to match scans against (the localizer's distance field): toOccupancyGrid(), and
-  /// a cell no ray has reached that borders an occupied cell (4-neighbour) occupied too. Such a
-  /// cell is mostly the far side of a wall seen from one side only: as unknown it would end the
-  /// wall, to the field, where its seen cells end, and the returns on its real far face, seen
-  /// later from the other side, would pull the pose by the missing thickness. It also closes a
-  /// seen face where no return happened to land in a cell (the rays reached the one in front).
+  /// occupied too a cell no ray has reached that lies behind an occupied cell (4-neighbour)
+  /// whose other side a ray has reached without making it occupied: the far side of a wall seen
+  /// from one side only. As unknown it would end the wall, to the field, where its seen cells
+  /// end, and the returns on its real far face, seen later from the other side, would pull the
+  /// pose by the missing thickness. Unseen cells in front of a far wall, between its diverging
+  /// rays, stay unknown (closed, they would move its face towards the robot).
   OccupancyGrid toMatchingGrid() const;
 
   /// Number of scans inserted.
