@@ -536,12 +536,9 @@ if(CATKIN_ENABLE_TESTING)
     LIBRARIES ${PROJECT_NAME}_core)
   # A goal through unknown terrain (localization:=mapping).
   add_graph_rostest(test/unknown_terrain.test)
-  # test/exploration.test (a complete exploration of the default map, then a goal on the saved
-  # map) is still not in the suite: at a load average of 20-45, 5 of 7 runs passed with the
-  # generator's braking along the trajectory in force (5 of 5 at a load of about 20 on earlier
-  # commits of the same work); one failed on the mapping localizer's drift (7.4 cm from the
-  # start, bound 7 cm), one touched the round pillar in the north-east room (docs/exploration.md).
-  # Run it by hand: rostest diff_drive_nav exploration.test.
+  # A complete exploration of the default map, then a goal on the saved map: 5-6 min of wall
+  # clock at a load average of 35-48 (about 150 s of simulated time).
+  add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
   # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
