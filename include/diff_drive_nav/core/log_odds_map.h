@@ -59,6 +59,15 @@ public:
   /// Log-odds of the cell holding a map-frame point (0 off the grid).
   double logOdds(double x, double y) const;
 
+  /// The grid to match scans against (the localizer's distance field): toOccupancyGrid(), and
+  /// occupied too a cell no ray has reached that lies behind an occupied cell (4-neighbour)
+  /// whose other side a ray has reached without making it occupied: the far side of a wall seen
+  /// from one side only. As unknown it would end the wall, to the field, where its seen cells
+  /// end, and the returns on its real far face, seen later from the other side, would pull the
+  /// pose by the missing thickness. Unseen cells in front of a far wall, between its diverging
+  /// rays, stay unknown (closed, they would move its face towards the robot).
+  OccupancyGrid toMatchingGrid() const;
+
   /// Number of scans inserted.
   int scans() const { return scans_; }
 
@@ -71,6 +80,7 @@ private:
   int width_ = 0, height_ = 0;
   Eigen::Vector2d origin_{0.0, 0.0};  ///< Lower-left corner of cell (0, 0) [m]
   std::vector<float> log_odds_;
+  std::vector<bool> seen_;  ///< A ray has reached the cell (as log_odds_)
   int scans_ = 0;
 };
 
