@@ -63,7 +63,8 @@ public:
   void placeLandmarks();
 
   /// The shortest path from `from` to `to` through the roadmap, each query point joined by its
-  /// own edges for this search only. False when the roadmap does not connect them.
+  /// own edges for this search only. False when the roadmap does not connect them. Const, but
+  /// not for two threads at once: it reuses the per-node search state (search_).
   bool shortestPath(const Point2D& from, const std::vector<Edge>& from_edges, const Point2D& to,
                     const std::vector<Edge>& to_edges, std::vector<Point2D>& path) const;
 
