@@ -9,7 +9,10 @@ to the fake motor board, so that the board stays observable while the link is cu
 2. A far goal; once the board's wheels turn at speed, CMD --link-down cuts the link. The
    driver's watchdog must stop the motors within cmd_timeout + 0.5 s, measured on the board's
    true wheel speeds (fake_motor_board/wheels, stamped by the board), and they must stay
-   stopped while the link is down; the driver's /diagnostics must say why (WARN, watchdog).
+   stopped while the link is down: the board's true wheel angles turn by less than 1 mm at the
+   rim from the stop on (the peak speed is printed, not judged: the brake overshoots through
+   zero for a few tens of ms after the first sample below STOPPED_WHEEL_SPEED, with the loop's
+   latency over the serial line); the driver's /diagnostics must say why (WARN, watchdog).
 3. CMD --link-up restores the link; the next goal must be reached.
 Exit status 0 when all of it holds; every wait is bounded. Prints the measured figures.
 """
@@ -27,6 +30,10 @@ from diff_drive_nav.mission import Mission
 
 MOVING_WHEEL_SPEED = 4.0   # wheels "at speed" before the cut: 0.2 m/s with r = 0.05 m [rad/s]
 STOPPED_WHEEL_SPEED = 0.05  # both wheels below this: the motors have stopped [rad/s]
+# Stopped means the robot stays put: each wheel's rim travels less than this after the stop [m]
+# (a replayed command turns them by radians; a creep at STOPPED_WHEEL_SPEED over HOLD_DOWN, by
+# 3.75 mm with r = 0.05 m).
+STILL_RIM_TRAVEL = 0.001
 STOP_MARGIN = 0.5           # the required bound: cmd_timeout + this [s]
 HOLD_DOWN = 1.5             # the link stays down this long after the stop [s]
 WAIT = 60.0                 # bound of the waits for the system and for motion [s]
@@ -37,14 +44,18 @@ class Board:
 
     def __init__(self):
         self.lock = threading.Condition()
-        self.samples = []  # (stamp [s], right [rad/s], left [rad/s])
+        # (stamp [s], right [rad/s], left [rad/s], right [rad], left [rad])
+        self.samples = []
         rospy.Subscriber("fake_motor_board/wheels", JointState, self.on_wheels)
 
     def on_wheels(self, msg):
         speeds = dict(zip(msg.name, msg.velocity))
+        angles = dict(zip(msg.name, msg.position))
         with self.lock:
             self.samples.append((msg.header.stamp.to_sec(), speeds.get("right_wheel_joint", 0.0),
-                                 speeds.get("left_wheel_joint", 0.0)))
+                                 speeds.get("left_wheel_joint", 0.0),
+                                 angles.get("right_wheel_joint", 0.0),
+                                 angles.get("left_wheel_joint", 0.0)))
             del self.samples[:-2000]
             self.lock.notify_all()
 
@@ -104,6 +115,7 @@ def main():
             return 1
         rospy.sleep(0.1)
     cmd_timeout = rospy.get_param("/motor_driver/cmd_timeout")
+    wheel_radius = rospy.get_param("wheel_radius")  # config/robot.yaml, loaded by robot.launch
 
     first = mission.go_to(2.5, 1.0, 0.0)
     print(f"goal 1 across the link: {first.summary()}")
@@ -127,6 +139,7 @@ def main():
             rospy.sleep(HOLD_DOWN)
             after = [s for s in board.since(stopped[0]) if s[0] > stopped[0]]
             creep = max(max(abs(s[1]), abs(s[2])) for s in after)
+            turned = max(max(abs(s[3] - stopped[3]), abs(s[4] - stopped[4])) for s in after)
             seen = len(driver_status)
             deadline = rospy.get_time() + 3.0  # /diagnostics come once a second
             while len(driver_status) == seen and rospy.get_time() < deadline:
@@ -141,12 +154,15 @@ def main():
     print(f"link cut with the wheels at {speed_at_cut[1]:.2f} / {speed_at_cut[2]:.2f} rad/s: "
           f"stopped {stop_delay:.3f} s later (bound cmd_timeout {cmd_timeout:.2f} + "
           f"{STOP_MARGIN:.2f} s); largest wheel speed over the next {HOLD_DOWN:.1f} s with the "
-          f"link down: {creep:.3f} rad/s")
+          f"link down: {creep:.3f} rad/s, the wheels turned by at most {turned:.4f} rad "
+          f"({turned * wheel_radius * 1000.0:.2f} mm at the rim)")
     if stop_delay > cmd_timeout + STOP_MARGIN:
         failures.append(f"stopped {stop_delay:.3f} s after the cut, more than "
                         f"{cmd_timeout + STOP_MARGIN:.2f} s")
-    if creep >= STOPPED_WHEEL_SPEED:
-        failures.append(f"the wheels moved again ({creep:.3f} rad/s) with the link down")
+    if turned * wheel_radius >= STILL_RIM_TRAVEL:
+        failures.append(f"the wheels moved again with the link down: turned by {turned:.4f} rad "
+                        f"({turned * wheel_radius * 1000.0:.2f} mm at the rim, bound "
+                        f"{STILL_RIM_TRAVEL * 1000.0:.1f} mm; peak {creep:.3f} rad/s)")
     if status_down is None:
         failures.append("no /diagnostics from the driver with the link down")
     else:
