@@ -1,7 +1,7 @@
 // The trajectory generator's figures (measures, asserts nothing):
 //  1. solve time of the clamped spline (fixed knot times) and of the whole time allocation for
 //     10, 100, 1000, 10^4 and 10^5 waypoints, per waypoint and as a ratio to the 10-waypoint run
-//     (a ratio near 1 means linear in n);
+//     (a ratio near 1 means linear in n), wall clock and CPU time of the process;
 //  2. on PRM plans of the default map: the trajectory's total time against the lower bound
 //     path_length / max_linear_speed, with the corner check on the planner's inflated map, and
 //     against the baseline allocation (times proportional to the segment lengths, all scaled by
@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -65,18 +66,35 @@ double polylineLength(const std::vector<Eigen::Vector2d>& path)
   return length;
 }
 
-/// Wall time of one call [s]: the best batch mean over at least kMinBatches batches and
-/// kMinMeasureTime in total. The best batch is the least disturbed by other processes on a
-/// shared machine.
+/// Process CPU time [s]: on a shared machine the wall clock also counts the other processes'
+/// turns, the CPU time only this process's work.
+double processCpuSeconds()
+{
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// The time of one call [s], wall clock and CPU time, each the best batch mean over at least
+/// kMinBatches batches and kMinMeasureTime in total. The best batch is the least disturbed by
+/// other processes on a shared machine.
+struct CallTime
+{
+  double wall = std::numeric_limits<double>::infinity();
+  double cpu = std::numeric_limits<double>::infinity();
+};
+
 template <typename Function>
-double secondsPerCall(Function&& function)
+CallTime timePerCall(Function&& function)
 {
   using Clock = std::chrono::steady_clock;
-  double best = std::numeric_limits<double>::infinity(), total = 0.0;
+  CallTime best;
+  double total = 0.0;
   for (int batch = 0; batch < kMinBatches || total < kMinMeasureTime; ++batch)
   {
     std::size_t calls = 0;
     const Clock::time_point start = Clock::now();
+    const double cpu_start = processCpuSeconds();
     double elapsed = 0.0;
     do
     {
@@ -84,7 +102,9 @@ double secondsPerCall(Function&& function)
       ++calls;
       elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     } while (elapsed < kMinBatchTime);
-    best = std::min(best, elapsed / static_cast<double>(calls));
+    const double per_call = 1.0 / static_cast<double>(calls);
+    best.wall = std::min(best.wall, elapsed * per_call);
+    best.cpu = std::min(best.cpu, (processCpuSeconds() - cpu_start) * per_call);
     total += elapsed;
   }
   return best;
@@ -107,8 +127,8 @@ void benchSolveTimes(std::ostream& csv, bool quick)
 {
   const TrajectoryLimits limits;
   std::printf("1. Solve time (clamped spline, fixed knot times; and full time allocation)\n");
-  std::printf("%10s %14s %12s %10s %16s %12s %10s\n", "waypoints", "spline [us]", "ns/waypoint",
-              "ratio", "allocation [ms]", "ns/waypoint", "ratio");
+  std::printf("%10s %14s %12s %10s %16s %12s %10s %14s\n", "waypoints", "spline [us]",
+              "ns/waypoint", "ratio", "allocation [ms]", "ns/waypoint", "ratio", "alloc CPU [ms]");
   double spline_baseline = 0.0, allocation_baseline = 0.0;
   for (std::size_t count : {10u, 100u, 1000u, 10000u, 100000u})
   {
@@ -118,19 +138,21 @@ void benchSolveTimes(std::ostream& csv, bool quick)
     std::vector<double> knots = {0.0};
     for (std::size_t i = 1; i < path.size(); ++i)
       knots.push_back(knots.back() + (path[i] - path[i - 1]).norm() / limits.max_linear_speed);
-    const double spline = secondsPerCall([&] { fitRestToRestTrajectory(knots, path, 0.0); });
-    const double allocation = secondsPerCall([&] { fitTimedTrajectory(path, 0.0, limits); });
-    const double spline_per = spline / static_cast<double>(count);
-    const double allocation_per = allocation / static_cast<double>(count);
+    const CallTime spline = timePerCall([&] { fitRestToRestTrajectory(knots, path, 0.0); });
+    const CallTime allocation = timePerCall([&] { fitTimedTrajectory(path, 0.0, limits); });
+    const double spline_per = spline.wall / static_cast<double>(count);
+    const double allocation_per = allocation.wall / static_cast<double>(count);
     if (spline_baseline == 0.0)
     {
       spline_baseline = spline_per;
       allocation_baseline = allocation_per;
     }
-    std::printf("%10zu %14.1f %12.1f %10.2f %16.2f %12.0f %10.2f\n", count, spline * 1e6,
-                spline_per * 1e9, spline_per / spline_baseline, allocation * 1e3,
-                allocation_per * 1e9, allocation_per / allocation_baseline);
-    csv << count << ',' << spline << ',' << allocation << '\n';
+    std::printf("%10zu %14.1f %12.1f %10.2f %16.2f %12.0f %10.2f %14.2f\n", count,
+                spline.wall * 1e6, spline_per * 1e9, spline_per / spline_baseline,
+                allocation.wall * 1e3, allocation_per * 1e9, allocation_per / allocation_baseline,
+                allocation.cpu * 1e3);
+    csv << count << ',' << spline.wall << ',' << allocation.wall << ',' << spline.cpu << ','
+        << allocation.cpu << '\n';
   }
 }
 
@@ -300,7 +322,8 @@ int main(int argc, char** argv)
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   const CsvOutput csv(argc, argv);
-  std::ofstream solve_csv = csv.open("trajectory_solve", "waypoints,spline_time,allocation_time");
+  std::ofstream solve_csv = csv.open(
+      "trajectory_solve", "waypoints,spline_time,allocation_time,spline_cpu,allocation_cpu");
   std::ofstream totals_csv = csv.open("trajectory_totals", "source,length,bound,duration,uniform");
   benchSolveTimes(solve_csv, takeFlag(argc, argv, "--quick"));
   const std::string map_file =
