@@ -348,6 +348,7 @@ def headline_planner(figures):
 def trajectory_section(raw, plots):
     solve = read_csv(raw, "trajectory_solve")
     totals = read_csv(raw, "trajectory_totals")
+    jamb = read_csv(raw, "trajectory_jamb")
     images, headline = [], []
     if solve:
         images.append(plot_trajectory_solve(solve, plots))
@@ -360,9 +361,17 @@ def trajectory_section(raw, plots):
                          f"its time / uniform time scaling: {fmt(median(uniform), 2)}"])
     if solve:
         last = solve[-1]
-        headline.append([f"Trajectory: time allocation for {last['waypoints']} waypoints",
-                         f"{float(last['allocation_time']):.2f} s",
-                         f"clamped spline alone: {1e3 * float(last['spline_time']):.1f} ms"])
+        cpu = last.get("allocation_cpu")
+        headline.append([f"Trajectory: time allocation for {last['waypoints']} waypoints"
+                         + (" (CPU time / wall clock)" if cpu else ""),
+                         (f"{float(cpu):.3f} s / " if cpu else "")
+                         + f"{float(last['allocation_time']):.3f} s",
+                         f"clamped spline alone: {1e3 * float(last['spline_time']):.1f} ms; "
+                         "target 0.2 s for 10^5"])
+    jamb_text = ""
+    if jamb:
+        jamb_text, jamb_headline = trajectory_jamb_table(jamb)
+        headline += jamb_headline
     text = f"""## Trajectory generator
 
 Command: `bench_trajectory` (the package's default map). Solve time: best batch mean on the
@@ -371,9 +380,75 @@ with the 10-waypoint run (1: linear). Total time: against the lower bound path_l
 and against the baseline allocation (knot times proportional to segment length, scaled
 uniformly until every limit holds), on PRM plans of the default map and on synthetic paths.
 
-{chr(10).join(images)}
+{trajectory_solve_table(solve) if solve else ""}
 
+{chr(10).join(images)}
+{jamb_text}
 {code_block(read_text(raw, "trajectory"))}
+"""
+    return text, headline
+
+
+def trajectory_solve_table(solve):
+    """Allocation time against n (synthetic PRM-like paths): wall clock, CPU time where the
+    benchmark wrote it (older CSVs lack it), per waypoint against the 10-waypoint run."""
+    first = solve[0]
+    base = float(first["allocation_time"]) / int(first["waypoints"])
+    has_cpu = "allocation_cpu" in first
+    rows = []
+    for r in solve:
+        n = int(r["waypoints"])
+        wall = float(r["allocation_time"])
+        cells = [n, fmt(1e3 * wall, 2)]
+        if has_cpu:
+            cells += [fmt(1e3 * float(r["allocation_cpu"]), 2),
+                      fmt(1e6 * float(r["allocation_cpu"]) / n, 1)]
+        cells += [fmt(1e6 * wall / n, 1), fmt(wall / n / base, 2),
+                  fmt(1e3 * float(r["spline_time"]), 3)]
+        rows.append(cells)
+    header = ["waypoints", "allocation, wall [ms]"]
+    if has_cpu:
+        header += ["allocation, CPU [ms]", "CPU per waypoint [us]"]
+    header += ["wall per waypoint [us]", "per waypoint / n = 10", "clamped spline alone [ms]"]
+    return ("Time allocation against the number of waypoints n (`fitTimedTrajectory` on the "
+            "synthetic PRM-like paths of seed 3; best batch mean; the CPU time is the process's, "
+            "the wall clock also holds the other processes' turns on a loaded machine):\n\n"
+            + table(header, rows))
+
+
+def trajectory_jamb_table(jamb):
+    """Section 5 of bench_trajectory: plans from rest next to an obstacle, with 0 / 3 / 6 of the
+    corner check's splits on the edge after the turn."""
+    cases = collections.OrderedDict()
+    for r in jamb:
+        cases.setdefault((r["first_edge"], r["turn_degrees"]), {})[r["splits"]] = r
+    splits = sorted({r["splits"] for r in jamb}, key=int)
+    rows, split_cost, uniform = [], [], []
+    for (first_edge, turn), by_splits in cases.items():
+        cells = [fmt(1e3 * float(first_edge), 0), f"{float(turn):.0f}"]
+        for k in splits:
+            r = by_splits[k]
+            cells.append(fmt(float(r["duration"]) / float(r["bound"]), 2))
+        most = by_splits[splits[-1]]
+        cost = float(most["duration"]) / float(most["unsplit"])
+        split_cost.append(cost)
+        uniform += [float(r["duration"]) / float(r["uniform"]) for r in by_splits.values()]
+        cells += [fmt(cost, 2), fmt(float(most["duration"]) / float(most["uniform"]), 2),
+                  fmt(float(most["peak_speed"]), 3)]
+        rows.append(cells)
+    header = ["first edge [mm]", "turn [deg]"] + [f"T / (L / v_max), {k} splits" for k in splits]
+    header += [f"T / unsplit, {splits[-1]} splits", f"T / uniform, {splits[-1]} splits",
+               f"peak speed, {splits[-1]} splits [m/s]"]
+    headline = [[f"Trajectory: plan from rest next to an obstacle, time with {splits[-1]} corner "
+                 f"splits / without, worst of {len(cases)}", fmt(max(split_cost), 2),
+                 f"this allocation / uniform time scaling, median: {fmt(median(uniform), 2)}"]]
+    text = f"""
+Plans from rest next to an obstacle (section 5 of `bench_trajectory`: a first edge of 1-50 mm
+out of the inflation, a turn, then 1.8 m; with the points the corner check's splits leave on
+the second edge), total time over L / v_max per number of splits, the cost of the most splits
+against the same plan without them, and against the baseline allocation of the same waypoints:
+
+{table(header, rows)}
 """
     return text, headline
 
@@ -381,13 +456,22 @@ uniformly until every limit holds), on PRM plans of the default map and on synth
 def plot_trajectory_solve(solve, plots):
     figure, axis = plt.subplots(figsize=(7, 4.5))
     counts = [int(r["waypoints"]) for r in solve]
-    for key, label in (("spline_time", "clamped spline (fixed knot times)"),
-                       ("allocation_time", "full time allocation")):
+    series = [("spline_time", "clamped spline (fixed knot times), wall"),
+              ("allocation_time", "full time allocation, wall")]
+    if "allocation_cpu" in solve[0]:
+        series.append(("allocation_cpu", "full time allocation, CPU time"))
+    for key, label in series:
         axis.loglog(counts, [float(r[key]) for r in solve], "o-", label=label)
-    linear = [float(solve[0]["allocation_time"]) * c / counts[0] for c in counts]
-    axis.loglog(counts, linear, ":", color="grey", label="linear in n (from n = 10)")
-    label_axes(axis, "Trajectory solve time against the number of waypoints", "waypoints",
-               "solve time [s]", legend={})
+    # O(n) through the largest run: the small ones carry a fixed cost per call.
+    top_key = series[-1][0]
+    top = float(solve[-1][top_key]) / counts[-1]
+    axis.loglog(counts, [top * c for c in counts], ":", color="grey",
+                label=f"O(n) through n = {counts[-1]}")
+    if counts[-1] >= 100000:
+        axis.scatter([100000], [0.2], marker="*", s=120, color="tab:red",
+                     label="target: 0.2 s for 10^5", zorder=3)
+    label_axes(axis, "Trajectory solve time against the number of waypoints", "waypoints n",
+               "time per call [s]", legend={"fontsize": 8})
     return save(figure, plots, "trajectory_solve_time.png")
 
 
@@ -589,15 +673,9 @@ def end_to_end_section(raw, plots):
                      f"{len(reached)} / {len(rows)}",
                      f"time to goal / (path_length / v_max): median {fmt(median(ratios), 2)}"])
     image = plot_end_to_end(rows, plots)
+    motion_text, motion_headline = time_ratio_and_replan(rows, preempted, plots)
+    headline += motion_headline
     extra = ""
-    if preempted:
-        extra += "\nA new goal while under way (preemption: the row is the second goal):\n\n" + table(
-            ["map", "goal", "reached", "time / (L / v_max)", "peak |dv/dt| [m/s^2]",
-             "trail from the trajectory [mm]"],
-            [[r["map"], f"({float(r['x']):.1f}, {float(r['y']):.1f})", r["reached"],
-              fmt(float(r["time_to_goal"]) / float(r["bound"]), 2),
-              fmt(float(r["peak_acceleration"]), 2), fmt(1e3 * float(r["trail_deviation"]), 1)]
-             for r in preempted]) + "\n"
     if len(factors) > 1:
         by_factor = []
         for factor in factors:
@@ -625,10 +703,172 @@ reporting it reached, over the lower bound plan length / max_linear_speed.
         "collisions"], per_map)}
 
 {image}
+{motion_text}
 {extra}
 {code_block(read_text(raw, "end_to_end"))}
 """
     return text, headline
+
+
+# The per-goal figures before the motion work (cruise, hand-over from the moving reference):
+# the parent commit of that work, as BENCHMARKS.md gave them then (not the same run; see the
+# section's text). Goals are matched by map, position and whether they preempt.
+BEFORE_MOTION = os.path.join(os.path.dirname(os.path.abspath(__file__)), "baseline",
+                             "end_to_end_9021b53.csv")
+BEFORE_MOTION_COMMIT = "9021b53"
+# The issue's targets: median time to goal / (L / v_max), trail from the new trajectory [m].
+TIME_RATIO_TARGET = 1.2
+TRAIL_TARGET = 0.02
+MAPSERVER_MAPS = ("turtlebot3_world", "willow", "nav2_depot")
+
+
+def goal_key(row):
+    return (row["map"], round(float(row["x"]), 2), round(float(row["y"]), 2),
+            row.get("preempted", "False") == "True")
+
+
+def read_before_motion():
+    """goal_key -> row of the baseline CSV; {} when it is not there."""
+    if not os.path.exists(BEFORE_MOTION):
+        return {}
+    with open(BEFORE_MOTION, newline="") as stream:
+        return {goal_key(r): r for r in csv.DictReader(stream)}
+
+
+def time_ratio(row):
+    return float(row["time_to_goal"]) / float(row["bound"])
+
+
+def time_ratio_and_replan(rows, preempted, plots):
+    """The time ratio per goal (distribution against the baseline and the target) and the replan
+    continuity figures of the preempting goals, with their headline rows."""
+    before = read_before_motion()
+    reached = [r for r in rows if r["reached"] == "True"]
+    if not reached:
+        return "", []
+    matched = [(r, before[goal_key(r)]) for r in reached if goal_key(r) in before]
+    after_all = [time_ratio(r) for r in reached]
+    after_mapserver = [time_ratio(r) for r in reached if r["map"] in MAPSERVER_MAPS]
+    before_plain = [float(b["time_ratio"]) for b in before.values()
+                    if b["preempted"] != "True" and b["time_ratio"]]
+    before_mapserver = [float(b["time_ratio"]) for b in before.values()
+                        if b["preempted"] != "True" and b["time_ratio"]
+                        and b["map"] in MAPSERVER_MAPS]
+    image = plot_time_ratio_per_goal(reached, before, plots)
+
+    def summary(values):
+        if not values:
+            return "none"
+        return (f"median {fmt(median(values), 2)}, quartiles {fmt(percentile(values, 0.25), 2)} / "
+                f"{fmt(percentile(values, 0.75), 2)}, max {fmt(max(values), 2)} "
+                f"({len(values)} goals)")
+
+    if before:
+        source = (f"Before: the per-goal figures of `{BEFORE_MOTION_COMMIT}` (the commit before "
+                  "the cruise and hand-over work) as BENCHMARKS.md gave them, kept in "
+                  f"`bench/baseline/{os.path.basename(BEFORE_MOTION)}`: measured on the same "
+                  "machine with a RelWithDebInfo build at real_time_factor 2, load average 12-19, "
+                  "**not in this run**. No end-to-end CSV of that commit is committed; the "
+                  "figures are those of its table.")
+        per_goal = table(["map", "goal", "plan now [m]", "before: time / (L / v_max)", "now",
+                          "now / before"],
+                         [[r["map"], f"({float(r['x']):.2f}, {float(r['y']):.2f})",
+                           fmt(float(r["plan_length"]), 2), fmt(float(b["time_ratio"]), 2),
+                           fmt(time_ratio(r), 2), fmt(time_ratio(r) / float(b["time_ratio"]), 2)]
+                          for r, b in matched])
+    else:
+        source = ("Before: no baseline file (`bench/baseline/`), so no before figures; only "
+                  "this run's.")
+        per_goal = ""
+    lines = [f"- 3 map_server maps: now {summary(after_mapserver)}"
+             + (f"; before {summary(before_mapserver)}" if before else ""),
+             f"- all {len(dict.fromkeys(r['map'] for r in reached))} maps: now "
+             f"{summary(after_all)}" + (f"; before {summary(before_plain)}" if before else ""),
+             f"- target: median <= {TIME_RATIO_TARGET} over the goals of the three map_server "
+             "maps and the default map"]
+    headline = [[f"End to end: time to goal / (L / v_max), median over the {len(after_mapserver)} "
+                 f"goals of the map_server maps / all {len(after_all)}",
+                 f"{fmt(median(after_mapserver), 2)} / {fmt(median(after_all), 2)}",
+                 (f"before ({BEFORE_MOTION_COMMIT}, not this run): "
+                  f"{fmt(median(before_mapserver), 2)} / {fmt(median(before_plain), 2)}; "
+                  if before else "") + f"target {TIME_RATIO_TARGET}"]]
+    replan_text = ""
+    if preempted:
+        replan_rows = []
+        for r in preempted:  # "\|": a bar of |dv/dt| would end a Markdown table's cell
+            b = before.get(goal_key(r), {})
+            acceleration, trail = float(r["peak_acceleration"]), float(r["trail_deviation"])
+            replan_rows.append([r["map"], f"({float(r['x']):.1f}, {float(r['y']):.1f})",
+                                r["reached"], fmt(time_ratio(r), 2), fmt(acceleration, 2),
+                                fmt(1e3 * trail, 1),
+                                fmt(float(b["peak_acceleration"]), 2) if b else "n/a",
+                                fmt(1e3 * float(b["trail_deviation"]), 1) if b else "n/a"])
+            headline.append([f"End to end: new goal ({float(r['x']):.1f}, {float(r['y']):.1f}) "
+                             "while moving, peak \\|dv/dt\\| / largest trail from the new "
+                             "trajectory",
+                             f"{fmt(acceleration, 2)} m/s^2 / {fmt(1e3 * trail, 1)} mm",
+                             (f"before ({BEFORE_MOTION_COMMIT}, not this run): "
+                              f"{fmt(float(b['peak_acceleration']), 2)} m/s^2 / "
+                              f"{fmt(1e3 * float(b['trail_deviation']), 1)} mm; " if b else "")
+                             + f"trail asked: {1e3 * TRAIL_TARGET:.0f} mm"])
+        replan_header = ["map", "second goal", "reached", "time / (L / v_max)",
+                         "peak \\|dv/dt\\| [m/s^2]", "trail [mm]",
+                         f"before ({BEFORE_MOTION_COMMIT}): peak \\|dv/dt\\| [m/s^2]",
+                         "trail [mm]"]
+        replan_text = f"""
+Replan continuity: a new goal while under way (the first goal is sent, the second replaces it
+once the robot drives at 0.3 m/s; the row is the second goal). Peak |dv/dt| of the true speed
+over windows of 0.25 s of simulated time (message stamps), from the second goal to its end;
+trail: the largest distance of the true pose from the trajectory published for the second goal
+(`~path` of the trajectory generator), over the same span:
+
+{table(replan_header, replan_rows)}
+"""
+    text = f"""
+Time to goal / (plan length / max_linear_speed) per goal (simulated time, plain goals of this
+run that were reached). {source}
+
+{image}
+
+{chr(10).join(lines)}
+
+{per_goal}
+{replan_text}"""
+    return text, headline
+
+
+def plot_time_ratio_per_goal(reached, before, plots):
+    """Per-goal bars sorted by this run's ratio, the baseline's ratio of the same goal beside
+    each, both medians and the target line."""
+    ordered = sorted(reached, key=time_ratio)
+    now = [time_ratio(r) for r in ordered]
+    then = [float(before[goal_key(r)]["time_ratio"]) if goal_key(r) in before else math.nan
+            for r in ordered]
+    positions = range(len(ordered))
+    figure, axis = plt.subplots(figsize=(10, 4.8))
+    width = 0.4 if before else 0.8
+    axis.bar([p - width / 2 if before else p for p in positions], now, width, color="tab:blue",
+             label="this run")
+    axis.axhline(median(now), color="tab:blue", linestyle="--",
+                 label=f"median, this run: {median(now):.2f}")
+    if before:
+        axis.bar([p + width / 2 for p in positions], then, width, color="lightgrey",
+                 edgecolor="grey", label=f"before ({BEFORE_MOTION_COMMIT}, not this run)")
+        known = [v for v in then if not math.isnan(v)]
+        if known:
+            axis.axhline(median(known), color="grey", linestyle="--",
+                         label=f"median, before (these goals): {median(known):.2f}")
+    axis.axhline(TIME_RATIO_TARGET, color="tab:red", linestyle=":",
+                 label=f"target median: {TIME_RATIO_TARGET}")
+    axis.axhline(1.0, color="black", linewidth=0.6)
+    axis.set_xticks(list(positions))
+    axis.set_xticklabels([f"{r['map'][:10]} ({float(r['x']):.1f}, {float(r['y']):.1f}) "
+                          f"{float(r['plan_length']):.1f} m" for r in ordered],
+                         rotation=60, ha="right", fontsize=7)
+    axis.set_ylim(0.0, min(6.0, 1.1 * max(now + [v for v in then if not math.isnan(v)])))
+    label_axes(axis, "End to end: time to goal / (plan length / v_max) per goal, sorted",
+               ylabel="time / (L / v_max)", legend={"fontsize": 8})
+    return save(figure, plots, "end_to_end_time_ratio.png")
 
 
 def rtf_agreement(every, factors):
