@@ -122,7 +122,7 @@ double uniformlyScaledDuration(const std::vector<Eigen::Vector2d>& path,
   return unscaled.duration() * std::max(1.0, requiredStretch(trajectoryPeaks(unscaled), limits));
 }
 
-/// quick: up to 10^4 waypoints (the 10^5 allocation alone takes about a minute here).
+/// quick: up to 10^4 waypoints (scripts/bench --quick runs in about two minutes as a whole).
 void benchSolveTimes(std::ostream& csv, bool quick)
 {
   const TrajectoryLimits limits;
