@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "roadmap.h"  // distance
+
 namespace diff_drive_nav
 {
 namespace
@@ -13,14 +15,11 @@ constexpr std::size_t kShortcutScan = 32;
 
 double polylineLength(const std::vector<Point2D>& path)
 {
-  // Square roots, not std::hypot: its overflow care is not needed on map coordinates, and it
-  // cost 7 % of a 1-cell maze's query (the simplification measures every candidate path).
+  // distance, not std::hypot: std::hypot cost 7 % of a 1-cell maze's query (the simplification
+  // measures every candidate path).
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i)
-  {
-    const double dx = path[i].x - path[i - 1].x, dy = path[i].y - path[i - 1].y;
-    length += std::sqrt(dx * dx + dy * dy);
-  }
+    length += distance(path[i - 1], path[i]);
   return length;
 }
 
@@ -170,12 +169,6 @@ bool tangentCorner(const Point2D& a, const Point2D& b, const Point2D& c, const P
   corner = {b.x + s * ux, b.y + s * uy};
   return true;
 }
-
-double gap(const Point2D& a, const Point2D& b)
-{
-  const double dx = a.x - b.x, dy = a.y - b.y;
-  return std::sqrt(dx * dx + dy * dy);
-}
 }  // namespace
 
 std::vector<Point2D> mergeCloseVertices(const std::vector<Point2D>& path, double min_spacing,
@@ -197,9 +190,9 @@ std::vector<Point2D> mergeCloseVertices(const std::vector<Point2D>& path, double
       const Point2D& c = current[i + 1];
       const Point2D& d = current[i + 2];
       Point2D corner;
-      if (gap(b, c) < min_spacing && tangentCorner(a, b, c, d, corner) &&
-          gap(corner, b) < min_spacing && gap(corner, c) < min_spacing && is_free(a, corner) &&
-          is_free(corner, d))
+      if (distance(b, c) < min_spacing && tangentCorner(a, b, c, d, corner) &&
+          distance(corner, b) < min_spacing && distance(corner, c) < min_spacing &&
+          is_free(a, corner) && is_free(corner, d))
       {
         next.push_back(corner);
         ++i;  // c is replaced too
