@@ -19,7 +19,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -27,6 +26,7 @@
 
 #include "bench_csv.h"
 #include "diff_drive_nav/core/corner_check.h"
+#include "diff_drive_nav/core/cpu_time.h"
 #include "diff_drive_nav/core/time_allocation.h"
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/planning/prm_planner.h"
@@ -64,15 +64,6 @@ double polylineLength(const std::vector<Eigen::Vector2d>& path)
   for (std::size_t i = 1; i < path.size(); ++i)
     length += (path[i] - path[i - 1]).norm();
   return length;
-}
-
-/// Process CPU time [s]: on a shared machine the wall clock also counts the other processes'
-/// turns, the CPU time only this process's work.
-double processCpuSeconds()
-{
-  timespec now{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 /// The time of one call [s], wall clock and CPU time, each the best batch mean over at least

@@ -21,7 +21,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -43,6 +42,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "any_angle_reference.h"
+#include "diff_drive_nav/core/cpu_time.h"
 #include "diff_drive_nav/io/map_loader.h"
 #include "diff_drive_nav/planning/prm_planner.h"
 #include "grid_astar.h"
@@ -115,24 +115,6 @@ struct Outcome
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-}
-
-/// CPU time of this thread [s]: the roadmap build's cost without the other processes' share of
-/// a loaded machine (its wall-clock time there is several times longer, and varies).
-double threadCpuSeconds()
-{
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
-
-/// CPU time of the process [s]: a query's cost on a loaded machine, where its wall-clock time
-/// includes the other processes' turns (5-30x at load 10-40); all threads, for og::PRM's.
-double processCpuSeconds()
-{
-  timespec now{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
 std::vector<std::vector<std::string>> readRows(const std::string& path, char separator,

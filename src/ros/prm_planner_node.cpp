@@ -5,9 +5,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <stdexcept>
 
+#include "diff_drive_nav/core/cpu_time.h"
 #include "diff_drive_nav/core/exploration.h"
 #include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/ros/conversions.h"
@@ -33,15 +33,6 @@ constexpr char kLogName[] = "prm_planner";
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-}
-
-/// CPU time of the calling thread [s]: a build's own cost, which the wall clock of a loaded
-/// machine (load 20-45 on 2 cores) multiplies by the wait for a core.
-double threadCpuSeconds()
-{
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 }  // namespace
 
