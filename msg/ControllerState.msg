@@ -36,3 +36,6 @@ time trajectory_stamp         # header.stamp of the /trajectory of the task (zer
 # from the reference's state at this clock.
 time trajectory_start
 float64 trajectory_clock      # [s]
+# Trajectory seconds per second the clock runs at now, in [0, 1]: 1 at the trajectory's own
+# timing, lower while the obstacle check slows the reference, 0 while it holds it.
+float64 trajectory_clock_rate

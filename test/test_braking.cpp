@@ -62,7 +62,7 @@ TEST(Braking, StartsAsTheReferenceMovesAndStopsInTheBrakingDistance)
   const TrajectoryPoint reference = in_force.evaluate(clock);
   const double v0 = reference.linear_speed;
   ASSERT_GT(v0, 0.45);  // about max_linear_speed
-  const SplineTrajectory braked = brakeAlong(in_force, clock, kDeceleration, kSamplePeriod);
+  const SplineTrajectory braked = brakeAlong(in_force, clock, 1.0, kDeceleration, kSamplePeriod);
   ASSERT_FALSE(braked.empty());
   const TrajectoryPoint first = braked.evaluate(0.0);
   EXPECT_NEAR((first.position - reference.position).norm(), 0.0, 1e-9);
@@ -84,6 +84,28 @@ TEST(Braking, StartsAsTheReferenceMovesAndStopsInTheBrakingDistance)
   }
 }
 
+// The obstacle check had slowed the reference to a crawl: braked at the trajectory's own speed,
+// it went on a quarter of a metre, into the obstacle, where the plan from rest then started.
+TEST(Braking, AReferenceTheObstacleCheckSlowedBrakesFromItsOwnSpeed)
+{
+  const SplineTrajectory in_force = straightTrajectory();
+  const double clock = 0.5 * in_force.duration();  // cruising
+  const TrajectoryPoint reference = in_force.evaluate(clock);
+  const double rate = 0.1;
+  const double v0 = rate * reference.linear_speed;  // what the robot follows
+  const SplineTrajectory braked = brakeAlong(in_force, clock, rate, kDeceleration, kSamplePeriod);
+  ASSERT_FALSE(braked.empty());
+  const TrajectoryPoint first = braked.evaluate(0.0);
+  EXPECT_NEAR((first.position - reference.position).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((first.velocity - rate * reference.velocity).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(braked.duration(), v0 / kDeceleration, 1e-9);
+  const TrajectoryPoint last = braked.evaluate(braked.duration());
+  EXPECT_NEAR(last.linear_speed, 0.0, 1e-9);
+  EXPECT_NEAR(last.position.x() - reference.position.x(), v0 * v0 / (2.0 * kDeceleration), 1e-4);
+  for (const double bad : {0.0, -0.5, 1.5, std::nan("")})
+    expectInvalidArgumentNaming([&] { brakeAlong(in_force, clock, bad, 0.5, 0.1); }, "rate");
+}
+
 TEST(Braking, StaysOnThePathThroughACurve)
 {
   const SplineTrajectory in_force = lTrajectory();
@@ -91,7 +113,7 @@ TEST(Braking, StaysOnThePathThroughACurve)
   double clock = 0.0;
   while (in_force.evaluate(clock).position.x() < 2.8)
     clock += 0.01;
-  const SplineTrajectory braked = brakeAlong(in_force, clock, kDeceleration, kSamplePeriod);
+  const SplineTrajectory braked = brakeAlong(in_force, clock, 1.0, kDeceleration, kSamplePeriod);
   ASSERT_FALSE(braked.empty());
   for (double t = 0.0; t <= braked.duration(); t += 0.01)
     EXPECT_LT(distanceToPath(in_force, clock, braked.evaluate(t).position), 1e-3) << "t = " << t;
@@ -104,7 +126,7 @@ TEST(Braking, ATrajectoryEndingSoonerBrakesByItself)
   // 0.3 s from its end the trajectory brakes at up to its 0.5 m/s^2, the speed about 0.15 m/s:
   // braking at 0.1 m/s^2 would take 1.5 s and advance 0.75 s on it, so its own rest comes first.
   const double clock = in_force.duration() - 0.3;
-  const SplineTrajectory braked = brakeAlong(in_force, clock, 0.1, kSamplePeriod);
+  const SplineTrajectory braked = brakeAlong(in_force, clock, 1.0, 0.1, kSamplePeriod);
   ASSERT_FALSE(braked.empty());
   EXPECT_NEAR(braked.duration(), 0.3, 1e-9);
   EXPECT_NEAR((braked.evaluate(braked.duration()).position - Eigen::Vector2d(6.0, 0.0)).norm(), 0.0,
@@ -118,17 +140,17 @@ TEST(Braking, ATrajectoryEndingSoonerBrakesByItself)
 TEST(Braking, AtRestThereIsNothingToBrake)
 {
   const SplineTrajectory in_force = straightTrajectory();
-  EXPECT_TRUE(brakeAlong(in_force, 0.0, kDeceleration, kSamplePeriod).empty());
-  EXPECT_TRUE(brakeAlong(in_force, in_force.duration(), kDeceleration, kSamplePeriod).empty());
+  EXPECT_TRUE(brakeAlong(in_force, 0.0, 1.0, kDeceleration, kSamplePeriod).empty());
+  EXPECT_TRUE(brakeAlong(in_force, in_force.duration(), 1.0, kDeceleration, kSamplePeriod).empty());
 }
 
 TEST(Braking, BadInputIsNamed)
 {
   const SplineTrajectory in_force = straightTrajectory();
-  expectInvalidArgumentNaming([&] { brakeAlong(SplineTrajectory(), 0.0, 0.5, 0.1); }, "empty");
-  expectInvalidArgumentNaming([&] { brakeAlong(in_force, -1.0, 0.5, 0.1); }, "clock");
-  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 0.0, 0.1); }, "deceleration");
-  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 0.5, 0.0); }, "sample_period");
+  expectInvalidArgumentNaming([&] { brakeAlong(SplineTrajectory(), 0.0, 1.0, 0.5, 0.1); }, "empty");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, -1.0, 1.0, 0.5, 0.1); }, "clock");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 1.0, 0.0, 0.1); }, "deceleration");
+  expectInvalidArgumentNaming([&] { brakeAlong(in_force, 1.0, 1.0, 0.5, 0.0); }, "sample_period");
   OccupancyGrid grid(10, 10, 0.1, Pose2D{0.0, 0.0, 0.0}, kFreeCell);
   expectInvalidArgumentNaming([&] { firstBlockedPoint(in_force, grid, 0.0, 0.0); },
                               "max_linear_speed");
@@ -149,7 +171,7 @@ TEST(Braking, FirstBlockedPointAndSegmentCheck)
   const auto near = firstBlockedPoint(in_force, grid, 0.5, 0.3);
   ASSERT_TRUE(near.has_value());
   EXPECT_NEAR(near->x(), 4.7, 0.03);
-  const SplineTrajectory braked = brakeAlong(in_force, 2.0, kDeceleration, kSamplePeriod);
+  const SplineTrajectory braked = brakeAlong(in_force, 2.0, 1.0, kDeceleration, kSamplePeriod);
   EXPECT_FALSE(firstBlockedPoint(braked, grid, 0.5, 0.3).has_value());
 
   EXPECT_TRUE(isSegmentClear(grid, {0.0, 0.0}, {4.0, 0.5}, 0.3));

@@ -3,7 +3,9 @@
 // turn before tracking, hand-off at the end, goal latch) behaves as documented.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <vector>
@@ -586,6 +588,103 @@ TEST_F(TrackingALine, ANewTrajectoryWhileTrackingTakesOverAtItsStartTimeWithoutA
       EXPECT_LE(output.reference.pose.x - previous_x, 0.5 * kControlPeriod) << "cycle " << cycle;
     previous_x = output.reference.pose.x;
     pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+}
+
+TEST_F(TrackingALine, ARobotWhoseReferenceIsHeldOnlyTurnsInPlace)
+{
+  int cycle = 0;
+  const auto step = [&]
+  {
+    const ControllerOutput output = controller.update(pose, cycle * kControlPeriod);
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+    ++cycle;
+    return output;
+  };
+  while (cycle < 100)
+    step();
+  // The obstacle check holds the reference (a cap of 0, every cycle) until its clock stops.
+  ControllerOutput output;
+  double reference_x = -1.0;
+  while (cycle < 200 && output.reference.pose.x != reference_x)
+  {
+    reference_x = output.reference.pose.x;
+    controller.setReferenceSpeedCap(0.0, 0.5);
+    output = step();
+  }
+  ASSERT_LT(cycle, 200) << "the reference was not held";
+  // The robot 0.15 m beyond its reference, turned a quarter: the law alone would turn it and
+  // back it up there.
+  pose = {output.reference.pose.x + 0.15, 0.05, M_PI / 2.0};
+  const Pose2D held = pose;
+  for (int k = 0; k < 100; ++k)
+  {
+    controller.setReferenceSpeedCap(0.0, 0.5);
+    output = step();
+    ASSERT_EQ(output.command.v, 0.0) << "cycle " << cycle;
+  }
+  EXPECT_EQ(output.reference.pose.x, reference_x);
+  EXPECT_NEAR(std::hypot(pose.x - held.x, pose.y - held.y), 0.0, 1e-12) << "the robot moved";
+  EXPECT_GT(std::abs(angleDifference(pose.theta, held.theta)), 0.5) << "it did not turn";
+  // Released, it drives to the reference again.
+  double largest_speed = 0.0;
+  for (int k = 0; k < 100; ++k)
+  {
+    controller.setReferenceSpeedCap(std::numeric_limits<double>::infinity(), 0.5);
+    largest_speed = std::max(largest_speed, std::abs(step().command.v));
+  }
+  EXPECT_GT(largest_speed, 0.05);
+}
+
+/// Along +x from `x0` at the constant speed `speed` for `duration` [s].
+class ConstantSpeedLine : public ReferenceTrajectory
+{
+public:
+  ConstantSpeedLine(double x0, double speed, double duration)
+      : x0_(x0), speed_(speed), duration_(duration)
+  {
+  }
+  double duration() const override { return duration_; }
+  ReferenceState at(double t) const override { return {{x0_ + speed_ * t, 0.0, 0.0}, speed_, 0.0}; }
+
+private:
+  double x0_, speed_, duration_;
+};
+
+// The obstacle check slows the reference to 5 cm/s; a new trajectory is handed over. Its speed
+// is the reference's either way: one at the old trajectory's own speed keeps the slowed rate,
+// one that starts at the slowed speed (a braking from it) runs at its own timing.
+TEST_F(TrackingALine, TheSlowedReferenceSpeedCarriesOverToATrajectoryHandedOver)
+{
+  constexpr double kSlowed = 0.05;  // [m/s]
+  for (const bool at_slowed_speed : {false, true})
+  {
+    SCOPED_TRACE(at_slowed_speed ? "starts at the slowed speed" : "starts at the own speed");
+    MotionController tracker{ControllerParams()};
+    tracker.setTrajectory(line, 0.0, 0.0);
+    Pose2D robot{0.0, 0.0, 0.0};
+    ControllerOutput output;
+    int cycle = 0;
+    for (; cycle < 300; ++cycle)
+    {
+      if (cycle >= 200)
+        tracker.setReferenceSpeedCap(kSlowed, 0.5);
+      output = tracker.update(robot, cycle * kControlPeriod);
+      robot = integrateUnicycle(robot, output.command, kControlPeriod);
+    }
+    ASSERT_NEAR(output.reference.v, kSlowed, 1e-3) << "not slowed";
+    const double start = cycle * kControlPeriod;
+    const double clock = tracker.trajectoryClock() + tracker.trajectoryClockRate() * kControlPeriod;
+    if (at_slowed_speed)
+      tracker.setTrajectory(
+          std::make_shared<ConstantSpeedLine>(line->at(clock).pose.x, kSlowed, 10.0), start, 0.0);
+    else
+      tracker.setTrajectory(std::make_shared<ContinuedReference>(line, clock), start, 0.0);
+    tracker.setReferenceSpeedCap(kSlowed, 0.5);  // before the update, as the node does
+    output = tracker.update(robot, start);
+    ASSERT_EQ(output.phase, ControlPhase::kTracking);
+    EXPECT_NEAR(output.reference.v, kSlowed, 1e-3) << "the reference speed jumped";
+    EXPECT_NEAR(output.reference.pose.x, line->at(clock).pose.x, 1e-3);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <limits>
 #include <vector>
 
+#include "diff_drive_nav/ControllerState.h"
 #include "diff_drive_nav/Trajectory.h"
 #include "diff_drive_nav/core/inflation.h"
 #include "diff_drive_nav/ros/conversions.h"
@@ -282,6 +283,74 @@ std::string nodeUri(const std::string& node)
   if (!ros::master::execute("lookupNode", request, response, payload, false))
     return "";
   return static_cast<std::string>(payload);
+}
+
+/// The controller tracking `in_force`, its clock held at `clock` [s] and running at `rate`:
+/// its ~state, published every control period for as long as the object lives.
+class HeldReference
+{
+public:
+  HeldReference(ros::NodeHandle& nh, const Trajectory& in_force, double clock, double rate)
+      : publisher_(nh.advertise<ControllerState>("controller/state", 1))
+  {
+    state_.phase = "tracking";
+    state_.trajectory_start = in_force.start_time;
+    state_.trajectory_clock = clock;
+    state_.trajectory_clock_rate = rate;
+    state_.reference_v = rate * fromMsg(in_force).evaluate(clock).linear_speed;
+    timer_ = nh.createWallTimer(ros::WallDuration(0.02),
+                                [this](const ros::WallTimerEvent&) { publish(); });
+  }
+  bool connected() const { return publisher_.getNumSubscribers() > 0; }
+
+private:
+  void publish()
+  {
+    state_.header.stamp = ros::Time::now();
+    publisher_.publish(state_);
+  }
+  ros::Publisher publisher_;
+  ros::WallTimer timer_;
+  ControllerState state_;
+};
+
+// The obstacle check held the robot before a post; its detour plan turned back from there. The
+// generator took the held reference for one moving at the trajectory's own timing: it braked
+// it along the trajectory into the post and started the detour from rest inside it.
+TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
+{
+  const double held_clock = 2.0;  // mid-way along the straight line, cruising
+  for (const double rate : {0.0, 1.0})
+  {
+    SCOPED_TRACE("clock rate " + std::to_string(rate));
+    ASSERT_TRUE(send(makePlan({{0.0, 0.0}, {3.0, 0.0}}, 0.0)));
+    const Trajectory in_force = trajectories.back();
+    const Eigen::Vector2d held = fromMsg(in_force).evaluate(held_clock).position;
+    HeldReference controller(nh, in_force, held_clock, rate);
+    ASSERT_TRUE(waitFor([&] { return controller.connected(); }));
+    waitFor([] { return false; }, 0.2);  // a few states reach the node
+    // Back and to the side, from where the reference waits.
+    ASSERT_TRUE(send(makePlan({held, held + Eigen::Vector2d(-1.0, 1.0)}, 0.0)));
+    const SplineTrajectory next = fromMsg(trajectories.back());
+    ASSERT_FALSE(next.empty());
+    const TrajectoryPoint start = next.evaluate(0.0);
+    if (rate == 0.0)
+    {
+      EXPECT_NEAR(start.linear_speed, 0.0, kPositionTolerance) << "not from rest";
+      EXPECT_NEAR((start.position - held).norm(), 0.0, kPositionTolerance)
+          << "not from where the reference waits";
+      EXPECT_NEAR(
+          (next.evaluate(next.duration()).position - (held + Eigen::Vector2d(-1.0, 1.0))).norm(),
+          0.0, kPositionTolerance)
+          << "not the plan";
+    }
+    else  // a moving reference brakes along the trajectory in force, ahead of the clock
+    {
+      EXPECT_GT(start.linear_speed, 0.4) << "a moving reference is not braked";
+      EXPECT_GT(start.position.x(), held.x()) << "the braking does not start ahead";
+      EXPECT_NEAR(start.position.y(), 0.0, kPositionTolerance) << "not along the line";
+    }
+  }
 }
 
 // Last in this file: it replaces the launch file's generator by one it starts itself.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "diff_drive_nav/core/corner_check.h"
@@ -19,22 +20,26 @@ constexpr double kSampleSpacingInCells = 0.5;
 constexpr double kMinBrakingTime = 1e-3;
 }  // namespace
 
-SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double deceleration,
-                            double sample_period)
+SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double rate,
+                            double deceleration, double sample_period)
 {
   if (trajectory.empty())
     throw std::invalid_argument("brakeAlong: the trajectory is empty");
   requireInRange("clock", clock, 0.0, trajectory.duration());
+  if (!(rate > 0.0 && rate <= 1.0))
+    throw std::invalid_argument("brakeAlong: rate must be in (0, 1], not " + std::to_string(rate));
   requirePositive("deceleration", deceleration);
   requirePositive("sample_period", sample_period);
   const TrajectoryPoint start = trajectory.evaluate(clock);
   const double left = trajectory.duration() - clock;
-  if (start.linear_speed < kRestSpeed || left < kMinBrakingTime)
+  const double speed = rate * start.linear_speed;  // v0
+  if (speed < kRestSpeed || left < kMinBrakingTime)
     return {};
-  const double stop_time = start.linear_speed / deceleration;  // T
-  // Braked, the path parameter advances T / 2; a trajectory that ends sooner brakes by itself.
-  const bool own_rest = left <= 0.5 * stop_time;
-  const double duration = own_rest ? left : stop_time;
+  const double stop_time = speed / deceleration;  // T
+  // Braked, the path parameter advances rate T / 2; a trajectory that ends sooner brakes by
+  // itself (at the rate the clock runs).
+  const bool own_rest = left <= 0.5 * rate * stop_time;
+  const double duration = own_rest ? left / rate : stop_time;
   const auto intervals =
       static_cast<std::size_t>(std::max(2.0, std::ceil(duration / sample_period)));
   std::vector<double> times;
@@ -43,14 +48,15 @@ SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, do
   for (std::size_t k = 0; k <= intervals; ++k)
   {
     const double t = duration * static_cast<double>(k) / static_cast<double>(intervals);
-    const double s = own_rest ? t : t - t * t / (2.0 * stop_time);
-    const Eigen::Vector2d p = trajectory.evaluate(clock + s).position;
+    const double s = rate * (own_rest ? t : t - t * t / (2.0 * stop_time));
+    const Eigen::Vector2d p =
+        trajectory.evaluate(std::min(trajectory.duration(), clock + s)).position;
     times.push_back(t);
     xs.push_back(p.x());
     ys.push_back(p.y());
   }
-  PiecewiseCubic x = fitClampedCubicSpline(times, xs, start.velocity.x(), 0.0);
-  PiecewiseCubic y = fitClampedCubicSpline(times, ys, start.velocity.y(), 0.0);
+  PiecewiseCubic x = fitClampedCubicSpline(times, xs, rate * start.velocity.x(), 0.0);
+  PiecewiseCubic y = fitClampedCubicSpline(times, ys, rate * start.velocity.y(), 0.0);
   const SplineTrajectory braked(x, y, 0.0);
   return SplineTrajectory(std::move(x), std::move(y), braked.evaluate(duration).heading);
 }

@@ -278,7 +278,14 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
   output.reference.v *= rate;
   output.reference.omega *= rate;
   output.tracking = trackingError(pose, output.reference.pose);
-  return trackingLaw(output.tracking, output.reference, params_.tracking);
+  Twist2D command = trackingLaw(output.tracking, output.reference, params_.tracking);
+  // A reference the speed cap holds (an obstacle ahead): the robot waits as well and may only
+  // turn in place. The law would close its position error to the reference, wherever that is:
+  // a robot waiting before a post, handed a trajectory that started beyond it, drove backwards
+  // into the post while its reference stood still.
+  if (rate <= 0.0)
+    command.v = 0.0;
+  return command;
 }
 
 Twist2D MotionController::approachStep(const Pose2D& pose, ControllerOutput& output)
@@ -375,15 +382,25 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time, doubl
     // (When the old one ended first, or the new one starts at rest, it starts as any other,
     // with a turn in place if its heading differs.)
     std::shared_ptr<const ReferenceTrajectory> next = std::move(pending_);
-    const bool handover =
-        phase_ == ControlPhase::kTracking && std::abs(next->at(0.0).v) >= kMovingStartSpeed;
+    const double next_speed = std::abs(next->at(0.0).v);
+    const bool handover = phase_ == ControlPhase::kTracking && next_speed >= kMovingStartSpeed;
+    // The reference's speed carries over, an obstacle slow-down in force with it. A trajectory
+    // handed over at the old one's own speed runs at the old rate; one that starts at the
+    // slowed speed itself (a braking from it, core/braking.h) at its own timing: whichever of
+    // the two speeds the new start is nearer to.
     const double rate = clock_rate_;
+    const double cap = speed_cap_;
+    const double own_speed =
+        handover ? std::abs(trajectory_->at(std::max(0.0, trajectory_clock_)).v) : 0.0;
+    const bool at_own_speed =
+        std::abs(next_speed - own_speed) <= std::abs(next_speed - rate * own_speed);
     pending_.reset();
     setTrajectory(std::move(next), pending_start_, pending_heading_);
     if (handover)
     {
       trajectory_clock_started_ = true;  // no turn in place: the heading is the reference's
-      clock_rate_ = rate;                // an obstacle slow-down in force carries over
+      clock_rate_ = at_own_speed ? rate : 1.0;
+      speed_cap_ = cap;  // the obstacle is still there
     }
   }
 

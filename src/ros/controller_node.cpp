@@ -665,6 +665,7 @@ void ControllerNode::publishState(const ControllerOutput& output, const std::str
   {
     state.trajectory_start.fromSec(controller_.trajectoryStart());
     state.trajectory_clock = controller_.trajectoryClock();
+    state.trajectory_clock_rate = controller_.trajectoryClockRate();
   }
   state_publisher_.publish(state);
 }

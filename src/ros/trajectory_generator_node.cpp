@@ -153,11 +153,13 @@ void TrajectoryGeneratorNode::publishDeferred(const ros::Time& now)
 }
 
 bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& waypoints,
-                                            double final_heading, const ros::Time& handover_time,
-                                            double clock, const ros::Time& now)
+                                            double final_heading, const Handover& from,
+                                            const ros::Time& now)
 {
+  // From the reference's own speed: a slowed one stops sooner.
   const SplineTrajectory braking =
-      brakeAlong(last_trajectory_, clock, params_.limits.max_acceleration, kBrakingSamplePeriod);
+      brakeAlong(last_trajectory_, from.clock, from.rate, params_.limits.max_acceleration,
+                 kBrakingSamplePeriod);
   if (braking.empty())
     return false;
   const Eigen::Vector2d rest = braking.evaluate(braking.duration()).position;
@@ -178,7 +180,7 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
                  "the trajectory in force (%.2f s, %.3f m/s^2 peak, to rest at (%.2f, %.2f)), "
                  "then the plan from rest there",
                  nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y());
-  const ros::Time braking_start = handover_time;
+  const ros::Time braking_start = from.time;
   publish(braking, braking_start, now);
   // From the rest point through the plan's first point (back along the braking path), or
   // straight to its second point when that edge is clear (the planner checked the edges from
@@ -218,23 +220,34 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
   return true;
 }
 
-bool TrajectoryGeneratorNode::handoverState(const ros::Time& now, ros::Time& time,
-                                            TrajectoryPoint& point, double max_state_age) const
+std::optional<TrajectoryGeneratorNode::Handover> TrajectoryGeneratorNode::handoverState(
+    const ros::Time& now, double max_state_age) const
 {
   if (last_trajectory_.empty() || !controller_state_)
-    return false;
+    return std::nullopt;
   const ControllerState& state = *controller_state_;
   // The controller must be tracking this very trajectory, and have said so recently.
   if (state.phase != "tracking" ||
       std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
       (now - state.header.stamp).toSec() > max_state_age)
-    return false;
-  time = now + ros::Duration(params_.handover_lead);
-  const double clock = state.trajectory_clock + (time - state.header.stamp).toSec();
-  if (clock <= 0.0 || clock >= last_trajectory_.duration())
-    return false;
-  point = last_trajectory_.evaluate(clock);
-  return point.linear_speed >= kMinHandoverSpeed;
+    return std::nullopt;
+  // The clock runs at the rate the obstacle check leaves it: a reference it holds is at rest
+  // where it waits, not moving on at the trajectory's own timing (taken as moving, the robot
+  // held before a post was handed a braking into the post, and a plan from rest inside it).
+  Handover handover;
+  handover.rate = state.trajectory_clock_rate;
+  if (!std::isfinite(handover.rate) || handover.rate < 0.0 || handover.rate > 1.0)
+    return std::nullopt;
+  handover.time = now + ros::Duration(params_.handover_lead);
+  handover.clock =
+      state.trajectory_clock + handover.rate * (handover.time - state.header.stamp).toSec();
+  if (!std::isfinite(handover.clock) || handover.clock <= 0.0 ||
+      handover.clock >= last_trajectory_.duration())
+    return std::nullopt;
+  handover.point = last_trajectory_.evaluate(handover.clock);
+  if (handover.rate * handover.point.linear_speed < kMinHandoverSpeed)
+    return std::nullopt;
+  return handover;
 }
 
 void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
@@ -296,11 +309,10 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     // A plan while the robot moves: start from the reference's state at the hand-over time, so
     // position and velocity stay continuous (no braking to rest). The planner planned from
     // about there; its first point gives way to the reference's.
-    ros::Time handover_time;
-    TrajectoryPoint handover;
     SplineTrajectory trajectory;
     bool handed_over = false;
-    const bool moving = handoverState(now, handover_time, handover, kMaxStateAge);
+    const std::optional<Handover> moving = handoverState(now, kMaxStateAge);
+    const TrajectoryPoint handover = moving ? moving->point : TrajectoryPoint{};
     if (moving && (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
     {
       std::size_t first = 1;  // drop plan points the hand-over point has already passed
@@ -327,7 +339,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
         if (handed_over)
         {
           waypoints = from_handover;
-          start_time = handover_time;
+          start_time = moving->time;
           trajectory = withMatchedAcceleration(trajectory, handover.acceleration);
         }
         else
@@ -343,13 +355,11 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     // older ~state than a hand-over accepts still says the robot moves (a loaded machine
     // delivered the plan 0.56 s after the last state): it brakes along, not off, the trajectory.
     const ros::Time braking_now = ros::Time::now();
-    if (!handed_over && handoverState(braking_now, handover_time, handover, kMaxBrakingStateAge))
-    {
-      const ControllerState& state = *controller_state_;
-      const double clock = state.trajectory_clock + (handover_time - state.header.stamp).toSec();
-      if (brakeThenPlan(waypoints, final_heading, handover_time, clock, braking_now))
-        return;
-    }
+    if (!handed_over)
+      if (const std::optional<Handover> braking_from =
+              handoverState(braking_now, kMaxBrakingStateAge))
+        if (brakeThenPlan(waypoints, final_heading, *braking_from, braking_now))
+          return;
     if (!handed_over)
       trajectory =
           generate(densifyWaypoints(waypoints, params_.knot_spacing, params_.corner_length),

@@ -17,22 +17,25 @@
 namespace diff_drive_nav
 {
 /// The reference of `trajectory` from its time `clock` on, braked to rest along the same path:
-/// B(t) = P(clock + s(t)) with s(t) = t - t^2 / (2 T) and T = v0 / deceleration (v0 the
-/// reference's speed at clock), so the path parameter slows linearly to a stop at T (on a
-/// stretch the trajectory cruises, the speed falls linearly from v0 to 0). When the trajectory
-/// ends before clock + T / 2, B is its own rest (it ends at rest there). Fitted per axis as a
-/// clamped cubic spline through B every sample_period or less, its start slope the reference's
-/// velocity, its end slope 0; its final heading is the arriving one.
+/// B(t) = P(clock + s(t)) with s(t) = rate (t - t^2 / (2 T)) and T = v0 / deceleration, where
+/// v0 = rate v(clock) is the reference's speed: its clock runs at `rate` trajectory seconds per
+/// second (the controller's obstacle check slows it), so the path parameter slows linearly from
+/// rate to 0 at T (on a stretch the trajectory cruises, the speed falls linearly from v0 to 0).
+/// When the trajectory ends before clock + rate T / 2, B is its own rest at that rate (it ends at
+/// rest there). Fitted per axis as a clamped cubic spline through B every sample_period or less,
+/// its start slope the reference's velocity (rate times the trajectory's), its end slope 0; its
+/// final heading is the arriving one.
 /// \param trajectory     The trajectory in force, not empty
 /// \param clock          Time on it where the braking starts [s], in [0, duration)
+/// \param rate           The rate its clock runs at there, in (0, 1] (1: its own timing)
 /// \param deceleration   Rate the speed falls at [m/s^2], > 0
 /// \param sample_period  Longest time between the fitted samples [s], > 0
 /// \return Empty when the reference is at rest at clock already (speed below kRestSpeed, or
 ///         clock at the end)
-/// \throws std::invalid_argument on an empty trajectory, a clock outside it or a
-///         non-positive deceleration or sample period
-SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double deceleration,
-                            double sample_period);
+/// \throws std::invalid_argument on an empty trajectory, a clock outside it, a rate outside
+///         (0, 1] or a non-positive deceleration or sample period
+SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double rate,
+                            double deceleration, double sample_period);
 
 /// The first point of the trajectory, sampled every half cell of travel at max_linear_speed,
 /// that is not clear (isClear of core/corner_check.h with the given clearance); none when every

@@ -169,7 +169,9 @@ public:
   /// Caps the reference robot's speed along the trajectory (tracking phase): its clock is slowed
   /// (time scaling), so it keeps to the same path, re-timed, and may stop and go on. A lower cap
   /// is followed at up to max_linear_acceleration (the caller's cap is a gentler braking curve);
-  /// a higher one is approached with the given acceleration. A new trajectory starts uncapped.
+  /// a higher one is approached with the given acceleration. A new trajectory starts uncapped,
+  /// except one handed over from the moving reference: the cap and the reference's speed carry
+  /// over to it.
   /// \param max_speed     [m/s], >= 0; +inf = no cap
   /// \param acceleration  Ramp back up to the trajectory's own speed [m/s^2], > 0
   void setReferenceSpeedCap(double max_speed, double acceleration);
@@ -178,6 +180,8 @@ public:
   const ReferenceTrajectory* trackedTrajectory() const;
   /// The trajectory clock of the last update [s] (time along the trajectory, not wall time).
   double trajectoryClock() const { return trajectory_clock_; }
+  /// Trajectory seconds per second the clock ran at in the last cycle, in [0, 1].
+  double trajectoryClockRate() const { return clock_rate_; }
   /// The start_time of the trajectory being tracked [s] (as given to setTrajectory()).
   double trajectoryStart() const { return trajectory_start_; }
 

@@ -34,11 +34,18 @@ public:
 private:
   void onPlan(const nav_msgs::Path& plan);
   void onControllerState(const ControllerState& state);
-  /// Where the reference of the trajectory in force will be at now + handover_lead, from the
-  /// controller's clock on it (its ~state at most max_state_age old [s]); false when there is
-  /// no moving reference to hand over from.
-  bool handoverState(const ros::Time& now, ros::Time& time, TrajectoryPoint& point,
-                     double max_state_age) const;
+  /// Where the reference of the trajectory in force will be at a hand-over time.
+  struct Handover
+  {
+    ros::Time time;         ///< now + handover_lead
+    double clock = 0.0;     ///< On the trajectory in force at `time` [s]
+    double rate = 1.0;      ///< Trajectory seconds per second its clock runs at, in [0, 1]
+    TrajectoryPoint point;  ///< The trajectory's own state at `clock` (its own timing)
+  };
+  /// The hand-over state, extrapolated from the controller's ~state (at most max_state_age old
+  /// [s]) at the rate the clock runs there; none when there is no moving reference to hand over
+  /// from (none tracked, one at rest: the obstacle check holds it, or one at an end).
+  std::optional<Handover> handoverState(const ros::Time& now, double max_state_age) const;
   void onInflatedMap(const nav_msgs::OccupancyGrid& map);
 
   /// The plan's positions in map_frame and the goal's yaw there.
@@ -63,10 +70,10 @@ private:
   /// A plan the moving reference cannot be handed over to: the reference brakes to rest along
   /// the trajectory in force (core/braking.h), published now, and the plan's trajectory from
   /// rest where it stops follows (deferred_) once the controller tracks the braking.
-  /// \param clock  Time on the trajectory in force at the hand-over time [s]
+  /// \param from  Where the braking starts (handoverState)
   /// \return False when there is nothing to brake (the caller starts the plan from rest)
   bool brakeThenPlan(const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
-                     const ros::Time& handover_time, double clock, const ros::Time& now);
+                     const Handover& from, const ros::Time& now);
   /// Publishes the deferred trajectory once the braking's end is near (on the controller's
   /// ~state, which comes every control period).
   void publishDeferred(const ros::Time& now);
