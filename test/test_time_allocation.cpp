@@ -145,21 +145,63 @@ TEST(TimeAllocation, StraightPlanCruisesAtTheSpeedLimit)
   }
 }
 
+// Short plans are mostly acceleration ramps: 1 m and 2 m straight plans (knots as the trajectory
+// generator places them) also take at most 5 % more than L / v_max + v_max / a_max, and stay
+// within every limit at every millisecond (before, 1 m took 1.076 x: one 0.25 m segment held the
+// whole ramp from rest, and the knot times were only ever stretched).
+TEST(TimeAllocation, ShortStraightPlansAreTimedCloseToTheBoundWithinTheLimits)
+{
+  const TrajectoryLimits limits;  // 0.5 m/s, 2 rad/s, 0.5 m/s^2
+  for (double length : {1.0, 2.0})
+  {
+    const Eigen::Vector2d start(-0.5, 1.0), direction(0.8, -0.6);
+    const std::vector<Eigen::Vector2d> plan =
+        densifyWaypoints({start, start + length * direction}, kDefaultKnotSpacing);
+    const SplineTrajectory trajectory = fitTimedTrajectory(plan, 0.0, limits);
+    const double bound =
+        length / limits.max_linear_speed + limits.max_linear_speed / limits.max_acceleration;
+    EXPECT_LE(trajectory.duration(), 1.05 * bound) << length << " m";
+    EXPECT_GE(trajectory.duration(), bound) << length << " m";
+    for (std::size_t i = 0; i < plan.size(); ++i)
+      EXPECT_NEAR((trajectory.waypoint(i) - plan[i]).norm(), 0.0, kRoundOff);
+    const MotionPeaks peaks = trajectoryPeaks(trajectory);
+    EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff) << length << " m";
+    EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff) << length << " m";
+    EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff) << length << " m";
+    for (double t = 0.0; t <= trajectory.duration(); t += kCheckStep)
+    {
+      const TrajectoryPoint point = trajectory.evaluate(t);
+      ASSERT_LE(point.linear_speed, limits.max_linear_speed + kRoundOff)
+          << length << " m, " << t << " s";
+      ASSERT_LE(point.acceleration.norm(), limits.max_acceleration + kRoundOff)
+          << length << " m, " << t << " s";
+      ASSERT_LE(std::abs(point.angular_speed), limits.max_angular_speed + kRoundOff)
+          << length << " m, " << t << " s";
+    }
+  }
+}
+
 TEST(TimeAllocation, DensifyCutsLongEdgesOnTheEdgeAndLeavesCornersFree)
 {
   const std::vector<Eigen::Vector2d> dense =
       densifyWaypoints({{0.0, 0.0}, {2.2, 0.0}, {2.2, 0.3}, {2.2, 3.3}}, 0.5, 1.0);
   // First edge: from the start (no corner) to 1 m before the corner: 1.2 m in 3 pieces of
-  // 0.4 m, then the corner. Second edge (0.3 m, corners at both ends): untouched. Third edge:
-  // a point 1 m after the corner, then 2 m to the goal in 4 pieces of 0.5 m.
-  const std::vector<Eigen::Vector2d> expected = {{0.0, 0.0}, {0.4, 0.0}, {0.8, 0.0}, {1.2, 0.0},
-                                                 {2.2, 0.0}, {2.2, 0.3}, {2.2, 1.3}, {2.2, 1.8},
-                                                 {2.2, 2.3}, {2.2, 2.8}, {2.2, 3.3}};
+  // 0.4 m, the first (from rest) in 4 of 0.1 m, then the corner. Second edge (0.3 m, corners at
+  // both ends): untouched. Third edge: a point 1 m after the corner, then 2 m to the goal in 4
+  // pieces of 0.5 m, the last (braking to rest) in 4 of 0.125 m.
+  const std::vector<Eigen::Vector2d> expected = {
+      {0.0, 0.0}, {0.1, 0.0},   {0.2, 0.0},  {0.3, 0.0},   {0.4, 0.0}, {0.8, 0.0},
+      {1.2, 0.0}, {2.2, 0.0},   {2.2, 0.3},  {2.2, 1.3},   {2.2, 1.8}, {2.2, 2.3},
+      {2.2, 2.8}, {2.2, 2.925}, {2.2, 3.05}, {2.2, 3.175}, {2.2, 3.3}};
   ASSERT_EQ(dense.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
     EXPECT_NEAR((dense[i] - expected[i]).norm(), 0.0, kRoundOff) << "point " << i;
-  // No corner: every edge is cut all along.
-  EXPECT_EQ(densifyWaypoints({{0.0, 0.0}, {1.2, 0.0}}, 0.5, 1.0).size(), 4u);
+  // No corner: every edge is cut all along, its first and last piece again.
+  EXPECT_EQ(densifyWaypoints({{0.0, 0.0}, {1.2, 0.0}}, 0.5, 1.0).size(), 10u);
+  // From a moving start the first piece stays whole (0.4 m, 0.8 m, then 0.9 ... 1.2 m).
+  EXPECT_EQ(densifyWaypoints({{0.0, 0.0}, {1.2, 0.0}}, 0.5, 1.0, false).size(), 7u);
+  // One piece from rest to the goal is cut once.
+  EXPECT_EQ(densifyWaypoints({{0.0, 0.0}, {0.4, 0.0}}, 0.5, 1.0).size(), 5u);
   EXPECT_THROW(densifyWaypoints(dense, 0.0), std::invalid_argument);
   EXPECT_THROW(densifyWaypoints(dense, 0.5, -1.0), std::invalid_argument);
 }
@@ -234,7 +276,8 @@ TEST(TimeAllocation, ASharpTurnNextToTheStartWithKnotsNearItIsNotCrawled)
 /// The plan of the replan tests: a turn left, then a sharper one, densified as the generator does.
 std::vector<Eigen::Vector2d> replanPlan()
 {
-  return densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing);
+  return densifyWaypoints({{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}}, kDefaultKnotSpacing,
+                          kDefaultCornerLength, /*from_rest=*/false);
 }
 
 // A replan from a moving reference: the trajectory starts with the given velocity and still

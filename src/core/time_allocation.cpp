@@ -60,6 +60,17 @@ constexpr int kMaxRootIterations = 100;
 constexpr double kRootTolerance = 1e-9;
 /// Bisection steps of cubicTime(): 2^-20 of the bracket.
 constexpr int kCubicTimeSteps = 20;
+/// Step 5 tunes the segments that start within this many acceleration ramps
+/// (max_linear_speed^2 / (2 max_acceleration)) of the plan's start or end, where the trajectory
+/// starts from and comes to rest.
+constexpr double kTunedRamps = 2.0;
+/// Relative changes of one segment's duration step 5 tries, largest first, each in two sweeps.
+constexpr std::array<double, 6> kTuningSteps = {0.2, 0.1, 0.05, 0.02, 0.01, 0.005};
+constexpr int kTuningSweeps = 2;
+/// Step 5 runs only when the tuned segments hold at least this share of the trajectory's time:
+/// its global fit and check cost about as much as step 3's, while what it can gain is part of
+/// the tuned segments' time (on 10^5 waypoints it took 45 % more CPU time for 1.5 s of 3.3e5 s).
+constexpr double kMinTunedShare = 0.05;
 
 /// A polynomial of degree <= 5 in local time: c[k] is the coefficient of s^k.
 struct Polynomial
@@ -464,6 +475,8 @@ public:
   }
   std::size_t size() const { return durations_.size(); }
   std::vector<double>& durations() { return durations_; }
+  std::vector<CubicSegment>& xSegments() { return x_; }
+  std::vector<CubicSegment>& ySegments() { return y_; }
   double stretchAgainst(std::size_t i, const TrajectoryLimits& limits, double threshold) const
   {
     return diff_drive_nav::stretchAgainst(x_[i], y_[i], durations_[i], limits, threshold);
@@ -768,6 +781,107 @@ SplineTrajectory scaledToLimits(const SplineTrajectory& trajectory, double stret
   return SplineTrajectory(slower(trajectory.x()), slower(trajectory.y()),
                           trajectory.finalHeading());
 }
+
+/// Step 5 of the method: the knot times next to the rest ends, tuned one at a time. Steps 1-3
+/// only ever stretch, and there the speed profile's reduced acceleration and the final uniform
+/// scaling leave segments below their limits; a short plan is mostly such ramps (a straight
+/// 1 m plan took 1.05 x its bound). Each segment within kTunedRamps ramps of a rest end is
+/// shortened or lengthened by each of kTuningSteps, and a change is kept when it lowers the
+/// duration the final uniform scaling would give: the total times the largest exact ratio of
+/// the segments near the tuned ones (every other segment is within its limits already). A trial
+/// refits only the window around the segment, so the step is O(1) per plan plus one global fit
+/// and check, made only when the tuned segments hold kMinTunedShare of the time. The result is
+/// the global spline, scaled exactly to the limits as in step 3, and returned only when it is
+/// faster.
+SplineTrajectory tunedNearRest(const std::vector<Eigen::Vector2d>& waypoints,
+                               const SplineTrajectory& trajectory, const TrajectoryLimits& limits)
+{
+  const std::size_t n = trajectory.segmentCount();
+  const std::vector<double>& knots = trajectory.knotTimes();
+  std::vector<double> durations(n), along(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    durations[i] = knots[i + 1] - knots[i];
+    along[i + 1] = along[i] + (waypoints[i + 1] - waypoints[i]).norm();
+  }
+  const double zone = kTunedRamps * limits.max_linear_speed * limits.max_linear_speed /
+                      (2.0 * limits.max_acceleration);
+  std::vector<std::size_t> tuned, measured;
+  double tuned_time = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (along[i] < zone || along[n] - along[i + 1] < zone)
+    {
+      tuned.push_back(i);
+      tuned_time += durations[i];
+    }
+  if (tuned_time < kMinTunedShare * trajectory.duration())
+    return trajectory;
+  for (std::size_t i : tuned)
+    for (std::size_t j = i > kMeasureRadius ? i - kMeasureRadius : 0;
+         j < std::min(n, i + 1 + kMeasureRadius); ++j)
+      if (measured.empty() || measured.back() < j)
+        measured.push_back(j);
+  WorkingSpline spline(waypoints, durations, Eigen::Vector2d::Zero(), trajectory);
+  auto exact = [&](std::size_t i)
+  {
+    return exactStretch(spline.xSegments()[i], spline.ySegments()[i], spline.durations()[i],
+                        limits);
+  };
+  std::vector<double> ratios(n, 1.0);
+  for (std::size_t j : measured)
+    ratios[j] = exact(j);
+  auto scaledDuration = [&](double total)
+  {
+    double stretch = 1.0;
+    for (std::size_t j : measured)
+      stretch = std::max(stretch, ratios[j]);
+    return total * stretch;
+  };
+  double total = trajectory.duration(), best = scaledDuration(total);
+  std::vector<CubicSegment> saved_x, saved_y;
+  std::vector<double> saved_ratios;
+  bool changed = false;
+  for (double step : kTuningSteps)
+    for (int sweep = 0; sweep < kTuningSweeps; ++sweep)
+      for (std::size_t i : tuned)
+        for (double factor : {1.0 - step, 1.0 + step})
+        {
+          const std::size_t first = i > kInfluenceRadius ? i - kInfluenceRadius : 0;
+          const std::size_t last = std::min(n, i + 1 + kInfluenceRadius);
+          const std::size_t low = i > kMeasureRadius ? i - kMeasureRadius : 0;
+          const std::size_t high = std::min(n, i + 1 + kMeasureRadius);
+          const auto at = [](std::size_t k) { return static_cast<std::ptrdiff_t>(k); };
+          saved_x.assign(spline.xSegments().begin() + at(first),
+                         spline.xSegments().begin() + at(last));
+          saved_y.assign(spline.ySegments().begin() + at(first),
+                         spline.ySegments().begin() + at(last));
+          saved_ratios.assign(ratios.begin() + at(low), ratios.begin() + at(high));
+          const double change = spline.durations()[i] * (factor - 1.0);
+          spline.durations()[i] += change;
+          spline.refit(first, last);
+          for (std::size_t j = low; j < high; ++j)
+            ratios[j] = exact(j);
+          const double candidate = scaledDuration(total + change);
+          if (candidate < best)
+          {
+            best = candidate;
+            total += change;
+            changed = true;
+            break;  // the other direction cannot help this segment at this step
+          }
+          spline.durations()[i] -= change;
+          std::copy(saved_x.begin(), saved_x.end(), spline.xSegments().begin() + at(first));
+          std::copy(saved_y.begin(), saved_y.end(), spline.ySegments().begin() + at(first));
+          std::copy(saved_ratios.begin(), saved_ratios.end(), ratios.begin() + at(low));
+        }
+  if (!changed)
+    return trajectory;
+  const SplineTrajectory fitted = fitWithDurations(
+      waypoints, spline.durations(), trajectory.finalHeading(), Eigen::Vector2d::Zero());
+  const SplineTrajectory tuned_trajectory =
+      scaledToLimits(fitted, trajectoryStretch(fitted, limits));
+  return tuned_trajectory.duration() < trajectory.duration() ? tuned_trajectory : trajectory;
+}
 }  // namespace
 
 void TrajectoryLimits::validate() const
@@ -820,7 +934,8 @@ void requireUsableWaypoints(const std::vector<Eigen::Vector2d>& waypoints)
 }
 
 std::vector<Eigen::Vector2d> densifyWaypoints(const std::vector<Eigen::Vector2d>& waypoints,
-                                              double max_spacing, double corner_length)
+                                              double max_spacing, double corner_length,
+                                              bool from_rest)
 {
   requirePositive("max_spacing", max_spacing);
   requireNonNegative("corner_length", corner_length);
@@ -841,13 +956,24 @@ std::vector<Eigen::Vector2d> densifyWaypoints(const std::vector<Eigen::Vector2d>
     {
       const auto pieces =
           static_cast<std::size_t>(std::max(1.0, std::ceil((end - begin) / max_spacing - 1e-9)));
-      for (std::size_t k = begin > 0.0 ? 0 : 1; k <= pieces; ++k)
+      const double piece = (end - begin) / static_cast<double>(pieces);
+      // The first piece after a start from rest and the last before the goal, where the
+      // trajectory accelerates and brakes, in kRestEndPieces.
+      std::vector<double> cuts;
+      for (std::size_t k = 0; k <= pieces; ++k)
       {
-        const double along =
-            begin + (end - begin) * static_cast<double>(k) / static_cast<double>(pieces);
-        if (along < length * (1.0 - 1e-12))
-          dense.push_back(from + (along / length) * edge);
+        const double at = begin + piece * static_cast<double>(k);
+        const bool after_start = from_rest && i == 1 && k == 1;
+        const bool before_goal = i == last && k == pieces && !(after_start && pieces == 1);
+        if (after_start || before_goal)
+          for (std::size_t j = 1; j < kRestEndPieces; ++j)
+            cuts.push_back(at - piece +
+                           piece * static_cast<double>(j) / static_cast<double>(kRestEndPieces));
+        cuts.push_back(at);
       }
+      for (double along : cuts)
+        if ((along > 0.0 || begin > 0.0) && along < length * (1.0 - 1e-12))
+          dense.push_back(from + (along / length) * edge);
     }
     dense.push_back(waypoints[i]);
   }
@@ -921,10 +1047,11 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
         std::max(sampled, sampledStretch(unscaled.x().segments()[i], unscaled.y().segments()[i],
                                          knots[i + 1] - knots[i], limits));
     if (unscaled.duration() * sampled >= profiled.duration())
-      return profiled;
+      return tunedNearRest(waypoints, profiled, limits);
   }
   const SplineTrajectory uniform = scaledToLimits(unscaled, trajectoryStretch(unscaled, limits));
-  return profiled.duration() <= uniform.duration() ? profiled : uniform;
+  return tunedNearRest(waypoints, profiled.duration() <= uniform.duration() ? profiled : uniform,
+                       limits);
 }
 
 SplineTrajectory withStartAcceleration(const SplineTrajectory& trajectory,

@@ -333,7 +333,8 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
             handover.velocity * std::min(1.0, params_.limits.max_linear_speed / speed);
         bool clean = true;
         trajectory =
-            generate(densifyWaypoints(from_handover, params_.knot_spacing, params_.corner_length),
+            generate(densifyWaypoints(from_handover, params_.knot_spacing, params_.corner_length,
+                                      /*from_rest=*/false),
                      final_heading, start_velocity, &clean);
         handed_over = clean && trajectory.evaluate(0.0).linear_speed >= kMinHandoverSpeed;
         if (handed_over)

@@ -46,6 +46,14 @@
 ///  4. Step 3 alone applied to the lower bounds (times proportional to the segment lengths,
 ///     slowed down uniformly) is the simplest allocation that meets the limits; it is computed
 ///     too and the shorter of the two returned.
+///  5. From rest: the knot times of the segments within two acceleration ramps
+///     (max_linear_speed^2 / (2 max_acceleration)) of the start and the goal are tuned one at a
+///     time, each lengthened or shortened in steps when that lowers the total after step 3's
+///     exact scaling: steps 1-3 only stretch, and on the ramps they leave time below the limits,
+///     which is most of a short plan. O(1) per plan (window refits) plus one global fit and
+///     check, skipped when those segments hold under 5 % of the time (a long plan, where they
+///     cannot gain much); the exact scaling keeps every limit, and the result is kept only when
+///     faster.
 /// A trajectory that starts moving (start_velocity, a replan from the reference's current
 /// state) cannot be slowed down uniformly (its start slope is fixed in m/s): the result of step
 /// 2 is returned when its exact peaks meet every limit, else the rest-to-rest trajectory.
@@ -95,6 +103,12 @@ constexpr double kStartSpeedTolerance = 1e-6;
 constexpr double kDefaultKnotSpacing = 0.25;
 /// Default knot-free length next to a corner for densifyWaypoints() [m].
 constexpr double kDefaultCornerLength = 1.0;
+/// Pieces densifyWaypoints() cuts the first piece after the plan's start and the last before
+/// its goal into. From rest the spline's acceleration (linear between knots) has to rise to
+/// max_acceleration and fall back to zero at max_linear_speed; with one segment for that whole
+/// ramp (0.25 m at the default limits) a straight 1 m plan could not be timed below 1.07 x
+/// L / v_max + v_max / a_max whatever its knot times (a search over them), with four 1.02.
+constexpr std::size_t kRestEndPieces = 4;
 /// A segment whose worst limit ratio is at most 1 + kStretchTolerance counts as within limits
 /// while stretching (step 3); the final scaling (step 4) removes the rest exactly.
 constexpr double kStretchTolerance = 0.01;
@@ -121,16 +135,22 @@ void requireUsableWaypoints(const std::vector<Eigen::Vector2d>& waypoints);
 
 /// The waypoints with extra points on the straight edges (which the planner checked): every
 /// stretch of an edge farther than corner_length from an inner waypoint is cut into equal
-/// pieces no longer than max_spacing, with a point at each end of the stretch. Extra knots along
+/// pieces no longer than max_spacing, with a point at each end of the stretch; the last piece
+/// to the goal, and the first from the start when the trajectory starts from rest, are cut again
+/// into kRestEndPieces, so the spline can ramp its acceleration up and down within the limits
+/// (a replan from a moving reference keeps its first piece whole: a short first segment would
+/// leave withStartAcceleration() no room to match the reference). Extra knots along
 /// a long edge let the spline accelerate, hold max_linear_speed and brake; none near a corner,
 /// where the spline needs room to turn within the yaw-rate and acceleration limits (knots there
 /// would pull it onto the sharp corner of the polyline).
 /// \param max_spacing    Longest piece of the cut stretches [m], > 0
 /// \param corner_length  Knot-free length next to an inner waypoint [m], >= 0
+/// \param from_rest      Whether the trajectory starts at rest at the first waypoint
 /// \throws std::invalid_argument when max_spacing or corner_length breaks its rule
 std::vector<Eigen::Vector2d> densifyWaypoints(const std::vector<Eigen::Vector2d>& waypoints,
                                               double max_spacing,
-                                              double corner_length = kDefaultCornerLength);
+                                              double corner_length = kDefaultCornerLength,
+                                              bool from_rest = true);
 
 /// The trajectory through the waypoints with the knot times of the method above, ending at rest.
 /// \param waypoints       The plan's points, the first the reference's position [m]
