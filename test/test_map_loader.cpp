@@ -435,11 +435,33 @@ std::string writeFuzzInput(const std::string& folder, const std::string& name)
 TEST_F(MapLoaderTest, FuzzFoundBmpOfZeroBitsPerPixelIsRefused)
 {
   // fuzz_map_yaml: SDL_image decodes this BMP (bit count 0) into a 2 x 2 surface of 0 bytes per
-  // pixel; the pixel loop read the byte before the pixel buffer (heap-buffer-overflow).
+  // pixel; the pixel loop read the byte before the pixel buffer (heap-buffer-overflow). Now
+  // refused from its header, before SDL_image decodes it.
   const std::string yaml = writeFuzzInput(folder_, "crash_bmp_zero_bits_per_pixel");
-  expectInvalidArgumentNaming(
-      [&] { loadMapYaml(yaml); },
-      "the decoded image has an unsupported layout (2 x 2 pixels of 0 bits)");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "a BMP of 0 bits per pixel");
+}
+
+TEST_F(MapLoaderTest, FuzzFoundBmpOfAnUndefinedBitCountIsRefusedBeforeDecoding)
+{
+  // fuzz_map_yaml: 512 x 65535 pixels (within the cell limit) of 64128 bits each; SDL_image
+  // computed its row size in int arithmetic and asked calloc for 2^64 - 1.6 GB.
+  const std::string yaml = writeFuzzInput(folder_, "crash_bmp_64128_bits_per_pixel");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "a BMP of 64128 bits per pixel");
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); }, "1, 4, 8, 16, 24 or 32");
+}
+
+TEST_F(MapLoaderTest, ABmpHeaderCutOffBeforeItsBitCountIsRefused)
+{
+  // 2 x 2 pixels, the Windows header's size fields and nothing after them.
+  std::string bmp = "BM" + std::string(12, '\0');
+  for (std::uint32_t value : {40u, 2u, 2u})
+    for (int shift = 0; shift < 32; shift += 8)
+      bmp.push_back(static_cast<char>((value >> shift) & 0xff));
+  writeFile(folder_ + "/short.bmp", bmp);
+  const std::string yaml = folder_ + "/short.yaml";
+  writeFile(yaml, yamlText("short.bmp"));
+  expectInvalidArgumentNaming([&] { loadMapYaml(yaml); },
+                              "the BMP header is cut off after 26 bytes");
 }
 
 TEST_F(MapLoaderTest, FuzzFoundPngChunkLongerThanTheFileIsRefused)

@@ -163,6 +163,28 @@ bool imageSizeFromHeader(const std::string& path, long long& width, long long& h
   return false;
 }
 
+/// Refuses a BMP whose bit count is none of those the format defines (1, 4, 8, 16, 24, 32):
+/// SDL_image 1.2 sizes the surface's rows from it in int arithmetic, and a header of 512 x 65535
+/// pixels at 64128 bits per pixel (found by fuzz_map_yaml) overflowed into an allocation of
+/// 2^64 - 1.6 GB. A file that is no BMP is left alone.
+void requireBmpBitCountDefined(const std::string& path)
+{
+  std::ifstream file(path, std::ios::binary);
+  unsigned char header[30] = {};
+  file.read(reinterpret_cast<char*>(header), sizeof(header));
+  const auto length = static_cast<std::size_t>(file.gcount());
+  if (length < 18 || header[0] != 'B' || header[1] != 'M')
+    return;
+  // The OS/2 header (12 bytes) has the bit count at byte 24, the Windows ones at byte 28.
+  const std::size_t at = littleEndian32(header + 14) == 12 ? 24 : 28;
+  if (length < at + 2)
+    throwMapError(path, "the BMP header is cut off after " + std::to_string(length) + " bytes");
+  const int bits = header[at] | (header[at + 1] << 8);
+  if (bits != 1 && bits != 4 && bits != 8 && bits != 16 && bits != 24 && bits != 32)
+    throwMapError(path, "a BMP of " + std::to_string(bits) +
+                            " bits per pixel: a BMP has 1, 4, 8, 16, 24 or 32");
+}
+
 /// Refuses a PNG whose chunks do not fit in the file. SDL_image ignores a short read, so libpng
 /// goes on checksumming the chunk length a corrupt chunk claims (up to 2 GB of nothing): a
 /// 195-byte file took seconds (found by fuzz_map_yaml). A file that is no PNG is left alone.
@@ -291,6 +313,7 @@ OccupancyGrid loadMapImage(const MapMetadataFile& metadata)
   long long header_width = 0, header_height = 0;
   if (imageSizeFromHeader(metadata.image, header_width, header_height))
     requireImageSizeWithinLimits(metadata.image, header_width, header_height);
+  requireBmpBitCountDefined(metadata.image);
   requirePngChunksWithinFile(metadata.image);
   const std::unique_ptr<SDL_Surface, SurfaceDeleter> image(IMG_Load(metadata.image.c_str()));
   if (!image)
