@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "diff_drive_nav/core/corner_check.h"
@@ -26,8 +25,7 @@ SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, do
   if (trajectory.empty())
     throw std::invalid_argument("brakeAlong: the trajectory is empty");
   requireInRange("clock", clock, 0.0, trajectory.duration());
-  if (!(rate > 0.0 && rate <= 1.0))
-    throw std::invalid_argument("brakeAlong: rate must be in (0, 1], not " + std::to_string(rate));
+  requireInRange("rate", rate, 0.0, 1.0, Bound::kOpen);
   requirePositive("deceleration", deceleration);
   requirePositive("sample_period", sample_period);
   const TrajectoryPoint start = trajectory.evaluate(clock);
