@@ -12,6 +12,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "diff_drive_nav/ControllerState.h"
@@ -353,7 +355,8 @@ TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
   }
 }
 
-// Last in this file: it replaces the launch file's generator by one it starts itself.
+// Last in this file but for BusyGenerator: it replaces the launch file's generator by one it
+// starts itself.
 TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
 {
   // A restarted generator took the latched /plan again and the robot drove off.
@@ -399,7 +402,9 @@ TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
   waitFor([&] { return !refusals.empty() || !replayed.empty(); }, kReplyTimeout);
   EXPECT_TRUE(replayed.empty()) << "the restarted generator replayed the latched plan";
   if (!refusals.empty())
+  {
     EXPECT_NE(refusals.front().find("stale"), std::string::npos) << refusals.front();
+  }
 
   // The restarted generator serves the next plan.
   const nav_msgs::Path new_plan = makePlan({{0.0, 0.0}, {0.0, 1.0}, {1.0, 2.0}}, 0.0);
@@ -427,6 +432,80 @@ TEST_F(Generator, RestartedGeneratorDoesNotReplayTheLatchedPlan)
   ASSERT_TRUE(waitFor([&] { return !replayed.empty(); })) << "no trajectory for the next plan";
   EXPECT_GE(replayed.front().start_time, third_plan.header.stamp);
   ros::param::set("trajectory_generator/max_plan_age", max_age);
+}
+
+/// A generator of its own whose plans in a frame without a transform yet wait up to
+/// kBusyTransformTimeout for it: a plan the test keeps waiting is a plan that keeps the
+/// generator busy (as a slow corner check under load does), for as long as the test wants.
+constexpr double kBusyTransformTimeout = 6.0;
+/// How long the test keeps each plan waiting [s]: longer than the braking's oldest accepted
+/// ~state (2 s), so that a decision on the state of when the plan came is seen to be wrong.
+constexpr double kBusyTime = 3.0;
+/// The controller refuses a trajectory whose start is more than max_trajectory_age (1 s, its
+/// configuration) in the past.
+constexpr double kControllerMaxTrajectoryAge = 1.0;
+
+struct BusyGenerator : Generator
+{
+  std::unique_ptr<NodeProcess> generator;
+  void SetUp() override
+  {
+    generator = std::make_unique<NodeProcess>(std::vector<std::string>{
+        TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator",
+        "_transform_timeout:=" + std::to_string(kBusyTransformTimeout)});
+    ASSERT_TRUE(generator->started());
+    Generator::SetUp();
+  }
+};
+
+// A loaded machine kept the generator 2.8 s in the corner check of a replan while the robot
+// drove on at 0.5 m/s. The controller's ~state then waited behind the plan: the braking took
+// it for too old, and the moving robot was handed the plan from rest where it had been, 1.4 m
+// back; it drove back into a wall. Last in this file with the test above: it replaces the
+// launch file's generator by one it starts itself.
+TEST_F(BusyGenerator, APlanThatKeptTheGeneratorBusyIsDecidedOnTheStateAfterIt)
+{
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  const double held_clock = 2.0;  // cruising along the straight line
+  // Turning back: the moving reference brakes. Ahead: it is handed over.
+  const std::vector<Eigen::Vector2d> next_points = {{-1.0, 1.0}, {1.0, 0.3}};
+  for (std::size_t i = 0; i < next_points.size(); ++i)
+  {
+    SCOPED_TRACE("next plan to " + std::to_string(next_points[i].x()) + ", " +
+                 std::to_string(next_points[i].y()) + " from the reference");
+    ASSERT_TRUE(send(makePlan({{0.0, 0.0}, {3.0, 0.0}}, 0.0)));
+    const Trajectory in_force = trajectories.back();
+    const Eigen::Vector2d held = fromMsg(in_force).evaluate(held_clock).position;
+    HeldReference controller(nh, in_force, held_clock, 1.0);
+    ASSERT_TRUE(waitFor([&] { return controller.connected(); }));
+    waitFor([] { return false; }, 0.2);  // a few states reach the node
+    const std::string frame = "late_" + std::to_string(i);
+    const std::size_t before = trajectories.size();
+    plan_publisher.publish(makePlan({held, held + next_points[i]}, 0.0, frame));
+    waitFor([] { return false; }, kBusyTime);  // the generator waits for the transform
+    EXPECT_EQ(trajectories.size(), before) << "the generator did not wait for the plan's frame";
+    geometry_msgs::TransformStamped identity;
+    identity.header.stamp = ros::Time::now();
+    identity.header.frame_id = "map";
+    identity.child_frame_id = frame;
+    identity.transform.rotation.w = 1.0;
+    broadcaster.sendTransform(identity);
+    ASSERT_TRUE(waitFor([&] { return trajectories.size() > before; }))
+        << "no trajectory after the plan's transform came";
+    const Trajectory& reply = trajectories[before];
+    EXPECT_LT((ros::Time::now() - reply.start_time).toSec(), kControllerMaxTrajectoryAge)
+        << "it starts where the plan came, " << (ros::Time::now() - reply.start_time).toSec()
+        << " s ago: the controller refuses it as stale";
+    const TrajectoryPoint start = fromMsg(reply).evaluate(0.0);
+    EXPECT_GT(start.linear_speed, 0.4) << "the moving reference starts a plan from rest";
+    EXPECT_GT(start.position.x(), held.x()) << "not from where the reference is by then";
+    EXPECT_LT((start.position - held).norm(), 0.5) << "not from the reference";
+    if (i == 0)  // the plan from rest follows the braking
+    {
+      EXPECT_TRUE(waitFor([&] { return trajectories.size() > before + 1; }))
+          << "no plan from rest after the braking";
+    }
+  }
 }
 
 }  // namespace

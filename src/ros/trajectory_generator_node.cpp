@@ -48,6 +48,14 @@ constexpr double kMinHandoverSpacing = 0.05;
 /// [s] (well within the controller's max_trajectory_age of 1 s).
 constexpr double kBrakingSamplePeriod = 0.1;
 constexpr double kDeferredLead = 0.5;
+/// How often a deferred trajectory checks whether its time has come [s]: the controller's
+/// control period.
+constexpr double kDeferredCheckPeriod = 0.02;
+/// A trajectory handed over this long [s] after its hand-over time (a slow corner check) is
+/// not published: the reference brakes instead. Within it, the controller joins the new
+/// trajectory that far along, at most a few millimetres off the old one; well within the
+/// controller's max_trajectory_age (1 s), beyond which it refuses the trajectory as stale.
+constexpr double kMaxHandoverOverrun = 0.5;
 
 bool isFinite(const geometry_msgs::Pose& pose)
 {
@@ -125,25 +133,47 @@ TrajectoryGeneratorNode::TrajectoryGeneratorNode(ros::NodeHandle& nh, ros::NodeH
   map_subscriber_ =
       nh.subscribe(params_.inflated_map_topic, 1, &TrajectoryGeneratorNode::onInflatedMap, this);
   plan_subscriber_ = nh.subscribe("plan", 1, &TrajectoryGeneratorNode::onPlan, this);
+  nh_ = nh;
+  ros::NodeHandle state_nh(nh);
+  state_nh.setCallbackQueue(&state_queue_);
   state_subscriber_ =
-      nh.subscribe("controller/state", 1, &TrajectoryGeneratorNode::onControllerState, this);
+      state_nh.subscribe("controller/state", 1, &TrajectoryGeneratorNode::onControllerState, this);
+  state_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &state_queue_);
+  state_spinner_->start();
 }
 
 void TrajectoryGeneratorNode::onControllerState(const ControllerState& state)
 {
+  const std::lock_guard<std::mutex> lock(state_mutex_);
   controller_state_ = state;
-  if (deferred_)
-    publishDeferred(ros::Time::now());
+}
+
+std::optional<ControllerState> TrajectoryGeneratorNode::latestControllerState() const
+{
+  const std::lock_guard<std::mutex> lock(state_mutex_);
+  return controller_state_;
 }
 
 void TrajectoryGeneratorNode::publishDeferred(const ros::Time& now)
 {
+  if (!deferred_)
+    return;
   // Not before: the controller refuses a trajectory that starts more than max_trajectory_age
-  // ahead, and takes this one when the braking ends (or at once, if it has ended).
+  // ahead, and takes this one when the braking ends (or at once, if it has ended). Nor before
+  // the controller has taken up the braking (its /trajectory subscription keeps one message: a
+  // trajectory published right behind the braking could replace it unseen), unless the
+  // braking's time is over.
   if ((deferred_->start_time - now).toSec() > kDeferredLead)
+    return;
+  const std::optional<ControllerState> state = latestControllerState();
+  const bool braking_taken =
+      state && std::abs((state->trajectory_start - deferred_->braking_start_time).toSec()) <=
+                   kSameStartTime;
+  if (!braking_taken && now < deferred_->start_time)
     return;
   const Deferred deferred = std::move(*deferred_);
   deferred_.reset();
+  deferred_timer_.stop();
   const ros::Time start_time = std::max(now, deferred.start_time);
   ROS_INFO_NAMED(kLogName,
                  "%s: the braking along the trajectory in force ends in %.2f s: the plan from rest "
@@ -216,16 +246,22 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
   ROS_INFO_NAMED(kLogName, "%s: the plan from rest after the braking: %zu waypoints, %.2f s",
                  nodeName(), next_waypoints, next.duration());
   if (!next.empty())
-    deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration())};
+  {
+    deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration()), braking_start};
+    deferred_timer_ = nh_.createTimer(ros::Duration(kDeferredCheckPeriod),
+                                      [this](const ros::TimerEvent&)
+                                      { publishDeferred(ros::Time::now()); });
+  }
   return true;
 }
 
 std::optional<TrajectoryGeneratorNode::Handover> TrajectoryGeneratorNode::handoverState(
     const ros::Time& now, double max_state_age) const
 {
-  if (last_trajectory_.empty() || !controller_state_)
+  const std::optional<ControllerState> latest = latestControllerState();
+  if (last_trajectory_.empty() || !latest)
     return std::nullopt;
-  const ControllerState& state = *controller_state_;
+  const ControllerState& state = *latest;
   // The controller must be tracking this very trajectory, and have said so recently.
   if (state.phase != "tracking" ||
       std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
@@ -273,18 +309,18 @@ void TrajectoryGeneratorNode::onInflatedMap(const nav_msgs::OccupancyGrid& map)
 
 void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
 {
-  const ros::Time now = ros::Time::now();
-  ros::Time start_time = std::max(now, plan.header.stamp);
+  const ros::Time received = ros::Time::now();
   deferred_.reset();  // any plan (or cancel) replaces a trajectory still waiting for a braking
+  deferred_timer_.stop();
   if (plan.poses.empty())
   {
     // A cancel is always safe, however old: it can only stop the robot.
     ROS_INFO_NAMED(kLogName, "%s: empty plan: trajectory cancelled", nodeName());
-    publish(SplineTrajectory(), start_time, now);
+    publish(SplineTrajectory(), std::max(received, plan.header.stamp), received);
     return;
   }
   const std::string stale =
-      stalenessError(plan.header.stamp.toSec(), now.toSec(), params_.max_plan_age);
+      stalenessError(plan.header.stamp.toSec(), received.toSec(), params_.max_plan_age);
   if (!stale.empty())
   {
     // Not cancelled either: the trajectory in force (if any) came from a newer plan.
@@ -308,10 +344,12 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
     std::vector<Eigen::Vector2d> waypoints = waypointsInMapFrame(plan, final_heading);
     // A plan while the robot moves: start from the reference's state at the hand-over time, so
     // position and velocity stay continuous (no braking to rest). The planner planned from
-    // about there; its first point gives way to the reference's.
+    // about there; its first point gives way to the reference's. The time after the plan's
+    // transform, which may have been waited for.
     SplineTrajectory trajectory;
     bool handed_over = false;
-    const std::optional<Handover> moving = handoverState(now, kMaxStateAge);
+    ros::Time start_time;
+    const std::optional<Handover> moving = handoverState(ros::Time::now(), kMaxStateAge);
     const TrajectoryPoint handover = moving ? moving->point : TrajectoryPoint{};
     if (moving && (handover.position - waypoints.front()).norm() <= kMaxHandoverGap)
     {
@@ -337,13 +375,22 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
                                       /*from_rest=*/false),
                      final_heading, start_velocity, &clean);
         handed_over = clean && trajectory.evaluate(0.0).linear_speed >= kMinHandoverSpeed;
-        if (handed_over)
+        const double overrun = (ros::Time::now() - moving->time).toSec();
+        if (handed_over && overrun > kMaxHandoverOverrun)
+        {
+          ROS_WARN_NAMED(kLogName,
+                         "%s: the trajectory from the moving reference was ready %.2f s after "
+                         "its hand-over time (more than %.2f s): the reference brakes instead",
+                         nodeName(), overrun, kMaxHandoverOverrun);
+          handed_over = false;
+        }
+        else if (handed_over)
         {
           waypoints = from_handover;
           start_time = moving->time;
           trajectory = withMatchedAcceleration(trajectory, handover.acceleration);
         }
-        else
+        else if (!handed_over)
           ROS_WARN_NAMED(kLogName,
                          "%s: no trajectory from the moving reference stays in free "
                          "space within the limits",
@@ -362,9 +409,14 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
         if (brakeThenPlan(waypoints, final_heading, *braking_from, braking_now))
           return;
     if (!handed_over)
+    {
       trajectory =
           generate(densifyWaypoints(waypoints, params_.knot_spacing, params_.corner_length),
                    final_heading, Eigen::Vector2d::Zero(), nullptr);
+      // From rest, it may start whenever: from the time it is ready (the controller refuses one
+      // whose start a slow corner check left more than max_trajectory_age behind).
+      start_time = std::max(ros::Time::now(), plan.header.stamp);
+    }
     const MotionPeaks peaks = trajectoryPeaks(trajectory);
     ROS_INFO_NAMED(kLogName,
                    "%s: %zu waypoints -> %zu segments, %.2f s, peaks %.3f m/s, "
@@ -372,13 +424,14 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
                    nodeName(), waypoints.size(), trajectory.segmentCount(), trajectory.duration(),
                    peaks.linear_speed, peaks.angular_speed, peaks.acceleration,
                    handed_over ? ", handed over from the moving reference" : "");
-    publish(trajectory, start_time, now);
+    publish(trajectory, start_time, ros::Time::now());
   }
   catch (const std::exception& error)  // whatever the plan holds, the node keeps running
   {
     ROS_ERROR_NAMED(kLogName, "%s: plan rejected, previous trajectory cancelled: %s", nodeName(),
                     error.what());
-    publish(SplineTrajectory(), start_time, now);
+    const ros::Time now = ros::Time::now();
+    publish(SplineTrajectory(), std::max(now, plan.header.stamp), now);
   }
 }
 
@@ -505,10 +558,11 @@ void TrajectoryGeneratorNode::publish(const SplineTrajectory& trajectory,
   trajectory_publisher_.publish(toMsg(trajectory, params_.map_frame, start_time));
   nav_msgs::Path path =
       sampledPath(trajectory, params_.map_frame, start_time, params_.path_sample_period);
-  if (!trajectory.empty() && !last_trajectory_.empty() && start_time > from && controller_state_)
+  const std::optional<ControllerState> latest = latestControllerState();
+  if (!trajectory.empty() && !last_trajectory_.empty() && start_time > from && latest)
   {
     // The stretch of the trajectory in force the robot still drives before the hand-over.
-    const ControllerState& state = *controller_state_;
+    const ControllerState& state = *latest;
     const double clock = state.trajectory_clock + (from - state.header.stamp).toSec();
     const double lead = (start_time - from).toSec();
     std::vector<geometry_msgs::PoseStamped> before;

@@ -7,11 +7,15 @@
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <ros/spinner.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <Eigen/Core>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,7 +37,14 @@ public:
 
 private:
   void onPlan(const nav_msgs::Path& plan);
+  /// On its own thread (state_spinner_): a plan whose corner check or transform keeps onPlan
+  /// busy for seconds still decides on the controller's state of that moment. Served with the
+  /// other callbacks, the state was as old as the plan's work when the braking was decided:
+  /// past kMaxBrakingStateAge, the moving robot was handed a trajectory from rest where it had
+  /// been 1.4 m before, and drove back into a wall.
   void onControllerState(const ControllerState& state);
+  /// A copy of the latest ~state (none yet: nullopt), taken under state_mutex_.
+  std::optional<ControllerState> latestControllerState() const;
   /// Where the reference of the trajectory in force will be at a hand-over time.
   struct Handover
   {
@@ -74,8 +85,9 @@ private:
   /// \return False when there is nothing to brake (the caller starts the plan from rest)
   bool brakeThenPlan(const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
                      const Handover& from, const ros::Time& now);
-  /// Publishes the deferred trajectory once the braking's end is near (on the controller's
-  /// ~state, which comes every control period).
+  /// Publishes the deferred trajectory once the braking's end is near and the controller
+  /// tracks the braking (or the braking has ended); checked every kDeferredCheckPeriod by
+  /// deferred_timer_ while one waits.
   void publishDeferred(const ros::Time& now);
 
   TrajectoryGeneratorParams params_;
@@ -87,19 +99,26 @@ private:
   ros::Time last_start_;              ///< Its start_time
   /// When this node subscribed to /plan: an older plan is a replay (predatesError)
   ros::Time started_;
-  std::optional<ControllerState> controller_state_;  ///< The latest ~state of the controller
+  mutable std::mutex state_mutex_;
+  std::optional<ControllerState> controller_state_;  ///< The latest ~state (state_mutex_)
   /// The trajectory from rest that follows a braking one (brakeThenPlan).
   struct Deferred
   {
     SplineTrajectory trajectory;
-    ros::Time start_time;  ///< The braking's end
+    ros::Time start_time;          ///< The braking's end
+    ros::Time braking_start_time;  ///< The braking's own start_time (on /trajectory)
   };
   std::optional<Deferred> deferred_;
+  ros::NodeHandle nh_;
+  ros::Timer deferred_timer_;
+  ros::CallbackQueue state_queue_;  ///< Before state_subscriber_, which removes its callbacks
   ros::Subscriber state_subscriber_;
   ros::Subscriber plan_subscriber_;
   ros::Subscriber map_subscriber_;
   ros::Publisher trajectory_publisher_;
   ros::Publisher path_publisher_;
+  /// Last: stopped first, before the members its callback touches are destroyed.
+  std::unique_ptr<ros::AsyncSpinner> state_spinner_;
 };
 
 }  // namespace diff_drive_nav
