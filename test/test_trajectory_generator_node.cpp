@@ -450,9 +450,9 @@ struct BusyGenerator : Generator
   std::unique_ptr<NodeProcess> generator;
   void SetUp() override
   {
-    generator = std::make_unique<NodeProcess>(std::vector<std::string>{
-        TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator",
-        "_transform_timeout:=" + std::to_string(kBusyTransformTimeout)});
+    generator = std::make_unique<NodeProcess>(
+        std::vector<std::string>{TRAJECTORY_GENERATOR_EXECUTABLE, "__name:=trajectory_generator",
+                                 "_transform_timeout:=" + std::to_string(kBusyTransformTimeout)});
     ASSERT_TRUE(generator->started());
     Generator::SetUp();
   }

@@ -167,8 +167,8 @@ void TrajectoryGeneratorNode::publishDeferred(const ros::Time& now)
     return;
   const std::optional<ControllerState> state = latestControllerState();
   const bool braking_taken =
-      state && std::abs((state->trajectory_start - deferred_->braking_start_time).toSec()) <=
-                   kSameStartTime;
+      state &&
+      std::abs((state->trajectory_start - deferred_->braking_start_time).toSec()) <= kSameStartTime;
   if (!braking_taken && now < deferred_->start_time)
     return;
   const Deferred deferred = std::move(*deferred_);
@@ -248,9 +248,9 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
   if (!next.empty())
   {
     deferred_ = Deferred{next, braking_start + ros::Duration(braking.duration()), braking_start};
-    deferred_timer_ = nh_.createTimer(ros::Duration(kDeferredCheckPeriod),
-                                      [this](const ros::TimerEvent&)
-                                      { publishDeferred(ros::Time::now()); });
+    deferred_timer_ =
+        nh_.createTimer(ros::Duration(kDeferredCheckPeriod),
+                        [this](const ros::TimerEvent&) { publishDeferred(ros::Time::now()); });
   }
   return true;
 }
