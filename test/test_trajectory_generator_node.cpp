@@ -322,7 +322,8 @@ private:
 TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
 {
   const double held_clock = 2.0;  // mid-way along the straight line, cruising
-  for (const double rate : {0.0, 1.0})
+  // 0.08: the obstacle check's creep once it has stopped the reference (4 cm/s of 0.5 m/s).
+  for (const double rate : {0.0, 0.08, 1.0})
   {
     SCOPED_TRACE("clock rate " + std::to_string(rate));
     ASSERT_TRUE(send(makePlan({{0.0, 0.0}, {3.0, 0.0}}, 0.0)));
@@ -336,7 +337,7 @@ TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
     const SplineTrajectory next = fromMsg(trajectories.back());
     ASSERT_FALSE(next.empty());
     const TrajectoryPoint start = next.evaluate(0.0);
-    if (rate == 0.0)
+    if (rate < 1.0)
     {
       EXPECT_NEAR(start.linear_speed, 0.0, kPositionTolerance) << "not from rest";
       EXPECT_NEAR((start.position - held).norm(), 0.0, kPositionTolerance)

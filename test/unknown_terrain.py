@@ -40,7 +40,7 @@ HANDOVER_WINDOW = 1.0
 # generator's kMinHandoverSpeed) [m/s]. The one that follows a replan is the first stamped from
 # TRAJECTORY_SLACK before the plan's stamp (two nodes' clocks may differ by a few /clock
 # messages under load) to TRAJECTORY_WAIT after it [s].
-HANDED_OVER_SPEED = 0.01
+HANDED_OVER_SPEED = 0.05
 TRAJECTORY_SLACK = 0.5
 TRAJECTORY_WAIT = 5.0
 

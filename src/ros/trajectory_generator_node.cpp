@@ -40,7 +40,12 @@ constexpr double kMaxStateAge = 0.5;
 /// trajectory in force is extrapolated from it.
 constexpr double kMaxBrakingStateAge = 2.0;
 constexpr double kSameStartTime = 1e-6;
-constexpr double kMinHandoverSpeed = 0.01;
+/// Above the creep the obstacle check leaves a reference it has stopped (the last centimetre of
+/// its braking curve: 4.1 cm/s with config/controller.yaml's deceleration and latency): a
+/// stopped or blocked robot starts its detour from rest. At 1 cm/s, a detour after a block was
+/// handed over from a reference "moving" at its own 0.5 m/s velocity towards the post; the
+/// corner check of that spline kept the node busy 13 s, and the goal was aborted.
+constexpr double kMinHandoverSpeed = 0.05;
 constexpr double kMaxHandoverGap = 0.5;
 constexpr double kMinHandoverSpacing = 0.05;
 /// Braking along the trajectory in force (brakeThenPlan): samples of the fit at most this far
