@@ -15,4 +15,5 @@ handover_lead: 0.1           # a plan while moving starts from the reference's s
 transform_timeout: 0.2       # wait for the transform of a plan not in map_frame [s]
 max_plan_age: 1.0            # a plan stamped further from now (or unstamped) is refused: a latched /plan never replays [s]
 map_frame: map               # frame of /trajectory and of the corner check
+robot_frame: base_link       # the robot's frame: a plan from rest must start where it stands
 inflated_map_topic: /prm_planner/inflated_map   # the planner's inflated map (robot as a point)

@@ -67,6 +67,7 @@
   <node pkg="diff_drive_nav" type="trajectory_generator" name="trajectory_generator"
         output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/trajectory_generator.yaml"/>
+    <param name="robot_frame" value="$(arg base_frame)"/>
   </node>
   <node pkg="diff_drive_nav" type="controller" name="controller" output="screen" respawn="$(arg respawn)" respawn_delay="1.0">
     <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>

@@ -139,6 +139,8 @@ TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
   std::string text;
   ASSERT_TRUE(ros::param::get("trajectory_generator/map_frame", text));
   EXPECT_EQ(text, defaults.map_frame);
+  ASSERT_TRUE(ros::param::get("trajectory_generator/robot_frame", text));
+  EXPECT_EQ(text, defaults.robot_frame);
   ASSERT_TRUE(ros::param::get("trajectory_generator/inflated_map_topic", text));
   EXPECT_EQ(text, defaults.inflated_map_topic);
 }
@@ -354,6 +356,35 @@ TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
       EXPECT_NEAR(start.position.y(), 0.0, kPositionTolerance) << "not along the line";
     }
   }
+}
+
+// A goal flood: a plan took 4 s to be laid while the robot drove on and reached the previous
+// goal; started from rest where the robot had been, the controller drove it back there across
+// a table's corner. After APlanWhileTheReferenceIsHeld (its plans start away from the origin,
+// where this test puts the robot; the transform stays with this generator).
+TEST_F(Generator, APlanFromRestAwayFromTheRobotIsRefused)
+{
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped robot;
+  robot.header.stamp = ros::Time::now();
+  robot.header.frame_id = "map";
+  robot.child_frame_id = "base_link";
+  robot.transform.rotation.w = 1.0;  // the robot at the origin
+  broadcaster.sendTransform(robot);
+  // The transform reaches the node a little later: until it has, the plan is not refused.
+  bool refused = false;
+  for (int attempt = 0; attempt < kMapAttempts && !refused; ++attempt)
+  {
+    const std::size_t before = trajectories.size();
+    plan_publisher.publish(makePlan({{1.0, 0.0}, {2.0, 0.0}}, 0.0));
+    refused = !waitFor([&] { return trajectories.size() > before; }, 2.0);
+    if (!refused)
+      waitFor([] { return false; }, 1.0);  // time for the transform to arrive
+  }
+  EXPECT_TRUE(refused) << "a plan from rest 1 m from the robot was laid";
+  ASSERT_TRUE(send(makePlan({{0.2, 0.0}, {2.0, 0.0}}, 0.0)))
+      << "a plan from rest 0.2 m from the robot was refused";
+  EXPECT_FALSE(trajectories.back().knot_times.empty());
 }
 
 // Last in this file but for BusyGenerator: it replaces the launch file's generator by one it

@@ -59,6 +59,12 @@ TEST(TrajectoryGeneratorParams, RejectsEachBadParameterByName)
   params.map_frame.clear();
   expectRejected(params, "map_frame");
   params = TrajectoryGeneratorParams();
+  params.robot_frame.clear();
+  expectRejected(params, "robot_frame");
+  params = TrajectoryGeneratorParams();
+  params.robot_frame = params.map_frame;
+  expectRejected(params, "robot_frame");
+  params = TrajectoryGeneratorParams();
   params.inflated_map_topic.clear();
   expectRejected(params, "inflated_map_topic");
 }

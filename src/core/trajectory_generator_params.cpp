@@ -16,6 +16,8 @@ void TrajectoryGeneratorParams::validate() const
   requireNonNegative("transform_timeout", transform_timeout);
   requirePositive("max_plan_age", max_plan_age);
   requireNonEmpty("map_frame", map_frame, "a frame");
+  requireNonEmpty("robot_frame", robot_frame, "a frame");
+  requireDifferent("robot_frame", robot_frame, "map_frame", map_frame);
   requireNonEmpty("inflated_map_topic", inflated_map_topic, "a topic");
 }
 

@@ -47,6 +47,12 @@ constexpr double kSameStartTime = 1e-6;
 /// corner check of that spline kept the node busy 13 s, and the goal was aborted.
 constexpr double kMinHandoverSpeed = 0.05;
 constexpr double kMaxHandoverGap = 0.5;
+/// A plan from rest must start within this of the robot [m]: the planner planned from where it
+/// stood, and it may have braked since (0.125 m from 0.5 m/s at 1 m/s^2). Farther, the plan is
+/// older than the robot's last motion: a goal flood's plan, 4 s in the making, was started
+/// from rest where the robot had been before it reached the previous goal, and the controller
+/// drove it back there across a table's corner.
+constexpr double kMaxFromRestGap = 0.3;
 constexpr double kMinHandoverSpacing = 0.05;
 /// Braking along the trajectory in force (brakeThenPlan): samples of the fit at most this far
 /// apart [s]; the trajectory from rest after it is published this long before the braking ends
@@ -117,6 +123,7 @@ TrajectoryGeneratorParams loadTrajectoryGeneratorParams(const ros::NodeHandle& n
   reader.read("transform_timeout", params.transform_timeout, "s");
   reader.read("max_plan_age", params.max_plan_age, "s");
   reader.read("map_frame", params.map_frame);
+  reader.read("robot_frame", params.robot_frame);
   reader.read("inflated_map_topic", params.inflated_map_topic);
   params.validate();
   reader.log(kLogName);
@@ -415,6 +422,14 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
           return;
     if (!handed_over)
     {
+      const std::string elsewhere = robotElsewhereError(waypoints.front());
+      if (!elsewhere.empty())
+      {
+        // Not cancelled either: the trajectory in force (if any) is the robot's way.
+        ROS_ERROR_NAMED(kLogName, "%s: plan on %s refused: %s", nodeName(),
+                        plan_subscriber_.getTopic().c_str(), elsewhere.c_str());
+        return;
+      }
       trajectory =
           generate(densifyWaypoints(waypoints, params_.knot_spacing, params_.corner_length),
                    final_heading, Eigen::Vector2d::Zero(), nullptr);
@@ -474,6 +489,30 @@ SplineTrajectory TrajectoryGeneratorNode::withMatchedAcceleration(
     }
   }
   return matched;
+}
+
+std::string TrajectoryGeneratorNode::robotElsewhereError(const Eigen::Vector2d& start) const
+{
+  geometry_msgs::TransformStamped robot;
+  try
+  {
+    robot = tf_buffer_.lookupTransform(params_.map_frame, params_.robot_frame, ros::Time(0));
+  }
+  catch (const tf2::TransformException&)
+  {
+    return "";  // no robot pose (yet): nothing to compare with
+  }
+  const Eigen::Vector2d position(robot.transform.translation.x, robot.transform.translation.y);
+  const double gap = (start - position).norm();
+  if (gap <= kMaxFromRestGap)
+    return "";
+  std::ostringstream text;
+  text.precision(3);
+  text << "it starts from rest at (" << start.x() << ", " << start.y() << "), " << gap
+       << " m from the robot at (" << position.x() << ", " << position.y() << "), more than "
+       << kMaxFromRestGap
+       << " m: made before the robot's last motion (replan from where it stands)";
+  return text.str();
 }
 
 std::vector<Eigen::Vector2d> TrajectoryGeneratorNode::waypointsInMapFrame(

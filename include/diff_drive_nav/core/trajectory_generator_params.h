@@ -36,6 +36,9 @@ struct TrajectoryGeneratorParams
   /// (core/message_age.h) [s], > 0
   double max_plan_age = 1.0;
   std::string map_frame = "map";  ///< ~map_frame: frame of /trajectory and the corner check
+  /// ~robot_frame: the robot's frame (tf from map_frame): a plan from rest must start where it
+  /// stands.
+  std::string robot_frame = "base_link";
   /// ~inflated_map_topic: the planner's map with obstacles grown by robot_radius.
   std::string inflated_map_topic = "/prm_planner/inflated_map";
 

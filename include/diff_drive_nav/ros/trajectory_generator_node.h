@@ -59,6 +59,10 @@ private:
   std::optional<Handover> handoverState(const ros::Time& now, double max_state_age) const;
   void onInflatedMap(const nav_msgs::OccupancyGrid& map);
 
+  /// Why a plan from rest at `start` (map_frame) cannot be the robot's: it stands more than
+  /// kMaxFromRestGap away (tf map_frame -> robot_frame, the latest); empty when it stands
+  /// there, or when its pose is not known.
+  std::string robotElsewhereError(const Eigen::Vector2d& start) const;
   /// The plan's positions in map_frame and the goal's yaw there.
   /// \throws std::invalid_argument when a pose is not finite or the plan's frame has no
   ///         transform to map_frame
