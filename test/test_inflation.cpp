@@ -440,6 +440,72 @@ TEST(ClearanceField, AdmittedSegmentsKeepTheClearanceEverywhere)
   EXPECT_GT(refused_with_admissible_ends, 10);
 }
 
+/// Brute force: distance from the segment to the nearest obstacle square of the map or to the
+/// outside of the map [cells]; the distance to a square is convex along the segment, so a
+/// ternary search over the segment's parameter finds it.
+double bruteForceSegmentClearance(const OccupancyGrid& map, const InflationParams& params,
+                                  double x0, double y0, double x1, double y1)
+{
+  // The outside: the distance to it is concave along the segment, least at an end.
+  double best = std::min(
+      {x0, y0, map.width() - x0, map.height() - y0, x1, y1, map.width() - x1, map.height() - y1});
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+    {
+      if (!isObstacleCell(map.at({col, row}), params))
+        continue;
+      const auto to_square = [&](double t)
+      {
+        const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+        return std::hypot(std::max({col - x, 0.0, x - (col + 1)}),
+                          std::max({row - y, 0.0, y - (row + 1)}));
+      };
+      double lo = 0.0, hi = 1.0;
+      for (int k = 0; k < 200; ++k)
+      {
+        const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
+        (to_square(a) <= to_square(b) ? hi : lo) = to_square(a) <= to_square(b) ? b : a;
+      }
+      best = std::min({best, to_square(lo), to_square(0.0), to_square(1.0)});
+    }
+  return std::max(best, 0.0);
+}
+
+/// Property: the sphere tracing with its exact pieces decides a segment exactly as the exact
+/// distance from the segment to every obstacle square does (admitted exactly when it keeps more
+/// than the required clearance + kSlack), away from the threshold by more than the brute
+/// force's accuracy; with a robot-sized clearance, where the exact pieces' windows span several
+/// cells and most of a window's obstacle squares go on cheap bounds.
+TEST(ClearanceField, SegmentAdmissibilityIsTheExactSegmentClearance)
+{
+  for (const double robot_radius : {0.0, 0.06, 0.17})
+  {
+    InflationParams params;
+    params.robot_radius = robot_radius;
+    const OccupancyGrid map = randomObstacleMap(2);
+    const ClearanceField field(map, params);
+    const double threshold = field.requiredClearance() + ClearanceField::kSlack;
+    std::mt19937 generator(11);
+    std::uniform_real_distribution<double> x(0.0, map.width()), y(0.0, map.height());
+    int admitted = 0, refused = 0;
+    for (int trial = 0; trial < 1500; ++trial)
+    {
+      const double x0 = x(generator), y0 = y(generator);
+      const double x1 = x0 + (x(generator) - x0) * 0.4, y1 = y0 + (y(generator) - y0) * 0.4;
+      const double clearance = bruteForceSegmentClearance(map, params, x0, y0, x1, y1);
+      if (std::abs(clearance - threshold) < 1e-7)
+        continue;
+      const bool admissible = field.isSegmentAdmissible(x0, y0, x1, y1);
+      ASSERT_EQ(admissible, clearance > threshold)
+          << "radius " << robot_radius << ": " << x0 << ", " << y0 << " -> " << x1 << ", " << y1
+          << " clearance " << clearance << " required " << threshold;
+      ++(admissible ? admitted : refused);
+    }
+    EXPECT_GT(admitted, 50) << "radius " << robot_radius;
+    EXPECT_GT(refused, 50) << "radius " << robot_radius;
+  }
+}
+
 TEST(ClearanceField, ConfigurationGridMarksCentresAndPartlyFreeCells)
 {
   // One obstacle cell in the middle of a 11 x 11 grid at 1 m, required clearance 1.3 m.

@@ -140,6 +140,9 @@ constexpr double kHalfCellDiagonal = 0.70710678118654757;
 /// gets shorter than this [cells], and checks pieces this long [cells].
 constexpr double kExactStepBelow = 0.5;
 constexpr double kExactPieceLength = 2.0;
+/// How far beyond the required clearance a cheap lower bound must put an obstacle square to
+/// skip its exact distance [cells] (far above the rounding of either).
+constexpr double kBoundMargin = 1e-9;
 }  // namespace
 
 std::vector<double> squaredDistanceTransform(const std::vector<bool>& is_seed, int width,
@@ -234,6 +237,14 @@ ClearanceField::ClearanceField(const OccupancyGrid& map, const InflationParams& 
     for (int col = 0; col < width_; ++col)
       obstacle_[static_cast<std::size_t>(row) * width_ + col] =
           isObstacleCell(map.at({col, row}), params) ? 1 : 0;
+  next_obstacle_.resize(static_cast<std::size_t>(width_ + 1) * height_);
+  for (int row = 0; row < height_; ++row)
+  {
+    int* next = &next_obstacle_[static_cast<std::size_t>(row) * (width_ + 1)];
+    next[width_] = width_;
+    for (int col = width_ - 1; col >= 0; --col)
+      next[col] = obstacle_[static_cast<std::size_t>(row) * width_ + col] ? col : next[col + 1];
+  }
 
   // Padded by a ring of obstacle cells (the outside of the map), columns then rows.
   const int pw = width_ + 2, ph = height_ + 2;
@@ -309,10 +320,9 @@ double ClearanceField::clearance(double x, double y) const
   const int row_end = std::min(height_ - 1, static_cast<int>(std::floor(y + reach)));
   for (int r = row_begin; r <= row_end; ++r)
   {
-    const std::uint8_t* flags = &obstacle_[static_cast<std::size_t>(r) * width_];
-    for (int c = col_begin; c <= col_end; ++c)
-      if (flags[c])
-        best = std::min(best, squaredDistanceToCell(x, y, c, r));
+    const int* next = nextObstacleRow(r);
+    for (int c = next[col_begin]; c <= col_end; c = next[c + 1])
+      best = std::min(best, squaredDistanceToCell(x, y, c, r));
   }
   return std::min(std::sqrt(best), std::max(reach, centre - offset));
 }
@@ -359,12 +369,31 @@ bool ClearanceField::isSegmentAdmissible(double x0, double y0, double x1, double
     const int col_end = std::min(width_ - 1, static_cast<int>(std::max(px, qx) + needed));
     const int row_begin = std::max(0, static_cast<int>(std::min(py, qy) - needed));
     const int row_end = std::min(height_ - 1, static_cast<int>(std::max(py, qy) + needed));
+    // Two cheap lower bounds of a square's distance from the piece let most squares of the
+    // window go without the exact distance: the distance between the square and the piece's
+    // bounding box, and the square's distance from the piece's line (its centre's offset less
+    // the square's half extent across the line). A square passes on them only when one is
+    // clearly beyond `needed` (kBoundMargin against rounding), so the result is the exact one.
+    const double box_x0 = std::min(px, qx), box_x1 = std::max(px, qx);
+    const double box_y0 = std::min(py, qy), box_y1 = std::max(py, qy);
+    const double far = needed + kBoundMargin, far2 = far * far;
+    const double half_extent = 0.5 * (std::abs(uy) + std::abs(ux));  // across the unit normal
     for (int r = row_begin; r <= row_end; ++r)
     {
-      const std::uint8_t* flags = &obstacle_[static_cast<std::size_t>(r) * width_];
-      for (int c = col_begin; c <= col_end; ++c)
-        if (flags[c] && squaredSegmentCellDistance(px, py, qx, qy, c, r) <= needed2)
+      const int* next = nextObstacleRow(r);
+      if (next[col_begin] > col_end)
+        continue;  // no obstacle in the window's row
+      const double gap_y = std::max({box_y0 - (r + 1), 0.0, r - box_y1});
+      const double line_offset_y = ux * (r + 0.5 - py);
+      for (int c = next[col_begin]; c <= col_end; c = next[c + 1])
+      {
+        const double gap_x = std::max({box_x0 - (c + 1), 0.0, c - box_x1});
+        if (gap_x * gap_x + gap_y * gap_y > far2 ||
+            std::abs(line_offset_y - uy * (c + 0.5 - px)) - half_extent > far)
+          continue;
+        if (squaredSegmentCellDistance(px, py, qx, qy, c, r) <= needed2)
           return false;
+      }
     }
     if (end >= length)
       return true;

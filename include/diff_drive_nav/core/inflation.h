@@ -124,6 +124,15 @@ private:
   double required_ = 0.0;
   std::vector<double> centre_clearance_;  ///< Row-major, [cells]
   std::vector<std::uint8_t> obstacle_;    ///< Row-major flags of the map's obstacle cells
+  /// Per row, width_ + 1 entries: [c] is the first obstacle column >= c of the row (width_ when
+  /// none). The exact checks visit only the obstacle cells of their window through it: most of
+  /// a window near a wall is free, and reading every flag was a third of a robot-sized maze's
+  /// query.
+  std::vector<int> next_obstacle_;
+  const int* nextObstacleRow(int row) const
+  {
+    return &next_obstacle_[static_cast<std::size_t>(row) * (width_ + 1)];
+  }
   OccupancyGrid cell_map_;
 };
 
