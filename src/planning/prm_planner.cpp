@@ -86,6 +86,8 @@ double pathLength(const std::vector<Pose2D>& waypoints)
 constexpr int kMoveCol[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kMoveRow[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 /// simplifyPath stops when a round gains less than this fraction of the length.
 constexpr double kSimplifyTolerance = 1e-3;
 
@@ -409,6 +411,8 @@ struct PrmPlanner::Impl
     return bound;
   }
 
+  /// The 8-connected octile-optimal grid path between two cells (false when none). Not for two
+  /// threads at once: it reuses grid_search.
   bool gridPath(int from, int to, std::vector<Point2D>& path) const
   {
     const int width = inflated.width();
@@ -418,38 +422,43 @@ struct PrmPlanner::Impl
       const double dy = std::abs(index / width - to / width);
       return std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy);
     };
-    std::vector<double> cost(inflated.data().size(), std::numeric_limits<double>::infinity());
-    std::vector<int> parent(inflated.data().size(), -1);
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    cost[from] = 0.0;
-    open.push({octile(from), from});
+    GridSearch& search = grid_search;
+    search.begin(inflated.data().size());
+    const auto cost = [&](int index)
+    { return search.stamp[index] == search.query ? search.cost[index] : kInfinity; };
+    using Entry = GridSearch::Entry;
+    const auto later = std::greater<Entry>();
+    std::vector<Entry>& open = search.open;
+    search.reach(from, 0.0, -1);
+    open.push_back({octile(from), from});
     while (!open.empty())
     {
-      const auto [priority, index] = open.top();
-      open.pop();
+      std::pop_heap(open.begin(), open.end(), later);
+      const auto [priority, index] = open.back();
+      open.pop_back();
       if (index == to)
         break;
-      if (priority > cost[index] + octile(index) + 1e-9)
+      const double index_cost = search.cost[index];
+      if (priority > index_cost + octile(index) + 1e-9)
         continue;
       for (int k = 0; k < 8; ++k)
       {
         if (!(moves[index] & (1u << k)))
           continue;
         const int next = index + kMoveRow[k] * width + kMoveCol[k];
-        const double next_cost = cost[index] + (k % 2 ? std::sqrt(2.0) : 1.0);
-        if (next_cost < cost[next])
+        const double next_cost = index_cost + (k % 2 ? std::sqrt(2.0) : 1.0);
+        if (next_cost < cost(next))
         {
-          cost[next] = next_cost;
-          parent[next] = index;
-          open.push({next_cost + octile(next), next});
+          search.reach(next, next_cost, index);
+          open.push_back({next_cost + octile(next), next});
+          std::push_heap(open.begin(), open.end(), later);
         }
       }
     }
-    if (from != to && parent[to] < 0)
+    if (from != to && cost(to) == kInfinity)
       return false;
     path.clear();
-    for (int index = to; index >= 0; index = index == from ? -1 : parent[index])
+    for (int index = to; index >= 0; index = index == from ? -1 : search.parent[index])
       path.push_back(centre(index % width, index / width));
     std::reverse(path.begin(), path.end());
     return true;
@@ -898,6 +907,42 @@ struct PrmPlanner::Impl
   std::vector<int> narrow_cells;    ///< Ridge cells of narrow passages
   std::vector<std::uint8_t> moves;  ///< Per cell: admissible moves (bits, kMoveCol order)
   std::vector<std::vector<float>> grid_landmarks;  ///< Octile distances from grid landmarks
+  /// gridPath's per-cell state, kept between searches: two arrays of the map's size allocated
+  /// and filled per detour check cost more than the search on large maps (a cell's entries are
+  /// valid when its stamp is the search's).
+  struct GridSearch
+  {
+    using Entry = std::pair<double, int>;  ///< cost + heuristic, cell
+    std::vector<unsigned> stamp;
+    std::vector<double> cost;
+    std::vector<int> parent;
+    std::vector<Entry> open;  ///< a binary heap (std::push_heap, std::greater)
+    unsigned query = 0;
+
+    void begin(std::size_t cells)
+    {
+      if (stamp.size() != cells)
+      {
+        stamp.assign(cells, 0);
+        cost.resize(cells);
+        parent.resize(cells);
+        query = 0;
+      }
+      if (++query == 0)  // wrapped around: every old stamp would look current
+      {
+        std::fill(stamp.begin(), stamp.end(), 0);
+        query = 1;
+      }
+      open.clear();
+    }
+    void reach(int cell, double cell_cost, int from)
+    {
+      stamp[cell] = query;
+      cost[cell] = cell_cost;
+      parent[cell] = from;
+    }
+  };
+  mutable GridSearch grid_search;
   std::vector<int> component;             ///< Per cell: connected component, -1 off the grid
   std::vector<Point2D> corner_nodes;      ///< Roadmap nodes at convex corners
   std::vector<int> corner_bends;          ///< Their Roadmap::addNode bends
