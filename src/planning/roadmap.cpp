@@ -251,16 +251,16 @@ void Roadmap::placeLandmarks()
 }
 
 double Roadmap::remainingLowerBound(int node, const Point2D& goal,
-                                    const std::vector<double>& goal_landmark_distance) const
+                                    const std::vector<std::pair<int, double>>& goal_landmarks) const
 {
   // The straight line, or the triangle inequality |d(L, v) - d(L, goal)| at any landmark L
   // that reaches both.
   double bound = distance(nodes_[node], goal);
   const double* from_landmarks =
       &landmark_distance_[static_cast<std::size_t>(node) * landmark_count_];
-  for (int l = 0; l < landmark_count_; ++l)
-    if (std::isfinite(from_landmarks[l]) && std::isfinite(goal_landmark_distance[l]))
-      bound = std::max(bound, std::abs(from_landmarks[l] - goal_landmark_distance[l]));
+  for (const auto& [l, to_goal] : goal_landmarks)
+    if (from_landmarks[l] < kInfinity)
+      bound = std::max(bound, std::abs(from_landmarks[l] - to_goal));
   return bound;
 }
 
@@ -305,13 +305,17 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
     touch(edge.to);
     state.goal_link[edge.to] = edge.length;
   }
-  // The goal's landmark distances through its edges: the heuristic stays consistent.
-  std::vector<double> goal_landmark_distance(landmark_count_, kInfinity);
-  for (const Edge& edge : to_edges)
-    for (int l = 0; l < landmark_count_; ++l)
-      goal_landmark_distance[l] =
-          std::min(goal_landmark_distance[l],
-                   landmark_distance_[edge.to * landmark_count_ + l] + edge.length);
+  // The goal's landmark distances through its edges: the heuristic stays consistent. Only the
+  // landmarks that reach the goal bound anything; the others are left out of the bound's loop.
+  std::vector<std::pair<int, double>> goal_landmarks;
+  for (int l = 0; l < landmark_count_; ++l)
+  {
+    double to_goal = kInfinity;
+    for (const Edge& edge : to_edges)
+      to_goal = std::min(to_goal, landmark_distance_[edge.to * landmark_count_ + l] + edge.length);
+    if (to_goal < kInfinity)
+      goal_landmarks.push_back({l, to_goal});
+  }
 
   auto point = [&](int id) { return id == start_id ? from : (id == goal_id ? to : nodes_[id]); };
   // Each node's bound once per query: on dense roadmaps a node is reached over many edges
@@ -321,7 +325,7 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
     if (id >= n)  // the start (straight line) or the goal itself
       return id == goal_id ? 0.0 : distance(from, to);
     if (state.bound[id] < 0.0)
-      state.bound[id] = remainingLowerBound(id, to, goal_landmark_distance);
+      state.bound[id] = remainingLowerBound(id, to, goal_landmarks);
     return state.bound[id];
   };
   using Open = SearchState::Open;
@@ -335,7 +339,7 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
     {
       state.cost[to_id] = state.cost[from_id] + length;
       state.parent[to_id] = from_id;
-      open.push_back({state.cost[to_id] + heuristic(to_id), state.cost[to_id], to_id});
+      open.push_back({state.cost[to_id] + heuristic(to_id), to_id});
       std::push_heap(open.begin(), open.end(), later);
     }
   };
@@ -351,8 +355,10 @@ bool Roadmap::shortestPath(const Point2D& from, const std::vector<Edge>& from_ed
     open.pop_back();
     if (entry.id == goal_id)
       break;
-    if (entry.cost > state.cost[entry.id])
-      continue;  // a stale entry
+    // A stale entry. Rounding may let one through whose node's cost fell by less than its
+    // priority's last digit: expanded again at the current cost, it improves nothing.
+    if (entry.priority > state.cost[entry.id] + heuristic(entry.id))
+      continue;
     for (const Edge& edge : adjacency_[entry.id])
       relax(entry.id, edge.to, edge.length);
     if (std::isfinite(state.goal_link[entry.id]))

@@ -73,8 +73,9 @@ private:
   std::vector<int> connectionCandidates(const Point2D& p, const ConnectionRule& rule) const;
   int bucketCol(double x) const;
   int bucketRow(double y) const;
+  /// goal_landmarks: (landmark, its distance to the goal) for the landmarks that reach the goal.
   double remainingLowerBound(int node, const Point2D& goal,
-                             const std::vector<double>& goal_landmark_distance) const;
+                             const std::vector<std::pair<int, double>>& goal_landmarks) const;
 
   std::vector<Point2D> nodes_;
   std::vector<std::vector<Edge>> adjacency_;
@@ -93,10 +94,11 @@ private:
     std::vector<unsigned> stamp;
     std::vector<double> cost, bound, goal_link;
     std::vector<int> parent;
+    /// 16 bytes, not 24 with the cost it was pushed at: a stale entry (its node reached
+    /// cheaper since) is told by its priority, which the node's current cost + bound undercuts.
     struct Open
     {
       double priority;  ///< cost + heuristic
-      double cost;
       int id;
       bool operator>(const Open& other) const { return priority > other.priority; }
     };
