@@ -424,8 +424,7 @@ struct PrmPlanner::Impl
     };
     GridSearch& search = grid_search;
     search.begin(inflated.data().size());
-    const auto cost = [&](int index)
-    { return search.stamp[index] == search.query ? search.cost[index] : kInfinity; };
+    const std::vector<double>& cost = search.cost;
     using Entry = GridSearch::Entry;
     const auto later = std::greater<Entry>();
     std::vector<Entry>& open = search.open;
@@ -447,7 +446,7 @@ struct PrmPlanner::Impl
           continue;
         const int next = index + kMoveRow[k] * width + kMoveCol[k];
         const double next_cost = index_cost + (k % 2 ? std::sqrt(2.0) : 1.0);
-        if (next_cost < cost(next))
+        if (next_cost < cost[next])
         {
           search.reach(next, next_cost, index);
           open.push_back({next_cost + octile(next), next});
@@ -455,7 +454,7 @@ struct PrmPlanner::Impl
         }
       }
     }
-    if (from != to && cost(to) == kInfinity)
+    if (from != to && cost[to] == kInfinity)
       return false;
     path.clear();
     for (int index = to; index >= 0; index = index == from ? -1 : search.parent[index])
@@ -908,36 +907,35 @@ struct PrmPlanner::Impl
   std::vector<std::uint8_t> moves;  ///< Per cell: admissible moves (bits, kMoveCol order)
   std::vector<std::vector<float>> grid_landmarks;  ///< Octile distances from grid landmarks
   /// gridPath's per-cell state, kept between searches: two arrays of the map's size allocated
-  /// and filled per detour check cost more than the search on large maps (a cell's entries are
-  /// valid when its stamp is the search's).
+  /// and filled per detour check cost more than the search on large maps. Costs are infinite
+  /// except at the cells the last search reached, which the next one resets first.
   struct GridSearch
   {
     using Entry = std::pair<double, int>;  ///< cost + heuristic, cell
-    std::vector<unsigned> stamp;
     std::vector<double> cost;
-    std::vector<int> parent;
+    std::vector<int> parent;  ///< Valid where the cost is finite
+    std::vector<int> reached;
     std::vector<Entry> open;  ///< a binary heap (std::push_heap, std::greater)
-    unsigned query = 0;
 
     void begin(std::size_t cells)
     {
-      if (stamp.size() != cells)
+      if (cost.size() != cells)
       {
-        stamp.assign(cells, 0);
-        cost.resize(cells);
+        cost.assign(cells, kInfinity);
         parent.resize(cells);
-        query = 0;
       }
-      if (++query == 0)  // wrapped around: every old stamp would look current
+      else
       {
-        std::fill(stamp.begin(), stamp.end(), 0);
-        query = 1;
+        for (int cell : reached)
+          cost[cell] = kInfinity;
       }
+      reached.clear();
       open.clear();
     }
     void reach(int cell, double cell_cost, int from)
     {
-      stamp[cell] = query;
+      if (cost[cell] == kInfinity)
+        reached.push_back(cell);
       cost[cell] = cell_cost;
       parent[cell] = from;
     }
