@@ -115,6 +115,17 @@ struct Generator : testing::Test
   }
 };
 
+/// The pose of frame `child` in map, stamped now, for a StaticTransformBroadcaster.
+geometry_msgs::TransformStamped transformInMap(const std::string& child, const Pose2D& pose)
+{
+  geometry_msgs::TransformStamped transform;
+  transform.header.stamp = ros::Time::now();
+  transform.header.frame_id = "map";
+  transform.child_frame_id = child;
+  transform.transform = toTransformMsg(pose);
+  return transform;
+}
+
 const std::vector<Eigen::Vector2d> kLPlan = {{1.0, 1.0}, {4.0, 1.0}, {4.0, 4.0}};
 
 TEST_F(Generator, ConfigFileDefaultsEqualTheStructs)
@@ -181,12 +192,7 @@ TEST_F(Generator, PlanInTrajectoryAndPathOut)
 TEST_F(Generator, PlanInAnotherFrameIsTransformedToMap)
 {
   tf2_ros::StaticTransformBroadcaster broadcaster;
-  geometry_msgs::TransformStamped shifted;
-  shifted.header.stamp = ros::Time::now();
-  shifted.header.frame_id = "map";
-  shifted.child_frame_id = "shifted";
-  shifted.transform = toTransformMsg(Pose2D{1.0, 2.0, M_PI / 2.0});
-  broadcaster.sendTransform(shifted);
+  broadcaster.sendTransform(transformInMap("shifted", Pose2D{1.0, 2.0, M_PI / 2.0}));
   nav_msgs::Path plan = makePlan({{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}}, 0.0, "shifted");
   bool transformed = false;
   // The static transform may reach the node after the first plan: retry a bounded number of times.
@@ -365,12 +371,7 @@ TEST_F(Generator, APlanWhileTheReferenceIsHeldStartsFromRestWhereItWaits)
 TEST_F(Generator, APlanFromRestAwayFromTheRobotIsRefused)
 {
   tf2_ros::StaticTransformBroadcaster broadcaster;
-  geometry_msgs::TransformStamped robot;
-  robot.header.stamp = ros::Time::now();
-  robot.header.frame_id = "map";
-  robot.child_frame_id = "base_link";
-  robot.transform.rotation.w = 1.0;  // the robot at the origin
-  broadcaster.sendTransform(robot);
+  broadcaster.sendTransform(transformInMap("base_link", Pose2D{}));  // the robot at the origin
   // The transform reaches the node a little later: until it has, the plan is not refused.
   bool refused = false;
   for (int attempt = 0; attempt < kMapAttempts && !refused; ++attempt)
@@ -516,12 +517,7 @@ TEST_F(BusyGenerator, APlanThatKeptTheGeneratorBusyIsDecidedOnTheStateAfterIt)
     plan_publisher.publish(makePlan({held, held + next_points[i]}, 0.0, frame));
     waitFor([] { return false; }, kBusyTime);  // the generator waits for the transform
     EXPECT_EQ(trajectories.size(), before) << "the generator did not wait for the plan's frame";
-    geometry_msgs::TransformStamped identity;
-    identity.header.stamp = ros::Time::now();
-    identity.header.frame_id = "map";
-    identity.child_frame_id = frame;
-    identity.transform.rotation.w = 1.0;
-    broadcaster.sendTransform(identity);
+    broadcaster.sendTransform(transformInMap(frame, Pose2D{}));
     ASSERT_TRUE(waitFor([&] { return trajectories.size() > before; }))
         << "no trajectory after the plan's transform came";
     const Trajectory& reply = trajectories[before];
