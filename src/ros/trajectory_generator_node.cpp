@@ -68,6 +68,12 @@ constexpr double kDeferredCheckPeriod = 0.02;
 /// controller's max_trajectory_age (1 s), beyond which it refuses the trajectory as stale.
 constexpr double kMaxHandoverOverrun = 0.5;
 
+/// Whether the controller's ~state names the trajectory of this start time as the one it tracks.
+bool tracksTrajectory(const ControllerState& state, const ros::Time& start_time)
+{
+  return std::abs((state.trajectory_start - start_time).toSec()) <= kSameStartTime;
+}
+
 bool isFinite(const geometry_msgs::Pose& pose)
 {
   const auto& p = pose.position;
@@ -178,9 +184,7 @@ void TrajectoryGeneratorNode::publishDeferred(const ros::Time& now)
   if ((deferred_->start_time - now).toSec() > kDeferredLead)
     return;
   const std::optional<ControllerState> state = latestControllerState();
-  const bool braking_taken =
-      state &&
-      std::abs((state->trajectory_start - deferred_->braking_start_time).toSec()) <= kSameStartTime;
+  const bool braking_taken = state && tracksTrajectory(*state, deferred_->braking_start_time);
   if (!braking_taken && now < deferred_->start_time)
     return;
   const Deferred deferred = std::move(*deferred_);
@@ -275,8 +279,7 @@ std::optional<TrajectoryGeneratorNode::Handover> TrajectoryGeneratorNode::handov
     return std::nullopt;
   const ControllerState& state = *latest;
   // The controller must be tracking this very trajectory, and have said so recently.
-  if (state.phase != "tracking" ||
-      std::abs((state.trajectory_start - last_start_).toSec()) > kSameStartTime ||
+  if (state.phase != "tracking" || !tracksTrajectory(state, last_start_) ||
       (now - state.header.stamp).toSec() > max_state_age)
     return std::nullopt;
   // The clock runs at the rate the obstacle check leaves it: a reference it holds is at rest
@@ -402,7 +405,7 @@ void TrajectoryGeneratorNode::onPlan(const nav_msgs::Path& plan)
           start_time = moving->time;
           trajectory = withMatchedAcceleration(trajectory, handover.acceleration);
         }
-        else if (!handed_over)
+        else
           ROS_WARN_NAMED(kLogName,
                          "%s: no trajectory from the moving reference stays in free "
                          "space within the limits",
