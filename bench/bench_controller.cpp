@@ -6,11 +6,13 @@
 //   1. point_to_point and lyapunov from 100 random start poses: final position / heading error
 //      (max, median), time to goal (median, max), runs within the default tolerances;
 //   2. tracking of a figure-8 at 0.5 m/s peak: RMS and max position error;
-//   3. compute time per control cycle.
+//   3. turns in place to a goal's heading: time against the time-optimal turn of the limits;
+//   4. compute time per control cycle.
 // Errors are also printed as the ratio motors / ideal, compute time against a bare evaluation
 // of the tracking law. Measures only; asserts nothing.
-// Usage: bench_controller [--csv DIR]   (also controller_goals.csv, one row per run, and
-// controller_figure8.csv, the tracked path and its error against time; see bench_csv.h)
+// Usage: bench_controller [--csv DIR]   (also controller_goals.csv, one row per run,
+// controller_figure8.csv, the tracked path and its error against time, and
+// controller_turns.csv, one row per turn; see bench_csv.h)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,6 +28,7 @@
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/motion_controller.h"
 #include "diff_drive_nav/core/spline_reference.h"
+#include "diff_drive_nav/core/twist_limiter.h"
 #include "diff_drive_nav/core/wheel_speed_controller.h"
 
 namespace diff_drive_nav
@@ -248,12 +251,80 @@ void computeTime()
       [&](int i) {
         sink = sink + pointer.update({1e-3 * i, 0.0, 0.0}, 1e-4 * i).command.v;
       });
-  std::printf("\n3. Compute time per control cycle (baseline: bare trackingError + trackingLaw)\n");
+  std::printf("\n4. Compute time per control cycle (baseline: bare trackingError + trackingLaw)\n");
   std::printf("   baseline                 %8.1f ns   1.0x\n", law_ns);
   std::printf("   tracking cycle (spline)  %8.1f ns  %5.1fx   %.5f %% of the 20 ms period\n",
               cycle_ns, cycle_ns / law_ns, 100.0 * cycle_ns * 1e-9 / kControlPeriod);
   std::printf("   point_to_point cycle     %8.1f ns  %5.1fx   %.5f %% of the 20 ms period\n",
               point_ns, point_ns / law_ns, 100.0 * point_ns * 1e-9 / kControlPeriod);
+}
+
+/// The fastest rest-to-rest turn by `angle` under a rate and an acceleration limit [s].
+double timeOptimalTurn(double angle, double rate, double acceleration)
+{
+  if (angle < rate * rate / acceleration)
+    return 2.0 * std::sqrt(angle / acceleration);  // the rate limit is never reached
+  return angle / rate + rate / acceleration;
+}
+
+struct TurnFigures
+{
+  double stop_time = 0.0;      ///< Until the command stops turning [s]
+  double reached_time = -1.0;  ///< Until "reached" (the robot at rest), -1: never [s]
+  double heading_error = 0.0;  ///< At rest [rad]
+};
+
+/// A turn in place by `angle` at the goal's position, the goal heading 0.
+TurnFigures turnRun(Plant plant, double angle)
+{
+  constexpr double kTimeout = 10.0;  // [s] simulated
+  ControllerParams params;
+  params.mode = ControlMode::kPointToPoint;
+  Robot robot(plant, {0.0, 0.0, angle});
+  MotionController controller(params);
+  controller.setGoal({0.0, 0.0, 0.0});
+  TurnFigures figures;
+  bool turning = false;
+  for (double t = 0.0; t < kTimeout; t += kControlPeriod)
+  {
+    const ControllerOutput output = controller.update(robot.pose(), t);
+    if (output.command.omega != 0.0)
+      turning = true;
+    else if (turning && figures.stop_time == 0.0)
+      figures.stop_time = t;
+    if (output.goal_reached)
+    {
+      figures.reached_time = t;
+      break;
+    }
+    robot.run(output.command);
+  }
+  figures.heading_error = std::abs(angleDifference(robot.pose().theta, 0.0));
+  return figures;
+}
+
+void turnFigures(std::ostream& csv)
+{
+  const TwistLimits limits = ControllerParams().limits;
+  std::printf(
+      "\n3. Turns in place at the goal (point_to_point), against the time-optimal turn at %.1f "
+      "rad/s and %.1f rad/s^2\n",
+      limits.max_angular_speed, limits.acceleration.max_angular);
+  std::printf("   angle  plant   optimum   turn   ratio   reached   yaw error\n");
+  for (const double angle : {0.1, 0.5, 1.0, 2.0, 2.6, 3.1})
+  {
+    const double optimum =
+        timeOptimalTurn(angle, limits.max_angular_speed, limits.acceleration.max_angular);
+    for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
+    {
+      const TurnFigures f = turnRun(plant, angle);
+      std::printf("   %4.1f   %s  %5.2f s  %5.2f s  %5.2f  %6.2f s  %7.3f deg\n", angle,
+                  name(plant), optimum, f.stop_time, f.stop_time / optimum, f.reached_time,
+                  f.heading_error * 180.0 / M_PI);
+      csv << angle << ',' << name(plant) << ',' << optimum << ',' << f.stop_time << ','
+          << f.reached_time << ',' << f.heading_error << '\n';
+    }
+  }
 }
 
 void goalFigures(std::ostream& csv)
@@ -305,6 +376,9 @@ int main(int argc, char** argv)
   std::ofstream figure8_csv = csv.open("controller_figure8", "plant,t,ref_x,ref_y,x,y,error");
   diff_drive_nav::goalFigures(goals_csv);
   diff_drive_nav::trackingFigures(figure8_csv);
+  std::ofstream turns_csv =
+      csv.open("controller_turns", "angle,plant,optimum,turn_time,reached_time,heading_error");
+  diff_drive_nav::turnFigures(turns_csv);
   diff_drive_nav::computeTime();
   return 0;
 }

@@ -201,6 +201,52 @@ TEST(LyapunovLaw, DrivesBackwardsWhenTheGoalIsBehind)
   EXPECT_LT(twist.v, 0.0);
 }
 
+// --- Turning in place ---------------------------------------------------------------------------
+
+TEST(TurnInPlace, FullRateFarAwayThenTheBrakingCurveThenTheFineLinearLaw)
+{
+  TurnProfile profile;
+  profile.lag = 0.0;
+  EXPECT_NEAR(turnInPlaceRate(2.0, 0.0, profile), profile.max_rate, kExact);
+  // Within max_rate^2 / (2 braking) = 0.56 rad: the rate from which braking stops at the target.
+  EXPECT_NEAR(turnInPlaceRate(0.3, 0.0, profile), std::sqrt(2.0 * profile.braking * 0.3), kExact);
+  // Within 2 braking / fine_gain^2 = 0.05 rad: the linear law, not the infinite slope at 0.
+  EXPECT_NEAR(turnInPlaceRate(0.02, 0.0, profile), profile.fine_gain * 0.02, kExact);
+  EXPECT_EQ(turnInPlaceRate(0.0, 0.0, profile), 0.0);
+}
+
+TEST(TurnInPlace, IsOddInTheError)
+{
+  const TurnProfile profile;
+  for (const double error : {0.01, 0.1, 0.4, 1.0, 3.0})
+    for (const double previous : {0.0, 0.5, 2.0})
+      EXPECT_NEAR(turnInPlaceRate(-error, -previous, profile),
+                  -turnInPlaceRate(error, previous, profile), kExact)
+          << "error " << error << ", previous rate " << previous;
+}
+
+TEST(TurnInPlace, BrakesOnTheErrorTheLaggingWheelsWillLeave)
+{
+  TurnProfile profile;
+  profile.lag = 0.05;
+  // Still turning at 2 rad/s, the wheels cover 0.1 rad before a new rate takes: the braking
+  // curve is that of 0.3 - 0.1 rad.
+  EXPECT_NEAR(turnInPlaceRate(0.3, 2.0, profile), std::sqrt(2.0 * profile.braking * 0.2), kExact);
+  // They would pass the target within the lag: no more rate at all.
+  EXPECT_EQ(turnInPlaceRate(0.05, 2.0, profile), 0.0);
+  // From rest the prediction is the error itself.
+  EXPECT_NEAR(turnInPlaceRate(0.3, 0.0, profile), std::sqrt(2.0 * profile.braking * 0.3), kExact);
+}
+
+TEST(TurnInPlace, UnlimitedBrakingLeavesTheRateLimitAndTheLinearLaw)
+{
+  TurnProfile profile;
+  profile.braking = std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(turnInPlaceRate(0.5, 0.0, profile), profile.max_rate, kExact);
+  EXPECT_NEAR(turnInPlaceRate(0.1, 0.0, profile), profile.fine_gain * 0.1, kExact);
+  EXPECT_EQ(turnInPlaceRate(0.0, 1.0, profile), 0.0);  // no 0 * inf
+}
+
 // --- Tracking law (SPEC §4.3) ------------------------------------------------------------------
 
 TEST(TrackingError, HandComputedCase)

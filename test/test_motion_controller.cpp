@@ -425,6 +425,31 @@ TEST(Arrival, ComingToRestOutsideTheHeadingToleranceTurnsAgain)
   EXPECT_TRUE(output.goal_reached);
 }
 
+TEST(Arrival, ALargeFinalTurnTakesLittleMoreThanItsLimitsRequire)
+{
+  // At the goal's position, 2.6 rad off its heading: only the turn is left.
+  const ControllerParams params = pointParams(ControlMode::kPointToPoint, 0.02, 0.03);
+  const double turn = 2.6;
+  const double rate = params.limits.max_angular_speed;
+  const double acceleration = params.limits.acceleration.max_angular;
+  // Rest to rest at the rate limit and the acceleration limit: the time-optimal turn.
+  const double fastest = turn / rate + rate / acceleration;
+  MotionController controller(params);
+  const Pose2D goal{0.0, 0.0, 0.0};
+  controller.setGoal(goal);
+  const ClosedLoopRun run = simulate(controller, {0.0, 0.0, turn}, 2.0 * fastest);
+  std::size_t stop = 1;
+  while (stop < run.outputs.size() && run.outputs[stop].command.omega != 0.0)
+    ++stop;
+  ASSERT_LT(stop, run.outputs.size()) << "the turn did not stop";
+  // The linear law omega = k_alpha e took 1.2 times as long: most of it in its exponential tail.
+  EXPECT_LT(stop * kControlPeriod, 1.1 * fastest);
+  for (const Pose2D& pose : run.poses)
+    EXPECT_GT(pose.theta, -0.5 * params.yaw_tolerance) << "the turn overshot the goal heading";
+  EXPECT_TRUE(run.outputs.back().goal_reached);
+  EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, goal.theta)), params.yaw_tolerance);
+}
+
 // --- Lyapunov (SPEC §4.2) ----------------------------------------------------------------------
 
 TEST(Lyapunov, VNeverIncreasesAlongTheClosedLoop)

@@ -1,5 +1,6 @@
 #include "diff_drive_nav/core/control_laws.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "diff_drive_nav/core/angles.h"
@@ -79,6 +80,19 @@ TrackingError trackingError(const Pose2D& pose, const Pose2D& reference)
   const double c = std::cos(pose.theta);
   const double s = std::sin(pose.theta);
   return {c * dx + s * dy, -s * dx + c * dy, angleDifference(pose.theta, reference.theta)};
+}
+
+double turnInPlaceRate(double heading_error, double previous_rate, const TurnProfile& profile)
+{
+  const double predicted = heading_error - previous_rate * profile.lag;
+  // Passing the target within the lag: the braking curve asks for no rate at all.
+  const double braking_distance = predicted * heading_error > 0.0 ? std::abs(predicted) : 0.0;
+  const double braking_rate = std::isinf(profile.braking)
+                                  ? profile.max_rate
+                                  : std::sqrt(2.0 * profile.braking * braking_distance);
+  const double rate =
+      std::min({profile.max_rate, braking_rate, profile.fine_gain * std::abs(heading_error)});
+  return std::copysign(rate, heading_error);
 }
 
 double sinc(double x)

@@ -227,8 +227,10 @@ private:
   void updateDirection(const Pose2D& pose);
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
-  /// Heading gain of the law in charge, used for the turns in place [1/s].
-  double alignGain() const;
+  /// The turn rate in place towards a heading error [rad/s]: as fast as the limits allow.
+  double turnRate(double heading_error) const;
+  /// How far the turn in progress still goes towards heading_error once stopped [rad].
+  double stoppingTurn(double heading_error) const;
 
   ControllerParams params_;
   ControlPhase phase_ = ControlPhase::kIdle;
