@@ -203,15 +203,18 @@ TEST(LyapunovLaw, DrivesBackwardsWhenTheGoalIsBehind)
 
 // --- Turning in place ---------------------------------------------------------------------------
 
-TEST(TurnInPlace, FullRateFarAwayThenTheBrakingCurveThenTheFineLinearLaw)
+TEST(TurnInPlace, FullRateFarAwayThenTheBrakingCurveThenTheLinearLaw)
 {
   TurnProfile profile;
   profile.lag = 0.0;
+  const double band = profile.stop_band;
   EXPECT_NEAR(turnInPlaceRate(2.0, 0.0, profile), profile.max_rate, kExact);
-  // Within max_rate^2 / (2 braking) = 0.56 rad: the rate from which braking stops at the target.
-  EXPECT_NEAR(turnInPlaceRate(0.3, 0.0, profile), std::sqrt(2.0 * profile.braking * 0.3), kExact);
-  // Within 2 braking / fine_gain^2 = 0.05 rad: the linear law, not the infinite slope at 0.
-  EXPECT_NEAR(turnInPlaceRate(0.02, 0.0, profile), profile.fine_gain * 0.02, kExact);
+  // Within max_rate^2 / (2 braking) of the band: the rate from which braking stops at the band.
+  EXPECT_NEAR(turnInPlaceRate(0.3, 0.0, profile), std::sqrt(2.0 * profile.braking * (0.3 - band)),
+              kExact);
+  // Next to the band and inside it the linear law is faster: it finishes the turn.
+  EXPECT_NEAR(turnInPlaceRate(band + 1e-4, 0.0, profile), profile.gain * (band + 1e-4), kExact);
+  EXPECT_NEAR(turnInPlaceRate(0.5 * band, 0.0, profile), profile.gain * 0.5 * band, kExact);
   EXPECT_EQ(turnInPlaceRate(0.0, 0.0, profile), 0.0);
 }
 
@@ -229,11 +232,12 @@ TEST(TurnInPlace, BrakesOnTheErrorTheLaggingWheelsWillLeave)
 {
   TurnProfile profile;
   profile.lag = 0.05;
+  profile.stop_band = 0.0;
   // Still turning at 2 rad/s, the wheels cover 0.1 rad before a new rate takes: the braking
   // curve is that of 0.3 - 0.1 rad.
   EXPECT_NEAR(turnInPlaceRate(0.3, 2.0, profile), std::sqrt(2.0 * profile.braking * 0.2), kExact);
-  // They would pass the target within the lag: no more rate at all.
-  EXPECT_EQ(turnInPlaceRate(0.05, 2.0, profile), 0.0);
+  // They would pass the target within the lag: only the linear law is left.
+  EXPECT_NEAR(turnInPlaceRate(0.05, 2.0, profile), profile.gain * 0.05, kExact);
   // From rest the prediction is the error itself.
   EXPECT_NEAR(turnInPlaceRate(0.3, 0.0, profile), std::sqrt(2.0 * profile.braking * 0.3), kExact);
 }
@@ -243,8 +247,9 @@ TEST(TurnInPlace, UnlimitedBrakingLeavesTheRateLimitAndTheLinearLaw)
   TurnProfile profile;
   profile.braking = std::numeric_limits<double>::infinity();
   EXPECT_NEAR(turnInPlaceRate(0.5, 0.0, profile), profile.max_rate, kExact);
-  EXPECT_NEAR(turnInPlaceRate(0.1, 0.0, profile), profile.fine_gain * 0.1, kExact);
-  EXPECT_EQ(turnInPlaceRate(0.0, 1.0, profile), 0.0);  // no 0 * inf
+  // Inside the band the linear law; no 0 * inf anywhere.
+  EXPECT_NEAR(turnInPlaceRate(0.01, 0.0, profile), profile.gain * 0.01, kExact);
+  EXPECT_EQ(turnInPlaceRate(0.0, 1.0, profile), 0.0);
 }
 
 // --- Tracking law (SPEC §4.3) ------------------------------------------------------------------

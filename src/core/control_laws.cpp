@@ -86,13 +86,16 @@ double turnInPlaceRate(double heading_error, double previous_rate, const TurnPro
 {
   const double predicted = heading_error - previous_rate * profile.lag;
   // Passing the target within the lag: the braking curve asks for no rate at all.
-  const double braking_distance = predicted * heading_error > 0.0 ? std::abs(predicted) : 0.0;
-  const double braking_rate = std::isinf(profile.braking)
-                                  ? profile.max_rate
-                                  : std::sqrt(2.0 * profile.braking * braking_distance);
-  const double rate =
-      std::min({profile.max_rate, braking_rate, profile.fine_gain * std::abs(heading_error)});
-  return std::copysign(rate, heading_error);
+  const double ahead = predicted * heading_error > 0.0 ? std::abs(predicted) : 0.0;
+  const double braking_distance = std::max(0.0, ahead - profile.stop_band);
+  double braking_rate = 0.0;
+  if (braking_distance > 0.0)
+    braking_rate = std::isinf(profile.braking)
+                       ? profile.max_rate
+                       : std::sqrt(2.0 * profile.braking * braking_distance);
+  const double linear_rate = profile.gain * std::abs(heading_error);
+  return std::copysign(std::min(profile.max_rate, std::max(linear_rate, braking_rate)),
+                       heading_error);
 }
 
 double sinc(double x)

@@ -32,6 +32,10 @@ constexpr double kMovingStartSpeed = 1e-3;
 /// Turns in place (TurnProfile) brake at this share of max_angular_acceleration: the rest is
 /// the margin for the wheels' lag behind the command.
 constexpr double kTurnBrakingShare = 0.9;
+/// The wheels' lag behind a new turn rate [s], on top of the pose's age: about the closed
+/// wheel-speed loop's time constant (45 ms, config/motor_driver.yaml) less what the braking
+/// share absorbs.
+constexpr double kTurnLag = 0.03;
 
 }  // namespace
 
@@ -203,23 +207,27 @@ double MotionController::clockRate(double clock)
   return clock_rate_;
 }
 
-double MotionController::stoppingTurn(double heading_error) const
+double MotionController::alignGain() const
 {
-  // The stop is ramped down at max_angular_acceleration (update()).
-  const double rate = last_command_.omega;
-  const double max_acceleration = params_.limits.acceleration.max_angular;
-  if (rate * heading_error <= 0.0 || max_acceleration <= 0.0)
-    return 0.0;
-  return rate * rate / (2.0 * max_acceleration);
+  return active_law_ == ControlMode::kLyapunov ? params_.lyapunov.k_omega
+                                               : params_.point_to_point.k_alpha;
 }
 
-double MotionController::turnRate(double heading_error) const
+double MotionController::alignTurnRate(double heading_error) const
+{
+  return turnRate(heading_error, alignGain(), kAimFraction * params_.yaw_tolerance);
+}
+
+double MotionController::turnRate(double heading_error, double gain, double stop_band) const
 {
   const double max_acceleration = params_.limits.acceleration.max_angular;
   TurnProfile profile;
   profile.max_rate = params_.limits.max_angular_speed;
   profile.braking = max_acceleration > 0.0 ? kTurnBrakingShare * max_acceleration
                                            : std::numeric_limits<double>::infinity();
+  profile.gain = gain;
+  profile.stop_band = stop_band;
+  profile.lag = kTurnLag + std::max(0.0, last_time_ - pose_time_);
   return turnInPlaceRate(heading_error, last_command_.omega, profile);
 }
 
@@ -269,7 +277,7 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     output.reference = trajectory_->at(0.0);
     output.tracking = trackingError(pose, output.reference.pose);
     if (std::abs(output.tracking.e3) > params_.yaw_tolerance)
-      return {0.0, turnRate(-output.tracking.e3)};
+      return {0.0, turnRate(-output.tracking.e3, params_.tracking.k3, params_.yaw_tolerance)};
     phase_ = ControlPhase::kTracking;
   }
 
@@ -346,8 +354,7 @@ Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output
   if (settling_)
     return settleStep(pose);
   const double heading_error = angleDifference(goal.theta, pose.theta);
-  // The turn stops where what it still turns after the stop ends it inside the aim.
-  if (std::abs(heading_error) - stoppingTurn(heading_error) < kAimFraction * params_.yaw_tolerance)
+  if (std::abs(heading_error) < kAimFraction * params_.yaw_tolerance)
   {
     // The turn stops here, but the robot is not there yet: the wheels spin down after the zero
     // command, and the pose may lag the robot (a loaded machine). The goal is reached only
@@ -358,7 +365,7 @@ Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output
     stopped_since_ = pose_time_;
     return {};
   }
-  return {0.0, turnRate(heading_error)};
+  return {0.0, alignTurnRate(heading_error)};
 }
 
 Twist2D MotionController::settleStep(const Pose2D& pose)
@@ -381,7 +388,7 @@ Twist2D MotionController::settleStep(const Pose2D& pose)
   settling_ = false;
   const double heading_error = angleDifference(goal.theta, pose.theta);
   if (std::abs(heading_error) > params_.yaw_tolerance)
-    return {0.0, turnRate(heading_error)};
+    return {0.0, alignTurnRate(heading_error)};
   phase_ = ControlPhase::kReached;
   goal_reached_ = true;
   return {};
@@ -442,9 +449,9 @@ ControllerOutput MotionController::update(const Pose2D& pose, double time, doubl
       break;
   }
 
-  const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached;
-  // A cancel, and the goal reached (the robot already at rest), stop without a ramp. The end of
-  // the final turn is ramped: the turn stops from up to fine_gain * yaw_tolerance / 2.
+  const bool stopped = phase_ == ControlPhase::kIdle || phase_ == ControlPhase::kReached ||
+                       (phase_ == ControlPhase::kAlign && settling_);
+  // Stopping is never ramped: at the goal the command is already small, and a cancel must stop.
   // A late cycle ramps over at most two control periods (setControlPeriod).
   const double ramp_dt = control_period_ > 0.0 ? std::min(dt, 2.0 * control_period_) : dt;
   output.command =

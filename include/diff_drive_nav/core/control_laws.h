@@ -88,29 +88,28 @@ double lyapunovFunction(const PolarError& error);
 // Turning in place (before a trajectory, to a goal's heading)
 
 /// How fast the robot turns in place: at full rate, braking just in time at a planned
-/// deceleration, and a linear law near the target so that it does not chatter there.
+/// deceleration, and never slower than a linear law.
 struct TurnProfile
 {
   double max_rate = 2.0;  ///< |omega| limit [rad/s], > 0
   /// Yaw deceleration the braking is planned for [rad/s^2], > 0; infinity: no braking curve
   double braking = 3.6;
-  /// Gain of the linear law near the target [1/s], > 0: it takes over from the braking curve
-  /// 2 braking / fine_gain^2 (0.11 rad) before the target. 12 did as well on the motors of
-  /// bench_controller but lost the gtests' lagging robot (0.1 s wheel lag, 0.1 s old poses).
-  double fine_gain = 8.0;
-  /// The actuators' lag [s], >= 0: the braking starts on the error predicted this far ahead, as
-  /// the wheels still turn at the previous rate for about that long. About the closed
-  /// wheel-speed loop's time constant (45 ms, config/motor_driver.yaml) less what a braking
-  /// below the acceleration limit absorbs; with 0, a 2.6 rad turn on bench_controller's motors
-  /// overshot and turned back (reached after 2.64 s instead of 2.18 s).
+  double gain = 3.0;  ///< The linear law omega = gain e under the braking curve [1/s], > 0
+  /// The braking curve comes to rest this far before the target [rad], >= 0: where the caller
+  /// stops the turn (or hands it to another law), so that it gets there at the linear law's
+  /// slow rate and does not coast past.
+  double stop_band = 0.015;
+  /// The lag of the heading behind the command [s], >= 0: the braking starts on the error
+  /// predicted this far ahead, as the wheels still turn at the previous rate for about that
+  /// long (and the pose may be older than the command).
   double lag = 0.03;
 };
 
 /// The time-optimal turn in place under a rate and a deceleration limit, as a feedback law:
-/// omega = sign(e) min(max_rate, sqrt(2 braking |e_p|), fine_gain |e|), where the predicted error
-/// e_p = e - previous_rate lag (0 once it would pass the target). A linear law omega = k e
-/// brakes along an exponential and spends most of a large turn's time in its tail; this one
-/// brakes at the planned deceleration until the last fine_gain^-1 seconds.
+/// omega = sign(e) min(max_rate, max(gain |e|, sqrt(2 braking (|e_p| - stop_band)))), where the
+/// predicted error e_p = e - previous_rate lag (0 once it would pass the target) and the root is
+/// 0 inside the band. The linear law alone brakes along an exponential and spends most of a
+/// large turn's time in its tail; here it only finishes the last stop_band.
 /// \param heading_error  Heading still to turn, target - current, wrapped [rad]
 /// \param previous_rate  The turn rate commanded in the previous cycle [rad/s]
 /// \return omega [rad/s], the sign of heading_error (or 0)

@@ -227,10 +227,13 @@ private:
   void updateDirection(const Pose2D& pose);
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
-  /// The turn rate in place towards a heading error [rad/s]: as fast as the limits allow.
-  double turnRate(double heading_error) const;
-  /// How far the turn in progress still goes towards heading_error once stopped [rad].
-  double stoppingTurn(double heading_error) const;
+  /// Heading gain of the law in charge: the linear law under the final turn's braking [1/s].
+  double alignGain() const;
+  /// The turn rate in place towards a heading error [rad/s], as fast as the limits allow
+  /// (turnInPlaceRate), slowing to the linear law `gain` within stop_band [rad].
+  double turnRate(double heading_error, double gain, double stop_band) const;
+  /// The final turn's rate: it stops within half the yaw tolerance (alignStep).
+  double alignTurnRate(double heading_error) const;
 
   ControllerParams params_;
   ControlPhase phase_ = ControlPhase::kIdle;
