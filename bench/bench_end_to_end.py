@@ -10,14 +10,17 @@ of its own on a free port, so it never meets another roscore on the machine, the
 fixed list of goals as move_base action goals through diff_drive_nav.mission (the module the
 demo and the end-to-end tests use) and records, per goal: reached or not, plan length, time to
 goal (simulated), final errors, collisions, the peak |dv/dt| of the true speed (over 0.25 s of
-simulated time), the largest distance of the true pose from the trajectory and the wall time
-the goal took (time to goal over it: the real_time_factor the machine delivered). A goal written
+simulated time), the largest distance of the true pose from the trajectory, the wall time
+the goal took (time to goal over it: the real_time_factor the machine delivered), the turns in
+place the plan asks for and turn_bound, a lower bound on the time to goal with them (see
+turn_bound()). A goal written
 [x1, y1, yaw1, x2, y2, yaw2] is a preemption: the first is sent, and once the robot is under
 way the second replaces it (the row is the second's). Rows go to OUT_DIR/end_to_end.csv.
 Measures; asserts nothing. --quick sends only each map's first goal. Needs the workspace's
 setup.bash sourced (scripts/bench does it).
 """
 import argparse
+import math
 import os
 import sys
 import time
@@ -44,11 +47,43 @@ SCENARIOS = [
 ]
 COLUMNS = ["map", "goal", "x", "y", "yaw", "planned", "reached", "plan_length", "bound",
            "time_to_goal", "position_error", "heading_error", "collisions", "reason",
-           "real_time_factor", "preempted", "peak_acceleration", "trail_deviation", "wall_time"]
+           "real_time_factor", "preempted", "peak_acceleration", "trail_deviation", "wall_time",
+           "start_turn", "final_turn", "turn_bound"]
 # Speed at which the robot counts as under way before a preempting goal is sent [m/s].
 UNDER_WAY_SPEED = 0.3
 # Wall-clock limit for one map's mission, on top of what Mission.go_to bounds itself [s].
 MISSION_TIMEOUT = 900.0
+
+
+def rest_to_rest_time(distance, speed, acceleration):
+    """The fastest rest-to-rest move over distance at a speed and an acceleration limit [s]."""
+    if distance >= speed * speed / acceleration:
+        return distance / speed + speed / acceleration
+    return 2.0 * math.sqrt(distance / acceleration)
+
+
+def turn_bound(result, limits):
+    """A lower bound on the time to goal [s]: the plan driven at max_linear_speed with the
+    trajectory's acceleration ramps, plus the time-optimal turns in place it asks for (the start
+    turn only beyond the controller's start_turn_threshold: below it the robot turns while it
+    drives; a preempting goal hands over without one). Corners and the settling are left out."""
+    bound = rest_to_rest_time(result.plan_length, limits["speed"], limits["acceleration"])
+    turns = [result.final_turn]
+    if result.start_turn > limits["start_turn_threshold"]:
+        turns.append(result.start_turn)
+    return bound + sum(rest_to_rest_time(turn, limits["yaw_rate"], limits["yaw_acceleration"])
+                       for turn in turns)
+
+
+def motion_limits(speed):
+    """The limits turn_bound() uses, from the launch's parameters."""
+    import rospy
+
+    return {"speed": speed,
+            "acceleration": rospy.get_param("/trajectory_generator/max_acceleration", 0.5),
+            "yaw_rate": rospy.get_param("max_angular_speed", 2.0),
+            "yaw_acceleration": rospy.get_param("/controller/max_angular_acceleration", 4.0),
+            "start_turn_threshold": rospy.get_param("/controller/start_turn_threshold", 0.5)}
 
 
 def run_map(name, map_file, start, goals, out_dir, real_time_factor=2.0):
@@ -76,6 +111,7 @@ def mission(spec, out_dir):
     rospy.init_node("bench_end_to_end")
     runner = controller_mission()
     speed = runner.max_linear_speed
+    limits = motion_limits(speed)
     with CsvFile(os.path.join(out_dir, "end_to_end.csv"), COLUMNS) as out:
         if not runner.wait_until_ready():
             print(f"{spec['map']}: the system did not come up", flush=True)
@@ -89,6 +125,8 @@ def mission(spec, out_dir):
                 goal = goal[3:]
             begin = time.monotonic()
             result = runner.go_to(*goal)
+            if preempted:
+                result.start_turn = 0.0  # handed over from the moving reference
             wall = time.monotonic() - begin  # simulated / wall: the factor delivered
             print(f"{spec['map']}: {result.summary()}, peak |dv/dt| "
                   f"{result.max_acceleration:.2f} m/s^2", flush=True)
@@ -97,7 +135,8 @@ def mission(spec, out_dir):
                 result.plan_length / speed, result.time_to_goal, result.position_error,
                 result.heading_error, runner.collisions, result.reason,
                 spec.get("real_time_factor", 2.0), preempted, result.max_acceleration,
-                result.max_trail_deviation, wall])
+                result.max_trail_deviation, wall, result.start_turn, result.final_turn,
+                turn_bound(result, limits) if result.planned else float("nan")])
 
 
 def main():

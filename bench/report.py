@@ -515,6 +515,15 @@ def controller_section(raw, plots):
         headline.append(["Controller: point_to_point final error, 100 starts, motors, "
                          "median / max", f"{median(motors):.1f} / {max(motors):.1f} mm",
                          f"ideal actuation: {median(ideal):.1f} / {max(ideal):.1f} mm"])
+    turns = [r for r in read_csv(raw, "controller_turns") if r["plant"] == "motors"]
+    if turns:
+        largest = max(turns, key=lambda r: float(r["angle"]))
+        headline.append([f"Controller: turn in place by {float(largest['angle']):.1f} rad at the "
+                         "goal, motors + PI: turn time / reached",
+                         f"{float(largest['turn_time']):.2f} s / "
+                         f"{float(largest['reached_time']):.2f} s",
+                         f"time-optimal turn at the limits: {float(largest['optimum']):.2f} s "
+                         f"({float(largest['turn_time']) / float(largest['optimum']):.2f}x)"])
     cycle = re.search(r"tracking cycle \(spline\)\s+([\d.]+) ns\s+([\d.]+)x",
                       read_text(raw, "controller"))
     if cycle:
@@ -525,7 +534,8 @@ def controller_section(raw, plots):
 Command: `bench_controller`. Two plants in the same run: ideal actuation (the body follows
 cmd_vel) and the motor driver's PI loops on the DC motor models; physics 400 Hz, controller
 50 Hz. Figure-8 tracking (3 laps from rest on the reference), point-to-point and Lyapunov goals
-from 100 random start poses (seed 42), compute time per control cycle against a bare
+from 100 random start poses (seed 42), turns in place at the goal against the time-optimal turn
+at the yaw-rate and yaw-acceleration limits, compute time per control cycle against a bare
 evaluation of the tracking law.
 
 {chr(10).join(images)}
@@ -786,12 +796,35 @@ def time_ratio_and_replan(rows, preempted, plots):
              f"{summary(after_all)}" + (f"; before {summary(before_plain)}" if before else ""),
              f"- target: median <= {TIME_RATIO_TARGET} over the goals of the three map_server "
              "maps and the default map"]
+    with_turns = [r for r in reached if r.get("turn_bound")]
+    floor_mapserver = [float(r["turn_bound"]) / float(r["bound"]) for r in with_turns
+                       if r["map"] in MAPSERVER_MAPS]
+    floor_all = [float(r["turn_bound"]) / float(r["bound"]) for r in with_turns]
+    if with_turns:
+        lines += [
+            "- the floor, the lower bound `turn_bound` (the plan's length at max_linear_speed "
+            "with the trajectory's acceleration to and from it, plus the time-optimal turns in "
+            "place the plan asks for at the controller's yaw-rate and yaw-acceleration limits: "
+            "from the heading at the goal's sending to the plan's first direction when more "
+            "than start_turn_threshold, and from its last direction to the goal's yaw) over "
+            f"L / v_max: 3 map_server maps {summary(floor_mapserver)}; all maps "
+            f"{summary(floor_all)}",
+            "- time to goal / that floor: "
+            f"{summary([float(r['time_to_goal']) / float(r['turn_bound']) for r in with_turns])}"]
     headline = [[f"End to end: time to goal / (L / v_max), median over the {len(after_mapserver)} "
                  f"goals of the map_server maps / all {len(after_all)}",
                  f"{fmt(median(after_mapserver), 2)} / {fmt(median(after_all), 2)}",
                  (f"before ({BEFORE_MOTION_COMMIT}, not this run): "
                   f"{fmt(median(before_mapserver), 2)} / {fmt(median(before_plain), 2)}; "
                   if before else "") + f"target {TIME_RATIO_TARGET}"]]
+    if with_turns:
+        headline.append([
+            "End to end: the floor (turn_bound: plan at v_max with the acceleration ramps, plus "
+            f"the time-optimal turns in place it asks for) / (L / v_max), median over the "
+            f"{len(floor_mapserver)} / {len(floor_all)} goals",
+            f"{fmt(median(floor_mapserver), 2)} / {fmt(median(floor_all), 2)}",
+            "time to goal / floor: median "
+            f"{fmt(median([float(r['time_to_goal']) / float(r['turn_bound']) for r in with_turns]), 2)}"])
     replan_text = ""
     if preempted:
         replan_rows = []

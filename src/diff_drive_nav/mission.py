@@ -63,6 +63,21 @@ def distance_to_polyline(x, y, points):
     return best
 
 
+def plan_turns(path, heading, goal_yaw, min_step=0.01):
+    """The turns a robot facing `heading` [rad] has to make to drive a nav_msgs/Path forward and
+    end at goal_yaw: (from heading to the first step's direction, from the last step's direction
+    to goal_yaw), each |.| [rad]; steps shorter than min_step [m] do not count. (0, |goal_yaw -
+    heading|) for a path without such a step."""
+    points = [(p.pose.position.x, p.pose.position.y) for p in path.poses]
+    steps = [(b[0] - a[0], b[1] - a[1]) for a, b in zip(points, points[1:])
+             if math.hypot(b[0] - a[0], b[1] - a[1]) >= min_step]
+    if not steps:
+        return 0.0, abs(wrap(goal_yaw - heading))
+    first = math.atan2(steps[0][1], steps[0][0])
+    last = math.atan2(steps[-1][1], steps[-1][0])
+    return abs(wrap(first - heading)), abs(wrap(goal_yaw - last))
+
+
 def path_length(path):
     """Length [m] of a nav_msgs/Path's polyline."""
     points = [(p.pose.position.x, p.pose.position.y) for p in path.poses]
@@ -81,6 +96,10 @@ class GoalResult:
         self.position_error = float("nan")
         self.heading_error = float("nan")
         self.at_rest = False
+        # The turns the plan asks for (plan_turns): before it, from the heading when the goal
+        # was sent, and at its end to the goal's yaw [rad]
+        self.start_turn = 0.0
+        self.final_turn = 0.0
         self.max_trail_deviation = 0.0  # largest distance of the true pose from ~path [m]
         # largest |dv/dt| of the true forward speed over ACCELERATION_WINDOW of simulated time
         self.max_acceleration = 0.0  # [m/s^2]
@@ -271,6 +290,8 @@ class Mission:
             self._trajectory_points = []
             self._max_deviation = 0.0
             self._max_acceleration = 0.0
+        with self._lock:
+            start_heading = yaw_of(self._truth.pose.pose.orientation) if self._truth else 0.0
         sent = self.send_goal(x, y, yaw)
 
         def planned():
@@ -286,6 +307,7 @@ class Mission:
             return result
         result.planned = True
         result.plan_length = path_length(plan)
+        result.start_turn, result.final_turn = plan_turns(plan, start_heading, yaw)
         budget = 2.0 * result.plan_length / self.max_linear_speed + GOAL_TIME_MARGIN
 
         def arrived():
