@@ -182,6 +182,105 @@ TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
   EXPECT_LT(positionError(update.pose, elsewhere), 0.01);
 }
 
+/// The scan with only its first `keep` returns: the other beams found nothing within the laser's
+/// range (an open hall), so they are clear-space beam ends at range_max, as toScanPoints makes
+/// them of +inf.
+ScanPoints withReturns(ScanPoints scan, std::size_t keep)
+{
+  const Eigen::Vector2d sensor(scan.sensor.x, scan.sensor.y);
+  const double range_max = LaserScanParams().range_max;
+  while (scan.hits.size() > keep)
+  {
+    scan.clear.push_back(sensor + (scan.hits.back() - sensor).normalized() * range_max);
+    scan.hits.pop_back();
+  }
+  return scan;
+}
+
+/// a^-1 * b: the pose b seen from the frame a.
+Pose2D relativePose(const Pose2D& a, const Pose2D& b)
+{
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  return {c * (b.x - a.x) + s * (b.y - a.y), -s * (b.x - a.x) + c * (b.y - a.y),
+          angleDifference(b.theta, a.theta)};
+}
+
+constexpr std::size_t kTooFewReturns = kMinMatchPoints - 2;
+
+TEST(Localizer, ScansWithTooFewReturnsCoastOnTheOdometryWithoutCountingAsBadMatches)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.initial_pose = truth[0];
+  params.lost_after = 3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  constexpr std::size_t kSparseFrom = 10, kSparseTo = 40;  // 0.9 m through the turn
+  Pose2D last_matched;
+  for (std::size_t i = 0; i < 60; ++i)
+  {
+    const bool sparse = i >= kSparseFrom && i < kSparseTo;
+    ScanPoints scan = test_world::scanAt(grid, truth[i], 60 + i);
+    ASSERT_GE(scan.hits.size(), static_cast<std::size_t>(kMinMatchPoints)) << i;
+    if (sparse)
+      scan = withReturns(scan, kTooFewReturns);
+    const LocalizerUpdate update = localizer.process(scan, odom[i], 0.1 * i);
+    // Tracking throughout: 30 scans in a row too sparse to match are no evidence of being lost.
+    EXPECT_EQ(update.state, LocalizerState::kTracking) << i;
+    EXPECT_TRUE(update.publish) << i;
+    EXPECT_EQ(update.coasted, sparse) << i;
+    if (!sparse)
+    {
+      // The first full scan after the sparse ones matches again from the dead-reckoned pose.
+      ASSERT_TRUE(localisedAt(update, truth[i])) << i;
+      last_matched = update.pose;
+      continue;
+    }
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_FALSE(update.searched) << i;
+    EXPECT_EQ(update.match.points, static_cast<int>(kTooFewReturns));
+    EXPECT_NE(update.problem.find("coasting on the odometry"), std::string::npos) << update.problem;
+    // The pose is the odometry's increment since the last match, applied to that match.
+    const Pose2D dead_reckoned =
+        composePoses(last_matched, relativePose(odom[kSparseFrom - 1], odom[i]));
+    EXPECT_LT(positionError(update.pose, dead_reckoned), 1e-9) << i;
+  }
+}
+
+TEST(Localizer, ScansTooSparseToMatchDoNotHideTheBadMatchesOfAKidnappedRobot)
+{
+  const OccupancyGrid grid = test_world::world();
+  LocalizerParams params;
+  params.initial_pose = {3.0, 2.0, 0.4};
+  params.lost_after = 3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  ASSERT_TRUE(localizer.process(test_world::scanAt(grid, params.initial_pose), Pose2D{}, 0.0).good);
+  // Carried away; its scans from there alternate between full ones that do not match and ones
+  // too sparse to match: these neither count nor reset the bad matches in a row.
+  const Pose2D elsewhere{8.0, 3.0, -1.0};
+  const std::vector<bool> sparse{false, true, false, true, true, false};
+  for (std::size_t i = 0; i < sparse.size(); ++i)
+  {
+    const ScanPoints scan = test_world::scanAt(grid, elsewhere, 70 + i);
+    const LocalizerUpdate update = localizer.process(
+        sparse[i] ? withReturns(scan, kTooFewReturns) : scan, Pose2D{}, 0.1 * (i + 1));
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_EQ(update.coasted, sparse[i]) << i;
+    const bool third_bad_match = i + 1 == sparse.size();
+    EXPECT_EQ(update.state, third_bad_match ? LocalizerState::kLost : LocalizerState::kTracking)
+        << i;
+  }
+  // Lost, a sparse scan does not bring it back either, and no full search is run on it.
+  const LocalizerUpdate update = localizer.process(
+      withReturns(test_world::scanAt(grid, elsewhere, 79), kTooFewReturns), Pose2D{}, 0.8);
+  EXPECT_EQ(update.state, LocalizerState::kLost);
+  EXPECT_FALSE(update.publish);
+  EXPECT_TRUE(update.coasted);
+}
+
 TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
 {
   Localizer localizer{LocalizerParams()};
@@ -455,6 +554,41 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   double agreement = 0.0, seen = 0.0;
   compare(localizer.builtMap(), grid, agreement, seen);
   EXPECT_GE(agreement, 0.97);
+}
+
+TEST(Localizer, MappingAddsNoScanTooSparseToMatch)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.mode = LocalizerMode::kMapping;
+  params.initial_pose = truth[0];
+  params.field_update_interval = 0.0;
+  Localizer localizer(params);
+  constexpr std::size_t kSparseFrom = 10, kSparseTo = 30;
+  int scans_before = 0;
+  for (std::size_t i = 0; i < 50; ++i)
+  {
+    const bool sparse = i >= kSparseFrom && i < kSparseTo;
+    const ScanPoints scan = test_world::scanAt(grid, truth[i], 80 + i);
+    const LocalizerUpdate update =
+        localizer.process(sparse ? withReturns(scan, kTooFewReturns) : scan, odom[i], 0.1 * i);
+    EXPECT_EQ(update.state, LocalizerState::kTracking) << i;
+    if (i == kSparseFrom)
+      scans_before = localizer.mapScans();
+    if (sparse)
+    {
+      // The robot drives 0.6 m, far past map_update_distance, on scans whose pose is not
+      // matched: none is added (their clear beams would otherwise clear 6 m rays).
+      EXPECT_TRUE(update.coasted) << i;
+      EXPECT_FALSE(update.map_changed) << i;
+      EXPECT_EQ(localizer.mapScans(), scans_before) << i;
+    }
+    else
+      ASSERT_TRUE(localisedAt(update, truth[i])) << i;
+  }
+  EXPECT_GT(localizer.mapScans(), scans_before);  // full scans are added again
 }
 
 TEST(MapSaver, WritesAMapServerMapThatLoadsBackUnchanged)

@@ -175,6 +175,8 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
   }
   if (map_ && field_dirty_ && stamp - field_stamp_ >= params_.field_update_interval)
     rebuildField(stamp);
+  if (static_cast<int>(scan.hits.size()) < kMinMatchPoints)
+    return coast(scan, update);
 
   update.searched = state_ != LocalizerState::kTracking;
   update.match =
@@ -210,6 +212,27 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
       update.map_changed = true;
     }
   }
+  update.state = state_;
+  update.publish = state_ == LocalizerState::kTracking;
+  update.pose = pose_;
+  update.covariance = covariance_;
+  return update;
+}
+
+LocalizerUpdate Localizer::coast(const ScanPoints& scan, LocalizerUpdate update) const
+{
+  // A scan that sees next to nothing within range (an open hall, a corridor's end beyond it)
+  // cannot tell a right pose from a wrong one: it is no evidence of being lost. Counted as a bad
+  // match, five such scans in a row declared a robot lost that only drove into the open. So the
+  // pose stays the odometry's prediction (already in pose_), the bad matches in a row stay as
+  // they were (a kidnapped robot's real mismatches still add up across it), and the scan is not
+  // added to the map: its pose was not matched.
+  update.coasted = true;
+  update.match.points = static_cast<int>(scan.hits.size());
+  update.match.error = "only " + std::to_string(update.match.points) + " returns (need " +
+                       std::to_string(kMinMatchPoints) + ")";
+  update.problem = update.match.error + ": coasting on the odometry";
+  update.searched = false;
   update.state = state_;
   update.publish = state_ == LocalizerState::kTracking;
   update.pose = pose_;

@@ -15,8 +15,6 @@ namespace diff_drive_nav
 {
 namespace
 {
-/// Fewer returns than this cannot pin down a pose (three unknowns, and outliers).
-constexpr int kMinPoints = 10;
 /// Largest Gauss-Newton step: the bilinear field is only trusted about a cell away [cells],
 /// and a heading step [rad].
 constexpr double kMaxStepCells = 1.0;
@@ -70,7 +68,7 @@ void ScanMatcherParams::validate() const
   requireInRange("search_angular_window", search_angular_window, 0.0, M_PI);
   requirePositive("search_angular_step", search_angular_step);
   requirePositive("search_sigma", search_sigma);
-  requireAtLeast("max_points", max_points, kMinPoints);
+  requireAtLeast("max_points", max_points, kMinMatchPoints);
 }
 
 ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params)
@@ -134,10 +132,10 @@ MatchResult ScanMatcher::refinePoints(const std::vector<Eigen::Vector2d>& points
     result.error = "the map has no wall to match against";
     return result;
   }
-  if (result.points < kMinPoints)
+  if (result.points < kMinMatchPoints)
   {
     result.error = "only " + std::to_string(result.points) + " usable returns (need " +
-                   std::to_string(kMinPoints) + ")";
+                   std::to_string(kMinMatchPoints) + ")";
     return result;
   }
   const double sigma2 = params_.residual_sigma * params_.residual_sigma;
@@ -228,7 +226,7 @@ MatchResult ScanMatcher::search(const ScanPoints& scan, const Pose2D& seed, doub
                                 double angular_window) const
 {
   const std::vector<Eigen::Vector2d> points = selectPoints(scan);
-  if (field_.empty() || static_cast<int>(points.size()) < kMinPoints)
+  if (field_.empty() || static_cast<int>(points.size()) < kMinMatchPoints)
     return refinePoints(points, seed);  // reports why
   const OccupancyGrid& geometry = field_.geometry();
   const int width = geometry.width(), height = geometry.height();

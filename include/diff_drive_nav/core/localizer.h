@@ -111,7 +111,11 @@ struct LocalizerUpdate
   MatchResult match;         ///< The match (quality, residual, points, iterations)
   bool searched = false;     ///< A correlative search was run
   bool map_changed = false;  ///< mapping: the scan was added to the map
-  std::string problem;       ///< Why the scan did not match, when it did not
+  /// The scan had fewer returns than kMinMatchPoints: no match was tried, the pose is the
+  /// odometry's prediction. Not a bad match: it does not count towards lost_after, and in
+  /// mapping it is not added to the map.
+  bool coasted = false;
+  std::string problem;  ///< Why the scan did not match, when it did not
 };
 
 class Localizer
@@ -144,6 +148,8 @@ public:
 
 private:
   void rebuildField(double stamp);
+  /// The update of a scan with too few returns to match (see LocalizerUpdate::coasted).
+  LocalizerUpdate coast(const ScanPoints& scan, LocalizerUpdate update) const;
 
   LocalizerParams params_;
   ScanMatcher matcher_;

@@ -39,6 +39,10 @@ struct ScanPoints
 /// \param sensor  Pose of the laser frame in the base frame
 ScanPoints toScanPoints(const RangeScan& scan, const Pose2D& sensor);
 
+/// Fewer returns than this cannot pin down a pose (three unknowns, and outliers): a match of
+/// such a scan is not valid.
+constexpr int kMinMatchPoints = 10;
+
 /// The matcher's parameters (config/localizer.yaml).
 struct ScanMatcherParams
 {
