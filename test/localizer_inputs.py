@@ -6,7 +6,8 @@ frame with no transform to base_link and a scan without odometry (no odom -> bas
 dropped with a warning naming it, and nothing is published for them; a scan with NaN / inf
 ranges is used without them (their count on ~state) and localises in a square room from
 a start 0.1 m off; /diagnostics says so; an /initialpose in the map frame restarts the search
-(one in another frame is refused). Every wait is bounded.
+(one in another frame is refused); scans of too few returns to match coast on the odometry
+(~state says so) and do not make the localizer lost. Every wait is bounded.
 """
 import contextlib
 import math
@@ -274,6 +275,43 @@ class LocalizerInputs(unittest.TestCase):
                 self.pose.position.x - ROBOT[0], self.pose.position.y - ROBOT[1]) < 0.01))
             self.assertLess(abs(2 * math.atan2(self.pose.orientation.z, self.pose.orientation.w)),
                             math.radians(0.5))
+
+    def test_6_scans_too_sparse_to_match_coast_and_do_not_lose_the_pose(self):
+        # 8 returns, the other beams +inf (nothing within range: an open hall), twice as many
+        # scans as lost_after (5) bad matches would take to be lost.
+        sparse = [r if i % 45 == 0 else float("inf") for i, r in enumerate(room_ranges())]
+        with self.odometry():
+            def tracking():
+                self.publish_scan(room_ranges())
+                rospy.sleep(0.05)
+                with self.lock:
+                    return bool(self.states.messages) and self.states.latest.good
+            self.assertTrue(wait_until(tracking), "not tracking on full scans")
+            with self.lock:
+                seen = len(self.states.messages)
+
+            def coasted(count):
+                def check():
+                    self.publish_scan(sparse)
+                    rospy.sleep(0.05)
+                    with self.lock:
+                        return len(self.states.messages) - seen >= count
+                return check
+            self.assertTrue(wait_until(coasted(10)), "no states for the sparse scans")
+            with self.lock:
+                fresh = self.states.messages[seen:]
+            for state in fresh:
+                self.assertTrue(state.coasting, state.problem)
+                self.assertFalse(state.good)
+                self.assertEqual(state.state, "tracking")
+                self.assertEqual(state.points, 8)
+                self.assertIn("coasting on the odometry", state.problem)
+            self.assertTrue(self.warned("too few returns to match", "not a bad match"))
+            self.assertTrue(self.diagnosed(DiagnosticStatus.WARN,
+                                           "tracking, only 8 returns (need 10): coasting",
+                                           repeat=lambda: self.publish_scan(sparse)))
+            # Full scans match again.
+            self.assertTrue(wait_until(tracking), "no good match after the sparse scans")
 
 
 if __name__ == "__main__":

@@ -136,6 +136,8 @@ void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
     status.summary(DiagnosticStatus::ERROR, "lost: " + last_update_.problem);
   else if (state != LocalizerState::kTracking)
     status.summary(DiagnosticStatus::WARN, toString(state));
+  else if (last_update_.coasted)
+    status.summary(DiagnosticStatus::WARN, "tracking, " + last_update_.problem);
   else if (!last_update_.good)
     status.summary(DiagnosticStatus::WARN, "tracking, bad match: " + last_update_.problem);
   else
@@ -277,6 +279,7 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   state.points = update.match.points;
   state.invalid_ranges = points.invalid;
   state.searched = update.searched;
+  state.coasting = update.coasted;
   state.match_time = match_time;
   state.problem = update.problem;
   state_pub_.publish(state);
@@ -305,6 +308,11 @@ void LocalizerNode::report(const LocalizerUpdate& update, LocalizerState before)
   else if (update.state == LocalizerState::kTracking && before != LocalizerState::kTracking)
     ROS_INFO_NAMED(kLogName, "%s: localised at (%.3f, %.3f, %.3f), quality %.2f", nodeName(),
                    pose.x, pose.y, pose.theta, update.match.quality);
+  else if (update.coasted)
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: too few returns to match (%s): not a bad match%s", nodeName(),
+                            update.problem.c_str(),
+                            localizer_.params().mapping() ? ", not added to the map" : "");
   else if (!update.good && update.state == LocalizerState::kInitializing)
     ROS_WARN_THROTTLE_NAMED(
         kWarningPeriod, kLogName,
