@@ -182,18 +182,13 @@ TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
   EXPECT_LT(positionError(update.pose, elsewhere), 0.01);
 }
 
-/// The scan with only its first `keep` returns: the other beams found nothing within the laser's
-/// range (an open hall), so they are clear-space beam ends at range_max, as toScanPoints makes
-/// them of +inf.
+/// The scan with only its first `keep` returns, the other readings dropped (counted invalid).
+/// Not turned into beams without a return: in this world a wall lies within the laser's range
+/// of every beam, and clear beams would clear rays through it in mapping.
 ScanPoints withReturns(ScanPoints scan, std::size_t keep)
 {
-  const Eigen::Vector2d sensor(scan.sensor.x, scan.sensor.y);
-  const double range_max = LaserScanParams().range_max;
-  while (scan.hits.size() > keep)
-  {
-    scan.clear.push_back(sensor + (scan.hits.back() - sensor).normalized() * range_max);
-    scan.hits.pop_back();
-  }
+  scan.invalid += static_cast<int>(scan.hits.size() - std::min(keep, scan.hits.size()));
+  scan.hits.resize(std::min(keep, scan.hits.size()));
   return scan;
 }
 
@@ -556,7 +551,7 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   EXPECT_GE(agreement, 0.97);
 }
 
-TEST(Localizer, MappingAddsNoScanTooSparseToMatch)
+TEST(Localizer, MappingAddsScansTooSparseToMatchAtThePredictionWhileTrackingOnly)
 {
   const OccupancyGrid grid = test_world::world();
   const std::vector<Pose2D> truth = tour();
@@ -565,30 +560,49 @@ TEST(Localizer, MappingAddsNoScanTooSparseToMatch)
   params.mode = LocalizerMode::kMapping;
   params.initial_pose = truth[0];
   params.field_update_interval = 0.0;
+  params.lost_after = 3;
   Localizer localizer(params);
   constexpr std::size_t kSparseFrom = 10, kSparseTo = 30;
-  int scans_before = 0;
+  int scans_before = 0, scans_after = 0;  // added before and after the sparse scans
   for (std::size_t i = 0; i < 50; ++i)
   {
     const bool sparse = i >= kSparseFrom && i < kSparseTo;
+    if (i == kSparseFrom)
+      scans_before = localizer.mapScans();
     const ScanPoints scan = test_world::scanAt(grid, truth[i], 80 + i);
     const LocalizerUpdate update =
         localizer.process(sparse ? withReturns(scan, kTooFewReturns) : scan, odom[i], 0.1 * i);
     EXPECT_EQ(update.state, LocalizerState::kTracking) << i;
-    if (i == kSparseFrom)
-      scans_before = localizer.mapScans();
-    if (sparse)
-    {
-      // The robot drives 0.6 m, far past map_update_distance, on scans whose pose is not
-      // matched: none is added (their clear beams would otherwise clear 6 m rays).
-      EXPECT_TRUE(update.coasted) << i;
-      EXPECT_FALSE(update.map_changed) << i;
-      EXPECT_EQ(localizer.mapScans(), scans_before) << i;
-    }
-    else
+    EXPECT_EQ(update.coasted, sparse) << i;
+    if (i + 1 == kSparseTo)
+      scans_after = localizer.mapScans();
+    if (!sparse)
       ASSERT_TRUE(localisedAt(update, truth[i])) << i;
   }
-  EXPECT_GT(localizer.mapScans(), scans_before);  // full scans are added again
+  // The 0.6 m driven on sparse scans went into the map, every map_update_distance (5 cm).
+  EXPECT_GE(scans_after - scans_before, 10);
+  double agreement = 0.0, seen = 0.0;
+  compare(localizer.builtMap(), grid, agreement, seen);
+  EXPECT_GE(agreement, 0.97);
+
+  // Carried away: lost after lost_after bad matches; then its sparse scans go into no map.
+  const Pose2D elsewhere{8.0, 3.0, -1.0};
+  LocalizerUpdate update;
+  for (int i = 0; i < params.lost_after; ++i)
+    update = localizer.process(test_world::scanAt(grid, elsewhere, 90 + i), odom[49], 5.0 + i);
+  ASSERT_EQ(update.state, LocalizerState::kLost);
+  const int scans_lost = localizer.mapScans();
+  for (int i = 0; i < 5; ++i)
+  {
+    // The odometry moves, so that each would be far enough from the last one added.
+    const Pose2D moving = composePoses(odom[49], Pose2D{0.1 * (i + 1), 0.0, 0.0});
+    update = localizer.process(withReturns(test_world::scanAt(grid, elsewhere, 95 + i), 8), moving,
+                               6.0 + i);
+    EXPECT_TRUE(update.coasted);
+    EXPECT_FALSE(update.map_changed);
+    EXPECT_EQ(update.state, LocalizerState::kLost);
+  }
+  EXPECT_EQ(localizer.mapScans(), scans_lost);
 }
 
 TEST(MapSaver, WritesAMapServerMapThatLoadsBackUnchanged)

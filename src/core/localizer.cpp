@@ -200,18 +200,8 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
       state_ = LocalizerState::kLost;
   }
 
-  if (map_ && update.good)
-  {
-    const Pose2D moved = relativePose(*last_inserted_, pose_);
-    if (std::hypot(moved.x, moved.y) >= params_.map_update_distance ||
-        std::abs(moved.theta) >= params_.map_update_angle)
-    {
-      map_->insert(scan, pose_);
-      last_inserted_ = pose_;
-      field_dirty_ = true;
-      update.map_changed = true;
-    }
-  }
+  if (update.good)
+    addToMap(scan, update);
   update.state = state_;
   update.publish = state_ == LocalizerState::kTracking;
   update.pose = pose_;
@@ -219,20 +209,41 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
   return update;
 }
 
-LocalizerUpdate Localizer::coast(const ScanPoints& scan, LocalizerUpdate update) const
+void Localizer::addToMap(const ScanPoints& scan, LocalizerUpdate& update)
+{
+  if (!map_)
+    return;
+  const Pose2D moved = relativePose(*last_inserted_, pose_);
+  if (std::hypot(moved.x, moved.y) < params_.map_update_distance &&
+      std::abs(moved.theta) < params_.map_update_angle)
+    return;
+  map_->insert(scan, pose_);
+  last_inserted_ = pose_;
+  field_dirty_ = true;
+  update.map_changed = true;
+}
+
+LocalizerUpdate Localizer::coast(const ScanPoints& scan, LocalizerUpdate update)
 {
   // A scan that sees next to nothing within range (an open hall, a corridor's end beyond it)
   // cannot tell a right pose from a wrong one: it is no evidence of being lost. Counted as a bad
   // match, five such scans in a row declared a robot lost that only drove into the open. So the
-  // pose stays the odometry's prediction (already in pose_), the bad matches in a row stay as
-  // they were (a kidnapped robot's real mismatches still add up across it), and the scan is not
-  // added to the map: its pose was not matched.
+  // pose stays the odometry's prediction (already in pose_) and the bad matches in a row stay
+  // as they were (a kidnapped robot's real mismatches still add up across it).
   update.coasted = true;
   update.match.points = static_cast<int>(scan.hits.size());
   update.match.error = "only " + std::to_string(update.match.points) + " returns (need " +
                        std::to_string(kMinMatchPoints) + ")";
   update.problem = update.match.error + ": coasting on the odometry";
   update.searched = false;
+  // Mapping, while tracking: the scan goes into the map at that prediction, the pose the
+  // navigation uses meanwhile. Left out, what the laser sees while coasting (a wall coming into
+  // range a few returns at a time, the free space of the open ground) never reached the map:
+  // the next full scans then fell on walls the map did not hold, matched as bad, and a
+  // localizer lost in ground it had never mapped could not find itself again (willow). Not
+  // while lost or initialising: that prediction is known to be wrong or not matched yet.
+  if (state_ == LocalizerState::kTracking)
+    addToMap(scan, update);
   update.state = state_;
   update.publish = state_ == LocalizerState::kTracking;
   update.pose = pose_;

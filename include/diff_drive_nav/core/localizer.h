@@ -112,8 +112,8 @@ struct LocalizerUpdate
   bool searched = false;     ///< A correlative search was run
   bool map_changed = false;  ///< mapping: the scan was added to the map
   /// The scan had fewer returns than kMinMatchPoints: no match was tried, the pose is the
-  /// odometry's prediction. Not a bad match: it does not count towards lost_after, and in
-  /// mapping it is not added to the map.
+  /// odometry's prediction. Not a bad match: it does not count towards lost_after; in mapping
+  /// it is added to the map at that pose while tracking (not while lost or initialising).
   bool coasted = false;
   std::string problem;  ///< Why the scan did not match, when it did not
 };
@@ -149,7 +149,10 @@ public:
 private:
   void rebuildField(double stamp);
   /// The update of a scan with too few returns to match (see LocalizerUpdate::coasted).
-  LocalizerUpdate coast(const ScanPoints& scan, LocalizerUpdate update) const;
+  LocalizerUpdate coast(const ScanPoints& scan, LocalizerUpdate update);
+  /// mapping: adds the scan at pose_ once the robot moved map_update_distance or turned
+  /// map_update_angle since the last scan added.
+  void addToMap(const ScanPoints& scan, LocalizerUpdate& update);
 
   LocalizerParams params_;
   ScanMatcher matcher_;
