@@ -310,9 +310,8 @@ void LocalizerNode::report(const LocalizerUpdate& update, LocalizerState before)
                    pose.x, pose.y, pose.theta, update.match.quality);
   else if (update.coasted)
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
-                            "%s: too few returns to match (%s): not a bad match%s", nodeName(),
-                            update.problem.c_str(),
-                            localizer_.params().mapping() ? ", not added to the map" : "");
+                            "%s: too few returns to match (%s): not a bad match", nodeName(),
+                            update.problem.c_str());
   else if (!update.good && update.state == LocalizerState::kInitializing)
     ROS_WARN_THROTTLE_NAMED(
         kWarningPeriod, kLogName,
