@@ -15,6 +15,8 @@ odom_timeout: 0.2         # a scan waits this long for odom -> base_link at its 
 # Match quality and the lost state.
 min_quality: 0.5          # a match explaining fewer returns than this share is bad
 lost_after: 5             # this many bad matches in a row: lost, map -> odom stops
+max_coast_distance: 2.0   # a scan with too few returns to match coasts on the odometry up to
+                          # this far from the last good match; beyond, it is a bad match [m]
 inlier_distance: 0.1      # a return this near a wall is explained [m]
 # Every scan: a small correlative search around the odometry's prediction, then Gauss-Newton
 # on the signed distance field; a bad match retries with the full search window.

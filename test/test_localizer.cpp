@@ -244,6 +244,41 @@ TEST(Localizer, ScansWithTooFewReturnsCoastOnTheOdometryWithoutCountingAsBadMatc
   }
 }
 
+TEST(Localizer, ABlindedLaserCoastsOnlyUpToMaxCoastDistanceThenCountsAsBadMatches)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.initial_pose = truth[0];
+  params.lost_after = 3;
+  params.max_coast_distance = 0.3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  ASSERT_TRUE(localizer.process(test_world::scanAt(grid, truth[0], 60), odom[0], 0.0).good);
+  // From here on every scan is too sparse to match: coasting only while the odometry has
+  // travelled up to 0.3 m, then bad matches, and lost after three of them.
+  double travelled = 0.0;
+  int bad_matches = 0;
+  for (std::size_t i = 1; i < truth.size() && bad_matches < params.lost_after; ++i)
+  {
+    travelled += std::hypot(odom[i].x - odom[i - 1].x, odom[i].y - odom[i - 1].y);
+    const ScanPoints scan = withReturns(test_world::scanAt(grid, truth[i], 60 + i), kTooFewReturns);
+    const LocalizerUpdate update = localizer.process(scan, odom[i], 0.1 * i);
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_EQ(update.coasted, travelled <= params.max_coast_distance) << i << ", " << travelled;
+    if (update.coasted)
+      continue;
+    ++bad_matches;
+    EXPECT_NE(update.problem.find("max_coast_distance"), std::string::npos) << update.problem;
+    EXPECT_EQ(update.state,
+              bad_matches == params.lost_after ? LocalizerState::kLost : LocalizerState::kTracking)
+        << i;
+  }
+  ASSERT_EQ(bad_matches, params.lost_after) << "the tour ended first";
+  EXPECT_GT(travelled, params.max_coast_distance);
+}
+
 TEST(Localizer, ScansTooSparseToMatchDoNotHideTheBadMatchesOfAKidnappedRobot)
 {
   const OccupancyGrid grid = test_world::world();
@@ -311,6 +346,7 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   };
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
   rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
+  rejects([](LocalizerParams& p) { p.max_coast_distance = 0.0; }, "max_coast_distance");
   rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
   rejects([](LocalizerParams& p) { p.tracking_angular_window = 4.0; }, "tracking_angular_window");
   rejects([](LocalizerParams& p) { p.tracking_linear_window = -1.0; }, "tracking_linear_window");

@@ -32,6 +32,7 @@ TEST(LocalizerConfig, YamlHoldsTheStructDefaults)
       {"odom_timeout", n.odom_timeout},
       {"min_quality", p.min_quality},
       {"lost_after", p.lost_after},
+      {"max_coast_distance", p.max_coast_distance},
       {"inlier_distance", m.inlier_distance},
       {"tracking_linear_window", p.tracking_linear_window},
       {"tracking_angular_window", p.tracking_angular_window},

@@ -37,6 +37,7 @@ void LocalizerParams::validate() const
   requireFinite("x, y, theta", initial_pose);
   requireInRange("min_quality", min_quality, 0.0, 1.0, Bound::kOpen, Bound::kClosed);
   requireAtLeast("lost_after", lost_after, 1);
+  requirePositive("max_coast_distance", max_coast_distance);
   requireNonNegative("tracking_linear_window", tracking_linear_window);
   requireInRange("tracking_angular_window", tracking_angular_window, 0.0, M_PI);
   requirePositive("field_max_distance", field_max_distance);
@@ -117,6 +118,7 @@ void Localizer::setPose(const Pose2D& pose)
   pose_ = pose;
   last_odom_.reset();
   bad_matches_ = 0;
+  distance_since_good_match_ = 0.0;
   if (state_ != LocalizerState::kWaitingForMap)
     state_ = LocalizerState::kInitializing;
 }
@@ -138,10 +140,11 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
   if (!std::isfinite(stamp))
     throw std::invalid_argument("scan stamp is not finite");
   LocalizerUpdate update;
-  const Pose2D prediction =
-      last_odom_ ? composePoses(pose_, relativePose(*last_odom_, odom)) : pose_;
+  const Pose2D step = last_odom_ ? relativePose(*last_odom_, odom) : Pose2D{};
+  const Pose2D prediction = composePoses(pose_, step);
   last_odom_ = odom;
   pose_ = prediction;
+  distance_since_good_match_ += std::hypot(step.x, step.y);
 
   if (state_ == LocalizerState::kWaitingForMap)
   {
@@ -164,6 +167,7 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
     map_->insert(scan, pose_);
     last_inserted_ = pose_;
     rebuildField(stamp);
+    distance_since_good_match_ = 0.0;
     state_ = LocalizerState::kTracking;
     update.state = state_;
     update.good = update.publish = update.map_changed = true;
@@ -175,7 +179,8 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
   }
   if (map_ && field_dirty_ && stamp - field_stamp_ >= params_.field_update_interval)
     rebuildField(stamp);
-  if (static_cast<int>(scan.hits.size()) < kMinMatchPoints)
+  if (static_cast<int>(scan.hits.size()) < kMinMatchPoints &&
+      distance_since_good_match_ <= params_.max_coast_distance)
     return coast(scan, update);
 
   update.searched = state_ != LocalizerState::kTracking;
@@ -187,6 +192,7 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
     pose_ = update.match.pose;
     covariance_ = update.match.covariance;
     bad_matches_ = 0;
+    distance_since_good_match_ = 0.0;
     state_ = LocalizerState::kTracking;
   }
   else
@@ -195,6 +201,10 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
                          ? "match quality " + std::to_string(update.match.quality) +
                                " < min_quality " + std::to_string(params_.min_quality)
                          : update.match.error;
+    if (static_cast<int>(scan.hits.size()) < kMinMatchPoints)
+      update.problem += " after " + std::to_string(distance_since_good_match_) +
+                        " m on the odometry alone (max_coast_distance " +
+                        std::to_string(params_.max_coast_distance) + " m)";
     ++bad_matches_;
     if (state_ == LocalizerState::kTracking && bad_matches_ >= params_.lost_after)
       state_ = LocalizerState::kLost;

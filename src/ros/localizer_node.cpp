@@ -40,6 +40,7 @@ LocalizerParams loadLocalizerParams(ParameterReader& reader)
   reader.read("theta", p.initial_pose.theta);
   reader.read("min_quality", p.min_quality);
   reader.read("lost_after", p.lost_after);
+  reader.read("max_coast_distance", p.max_coast_distance, "m");
   reader.read("tracking_linear_window", p.tracking_linear_window);
   reader.read("tracking_angular_window", p.tracking_angular_window);
   reader.read("field_max_distance", p.field_max_distance);

@@ -42,6 +42,10 @@ struct LocalizerParams
   double min_quality = 0.5;
   /// This many bad matches in a row: lost (no map -> odom until a search finds the pose), >= 1.
   int lost_after = 5;
+  /// A scan too sparse to match coasts on the odometry (LocalizerUpdate::coasted) only while
+  /// the odometry has travelled less than this since the last good match [m], > 0; beyond, it
+  /// counts as a bad match, so that a blinded laser cannot let the robot drive on odometry alone.
+  double max_coast_distance = 2.0;
   /// Every scan: a correlative search over this small window around the odometry's prediction
   /// before Gauss-Newton, which widens its basin (odometry lagging, a fast turn) [m], [rad],
   /// >= 0 (0: Gauss-Newton alone). A bad match then retries with the full search window.
@@ -163,6 +167,7 @@ private:
   std::optional<Pose2D> last_odom_;      ///< Odometry at the last scan
   std::optional<Pose2D> last_inserted_;  ///< mapping: pose of the last scan added
   int bad_matches_ = 0;
+  double distance_since_good_match_ = 0.0;  ///< Odometry travel since the last good match [m]
   bool field_dirty_ = false;
   double field_stamp_ = 0.0;
 };
