@@ -182,6 +182,135 @@ TEST(Localizer, BadMatchesDeadReckonThenLoseThePoseAndASearchFindsItAgain)
   EXPECT_LT(positionError(update.pose, elsewhere), 0.01);
 }
 
+/// The scan with only its first `keep` returns, the other readings dropped (counted invalid).
+/// Not turned into beams without a return: in this world a wall lies within the laser's range
+/// of every beam, and clear beams would clear rays through it in mapping.
+ScanPoints withReturns(ScanPoints scan, std::size_t keep)
+{
+  scan.invalid += static_cast<int>(scan.hits.size() - std::min(keep, scan.hits.size()));
+  scan.hits.resize(std::min(keep, scan.hits.size()));
+  return scan;
+}
+
+/// a^-1 * b: the pose b seen from the frame a.
+Pose2D relativePose(const Pose2D& a, const Pose2D& b)
+{
+  const double c = std::cos(a.theta), s = std::sin(a.theta);
+  return {c * (b.x - a.x) + s * (b.y - a.y), -s * (b.x - a.x) + c * (b.y - a.y),
+          angleDifference(b.theta, a.theta)};
+}
+
+constexpr std::size_t kTooFewReturns = kMinMatchPoints - 2;
+
+TEST(Localizer, ScansWithTooFewReturnsCoastOnTheOdometryWithoutCountingAsBadMatches)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.initial_pose = truth[0];
+  params.lost_after = 3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  constexpr std::size_t kSparseFrom = 10, kSparseTo = 40;  // 0.9 m through the turn
+  Pose2D last_matched;
+  for (std::size_t i = 0; i < 60; ++i)
+  {
+    const bool sparse = i >= kSparseFrom && i < kSparseTo;
+    ScanPoints scan = test_world::scanAt(grid, truth[i], 60 + i);
+    ASSERT_GE(scan.hits.size(), static_cast<std::size_t>(kMinMatchPoints)) << i;
+    if (sparse)
+      scan = withReturns(scan, kTooFewReturns);
+    const LocalizerUpdate update = localizer.process(scan, odom[i], 0.1 * i);
+    // Tracking throughout: 30 scans in a row too sparse to match are no evidence of being lost.
+    EXPECT_EQ(update.state, LocalizerState::kTracking) << i;
+    EXPECT_TRUE(update.publish) << i;
+    EXPECT_EQ(update.coasted, sparse) << i;
+    if (!sparse)
+    {
+      // The first full scan after the sparse ones matches again from the dead-reckoned pose.
+      ASSERT_TRUE(localisedAt(update, truth[i])) << i;
+      last_matched = update.pose;
+      continue;
+    }
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_FALSE(update.searched) << i;
+    EXPECT_EQ(update.match.points, static_cast<int>(kTooFewReturns));
+    EXPECT_NE(update.problem.find("coasting on the odometry"), std::string::npos) << update.problem;
+    // The pose is the odometry's increment since the last match, applied to that match.
+    const Pose2D dead_reckoned =
+        composePoses(last_matched, relativePose(odom[kSparseFrom - 1], odom[i]));
+    EXPECT_LT(positionError(update.pose, dead_reckoned), 1e-9) << i;
+  }
+}
+
+TEST(Localizer, ABlindedLaserCoastsOnlyUpToMaxCoastDistanceThenCountsAsBadMatches)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.initial_pose = truth[0];
+  params.lost_after = 3;
+  params.max_coast_distance = 0.3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  ASSERT_TRUE(localizer.process(test_world::scanAt(grid, truth[0], 60), odom[0], 0.0).good);
+  // From here on every scan is too sparse to match: coasting only while the odometry has
+  // travelled up to 0.3 m, then bad matches, and lost after three of them.
+  double travelled = 0.0;
+  int bad_matches = 0;
+  for (std::size_t i = 1; i < truth.size() && bad_matches < params.lost_after; ++i)
+  {
+    travelled += std::hypot(odom[i].x - odom[i - 1].x, odom[i].y - odom[i - 1].y);
+    const ScanPoints scan = withReturns(test_world::scanAt(grid, truth[i], 60 + i), kTooFewReturns);
+    const LocalizerUpdate update = localizer.process(scan, odom[i], 0.1 * i);
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_EQ(update.coasted, travelled <= params.max_coast_distance) << i << ", " << travelled;
+    if (update.coasted)
+      continue;
+    ++bad_matches;
+    EXPECT_NE(update.problem.find("max_coast_distance"), std::string::npos) << update.problem;
+    EXPECT_EQ(update.state,
+              bad_matches == params.lost_after ? LocalizerState::kLost : LocalizerState::kTracking)
+        << i;
+  }
+  ASSERT_EQ(bad_matches, params.lost_after) << "the tour ended first";
+  EXPECT_GT(travelled, params.max_coast_distance);
+}
+
+TEST(Localizer, ScansTooSparseToMatchDoNotHideTheBadMatchesOfAKidnappedRobot)
+{
+  const OccupancyGrid grid = test_world::world();
+  LocalizerParams params;
+  params.initial_pose = {3.0, 2.0, 0.4};
+  params.lost_after = 3;
+  Localizer localizer(params);
+  localizer.setMap(grid);
+  ASSERT_TRUE(localizer.process(test_world::scanAt(grid, params.initial_pose), Pose2D{}, 0.0).good);
+  // Carried away; its scans from there alternate between full ones that do not match and ones
+  // too sparse to match: these neither count nor reset the bad matches in a row.
+  const Pose2D elsewhere{8.0, 3.0, -1.0};
+  const std::vector<bool> sparse{false, true, false, true, true, false};
+  for (std::size_t i = 0; i < sparse.size(); ++i)
+  {
+    const ScanPoints scan = test_world::scanAt(grid, elsewhere, 70 + i);
+    const LocalizerUpdate update = localizer.process(
+        sparse[i] ? withReturns(scan, kTooFewReturns) : scan, Pose2D{}, 0.1 * (i + 1));
+    EXPECT_FALSE(update.good) << i;
+    EXPECT_EQ(update.coasted, sparse[i]) << i;
+    const bool third_bad_match = i + 1 == sparse.size();
+    EXPECT_EQ(update.state, third_bad_match ? LocalizerState::kLost : LocalizerState::kTracking)
+        << i;
+  }
+  // Lost, a sparse scan does not bring it back either, and no full search is run on it.
+  const LocalizerUpdate update = localizer.process(
+      withReturns(test_world::scanAt(grid, elsewhere, 79), kTooFewReturns), Pose2D{}, 0.8);
+  EXPECT_EQ(update.state, LocalizerState::kLost);
+  EXPECT_FALSE(update.publish);
+  EXPECT_TRUE(update.coasted);
+}
+
 TEST(Localizer, RefusesAnEmptyMapOrOneWithoutWallsNamingIt)
 {
   Localizer localizer{LocalizerParams()};
@@ -217,6 +346,7 @@ TEST(LocalizerParams, RejectsBadValuesNamingThem)
   };
   rejects([](LocalizerParams& p) { p.min_quality = 0.0; }, "min_quality");
   rejects([](LocalizerParams& p) { p.lost_after = 0; }, "lost_after");
+  rejects([](LocalizerParams& p) { p.max_coast_distance = 0.0; }, "max_coast_distance");
   rejects([](LocalizerParams& p) { p.field_max_distance = 0.1; }, "field_max_distance");
   rejects([](LocalizerParams& p) { p.tracking_angular_window = 4.0; }, "tracking_angular_window");
   rejects([](LocalizerParams& p) { p.tracking_linear_window = -1.0; }, "tracking_linear_window");
@@ -455,6 +585,60 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   double agreement = 0.0, seen = 0.0;
   compare(localizer.builtMap(), grid, agreement, seen);
   EXPECT_GE(agreement, 0.97);
+}
+
+TEST(Localizer, MappingAddsScansTooSparseToMatchAtThePredictionWhileTrackingOnly)
+{
+  const OccupancyGrid grid = test_world::world();
+  const std::vector<Pose2D> truth = tour();
+  const std::vector<Pose2D> odom = driftingOdometry(truth);
+  LocalizerParams params;
+  params.mode = LocalizerMode::kMapping;
+  params.initial_pose = truth[0];
+  params.field_update_interval = 0.0;
+  params.lost_after = 3;
+  Localizer localizer(params);
+  constexpr std::size_t kSparseFrom = 10, kSparseTo = 30;
+  int scans_before = 0, scans_after = 0;  // added before and after the sparse scans
+  for (std::size_t i = 0; i < 50; ++i)
+  {
+    const bool sparse = i >= kSparseFrom && i < kSparseTo;
+    if (i == kSparseFrom)
+      scans_before = localizer.mapScans();
+    const ScanPoints scan = test_world::scanAt(grid, truth[i], 80 + i);
+    const LocalizerUpdate update =
+        localizer.process(sparse ? withReturns(scan, kTooFewReturns) : scan, odom[i], 0.1 * i);
+    EXPECT_EQ(update.state, LocalizerState::kTracking) << i;
+    EXPECT_EQ(update.coasted, sparse) << i;
+    if (i + 1 == kSparseTo)
+      scans_after = localizer.mapScans();
+    if (!sparse)
+      ASSERT_TRUE(localisedAt(update, truth[i])) << i;
+  }
+  // The 0.6 m driven on sparse scans went into the map, every map_update_distance (5 cm).
+  EXPECT_GE(scans_after - scans_before, 10);
+  double agreement = 0.0, seen = 0.0;
+  compare(localizer.builtMap(), grid, agreement, seen);
+  EXPECT_GE(agreement, 0.97);
+
+  // Carried away: lost after lost_after bad matches; then its sparse scans go into no map.
+  const Pose2D elsewhere{8.0, 3.0, -1.0};
+  LocalizerUpdate update;
+  for (int i = 0; i < params.lost_after; ++i)
+    update = localizer.process(test_world::scanAt(grid, elsewhere, 90 + i), odom[49], 5.0 + i);
+  ASSERT_EQ(update.state, LocalizerState::kLost);
+  const int scans_lost = localizer.mapScans();
+  for (int i = 0; i < 5; ++i)
+  {
+    // The odometry moves, so that each would be far enough from the last one added.
+    const Pose2D moving = composePoses(odom[49], Pose2D{0.1 * (i + 1), 0.0, 0.0});
+    update = localizer.process(withReturns(test_world::scanAt(grid, elsewhere, 95 + i), 8), moving,
+                               6.0 + i);
+    EXPECT_TRUE(update.coasted);
+    EXPECT_FALSE(update.map_changed);
+    EXPECT_EQ(update.state, LocalizerState::kLost);
+  }
+  EXPECT_EQ(localizer.mapScans(), scans_lost);
 }
 
 TEST(MapSaver, WritesAMapServerMapThatLoadsBackUnchanged)

@@ -40,6 +40,7 @@ LocalizerParams loadLocalizerParams(ParameterReader& reader)
   reader.read("theta", p.initial_pose.theta);
   reader.read("min_quality", p.min_quality);
   reader.read("lost_after", p.lost_after);
+  reader.read("max_coast_distance", p.max_coast_distance, "m");
   reader.read("tracking_linear_window", p.tracking_linear_window);
   reader.read("tracking_angular_window", p.tracking_angular_window);
   reader.read("field_max_distance", p.field_max_distance);
@@ -136,6 +137,8 @@ void LocalizerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
     status.summary(DiagnosticStatus::ERROR, "lost: " + last_update_.problem);
   else if (state != LocalizerState::kTracking)
     status.summary(DiagnosticStatus::WARN, toString(state));
+  else if (last_update_.coasted)
+    status.summary(DiagnosticStatus::WARN, "tracking, " + last_update_.problem);
   else if (!last_update_.good)
     status.summary(DiagnosticStatus::WARN, "tracking, bad match: " + last_update_.problem);
   else
@@ -277,6 +280,7 @@ void LocalizerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
   state.points = update.match.points;
   state.invalid_ranges = points.invalid;
   state.searched = update.searched;
+  state.coasting = update.coasted;
   state.match_time = match_time;
   state.problem = update.problem;
   state_pub_.publish(state);
@@ -305,6 +309,10 @@ void LocalizerNode::report(const LocalizerUpdate& update, LocalizerState before)
   else if (update.state == LocalizerState::kTracking && before != LocalizerState::kTracking)
     ROS_INFO_NAMED(kLogName, "%s: localised at (%.3f, %.3f, %.3f), quality %.2f", nodeName(),
                    pose.x, pose.y, pose.theta, update.match.quality);
+  else if (update.coasted)
+    ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
+                            "%s: too few returns to match (%s): not a bad match", nodeName(),
+                            update.problem.c_str());
   else if (!update.good && update.state == LocalizerState::kInitializing)
     ROS_WARN_THROTTLE_NAMED(
         kWarningPeriod, kLogName,
