@@ -497,7 +497,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_obstacle_layer.cpp
     LIBRARIES ${PROJECT_NAME}_core)
   add_graph_rostest(test/move_base.test test/move_base_recovery.test test/move_base_forget.test
-    test/move_base_faults.test)
+    test/move_base_faults.test test/move_base_untaken_plan.test)
   add_node_test(test_move_base_actions test/move_base_actions.test
     SOURCES test/test_move_base_actions.cpp
     DEPENDS ${NODE_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)

@@ -33,10 +33,7 @@ import os
 import signal
 import threading
 import unittest
-import xmlrpc.client
 
-import rosgraph
-import rosnode
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -45,6 +42,7 @@ from tf2_msgs.msg import TFMessage
 
 from diff_drive_nav.mission import REST_ANGULAR_SPEED, REST_LINEAR_SPEED, Mission
 from diff_drive_nav.msg import Trajectory
+from diff_drive_nav.rostest_fixture import node_pid
 
 # The robot must be at rest within the watching node's timeout + this [s of simulated time]:
 # the motors' braking (PI loops to zero set-points, or 0 V and the motor's time constant).
@@ -59,21 +57,6 @@ RESPAWN_TIMEOUT = 40.0  # kill -> the master knows a new process under the name 
 RECOVERY_TIMEOUT = 40.0  # respawn -> the latched topics of the new process [s simulated]
 STILL_WINDOW = 3.0  # a node that is not respawned: the robot stays put this long [s simulated]
 GOAL_DONE_TIMEOUT = 60.0  # respawn -> the goal of the kill has ended one way or another
-
-
-def node_pid(name):
-    """(URI, pid) of a registered node, (None, None) when the master does not know it."""
-    try:
-        uri = rosnode.get_api_uri(rosgraph.Master(rospy.get_name()), name, skip_cache=True)
-    except rosnode.ROSNodeIOException:
-        return None, None
-    if not uri:
-        return None, None
-    try:
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
-    except (OSError, xmlrpc.client.Error):
-        return uri, None  # registered, but its process is gone
-    return (uri, pid) if code == 1 else (uri, None)
 
 
 class Watch:

@@ -8,7 +8,10 @@ condition does not depend on the simulation (wall_clock=True).
 """
 import threading
 import time
+import xmlrpc.client
 
+import rosgraph
+import rosnode
 import rospy
 from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseGoal
@@ -103,6 +106,21 @@ class TwistStream:
             if twist is not None:
                 self.publisher.publish(twist)
             rate.sleep()
+
+
+def node_pid(name):
+    """(URI, pid) of a registered node, (None, None) when the master does not know it."""
+    try:
+        uri = rosnode.get_api_uri(rosgraph.Master(rospy.get_name()), name, skip_cache=True)
+    except rosnode.ROSNodeIOException:
+        return None, None
+    if not uri:
+        return None, None
+    try:
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid(rospy.get_name())
+    except (OSError, xmlrpc.client.Error):
+        return uri, None  # registered, but its process is gone
+    return (uri, pid) if code == 1 else (uri, None)
 
 
 def move_base_goal(x, y, frame_id="map"):

@@ -240,6 +240,7 @@ void MoveBaseNode::startTask(Kind kind, const std::vector<geometry_msgs::PoseSta
   goals_global_.clear();
   job_.reset();
   replan_pending_ = false;
+  replanning_untaken_ = replanned_untaken_ = false;
   no_pose_since_ = ros::Time();
   counter_.reset();
   budget_.emplace(params_.max_blocked_time);
@@ -415,6 +416,8 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
           job.failed_waypoint);
     return;
   }
+  const bool replan_of_untaken = replanning_untaken_;
+  replanning_untaken_ = false;
   if (job.path.poses.size() < 2)
   {
     // The goal is where the robot stands (a turn on the spot): no trajectory to lay, the
@@ -429,7 +432,7 @@ void MoveBaseNode::onPlanDone(const PlanJob& job)
   else
   {
     point_goal_ = false;
-    plan_resent_ = false;
+    replanned_untaken_ = replan_of_untaken;
     publishPlan(job.path);
   }
   phase_ = Phase::kDriving;
@@ -453,7 +456,6 @@ void MoveBaseNode::publishPlan(const nav_msgs::Path& path)
     pose.header = plan.header;
   plan_stamp_ = plan.header.stamp;
   awaiting_idle_ = false;  // a new plan: no empty one after it
-  published_plan_ = plan;
   plan_publisher_.publish(plan);
 }
 
@@ -485,16 +487,20 @@ void MoveBaseNode::checkDriving()
   if (!started)
   {
     const double waited = (now - plan_stamp_).toSec();
-    if (!point_goal_ && !plan_resent_ && waited > 0.5 * params_.controller_timeout)
+    if (!point_goal_ && !replanned_untaken_ && !replan_pending_ &&
+        waited > 0.5 * params_.controller_timeout)
     {
-      // Seen once in a test: the controller never received the trajectory of a plan. The plan
-      // goes out once more, freshly stamped, before the goal is given up as a controller fault.
+      // The trajectory of the plan was lost on its way (seen once in a test), or the generator
+      // refused the plan: one from rest that starts away from the robot, which has moved since
+      // the plan was made (a loaded machine). The same poses once more would meet the same
+      // refusal; a plan from where the robot is now does not. Once: if that plan is not taken
+      // up either, the goal ends as a controller fault (a dead generator).
       ROS_WARN_NAMED(kLogName,
                      "%s: the controller has not taken up the plan's trajectory after %.1f s: "
-                     "the plan is published once more",
+                     "planning once more from the robot's pose",
                      nodeName(), waited);
-      plan_resent_ = true;
-      publishPlan(published_plan_);
+      replanning_untaken_ = true;
+      requestReplan("replanning a plan whose trajectory the controller had not taken up", false);
       return;
     }
     if (waited > params_.controller_timeout)

@@ -167,12 +167,13 @@ private:
   std::optional<BlockageBudget> budget_;
   std::shared_ptr<PlanJob> job_;
   ros::Time job_started_;
-  std::string plan_context_;       ///< What the running plan is for, in a failure's text
-  ros::Time plan_stamp_;           ///< header.stamp of the /plan of the goal
-  nav_msgs::Path published_plan_;  ///< That /plan, to publish once more when it was not taken up
-  bool plan_resent_ = false;       ///< It was published once more
-  bool point_goal_ = false;        ///< The goal went to controller/goal (the robot stands on it)
-  ros::Time no_pose_since_;        ///< Zero: the controller has a pose
+  std::string plan_context_;  ///< What the running plan is for, in a failure's text
+  ros::Time plan_stamp_;      ///< header.stamp of the /plan of the goal
+  /// That /plan replans one the controller had not taken up: it gets no second replan
+  bool replanned_untaken_ = false;
+  bool replanning_untaken_ = false;  ///< The replan of such a plan is under way
+  bool point_goal_ = false;          ///< The goal went to controller/goal (the robot stands on it)
+  ros::Time no_pose_since_;          ///< Zero: the controller has a pose
   ros::Time brake_started_;
 
   // The controller.
