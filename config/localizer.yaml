@@ -18,8 +18,9 @@ lost_after: 5             # this many bad matches in a row: lost, map -> odom st
 max_coast_distance: 2.0   # a scan with too few returns to match coasts on the odometry up to
                           # this far from the last good match; beyond, it is a bad match [m]
 inlier_distance: 0.1      # a return this near a wall is explained [m]
-# Every scan: a small correlative search around the odometry's prediction, then Gauss-Newton
-# on the signed distance field; a bad match retries with the full search window.
+# Meant for a small correlative search around the odometry's prediction before Gauss-Newton
+# on every scan; read and validated, but not used yet: tracking runs Gauss-Newton alone
+# (docs/localization.md, "Every scan while tracking").
 tracking_linear_window: 0.05  # half-width [m] (0 and 0: Gauss-Newton alone)
 tracking_angular_window: 0.1  # half-width [rad]
 field_max_distance: 0.5   # clamp of the distance field [m], > max_residual
