@@ -212,6 +212,11 @@ LocalizerUpdate Localizer::process(const ScanPoints& scan, const Pose2D& odom, d
 
   if (update.good)
     addToMap(scan, update);
+  return withState(std::move(update));
+}
+
+LocalizerUpdate Localizer::withState(LocalizerUpdate update) const
+{
   update.state = state_;
   update.publish = state_ == LocalizerState::kTracking;
   update.pose = pose_;
@@ -254,11 +259,7 @@ LocalizerUpdate Localizer::coast(const ScanPoints& scan, LocalizerUpdate update)
   // while lost or initialising: that prediction is known to be wrong or not matched yet.
   if (state_ == LocalizerState::kTracking)
     addToMap(scan, update);
-  update.state = state_;
-  update.publish = state_ == LocalizerState::kTracking;
-  update.pose = pose_;
-  update.covariance = covariance_;
-  return update;
+  return withState(std::move(update));
 }
 
 OccupancyGrid Localizer::builtMap() const

@@ -154,6 +154,8 @@ private:
   void rebuildField(double stamp);
   /// The update of a scan with too few returns to match (see LocalizerUpdate::coasted).
   LocalizerUpdate coast(const ScanPoints& scan, LocalizerUpdate update);
+  /// update with the localizer's state, pose and covariance after the scan.
+  LocalizerUpdate withState(LocalizerUpdate update) const;
   /// mapping: adds the scan at pose_ once the robot moved map_update_distance or turned
   /// map_update_angle since the last scan added.
   void addToMap(const ScanPoints& scan, LocalizerUpdate& update);
