@@ -8,8 +8,8 @@ than the 0.3 m from which the generator refuses a plan from rest that does not s
 robot. The same plan sent once more would be refused; move_base, after half its
 controller_timeout without the trajectory taken up (the .test raises it to 20 s, so that the
 respawn is in time on a loaded machine), plans once more from the robot's pose. Asserted: the
-second /plan starts where the robot stands, the goal SUCCEEDED, the robot at rest at the goal
-within the controller's tolerances, no collision. Simulated time; every wait is bounded.
+second /plan starts where the robot stands, the goal SUCCEEDED, the robot at the goal within
+the controller's xy_tolerance, no collision. Simulated time; every wait is bounded.
 """
 import math
 import os

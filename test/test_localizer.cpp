@@ -43,6 +43,16 @@ std::vector<Pose2D> tour()
   return poses;
 }
 
+/// A mapping localizer's parameters from `start`, its field rebuilt at every scan.
+LocalizerParams mappingParams(const Pose2D& start)
+{
+  LocalizerParams params;
+  params.mode = LocalizerMode::kMapping;
+  params.initial_pose = start;
+  params.field_update_interval = 0.0;
+  return params;
+}
+
 /// Odometry that drifts: 5 % long and turning 5 % too much, expressed from the start.
 std::vector<Pose2D> driftingOdometry(const std::vector<Pose2D>& truth)
 {
@@ -569,10 +579,7 @@ TEST(Localizer, MappingFromNothingTracksItsOwnMapUnderDriftingOdometry)
   const OccupancyGrid grid = test_world::world();
   const std::vector<Pose2D> truth = tour();
   const std::vector<Pose2D> odom = driftingOdometry(truth);
-  LocalizerParams params;
-  params.mode = LocalizerMode::kMapping;
-  params.initial_pose = truth[0];
-  params.field_update_interval = 0.0;
+  const LocalizerParams params = mappingParams(truth[0]);
   Localizer localizer(params);
   EXPECT_TRUE(localizer.builtMap().data().empty());
   for (std::size_t i = 0; i < truth.size(); ++i)
@@ -592,10 +599,7 @@ TEST(Localizer, MappingAddsScansTooSparseToMatchAtThePredictionWhileTrackingOnly
   const OccupancyGrid grid = test_world::world();
   const std::vector<Pose2D> truth = tour();
   const std::vector<Pose2D> odom = driftingOdometry(truth);
-  LocalizerParams params;
-  params.mode = LocalizerMode::kMapping;
-  params.initial_pose = truth[0];
-  params.field_update_interval = 0.0;
+  LocalizerParams params = mappingParams(truth[0]);
   params.lost_after = 3;
   Localizer localizer(params);
   constexpr std::size_t kSparseFrom = 10, kSparseTo = 30;

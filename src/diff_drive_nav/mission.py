@@ -290,7 +290,6 @@ class Mission:
             self._trajectory_points = []
             self._max_deviation = 0.0
             self._max_acceleration = 0.0
-        with self._lock:
             start_heading = yaw_of(self._truth.pose.pose.orientation) if self._truth else 0.0
         sent = self.send_goal(x, y, yaw)
 

@@ -46,9 +46,9 @@ struct LocalizerParams
   /// the odometry has travelled less than this since the last good match [m], > 0; beyond, it
   /// counts as a bad match, so that a blinded laser cannot let the robot drive on odometry alone.
   double max_coast_distance = 2.0;
-  /// Every scan: a correlative search over this small window around the odometry's prediction
-  /// before Gauss-Newton, which widens its basin (odometry lagging, a fast turn) [m], [rad],
-  /// >= 0 (0: Gauss-Newton alone). A bad match then retries with the full search window.
+  /// Meant for a correlative search over this small window around the odometry's prediction
+  /// before Gauss-Newton on every scan [m], [rad], >= 0. Validated but not used yet: tracking
+  /// runs Gauss-Newton alone (docs/localization.md, "Every scan while tracking").
   double tracking_linear_window = 0.05;
   double tracking_angular_window = 0.1;
   /// Distance field clamp [m], > 0 (> the matcher's max_residual).
