@@ -6,6 +6,7 @@
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/core/kinematics.h"
+#include "diff_drive_nav/core/laser_scanner.h"
 #include "diff_drive_nav/core/wheel_encoder.h"
 
 namespace diff_drive_nav
@@ -134,6 +135,65 @@ TEST(DiffDriveSimulation, WallStopsTheRobotAtTheContact)
   EXPECT_NEAR(robot.pose().theta, 0.1, 1e-12);
   robot.stepTwist({-0.5, 0.0}, 0.1);
   EXPECT_FALSE(robot.inCollision());
+}
+
+TEST(ClosedWorld, UnknownCellsAndARingAroundTheMapAreWalls)
+{
+  OccupancyGrid map(4, 3, 0.1, Pose2D{1.0, 2.0, M_PI / 2.0});
+  map.set({1, 1}, kUnknownCell);
+  map.set({2, 1}, kOccupiedCell);
+  map.set({3, 2}, 30);
+  const OccupancyGrid world = closedWorld(map);
+  ASSERT_EQ(world.width(), 6);
+  ASSERT_EQ(world.height(), 5);
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+    {
+      // Every cell of the map keeps its place in the map frame (the grid is rotated).
+      double x = 0.0, y = 0.0, wx = 0.0, wy = 0.0;
+      map.cellCenter({col, row}, x, y);
+      world.cellCenter({col + 1, row + 1}, wx, wy);
+      EXPECT_NEAR(wx, x, 1e-12);
+      EXPECT_NEAR(wy, y, 1e-12);
+    }
+  EXPECT_EQ(world.at({2, 2}), kOccupiedCell);  // was unknown
+  EXPECT_EQ(world.at({3, 2}), kOccupiedCell);
+  EXPECT_EQ(world.at({4, 3}), 30);
+  EXPECT_EQ(world.at({1, 1}), kFreeCell);
+  for (int col = 0; col < world.width(); ++col)
+    EXPECT_TRUE(world.at({col, 0}) == kOccupiedCell && world.at({col, 4}) == kOccupiedCell);
+  for (int row = 0; row < world.height(); ++row)
+    EXPECT_TRUE(world.at({0, row}) == kOccupiedCell && world.at({5, row}) == kOccupiedCell);
+  EXPECT_EQ(closedWorld(OccupancyGrid()).width(), 0);
+}
+
+TEST(DiffDriveSimulation, AnUnknownWallStopsTheRobotAndTheLaserSeesIt)
+{
+  // A wall drawn in grey, as in willow's image: unknown in trinary mode.
+  OccupancyGrid map(80, 80, 0.05, Pose2D{0.0, 0.0, 0.0});
+  for (int row = 0; row < 80; ++row)
+    map.set({40, row}, kUnknownCell);
+  DiffDriveSimulation robot(noiseless(), Pose2D{1.0, 1.0, 0.0});
+  robot.setMap(map);
+  EXPECT_NEAR(castRay(robot.map(), 65, 1.0, 1.0, 0.0, 5.0), 1.0, 1e-9);
+  for (int k = 0; k < 1000; ++k)
+    robot.stepTwist({0.5, 0.0}, 0.0025);
+  EXPECT_TRUE(robot.inCollision());
+  EXPECT_LE(robot.pose().x, 1.8);
+}
+
+TEST(DiffDriveSimulation, TheMapsEdgeIsAWall)
+{
+  // A map free up to its edge: the robot must not drive off it, and the laser sees the edge.
+  const OccupancyGrid map(80, 80, 0.05, Pose2D{0.0, 0.0, 0.0});
+  DiffDriveSimulation robot(noiseless(), Pose2D{1.0, 1.0, M_PI});
+  robot.setMap(map);
+  EXPECT_NEAR(castRay(robot.map(), 65, 1.0, 1.0, M_PI, 5.0), 1.0, 1e-9);
+  EXPECT_NEAR(castRay(robot.map(), 65, 1.0, 1.0, M_PI / 2.0, 5.0), 3.0, 1e-9);
+  for (int k = 0; k < 1000; ++k)
+    robot.stepTwist({0.5, 0.0}, 0.0025);
+  EXPECT_TRUE(robot.inCollision());
+  EXPECT_GE(robot.pose().x, 0.2);
 }
 
 TEST(DiffDriveSimulation, NoMapNoCollision)

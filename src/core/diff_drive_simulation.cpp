@@ -1,5 +1,6 @@
 #include "diff_drive_nav/core/diff_drive_simulation.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -28,9 +29,29 @@ DiffDriveSimulation::DiffDriveSimulation(const SimulationParams& params, const P
   params_.validate();
 }
 
+OccupancyGrid closedWorld(const OccupancyGrid& map)
+{
+  if (map.width() == 0 || map.height() == 0)
+    return map;
+  // The ring's corner is one cell diagonally outwards along the map's own (rotated) axes.
+  const double step = map.resolution();
+  const double cos_theta = std::cos(map.origin().theta);
+  const double sin_theta = std::sin(map.origin().theta);
+  const Pose2D origin{map.origin().x - step * (cos_theta - sin_theta),
+                      map.origin().y - step * (sin_theta + cos_theta), map.origin().theta};
+  OccupancyGrid world(map.width() + 2, map.height() + 2, step, origin, kOccupiedCell);
+  for (int row = 0; row < map.height(); ++row)
+    for (int col = 0; col < map.width(); ++col)
+    {
+      const std::int8_t value = map.at({col, row});
+      world.set({col + 1, row + 1}, value < 0 ? kOccupiedCell : value);
+    }
+  return world;
+}
+
 void DiffDriveSimulation::setMap(const OccupancyGrid& map)
 {
-  map_ = map;
+  map_ = closedWorld(map);
   has_map_ = true;
 }
 

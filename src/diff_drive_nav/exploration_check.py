@@ -11,6 +11,12 @@ import math
 OCCUPIED = 65  # cells >= this are walls (the planner's and the localizer's threshold)
 
 
+def is_solid(value):
+    """A cell of the true world the robot cannot enter: a wall, or unknown (the simulator makes
+    walls of a map's unknown cells: closedWorld)."""
+    return not 0 <= value < OCCUPIED
+
+
 def _cell_of(info, x, y):
     col = int(math.floor((x - info.origin.position.x) / info.resolution))
     row = int(math.floor((y - info.origin.position.y) / info.resolution))
@@ -57,8 +63,8 @@ def mapped_share(built, truth, start):
 
 
 def agreement(built, truth):
-    """Share of built's known cells that agree with truth (occupied or not), and their count;
-    built cells off the true map are not counted."""
+    """Share of built's known cells that agree with truth (a wall where the truth is solid, free
+    where it is free), and their count; built cells off the true map are not counted."""
     bi, ti = built.info, truth.info
     known = agree = 0
     for row in range(bi.height):
@@ -72,5 +78,5 @@ def agreement(built, truth):
             if j is None:
                 continue
             known += 1
-            agree += (value >= OCCUPIED) == (truth.data[j] >= OCCUPIED)
+            agree += (value >= OCCUPIED) == is_solid(truth.data[j])
     return (agree / known if known else 0.0), known

@@ -75,8 +75,8 @@ class ErrorSeries:
 def compare_maps(built, truth, occupied):
     """A built map against the true one (their cells matched by position; both
     nav_msgs/OccupancyGrid): (the built map's known cells, the share of the true free cells it
-    knows, the share of its known cells that agree with the truth, occupied (>= occupied) or
-    not)."""
+    knows, the share of its known cells that agree with the truth: a wall (>= occupied) where
+    the truth is solid (a wall or unknown), free where it is free)."""
     bi, ti = built.info, truth.info
     known = agree = 0
     known_truth_cells = set()
@@ -95,7 +95,9 @@ def compare_maps(built, truth, occupied):
                 continue
             index = truth_row * ti.width + truth_col
             known += 1
-            agree += (value >= occupied) == (truth.data[index] >= occupied)
+            # The simulator makes walls of the truth's unknown cells (closedWorld).
+            truth_solid = not 0 <= truth.data[index] < occupied
+            agree += (value >= occupied) == truth_solid
             known_truth_cells.add(index)
     free = [i for i, v in enumerate(truth.data) if v == 0]
     seen = sum(1 for i in free if i in known_truth_cells) / len(free) if free else 0.0

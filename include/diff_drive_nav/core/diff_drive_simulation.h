@@ -29,16 +29,26 @@ struct SimulationParams
   void validate() const;
 };
 
+/// The world the simulator makes of a map: free space only where the map knows it is free. Its
+/// unknown cells (any value < 0) and a ring of cells around it become walls (kOccupiedCell);
+/// known cells keep their value. A map's unknown cells are ground no laser saw into: the outside
+/// of a building, or walls drawn in grey (map_server's trinary mode reads grey as unknown). The
+/// simulated laser must see them and the robot hit them, and no robot may drive off the map's
+/// edge into ground without walls. The ring moves the origin one cell out (the map's cells keep
+/// their place in the map frame); an empty map stays empty.
+OccupancyGrid closedWorld(const OccupancyGrid& map);
+
 /// The true state of the simulated robot and what its encoders report.
 class DiffDriveSimulation
 {
 public:
   DiffDriveSimulation(const SimulationParams& params, const Pose2D& initial_pose);
 
-  /// Sets the map that collisions are checked against (none until the first call).
+  /// Sets the world from a map: collisions are checked against closedWorld(map) (no walls
+  /// until the first call).
   void setMap(const OccupancyGrid& map);
   bool hasMap() const { return has_map_; }
-  /// The map set by setMap (an empty grid before).
+  /// closedWorld of the map set by setMap (an empty grid before): what the laser sees.
   const OccupancyGrid& map() const { return map_; }
 
   /// The unplanned obstacles: collisions are checked against them as against the walls.
