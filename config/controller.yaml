@@ -23,9 +23,10 @@ waypoint_tolerance: 0.1     # point modes on a /trajectory: its waypoints count 
 max_linear_acceleration: 1.0   # [m/s^2], 0 = unlimited
 max_angular_acceleration: 4.0  # [rad/s^2], 0 = unlimited
 tick_offset: 0.005          # ticks at k / rate + this [s]: between the driver's 100 Hz ticks (same order in every run)
-pose_timeout: 0.5           # a map -> base_link pose older than this stops the robot [s]
+pose_timeout: 0.5           # a pose whose map -> odom or odom -> base_link is older than this stops the robot [s]
 max_trajectory_age: 1.0     # a /trajectory starting further from now (or a repeat) is refused: a latched one never replays [s]
 map_frame: map
+odom_frame: odom            # the pose: the latest map -> odom times the latest odom -> base_link
 base_frame: base_link
 # Unplanned obstacles (tracking mode, /scan): the robot's disc is swept along the next stretch of
 # the trajectory. A scan point blocks it when the static /map does not explain it (no wall within

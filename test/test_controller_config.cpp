@@ -58,6 +58,7 @@ TEST(ControllerConfig, YamlHoldsTheStructDefaults)
       {"max_angular_acceleration", params.limits.acceleration.max_angular}};
   const std::map<std::string, std::string> strings{{"mode", toString(params.mode)},
                                                    {"map_frame", node.map_frame},
+                                                   {"odom_frame", node.odom_frame},
                                                    {"base_frame", node.base_frame}};
   ASSERT_TRUE(yaml["obstacle_check"]) << "controller.yaml lacks obstacle_check";
   EXPECT_EQ(yaml["obstacle_check"].as<bool>(), guard.enabled);

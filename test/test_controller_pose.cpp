@@ -1,7 +1,8 @@
-// rostest: the controller node alone, the test playing localisation (tf map -> base_link) and
-// watching /cmd_vel and ~state: no pose or a stale pose -> zero command; a fresh pose -> it
-// drives; a malformed /trajectory stops the robot and the node keeps working; a task whose
-// command loses its last subscriber ends. Bounded waits.
+// rostest: the controller node alone, the test playing localisation and odometry (tf map -> odom
+// -> base_link) and watching /cmd_vel and ~state: no pose or a stale pose -> zero command; a
+// fresh pose -> it drives, a late localisation does not make it late; a malformed /trajectory
+// stops the robot and the node keeps working; a task whose command loses its last subscriber
+// ends. Bounded waits.
 // The test drives /clock (use_sim_time) in lockstep with the controller's ~tick and publishes
 // the pose on that clock's thread, so that the pose's age at each control tick, which decides
 // between "fresh" and "stale", does not depend on how the machine schedules the test.
@@ -66,14 +67,21 @@ protected:
     return spinUntil(condition, timeout);
   }
 
+  /// The REP 105 chain: map -> odom (the localisation, stamped correction_delay_ late) and
+  /// odom -> base_link (the odometry: at x = odometry_speed_ * t on the clock).
   void broadcastPose(const ros::Time& stamp)
   {
-    geometry_msgs::TransformStamped transform;
-    transform.header.stamp = stamp;
-    transform.header.frame_id = "map";
-    transform.child_frame_id = "base_link";
-    transform.transform = toTransformMsg({0.0, 0.0, 0.0});
-    broadcaster_.sendTransform(transform);
+    geometry_msgs::TransformStamped correction;
+    correction.header.stamp = stamp - ros::Duration(correction_delay_);
+    correction.header.frame_id = "map";
+    correction.child_frame_id = "odom";
+    correction.transform = toTransformMsg({kCorrectionX, 0.0, 0.0});
+    geometry_msgs::TransformStamped odometry;
+    odometry.header.stamp = stamp;
+    odometry.header.frame_id = "odom";
+    odometry.child_frame_id = "base_link";
+    odometry.transform = toTransformMsg({odometry_speed_ * stamp.toSec(), 0.0, 0.0});
+    broadcaster_.sendTransform({correction, odometry});
   }
 
   void subscribeCommands()
@@ -114,10 +122,13 @@ protected:
   ros::Subscriber state_subscriber_;
   ros::Publisher goal_publisher_;
   ros::Publisher trajectory_publisher_;
-  std::atomic<bool> publish_pose_{false};  ///< Read on the clock's thread
-  int steps_ = 0;                          ///< Clock steps (the clock's thread only)
-  std::unique_ptr<LockstepClock> clock_;   ///< Last: its thread stops before the rest goes
-  static double clock_time_;               ///< Where the next test's clock starts [s]
+  static constexpr double kCorrectionX = 0.2;  ///< map -> odom [m]
+  std::atomic<bool> publish_pose_{false};      ///< Read on the clock's thread
+  std::atomic<double> correction_delay_{0.0};  ///< [s], read on the clock's thread
+  std::atomic<double> odometry_speed_{0.0};    ///< [m/s], read on the clock's thread
+  int steps_ = 0;                              ///< Clock steps (the clock's thread only)
+  std::unique_ptr<LockstepClock> clock_;       ///< Last: its thread stops before the rest goes
+  static double clock_time_;                   ///< Where the next test's clock starts [s]
   geometry_msgs::Twist command_;
   int command_count_ = 0;
   ControllerState state_;
@@ -144,6 +155,32 @@ TEST_F(ControllerPose, MissingStaleAndFreshPose)
   // And it resumes the same goal when the pose returns.
   publish_pose_ = true;
   ASSERT_TRUE(waitFor([this] { return command_.linear.x > 0.0; }, kWaitSeconds));
+}
+
+TEST_F(ControllerPose, ALateLocalizerDoesNotMakeThePoseLate)
+{
+  // The localisation 0.3 s late (within pose_timeout), the odometry fresh and moving at
+  // 0.25 m/s: the pose is the latest map -> odom times the latest odometry, not the two at
+  // their latest common time, which would put the robot 7.5 cm back.
+  correction_delay_ = 0.3;
+  odometry_speed_ = 0.25;
+  publish_pose_ = true;
+  const double goal_x = clock_->time() * 0.25 + 5.0;
+  sendGoal(goal_x);
+  ASSERT_TRUE(waitFor([this] { return state_.phase == "approach"; }, kWaitSeconds))
+      << "phase " << state_.phase;
+  const ros::Time first = state_.header.stamp;
+  ASSERT_TRUE(
+      waitFor([&] { return state_.header.stamp > first + ros::Duration(0.5); }, kWaitSeconds));
+  const ControllerState sample = state_;
+  // The odometry the cycle saw is at most one pose period (4 clock steps of 5 ms) old.
+  const double robot_x = kCorrectionX + 0.25 * sample.header.stamp.toSec();
+  EXPECT_NEAR(sample.rho, goal_x - robot_x, 0.25 * 0.02 + 1e-3);
+  // The localisation beyond pose_timeout, the odometry still fresh: no pose.
+  correction_delay_ = 0.8;
+  expectStoppedForLackOfPose();
+  correction_delay_ = 0.0;
+  odometry_speed_ = 0.0;
 }
 
 TEST_F(ControllerPose, MalformedTrajectoryStopsTheRobotAndTheNodeCarriesOn)

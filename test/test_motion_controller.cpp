@@ -661,6 +661,38 @@ TEST_F(TrackingALine, ARobotWhoseReferenceIsHeldOnlyTurnsInPlace)
   EXPECT_GT(largest_speed, 0.05);
 }
 
+TEST_F(TrackingALine, WithoutAPoseTheReferenceWaitsAndRestartsFromRest)
+{
+  ControllerOutput output;
+  int cycle = 0;
+  for (; cycle < 100; ++cycle)
+  {
+    output = controller.update(pose, cycle * kControlPeriod);
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+  const ReferenceState before = output.reference;
+  ASSERT_GT(before.v, 0.1);
+  // One second without a pose: the node sends zero, the robot stands.
+  for (; cycle < 150; ++cycle)
+    controller.holdWithoutPose(cycle * kControlPeriod);
+  output = controller.update(pose, cycle * kControlPeriod);
+  // The reference goes on from where it waited, from rest, not 1 s further down the line.
+  EXPECT_NEAR(output.reference.pose.x, before.pose.x, 1e-3);
+  EXPECT_LT(output.reference.v, 0.25 * before.v) << "it did not restart from rest";
+  EXPECT_LE(std::abs(output.command.v),
+            ControllerParams().limits.acceleration.max_linear * kControlPeriod + 1e-9);
+  double largest_lag = 0.0;
+  for (++cycle; cycle < 400; ++cycle)
+  {
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+    output = controller.update(pose, cycle * kControlPeriod);
+    ASSERT_EQ(output.phase, ControlPhase::kTracking) << "cycle " << cycle;
+    largest_lag = std::max(largest_lag, -output.tracking.e1);
+  }
+  EXPECT_LT(largest_lag, 0.01) << "the robot had to chase its reference";
+  EXPECT_GT(output.reference.v, 0.9 * line->at(controller.trajectoryClock()).v);
+}
+
 /// Along +x from `x0` at the constant speed `speed` for `duration` [s].
 class ConstantSpeedLine : public ReferenceTrajectory
 {

@@ -101,6 +101,7 @@ void ControllerNodeParams::validate() const
   requireInRange("tick_offset", tick_offset, 0.0, 1.0 / rate, Bound::kClosed, Bound::kOpen);
   requirePositive("max_trajectory_age", max_trajectory_age);
   requireNonEmpty("map_frame", map_frame, "a frame");
+  requireNonEmpty("odom_frame", odom_frame, "a frame");
   requireNonEmpty("base_frame", base_frame, "a frame");
 }
 
@@ -392,6 +393,20 @@ Twist2D MotionController::settleStep(const Pose2D& pose)
   phase_ = ControlPhase::kReached;
   goal_reached_ = true;
   return {};
+}
+
+void MotionController::holdWithoutPose(double time)
+{
+  const double held = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
+  last_time_ = time;
+  has_last_time_ = true;
+  last_command_ = Twist2D{};
+  if (phase_ != ControlPhase::kTracking || !trajectory_clock_started_)
+    return;  // no reference moving yet (turn_to_start's clock already waits for the turn)
+  clock_shift_ += held;
+  clock_rate_ = 0.0;
+  if (pending_)
+    pending_start_ += held;  // it continues the reference from where it now waits
 }
 
 ControllerOutput MotionController::update(const Pose2D& pose, double time, double pose_time)

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/ControllerState.h"
+#include "diff_drive_nav/core/kinematics.h"
 #include "diff_drive_nav/core/message_age.h"
 #include "diff_drive_nav/core/node_health.h"
 #include "diff_drive_nav/core/spline_reference.h"
@@ -60,6 +61,7 @@ ControllerSettings loadControllerSettings(const ros::NodeHandle& nh,
   reader.read("tick_offset", node.tick_offset, "s");
   reader.read("max_trajectory_age", node.max_trajectory_age, "s");
   reader.read("map_frame", node.map_frame);
+  reader.read("odom_frame", node.odom_frame);
   reader.read("base_frame", node.base_frame);
   node.validate();
 
@@ -167,17 +169,10 @@ void ControllerNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& statu
 {
   ControllerHealth health;
   health.pose_timeout = node_params_.pose_timeout;
-  try
-  {
-    const geometry_msgs::TransformStamped pose =
-        tf_buffer_.lookupTransform(node_params_.map_frame, node_params_.base_frame, ros::Time(0));
-    health.has_pose = true;
-    health.pose_age = (ros::Time::now() - pose.header.stamp).toSec();
-  }
-  catch (const tf2::TransformException& error)
-  {
-    health.pose_problem = error.what();
-  }
+  const LatestPose latest = latestPose();
+  health.has_pose = latest.problem.empty();
+  health.pose_age = latest.age;
+  health.pose_problem = latest.problem;
   health.task = active_;
   health.phase = last_phase_;
   health.goal = goal_text_;
@@ -316,33 +311,55 @@ void ControllerNode::onGoal(const geometry_msgs::PoseStamped& msg)
       task_mode_ == ControlMode::kTracking ? " (a goal has no reference: point_to_point law)" : "");
 }
 
-bool ControllerNode::lookUpPose(Pose2D& pose, ros::Time& stamp)
+ControllerNode::LatestPose ControllerNode::latestPose() const
 {
-  geometry_msgs::TransformStamped transform;
+  // Not map -> base_link at the two transforms' latest common time: a localizer that matches a
+  // scan 0.3 s after it was taken would make every pose that old, and a robot turning at
+  // 2 rad/s would be steered on a heading 0.6 rad behind (the mapping localizer on a busy
+  // machine). The correction map -> odom changes slowly; the odometry is fresh.
+  LatestPose latest;
   try
   {
-    transform =
-        tf_buffer_.lookupTransform(node_params_.map_frame, node_params_.base_frame, ros::Time(0));
+    const geometry_msgs::TransformStamped odometry =
+        tf_buffer_.lookupTransform(node_params_.odom_frame, node_params_.base_frame, ros::Time(0));
+    const geometry_msgs::TransformStamped correction =
+        tf_buffer_.lookupTransform(node_params_.map_frame, node_params_.odom_frame, ros::Time(0));
+    latest.pose = composePoses(toPose2D(correction.transform), toPose2D(odometry.transform));
+    latest.stamp = odometry.header.stamp;
+    const ros::Time now = ros::Time::now();
+    latest.age = (now - odometry.header.stamp).toSec();
+    // A static map -> odom (stamp zero: no localisation, odometry alone) never goes stale.
+    if (!correction.header.stamp.isZero())
+      latest.age = std::max(latest.age, (now - correction.header.stamp).toSec());
   }
   catch (const tf2::TransformException& error)
   {
+    latest.problem = error.what();
+  }
+  return latest;
+}
+
+bool ControllerNode::lookUpPose(Pose2D& pose, ros::Time& stamp)
+{
+  const LatestPose latest = latestPose();
+  if (!latest.problem.empty())
+  {
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName, "%s: no pose %s -> %s (%s): robot stopped",
                             nodeName(), node_params_.map_frame.c_str(),
-                            node_params_.base_frame.c_str(), error.what());
+                            node_params_.base_frame.c_str(), latest.problem.c_str());
     return false;
   }
-  const double age = (ros::Time::now() - transform.header.stamp).toSec();
-  if (age > node_params_.pose_timeout)
+  if (latest.age > node_params_.pose_timeout)
   {
     ROS_WARN_THROTTLE_NAMED(kWarningPeriod, kLogName,
                             "%s: pose %s -> %s is %.2f s old (> pose_timeout %.2f s): robot "
                             "stopped",
                             nodeName(), node_params_.map_frame.c_str(),
-                            node_params_.base_frame.c_str(), age, node_params_.pose_timeout);
+                            node_params_.base_frame.c_str(), latest.age, node_params_.pose_timeout);
     return false;
   }
-  pose = toPose2D(transform.transform);
-  stamp = transform.header.stamp;
+  pose = latest.pose;
+  stamp = latest.stamp;
   return true;
 }
 
@@ -374,7 +391,7 @@ void ControllerNode::onTimer(const ros::TimerEvent& /*event*/)
   if (!lookUpPose(pose, pose_stamp))
   {
     // Hold the task but do not drive blind; ramp up from rest when the pose returns.
-    controller_.resetCommand();
+    controller_.holdWithoutPose(ros::Time::now().toSec());
     publishCommand(Twist2D{});
     publishState(ControllerOutput{}, "no_pose");
     return;

@@ -97,8 +97,9 @@ struct ControllerParams
 /// The controller node's own settings besides ControllerParams (config/controller.yaml).
 struct ControllerNodeParams
 {
-  double rate = 50.0;         ///< Control rate [Hz], > 0
-  double pose_timeout = 0.5;  ///< A pose older than this stops the robot [s], > 0
+  double rate = 50.0;  ///< Control rate [Hz], > 0
+  /// A pose whose map -> odom or odom -> base_link is older than this stops the robot [s], > 0
+  double pose_timeout = 0.5;
   /// The ticks fall at k / rate + tick_offset of ROS time [s], in [0, 1 / rate): 5 ms puts them
   /// between the motor driver's (100 Hz, on multiples of 10 ms), so that on the simulated clock
   /// each tick sees the driver's last odometry and its command reaches the driver's next tick,
@@ -109,6 +110,7 @@ struct ControllerNodeParams
   /// the robot again (core/message_age.h) [s], > 0
   double max_trajectory_age = 1.0;
   std::string map_frame = "map";         ///< Frame of goals, trajectories and the pose
+  std::string odom_frame = "odom";       ///< Between the two: the odometry's frame (REP 105)
   std::string base_frame = "base_link";  ///< The robot's frame
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
@@ -185,9 +187,13 @@ public:
   /// The start_time of the trajectory being tracked [s] (as given to setTrajectory()).
   double trajectoryStart() const { return trajectory_start_; }
 
-  /// Forgets the last command, so the acceleration limit ramps up from rest (after the node had
-  /// to send zero, e.g. for a stale pose).
-  void resetCommand() { last_command_ = Twist2D{}; }
+  /// A cycle without a pose, in which the caller sends zero instead of update(): the reference
+  /// robot waits where it is (its clock stands still, a hand-over waiting with it), and when
+  /// the pose returns the reference and the command both ramp up from rest. Without the hold
+  /// the reference would run on while the robot stands, and the robot would then chase it,
+  /// cutting the corners it was meant to drive round.
+  /// \param time  Absolute time of the cycle [s], non-decreasing between calls
+  void holdWithoutPose(double time);
   /// The control period the caller means to keep [s], > 0; 0 (the default) = none. A cycle that
   /// comes later than twice this (a loaded machine) changes the command by no more than the
   /// acceleration limits allow in two periods: the robot, which kept the last command while the

@@ -83,7 +83,16 @@ private:
 
   /// Re-reads ~mode so it can be switched at run time between tasks; a bad name keeps the old.
   void refreshMode();
-  /// The map -> base_link pose, if tf has one no older than pose_timeout.
+  /// map -> base_link from the latest map -> odom and the latest odom -> base_link.
+  struct LatestPose
+  {
+    Pose2D pose;
+    ros::Time stamp;      ///< The odometry's: the time the pose holds at
+    double age = 0.0;     ///< Of the older of the two transforms [s]
+    std::string problem;  ///< Why tf gave no pose; empty when it gave one
+  };
+  LatestPose latestPose() const;
+  /// The pose, if both its transforms are no older than pose_timeout.
   bool lookUpPose(Pose2D& pose, ros::Time& stamp);
   /// Cancels the task and sends one zero command.
   /// True at the first tick after the last subscriber of cmd_vel went away (see the .cpp).
