@@ -48,16 +48,18 @@ REBUILD_COLUMNS = ["map", "run", "rebuilds", "median", "p95", "max", "period", "
                    "cpu_p95", "cpu_max"]
 EXPLORE_MAPS = ["default", "turtlebot3_world"]
 EXPLORATION_TIMEOUT = 1200.0  # [s of simulated time]
-MISSION_TIMEOUT = 1500.0  # [s wall]
+MISSION_TIMEOUT = 1500.0  # [s wall], at least; an exploration gets twice its own time as well
 MAP_UPDATE_PERIOD = 2.0  # the localizer's map_publish_period (config/localizer.yaml) [s]
 BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s"
                         r"(?: \(([0-9.]+) s of CPU\))?")
 
 
 def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):
+    # A loaded machine runs the simulated clock slower than asked: twice the simulated time.
+    wall_timeout = max(MISSION_TIMEOUT, 2.0 * spec.get("timeout", 0.0) / real_time_factor)
     run_in_simulation(name, __file__, spec, out_dir, f"exploration_{name}.log",
                       [f"map:={map_file}"] + start_arguments(start, real_time_factor) + arguments,
-                      MISSION_TIMEOUT)
+                      wall_timeout)
 
 
 def append(out_dir, name, columns, rows):
