@@ -558,6 +558,64 @@ TEST(Tracking, TurnsInPlaceFirstAndShiftsTheClockByTheTurn)
   EXPECT_LT(std::abs(angleDifference(run.poses[first_tracking].theta, 0.0)), params.yaw_tolerance);
 }
 
+/// A reference along the heading `heading` from the origin (a turned StraightReference).
+class TurnedLine : public ReferenceTrajectory
+{
+public:
+  TurnedLine(double heading, double length, double duration)
+      : heading_(heading), line_(length, duration)
+  {
+  }
+  double duration() const override { return line_.duration(); }
+  ReferenceState at(double t) const override
+  {
+    ReferenceState state = line_.at(t);
+    const double along = state.pose.x;
+    state.pose = {along * std::cos(heading_), along * std::sin(heading_), heading_};
+    return state;
+  }
+
+private:
+  double heading_;
+  StraightReference line_;
+};
+
+TEST(Tracking, ATrajectoryFromRestWhileStillTurningBrakesTheTurnFirst)
+{
+  // The robot turns in place at full rate from 2.5 rad towards a first trajectory's start
+  // heading of 0; a second trajectory from rest arrives as the robot's heading passes its start
+  // heading of 1.2 rad, well within start_turn_threshold, but turning at over 1.5 rad/s.
+  constexpr double kSecondHeading = 1.2;
+  ControllerParams params;
+  MotionController controller(params);
+  controller.setTrajectory(std::make_shared<StraightReference>(2.0, 8.0), 0.0, 0.0);
+  Pose2D pose{0.0, 0.0, 2.5};
+  ControllerOutput output;
+  int cycle = 0;
+  for (; cycle < 500 && pose.theta > kSecondHeading; ++cycle)
+  {
+    output = controller.update(pose, cycle * kControlPeriod);
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+  }
+  ASSERT_LT(output.command.omega, -1.5) << "the turn was not that fast there";
+  // 1 m in 3 s: 0.67 m/s^2 from rest, up to 0.5 m/s, as the generator's plans.
+  controller.setTrajectory(std::make_shared<TurnedLine>(kSecondHeading, 1.0, 3.0),
+                           cycle * kControlPeriod, kSecondHeading);
+  output = controller.update(pose, cycle * kControlPeriod);
+  EXPECT_EQ(output.phase, ControlPhase::kTurnToStart) << "it tracked while still turning";
+  double largest_cross_error = 0.0;
+  for (++cycle; cycle < 1000; ++cycle)
+  {
+    pose = integrateUnicycle(pose, output.command, kControlPeriod);
+    output = controller.update(pose, cycle * kControlPeriod);
+    if (output.phase == ControlPhase::kTracking)
+      largest_cross_error = std::max(largest_cross_error, std::abs(output.tracking.e2));
+  }
+  // Tracked from rest on the start heading, the line is followed within a millimetre; tracked
+  // off with the turn still swinging on (0.5 rad past it), the robot strayed 63 mm.
+  EXPECT_LT(largest_cross_error, 0.005);
+}
+
 /// The rest of another reference from `offset` on: what the trajectory generator fits from the
 /// reference's state at a hand-over time (here exactly the same motion, marked by a y offset
 /// of kMark so the test can tell which trajectory the reference comes from).

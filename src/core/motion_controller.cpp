@@ -208,6 +208,19 @@ double MotionController::clockRate(double clock)
   return clock_rate_;
 }
 
+bool MotionController::stillTurning() const
+{
+  // A trajectory from rest assumes a robot at rest. One still turning at up to
+  // max_angular_speed (the turn in place of the task before) would overshoot the start heading
+  // by omega^2 / (2 a) while the reference drives off: 0.45 rad and 6 cm off the path from
+  // 1.9 rad/s in willow's exploration. It brakes its turn onto the start heading first.
+  const double max_acceleration = params_.limits.acceleration.max_angular;
+  if (max_acceleration <= 0.0)
+    return false;  // the turn stops at once
+  const double omega = last_command_.omega;
+  return omega * omega / (2.0 * max_acceleration) > params_.yaw_tolerance;
+}
+
 double MotionController::alignGain() const
 {
   return active_law_ == ControlMode::kLyapunov ? params_.lyapunov.k_omega
@@ -268,7 +281,8 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     clock_shift_ = std::max(0.0, time - trajectory_start_);
     trajectory_clock_started_ = true;
     const double start_heading = trajectory_->at(0.0).pose.theta;
-    if (std::abs(angleDifference(pose.theta, start_heading)) > params_.start_turn_threshold)
+    if (std::abs(angleDifference(pose.theta, start_heading)) > params_.start_turn_threshold ||
+        stillTurning())
       phase_ = ControlPhase::kTurnToStart;
   }
   if (phase_ == ControlPhase::kTurnToStart)
@@ -277,7 +291,7 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     clock_shift_ = std::max(clock_shift_, time - trajectory_start_);
     output.reference = trajectory_->at(0.0);
     output.tracking = trackingError(pose, output.reference.pose);
-    if (std::abs(output.tracking.e3) > params_.yaw_tolerance)
+    if (std::abs(output.tracking.e3) > params_.yaw_tolerance || stillTurning())
       return {0.0, turnRate(-output.tracking.e3, params_.tracking.k3, params_.yaw_tolerance)};
     phase_ = ControlPhase::kTracking;
   }

@@ -233,6 +233,9 @@ private:
   void updateDirection(const Pose2D& pose);
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
+  /// True when the last command turns so fast that stopping the turn would swing the heading by
+  /// more than yaw_tolerance: a trajectory from rest then starts with a turn in place.
+  bool stillTurning() const;
   /// Heading gain of the law in charge: the linear law under the final turn's braking [1/s].
   double alignGain() const;
   /// The turn rate in place towards a heading error [rad/s], as fast as the limits allow
