@@ -7,12 +7,15 @@
 //      (max, median), time to goal (median, max), runs within the default tolerances;
 //   2. tracking of a figure-8 at 0.5 m/s peak: RMS and max position error;
 //   3. turns in place to a goal's heading: time against the time-optimal turn of the limits;
-//   4. compute time per control cycle.
+//   4. compute time per control cycle;
+//   5. the end of a trajectory: from the reference's end to "reached", against the time-optimal
+//      final turn, and the turn rate commanded away from the final heading on the way.
 // Errors are also printed as the ratio motors / ideal, compute time against a bare evaluation
 // of the tracking law. Measures only; asserts nothing.
 // Usage: bench_controller [--csv DIR]   (also controller_goals.csv, one row per run,
 // controller_figure8.csv, the tracked path and its error against time, and
-// controller_turns.csv, one row per turn; see bench_csv.h)
+// controller_turns.csv, one row per turn, controller_trajectory_ends.csv, one row per trajectory
+// end; see bench_csv.h)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -327,6 +330,127 @@ void turnFigures(std::ostream& csv)
   }
 }
 
+/// A straight line along +x at a trapezoidal speed profile: from rest at `acceleration` to
+/// `speed`, and braking at `acceleration` to rest at `length`, as the generator's rest-to-rest
+/// trajectories do at their ends.
+class TrapezoidLine : public ReferenceTrajectory
+{
+public:
+  TrapezoidLine(double length, double speed, double acceleration)
+      : length_(length), speed_(speed), acceleration_(acceleration)
+  {
+    ramp_ = speed / acceleration;
+    cruise_ = length / speed - ramp_;
+  }
+  double duration() const override { return 2.0 * ramp_ + cruise_; }
+  ReferenceState at(double t) const override
+  {
+    t = std::clamp(t, 0.0, duration());
+    const double braking = std::max(0.0, t - ramp_ - cruise_);
+    const double v = std::min({speed_, acceleration_ * t, speed_ - acceleration_ * braking});
+    double x = 0.0;
+    if (t < ramp_)
+      x = 0.5 * acceleration_ * t * t;
+    else if (braking <= 0.0)
+      x = 0.5 * speed_ * ramp_ + speed_ * (t - ramp_);
+    else
+      x = length_ - 0.5 * v * v / acceleration_;
+    return {{x, 0.0, 0.0}, v, 0.0};
+  }
+
+private:
+  double length_, speed_, acceleration_;
+  double ramp_ = 0.0, cruise_ = 0.0;
+};
+
+struct EndFigures
+{
+  double end_gap = 0.0;       ///< Robot to the trajectory's end when the reference stops [m]
+  double reached_after = -1;  ///< From the reference's end to "reached", -1: never [s]
+  double wrong_way = 0.0;     ///< Peak turn rate away from the final heading after the end [rad/s]
+  double position_error = 0.0, heading_error = 0.0;  ///< At rest [m], [rad]
+};
+
+/// Tracks a 2 m line at 0.5 m/s and 0.5 m/s^2 that ends `final_turn` off the final heading,
+/// the controller seeing the pose `latency` control periods late (as the node sees it through
+/// odometry and tf, which makes the robot lag its reference further).
+EndFigures trajectoryEnd(Plant plant, double final_turn, int latency)
+{
+  constexpr double kTimeout = 20.0;  // [s] simulated
+  auto line = std::make_shared<TrapezoidLine>(2.0, 0.5, 0.5);
+  const Pose2D end = line->at(line->duration()).pose;
+  Robot robot(plant, line->at(0.0).pose);
+  MotionController controller{ControllerParams()};
+  controller.setControlPeriod(kControlPeriod);
+  controller.setTrajectory(line, 0.0, final_turn);
+  std::vector<Pose2D> history;  // the true pose at the start of each cycle
+  EndFigures figures;
+  bool ended = false;
+  for (double t = 0.0; t < kTimeout; t += kControlPeriod)
+  {
+    history.push_back(robot.pose());
+    const int seen = std::max(0, static_cast<int>(history.size()) - 1 - latency);
+    const ControllerOutput output =
+        controller.update(history[seen], t, t - (history.size() - 1 - seen) * kControlPeriod);
+    if (!ended && output.phase != ControlPhase::kTracking)
+    {
+      ended = true;
+      figures.end_gap = std::hypot(robot.pose().x - end.x, robot.pose().y - end.y);
+    }
+    if (ended)
+    {
+      const double still_to_turn = angleDifference(final_turn, robot.pose().theta);
+      if (std::abs(still_to_turn) > ControllerParams().yaw_tolerance)
+        figures.wrong_way =
+            std::max(figures.wrong_way, -std::copysign(1.0, still_to_turn) * output.command.omega);
+    }
+    if (output.goal_reached)
+    {
+      figures.reached_after = t - line->duration();
+      break;
+    }
+    robot.run(output.command);
+  }
+  figures.position_error = std::hypot(robot.pose().x - end.x, robot.pose().y - end.y);
+  figures.heading_error = std::abs(angleDifference(robot.pose().theta, final_turn));
+  return figures;
+}
+
+void trajectoryEndFigures(std::ostream& csv)
+{
+  const TwistLimits limits = ControllerParams().limits;
+  std::printf(
+      "\n5. The end of a trajectory (tracking, a 2 m line at 0.5 m/s, braking at 0.5 m/s^2), "
+      "then the final turn:\n   from the reference's end to \"reached\", against the "
+      "time-optimal turn; the pose 0 or 1 control period late\n");
+  std::printf(
+      "   turn  plant  late  gap at end  optimum  reached after  overhead  wrong-way rate  "
+      "pos error  yaw error\n");
+  for (const double turn : {0.0, 1.5708, -1.5708, 3.1})
+  {
+    const double optimum = std::abs(turn) > 0.0
+                               ? timeOptimalTurn(std::abs(turn), limits.max_angular_speed,
+                                                 limits.acceleration.max_angular)
+                               : 0.0;
+    for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
+    {
+      for (const int latency : {0, 1})
+      {
+        const EndFigures f = trajectoryEnd(plant, turn, latency);
+        std::printf(
+            "   %5.2f %s  %d   %7.2f mm  %5.2f s  %8.2f s    %6.2f s  %8.2f rad/s  %6.2f mm  "
+            "%6.3f deg\n",
+            turn, name(plant), latency, 1e3 * f.end_gap, optimum, f.reached_after,
+            f.reached_after - optimum, f.wrong_way, 1e3 * f.position_error,
+            f.heading_error * 180.0 / M_PI);
+        csv << turn << ',' << name(plant) << ',' << latency << ',' << f.end_gap << ',' << optimum
+            << ',' << f.reached_after << ',' << f.wrong_way << ',' << f.position_error << ','
+            << f.heading_error << '\n';
+      }
+    }
+  }
+}
+
 void goalFigures(std::ostream& csv)
 {
   std::printf("1. Goals from 100 random start poses (0.5..3 m away, any heading; seed 42)\n");
@@ -380,5 +504,9 @@ int main(int argc, char** argv)
       csv.open("controller_turns", "angle,plant,optimum,turn_time,reached_time,heading_error");
   diff_drive_nav::turnFigures(turns_csv);
   diff_drive_nav::computeTime();
+  std::ofstream ends_csv = csv.open("controller_trajectory_ends",
+                                    "final_turn,plant,latency_cycles,end_gap,optimum,reached_after,"
+                                    "wrong_way_rate,position_error,heading_error");
+  diff_drive_nav::trajectoryEndFigures(ends_csv);
   return 0;
 }
