@@ -772,6 +772,47 @@ TEST(Tracking, HandsOverToPointToPointAtTheEndAndSettlesAtTheFinalHeading)
   EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, final_heading)), params.yaw_tolerance);
 }
 
+TEST(Tracking, TheLastCentimetresToTheEndDoNotTurnTheRobotAwayFromTheFinalHeading)
+{
+  // When the reference stops, the robot lags it by 12 mm and is a millimetre off the line (the
+  // wheels' lag while braking). The point-to-point law would first turn it away from the final
+  // heading there (its beta term curves the approach) and the final turn turn it back.
+  const ControllerParams params;
+  constexpr double kLag = 0.012;  // [m]
+  for (const double final_heading : {M_PI / 2.0, -M_PI / 2.0, 2.5})
+  {
+    for (const double lateral : {-kMillimetre, kMillimetre})
+    {
+      MotionController controller(params);
+      auto line = std::make_shared<StraightReference>(2.0, 8.0);
+      controller.setTrajectory(line, 0.0, final_heading);
+      for (double t = 0.0; t < line->duration() - 1e-9; t += kControlPeriod)
+      {
+        Pose2D pose = line->at(t).pose;
+        pose.x -= kLag * t / line->duration();
+        pose.y += lateral;
+        controller.update(pose, t);
+      }
+      const Pose2D at_end{2.0 - kLag, lateral, 0.0};
+      const ClosedLoopRun run = simulate(controller, at_end, 5.0, line->duration());
+      ASSERT_EQ(run.outputs.front().phase, ControlPhase::kApproach);
+      for (std::size_t i = 0; i < run.outputs.size(); ++i)
+      {
+        const double still_to_turn = angleDifference(final_heading, run.poses[i].theta);
+        if (std::abs(still_to_turn) > params.yaw_tolerance)
+          EXPECT_GE(run.outputs[i].command.omega * still_to_turn, 0.0)
+              << "turned away from " << final_heading << " at cycle " << i << ", lateral "
+              << lateral;
+      }
+      EXPECT_TRUE(run.outputs.back().goal_reached);
+      // It still stops within the aim radius (half the tolerance) and inside the yaw tolerance.
+      EXPECT_LT(distance(run.final_pose, {2.0, 0.0, 0.0}), 0.5 * params.xy_tolerance);
+      EXPECT_LT(std::abs(angleDifference(run.final_pose.theta, final_heading)),
+                params.yaw_tolerance);
+    }
+  }
+}
+
 TEST(Tracking, LateTrajectoryStartsWhenItArrives)
 {
   // A trajectory stamped 5 s before the controller sees it starts from its beginning.

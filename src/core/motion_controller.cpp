@@ -28,6 +28,10 @@ constexpr double kMinRampSpeed = 0.05;
 /// A trajectory taking over while tracking that starts at least this fast is a hand-over from
 /// the moving reference (no turn in place) [m/s]; a slower one starts as from rest.
 constexpr double kMovingStartSpeed = 1e-3;
+/// After a trajectory, the robot closes the last distance to its end along its own heading
+/// while the end lies within this fraction of the aim radius of that heading line (its lateral
+/// offset): it then stops well inside the aim radius. Further off, the point-to-point law.
+constexpr double kOnPathFraction = 0.5;
 
 /// Turns in place (TurnProfile) brake at this share of max_angular_acceleration: the rest is
 /// the margin for the wheels' lag behind the command.
@@ -129,6 +133,7 @@ void MotionController::setWaypoints(const std::vector<Pose2D>& waypoints)
   }
   waypoints_ = waypoints;
   waypoint_index_ = 0;
+  closing_on_path_ = false;
   trajectory_.reset();
   pending_.reset();
   active_law_ =
@@ -236,6 +241,7 @@ void MotionController::startApproach(const Pose2D& pose)
   phase_ = ControlPhase::kApproach;
   direction_chosen_ = false;
   settling_ = false;
+  closing_on_path_ = false;
   updateDirection(pose);
 }
 
@@ -297,6 +303,7 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     waypoint_index_ = 0;
     active_law_ = ControlMode::kPointToPoint;
     startApproach(pose);
+    closing_on_path_ = true;
     return approachStep(pose, output);
   }
 
@@ -331,6 +338,14 @@ Twist2D MotionController::approachStep(const Pose2D& pose, ControllerOutput& out
     return alignStep(pose, output);
   }
 
+  if (closing_on_path_)
+  {
+    output.polar = polarError(pose, goal, direction_);
+    const TrackingError error = trackingError(pose, goal);
+    if (std::abs(error.e2) < kOnPathFraction * kAimFraction * params_.xy_tolerance)
+      return closeAlongHeading(error);
+    closing_on_path_ = false;  // off the heading line: only the point law gets there
+  }
   if (active_law_ == ControlMode::kLyapunov)
   {
     output.polar = polarError(pose, goal, DriveDirection::kForward);
@@ -340,6 +355,16 @@ Twist2D MotionController::approachStep(const Pose2D& pose, ControllerOutput& out
   output.direction = direction_;
   output.polar = polarError(pose, goal, direction_);
   return pointToPointLaw(output.polar, direction_, params_.point_to_point);
+}
+
+Twist2D MotionController::closeAlongHeading(const TrackingError& error) const
+{
+  // The tracking law with its reference at rest at the trajectory's end (v_r = omega_r = 0),
+  // without its heading term: the final turn follows at once, and a turn towards the path's
+  // heading now would only have to be undone by it. (A time-optimal profile along the heading
+  // instead of k1's exponential saved 0.08 s in bench_controller but crossed the aim radius so
+  // fast that the motors' lag carried the robot 19 mm on.)
+  return {-params_.tracking.k1 * error.e1, 0.0};
 }
 
 Twist2D MotionController::alignStep(const Pose2D& pose, ControllerOutput& output)

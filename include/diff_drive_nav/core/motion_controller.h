@@ -220,6 +220,12 @@ private:
   void startApproach(const Pose2D& pose);
   Twist2D trackingStep(const Pose2D& pose, double time, ControllerOutput& output);
   Twist2D approachStep(const Pose2D& pose, ControllerOutput& output);
+  /// The last distance to a trajectory's end, driven straight along the robot's heading (the
+  /// end lies on that line, to within the lateral error): no bearing to a point centimetres
+  /// away, which turns the robot by whatever millimetres it is off the line, and no final
+  /// heading to curve towards, which turns it away from that heading first (SPEC §4.1's beta
+  /// term). The turn in place to the final heading follows.
+  Twist2D closeAlongHeading(const TrackingError& error) const;
   Twist2D alignStep(const Pose2D& pose, ControllerOutput& output);
   /// The zero command after the final turn, until the pose is still; then reached, or the turn
   /// (or the approach) again when the robot came to rest outside a tolerance.
@@ -244,6 +250,8 @@ private:
   std::size_t waypoint_index_ = 0;
   DriveDirection direction_ = DriveDirection::kForward;
   bool direction_chosen_ = false;
+  /// kApproach after a trajectory's end: closing along the heading (closeAlongHeading)
+  bool closing_on_path_ = false;
   bool settling_ = false;       ///< kAlign: the turn has stopped, waiting for the robot to be still
   Pose2D settle_pose_;          ///< Where the still window began
   double settle_since_ = 0.0;   ///< Its pose stamp [s]
