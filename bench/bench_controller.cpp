@@ -9,13 +9,15 @@
 //   3. turns in place to a goal's heading: time against the time-optimal turn of the limits;
 //   4. compute time per control cycle;
 //   5. the end of a trajectory: from the reference's end to "reached", against the time-optimal
-//      final turn, and the turn rate commanded away from the final heading on the way.
+//      final turn, and the turn rate commanded away from the final heading on the way;
+//   6. the start of a trajectory with a turn in place: the time to goal against the time-optimal
+//      turn plus the trajectory's duration, the robot's largest distance from the line.
 // Errors are also printed as the ratio motors / ideal, compute time against a bare evaluation
 // of the tracking law. Measures only; asserts nothing.
 // Usage: bench_controller [--csv DIR]   (also controller_goals.csv, one row per run,
 // controller_figure8.csv, the tracked path and its error against time, and
 // controller_turns.csv, one row per turn, controller_trajectory_ends.csv, one row per trajectory
-// end; see bench_csv.h)
+// end, controller_trajectory_starts.csv, one row per start; see bench_csv.h)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -451,6 +453,77 @@ void trajectoryEndFigures(std::ostream& csv)
   }
 }
 
+struct StartFigures
+{
+  double reached = -1.0;        ///< Time to "reached" from the start, -1: never [s]
+  double max_deviation = 0.0;   ///< Largest distance of the robot from the line [m]
+  double max_lag = 0.0;         ///< Largest distance of the robot behind its reference [m]
+  double position_error = 0.0;  ///< At rest [m]
+};
+
+/// Tracks the 2 m line of section 5 from its start, the robot facing `start_turn` off it.
+StartFigures trajectoryStart(Plant plant, double start_turn, int latency)
+{
+  constexpr double kTimeout = 20.0;  // [s] simulated
+  auto line = std::make_shared<TrapezoidLine>(2.0, 0.5, 0.5);
+  const Pose2D end = line->at(line->duration()).pose;
+  Robot robot(plant, {0.0, 0.0, start_turn});
+  MotionController controller{ControllerParams()};
+  controller.setControlPeriod(kControlPeriod);
+  controller.setTrajectory(line, 0.0, 0.0);
+  std::vector<Pose2D> history;
+  StartFigures figures;
+  for (double t = 0.0; t < kTimeout; t += kControlPeriod)
+  {
+    history.push_back(robot.pose());
+    const int seen = std::max(0, static_cast<int>(history.size()) - 1 - latency);
+    const ControllerOutput output =
+        controller.update(history[seen], t, t - (history.size() - 1 - seen) * kControlPeriod);
+    figures.max_deviation = std::max(figures.max_deviation, std::abs(robot.pose().y));
+    if (output.phase == ControlPhase::kTracking)
+      figures.max_lag = std::max(figures.max_lag, output.reference.pose.x - robot.pose().x);
+    if (output.goal_reached)
+    {
+      figures.reached = t;
+      break;
+    }
+    robot.run(output.command);
+  }
+  figures.position_error = std::hypot(robot.pose().x - end.x, robot.pose().y - end.y);
+  return figures;
+}
+
+void trajectoryStartFigures(std::ostream& csv)
+{
+  const TwistLimits limits = ControllerParams().limits;
+  auto line = std::make_shared<TrapezoidLine>(2.0, 0.5, 0.5);
+  std::printf(
+      "\n6. The start of a trajectory (the line of 5, %.2f s) after a turn in place: time to "
+      "\"reached\"\n   against the time-optimal turn plus the trajectory's duration; the robot's "
+      "largest distance from\n   the line and behind its reference while tracking\n",
+      line->duration());
+  std::printf(
+      "   turn  plant  late  optimum  reached   overhead  off the line  behind ref  pos error\n");
+  for (const double turn : {0.6, 1.5708, 3.1})
+  {
+    const double optimum =
+        timeOptimalTurn(turn, limits.max_angular_speed, limits.acceleration.max_angular) +
+        line->duration();
+    for (const Plant plant : {Plant::kIdeal, Plant::kMotors})
+    {
+      for (const int latency : {0, 1})
+      {
+        const StartFigures f = trajectoryStart(plant, turn, latency);
+        std::printf("   %4.2f  %s  %d   %5.2f s  %5.2f s  %6.2f s  %8.2f mm  %7.2f mm  %6.2f mm\n",
+                    turn, name(plant), latency, optimum, f.reached, f.reached - optimum,
+                    1e3 * f.max_deviation, 1e3 * f.max_lag, 1e3 * f.position_error);
+        csv << turn << ',' << name(plant) << ',' << latency << ',' << optimum << ',' << f.reached
+            << ',' << f.max_deviation << ',' << f.max_lag << ',' << f.position_error << '\n';
+      }
+    }
+  }
+}
+
 void goalFigures(std::ostream& csv)
 {
   std::printf("1. Goals from 100 random start poses (0.5..3 m away, any heading; seed 42)\n");
@@ -508,5 +581,9 @@ int main(int argc, char** argv)
                                     "final_turn,plant,latency_cycles,end_gap,optimum,reached_after,"
                                     "wrong_way_rate,position_error,heading_error");
   diff_drive_nav::trajectoryEndFigures(ends_csv);
+  std::ofstream starts_csv = csv.open(
+      "controller_trajectory_starts",
+      "start_turn,plant,latency_cycles,optimum,reached,max_deviation,max_lag,position_error");
+  diff_drive_nav::trajectoryStartFigures(starts_csv);
   return 0;
 }
