@@ -32,27 +32,6 @@ constexpr double kMovingStartSpeed = 1e-3;
 /// while the end lies within this fraction of the aim radius of that heading line (its lateral
 /// offset): it then stops well inside the aim radius. Further off, the point-to-point law.
 constexpr double kOnPathFraction = 0.5;
-/// The turn in place before a trajectory lets its clock start this fraction of the aim radius
-/// (measured along the reference's path) before the turn ends: the reference has left by at
-/// most that much when the tracking law takes over, which closes it within the acceleration
-/// limit, and the robot does not stand still while its reference could already be moving.
-constexpr double kStartLeadFraction = 1.0;
-/// The time step of the search for the time the reference needs to leave its start [s].
-constexpr double kLeadSearchStep = 0.01;
-
-/// The time the reference needs to move `distance` [m] from its start, to a step below [s]
-/// (its duration if it never does).
-double timeToLeave(const ReferenceTrajectory& trajectory, double distance)
-{
-  const Pose2D start = trajectory.at(0.0).pose;
-  for (double t = kLeadSearchStep; t < trajectory.duration(); t += kLeadSearchStep)
-  {
-    const Pose2D pose = trajectory.at(t).pose;
-    if (std::hypot(pose.x - start.x, pose.y - start.y) >= distance)
-      return t - kLeadSearchStep;
-  }
-  return trajectory.duration();
-}
 
 /// Turns in place (TurnProfile) brake at this share of max_angular_acceleration: the rest is
 /// the margin for the wheels' lag behind the command.
@@ -257,16 +236,6 @@ double MotionController::turnRate(double heading_error, double gain, double stop
   return turnInPlaceRate(heading_error, last_command_.omega, profile);
 }
 
-double MotionController::remainingStartTurnTime(double heading_error) const
-{
-  // On the braking curve (the turn's end) the rate falls linearly to the band's edge: the time
-  // is twice the angle over the rate. Earlier (still speeding up, or at full rate) this
-  // overestimates it, which only starts the clock later.
-  const double angle = std::max(0.0, std::abs(heading_error) - params_.yaw_tolerance);
-  const double rate = std::abs(last_command_.omega);
-  return rate > 0.0 ? 2.0 * angle / rate : std::numeric_limits<double>::infinity();
-}
-
 void MotionController::startApproach(const Pose2D& pose)
 {
   phase_ = ControlPhase::kApproach;
@@ -305,36 +274,17 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
     trajectory_clock_started_ = true;
     const double start_heading = trajectory_->at(0.0).pose.theta;
     if (std::abs(angleDifference(pose.theta, start_heading)) > params_.start_turn_threshold)
-    {
       phase_ = ControlPhase::kTurnToStart;
-      start_clock_released_ = false;
-      start_lead_ =
-          timeToLeave(*trajectory_, kStartLeadFraction * kAimFraction * params_.xy_tolerance);
-    }
   }
-  // The heading still to turn in place to the trajectory's start heading [rad]; 0: no turn.
-  double start_turn = 0.0;
   if (phase_ == ControlPhase::kTurnToStart)
   {
+    // The reference waits at its start: the clock shift grows by the time the turn takes.
+    clock_shift_ = std::max(clock_shift_, time - trajectory_start_);
     output.reference = trajectory_->at(0.0);
     output.tracking = trackingError(pose, output.reference.pose);
-    start_turn = -output.tracking.e3;
-    if (std::abs(start_turn) <= params_.yaw_tolerance)
-    {
-      phase_ = ControlPhase::kTracking;
-      start_turn = 0.0;
-    }
-    else if (!start_clock_released_ && remainingStartTurnTime(start_turn) > start_lead_)
-    {
-      // The reference waits at its start: the clock shift grows by the time the turn takes,
-      // all but its last start_lead_, in which the reference sets off at its own pace.
-      clock_shift_ = std::max(clock_shift_, time - trajectory_start_);
-      return {0.0, turnRate(start_turn, params_.tracking.k3, params_.yaw_tolerance)};
-    }
-    else
-    {
-      start_clock_released_ = true;  // and it runs on, whatever the turn's rate does next
-    }
+    if (std::abs(output.tracking.e3) > params_.yaw_tolerance)
+      return {0.0, turnRate(-output.tracking.e3, params_.tracking.k3, params_.yaw_tolerance)};
+    phase_ = ControlPhase::kTracking;
   }
 
   double clock = time - trajectory_start_ - clock_shift_;
@@ -361,8 +311,6 @@ Twist2D MotionController::trackingStep(const Pose2D& pose, double time, Controll
   output.reference.v *= rate;
   output.reference.omega *= rate;
   output.tracking = trackingError(pose, output.reference.pose);
-  if (start_turn != 0.0)
-    return {0.0, turnRate(start_turn, params_.tracking.k3, params_.yaw_tolerance)};
   Twist2D command = trackingLaw(output.tracking, output.reference, params_.tracking);
   // A reference the speed cap holds (an obstacle ahead): the robot waits as well and may only
   // turn in place. The law would close its position error to the reference, wherever that is:

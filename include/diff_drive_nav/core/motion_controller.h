@@ -38,7 +38,6 @@ enum class ControlPhase
 {
   kIdle,         ///< No task: zero command
   kTurnToStart,  ///< Turning in place to the trajectory's start heading; its clock waits
-                 ///< until the turn's last moments
   kTracking,     ///< Following the reference robot
   kApproach,     ///< Driving to a point goal (or the trajectory's end, after the hand-off)
   kAlign,        ///< At the goal position, turning in place to the goal heading, then waiting
@@ -232,9 +231,6 @@ private:
   /// (or the approach) again when the robot came to rest outside a tolerance.
   Twist2D settleStep(const Pose2D& pose);
   void updateDirection(const Pose2D& pose);
-  /// How long the turn in place to the trajectory's start still takes, from the heading still
-  /// to turn [rad] and the rate commanded last [s]: an upper bound, exact on the braking curve.
-  double remainingStartTurnTime(double heading_error) const;
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
   /// Heading gain of the law in charge: the linear law under the final turn's braking [1/s].
@@ -271,11 +267,8 @@ private:
   double final_heading_ = 0.0;
   double clock_shift_ = 0.0;  ///< [s] added to the start: late reception plus the initial turn
   bool trajectory_clock_started_ = false;
-  /// The trajectory's clock starts this long before the turn in place to its start ends [s]
-  double start_lead_ = 0.0;
-  bool start_clock_released_ = false;  ///< The clock runs during the rest of the start turn
-  double trajectory_clock_ = 0.0;      ///< [s] of the last update
-  double clock_rate_ = 1.0;            ///< Trajectory seconds per second, in [0, 1]
+  double trajectory_clock_ = 0.0;  ///< [s] of the last update
+  double clock_rate_ = 1.0;        ///< Trajectory seconds per second, in [0, 1]
   double speed_cap_ = std::numeric_limits<double>::infinity();  ///< setReferenceSpeedCap [m/s]
   double speed_cap_acceleration_ = 1.0;                         ///< [m/s^2]
   double cycle_dt_ = 0.0;  ///< Time since the previous update [s]
