@@ -73,6 +73,7 @@
     <rosparam command="load" file="$(find diff_drive_nav)/config/controller.yaml"/>
     <param name="mode" value="$(arg controller_mode)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <remap from="scan" to="$(arg scan_topic)"/>
   </node>
