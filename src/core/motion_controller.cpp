@@ -434,11 +434,17 @@ Twist2D MotionController::settleStep(const Pose2D& pose)
   return {};
 }
 
-void MotionController::holdWithoutPose(double time)
+double MotionController::advanceTime(double time)
 {
-  const double held = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
+  const double dt = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
   last_time_ = time;
   has_last_time_ = true;
+  return dt;
+}
+
+void MotionController::holdWithoutPose(double time)
+{
+  const double held = advanceTime(time);
   last_command_ = Twist2D{};
   if (phase_ != ControlPhase::kTracking || !trajectory_clock_started_)
     return;  // no reference moving yet (turn_to_start's clock already waits for the turn)
@@ -451,9 +457,7 @@ void MotionController::holdWithoutPose(double time)
 ControllerOutput MotionController::update(const Pose2D& pose, double time, double pose_time)
 {
   pose_time_ = pose_time;
-  const double dt = has_last_time_ ? std::max(0.0, time - last_time_) : 0.0;
-  last_time_ = time;
-  has_last_time_ = true;
+  const double dt = advanceTime(time);
   cycle_dt_ = dt;
 
   if (pending_ && (time >= pending_start_ || phase_ != ControlPhase::kTracking))

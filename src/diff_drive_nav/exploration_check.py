@@ -11,10 +11,10 @@ import math
 OCCUPIED = 65  # cells >= this are walls (the planner's and the localizer's threshold)
 
 
-def is_solid(value):
-    """A cell of the true world the robot cannot enter: a wall, or unknown (the simulator makes
-    walls of a map's unknown cells: closedWorld)."""
-    return not 0 <= value < OCCUPIED
+def is_solid(value, occupied=OCCUPIED):
+    """A cell of the true world the robot cannot enter: a wall (>= occupied), or unknown (the
+    simulator makes walls of a map's unknown cells: closedWorld)."""
+    return not 0 <= value < occupied
 
 
 def _cell_of(info, x, y):

@@ -16,6 +16,7 @@ from nav_msgs.msg import Odometry
 
 from diff_drive_nav.msg import LocalizationState
 
+from diff_drive_nav.exploration_check import is_solid
 from diff_drive_nav.mission import wrap, yaw_of
 
 # Ground truth older than this is dropped from the history [s].
@@ -95,9 +96,7 @@ def compare_maps(built, truth, occupied):
                 continue
             index = truth_row * ti.width + truth_col
             known += 1
-            # The simulator makes walls of the truth's unknown cells (closedWorld).
-            truth_solid = not 0 <= truth.data[index] < occupied
-            agree += (value >= occupied) == truth_solid
+            agree += (value >= occupied) == is_solid(truth.data[index], occupied)
             known_truth_cells.add(index)
     free = [i for i, v in enumerate(truth.data) if v == 0]
     seen = sum(1 for i in free if i in known_truth_cells) / len(free) if free else 0.0

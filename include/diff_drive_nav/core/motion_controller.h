@@ -239,6 +239,9 @@ private:
   void updateDirection(const Pose2D& pose);
   /// The clock rate that keeps the reference under the speed cap at this trajectory time.
   double clockRate(double clock);
+  /// Takes `time` as the current cycle's; returns the time since the last cycle [s] (0 for the
+  /// first, never negative).
+  double advanceTime(double time);
   /// True when the last command turns so fast that stopping the turn would swing the heading by
   /// more than yaw_tolerance: a trajectory from rest then starts with a turn in place.
   bool stillTurning() const;
