@@ -180,5 +180,74 @@ TEST(Braking, FirstBlockedPointAndSegmentCheck)
   EXPECT_TRUE(isSegmentClear(grid, {4.0, 0.0}, {4.0, 0.0}, 0.3));
 }
 
+/// Time of the trajectory from rest through `waypoints` as the trajectory generator fits it [s].
+double fittedTime(const std::vector<Eigen::Vector2d>& waypoints)
+{
+  return fitTimedTrajectory(densifyWaypoints(waypoints, kDefaultKnotSpacing), 0.0,
+                            TrajectoryLimits{})
+      .duration();
+}
+
+TEST(ShortcutFromRest, ARestPastThePlansStartGoesStraightToWhatItSees)
+{
+  // The braking overran the plan's start P by 0.26 m; the plan turns back past it (willow, the
+  // 2.55 m plan timed at 47 s back through P).
+  const OccupancyGrid open(100, 100, 0.1, Pose2D{30.0, 10.0, 0.0}, kFreeCell);
+  const Eigen::Vector2d rest(39.4902, 15.5949), start(39.55, 15.85), goal(38.45, 13.55);
+  const std::vector<Eigen::Vector2d> shortcut = shortcutFromRest(open, rest, {start, goal}, 0.22);
+  ASSERT_EQ(shortcut.size(), 2u);
+  EXPECT_EQ(shortcut.front(), rest);
+  EXPECT_EQ(shortcut.back(), goal);
+  const TrajectoryLimits limits;
+  const double bound = (goal - rest).norm() / limits.max_linear_speed +
+                       limits.max_linear_speed / limits.max_acceleration;
+  EXPECT_LT(fittedTime(shortcut), 1.1 * bound);
+  // What it replaces: back through P, the spline loops round it at a crawl.
+  EXPECT_GT(fittedTime({rest, start, goal}), 4.0 * bound);
+}
+
+TEST(ShortcutFromRest, PastADoorItTakesTheFarthestClearPointOfTheFirstEdgeOutOfSight)
+{
+  // 10 m x 10 m, a corridor's north wall y in [3, 3.1) with a door x in [4, 5). The plan turns
+  // north through the door: P (4.5, 2) -> W (4.5, 5) -> G (4.5, 8). The braking overran P along
+  // the corridor to (5.2, 2): the door's east jamb hides W from there.
+  OccupancyGrid grid(100, 100, 0.1, Pose2D{0.0, 0.0, 0.0}, kFreeCell);
+  for (int col = 0; col < 100; ++col)
+    if (col < 40 || col >= 50)
+      grid.set({col, 30}, kOccupiedCell);
+  const double clearance = 0.3;
+  const Eigen::Vector2d rest(5.2, 2.0), start(4.5, 2.0), through(4.5, 5.0), goal(4.5, 8.0);
+  ASSERT_TRUE(isSegmentClear(grid, start, through, clearance));
+  ASSERT_FALSE(isSegmentClear(grid, rest, through, clearance));
+  const std::vector<Eigen::Vector2d> shortcut =
+      shortcutFromRest(grid, rest, {start, through, goal}, clearance);
+  ASSERT_EQ(shortcut.size(), 4u);
+  EXPECT_EQ(shortcut[0], rest);
+  // On the edge P -> W, in sight, and as far as the sight goes (a centimetre on is not).
+  const Eigen::Vector2d seen = shortcut[1];
+  EXPECT_NEAR(seen.x(), 4.5, 1e-9);
+  EXPECT_GT(seen.y(), 2.5);
+  EXPECT_LT(seen.y(), 5.0);
+  EXPECT_TRUE(isSegmentClear(grid, rest, seen, clearance));
+  EXPECT_FALSE(isSegmentClear(grid, rest, seen + Eigen::Vector2d(0.0, 0.01), clearance));
+  EXPECT_EQ(shortcut[2], through);
+  EXPECT_EQ(shortcut[3], goal);
+}
+
+TEST(ShortcutFromRest, WithNothingInSightItKeepsThePlan)
+{
+  // An obstacle cell next to the rest point: it is within the clearance itself (the braking
+  // stopped too near a wall seen late), so no straight segment from it is clear.
+  OccupancyGrid grid(100, 100, 0.1, Pose2D{0.0, 0.0, 0.0}, kFreeCell);
+  grid.set({12, 10}, kOccupiedCell);
+  const Eigen::Vector2d rest(1.0, 1.0), start(1.5, 1.0), goal(5.0, 1.0);
+  const std::vector<Eigen::Vector2d> kept = shortcutFromRest(grid, rest, {start, goal}, 0.3);
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_EQ(kept[0], rest);
+  EXPECT_EQ(kept[1], start);
+  EXPECT_EQ(kept[2], goal);
+  EXPECT_THROW(shortcutFromRest(grid, rest, {start}, 0.3), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace diff_drive_nav

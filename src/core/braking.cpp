@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "diff_drive_nav/core/corner_check.h"
@@ -17,6 +18,9 @@ namespace
 constexpr double kSampleSpacingInCells = 0.5;
 /// A rest shorter than this [s] is no braking: the reference is at its end already.
 constexpr double kMinBrakingTime = 1e-3;
+/// Bisection steps of shortcutFromRest along an edge: 2^-12 of it, under a millimetre on a 4 m
+/// edge.
+constexpr int kShortcutBisections = 12;
 }  // namespace
 
 SplineTrajectory brakeAlong(const SplineTrajectory& trajectory, double clock, double rate,
@@ -91,6 +95,40 @@ bool isSegmentClear(const OccupancyGrid& grid, const Eigen::Vector2d& from,
       return false;
   }
   return true;
+}
+
+std::vector<Eigen::Vector2d> shortcutFromRest(const OccupancyGrid& grid,
+                                              const Eigen::Vector2d& rest,
+                                              const std::vector<Eigen::Vector2d>& plan,
+                                              double clearance)
+{
+  if (plan.size() < 2)
+    throw std::invalid_argument("shortcutFromRest: the plan needs at least 2 points, it has " +
+                                std::to_string(plan.size()));
+  // The farthest vertex in sight (not the first one out of sight: a later one may be seen past
+  // an obstacle the path went round).
+  std::size_t seen = 0;
+  for (std::size_t i = plan.size() - 1; i >= 1 && seen == 0; --i)
+    if (isSegmentClear(grid, rest, plan[i], clearance))
+      seen = i;
+  std::vector<Eigen::Vector2d> waypoints = {rest};
+  if (seen + 1 < plan.size())
+  {
+    // Along the edge after it, the farthest point found clear by bisection.
+    const Eigen::Vector2d from = plan[seen], edge = plan[seen + 1] - plan[seen];
+    double clear = 0.0, blocked = 1.0;
+    for (int step = 0; step < kShortcutBisections; ++step)
+    {
+      const double middle = 0.5 * (clear + blocked);
+      (isSegmentClear(grid, rest, from + middle * edge, clearance) ? clear : blocked) = middle;
+    }
+    waypoints.push_back(from + clear * edge);
+  }
+  else
+    waypoints.push_back(plan[seen]);
+  for (std::size_t i = seen + 1; i < plan.size(); ++i)
+    waypoints.push_back(plan[i]);
+  return waypoints;
 }
 
 }  // namespace diff_drive_nav

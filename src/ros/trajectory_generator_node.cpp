@@ -228,21 +228,26 @@ bool TrajectoryGeneratorNode::brakeThenPlan(const std::vector<Eigen::Vector2d>& 
                  nodeName(), braking.duration(), peaks.acceleration, rest.x(), rest.y());
   const ros::Time braking_start = from.time;
   publish(braking, braking_start, now);
-  // From the rest point through the plan's first point (back along the braking path), or
-  // straight to its second point when that edge is clear (the planner checked the edges from
-  // its first point, where the robot was): the faster of the two. Next to a door's jamb one of
-  // them was timed at 4022 s for 2 m (the time allocation's case of a start near a wall).
+  // From the rest point back through the plan's first point (where the planner started, behind
+  // the rest point), or straight to the farthest point of the plan in sight (shortcutFromRest:
+  // going back made the spline loop round that point at a crawl, 1004 s for a plan in willow's
+  // unknown terrain): the faster of the two. Without a map nothing is in sight but the plan's
+  // second point (unchecked, as every edge is then).
+  std::vector<std::vector<Eigen::Vector2d>> candidates(2, std::vector<Eigen::Vector2d>{rest});
+  candidates[0].insert(candidates[0].end(), waypoints.begin(), waypoints.end());
+  if (inflated_map_ && waypoints.size() >= 2)
+    candidates[1] =
+        shortcutFromRest(*inflated_map_, rest, waypoints, params_.corner_check.clearance);
+  else if (waypoints.size() >= 2)
+    candidates[1].insert(candidates[1].end(), waypoints.begin() + 1, waypoints.end());
   SplineTrajectory next;
   std::size_t next_waypoints = 0;
-  for (std::size_t first = 0; first < std::min<std::size_t>(2, waypoints.size()); ++first)
+  for (const std::vector<Eigen::Vector2d>& candidate_points : candidates)
   {
-    if (first == 1 && inflated_map_ &&
-        !isSegmentClear(*inflated_map_, rest, waypoints[1], params_.corner_check.clearance))
-      continue;
     std::vector<Eigen::Vector2d> from_rest = {rest};
-    for (std::size_t i = first; i < waypoints.size(); ++i)
-      if ((waypoints[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
-        from_rest.push_back(waypoints[i]);
+    for (std::size_t i = 1; i < candidate_points.size(); ++i)
+      if ((candidate_points[i] - from_rest.back()).norm() >= kMinHandoverSpacing)
+        from_rest.push_back(candidate_points[i]);
     // The goal stays the last point, whatever was dropped near it.
     if (from_rest.size() >= 2)
       from_rest.back() = waypoints.back();

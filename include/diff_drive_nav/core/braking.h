@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "diff_drive_nav/core/occupancy_grid.h"
 #include "diff_drive_nav/core/spline_trajectory.h"
@@ -49,5 +50,23 @@ std::optional<Eigen::Vector2d> firstBlockedPoint(const SplineTrajectory& traject
 /// cell, is clear (isClear with the given clearance [m]).
 bool isSegmentClear(const OccupancyGrid& grid, const Eigen::Vector2d& from,
                     const Eigen::Vector2d& to, double clearance);
+
+/// The waypoints of the plan from rest at `rest`, where the braking stopped: `rest`, then the
+/// farthest point along the plan's polyline that a straight segment from `rest` reaches clear
+/// (isSegmentClear), then the plan's points after it. The braking overran the plan's first point
+/// (where the planner started, behind the rest point): going back to it and turning there makes
+/// the spline loop round that point at a crawl (a plan from rest of 2.55 m was timed at 47 s, one
+/// of 19.6 m at 9296 s), while the robot can turn in place at rest towards any point it sees.
+/// The farthest visible vertex is taken, then the farthest clear point of the edge after it (a
+/// bisection: any clear point is a valid shortcut). When nothing past the plan's first point is
+/// reached, the plan as it is after `rest`.
+/// \param plan       The plan's waypoints [m], at least 2, the first one where it started
+/// \param clearance  As for isSegmentClear [m]
+/// \return At least 2 points; the last one is the plan's last
+/// \throws std::invalid_argument when the plan has fewer than 2 points
+std::vector<Eigen::Vector2d> shortcutFromRest(const OccupancyGrid& grid,
+                                              const Eigen::Vector2d& rest,
+                                              const std::vector<Eigen::Vector2d>& plan,
+                                              double clearance);
 
 }  // namespace diff_drive_nav
