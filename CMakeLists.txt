@@ -228,6 +228,10 @@ add_tool(plan_map INSTALL SOURCES src/tools/plan_map.cpp
 add_tool(bench_planner SOURCES bench/bench_planner.cpp bench/planner_suite.cpp
   LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${OMPL_LIBRARIES})
 target_include_directories(${PROJECT_NAME}_bench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+# bench_map_update: the roadmap following a map revealed by a laser (updateMap) against a
+# full rebuild of each map, in the same run. Run: bench_map_update <the shared/benchmark folder>.
+add_tool(bench_map_update SOURCES bench/bench_map_update.cpp
+  LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${PROJECT_NAME}_core)
 
 # trajectory_generator
 add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp
@@ -419,6 +423,7 @@ if(CATKIN_ENABLE_TESTING)
       test/test_inflation.cpp
       test/test_path_shortcut.cpp
       test/test_planner_config.cpp
+      test/test_prm_map_update.cpp
       test/test_prm_planner.cpp
       test/test_roadmap.cpp
       test/test_supercover_line.cpp

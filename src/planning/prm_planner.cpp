@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "diff_drive_nav/core/angles.h"
+#include "diff_drive_nav/core/cpu_time.h"
 #include "diff_drive_nav/core/supercover_line.h"
 #include "diff_drive_nav/core/validation.h"
 #include "diff_drive_nav/planning/path_shortcut.h"
@@ -148,15 +149,29 @@ constexpr double kNarrowClearance = 2.5;
 /// to learn their component.
 constexpr int kAnchorReach = 2;
 
+/// Two maps' grids line up when their resolutions agree to this share, their yaws to this
+/// [rad] and their origins to this share of a cell.
+constexpr double kGridAlignment = 1e-6;
+
 /// Exit of the inflated zone and goal tolerance: directions tried around the point, radial step
 /// [cells].
 constexpr int kSearchDirections = 128;
 constexpr double kSearchStep = 0.02;
 
+/// What placed a roadmap node: a map update counts the sampled ones it keeps.
+enum class NodeKind : std::uint8_t
+{
+  kCorner,
+  kBottleneck,
+  kSample,
+  kRepair,  ///< A grid path kept by a repair or a detour check
+};
+
 struct PrmPlanner::Impl
 {
-  Impl(const OccupancyGrid& map, const InflationParams& inflation, const PrmParams& prm)
-      : field(map, inflation),
+  Impl(const OccupancyGrid& map, const InflationParams& inflation_params, const PrmParams& prm)
+      : inflation(inflation_params),
+        field(map, inflation_params),
         inflated(field.cellMap()),
         params(prm),
         robot_radius_cells(field.requiredClearance()),
@@ -182,7 +197,6 @@ struct PrmPlanner::Impl
     scratch_from = si->allocState();
     scratch_to = si->allocState();
     labelComponents();
-    placeGridLandmarks();
   }
 
   ~Impl()
@@ -378,8 +392,9 @@ struct PrmPlanner::Impl
 
   /// Grid landmarks (farthest-point, per component reached): their octile distances bound the
   /// grid distance between two cells from below, |d(L, a) - d(L, b)|, for the detour check.
-  void placeGridLandmarks()
+  void placeGridLandmarks() const
   {
+    grid_landmarks_placed = true;
     grid_landmarks.clear();
     if (free_cells.empty())
       return;
@@ -405,6 +420,11 @@ struct PrmPlanner::Impl
   double gridDistanceLowerBound(int a, int b) const
   {
     double bound = 0.0;
+    // Placed at the first detour check of a map, not with the map: the four searches over the
+    // whole grid were half of a map update's CPU time (nav2_depot revealed by a laser), and
+    // most updates see no query with a detour.
+    if (!grid_landmarks_placed)
+      placeGridLandmarks();
     for (const std::vector<float>& d : grid_landmarks)
       if (std::isfinite(d[a]) && std::isfinite(d[b]))
         bound = std::max(bound, static_cast<double>(std::abs(d[a] - d[b])));
@@ -541,10 +561,17 @@ struct PrmPlanner::Impl
     { return isTightCorner(a, v, b); };
   }
 
-  void addConnected(const Point2D& p, int candidate_factor = 1, int bend = 0)
+  void addConnected(const Point2D& p, NodeKind kind, int candidate_factor = 1, int bend = 0)
   {
-    roadmap.addNode(
-        p, roadmap.visibleEdges(p, connectionRule(candidate_factor), motionCheck(), bend), bend);
+    addNode(kind, p, roadmap.visibleEdges(p, connectionRule(candidate_factor), motionCheck(), bend),
+            bend);
+  }
+
+  void addNode(NodeKind kind, const Point2D& p, const std::vector<Roadmap::Edge>& edges,
+               int bend = 0)
+  {
+    roadmap.addNode(p, edges, bend);
+    node_kinds.push_back(kind);
   }
 
   /// The convex corners of the grown obstacles: where a cell corner has exactly one obstacle
@@ -705,27 +732,36 @@ struct PrmPlanner::Impl
       addCornerNodes();
       addBottleneckNodes();
       for (std::size_t i = 0; i < corner_nodes.size(); ++i)
-        addConnected(corner_nodes[i], kSampleCandidateFactor, cornerBend(i));
+        addConnected(corner_nodes[i], NodeKind::kCorner, kSampleCandidateFactor, cornerBend(i));
       for (const Point2D& p : bottleneck_nodes)
-        addConnected(p, kSampleCandidateFactor);
+        addConnected(p, NodeKind::kBottleneck, kSampleCandidateFactor);
     }
     if (free_cells.empty() || samples >= sample_count)
       return;
-    while (samples < sample_count)
+    addSamples(sample_count - samples, free_cells, ridge_cells, narrow_cells);
+    roadmap.placeLandmarks();
+    nodes_at_landmarks = roadmap.size();
+  }
+
+  /// Samples `count` nodes, each a narrow, medial or uniform one by the shares of a build, from
+  /// the given cells (all the map's, or those of a map update's affected region), and connects
+  /// them.
+  void addSamples(int count, const std::vector<int>& free, const std::vector<int>& ridge,
+                  const std::vector<int>& narrow)
+  {
+    for (int i = 0; i < count; ++i)
     {
       Point2D p;
       const double kind = rng.uniform01();
-      const std::vector<int>* cells = &free_cells;
-      if (kind < kNarrowShare && !narrow_cells.empty())
-        cells = &narrow_cells;
-      else if (kind < kNarrowShare + kMedialShare && !ridge_cells.empty())
-        cells = &ridge_cells;
+      const std::vector<int>* cells = &free;
+      if (kind < kNarrowShare && !narrow.empty())
+        cells = &narrow;
+      else if (kind < kNarrowShare + kMedialShare && !ridge.empty())
+        cells = &ridge;
       if (samplePointIn(*cells, p))
-        addConnected(p, kSampleCandidateFactor);
+        addConnected(p, NodeKind::kSample, kSampleCandidateFactor);
       ++samples;
     }
-    roadmap.placeLandmarks();
-    nodes_at_landmarks = roadmap.size();
   }
 
   /// The roadmap path from `from` to `to`, both joined to the roadmap for this query only.
@@ -765,7 +801,7 @@ struct PrmPlanner::Impl
       if (previous >= 0 && std::none_of(edges.begin(), edges.end(),
                                         [&](const Roadmap::Edge& e) { return e.to == previous; }))
         edges.push_back({previous, distance(path[i], path[i - 1])});
-      roadmap.addNode(path[i], edges);
+      addNode(NodeKind::kRepair, path[i], edges);
       previous = static_cast<int>(roadmap.size()) - 1;
     }
     if (roadmap.size() > kLandmarkRefresh * nodes_at_landmarks)
@@ -890,6 +926,194 @@ struct PrmPlanner::Impl
     return waypoints;
   }
 
+  // --- following a changed map -------------------------------------------------------------
+  /// Where the previous map's grid lies in this one: its cell (c, r) is this one's
+  /// (c + offset.col, r + offset.row). False unless the two have the same resolution and yaw,
+  /// their origins differ by whole cells, and the old grid fits inside this one.
+  bool offsetOf(const OccupancyGrid& old_map, CellIndex& offset) const
+  {
+    const double res = inflated.resolution();
+    if (std::abs(old_map.resolution() - res) > kGridAlignment * res ||
+        std::abs(wrapAngle(old_map.origin().theta - inflated.origin().theta)) > kGridAlignment)
+      return false;
+    const Point2D o = toGrid(old_map.origin().x, old_map.origin().y);
+    const double col = std::round(o.x), row = std::round(o.y);
+    if (!(std::abs(o.x - col) <= kGridAlignment && std::abs(o.y - row) <= kGridAlignment))
+      return false;
+    offset = {static_cast<int>(col), static_cast<int>(row)};
+    return offset.col >= 0 && offset.row >= 0 && offset.col + old_map.width() <= inflated.width() &&
+           offset.row + old_map.height() <= inflated.height();
+  }
+
+  /// Per cell of this map, the squared distance [cells^2] from its centre to the nearest
+  /// changed cell's centre, and to the nearest cell that became an obstacle.
+  struct MapChange
+  {
+    std::vector<double> to_changed;
+    std::vector<double> to_blocked;
+    std::size_t changed_cells = 0;
+    std::size_t freed_cells = 0;  ///< Changed cells that are no obstacle now
+  };
+
+  MapChange changeFrom(const Impl& old, const CellIndex& offset) const
+  {
+    const int width = inflated.width(), height = inflated.height();
+    const std::size_t cells = static_cast<std::size_t>(width) * height;
+    std::vector<bool> changed(cells, false), blocked(cells, false);
+    MapChange change;
+    for (int row = 0; row < height; ++row)
+    {
+      for (int col = 0; col < width; ++col)
+      {
+        // Off the old map counts as obstacle there, as its clearance field had it.
+        const bool was = old.field.isObstacle(col - offset.col, row - offset.row);
+        const bool is = field.isObstacle(col, row);
+        if (was == is)
+          continue;
+        const std::size_t index = static_cast<std::size_t>(row) * width + col;
+        changed[index] = true;
+        blocked[index] = is;
+        ++change.changed_cells;
+        change.freed_cells += !is;
+      }
+    }
+    change.to_changed = squaredDistanceTransform(changed, width, height);
+    change.to_blocked = squaredDistanceTransform(blocked, width, height);
+    return change;
+  }
+
+  std::size_t cellOf(const Point2D& p) const
+  {
+    const int col = std::clamp(static_cast<int>(std::floor(p.x)), 0, inflated.width() - 1);
+    const int row = std::clamp(static_cast<int>(std::floor(p.y)), 0, inflated.height() - 1);
+    return static_cast<std::size_t>(cellIndex(col, row));
+  }
+
+  /// True when a node at p is placed again after the change.
+  bool inAffectedRegion(const Point2D& p, const MapChange& change) const
+  {
+    const double reach = robot_radius_cells + kNodeReach;
+    return change.to_changed[cellOf(p)] <= reach * reach;
+  }
+
+  /// True when the segment passes a cell whose centre is within the edge reach of a cell that
+  /// became an obstacle (the only change that can make an admissible segment inadmissible).
+  bool passesNearBlocked(const Point2D& a, const Point2D& b, const MapChange& change) const
+  {
+    const double reach = robot_radius_cells + kEdgeReach;
+    // The centres of the segment's cells lie within its length + a cell diagonal of the centre
+    // of a's cell: far enough from every new obstacle there, the walk is not needed.
+    const double at_a = std::sqrt(change.to_blocked[cellOf(a)]);
+    if (at_a - distance(a, b) - std::sqrt(2.0) > reach)
+      return false;
+    return !visitSupercoverCells(a.x, a.y, b.x, b.y,
+                                 [&](const CellIndex& cell)
+                                 {
+                                   return inflated.contains(cell) &&
+                                          change.to_blocked[cellIndex(cell.col, cell.row)] >
+                                              reach * reach;
+                                 });
+  }
+
+  /// The cells of the list within the affected region.
+  std::vector<int> affectedCells(const std::vector<int>& cells, const MapChange& change) const
+  {
+    std::vector<int> affected;
+    for (int index : cells)
+      if (inAffectedRegion(centre(index % inflated.width(), index / inflated.width()), change))
+        affected.push_back(index);
+    return affected;
+  }
+
+  /// The roadmap of the previous map, shifted by offset, without what the change can affect;
+  /// the affected region placed again as a build would (its corner and bottleneck nodes, its
+  /// share of num_samples); the kept nodes that lost an edge connected again.
+  void followRoadmap(const Impl& old, const CellIndex& offset, const MapChange& change,
+                     const std::vector<int>& affected_free, MapUpdateStats& stats)
+  {
+    const std::vector<Point2D>& old_nodes = old.roadmap.nodes();
+    const auto& old_adjacency = old.roadmap.adjacency();
+    std::vector<int> new_id(old_nodes.size(), -1);
+    std::vector<int> kept;  // old ids, in order
+    for (std::size_t i = 0; i < old_nodes.size(); ++i)
+    {
+      const Point2D p{old_nodes[i].x + offset.col, old_nodes[i].y + offset.row};
+      if (inAffectedRegion(p, change))
+        continue;
+      std::vector<Roadmap::Edge> edges;  // to kept nodes before it; later ones add theirs
+      for (const Roadmap::Edge& edge : old_adjacency[i])
+        if (edge.to < static_cast<int>(i) && new_id[edge.to] >= 0 &&
+            !passesNearBlocked(p, roadmap.nodes()[new_id[edge.to]], change))
+          edges.push_back({new_id[edge.to], edge.length});
+      new_id[i] = static_cast<int>(roadmap.size());
+      kept.push_back(static_cast<int>(i));
+      addNode(old.node_kinds[i], p, edges, old.roadmap.bend(static_cast<int>(i)));
+      if (old.node_kinds[i] == NodeKind::kSample)
+        ++samples;
+    }
+    // The kept nodes that lost an edge (to a removed node, or one near a new obstacle), before
+    // the new nodes add theirs.
+    std::vector<int> lost_edges;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      if (roadmap.adjacency()[k].size() < old_adjacency[kept[k]].size())
+        lost_edges.push_back(static_cast<int>(k));
+    stats.kept_nodes = roadmap.size();
+    stats.removed_nodes = old_nodes.size() - kept.size();
+    stats.kept_edges = roadmap.edgeCount();
+    stats.removed_edges = old.roadmap.edgeCount() - roadmap.edgeCount();
+
+    structure_added = true;
+    addCornerNodes();
+    addBottleneckNodes();
+    for (std::size_t i = 0; i < corner_nodes.size(); ++i)
+      if (inAffectedRegion(corner_nodes[i], change))
+        addConnected(corner_nodes[i], NodeKind::kCorner, kSampleCandidateFactor, cornerBend(i));
+    for (const Point2D& p : bottleneck_nodes)
+      if (inAffectedRegion(p, change))
+        addConnected(p, NodeKind::kBottleneck, kSampleCandidateFactor);
+    // A build's density: num_samples over the free cells (rounded at random, so that many
+    // small changes sample as much as one large one on average).
+    const double wanted = static_cast<double>(params.num_samples) * affected_free.size() /
+                          std::max<std::size_t>(1, free_cells.size());
+    const int count = static_cast<int>(std::floor(wanted + rng.uniform01()));
+    addSamples(count, affected_free, affectedCells(ridge_cells, change),
+               affectedCells(narrow_cells, change));
+
+    const ConnectionRule rule = connectionRule(kSampleCandidateFactor);
+    const SegmentCheck is_free = motionCheck();
+    for (int id : lost_edges)
+      for (const Roadmap::Edge& edge :
+           roadmap.visibleEdges(roadmap.nodes()[id], rule, is_free, roadmap.bend(id)))
+        if (roadmap.addEdge(id, edge.to, edge.length))
+          ++stats.reconnected_edges;
+    stats.added_nodes = roadmap.size() - stats.kept_nodes;
+    roadmap.placeLandmarks();
+    nodes_at_landmarks = roadmap.size();
+    keepGridLandmarks(old, offset, change);
+  }
+
+  /// The previous map's grid landmarks, shifted, when the change only added obstacles: grid
+  /// distances then only grow, so |d(L, a) - d(L, b)| <= d_old(a, b) <= d_new(a, b) still bounds
+  /// them from below. A freed cell may shorten them: the landmarks are placed again on use.
+  void keepGridLandmarks(const Impl& old, const CellIndex& offset, const MapChange& change)
+  {
+    if (!old.grid_landmarks_placed || change.freed_cells > 0)
+      return;
+    const int width = inflated.width(), old_width = old.inflated.width();
+    grid_landmarks.clear();
+    for (const std::vector<float>& old_distances : old.grid_landmarks)
+    {
+      std::vector<float> distances(inflated.data().size(), std::numeric_limits<float>::infinity());
+      for (int row = 0; row < old.inflated.height(); ++row)
+        std::copy_n(
+            old_distances.begin() + static_cast<std::ptrdiff_t>(row) * old_width, old_width,
+            distances.begin() + static_cast<std::ptrdiff_t>(row + offset.row) * width + offset.col);
+      grid_landmarks.push_back(std::move(distances));
+    }
+    grid_landmarks_placed = true;
+  }
+
+  InflationParams inflation;
   ClearanceField field;
   const OccupancyGrid& inflated;  ///< field's configuration grid
   PrmParams params;
@@ -905,7 +1129,9 @@ struct PrmPlanner::Impl
   std::vector<int> ridge_cells;     ///< Grid cells on the medial axis
   std::vector<int> narrow_cells;    ///< Ridge cells of narrow passages
   std::vector<std::uint8_t> moves;  ///< Per cell: admissible moves (bits, kMoveCol order)
-  std::vector<std::vector<float>> grid_landmarks;  ///< Octile distances from grid landmarks
+  /// Octile distances from grid landmarks (placed on first use)
+  mutable std::vector<std::vector<float>> grid_landmarks;
+  mutable bool grid_landmarks_placed = false;
   /// gridPath's per-cell state, kept between searches: two arrays of the map's size allocated
   /// and filled per detour check cost more than the search on large maps. Costs are infinite
   /// except at the cells the last search reached, which the next one resets first.
@@ -947,6 +1173,7 @@ struct PrmPlanner::Impl
   std::vector<Point2D> bottleneck_nodes;  ///< Roadmap nodes at bottlenecks of the medial axis
   bool structure_added = false;           ///< Corner nodes are in the roadmap
   int samples = 0;                        ///< Sampled roadmap nodes (uniform and medial)
+  std::vector<NodeKind> node_kinds;       ///< Per roadmap node
   std::size_t nodes_at_landmarks = 0;     ///< Roadmap size when the landmarks were placed
   Roadmap roadmap;
 };
@@ -971,6 +1198,53 @@ const OccupancyGrid& PrmPlanner::inflatedMap() const
 void PrmPlanner::buildRoadmap()
 {
   impl_->growTo(impl_->params.num_samples);
+}
+
+MapUpdateStats PrmPlanner::updateMap(const OccupancyGrid& map,
+                                     const std::function<void(const OccupancyGrid&)>& on_inflated)
+{
+  MapUpdateStats stats;
+  const double begin = threadCpuSeconds();
+  auto next = std::make_unique<Impl>(map, impl_->inflation, impl_->params);
+  stats.free_cells = next->free_cells.size();
+  const double map_done = threadCpuSeconds();
+  stats.map_seconds = map_done - begin;
+  if (on_inflated)
+    on_inflated(next->inflated);
+  const double roadmap_begin = threadCpuSeconds();
+  CellIndex offset;
+  if (!impl_->structure_added)
+    stats.rebuild_reason = "no roadmap was built on the previous map";
+  else if (!next->offsetOf(impl_->inflated, offset))
+    stats.rebuild_reason =
+        "the map does not contain the previous one at a whole-cell offset (resolution, yaw, "
+        "origin or a smaller size)";
+  else
+  {
+    const Impl::MapChange change = next->changeFrom(*impl_, offset);
+    stats.changed_cells = change.changed_cells;
+    const std::vector<int> affected_free = next->affectedCells(next->free_cells, change);
+    stats.affected_cells = affected_free.size();
+    if (stats.affected_cells > kMaxAffectedShare * stats.free_cells)
+    {
+      stats.rebuild_reason = "the change reaches " + std::to_string(stats.affected_cells) +
+                             " of the " + std::to_string(stats.free_cells) + " free cells";
+    }
+    else
+    {
+      next->rng = impl_->rng;  // the sequence of samples goes on
+      next->followRoadmap(*impl_, offset, change, affected_free, stats);
+    }
+  }
+  if (!stats.rebuild_reason.empty())
+  {
+    stats.rebuilt = true;
+    next->growTo(next->params.num_samples);
+    stats.added_nodes = next->roadmap.size();
+  }
+  stats.roadmap_seconds = threadCpuSeconds() - roadmap_begin;
+  impl_ = std::move(next);
+  return stats;
 }
 
 std::size_t PrmPlanner::cornerNodeCount() const

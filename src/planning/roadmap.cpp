@@ -153,6 +153,17 @@ void Roadmap::addNode(const Point2D& p, const std::vector<Edge>& edges, int bend
   landmark_distance_.resize(landmark_distance_.size() + landmark_count_, kInfinity);
 }
 
+bool Roadmap::addEdge(int a, int b, double length)
+{
+  if (a == b || std::any_of(adjacency_[a].begin(), adjacency_[a].end(),
+                            [b](const Edge& edge) { return edge.to == b; }))
+    return false;
+  adjacency_[a].push_back({b, length});
+  adjacency_[b].push_back({a, length});
+  ++edge_count_;
+  return true;
+}
+
 namespace
 {
 /// The roadmap's edges in one contiguous array (compressed sparse rows) for the landmark

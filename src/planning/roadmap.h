@@ -50,6 +50,13 @@ public:
   /// a convex obstacle corner whose bisector (away from the obstacle) has sign(x * y) = bend.
   void addNode(const Point2D& p, const std::vector<Edge>& edges, int bend = 0);
 
+  /// Adds the undirected edge a - b unless the roadmap has it (a map update reconnects the nodes
+  /// it kept to those it added); true when added.
+  bool addEdge(int a, int b, double length);
+
+  /// The addNode bend of node id (-1, 0 or 1).
+  int bend(int id) const { return bend_[id]; }
+
   /// True when the line from a to b is tangent at both ends to the obstacle corners they sit
   /// at (bend 0: no corner): at a convex corner whose obstacle cell lies along -d (d the
   /// bisector away from it), the line leaves both of the corner's obstacle edges on one side

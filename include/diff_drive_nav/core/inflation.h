@@ -116,9 +116,11 @@ public:
   /// Margin of every admissibility decision [cells] (sphere tracing needs a positive step).
   static constexpr double kSlack = 1e-6;
 
-private:
-  bool isObstacle(int col, int row) const;  ///< Off the map counts as obstacle
+  /// True on an obstacle cell of the map (isObstacleCell()) and off the map: what every
+  /// clearance is measured to (a map update compares these flags to find its changed cells).
+  bool isObstacle(int col, int row) const;
 
+private:
   int width_ = 0;
   int height_ = 0;
   double required_ = 0.0;

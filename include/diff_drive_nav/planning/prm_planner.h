@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -66,6 +67,24 @@ struct PlanResult
                                ///< admissible point within the tolerance
 };
 
+/// What PrmPlanner::updateMap() did with the roadmap.
+struct MapUpdateStats
+{
+  bool rebuilt = false;               ///< The roadmap was built anew (rebuild_reason says why)
+  std::string rebuild_reason;         ///< Empty when the roadmap followed the change
+  std::size_t changed_cells = 0;      ///< Cells whose obstacle flag changed (outside: obstacle)
+  std::size_t affected_cells = 0;     ///< Free cells within reach of a changed cell
+  std::size_t free_cells = 0;         ///< Free cells of the new map (admissible centre)
+  std::size_t kept_nodes = 0;         ///< Nodes taken over from the previous roadmap
+  std::size_t removed_nodes = 0;      ///< Nodes of the previous roadmap within reach of a change
+  std::size_t added_nodes = 0;        ///< Nodes placed in the affected region (or all, rebuilt)
+  std::size_t kept_edges = 0;         ///< Edges taken over
+  std::size_t removed_edges = 0;      ///< Edges of the previous roadmap dropped
+  std::size_t reconnected_edges = 0;  ///< Edges added between kept nodes and the new ones
+  double map_seconds = 0.0;      ///< CPU: clearance field, grid moves, components, landmarks [s]
+  double roadmap_seconds = 0.0;  ///< CPU: the roadmap's update or build [s]
+};
+
 /// The PRM on one map. Construction inflates the map; the roadmap is built by buildRoadmap()
 /// (or the first plan()) and kept for every later query of this map.
 class PrmPlanner
@@ -84,6 +103,33 @@ public:
   /// Adds the corner nodes (first time) and samples num_samples nodes (if fewer were sampled)
   /// and connects them.
   void buildRoadmap();
+
+  /// Follows a changed map (the mapping localizer's every update) without a full rebuild where
+  /// it can: the changed cells are those whose obstacle flag differs (the outside of the old
+  /// map counting as obstacle), the clearance field and the grid's components are computed
+  /// again for the new map, the roadmap keeps its nodes farther than kNodeReach beyond the
+  /// required clearance from every changed cell and its edges farther than kEdgeReach beyond
+  /// it from every cell that became an obstacle, and the affected region is sampled again with
+  /// the same kinds of nodes (corners, bottlenecks, medial, narrow, uniform) at a full build's
+  /// density and reconnected. The new map may have another size or origin when it contains the
+  /// old one shifted by whole cells (the mapping localizer grows its grid so); otherwise, when
+  /// the roadmap was not built yet, or when the affected region exceeds kMaxAffectedShare of
+  /// the free cells, the roadmap is built anew. Built aside: an exception leaves the planner as
+  /// it was.
+  /// \param on_inflated  Called with the new inflatedMap() before the roadmap is touched (the
+  ///                     node publishes it at once)
+  MapUpdateStats updateMap(const OccupancyGrid& map,
+                           const std::function<void(const OccupancyGrid&)>& on_inflated = {});
+
+  /// A roadmap node within this many cells beyond the required clearance of a changed cell is
+  /// placed again: its admissibility, and the corner and bottleneck structure around it
+  /// (kNarrowClearance), can change.
+  static constexpr double kNodeReach = 4.0;
+  /// An edge passing within this many cells beyond the required clearance of a cell that became
+  /// an obstacle is dropped: the cell's square is within a cell diagonal of the centre distance.
+  static constexpr double kEdgeReach = 1.5;
+  /// Beyond this share of the free cells in the affected region the roadmap is built anew.
+  static constexpr double kMaxAffectedShare = 0.5;
 
   /// Plans from start to goal (map frame). Start and goal are connected to the roadmap for this
   /// query only. A start within robot_radius of an obstacle (but not in one) first leaves the
