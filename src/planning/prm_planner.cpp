@@ -149,6 +149,10 @@ constexpr double kNarrowClearance = 2.5;
 /// to learn their component.
 constexpr int kAnchorReach = 2;
 
+/// A map update keeps a grid cell's move mask this far beyond the required clearance from
+/// every changed cell [cells] (above a cell diagonal and a half: see labelComponents).
+constexpr double kMoveReuseReach = 2.5;
+
 /// Two maps' grids line up when their resolutions agree to this share, their yaws to this
 /// [rad] and their origins to this share of a cell.
 constexpr double kGridAlignment = 1e-6;
@@ -169,6 +173,18 @@ enum class NodeKind : std::uint8_t
 
 struct PrmPlanner::Impl
 {
+  /// Per cell of this map, the squared distance [cells^2] from its centre to the nearest
+  /// changed cell's centre, and to the nearest cell that became an obstacle.
+  struct MapChange
+  {
+    std::vector<double> to_changed;
+    std::vector<double> to_blocked;
+    std::size_t changed_cells = 0;
+    std::size_t freed_cells = 0;  ///< Changed cells that are no obstacle now
+    /// to_blocked is exact up to this [cells] and infinite beyond (no new obstacle this near)
+    double blocked_horizon = kInfinity;
+  };
+
   Impl(const OccupancyGrid& map, const InflationParams& inflation_params, const PrmParams& prm)
       : inflation(inflation_params),
         field(map, inflation_params),
@@ -196,7 +212,6 @@ struct PrmPlanner::Impl
     si->setup();
     scratch_from = si->allocState();
     scratch_to = si->allocState();
-    labelComponents();
   }
 
   ~Impl()
@@ -259,9 +274,15 @@ struct PrmPlanner::Impl
   static Point2D centre(int col, int row) { return {col + 0.5, row + 0.5}; }
 
   /// Move masks (centre-to-centre segments checked on the clearance field) and the connected
-  /// components of the grid under them, once per map.
-  void labelComponents()
+  /// components of the grid under them, once per map. After a map change (previous, offset,
+  /// change given), the masks of cells farther than kMoveReuseReach beyond the required
+  /// clearance from every changed cell are the previous map's: a move's check reads only the
+  /// obstacles within the required clearance of its segment, the centres of those within
+  /// the required clearance + a cell diagonal + half a cell diagonal.
+  void labelComponents(const Impl* previous = nullptr, const CellIndex& offset = {},
+                       const MapChange* change = nullptr)
   {
+    const double reuse_reach = robot_radius_cells + kMoveReuseReach;
     const int width = inflated.width(), height = inflated.height();
     moves.assign(inflated.data().size(), 0);
     component.assign(inflated.data().size(), -1);
@@ -273,6 +294,19 @@ struct PrmPlanner::Impl
         if (!isGridCell(col, row))
           continue;
         free_cells.push_back(cellIndex(col, row));
+        if (previous && change->to_changed[cellIndex(col, row)] > reuse_reach * reuse_reach)
+        {
+          const std::uint8_t old_moves =
+              previous->moves[previous->cellIndex(col - offset.col, row - offset.row)];
+          for (int k = 0; k < 4; ++k)
+            if (old_moves & (1u << k))
+            {
+              moves[cellIndex(col, row)] |= static_cast<std::uint8_t>(1u << k);
+              moves[cellIndex(col + kMoveCol[k], row + kMoveRow[k])] |=
+                  static_cast<std::uint8_t>(1u << (k + 4));
+            }
+          continue;
+        }
         for (int k = 0; k < 4; ++k)  // the other four are the neighbours' reverse moves
         {
           const int c = col + kMoveCol[k], r = row + kMoveRow[k];
@@ -945,16 +979,6 @@ struct PrmPlanner::Impl
            offset.row + old_map.height() <= inflated.height();
   }
 
-  /// Per cell of this map, the squared distance [cells^2] from its centre to the nearest
-  /// changed cell's centre, and to the nearest cell that became an obstacle.
-  struct MapChange
-  {
-    std::vector<double> to_changed;
-    std::vector<double> to_blocked;
-    std::size_t changed_cells = 0;
-    std::size_t freed_cells = 0;  ///< Changed cells that are no obstacle now
-  };
-
   MapChange changeFrom(const Impl& old, const CellIndex& offset) const
   {
     const int width = inflated.width(), height = inflated.height();
@@ -977,9 +1001,47 @@ struct PrmPlanner::Impl
         change.freed_cells += !is;
       }
     }
-    change.to_changed = squaredDistanceTransform(changed, width, height);
-    change.to_blocked = squaredDistanceTransform(blocked, width, height);
+    // Few changed cells (most updates): their distances within reach from a square around
+    // each; many: the distance transforms of the whole grid (22 ms of a 40 ms update on a
+    // partly revealed willow at 0.05 m, for 15 changed cells).
+    const int node_horizon = static_cast<int>(std::ceil(robot_radius_cells + kNodeReach)) + 1;
+    const int edge_horizon = static_cast<int>(std::ceil(robot_radius_cells + kEdgeReach)) + 1;
+    const std::size_t square =
+        static_cast<std::size_t>(2 * node_horizon + 1) * (2 * node_horizon + 1);
+    if (change.changed_cells * square < cells)
+    {
+      change.to_changed.assign(cells, kInfinity);
+      change.to_blocked.assign(cells, kInfinity);
+      change.blocked_horizon = edge_horizon;
+      for (std::size_t index = 0; index < cells; ++index)
+      {
+        if (!changed[index])
+          continue;
+        const int col = static_cast<int>(index % width), row = static_cast<int>(index / width);
+        markWithin(change.to_changed, col, row, node_horizon);
+        if (blocked[index])
+          markWithin(change.to_blocked, col, row, edge_horizon);
+      }
+    }
+    else
+    {
+      change.to_changed = squaredDistanceTransform(changed, width, height);
+      change.to_blocked = squaredDistanceTransform(blocked, width, height);
+    }
     return change;
+  }
+
+  /// Lowers the squared distances [cells^2] within `horizon` cells of (col, row) to it.
+  void markWithin(std::vector<double>& squared, int col, int row, int horizon) const
+  {
+    const int width = inflated.width(), height = inflated.height();
+    for (int r = std::max(0, row - horizon); r <= std::min(height - 1, row + horizon); ++r)
+      for (int c = std::max(0, col - horizon); c <= std::min(width - 1, col + horizon); ++c)
+      {
+        const double d = static_cast<double>((c - col) * (c - col) + (r - row) * (r - row));
+        double& value = squared[static_cast<std::size_t>(r) * width + c];
+        value = std::min(value, d);
+      }
   }
 
   std::size_t cellOf(const Point2D& p) const
@@ -1003,7 +1065,7 @@ struct PrmPlanner::Impl
     const double reach = robot_radius_cells + kEdgeReach;
     // The centres of the segment's cells lie within its length + a cell diagonal of the centre
     // of a's cell: far enough from every new obstacle there, the walk is not needed.
-    const double at_a = std::sqrt(change.to_blocked[cellOf(a)]);
+    const double at_a = std::min(std::sqrt(change.to_blocked[cellOf(a)]), change.blocked_horizon);
     if (at_a - distance(a, b) - std::sqrt(2.0) > reach)
       return false;
     return !visitSupercoverCells(a.x, a.y, b.x, b.y,
@@ -1186,6 +1248,7 @@ PrmPlanner::PrmPlanner(const OccupancyGrid& map, const InflationParams& inflatio
   // OMPL reports every SpaceInformation set-up at INFO; only its warnings matter here.
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   impl_ = std::make_unique<Impl>(map, inflation, params);
+  impl_->labelComponents();
 }
 
 PrmPlanner::~PrmPlanner() = default;
@@ -1206,13 +1269,12 @@ MapUpdateStats PrmPlanner::updateMap(const OccupancyGrid& map,
   MapUpdateStats stats;
   const double begin = threadCpuSeconds();
   auto next = std::make_unique<Impl>(map, impl_->inflation, impl_->params);
-  stats.free_cells = next->free_cells.size();
-  const double map_done = threadCpuSeconds();
-  stats.map_seconds = map_done - begin;
+  const double callback_begin = threadCpuSeconds();
   if (on_inflated)
     on_inflated(next->inflated);
-  const double roadmap_begin = threadCpuSeconds();
+  const double callback_seconds = threadCpuSeconds() - callback_begin;
   CellIndex offset;
+  Impl::MapChange change;
   if (!impl_->structure_added)
     stats.rebuild_reason = "no roadmap was built on the previous map";
   else if (!next->offsetOf(impl_->inflated, offset))
@@ -1220,9 +1282,17 @@ MapUpdateStats PrmPlanner::updateMap(const OccupancyGrid& map,
         "the map does not contain the previous one at a whole-cell offset (resolution, yaw, "
         "origin or a smaller size)";
   else
+    change = next->changeFrom(*impl_, offset);
+  if (stats.rebuild_reason.empty())
+    next->labelComponents(impl_.get(), offset, &change);
+  else
+    next->labelComponents();
+  stats.free_cells = next->free_cells.size();
+  stats.changed_cells = change.changed_cells;
+  const double roadmap_begin = threadCpuSeconds();
+  stats.map_seconds = roadmap_begin - begin - callback_seconds;
+  if (stats.rebuild_reason.empty())
   {
-    const Impl::MapChange change = next->changeFrom(*impl_, offset);
-    stats.changed_cells = change.changed_cells;
     const std::vector<int> affected_free = next->affectedCells(next->free_cells, change);
     stats.affected_cells = affected_free.size();
     if (stats.affected_cells > kMaxAffectedShare * stats.free_cells)
