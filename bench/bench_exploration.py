@@ -18,8 +18,8 @@ own on a free port (bench/sim_run.py):
   reports done, path driven (the true trail), share of the true free area reachable from the
   start that the built map knows as free, agreement of the saved map with the true map, back at
   the start or not -> OUT_DIR/exploration.csv.
-- In every run, each roadmap build of prm_planner (its log line "roadmap of N nodes built in
-  T s" on /rosout_agg): on a growing map one per map update, against the period of the map
+- In every run, each roadmap build or update of prm_planner (its log line "roadmap of N nodes
+  built in T s" or "... updated in T s" on /rosout_agg): on a growing map one per map update, against the period of the map
   updates and against the known map's builds -> OUT_DIR/exploration_rebuilds.csv.
 Measures; asserts nothing. --quick: the default map only. Needs the workspace's setup.bash
 sourced (scripts/bench does it).
@@ -50,8 +50,10 @@ EXPLORE_MAPS = ["default", "turtlebot3_world"]
 EXPLORATION_TIMEOUT = 1200.0  # [s of simulated time]
 MISSION_TIMEOUT = 1500.0  # [s wall], at least; an exploration gets twice its own time as well
 MAP_UPDATE_PERIOD = 2.0  # the localizer's map_publish_period (config/localizer.yaml) [s]
-BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes built in ([0-9.]+) s"
-                        r"(?: \(([0-9.]+) s of CPU\))?")
+# A full build ("built in") or, on a map that changed a part of the last one, the roadmap's
+# update ("updated in", PrmPlanner::updateMap); either: "(T s of CPU)" or "(T s of CPU; ...)".
+BUILD_LINE = re.compile(r"prm_planner: new map .*roadmap of (\d+) nodes (?:built|updated) in "
+                        r"([0-9.]+) s(?: \(([0-9.]+) s of CPU[;)])?")
 
 
 def run(name, map_file, start, arguments, spec, out_dir, real_time_factor):

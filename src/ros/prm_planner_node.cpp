@@ -5,7 +5,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "diff_drive_nav/core/cpu_time.h"
 #include "diff_drive_nav/core/exploration.h"
@@ -33,6 +35,21 @@ constexpr char kLogName[] = "prm_planner";
 double secondsSince(std::chrono::steady_clock::time_point begin)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+std::string formatSeconds(double seconds)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", seconds);
+  return text;
+}
+
+/// True when two inflations grow the same obstacles by the same clearance.
+bool sameInflation(const InflationParams& a, const InflationParams& b)
+{
+  return a.robot_radius == b.robot_radius && a.allow_unknown == b.allow_unknown &&
+         a.occupied_threshold == b.occupied_threshold && a.safety_margin == b.safety_margin &&
+         a.cover_cells == b.cover_cells;
 }
 }  // namespace
 
@@ -167,24 +184,47 @@ void PrmPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& map)
                 std::to_string(grid.height()) +
                 " with unknown cells for a start or goal beyond it)";
     }
-    auto planner = std::make_unique<PrmPlanner>(grid, inflation_params_, prm_params_);
     // The inflated map before the roadmap: building it may take seconds on a loaded machine,
     // and move_base checks the trajectory being driven against this map (a wall the update
     // shows gets its replan requested at once; the plan itself waits for this build, which
     // the map_stamp of the answer tells).
-    inflated_map_publisher_.publish(
-        toMsg(planner->inflatedMap(), params_.global_frame, map->header.stamp));
-    planner->buildRoadmap();
-    planner_ = std::move(planner);
+    const auto publish_inflated = [&](const OccupancyGrid& inflated)
+    { inflated_map_publisher_.publish(toMsg(inflated, params_.global_frame, map->header.stamp)); };
+    std::string roadmap_text;
+    if (planner_ && sameInflation(planner_inflation_, inflation_params_))
+    {
+      // Each map of the mapping localizer (and each obstacle layer) changes a small part of the
+      // last one: the roadmap follows the change (updateMap builds aside and keeps the planner
+      // as it was when it throws).
+      const MapUpdateStats stats = planner_->updateMap(grid, publish_inflated);
+      roadmap_text = (stats.rebuilt ? "built in " : "updated in ") +
+                     formatSeconds(secondsSince(begin)) + " s (" +
+                     formatSeconds(threadCpuSeconds() - cpu_begin) + " s of CPU; " +
+                     (stats.rebuilt ? "in full: " + stats.rebuild_reason
+                                    : std::to_string(stats.changed_cells) + " cells changed, " +
+                                          std::to_string(stats.kept_nodes) + " nodes kept, " +
+                                          std::to_string(stats.removed_nodes) + " removed, " +
+                                          std::to_string(stats.added_nodes) + " added") +
+                     ")";
+    }
+    else
+    {
+      auto planner = std::make_unique<PrmPlanner>(grid, inflation_params_, prm_params_);
+      publish_inflated(planner->inflatedMap());
+      planner->buildRoadmap();
+      planner_ = std::move(planner);
+      planner_inflation_ = inflation_params_;
+      roadmap_text = "built in " + formatSeconds(secondsSince(begin)) + " s (" +
+                     formatSeconds(threadCpuSeconds() - cpu_begin) + " s of CPU)";
+    }
     map_stamp_ = map->header.stamp;
     last_map_ = map;
     map_refused_.clear();
-    ROS_INFO_NAMED(kLogName,
-                   "%s: new map %u x %u at %.3f m%s: roadmap of %zu nodes built in %.3f s "
-                   "(%.3f s of CPU)",
-                   nodeName(), map->info.width, map->info.height, map->info.resolution,
-                   grown.c_str(), planner_->roadmapNodes().size(), secondsSince(begin),
-                   threadCpuSeconds() - cpu_begin);
+    // bench_exploration.py parses this line: "roadmap of N nodes (built|updated) in X s (Y s of
+    // CPU".
+    ROS_INFO_NAMED(kLogName, "%s: new map %u x %u at %.3f m%s: roadmap of %zu nodes %s", nodeName(),
+                   map->info.width, map->info.height, map->info.resolution, grown.c_str(),
+                   planner_->roadmapNodes().size(), roadmap_text.c_str());
   }
   catch (const std::invalid_argument& error)
   {

@@ -65,6 +65,9 @@ private:
   PrmParams prm_params_;
   InflationParams inflation_params_;
   std::unique_ptr<PrmPlanner> planner_;  ///< Null until the first /map
+  /// What planner_ was built with: another safety_margin (reconfigure) builds anew, the same
+  /// follows each new map (PrmPlanner::updateMap).
+  InflationParams planner_inflation_;
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
