@@ -394,32 +394,47 @@ struct PrmPlanner::Impl
 
   /// 8-connected A* on the grid's admissible moves between two cells; the cell centres.
   /// Octile distances over the grid's moves from one cell (infinity where unreached).
+  ///
+  /// Dial's buckets one cost unit wide (the cheapest move) instead of a heap: a cell's cost is
+  /// final when its bucket is reached (from a cell of the same bucket a move lands in a later
+  /// one), so the cells are taken in bucket order without a heap. The four searches with a
+  /// binary heap were 37 % of bench_map_update's CPU on nav2_depot (they run at the first
+  /// detour check after most map updates).
   std::vector<float> gridDistancesFrom(int source) const
   {
     const int width = inflated.width();
     std::vector<float> cost(inflated.data().size(), std::numeric_limits<float>::infinity());
-    using Entry = std::pair<float, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    std::vector<std::uint8_t> done(inflated.data().size(), 0);
+    std::vector<std::vector<int>> buckets(1);
     cost[source] = 0.0f;
-    open.push({0.0f, source});
-    while (!open.empty())
+    buckets[0].push_back(source);
+    for (std::size_t bucket = 0; bucket < buckets.size(); ++bucket)
     {
-      const auto [d, index] = open.top();
-      open.pop();
-      if (d > cost[index])
-        continue;
-      for (int k = 0; k < 8; ++k)
+      // No move lands in this bucket while it is taken: the loop may index it as it stands.
+      for (std::size_t i = 0; i < buckets[bucket].size(); ++i)
       {
-        if (!(moves[index] & (1u << k)))
-          continue;
-        const int next = index + kMoveRow[k] * width + kMoveCol[k];
-        const float next_cost = d + (k % 2 ? static_cast<float>(std::sqrt(2.0)) : 1.0f);
-        if (next_cost < cost[next])
+        const int index = buckets[bucket][i];
+        if (done[index] || static_cast<std::size_t>(cost[index]) != bucket)
+          continue;  // taken already from the earlier bucket its cost was lowered into
+        done[index] = 1;
+        const float d = cost[index];
+        for (int k = 0; k < 8; ++k)
         {
-          cost[next] = next_cost;
-          open.push({next_cost, next});
+          if (!(moves[index] & (1u << k)))
+            continue;
+          const int next = index + kMoveRow[k] * width + kMoveCol[k];
+          const float next_cost = d + (k % 2 ? static_cast<float>(std::sqrt(2.0)) : 1.0f);
+          if (next_cost < cost[next])
+          {
+            cost[next] = next_cost;
+            const auto next_bucket = static_cast<std::size_t>(next_cost);
+            if (next_bucket >= buckets.size())
+              buckets.resize(next_bucket + 1);
+            buckets[next_bucket].push_back(next);
+          }
         }
       }
+      std::vector<int>().swap(buckets[bucket]);
     }
     return cost;
   }
