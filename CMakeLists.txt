@@ -235,6 +235,10 @@ add_node(trajectory_generator src/nodes/trajectory_generator_main.cpp
 # bench_trajectory: solve times and total time vs path_length / v_max.
 add_tool(bench_trajectory SOURCES bench/bench_trajectory.cpp
   LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${PROJECT_NAME}_core)
+# bench_handover: how often a hand-over from a moving reference keeps its acceleration.
+# Run: bench_handover MAP.yaml...
+add_tool(bench_handover SOURCES bench/bench_handover.cpp
+  LIBRARIES ${PROJECT_NAME}_planning ${PROJECT_NAME}_io ${PROJECT_NAME}_core)
 
 # controller
 add_node(controller src/nodes/controller_main.cpp src/ros/controller_node.cpp

@@ -1,0 +1,249 @@
+// Hand-overs from a moving reference (measures, asserts nothing). On PRM plans of each map
+// (random free start and goal cells, fixed seed) the trajectory from rest is fitted as the
+// trajectory generator fits it (knots every kDefaultKnotSpacing, the corner check on the
+// planner's inflated map); every kHandoverPeriod along it the reference's state (position,
+// velocity, acceleration) is handed over to a new plan from there, made by the same planner:
+// to the same goal (a replan, as exploration and the obstacle detours make them) and to a new
+// random goal. Each hand-over is built as the trajectory generator's onPlan() builds it (the
+// plan points the hand-over point has passed dropped, densifyWaypoints without the rest
+// pieces, the corner check with the start velocity), then withStartAcceleration() matches the
+// reference's acceleration, and the matched trajectory is checked against the inflated map as
+// withMatchedAcceleration() does. Per hand-over: whether the acceleration was matched, and if
+// not why (which limit the matched spline breaks, in which segment; or that it leaves free
+// space), and the acceleration step |a_reference - a_new(0)| of the trajectory used.
+// Usage: bench_handover MAP.yaml... [--csv DIR]   (default: the package's maps/default.yaml;
+// --csv: handover.csv, one row per hand-over)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_csv.h"
+#include "diff_drive_nav/core/corner_check.h"
+#include "diff_drive_nav/core/time_allocation.h"
+#include "diff_drive_nav/io/map_loader.h"
+#include "diff_drive_nav/planning/prm_planner.h"
+
+using namespace diff_drive_nav;
+
+namespace
+{
+/// Time between two hand-overs along one trajectory [s].
+constexpr double kHandoverPeriod = 0.25;
+/// Plans per map (each with its hand-overs).
+constexpr int kPlansPerMap = 12;
+/// The trajectory generator's hand-over rules (trajectory_generator_node.cpp).
+constexpr double kMinHandoverSpeed = 0.05;
+constexpr double kMinHandoverSpacing = 0.05;
+/// config/trajectory_generator.yaml's corner_clearance_margin [m].
+constexpr double kCornerClearanceMargin = 0.02;
+/// Limits far above any trajectory's peaks: withStartAcceleration() then returns the matched
+/// spline whatever its peaks, to find out which limit it breaks.
+constexpr double kUnlimited = 1e9;
+
+std::vector<Eigen::Vector2d> points(const PlanResult& plan)
+{
+  std::vector<Eigen::Vector2d> waypoints;
+  for (const Pose2D& pose : plan.waypoints)
+    waypoints.emplace_back(pose.x, pose.y);
+  return waypoints;
+}
+
+/// One hand-over's outcome.
+struct Outcome
+{
+  std::string result;  ///< matched, limit, free_space, not_handed_over
+  std::string broken;  ///< the limits the matched spline breaks: speed, yaw_rate, acceleration
+  int segment = -1;    ///< The segment of the worst ratio of the matched spline
+  double ratio = 0.0;  ///< Its requiredStretch()
+  double step = 0.0;   ///< |a_reference - a_new(0)| of the trajectory used [m/s^2]
+  double first_duration = 0.0;  ///< Duration of the velocity-only trajectory's first segment [s]
+};
+
+Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vector2d>& plan,
+                 double final_heading, const TrajectoryLimits& limits,
+                 const OccupancyGrid& inflated, const CornerCheckParams& corner_check)
+{
+  Outcome outcome;
+  outcome.result = "not_handed_over";
+  std::size_t first = 1;
+  while (first + 1 < plan.size() && (plan[first] - reference.position).norm() < kMinHandoverSpacing)
+    ++first;
+  const Eigen::Vector2d ahead = plan[first] - reference.position;
+  if (ahead.norm() < kMinWaypointSpacing || ahead.dot(reference.velocity) <= 0.0)
+    return outcome;
+  std::vector<Eigen::Vector2d> from_handover = {reference.position};
+  from_handover.insert(from_handover.end(), plan.begin() + static_cast<std::ptrdiff_t>(first),
+                       plan.end());
+  const double speed = reference.velocity.norm();
+  const Eigen::Vector2d start_velocity =
+      reference.velocity * std::min(1.0, limits.max_linear_speed / speed);
+  const CollisionFreeFit fit = fitCollisionFreeTrajectory(
+      densifyWaypoints(from_handover, kDefaultKnotSpacing, kDefaultCornerLength,
+                       /*from_rest=*/false),
+      final_heading, limits, inflated, corner_check, start_velocity);
+  if (!fit.remaining.empty() || fit.trajectory.evaluate(0.0).linear_speed < kMinHandoverSpeed)
+    return outcome;
+  const SplineTrajectory& moving = fit.trajectory;
+  outcome.first_duration = moving.knotTimes()[1];
+  const SplineTrajectory matched = withStartAcceleration(moving, reference.acceleration, limits);
+  const SplineTrajectory* used = &moving;
+  if (matched.empty())
+  {
+    outcome.result = "limit";
+    TrajectoryLimits unlimited;
+    unlimited.max_linear_speed = unlimited.max_angular_speed = unlimited.max_acceleration =
+        kUnlimited;
+    const SplineTrajectory unchecked =
+        withStartAcceleration(moving, reference.acceleration, unlimited);
+    MotionPeaks peaks;
+    for (std::size_t i = 0; i < unchecked.segmentCount(); ++i)
+    {
+      const MotionPeaks segment = segmentPeaks(unchecked, i);
+      const double ratio = requiredStretch(segment, limits);
+      if (ratio > outcome.ratio)
+      {
+        outcome.ratio = ratio;
+        outcome.segment = static_cast<int>(i);
+      }
+      peaks.linear_speed = std::max(peaks.linear_speed, segment.linear_speed);
+      peaks.angular_speed = std::max(peaks.angular_speed, segment.angular_speed);
+      peaks.acceleration = std::max(peaks.acceleration, segment.acceleration);
+    }
+    if (peaks.linear_speed > limits.max_linear_speed)
+      outcome.broken += "speed ";
+    if (peaks.angular_speed > limits.max_angular_speed)
+      outcome.broken += "yaw_rate ";
+    if (peaks.acceleration > limits.max_acceleration)
+      outcome.broken += "acceleration ";
+  }
+  else
+  {
+    std::vector<Eigen::Vector2d> knots;
+    for (std::size_t k = 0; k < matched.knotTimes().size(); ++k)
+      knots.push_back(matched.waypoint(k));
+    if (!findDeviations(matched, knots, inflated, limits.max_linear_speed, corner_check.clearance)
+             .empty())
+      outcome.result = "free_space";
+    else
+    {
+      outcome.result = "matched";
+      used = &matched;
+    }
+  }
+  outcome.step = (used->evaluate(0.0).acceleration - reference.acceleration).norm();
+  return outcome;
+}
+
+void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::string, int>& totals)
+{
+  const OccupancyGrid map = loadAnyMap(map_file);
+  InflationParams inflation;
+  PrmParams prm;
+  PrmPlanner planner(map, inflation, prm);
+  const OccupancyGrid& inflated = planner.inflatedMap();
+  const TrajectoryLimits limits;
+  CornerCheckParams corner_check;
+  corner_check.clearance = inflation.robot_radius + kCornerClearanceMargin;
+  std::mt19937 random(11);
+  std::uniform_int_distribution<int> col(0, inflated.width() - 1), row(0, inflated.height() - 1);
+  auto freePose = [&](Pose2D& pose)
+  {
+    for (int attempt = 0; attempt < 1000; ++attempt)
+    {
+      const CellIndex cell{col(random), row(random)};
+      if (inflated.at(cell) != kFreeCell)
+        continue;
+      inflated.cellCenter(cell, pose.x, pose.y);
+      pose.theta = std::uniform_real_distribution<double>(-M_PI, M_PI)(random);
+      return true;
+    }
+    return false;
+  };
+  std::map<std::string, int> counts, broken_counts, segment_counts;
+  double worst_step = 0.0, step_sum = 0.0;
+  int steps = 0;
+  for (int plans = 0, attempt = 0; plans < kPlansPerMap && attempt < 200; ++attempt)
+  {
+    Pose2D start, goal, other;
+    if (!freePose(start) || !freePose(goal) || !freePose(other))
+      continue;
+    const PlanResult plan = planner.plan(start, goal);
+    if (!plan.success || plan.length < 1.0)
+      continue;
+    ++plans;
+    const SplineTrajectory old =
+        fitCollisionFreeTrajectory(densifyWaypoints(points(plan), kDefaultKnotSpacing), goal.theta,
+                                   limits, inflated, corner_check)
+            .trajectory;
+    for (double t = kHandoverPeriod; t < old.duration() - kHandoverPeriod; t += kHandoverPeriod)
+    {
+      const TrajectoryPoint reference = old.evaluate(t);
+      if (reference.linear_speed < kMinHandoverSpeed)
+        continue;
+      const Pose2D from{reference.position.x(), reference.position.y(), reference.heading};
+      for (const char* kind : {"same_goal", "new_goal"})
+      {
+        const Pose2D& to = std::string(kind) == "same_goal" ? goal : other;
+        const PlanResult replan = planner.plan(from, to);
+        if (!replan.success || replan.waypoints.size() < 2)
+          continue;
+        const Outcome outcome =
+            handOver(reference, points(replan), to.theta, limits, inflated, corner_check);
+        ++counts[outcome.result];
+        ++totals[outcome.result];
+        if (outcome.result == "limit")
+        {
+          ++broken_counts[outcome.broken];
+          ++segment_counts[outcome.segment <= 1   ? "first (split by the free knot)"
+                           : outcome.segment == 2 ? "second"
+                                                  : "later"];
+        }
+        if (outcome.result != "not_handed_over")
+        {
+          worst_step = std::max(worst_step, outcome.step);
+          step_sum += outcome.step;
+          ++steps;
+        }
+        csv << map_file.substr(map_file.find_last_of('/') + 1) << ',' << plans << ',' << t << ','
+            << kind << ',' << outcome.result << ',' << outcome.broken << ',' << outcome.segment
+            << ',' << outcome.ratio << ',' << outcome.step << ',' << outcome.first_duration << ','
+            << reference.linear_speed << ',' << reference.acceleration.norm() << '\n';
+      }
+    }
+  }
+  std::printf("\n%s: %d plans, hand-overs every %.2f s\n", map_file.c_str(), kPlansPerMap,
+              kHandoverPeriod);
+  for (const auto& [result, count] : counts)
+    std::printf("  %-16s %5d\n", result.c_str(), count);
+  for (const auto& [broken, count] : broken_counts)
+    std::printf("  limit broken: %-28s %5d\n", broken.c_str(), count);
+  for (const auto& [segment, count] : segment_counts)
+    std::printf("  worst segment: %-30s %5d\n", segment.c_str(), count);
+  if (steps > 0)
+    std::printf("  acceleration step at the hand-over: mean %.3f, max %.3f m/s^2\n",
+                step_sum / steps, worst_step);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const CsvOutput csv(argc, argv);
+  std::ofstream handover_csv =
+      csv.open("handover",
+               "map,plan,time,kind,result,broken,segment,ratio,step,first_duration,speed,"
+               "acceleration");
+  std::vector<std::string> maps(argv + 1, argv + argc);
+  if (maps.empty())
+    maps.push_back(std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml");
+  std::map<std::string, int> totals;
+  for (const std::string& map_file : maps)
+    benchMap(map_file, handover_csv, totals);
+  std::printf("\nall maps:\n");
+  for (const auto& [result, count] : totals)
+    std::printf("  %-16s %5d\n", result.c_str(), count);
+  return 0;
+}
