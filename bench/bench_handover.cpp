@@ -6,11 +6,13 @@
 // to the same goal (a replan, as exploration and the obstacle detours make them) and to a new
 // random goal. Each hand-over is built as the trajectory generator's onPlan() builds it (the
 // plan points the hand-over point has passed dropped, densifyWaypoints without the rest
-// pieces, the corner check with the start velocity), then withStartAcceleration() matches the
-// reference's acceleration, and the matched trajectory is checked against the inflated map as
-// withMatchedAcceleration() does. Per hand-over: whether the acceleration was matched, and if
-// not why (which limit the matched spline breaks, in which segment; or that it leaves free
-// space), and the acceleration step |a_reference - a_new(0)| of the trajectory used.
+// pieces, the corner check with the start velocity), then matchStartAcceleration() matches the
+// reference's acceleration within the limits and in free space (the check of
+// withMatchedAcceleration()). Per hand-over: whether the acceleration was matched (wholly,
+// partly, not at all) and with which lengthening of the first segment; if not wholly, why the
+// first candidate (the first segment as the time allocation timed it, the free knot in its
+// middle: the only one before) fails (which limit it breaks, in which segment; or that it
+// leaves free space); and the acceleration step |a_reference - a_new(0)| of the trajectory used.
 // Usage: bench_handover MAP.yaml... [--csv DIR]   (default: the package's maps/default.yaml;
 // --csv: handover.csv, one row per hand-over)
 #include <algorithm>
@@ -55,12 +57,18 @@ std::vector<Eigen::Vector2d> points(const PlanResult& plan)
 /// One hand-over's outcome.
 struct Outcome
 {
-  std::string result;  ///< matched, limit, free_space, not_handed_over
-  std::string broken;  ///< the limits the matched spline breaks: speed, yaw_rate, acceleration
-  int segment = -1;    ///< The segment of the worst ratio of the matched spline
-  double ratio = 0.0;  ///< Its requiredStretch()
-  double step = 0.0;   ///< |a_reference - a_new(0)| of the trajectory used [m/s^2]
+  std::string result;  ///< matched, partly_matched, unmatched, not_handed_over
+  /// Not (fully) matched: the limits the first candidate breaks (speed, yaw_rate,
+  /// acceleration), or free_space when it meets them but leaves free space.
+  std::string broken;
+  int segment = -1;             ///< The segment of the worst ratio of the matched spline
+  double ratio = 0.0;           ///< Its requiredStretch()
+  double step = 0.0;            ///< |a_reference - a_new(0)| of the trajectory used [m/s^2]
+  double step_along = 0.0;      ///< Its component along the reference's velocity [m/s^2]
+  double step_across = 0.0;     ///< Its component across it (to the left) [m/s^2]
   double first_duration = 0.0;  ///< Duration of the velocity-only trajectory's first segment [s]
+  double share = 0.0;           ///< StartAccelerationMatch::matched_share
+  double first_stretch = 1.0;   ///< StartAccelerationMatch::first_stretch
 };
 
 Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vector2d>& plan,
@@ -89,16 +97,33 @@ Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vect
     return outcome;
   const SplineTrajectory& moving = fit.trajectory;
   outcome.first_duration = moving.knotTimes()[1];
-  const SplineTrajectory matched = withStartAcceleration(moving, reference.acceleration, limits);
-  const SplineTrajectory* used = &moving;
-  if (matched.empty())
+  // Free space as withMatchedAcceleration() checks it.
+  auto in_free_space = [&](const SplineTrajectory& candidate)
   {
-    outcome.result = "limit";
+    std::vector<Eigen::Vector2d> knots;
+    for (std::size_t k = 0; k < candidate.knotTimes().size(); ++k)
+      knots.push_back(candidate.waypoint(k));
+    return findDeviations(candidate, knots, inflated, limits.max_linear_speed,
+                          corner_check.clearance)
+        .empty();
+  };
+  const StartAccelerationMatch match =
+      matchStartAcceleration(moving, reference.acceleration, limits, in_free_space);
+  outcome.share = match.matched_share;
+  outcome.first_stretch = match.first_stretch;
+  const SplineTrajectory* used = &match.trajectory;
+  if (match.matched_share == 1.0)
+    outcome.result = "matched";
+  else
+  {
+    outcome.result = match.matched_share > 0.0 ? "partly_matched" : "unmatched";
+    // The first candidate (the first segment as it was, the free knot in its middle) without
+    // limits and free space: which limit it breaks, where.
     TrajectoryLimits unlimited;
     unlimited.max_linear_speed = unlimited.max_angular_speed = unlimited.max_acceleration =
         kUnlimited;
     const SplineTrajectory unchecked =
-        withStartAcceleration(moving, reference.acceleration, unlimited);
+        matchStartAcceleration(moving, reference.acceleration, unlimited).trajectory;
     MotionPeaks peaks;
     for (std::size_t i = 0; i < unchecked.segmentCount(); ++i)
     {
@@ -119,22 +144,14 @@ Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vect
       outcome.broken += "yaw_rate ";
     if (peaks.acceleration > limits.max_acceleration)
       outcome.broken += "acceleration ";
+    if (outcome.broken.empty())
+      outcome.broken = "free_space";
   }
-  else
-  {
-    std::vector<Eigen::Vector2d> knots;
-    for (std::size_t k = 0; k < matched.knotTimes().size(); ++k)
-      knots.push_back(matched.waypoint(k));
-    if (!findDeviations(matched, knots, inflated, limits.max_linear_speed, corner_check.clearance)
-             .empty())
-      outcome.result = "free_space";
-    else
-    {
-      outcome.result = "matched";
-      used = &matched;
-    }
-  }
-  outcome.step = (used->evaluate(0.0).acceleration - reference.acceleration).norm();
+  const Eigen::Vector2d step = used->evaluate(0.0).acceleration - reference.acceleration;
+  outcome.step = step.norm();
+  const Eigen::Vector2d direction = reference.velocity.normalized();
+  outcome.step_along = step.dot(direction);
+  outcome.step_across = direction.x() * step.y() - direction.y() * step.x();
   return outcome;
 }
 
@@ -164,6 +181,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
     return false;
   };
   std::map<std::string, int> counts, broken_counts, segment_counts;
+  std::map<double, int> stretch_counts;
   double worst_step = 0.0, step_sum = 0.0;
   int steps = 0;
   for (int plans = 0, attempt = 0; plans < kPlansPerMap && attempt < 200; ++attempt)
@@ -195,7 +213,9 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
             handOver(reference, points(replan), to.theta, limits, inflated, corner_check);
         ++counts[outcome.result];
         ++totals[outcome.result];
-        if (outcome.result == "limit")
+        if (outcome.result == "matched")
+          ++stretch_counts[outcome.first_stretch];
+        else if (outcome.result != "not_handed_over")
         {
           ++broken_counts[outcome.broken];
           ++segment_counts[outcome.segment <= 1   ? "first (split by the free knot)"
@@ -210,8 +230,10 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
         }
         csv << map_file.substr(map_file.find_last_of('/') + 1) << ',' << plans << ',' << t << ','
             << kind << ',' << outcome.result << ',' << outcome.broken << ',' << outcome.segment
-            << ',' << outcome.ratio << ',' << outcome.step << ',' << outcome.first_duration << ','
-            << reference.linear_speed << ',' << reference.acceleration.norm() << '\n';
+            << ',' << outcome.ratio << ',' << outcome.step << ',' << outcome.step_along << ','
+            << outcome.step_across << ',' << outcome.first_duration << ',' << outcome.share << ','
+            << outcome.first_stretch << ',' << reference.linear_speed << ','
+            << reference.acceleration.norm() << '\n';
       }
     }
   }
@@ -221,6 +243,8 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
     std::printf("  %-16s %5d\n", result.c_str(), count);
   for (const auto& [broken, count] : broken_counts)
     std::printf("  limit broken: %-28s %5d\n", broken.c_str(), count);
+  for (const auto& [stretch, count] : stretch_counts)
+    std::printf("  matched with the first segment x %.2f: %5d\n", stretch, count);
   for (const auto& [segment, count] : segment_counts)
     std::printf("  worst segment: %-30s %5d\n", segment.c_str(), count);
   if (steps > 0)
@@ -234,8 +258,8 @@ int main(int argc, char** argv)
   const CsvOutput csv(argc, argv);
   std::ofstream handover_csv =
       csv.open("handover",
-               "map,plan,time,kind,result,broken,segment,ratio,step,first_duration,speed,"
-               "acceleration");
+               "map,plan,time,kind,result,broken,segment,ratio,step,step_along,step_across,"
+               "first_duration,share,first_stretch,speed,acceleration");
   std::vector<std::string> maps(argv + 1, argv + argc);
   if (maps.empty())
     maps.push_back(std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml");

@@ -2,7 +2,9 @@
 
 #include "expect_rejected.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -21,6 +23,9 @@ constexpr double kRoundOff = 1e-9;
 constexpr double kCheckStep = 1e-3;
 /// |v| near its peak is quadratic in time, so 1 ms samples fall short of it by ~|v''| dt^2.
 constexpr double kSampledPeakShortfall = 1e-5;
+/// Share of the hand-overs of HandOversKeepPositionVelocityAndAccelerationWithinTheLimits
+/// whose acceleration is matched exactly.
+constexpr double kMinMatchedShare = 0.85;
 
 std::vector<Eigen::Vector2d> randomWalk(unsigned seed, int count)
 {
@@ -311,8 +316,10 @@ TEST(TimeAllocation, MatchesTheStartAccelerationAtTheSameKnots)
   // accelerating along its own curve differs by).
   const Eigen::Vector2d start_acceleration =
       moving.evaluate(0.0).acceleration + Eigen::Vector2d(-0.08, 0.08);
-  const SplineTrajectory matched = withStartAcceleration(moving, start_acceleration, limits);
-  ASSERT_FALSE(matched.empty());
+  const StartAccelerationMatch match = matchStartAcceleration(moving, start_acceleration, limits);
+  ASSERT_EQ(match.matched_share, 1.0);
+  ASSERT_EQ(match.first_stretch, 1.0);  // the first candidate meets the limits
+  const SplineTrajectory& matched = match.trajectory;
   const TrajectoryPoint start = matched.evaluate(0.0);
   EXPECT_NEAR((start.position - plan.front()).norm(), 0.0, kRoundOff);
   EXPECT_NEAR((start.velocity - start_velocity).norm(), 0.0, kRoundOff);
@@ -344,18 +351,108 @@ TEST(TimeAllocation, MatchesTheStartAccelerationAtTheSameKnots)
   const double late = moving.knotTimes()[moving.segmentCount() - 2];
   EXPECT_LT((matched.evaluate(late).position - moving.evaluate(late).position).norm(), 1e-4);
 
-  // An acceleration above the limit cannot be matched within it.
-  EXPECT_TRUE(withStartAcceleration(moving, {0.0, 0.8}, limits).empty());
+  // An acceleration above the limit cannot be matched within it: the trajectory stays as it
+  // was.
+  const StartAccelerationMatch beyond = matchStartAcceleration(moving, {0.0, 0.8}, limits);
+  EXPECT_LT(beyond.matched_share, 1.0);
+  EXPECT_LE(trajectoryPeaks(beyond.trajectory).acceleration, limits.max_acceleration + kRoundOff);
   expectInvalidArgumentNaming(
       [&] {
-        withStartAcceleration(moving, {std::nan(""), 0.0}, limits);
+        matchStartAcceleration(moving, {std::nan(""), 0.0}, limits);
       },
       "start_acceleration");
   expectInvalidArgumentNaming(
       [&] {
-        withStartAcceleration(SplineTrajectory(), {0.0, 0.0}, limits);
+        matchStartAcceleration(SplineTrajectory(), {0.0, 0.0}, limits);
       },
       "empty");
+}
+
+/// Plans with the corners a PRM plan has: a right angle, a hairpin, a zigzag of short edges.
+std::vector<std::vector<Eigen::Vector2d>> handoverPlans()
+{
+  return {{{0.0, 0.0}, {3.0, 0.5}, {3.5, 3.0}},
+          {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {4.0, 2.0}},
+          {{0.0, 0.0}, {2.5, 0.0}, {2.8, 0.6}, {0.5, 1.0}},
+          {{0.0, 0.0}, {1.0, 0.4}, {1.6, -0.2}, {2.4, 0.5}, {3.0, -0.1}, {4.5, 0.3}},
+          {{0.0, 0.0}, {4.0, 0.0}, {4.3, 0.05}, {6.0, 1.5}}};
+}
+
+// Hand-overs at every 0.1 s along trajectories from rest: the reference's state there starts
+// a new trajectory through the rest of the plan's corners (those the reference has passed
+// dropped, and one closer than the trajectory generator's kMinHandoverSpacing). Every one
+// continues the reference in position and velocity, is C2 at every inner knot (the free one
+// too), meets every limit exactly and reaches the goal; its acceleration steps by no more than
+// the velocity-only trajectory's, and it matches the reference's acceleration exactly in at
+// least kMinMatchedShare of them (599 of 685; with the one candidate of before, the free knot
+// in the middle of the first segment as the time allocation timed it, 502: the rest round a
+// corner at the acceleration limit towards a straight rest of the plan, or brake for the goal).
+TEST(TimeAllocation, HandOversKeepPositionVelocityAndAccelerationWithinTheLimits)
+{
+  const TrajectoryLimits limits;
+  int handovers = 0, matched = 0;
+  for (const std::vector<Eigen::Vector2d>& plan : handoverPlans())
+  {
+    const std::vector<Eigen::Vector2d> dense = densifyWaypoints(plan, kDefaultKnotSpacing);
+    const SplineTrajectory old = fitTimedTrajectory(dense, 0.0, limits);
+    // The time the old trajectory passes each corner of the plan.
+    std::vector<double> corner_times;
+    for (const Eigen::Vector2d& corner : plan)
+      corner_times.push_back(old.knotTimes()[static_cast<std::size_t>(
+          std::find(dense.begin(), dense.end(), corner) - dense.begin())]);
+    for (double t = 0.1; t < old.duration() - 0.5; t += 0.1)
+    {
+      const TrajectoryPoint reference = old.evaluate(t);
+      std::vector<Eigen::Vector2d> rest = {reference.position};
+      for (std::size_t k = 1; k < plan.size(); ++k)
+        if (corner_times[k] > t && (plan[k] - reference.position).norm() >= 0.05)
+          rest.push_back(plan[k]);
+      if (rest.size() < 2 || (rest[1] - rest[0]).dot(reference.velocity) <= 0.0)
+        continue;
+      const SplineTrajectory moving =
+          fitTimedTrajectory(densifyWaypoints(rest, kDefaultKnotSpacing, kDefaultCornerLength,
+                                              /*from_rest=*/false),
+                             0.0, limits, reference.velocity);
+      if (moving.evaluate(0.0).linear_speed == 0.0)
+        continue;  // the time allocation fell back to rest (a replan the generator brakes for)
+      ++handovers;
+      const StartAccelerationMatch match =
+          matchStartAcceleration(moving, reference.acceleration, limits);
+      const SplineTrajectory& started = match.trajectory;
+      const TrajectoryPoint start = started.evaluate(0.0);
+      EXPECT_NEAR((start.position - reference.position).norm(), 0.0, kRoundOff) << "t " << t;
+      EXPECT_NEAR((start.velocity - reference.velocity).norm(), 0.0, kRoundOff) << "t " << t;
+      // The acceleration: matched exactly, or at least stepping by no more than without the
+      // match.
+      const double step = (start.acceleration - reference.acceleration).norm();
+      if (match.matched_share == 1.0)
+      {
+        ++matched;
+        EXPECT_NEAR(step, 0.0, 1e-6) << "t " << t;
+      }
+      EXPECT_LE(step, (moving.evaluate(0.0).acceleration - reference.acceleration).norm() + 1e-9)
+          << "t " << t;
+      for (std::size_t k = 1; k + 1 < started.knotTimes().size(); ++k)
+      {
+        const double h = started.knotTimes()[k] - started.knotTimes()[k - 1];
+        for (const PiecewiseCubic* axis : {&started.x(), &started.y()})
+        {
+          EXPECT_NEAR(axis->segments()[k - 1].firstDerivative(h), axis->segments()[k].c, 1e-6);
+          EXPECT_NEAR(axis->segments()[k - 1].secondDerivative(h), 2.0 * axis->segments()[k].b,
+                      1e-6);
+        }
+      }
+      const MotionPeaks peaks = trajectoryPeaks(started);
+      EXPECT_LE(peaks.linear_speed, limits.max_linear_speed + kRoundOff) << "t " << t;
+      EXPECT_LE(peaks.acceleration, limits.max_acceleration + kRoundOff) << "t " << t;
+      EXPECT_LE(peaks.angular_speed, limits.max_angular_speed + kRoundOff) << "t " << t;
+      // The goal is still reached, at rest.
+      EXPECT_NEAR((started.evaluate(started.duration()).position - plan.back()).norm(), 0.0,
+                  kRoundOff);
+    }
+  }
+  ASSERT_GT(handovers, 600);
+  EXPECT_GE(matched, kMinMatchedShare * handovers) << matched << " of " << handovers;
 }
 
 class RandomPaths : public testing::TestWithParam<unsigned>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -71,6 +72,8 @@ constexpr int kTuningSweeps = 2;
 /// its global fit and check cost about as much as step 3's, while what it can gain is part of
 /// the tuned segments' time (on 10^5 waypoints it took 45 % more CPU time for 1.5 s of 3.3e5 s).
 constexpr double kMinTunedShare = 0.05;
+/// Segments from the start that matchStartAcceleration() checks before the whole trajectory.
+constexpr std::size_t kLeadingSegments = 6;
 
 /// A polynomial of degree <= 5 in local time: c[k] is the coefficient of s^k.
 struct Polynomial
@@ -882,6 +885,83 @@ SplineTrajectory tunedNearRest(const std::vector<Eigen::Vector2d>& waypoints,
       scaledToLimits(fitted, trajectoryStretch(fitted, limits));
   return tuned_trajectory.duration() < trajectory.duration() ? tuned_trajectory : trajectory;
 }
+
+/// One axis of a hand-over spline with one free knot: base + value * response is the spline
+/// through the trajectory's waypoints (the free knot at value), with the start slope and the
+/// end slope of the trajectory; the start acceleration is affine in value.
+struct FreeKnotAxis
+{
+  PiecewiseCubic base;      ///< the fit with the free knot at 0
+  PiecewiseCubic response;  ///< the change per unit of the free knot (0 at the other knots)
+  /// Whether the free knot moves the start acceleration at all.
+  bool controlsStart() const { return response.segments()[0].b != 0.0; }
+  /// The value of the free knot that starts with this acceleration.
+  double valueFor(double acceleration) const
+  {
+    return (acceleration - 2.0 * base.segments()[0].b) / (2.0 * response.segments()[0].b);
+  }
+  PiecewiseCubic at(double value) const
+  {
+    std::vector<CubicSegment> segments = base.segments();
+    for (std::size_t i = 0; i < segments.size(); ++i)
+    {
+      const CubicSegment& r = response.segments()[i];
+      segments[i].a += value * r.a;
+      segments[i].b += value * r.b;
+      segments[i].c += value * r.c;
+      segments[i].d += value * r.d;
+    }
+    return PiecewiseCubic(base.knotTimes(), std::move(segments));
+  }
+};
+
+/// The axis of the trajectory with segments 0..segment lengthened by stretch (the later knot
+/// times shifted) and a free knot at fraction of segment `segment`.
+FreeKnotAxis freeKnotAxis(const PiecewiseCubic& axis, std::size_t segment, double fraction,
+                          double stretch)
+{
+  const std::vector<CubicSegment>& segments = axis.segments();
+  const std::vector<double>& knots = axis.knotTimes();
+  const std::size_t n = segments.size();
+  const double shift = knots[segment + 1] * (stretch - 1.0);
+  std::vector<double> times = {0.0}, values = {segments[0].d};
+  for (std::size_t k = 1; k <= n; ++k)
+  {
+    if (k == segment + 1)
+    {
+      times.push_back(stretch * (knots[segment] + fraction * (knots[k] - knots[segment])));
+      values.push_back(0.0);
+    }
+    times.push_back(k <= segment ? stretch * knots[k] : knots[k] + shift);
+    values.push_back(k < n ? segments[k].d : segments[n - 1].value(knots[n] - knots[n - 1]));
+  }
+  const double start_slope = segments[0].c;
+  const double end_slope = segments[n - 1].firstDerivative(knots[n] - knots[n - 1]);
+  std::vector<double> unit(values.size(), 0.0);
+  unit[segment + 1] = 1.0;
+  return {fitClampedCubicSpline(times, values, start_slope, end_slope),
+          fitClampedCubicSpline(times, unit, 0.0, 0.0)};
+}
+
+/// trajectoryStretch() of the first `count` segments only.
+double leadingStretch(const SplineTrajectory& trajectory, std::size_t count,
+                      const TrajectoryLimits& limits)
+{
+  const std::vector<double>& knots = trajectory.knotTimes();
+  double stretch = 0.0;
+  for (std::size_t i = 0; i < std::min(count, trajectory.segmentCount()); ++i)
+  {
+    const CubicSegment& x = trajectory.x().segments()[i];
+    const CubicSegment& y = trajectory.y().segments()[i];
+    const double h = knots[i + 1] - knots[i];
+    const StretchBounds bounds = stretchBounds(x, y, h, limits);
+    if (bounds.upper > 1.0)
+      stretch = std::max(stretch, exactStretch(x, y, h, limits));
+    if (stretch > 1.0)
+      return stretch;
+  }
+  return stretch;
+}
 }  // namespace
 
 void TrajectoryLimits::validate() const
@@ -1054,44 +1134,74 @@ SplineTrajectory fitTimedTrajectory(const std::vector<Eigen::Vector2d>& waypoint
                        limits);
 }
 
-SplineTrajectory withStartAcceleration(const SplineTrajectory& trajectory,
-                                       const Eigen::Vector2d& start_acceleration,
-                                       const TrajectoryLimits& limits)
+StartAccelerationMatch matchStartAcceleration(
+    const SplineTrajectory& trajectory, const Eigen::Vector2d& start_acceleration,
+    const TrajectoryLimits& limits, const std::function<bool(const SplineTrajectory&)>& acceptable)
 {
   if (trajectory.empty())
-    throw std::invalid_argument("withStartAcceleration: the trajectory is empty");
+    throw std::invalid_argument("matchStartAcceleration: the trajectory is empty");
   limits.validate();
   if (!start_acceleration.allFinite())
     throw std::invalid_argument("start_acceleration is not finite");
-  const std::vector<double>& knots = trajectory.knotTimes();
-  const std::size_t n = trajectory.segmentCount();
-  std::vector<double> times = {0.0, 0.5 * knots[1]};
-  times.insert(times.end(), knots.begin() + 1, knots.end());
-  auto matched = [&](const PiecewiseCubic& axis, double acceleration)
+  const Eigen::Vector2d own(2.0 * trajectory.x().segments()[0].b,
+                            2.0 * trajectory.y().segments()[0].b);
+  const Eigen::Vector2d step = start_acceleration - own;
+  if (step.squaredNorm() == 0.0)
+    return {trajectory, 1.0, 1.0};
+  // The step along the start velocity (speeding up, slowing down) and across it (the
+  // curvature), matched by shares of their own: at the speed limit the reference's speeding up
+  // cannot continue, its curvature can.
+  const Eigen::Vector2d start_velocity(trajectory.x().segments()[0].c,
+                                       trajectory.y().segments()[0].c);
+  const Eigen::Vector2d along = start_velocity.squaredNorm() > 0.0
+                                    ? Eigen::Vector2d(step.dot(start_velocity) /
+                                                      start_velocity.squaredNorm() * start_velocity)
+                                    : Eigen::Vector2d(step);
+  const Eigen::Vector2d across = step - along;
+  struct Target
   {
-    const std::vector<CubicSegment>& segments = axis.segments();
-    std::vector<double> values = {segments[0].d, segments[0].value(0.5 * knots[1])};
-    for (std::size_t k = 1; k < n; ++k)
-      values.push_back(segments[k].d);
-    const double last = knots[n] - knots[n - 1];
-    values.push_back(segments[n - 1].value(last));
-    const double start_slope = segments[0].c, end_slope = segments[n - 1].firstDerivative(last);
-    // The start acceleration 2 b of the first cubic is affine in the free knot's value.
-    const double at_guess =
-        2.0 * fitClampedCubicSpline(times, values, start_slope, end_slope).segments()[0].b;
-    values[1] += 1.0;
-    const double per_unit =
-        2.0 * fitClampedCubicSpline(times, values, start_slope, end_slope).segments()[0].b -
-        at_guess;
-    values[1] += (acceleration - at_guess) / per_unit - 1.0;
-    return fitClampedCubicSpline(times, values, start_slope, end_slope);
+    Eigen::Vector2d acceleration;
+    double share;
   };
-  SplineTrajectory result(matched(trajectory.x(), start_acceleration.x()),
-                          matched(trajectory.y(), start_acceleration.y()),
-                          trajectory.finalHeading());
-  if (trajectoryStretch(result, limits) > 1.0)
-    return SplineTrajectory();
-  return result;
+  std::vector<Target> targets;
+  for (const MatchedShares& shares : kMatchedShares)
+  {
+    const Eigen::Vector2d remaining = (1.0 - shares.along) * along + (1.0 - shares.across) * across;
+    targets.push_back({start_acceleration - remaining, 1.0 - remaining.norm() / step.norm()});
+  }
+  std::stable_sort(targets.begin(), targets.end(),
+                   [](const Target& a, const Target& b) { return a.share > b.share; });
+  StartAccelerationMatch best{trajectory, 0.0, 1.0};
+  const std::size_t free_segments = std::min(kFreeKnotSegments, trajectory.segmentCount());
+  for (double stretch : kFirstSegmentStretches)
+  {
+    for (std::size_t segment = 0; segment < free_segments; ++segment)
+      for (double fraction : kFreeKnotFractions)
+      {
+        const FreeKnotAxis x = freeKnotAxis(trajectory.x(), segment, fraction, stretch);
+        const FreeKnotAxis y = freeKnotAxis(trajectory.y(), segment, fraction, stretch);
+        if (!x.controlsStart() || !y.controlsStart())
+          continue;
+        for (const Target& target : targets)
+        {
+          if (target.share <= best.matched_share)
+            break;
+          SplineTrajectory candidate(x.at(x.valueFor(target.acceleration.x())),
+                                     y.at(y.valueFor(target.acceleration.y())),
+                                     trajectory.finalHeading());
+          // The change decays by ~0.27 per knot: the leading segments reject most candidates
+          // cheaply; a candidate they pass is checked whole.
+          if (leadingStretch(candidate, kLeadingSegments, limits) > 1.0 ||
+              trajectoryStretch(candidate, limits) > 1.0 || (acceptable && !acceptable(candidate)))
+            continue;
+          best = {std::move(candidate), target.share, stretch};
+          break;
+        }
+        if (best.matched_share == 1.0)
+          return best;
+      }
+  }
+  return best;
 }
 
 }  // namespace diff_drive_nav

@@ -463,35 +463,29 @@ SplineTrajectory TrajectoryGeneratorNode::withMatchedAcceleration(
 {
   // The reference's acceleration too (core/time_allocation.h): the spline from the hand-over
   // then continues the old one in position, velocity and acceleration, so |dv/dt| and the
-  // feed-forward yaw rate do not jump. Kept only within the limits and in free space (its free
-  // knot moves the first segments a little off the checked curve), else the trajectory as it
-  // was (velocity matched).
-  const SplineTrajectory matched = withStartAcceleration(trajectory, acceleration, params_.limits);
-  if (matched.empty())
+  // feed-forward yaw rate do not jump. Every candidate stays within the limits; it must stay in
+  // free space too (its free knot moves the first segments a little off the checked curve).
+  auto in_free_space = [&](const SplineTrajectory& candidate)
   {
-    ROS_INFO_NAMED(kLogName,
-                   "%s: the reference's acceleration (%.3f, %.3f) m/s^2 is not matched at the "
-                   "hand-over: the matched trajectory would break a limit",
-                   nodeName(), acceleration.x(), acceleration.y());
-    return trajectory;
-  }
-  if (inflated_map_)
-  {
+    if (!inflated_map_)
+      return true;
     std::vector<Eigen::Vector2d> knots;
-    for (std::size_t k = 0; k < matched.knotTimes().size(); ++k)
-      knots.push_back(matched.waypoint(k));
-    if (!findDeviations(matched, knots, *inflated_map_, params_.limits.max_linear_speed,
-                        params_.corner_check.clearance)
-             .empty())
-    {
-      ROS_INFO_NAMED(kLogName,
-                     "%s: the reference's acceleration is not matched at the hand-over: the "
-                     "matched trajectory would leave free space",
-                     nodeName());
-      return trajectory;
-    }
-  }
-  return matched;
+    for (std::size_t k = 0; k < candidate.knotTimes().size(); ++k)
+      knots.push_back(candidate.waypoint(k));
+    return findDeviations(candidate, knots, *inflated_map_, params_.limits.max_linear_speed,
+                          params_.corner_check.clearance)
+        .empty();
+  };
+  const StartAccelerationMatch match =
+      matchStartAcceleration(trajectory, acceleration, params_.limits, in_free_space);
+  if (match.matched_share < 1.0)
+    ROS_INFO_NAMED(kLogName,
+                   "%s: the reference's acceleration (%.3f, %.3f) m/s^2 is matched at the "
+                   "hand-over by %.0f %% of its step (%.3f m/s^2 remain): a full match would "
+                   "break a limit or leave free space",
+                   nodeName(), acceleration.x(), acceleration.y(), 100.0 * match.matched_share,
+                   (match.trajectory.evaluate(0.0).acceleration - acceleration).norm());
+  return match.trajectory;
 }
 
 std::string TrajectoryGeneratorNode::robotElsewhereError(const Eigen::Vector2d& start) const

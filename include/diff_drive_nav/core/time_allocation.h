@@ -62,6 +62,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "diff_drive_nav/core/spline_trajectory.h"
@@ -139,7 +140,7 @@ void requireUsableWaypoints(const std::vector<Eigen::Vector2d>& waypoints);
 /// to the goal, and the first from the start when the trajectory starts from rest, are cut again
 /// into kRestEndPieces, so the spline can ramp its acceleration up and down within the limits
 /// (a replan from a moving reference keeps its first piece whole: a short first segment would
-/// leave withStartAcceleration() no room to match the reference). Extra knots along
+/// leave matchStartAcceleration() no room to match the reference). Extra knots along
 /// a long edge let the spline accelerate, hold max_linear_speed and brake; none near a corner,
 /// where the spline needs room to turn within the yaw-rate and acceleration limits (knots there
 /// would pull it onto the sharp corner of the polyline).
@@ -165,24 +166,68 @@ SplineTrajectory fitTimedTrajectory(
     const TrajectoryLimits& limits,
     const Eigen::Vector2d& start_velocity = Eigen::Vector2d::Zero());
 
-/// The hand-over with a matched acceleration: the same trajectory (same waypoints, same knot
-/// times, same start velocity, the same end) with one more knot in the middle of the first
-/// segment whose position is left free, chosen so that the spline also starts with
-/// start_acceleration. A clamped spline fixes the start slope only; its start acceleration
-/// follows from the knots, so a replan from a moving reference would jump from the old
-/// reference's acceleration to its own. The free knot is the one extra condition per axis:
-/// the start acceleration of the spline is affine in that knot's value, so two fits give
-/// it exactly. The curve changes mostly in the first segment (the correction decays by
-/// ~0.27 per knot after it).
-/// \param trajectory          A trajectory of at least one segment
-/// \param start_acceleration  The acceleration to start with [m/s^2], finite
-/// \param limits              The limits the result must meet (validated)
-/// \return the matched trajectory, or an empty one when its exact peaks break a limit (the
-///         caller keeps the trajectory it has)
-/// \throws std::invalid_argument on an empty trajectory, invalid limits or a start
+/// A hand-over's start acceleration, matched as far as the limits allow (matchStartAcceleration).
+struct StartAccelerationMatch
+{
+  /// The trajectory to start with: the input itself when nothing could be matched.
+  SplineTrajectory trajectory;
+  /// Share of the step from the input's own start acceleration to the reference's that the
+  /// trajectory takes away, 1 - |remaining step| / |whole step|, in [0, 1]: 1 starts with the
+  /// reference's acceleration exactly, 0 is the input (the whole step remains).
+  double matched_share = 0.0;
+  /// Factor by which the segments up to the free knot's were lengthened (>= 1) [-].
+  double first_stretch = 1.0;
+};
+
+/// Shares of the acceleration step matchStartAcceleration() takes away, its component along
+/// the start velocity and across it.
+struct MatchedShares
+{
+  double along;   ///< [0, 1]
+  double across;  ///< [0, 1]
+};
+/// The shares matchStartAcceleration() tries when the whole step cannot be taken away within
+/// the limits, in the order of the step they leave (smallest first; ties in this order): the
+/// curvature across the velocity before the speeding up along it, which at the speed limit
+/// cannot continue, while the tracking feels a curvature step as a lateral error.
+constexpr MatchedShares kMatchedShares[] = {{1.0, 1.0}, {0.75, 1.0},  {0.5, 1.0}, {0.25, 1.0},
+                                            {0.0, 1.0}, {0.75, 0.75}, {0.5, 0.5}, {0.25, 0.25}};
+/// Factors by which matchStartAcceleration() lengthens the segments up to the free knot's,
+/// shortest first.
+constexpr double kFirstSegmentStretches[] = {1.0, 1.15, 1.3, 1.6, 2.0};
+/// Places of the free knot within the (lengthened) segment that holds it, as fractions of it.
+/// Segments matchStartAcceleration() puts the free knot in: the first, then the next ones (a
+/// first segment of a few centimetres leaves no room).
+constexpr std::size_t kFreeKnotSegments = 3;
+constexpr double kFreeKnotFractions[] = {0.5, 0.3, 0.7, 0.15, 0.85};
+
+/// The hand-over with a matched acceleration. A clamped spline fixes the start slope only; its
+/// start acceleration follows from the knots, so a replan from a moving reference would jump
+/// from the old reference's acceleration to its own. One more knot inside the first segment,
+/// its position left free, is the one extra condition per axis that also fixes the start
+/// acceleration: the spline is affine in that knot's value, so two fits per axis give every
+/// start acceleration exactly. The same waypoints, start velocity and end; the change decays by
+/// ~0.27 per knot after the first segment.
+/// Matching changes the first segments' curve; with the knot times the time allocation chose
+/// for the velocity alone and the free knot in the middle of the first segment (the only
+/// candidate before), it broke a limit in 18 % of the hand-overs along PRM plans
+/// (bench_handover: mostly the speed or the acceleration within the first segment, by a few
+/// per cent; a first segment of a few centimetres left no room). So candidates are tried in
+/// order: the segments up to the free knot's lengthened by each of kFirstSegmentStretches
+/// (shortest first, the later knot times shifted), the free knot at each of kFreeKnotFractions
+/// of the first, then of each next of kFreeKnotSegments segments; the first whose exact peaks meet
+/// every limit and that `acceptable` accepts (e.g. stays in free space) is returned. When no
+/// candidate takes the whole step away, the one that leaves the smallest part of it
+/// (kMatchedShares), so the acceleration still steps by less; with none, the input. \param
+/// trajectory          A trajectory of at least one segment, within the limits \param
+/// start_acceleration  The acceleration to start with [m/s^2], finite \param limits The limits
+/// every returned trajectory meets exactly (validated) \param acceptable          An extra test a
+/// candidate must pass (none when empty) 	hrows std::invalid_argument on an empty trajectory,
+/// invalid limits or a start
 ///         acceleration that is not finite
-SplineTrajectory withStartAcceleration(const SplineTrajectory& trajectory,
-                                       const Eigen::Vector2d& start_acceleration,
-                                       const TrajectoryLimits& limits);
+StartAccelerationMatch matchStartAcceleration(
+    const SplineTrajectory& trajectory, const Eigen::Vector2d& start_acceleration,
+    const TrajectoryLimits& limits,
+    const std::function<bool(const SplineTrajectory&)>& acceptable = {});
 
 }  // namespace diff_drive_nav

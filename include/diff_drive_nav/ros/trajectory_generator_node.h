@@ -74,8 +74,8 @@ private:
   SplineTrajectory generate(const std::vector<Eigen::Vector2d>& waypoints, double final_heading,
                             const Eigen::Vector2d& start_velocity, bool* clean);
   /// The hand-over trajectory that also starts with the reference's acceleration [m/s^2]
-  /// (withStartAcceleration), when that stays within the limits and in free space; else the
-  /// trajectory unchanged.
+  /// (matchStartAcceleration), within the limits and in free space: as much of the
+  /// acceleration step as a candidate can take away; the trajectory unchanged when none can.
   SplineTrajectory withMatchedAcceleration(const SplineTrajectory& trajectory,
                                            const Eigen::Vector2d& acceleration);
   /// Publishes /trajectory and ~path; ~path starts with the poses of the trajectory in force up
