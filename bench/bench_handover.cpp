@@ -16,6 +16,7 @@
 // Usage: bench_handover MAP.yaml... [--csv DIR]   (default: the package's maps/default.yaml;
 // --csv: handover.csv, one row per hand-over)
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -68,6 +69,7 @@ struct Outcome
   double step_across = 0.0;     ///< Its component across it (to the left) [m/s^2]
   double first_duration = 0.0;  ///< Duration of the velocity-only trajectory's first segment [s]
   double share = 0.0;           ///< StartAccelerationMatch::matched_share
+  double match_time = 0.0;      ///< Wall time of matchStartAcceleration() [s]
   double first_stretch = 1.0;   ///< StartAccelerationMatch::first_stretch
 };
 
@@ -107,8 +109,11 @@ Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vect
                           corner_check.clearance)
         .empty();
   };
+  const auto begin = std::chrono::steady_clock::now();
   const StartAccelerationMatch match =
       matchStartAcceleration(moving, reference.acceleration, limits, in_free_space);
+  outcome.match_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   outcome.share = match.matched_share;
   outcome.first_stretch = match.first_stretch;
   const SplineTrajectory* used = &match.trajectory;
@@ -182,7 +187,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
   };
   std::map<std::string, int> counts, broken_counts, segment_counts;
   std::map<double, int> stretch_counts;
-  double worst_step = 0.0, step_sum = 0.0;
+  double worst_step = 0.0, step_sum = 0.0, worst_time = 0.0;
   int steps = 0;
   for (int plans = 0, attempt = 0; plans < kPlansPerMap && attempt < 200; ++attempt)
   {
@@ -225,6 +230,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
         if (outcome.result != "not_handed_over")
         {
           worst_step = std::max(worst_step, outcome.step);
+          worst_time = std::max(worst_time, outcome.match_time);
           step_sum += outcome.step;
           ++steps;
         }
@@ -233,7 +239,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
             << ',' << outcome.ratio << ',' << outcome.step << ',' << outcome.step_along << ','
             << outcome.step_across << ',' << outcome.first_duration << ',' << outcome.share << ','
             << outcome.first_stretch << ',' << reference.linear_speed << ','
-            << reference.acceleration.norm() << '\n';
+            << reference.acceleration.norm() << ',' << outcome.match_time << '\n';
       }
     }
   }
@@ -250,6 +256,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
   if (steps > 0)
     std::printf("  acceleration step at the hand-over: mean %.3f, max %.3f m/s^2\n",
                 step_sum / steps, worst_step);
+  std::printf("  matchStartAcceleration() wall time: max %.1f ms\n", 1e3 * worst_time);
 }
 }  // namespace
 
@@ -259,7 +266,7 @@ int main(int argc, char** argv)
   std::ofstream handover_csv =
       csv.open("handover",
                "map,plan,time,kind,result,broken,segment,ratio,step,step_along,step_across,"
-               "first_duration,share,first_stretch,speed,acceleration");
+               "first_duration,share,first_stretch,speed,acceleration,match_time");
   std::vector<std::string> maps(argv + 1, argv + argc);
   if (maps.empty())
     maps.push_back(std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml");
