@@ -13,6 +13,7 @@
 // first candidate (the first segment as the time allocation timed it, the free knot in its
 // middle: the only one before) fails (which limit it breaks, in which segment; or that it
 // leaves free space); and the acceleration step |a_reference - a_new(0)| of the trajectory used.
+// The baseline in the same run: that first candidate alone, as withStartAcceleration() had it.
 // Usage: bench_handover MAP.yaml... [--csv DIR]   (default: the package's maps/default.yaml;
 // --csv: handover.csv, one row per hand-over)
 #include <algorithm>
@@ -55,6 +56,22 @@ std::vector<Eigen::Vector2d> points(const PlanResult& plan)
   return waypoints;
 }
 
+/// The map's name in the table: its folder (turtlebot3_world/map.yaml), or the file's stem for
+/// a map among others (maps/default.yaml).
+std::string mapName(const std::string& map_file)
+{
+  const std::size_t slash = map_file.find_last_of('/');
+  const std::string file = slash == std::string::npos ? map_file : map_file.substr(slash + 1);
+  const std::string stem = file.substr(0, file.find_last_of('.'));
+  if (slash == std::string::npos || slash == 0)
+    return stem;
+  const std::size_t before = map_file.find_last_of('/', slash - 1);
+  const std::string folder =
+      map_file.substr(before == std::string::npos ? 0 : before + 1,
+                      slash - (before == std::string::npos ? 0 : before + 1));
+  return folder == "maps" ? stem : folder;
+}
+
 /// One hand-over's outcome.
 struct Outcome
 {
@@ -62,15 +79,17 @@ struct Outcome
   /// Not (fully) matched: the limits the first candidate breaks (speed, yaw_rate,
   /// acceleration), or free_space when it meets them but leaves free space.
   std::string broken;
-  int segment = -1;             ///< The segment of the worst ratio of the matched spline
-  double ratio = 0.0;           ///< Its requiredStretch()
-  double step = 0.0;            ///< |a_reference - a_new(0)| of the trajectory used [m/s^2]
-  double step_along = 0.0;      ///< Its component along the reference's velocity [m/s^2]
-  double step_across = 0.0;     ///< Its component across it (to the left) [m/s^2]
-  double first_duration = 0.0;  ///< Duration of the velocity-only trajectory's first segment [s]
-  double share = 0.0;           ///< StartAccelerationMatch::matched_share
-  double match_time = 0.0;      ///< Wall time of matchStartAcceleration() [s]
-  double first_stretch = 1.0;   ///< StartAccelerationMatch::first_stretch
+  int segment = -1;              ///< The segment of the worst ratio of the matched spline
+  double ratio = 0.0;            ///< Its requiredStretch()
+  double step = 0.0;             ///< |a_reference - a_new(0)| of the trajectory used [m/s^2]
+  double step_along = 0.0;       ///< Its component along the reference's velocity [m/s^2]
+  double step_across = 0.0;      ///< Its component across it (to the left) [m/s^2]
+  double first_duration = 0.0;   ///< Duration of the velocity-only trajectory's first segment [s]
+  double share = 0.0;            ///< StartAccelerationMatch::matched_share
+  double match_time = 0.0;       ///< Wall time of matchStartAcceleration() [s]
+  bool first_candidate = false;  ///< Whether the baseline (the first candidate alone) matched
+  double first_candidate_step = 0.0;  ///< The baseline's acceleration step [m/s^2]
+  double first_stretch = 1.0;         ///< StartAccelerationMatch::first_stretch
 };
 
 Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vector2d>& plan,
@@ -117,18 +136,27 @@ Outcome handOver(const TrajectoryPoint& reference, const std::vector<Eigen::Vect
   outcome.share = match.matched_share;
   outcome.first_stretch = match.first_stretch;
   const SplineTrajectory* used = &match.trajectory;
+  // The baseline, the only candidate before: the first segment as the time allocation timed
+  // it, the free knot in its middle (the first candidate, which within unlimited limits is
+  // taken whatever its peaks), kept when it meets the limits and stays in free space, else the
+  // velocity-only trajectory.
+  TrajectoryLimits unlimited;
+  unlimited.max_linear_speed = unlimited.max_angular_speed = unlimited.max_acceleration =
+      kUnlimited;
+  const SplineTrajectory unchecked =
+      matchStartAcceleration(moving, reference.acceleration, unlimited).trajectory;
+  outcome.first_candidate =
+      requiredStretch(trajectoryPeaks(unchecked), limits) <= 1.0 && in_free_space(unchecked);
+  outcome.first_candidate_step =
+      ((outcome.first_candidate ? unchecked : moving).evaluate(0.0).acceleration -
+       reference.acceleration)
+          .norm();
   if (match.matched_share == 1.0)
     outcome.result = "matched";
   else
   {
     outcome.result = match.matched_share > 0.0 ? "partly_matched" : "unmatched";
-    // The first candidate (the first segment as it was, the free knot in its middle) without
-    // limits and free space: which limit it breaks, where.
-    TrajectoryLimits unlimited;
-    unlimited.max_linear_speed = unlimited.max_angular_speed = unlimited.max_acceleration =
-        kUnlimited;
-    const SplineTrajectory unchecked =
-        matchStartAcceleration(moving, reference.acceleration, unlimited).trajectory;
+    // Why the first candidate fails: which limit it breaks, where.
     MotionPeaks peaks;
     for (std::size_t i = 0; i < unchecked.segmentCount(); ++i)
     {
@@ -170,6 +198,7 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
   const TrajectoryLimits limits;
   CornerCheckParams corner_check;
   corner_check.clearance = inflation.robot_radius + kCornerClearanceMargin;
+  const std::string name = mapName(map_file);
   std::mt19937 random(11);
   std::uniform_int_distribution<int> col(0, inflated.width() - 1), row(0, inflated.height() - 1);
   auto freePose = [&](Pose2D& pose)
@@ -187,7 +216,8 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
   };
   std::map<std::string, int> counts, broken_counts, segment_counts;
   std::map<double, int> stretch_counts;
-  double worst_step = 0.0, step_sum = 0.0, worst_time = 0.0;
+  double worst_step = 0.0, step_sum = 0.0, worst_time = 0.0, baseline_step_sum = 0.0;
+  int baseline_matched = 0;
   int steps = 0;
   for (int plans = 0, attempt = 0; plans < kPlansPerMap && attempt < 200; ++attempt)
   {
@@ -231,19 +261,22 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
         {
           worst_step = std::max(worst_step, outcome.step);
           worst_time = std::max(worst_time, outcome.match_time);
+          baseline_matched += outcome.first_candidate ? 1 : 0;
+          baseline_step_sum += outcome.first_candidate_step;
           step_sum += outcome.step;
           ++steps;
         }
-        csv << map_file.substr(map_file.find_last_of('/') + 1) << ',' << plans << ',' << t << ','
-            << kind << ',' << outcome.result << ',' << outcome.broken << ',' << outcome.segment
-            << ',' << outcome.ratio << ',' << outcome.step << ',' << outcome.step_along << ','
-            << outcome.step_across << ',' << outcome.first_duration << ',' << outcome.share << ','
-            << outcome.first_stretch << ',' << reference.linear_speed << ','
-            << reference.acceleration.norm() << ',' << outcome.match_time << '\n';
+        csv << name << ',' << plans << ',' << t << ',' << kind << ',' << outcome.result << ','
+            << outcome.broken << ',' << outcome.segment << ',' << outcome.ratio << ','
+            << outcome.step << ',' << outcome.step_along << ',' << outcome.step_across << ','
+            << outcome.first_duration << ',' << outcome.share << ',' << outcome.first_stretch << ','
+            << reference.linear_speed << ',' << reference.acceleration.norm() << ','
+            << outcome.match_time << ',' << outcome.first_candidate << ','
+            << outcome.first_candidate_step << '\n';
       }
     }
   }
-  std::printf("\n%s: %d plans, hand-overs every %.2f s\n", map_file.c_str(), kPlansPerMap,
+  std::printf("\n%s: %d plans, hand-overs every %.2f s\n", name.c_str(), kPlansPerMap,
               kHandoverPeriod);
   for (const auto& [result, count] : counts)
     std::printf("  %-16s %5d\n", result.c_str(), count);
@@ -254,8 +287,10 @@ void benchMap(const std::string& map_file, std::ostream& csv, std::map<std::stri
   for (const auto& [segment, count] : segment_counts)
     std::printf("  worst segment: %-30s %5d\n", segment.c_str(), count);
   if (steps > 0)
-    std::printf("  acceleration step at the hand-over: mean %.3f, max %.3f m/s^2\n",
-                step_sum / steps, worst_step);
+    std::printf(
+        "  acceleration step at the hand-over: mean %.3f, max %.3f m/s^2\n"
+        "  baseline (the first candidate alone): matched %d, mean step %.3f m/s^2\n",
+        step_sum / steps, worst_step, baseline_matched, baseline_step_sum / steps);
   std::printf("  matchStartAcceleration() wall time: max %.1f ms\n", 1e3 * worst_time);
 }
 }  // namespace
@@ -266,7 +301,8 @@ int main(int argc, char** argv)
   std::ofstream handover_csv =
       csv.open("handover",
                "map,plan,time,kind,result,broken,segment,ratio,step,step_along,step_across,"
-               "first_duration,share,first_stretch,speed,acceleration,match_time");
+               "first_duration,share,first_stretch,speed,acceleration,match_time,first_candidate,"
+               "first_candidate_step");
   std::vector<std::string> maps(argv + 1, argv + argc);
   if (maps.empty())
     maps.push_back(std::string(PACKAGE_SOURCE_DIR) + "/maps/default.yaml");

@@ -492,6 +492,46 @@ def plot_trajectory_totals(totals, plots):
 
 # ------------------------------------------------------------------------------ controller
 
+def handover_section(raw, _plots):
+    rows = [r for r in read_csv(raw, "handover") if r["result"] != "not_handed_over"]
+    if not rows:
+        return "", []
+    def summary(group):
+        steps = [float(r["step"]) for r in group]
+        baseline = [float(r["first_candidate_step"]) for r in group]
+        times = sorted(float(r["match_time"]) for r in group)
+        return [len(group),
+                sum(r["result"] == "matched" for r in group),
+                sum(r["first_candidate"] == "1" for r in group),
+                sum(r["result"] == "partly_matched" for r in group),
+                sum(r["result"] == "unmatched" for r in group),
+                f"{statistics.mean(steps):.3f} / {max(steps):.3f}",
+                f"{statistics.mean(baseline):.3f} / {max(baseline):.3f}",
+                f"{1e3 * statistics.median(times):.2f} / {1e3 * times[-1]:.1f}"]
+    maps = sorted({r["map"] for r in rows})
+    body = table(["map", "hand-overs", "matched wholly", "baseline: matched", "partly",
+                  "not at all", "step mean / max [m/s^2]", "baseline: step mean / max",
+                  "wall time median / max [ms]"],
+                 [[name] + summary([r for r in rows if r["map"] == name]) for name in maps]
+                 + [["all"] + summary(rows)])
+    total = summary(rows)
+    return f"""## Hand-overs from a moving reference
+
+Command: `bench_handover MAP.yaml...` (turtlebot3_world and willow; ROS-free): on 12 PRM plans
+per map, every 0.25 s along the trajectory from rest, the reference's state is handed over to
+a new plan from there (the same goal and a new one, made by the same planner, built as the
+trajectory generator builds a hand-over, the corner check included), and
+`matchStartAcceleration` matches the reference's acceleration within the exact limits and in
+free space. Matched wholly: the trajectory starts with the reference's acceleration; partly: a
+smaller step is left; step: |a_reference - a_new(0)|. Baseline, same run: the one candidate of
+before (the free knot in the middle of the first segment as the time allocation timed it),
+else the trajectory with the velocity only.
+
+{body}
+""", [["Hand-overs: acceleration matched wholly / hand-overs",
+       f"{total[1]} / {total[0]}", f"baseline (one candidate): {total[2]} / {total[0]}"]]
+
+
 def controller_section(raw, plots):
     goals = read_csv(raw, "controller_goals")
     track = read_csv(raw, "controller_figure8")
@@ -1266,9 +1306,9 @@ def main():
             STRIPPED_PATHS.extend({path, os.path.realpath(path)})
     os.makedirs(args.plots, exist_ok=True)
     sections, headline = [], []
-    for section in (planner_section, trajectory_section, controller_section, driver_section,
-                    obstacles_section, end_to_end_section, node_cpu_section, fuzz_section,
-                    localization_section, soak_section, large_map_section,
+    for section in (planner_section, trajectory_section, handover_section, controller_section,
+                    driver_section, obstacles_section, end_to_end_section, node_cpu_section,
+                    fuzz_section, localization_section, soak_section, large_map_section,
                     exploration_section):
         text, rows = section(args.raw, args.plots)
         sections.append(text)
