@@ -132,13 +132,16 @@ class Exploration(unittest.TestCase):
                       (f", worst at the true pose ({errors.worst_at[0]:.2f}, "
                        f"{errors.worst_at[1]:.2f}), estimate - truth ({errors.worst_offset[0]:.3f}, "
                        f"{errors.worst_offset[1]:.3f}) m" if errors.worst_at else ""))
+        # Where and when the error grew: "t: (true x, y) dx dy" [s, m, cm] once a second.
+        rospy.loginfo(f"mapping localizer's error over time: {errors.trace_text()}")
         self.assertTrue(text.startswith("done"), text)
         self.assertIn("returned to the start", text)
         self.assertIn("map saved: " + self.map_file + ".yaml", text)
         self.assertEqual(self.mission.collisions, 0, "the simulator reported a collision")
         x, y, _ = self.mission.pose()
-        self.assertLess(math.hypot(x - self.start[0], y - self.start[1]),
-                        self.mission.xy_tolerance, f"not back at the start: ({x:.3f}, {y:.3f})")
+        away = math.hypot(x - self.start[0], y - self.start[1])
+        rospy.loginfo(f"true pose at the end ({x:.3f}, {y:.3f}): {100 * away:.1f} cm from the start")
+        self.assertLess(away, self.mission.xy_tolerance, f"not back at the start: ({x:.3f}, {y:.3f})")
 
         self.assertTrue(wait_until(lambda: self.truth.latest() is not None, TIMEOUT))
         built, truth = self.built.latest(), self.truth.latest()

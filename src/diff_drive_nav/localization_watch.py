@@ -21,6 +21,9 @@ from diff_drive_nav.mission import wrap, yaw_of
 
 # Ground truth older than this is dropped from the history [s].
 HISTORY = 5.0
+# ErrorSeries.trace keeps one error this often [s of the stamps]: where and when an error
+# grew, for a test's log.
+TRACE_PERIOD = 1.0
 
 
 def compose(a, b):
@@ -47,9 +50,13 @@ class ErrorSeries:
         self.worst_at = None  # the true pose where the position error was largest
         self.worst_offset = None  # the estimate minus the truth there (x, y) [m]
         self._worst = -1.0
+        # (stamp [s], true x, y [m], estimate - truth in x, y [m]), one per TRACE_PERIOD
+        self.trace = []
 
-    def add(self, estimate, truth):
+    def add(self, estimate, truth, stamp=None):
         error = math.hypot(estimate[0] - truth[0], estimate[1] - truth[1])
+        if stamp is not None and (not self.trace or stamp >= self.trace[-1][0] + TRACE_PERIOD):
+            self.trace.append((stamp, truth[0], truth[1], estimate[0] - truth[0], estimate[1] - truth[1]))
         if error > self._worst:
             self._worst, self.worst_at = error, truth
             self.worst_offset = (estimate[0] - truth[0], estimate[1] - truth[1])
@@ -67,6 +74,11 @@ class ErrorSeries:
 
     def worst_heading(self):
         return max(self.heading, default=0.0)
+
+    def trace_text(self):
+        """The trace as text: 't: (x, y) dx dy' [s, m, cm] per sample."""
+        return "; ".join(f"{t:.0f}: ({x:.2f}, {y:.2f}) {100 * dx:+.1f} {100 * dy:+.1f}"
+                         for t, x, y, dx, dy in self.trace)
 
     def summary(self, name):
         return (f"{name}: {self.count()} poses, RMS {100 * self.rms():.2f} cm, worst "
@@ -155,9 +167,9 @@ class LocalizationWatch:
                 if self._odom_origin is None:
                     self._odom_origin = compose(truth, inverse(estimate))
                 if self.recording:
-                    self.odometry.add(compose(self._odom_origin, estimate), truth)
+                    self.odometry.add(compose(self._odom_origin, estimate), truth, t)
             elif self.recording:
-                self.localizer.add(estimate, truth)
+                self.localizer.add(estimate, truth, t)
         self._pending = keep
 
     def _on_truth(self, msg):
