@@ -523,6 +523,29 @@ TEST(LogOddsMap, TheMatchingGridClosesTheFarSideOfAWallSeenFromOneSide)
     EXPECT_EQ(at(matching, 4.125, y), kUnknownCell) << y;
     EXPECT_EQ(at(matching, 4.025, y), kOccupiedCell) << y;  // its face column, seen
   }
+  // Closed deeper, the unseen cells straight behind it, up to depth, and not past a cell a ray
+  // has reached (the rays from the north, past the wall's end, reach x = 4.2 m and on).
+  const OccupancyGrid deep = map.toMatchingGrid(4);
+  for (double y = 1.0; y <= 3.0; y += 0.05)
+  {
+    EXPECT_EQ(at(deep, 3.975, y), kFreeCell) << y;
+    int closed = 0;
+    bool reached = false;  // a cell a ray has reached: the run behind the wall ends there
+    for (double x = 4.075; x < 4.4; x += 0.05)
+    {
+      reached = reached || at(built, x, y) != kUnknownCell;
+      if (reached || closed == 4)
+        EXPECT_EQ(at(deep, x, y), at(built, x, y)) << x << ", " << y;
+      else
+      {
+        EXPECT_EQ(at(deep, x, y), kOccupiedCell) << x << ", " << y;
+        ++closed;
+      }
+    }
+    EXPECT_GE(closed, 2) << y;
+  }
+  EXPECT_EQ(at(deep, 3.0, 2.0), kFreeCell);
+  EXPECT_THROW(map.toMatchingGrid(0), std::invalid_argument);
   // Free space is left alone.
   EXPECT_EQ(at(matching, 3.0, 2.0), kFreeCell);
   EXPECT_EQ(at(matching, 3.875, 2.0), kFreeCell);
@@ -544,6 +567,47 @@ TEST(LogOddsMap, TheMatchingGridClosesTheFarSideOfAWallSeenFromOneSide)
     }
   EXPECT_LE(closed_in_front, unknown_in_front / 10);
   EXPECT_GT(unknown_in_front, 10) << "the rays no longer leave cells in front of the wall";
+}
+
+TEST(Localizer, AReturnPushedIntoAWallSeenFromOneSideIsPulledBackOut)
+{
+  // A hall 12 m long in unknown space, mapped from its east end: the laser (6 m) sees only that
+  // end wall (x = 11.9..12.0 m), the one wall that fixes x there. A pose 5-7 cm east of the
+  // truth puts its returns half a cell or more into the wall.
+  const double margin = 0.5;
+  OccupancyGrid hall(260, 52, test_world::kResolution, Pose2D{-margin, -margin, 0.0}, kUnknownCell);
+  test_world::fillBox(hall, 0.0, 0.0, 12.0, 1.6);
+  test_world::fillBox(hall, 0.1, 0.1, 11.9, 1.5, kFreeCell);
+  LogOddsMap map{LogOddsMapParams()};
+  unsigned seed = 1;
+  for (double x = 9.0; x <= 11.5; x += 0.25)
+  {
+    const Pose2D pose{x, 0.8, 0.0};
+    map.insert(test_world::scanAt(hall, pose, ++seed), pose);
+  }
+  const LocalizerParams params;
+  auto worstAlongTheHall = [&](int depth)
+  {
+    ScanMatcher matcher(params.matcher);
+    matcher.setField(DistanceField(map.toMatchingGrid(depth),
+                                   static_cast<std::int8_t>(params.occupied_threshold),
+                                   params.field_max_distance));
+    double worst = 0.0;
+    const Pose2D truth{10.8, 0.8, 0.0};
+    const ScanPoints scan = test_world::scanAt(hall, truth, 99);
+    for (const double offset : {0.05, 0.07, -0.05})
+    {
+      const MatchResult match = matcher.refine(scan, Pose2D{truth.x + offset, truth.y, 0.0});
+      EXPECT_TRUE(match.valid) << match.error;
+      worst = std::max(worst, std::abs(match.pose.x - truth.x));
+    }
+    return worst;
+  };
+  // Closed one cell deep, the wall was two cells thick to the field, flat between their
+  // centres: the offset stayed.
+  EXPECT_GT(worstAlongTheHall(1), 0.03) << "the scenario no longer shows the flat wall";
+  // The localizer's depth (max_residual / resolution = 4 cells).
+  EXPECT_LT(worstAlongTheHall(4), 0.01);
 }
 
 TEST(Localizer, AWallSeenFromOneSideDoesNotPullAScanOfItsOtherSide)

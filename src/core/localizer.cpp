@@ -1,5 +1,6 @@
 #include "diff_drive_nav/core/localizer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -123,10 +124,20 @@ void Localizer::setPose(const Pose2D& pose)
     state_ = LocalizerState::kInitializing;
 }
 
+int Localizer::matchingDepth() const
+{
+  // As deep as the returns are used (max_residual): a wall seen from one side is then that
+  // thick to the field, and a return pushed up to half of it inside (12.5 cm by default, more
+  // than the one-cell offsets this closes) is pulled out towards its seen face, not through to
+  // a closed back. Deeper would lay unseen wall further into free space behind it.
+  return std::max(
+      1, static_cast<int>(std::ceil(params_.matcher.max_residual / params_.map.resolution)));
+}
+
 void Localizer::rebuildField(double stamp)
 {
   // The matching grid: the far side of a wall seen from one side is wall, not free.
-  matcher_.setField(DistanceField(map_->toMatchingGrid(),
+  matcher_.setField(DistanceField(map_->toMatchingGrid(matchingDepth()),
                                   static_cast<std::int8_t>(params_.occupied_threshold),
                                   params_.field_max_distance));
   field_dirty_ = false;

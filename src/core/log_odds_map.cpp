@@ -193,36 +193,43 @@ OccupancyGrid LogOddsMap::toOccupancyGrid() const
   return grid;
 }
 
-OccupancyGrid LogOddsMap::toMatchingGrid() const
+OccupancyGrid LogOddsMap::toMatchingGrid(int depth) const
 {
+  requireAtLeast("depth", depth, 1);
   const OccupancyGrid grid = toOccupancyGrid();
   OccupancyGrid matching = grid;
   auto inside = [this](int col, int row)
   { return col >= 0 && row >= 0 && col < width_ && row < height_; };
+  auto seen = [this](int col, int row)
+  { return seen_[static_cast<std::size_t>(row) * width_ + col]; };
   auto occupied = [&](int col, int row) {
     return inside(col, row) && grid.at({col, row}) == kOccupiedCell;
   };
-  auto seenOpen = [&](int col, int row)
-  {
-    return inside(col, row) && seen_[static_cast<std::size_t>(row) * width_ + col] &&
-           grid.at({col, row}) != kOccupiedCell;
+  auto seenOpen = [&](int col, int row) {
+    return inside(col, row) && seen(col, row) && grid.at({col, row}) != kOccupiedCell;
   };
   constexpr int kStepCol[4] = {1, 0, -1, 0};
   constexpr int kStepRow[4] = {0, 1, 0, -1};
   for (int row = 0; row < height_; ++row)
     for (int col = 0; col < width_; ++col)
     {
-      if (seen_[static_cast<std::size_t>(row) * width_ + col])
+      if (!occupied(col, row))
         continue;
-      // Behind a wall cell seen from the opposite side: the rays reached the cell in front of
-      // it. (An unseen cell in front of a far wall, between the diverging rays, is left alone.)
+      // A wall cell whose side k a ray has reached: the unseen cells behind it, on the other
+      // side, are its far side. (An unseen cell in front of a far wall, between the diverging
+      // rays, has no seen open cell beyond the wall: it is left alone.)
       for (int k = 0; k < 4; ++k)
-        if (occupied(col + kStepCol[k], row + kStepRow[k]) &&
-            seenOpen(col + 2 * kStepCol[k], row + 2 * kStepRow[k]))
+      {
+        if (!seenOpen(col + kStepCol[k], row + kStepRow[k]))
+          continue;
+        for (int step = 1; step <= depth; ++step)
         {
-          matching.set({col, row}, kOccupiedCell);
-          break;
+          const int c = col - step * kStepCol[k], r = row - step * kStepRow[k];
+          if (!inside(c, r) || seen(c, r))
+            break;
+          matching.set({c, r}, kOccupiedCell);
         }
+      }
     }
   return matching;
 }

@@ -60,13 +60,19 @@ public:
   double logOdds(double x, double y) const;
 
   /// The grid to match scans against (the localizer's distance field): toOccupancyGrid(), and
-  /// occupied too a cell no ray has reached that lies behind an occupied cell (4-neighbour)
-  /// whose other side a ray has reached without making it occupied: the far side of a wall seen
-  /// from one side only. As unknown it would end the wall, to the field, where its seen cells
-  /// end, and the returns on its real far face, seen later from the other side, would pull the
-  /// pose by the missing thickness. Unseen cells in front of a far wall, between its diverging
-  /// rays, stay unknown (closed, they would move its face towards the robot).
-  OccupancyGrid toMatchingGrid() const;
+  /// occupied too the cells no ray has reached that lie behind an occupied cell (up to depth
+  /// cells straight behind it, 4-neighbour) whose other side a ray has reached without making
+  /// it occupied: the far side of a wall seen from one side only. As unknown it would end the
+  /// wall, to the field, where its seen cells end, and the returns on its real far face, seen
+  /// later from the other side, would pull the pose by the missing thickness. Closed only one
+  /// cell deep, a wall with unknown space behind it was two cells thick to the field, which is
+  /// flat between their centres: returns pushed half a cell into it by a pose error felt no
+  /// pull back, and a localizer one cell off stayed there. Unseen cells in front of a far wall,
+  /// between its diverging rays, stay unknown (closed, they would move its face towards the
+  /// robot).
+  /// \param depth  Cells closed behind a wall cell, >= 1
+  /// \throws std::invalid_argument when depth < 1
+  OccupancyGrid toMatchingGrid(int depth = 1) const;
 
   /// Number of scans inserted.
   int scans() const { return scans_; }
