@@ -586,12 +586,11 @@ TEST(Localizer, AReturnPushedIntoAWallSeenFromOneSideIsPulledBackOut)
     map.insert(test_world::scanAt(hall, pose, ++seed), pose);
   }
   const LocalizerParams params;
-  auto worstAlongTheHall = [&](int depth)
+  const auto threshold = static_cast<std::int8_t>(params.occupied_threshold);
+  auto worstOn = [&](const OccupancyGrid& grid)
   {
     ScanMatcher matcher(params.matcher);
-    matcher.setField(DistanceField(map.toMatchingGrid(depth),
-                                   static_cast<std::int8_t>(params.occupied_threshold),
-                                   params.field_max_distance));
+    matcher.setField(DistanceField(grid, threshold, params.field_max_distance));
     double worst = 0.0;
     const Pose2D truth{10.8, 0.8, 0.0};
     const ScanPoints scan = test_world::scanAt(hall, truth, 99);
@@ -605,9 +604,14 @@ TEST(Localizer, AReturnPushedIntoAWallSeenFromOneSideIsPulledBackOut)
   };
   // Closed one cell deep, the wall was two cells thick to the field, flat between their
   // centres: the offset stayed.
-  EXPECT_GT(worstAlongTheHall(1), 0.03) << "the scenario no longer shows the flat wall";
+  EXPECT_GT(worstOn(map.toMatchingGrid(1)), 0.03) << "the scenario no longer shows the flat wall";
   // The localizer's depth (max_residual / resolution = 4 cells).
-  EXPECT_LT(worstAlongTheHall(4), 0.01);
+  EXPECT_LT(worstOn(map.toMatchingGrid(4)), 0.01);
+  // The map as saved (no rays, unknown behind its walls), as the localizer on a known map
+  // matches it.
+  const OccupancyGrid saved = map.toOccupancyGrid();
+  EXPECT_GT(worstOn(saved), 0.03) << "the scenario no longer shows the flat wall";
+  EXPECT_LT(worstOn(closeFarSidesOfWalls(saved, threshold, 4)), 0.01);
 }
 
 TEST(Localizer, AWallSeenFromOneSideDoesNotPullAScanOfItsOtherSide)

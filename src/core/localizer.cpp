@@ -102,8 +102,11 @@ void Localizer::setMap(const OccupancyGrid& map)
   if (map.width() == 0 || map.height() == 0)
     throw std::invalid_argument("the map is empty (" + std::to_string(map.width()) + " x " +
                                 std::to_string(map.height()) + " cells)");
-  DistanceField field(map, static_cast<std::int8_t>(params_.occupied_threshold),
-                      params_.field_max_distance);
+  // A saved map's walls are the faces its laser saw, with unknown space behind: closed as the
+  // mapping localizer's own matching grid is, not flat between two faces.
+  const auto threshold = static_cast<std::int8_t>(params_.occupied_threshold);
+  DistanceField field(closeFarSidesOfWalls(map, threshold, matchingDepth(map.resolution())),
+                      threshold, params_.field_max_distance);
   if (field.empty())
     throw std::invalid_argument("the map has no wall cell (none >= occupied_threshold " +
                                 std::to_string(params_.occupied_threshold) + ")");
@@ -124,7 +127,7 @@ void Localizer::setPose(const Pose2D& pose)
     state_ = LocalizerState::kInitializing;
 }
 
-int Localizer::matchingDepth() const
+int Localizer::matchingDepth(double resolution) const
 {
   // As deep as the returns are used (max_residual): a wall seen from one side is then that
   // thick to the field, and a return pushed up to half of it inside (12.5 cm by default, more
@@ -137,7 +140,7 @@ int Localizer::matchingDepth() const
 void Localizer::rebuildField(double stamp)
 {
   // The matching grid: the far side of a wall seen from one side is wall, not free.
-  matcher_.setField(DistanceField(map_->toMatchingGrid(matchingDepth()),
+  matcher_.setField(DistanceField(map_->toMatchingGrid(matchingDepth(params_.map.resolution)),
                                   static_cast<std::int8_t>(params_.occupied_threshold),
                                   params_.field_max_distance));
   field_dirty_ = false;

@@ -193,25 +193,29 @@ OccupancyGrid LogOddsMap::toOccupancyGrid() const
   return grid;
 }
 
-OccupancyGrid LogOddsMap::toMatchingGrid(int depth) const
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& grid, const std::vector<bool>& seen,
+                                   std::int8_t occupied_threshold, int depth)
 {
   requireAtLeast("depth", depth, 1);
-  const OccupancyGrid grid = toOccupancyGrid();
-  OccupancyGrid matching = grid;
-  auto inside = [this](int col, int row)
-  { return col >= 0 && row >= 0 && col < width_ && row < height_; };
-  auto seen = [this](int col, int row)
-  { return seen_[static_cast<std::size_t>(row) * width_ + col]; };
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
+  const int width = grid.width(), height = grid.height();
+  if (seen.size() != grid.data().size())
+    throw std::invalid_argument("seen has " + std::to_string(seen.size()) + " cells: must have " +
+                                std::to_string(grid.data().size()) + " (the grid's)");
+  OccupancyGrid closed = grid;
+  auto inside = [&](int col, int row)
+  { return col >= 0 && row >= 0 && col < width && row < height; };
+  auto seenAt = [&](int col, int row) { return seen[static_cast<std::size_t>(row) * width + col]; };
   auto occupied = [&](int col, int row) {
-    return inside(col, row) && grid.at({col, row}) == kOccupiedCell;
+    return inside(col, row) && grid.at({col, row}) >= occupied_threshold;
   };
   auto seenOpen = [&](int col, int row) {
-    return inside(col, row) && seen(col, row) && grid.at({col, row}) != kOccupiedCell;
+    return inside(col, row) && seenAt(col, row) && grid.at({col, row}) < occupied_threshold;
   };
   constexpr int kStepCol[4] = {1, 0, -1, 0};
   constexpr int kStepRow[4] = {0, 1, 0, -1};
-  for (int row = 0; row < height_; ++row)
-    for (int col = 0; col < width_; ++col)
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col)
     {
       if (!occupied(col, row))
         continue;
@@ -225,13 +229,27 @@ OccupancyGrid LogOddsMap::toMatchingGrid(int depth) const
         for (int step = 1; step <= depth; ++step)
         {
           const int c = col - step * kStepCol[k], r = row - step * kStepRow[k];
-          if (!inside(c, r) || seen(c, r))
+          if (!inside(c, r) || seenAt(c, r))
             break;
-          matching.set({c, r}, kOccupiedCell);
+          closed.set({c, r}, kOccupiedCell);
         }
       }
     }
-  return matching;
+  return closed;
+}
+
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& map, std::int8_t occupied_threshold,
+                                   int depth)
+{
+  std::vector<bool> known(map.data().size());
+  for (std::size_t i = 0; i < known.size(); ++i)
+    known[i] = map.data()[i] != kUnknownCell;
+  return closeFarSidesOfWalls(map, known, occupied_threshold, depth);
+}
+
+OccupancyGrid LogOddsMap::toMatchingGrid(int depth) const
+{
+  return closeFarSidesOfWalls(toOccupancyGrid(), seen_, kOccupiedCell, depth);
 }
 
 double LogOddsMap::logOdds(double x, double y) const

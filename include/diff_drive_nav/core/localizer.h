@@ -152,8 +152,9 @@ public:
 
 private:
   void rebuildField(double stamp);
-  /// mapping: the cells closed behind a wall seen from one side (LogOddsMap::toMatchingGrid).
-  int matchingDepth() const;
+  /// The cells closed behind a wall seen from one side (closeFarSidesOfWalls) on a grid of
+  /// this resolution [m].
+  int matchingDepth(double resolution) const;
   /// The update of a scan with too few returns to match (see LocalizerUpdate::coasted).
   LocalizerUpdate coast(const ScanPoints& scan, LocalizerUpdate update);
   /// update with the localizer's state, pose and covariance after the scan.

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <vector>
 
 #include "diff_drive_nav/core/occupancy_grid.h"
@@ -37,6 +38,21 @@ struct LogOddsMapParams
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.
   void validate() const;
 };
+
+/// The far sides of walls seen from one side, closed: grid, and occupied too the cells not
+/// seen that lie straight behind a wall cell (>= occupied_threshold; up to depth cells, in the
+/// 4 axis directions, up to the first seen cell) whose other side is a seen open cell (see
+/// LogOddsMap::toMatchingGrid for why).
+/// \param seen  Row-major, as grid's cells: a ray has reached the cell
+/// \throws std::invalid_argument when depth < 1, occupied_threshold is not in [1, 100] or seen
+///         does not have the grid's size
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& grid, const std::vector<bool>& seen,
+                                   std::int8_t occupied_threshold, int depth);
+
+/// The same for a map without the rays (a known map, a saved one): its known cells are the seen
+/// ones. A saved map's walls are its seen faces, with unknown space behind.
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& map, std::int8_t occupied_threshold,
+                                   int depth);
 
 class LogOddsMap
 {
