@@ -537,12 +537,12 @@ if(CATKIN_ENABLE_TESTING)
     LIBRARIES ${PROJECT_NAME}_core)
   # A goal through unknown terrain (localization:=mapping).
   add_graph_rostest(test/unknown_terrain.test)
-  # test/exploration.test (a complete exploration of the default map, then a goal on the saved
-  # map) is still not in the suite: with the localizer's matching grid 5 of 7 runs passed at a
-  # load average of 14-48 (4.2-5.7 min of wall clock each); one touched the round pillar of the
-  # north-east room, braking along the trajectory in force into it after a replaced target, one
-  # failed the goal on its saved map after the mapping localizer drifted 12.6 cm past the door
-  # B-D (docs/exploration.md). Run it by hand: rostest diff_drive_nav exploration.test.
+  # A complete exploration of the default map, then a goal on the saved map (about 150 s of
+  # simulated time at real_time_factor 1; 2.8-6.5 min of wall clock at a load average of 11-47
+  # on 2 cores, two runs side by side): in the suite since the matching grid closes a wall seen
+  # from one side max_residual deep, so that the mapping localizer's whole-cell offsets are
+  # pulled back instead of kept (docs/exploration.md, "Where this stops").
+  add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
   # /diagnostics of the motor driver: the verdicts (no roscore), and on the serial link.
