@@ -538,10 +538,12 @@ if(CATKIN_ENABLE_TESTING)
   # A goal through unknown terrain (localization:=mapping).
   add_graph_rostest(test/unknown_terrain.test)
   # A complete exploration of the default map, then a goal on the saved map (about 150 s of
-  # simulated time at real_time_factor 1; 2.8-6.5 min of wall clock at a load average of 11-47
+  # simulated time at real_time_factor 1; 2.8-6.5 min of wall clock at a load average of 7-61
   # on 2 cores, two runs side by side): in the suite since the matching grid closes a wall seen
   # from one side max_residual deep, so that the mapping localizer's whole-cell offsets are
-  # pulled back instead of kept (docs/exploration.md, "Where this stops").
+  # pulled back instead of kept; 16 runs in a row passed, one with little margin (an offset
+  # made while a room was first mapped is kept: no loop closure; docs/exploration.md, "Where
+  # this stops").
   add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
