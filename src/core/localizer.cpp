@@ -133,8 +133,7 @@ int Localizer::matchingDepth(double resolution) const
   // thick to the field, and a return pushed up to half of it inside (12.5 cm by default, more
   // than the one-cell offsets this closes) is pulled out towards its seen face, not through to
   // a closed back. Deeper would lay unseen wall further into free space behind it.
-  return std::max(
-      1, static_cast<int>(std::ceil(params_.matcher.max_residual / params_.map.resolution)));
+  return std::max(1, static_cast<int>(std::ceil(params_.matcher.max_residual / resolution)));
 }
 
 void Localizer::rebuildField(double stamp)
