@@ -541,9 +541,10 @@ if(CATKIN_ENABLE_TESTING)
   # simulated time at real_time_factor 1; 2.8-6.5 min of wall clock at a load average of 7-61
   # on 2 cores, two runs side by side): in the suite since the matching grid closes a wall seen
   # from one side max_residual deep, so that the mapping localizer's whole-cell offsets are
-  # pulled back instead of kept; 16 runs in a row passed, one with little margin (an offset
-  # made while a room was first mapped is kept: no loop closure; docs/exploration.md, "Where
-  # this stops").
+  # pulled back instead of kept; 18 runs in a row passed, one with little margin (an offset
+  # made while a room was first mapped is kept: no loop closure), then one of two failed at the
+  # start: the planner had no /map for 20 s and the explorer blacklisted every frontier whose
+  # goal was aborted for it (docs/exploration.md, "Where this stops").
   add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
