@@ -193,38 +193,63 @@ OccupancyGrid LogOddsMap::toOccupancyGrid() const
   return grid;
 }
 
-OccupancyGrid LogOddsMap::toMatchingGrid() const
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& grid, const std::vector<bool>& seen,
+                                   std::int8_t occupied_threshold, int depth)
 {
-  const OccupancyGrid grid = toOccupancyGrid();
-  OccupancyGrid matching = grid;
-  auto inside = [this](int col, int row)
-  { return col >= 0 && row >= 0 && col < width_ && row < height_; };
+  requireAtLeast("depth", depth, 1);
+  requireInRange("occupied_threshold", occupied_threshold, 1, 100);
+  const int width = grid.width(), height = grid.height();
+  if (seen.size() != grid.data().size())
+    throw std::invalid_argument("seen has " + std::to_string(seen.size()) + " cells: must have " +
+                                std::to_string(grid.data().size()) + " (the grid's)");
+  OccupancyGrid closed = grid;
+  auto inside = [&](int col, int row)
+  { return col >= 0 && row >= 0 && col < width && row < height; };
+  auto seenAt = [&](int col, int row) { return seen[static_cast<std::size_t>(row) * width + col]; };
   auto occupied = [&](int col, int row) {
-    return inside(col, row) && grid.at({col, row}) == kOccupiedCell;
+    return inside(col, row) && grid.at({col, row}) >= occupied_threshold;
   };
-  auto seenOpen = [&](int col, int row)
-  {
-    return inside(col, row) && seen_[static_cast<std::size_t>(row) * width_ + col] &&
-           grid.at({col, row}) != kOccupiedCell;
+  auto seenOpen = [&](int col, int row) {
+    return inside(col, row) && seenAt(col, row) && grid.at({col, row}) < occupied_threshold;
   };
   constexpr int kStepCol[4] = {1, 0, -1, 0};
   constexpr int kStepRow[4] = {0, 1, 0, -1};
-  for (int row = 0; row < height_; ++row)
-    for (int col = 0; col < width_; ++col)
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col)
     {
-      if (seen_[static_cast<std::size_t>(row) * width_ + col])
+      if (!occupied(col, row))
         continue;
-      // Behind a wall cell seen from the opposite side: the rays reached the cell in front of
-      // it. (An unseen cell in front of a far wall, between the diverging rays, is left alone.)
+      // A wall cell whose side k a ray has reached: the unseen cells behind it, on the other
+      // side, are its far side. (An unseen cell in front of a far wall, between the diverging
+      // rays, has no seen open cell beyond the wall: it is left alone.)
       for (int k = 0; k < 4; ++k)
-        if (occupied(col + kStepCol[k], row + kStepRow[k]) &&
-            seenOpen(col + 2 * kStepCol[k], row + 2 * kStepRow[k]))
+      {
+        if (!seenOpen(col + kStepCol[k], row + kStepRow[k]))
+          continue;
+        for (int step = 1; step <= depth; ++step)
         {
-          matching.set({col, row}, kOccupiedCell);
-          break;
+          const int c = col - step * kStepCol[k], r = row - step * kStepRow[k];
+          if (!inside(c, r) || seenAt(c, r))
+            break;
+          closed.set({c, r}, kOccupiedCell);
         }
+      }
     }
-  return matching;
+  return closed;
+}
+
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& map, std::int8_t occupied_threshold,
+                                   int depth)
+{
+  std::vector<bool> known(map.data().size());
+  for (std::size_t i = 0; i < known.size(); ++i)
+    known[i] = map.data()[i] != kUnknownCell;
+  return closeFarSidesOfWalls(map, known, occupied_threshold, depth);
+}
+
+OccupancyGrid LogOddsMap::toMatchingGrid(int depth) const
+{
+  return closeFarSidesOfWalls(toOccupancyGrid(), seen_, kOccupiedCell, depth);
 }
 
 double LogOddsMap::logOdds(double x, double y) const

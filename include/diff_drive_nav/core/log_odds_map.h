@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <vector>
 
 #include "diff_drive_nav/core/occupancy_grid.h"
@@ -38,6 +39,21 @@ struct LogOddsMapParams
   void validate() const;
 };
 
+/// The far sides of walls seen from one side, closed: grid, and occupied too the cells not
+/// seen that lie straight behind a wall cell (>= occupied_threshold; up to depth cells, in the
+/// 4 axis directions, up to the first seen cell) whose other side is a seen open cell (see
+/// LogOddsMap::toMatchingGrid for why).
+/// \param seen  Row-major, as grid's cells: a ray has reached the cell
+/// \throws std::invalid_argument when depth < 1, occupied_threshold is not in [1, 100] or seen
+///         does not have the grid's size
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& grid, const std::vector<bool>& seen,
+                                   std::int8_t occupied_threshold, int depth);
+
+/// The same for a map without the rays (a known map, a saved one): its known cells are the seen
+/// ones. A saved map's walls are its seen faces, with unknown space behind.
+OccupancyGrid closeFarSidesOfWalls(const OccupancyGrid& map, std::int8_t occupied_threshold,
+                                   int depth);
+
 class LogOddsMap
 {
 public:
@@ -60,13 +76,19 @@ public:
   double logOdds(double x, double y) const;
 
   /// The grid to match scans against (the localizer's distance field): toOccupancyGrid(), and
-  /// occupied too a cell no ray has reached that lies behind an occupied cell (4-neighbour)
-  /// whose other side a ray has reached without making it occupied: the far side of a wall seen
-  /// from one side only. As unknown it would end the wall, to the field, where its seen cells
-  /// end, and the returns on its real far face, seen later from the other side, would pull the
-  /// pose by the missing thickness. Unseen cells in front of a far wall, between its diverging
-  /// rays, stay unknown (closed, they would move its face towards the robot).
-  OccupancyGrid toMatchingGrid() const;
+  /// occupied too the cells no ray has reached that lie behind an occupied cell (up to depth
+  /// cells straight behind it, 4-neighbour) whose other side a ray has reached without making
+  /// it occupied: the far side of a wall seen from one side only. As unknown it would end the
+  /// wall, to the field, where its seen cells end, and the returns on its real far face, seen
+  /// later from the other side, would pull the pose by the missing thickness. Closed only one
+  /// cell deep, a wall with unknown space behind it was two cells thick to the field, which is
+  /// flat between their centres: returns pushed half a cell into it by a pose error felt no
+  /// pull back, and a localizer one cell off stayed there. Unseen cells in front of a far wall,
+  /// between its diverging rays, stay unknown (closed, they would move its face towards the
+  /// robot).
+  /// \param depth  Cells closed behind a wall cell, >= 1
+  /// \throws std::invalid_argument when depth < 1
+  OccupancyGrid toMatchingGrid(int depth = 1) const;
 
   /// Number of scans inserted.
   int scans() const { return scans_; }
