@@ -13,4 +13,5 @@ update_period: 1.0         # frontiers are looked for at most this often [s]
 return_to_start: true      # when no frontier is left, drive back to the start
 save_map: true             # then save the map through save_map_service
 save_map_service: localizer/save_map
+inflated_map_topic: prm_planner/inflated_map  # no goal before the planner has a map (its inflated map)
 map_file: ""               # the name given to save_map ('' = the localizer's map_file_base)

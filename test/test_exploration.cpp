@@ -359,7 +359,7 @@ TEST(ExplorerParams, YamlHoldsTheStructDefaults)
 {
   const ExplorerParams defaults;
   const YAML::Node yaml = YAML::LoadFile(std::string(PACKAGE_SOURCE_DIR) + "/config/explorer.yaml");
-  EXPECT_EQ(yaml.size(), 14u) << "config/explorer.yaml: keys differ from the struct's";
+  EXPECT_EQ(yaml.size(), 15u) << "config/explorer.yaml: keys differ from the struct's";
   EXPECT_EQ(yaml["occupied_threshold"].as<int>(), defaults.frontier.occupied_threshold);
   EXPECT_EQ(yaml["min_frontier_size"].as<int>(), defaults.frontier.min_frontier_size);
   EXPECT_DOUBLE_EQ(yaml["blacklist_radius"].as<double>(), defaults.frontier.blacklist_radius);
@@ -374,6 +374,7 @@ TEST(ExplorerParams, YamlHoldsTheStructDefaults)
   EXPECT_EQ(yaml["save_map"].as<bool>(), defaults.save_map);
   EXPECT_EQ(yaml["save_map_service"].as<std::string>(), defaults.save_map_service);
   EXPECT_EQ(yaml["map_file"].as<std::string>(), defaults.map_file);
+  EXPECT_EQ(yaml["inflated_map_topic"].as<std::string>(), defaults.inflated_map_topic);
   EXPECT_NO_THROW(defaults.validate());
 }
 
@@ -406,6 +407,9 @@ TEST(ExplorerParams, ValidateNamesTheBrokenParameter)
   p = ExplorerParams();
   p.update_period = 0.0;
   expectNamed(p, "update_period");
+  p = ExplorerParams();
+  p.inflated_map_topic = "";
+  expectNamed(p, "inflated_map_topic");
   p = ExplorerParams();
   p.global_frame = "";
   expectNamed(p, "global_frame");

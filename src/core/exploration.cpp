@@ -149,6 +149,7 @@ void ExplorerParams::validate() const
   requirePositive("target_reach", target_reach);
   requirePositive("goal_timeout", goal_timeout);
   requirePositive("update_period", update_period);
+  requireNonEmpty("inflated_map_topic", inflated_map_topic, "a topic");
   if (save_map)
     requireNonEmpty("save_map_service", save_map_service, "a service when save_map is true");
 }

@@ -41,6 +41,7 @@ ExplorerParams loadExplorerParams(ParameterReader& reader)
   reader.read("return_to_start", p.return_to_start);
   reader.read("save_map", p.save_map);
   reader.read("save_map_service", p.save_map_service);
+  reader.read("inflated_map_topic", p.inflated_map_topic);
   reader.read("map_file", p.map_file);
   p.validate();
   reader.log(kLogName);
@@ -65,6 +66,9 @@ ExplorerNode::ExplorerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   markers_publisher_ = private_nh.advertise<visualization_msgs::MarkerArray>("frontiers", 1, true);
   state_publisher_ = private_nh.advertise<std_msgs::String>("state", 1, true);
   map_subscriber_ = nh.subscribe("map", 1, &ExplorerNode::onMap, this);
+  planner_map_subscriber_ = nh.subscribe<nav_msgs::OccupancyGrid>(
+      params_.inflated_map_topic, 1,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr&) { planner_has_map_ = true; });
   publishState("waiting");
   timer_ = nh.createTimer(ros::Duration(params_.update_period), &ExplorerNode::onTimer, this);
 }
@@ -153,6 +157,14 @@ void ExplorerNode::onTimer(const ros::TimerEvent& /*event*/)
   if (!client_.waitForServer(ros::Duration(kServerWait)))
   {
     publishState("waiting: no move_base action server");
+    return;
+  }
+  if (!planner_has_map_)
+  {
+    // A start-up under load once kept the planner's map back for 20 s: every goal was aborted
+    // ("the planner has no map yet"), every frontier blacklisted, and the exploration "done".
+    publishState("waiting: the planner has no map yet (nothing on " +
+                 planner_map_subscriber_.getTopic() + ")");
     return;
   }
   if (!start_)

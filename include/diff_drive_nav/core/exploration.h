@@ -140,6 +140,9 @@ struct ExplorerParams
   bool return_to_start = true;  ///< ~return_to_start: when no frontier is left
   bool save_map = true;         ///< ~save_map: then call save_map_service
   std::string save_map_service = "localizer/save_map";  ///< ~save_map_service
+  /// ~inflated_map_topic: the planner's inflated map; no goal goes out before it has come (a
+  /// planner without a map aborts every goal at once, and each frontier would be blacklisted)
+  std::string inflated_map_topic = "prm_planner/inflated_map";
   std::string map_file;  ///< ~map_file: the name given to it ('' = the localizer's default)
 
   /// Throws std::invalid_argument naming the first parameter that breaks its rule.

@@ -66,6 +66,8 @@ private:
   tf2_ros::TransformListener tf_listener_;
   MoveBaseClient client_;
   ros::Subscriber map_subscriber_;
+  ros::Subscriber planner_map_subscriber_;  ///< The planner's inflated map: it has a map
+  bool planner_has_map_ = false;
   ros::Publisher markers_publisher_, state_publisher_;
   ros::Timer timer_;
 
