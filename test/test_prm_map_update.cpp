@@ -10,6 +10,7 @@
 
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/planning/prm_planner.h"
+#include "prm_test_params.h"
 
 namespace diff_drive_nav
 {
@@ -17,16 +18,6 @@ namespace
 {
 const InflationParams kRobot{0.2, false, 65, 0.03, false};        // required clearance 0.23 m
 const InflationParams kMappingRobot{0.2, true, 65, 0.03, false};  // unknown is free
-
-PrmParams testParams()
-{
-  PrmParams params;
-  params.num_samples = 300;
-  params.max_samples = 2400;
-  params.max_neighbors = 12;
-  params.seed = 3;
-  return params;
-}
 
 /// 20 m x 12 m at 0.1 m: two rooms joined by a door, the right third unknown.
 OccupancyGrid startMap()

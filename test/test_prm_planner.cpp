@@ -8,6 +8,7 @@
 
 #include "diff_drive_nav/core/footprint.h"
 #include "diff_drive_nav/planning/prm_planner.h"
+#include "prm_test_params.h"
 
 namespace diff_drive_nav
 {
@@ -45,16 +46,6 @@ void expectCollisionFree(const OccupancyGrid& map, double radius, const PlanResu
           << "segment " << i << " at t = " << t;
     }
   }
-}
-
-PrmParams testParams()
-{
-  PrmParams params;
-  params.num_samples = 300;
-  params.max_samples = 2400;
-  params.max_neighbors = 12;
-  params.seed = 3;
-  return params;
 }
 
 const InflationParams kRobot{0.2, false, 65, 0.0, false};  // required clearance 0.2 m
