@@ -553,7 +553,8 @@ if(CATKIN_ENABLE_TESTING)
   # pulled back instead of kept; 18 runs in a row passed, one with little margin (an offset
   # made while a room was first mapped is kept: no loop closure), then one of two failed at the
   # start: the planner had no /map for 20 s and the explorer blacklisted every frontier whose
-  # goal was aborted for it (docs/exploration.md, "Where this stops").
+  # goal was aborted for it; the explorer now sends no goal before the planner has a map
+  # (docs/exploration.md, "Where this stops").
   add_graph_rostest(test/exploration.test)
   # bag:=true of sim.launch and navigation.launch records the navigation topics.
   add_graph_rostest(test/bag_sim.test test/bag_navigation.test)
