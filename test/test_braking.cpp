@@ -33,19 +33,6 @@ SplineTrajectory lTrajectory()
       TrajectoryLimits{});
 }
 
-/// The time in (0, duration) where the trajectory's speed is highest [s].
-double cruiseTime(const SplineTrajectory& trajectory)
-{
-  double best = 0.0, best_speed = 0.0;
-  for (double t = 0.0; t < trajectory.duration(); t += 0.01)
-    if (trajectory.evaluate(t).linear_speed > best_speed)
-    {
-      best_speed = trajectory.evaluate(t).linear_speed;
-      best = t;
-    }
-  return best;
-}
-
 /// Distance from point to the nearest sample of the trajectory's path after `from` [m].
 double distanceToPath(const SplineTrajectory& trajectory, double from, const Eigen::Vector2d& p)
 {
